@@ -1,0 +1,145 @@
+//! Shared plumbing for the examples: where figures go, the bundled font, and writing a
+//! plot as PNG and SVG **completely or not at all** (temporary file, then rename).
+#![allow(dead_code)] // each example uses a different subset
+
+use std::error::Error;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use image::ImageEncoder;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+pub type Result<T = ()> = std::result::Result<T, Box<dyn Error>>;
+
+/// The output directory: the first command-line argument, or `figures/`. Created if
+/// missing; a clear error if that fails.
+pub fn out_dir() -> Result<PathBuf> {
+    let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "figures".into()));
+    fs::create_dir_all(&dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
+    Ok(dir)
+}
+
+/// Registers DejaVu Sans (shipped in `assets/fonts`, Bitstream Vera licence) as plotters'
+/// "sans-serif", so that no system font library is needed.
+pub fn register_font() {
+    static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+    plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+        .unwrap_or_else(|_| panic!("the bundled DejaVuSans.ttf is not a valid font"));
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
+/// reader never sees a half-written file and a failure leaves no file behind.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result {
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+    let written = fs::write(&tmp, bytes).and_then(|()| fs::rename(&tmp, path));
+    if let Err(e) = written {
+        let _ = fs::remove_file(&tmp);
+        return Err(format!("cannot write {}: {e}", path.display()).into());
+    }
+    Ok(())
+}
+
+/// Draws a PNG of `size` with `draw` into memory, then writes it atomically.
+pub fn write_png(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result) -> Result {
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(root.clone())?;
+        root.present()?;
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png).write_image(&rgb, size.0, size.1, image::ExtendedColorType::Rgb8)?;
+    write_atomic(path, &png)
+}
+
+/// Draws an SVG of `size` with `draw` into memory, then writes it atomically.
+pub fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result) -> Result {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(root.clone())?;
+        root.present()?;
+    }
+    write_atomic(path, svg.as_bytes())
+}
+
+/// `figure!(dir, "name", (w, h), |root| { ... })` draws the same plot twice, into
+/// `dir/name.png` and `dir/name.svg`, and prints where it wrote them.
+#[macro_export]
+macro_rules! figure {
+    ($dir:expr, $name:expr, $size:expr, |$root:ident| $body:block) => {{
+        let png = $dir.join(format!("{}.png", $name));
+        let svg = $dir.join(format!("{}.svg", $name));
+        common::write_png(&png, $size, |$root| $body)?;
+        common::write_svg(&svg, $size, |$root| $body)?;
+        println!("wrote {} and {}", png.display(), svg.display());
+    }};
+}
+
+/// Axis label font.
+pub fn label_font() -> TextStyle<'static> {
+    ("sans-serif", 18).into_font().into()
+}
+
+/// Caption font.
+pub fn caption_font() -> TextStyle<'static> {
+    ("sans-serif", 22).into_font().into()
+}
+
+/// Line styles for up to eight series, distinguishable in colour.
+pub fn palette(i: usize) -> RGBColor {
+    const COLORS: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+        RGBColor(140, 86, 75),
+        RGBColor(127, 127, 127),
+    ];
+    COLORS[i % COLORS.len()]
+}
+
+/// One `(name, points)` series as a line with a legend entry.
+pub fn line<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    name: &str,
+    points: Vec<(X::ValueType, Y::ValueType)>,
+    style: ShapeStyle,
+) -> Result
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged,
+    Y: Ranged,
+    X::ValueType: Clone + 'static,
+    Y::ValueType: Clone + 'static,
+{
+    chart
+        .draw_series(LineSeries::new(points, style))?
+        .label(name.to_string())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    Ok(())
+}
+
+/// The legend box in the given corner.
+pub fn legend<'a, DB, X, Y>(chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>, pos: SeriesLabelPosition) -> Result
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged,
+    Y: Ranged,
+{
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .label_font(label_font())
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .draw()?;
+    Ok(())
+}

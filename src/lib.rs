@@ -1,0 +1,69 @@
+//! # pathmath — the mathematics a path tracer needs, each piece proven numerically
+//!
+//! pathmath is a crate, a book (`docs/`) and a set of runnable examples. Every concept
+//! of the seed notes "Phase 1 — Math for Graphics" has a module here, a derivation in
+//! the book, an example that writes a picture and prints what it proves, and tests
+//! that fail if the concept is implemented wrongly.
+//!
+//! ## Concept map
+//!
+//! | seed section | concept | module | example | tests |
+//! |---|---|---|---|---|
+//! | 1.1 | dot, cross, reflect, refract (Snell, TIR), Fresnel | [`vector`] | `vectors` | `tests/vector.rs` |
+//! | 1.2 | orthonormal bases, local/tangent frame | [`frame`] | `frames` | `tests/frame.rs` |
+//! | 1.2 | homogeneous coordinates, inverse-transpose normals | [`transform`] | `transforms` | `tests/transform.rs` |
+//! | 1.3 | flux, irradiance, intensity, radiance | [`radiometry`] | `radiometry` | `tests/radiometry.rs` |
+//! | 1.3 | solid angle, dω = sin θ dθ dφ, area ↔ solid angle | [`solid_angle`] | `solid_angle` | `tests/solid_angle.rs` |
+//! | 1.4 | PDFs, warps, importance sampling | `sampling` (planned) | `sampling` | |
+//! | 1.4 | Monte Carlo, QMC, convergence rates | `sequence`, `estimate` (planned) | `convergence` | |
+//! | 1.4 | multiple importance sampling | `mis` (planned) | `mis` | |
+//! | 1.5 | the rendering equation | path tracer (planned) | `pathtracer` | |
+//! | 1.6 | camera model | `camera` (planned) | `pathtracer` | |
+//!
+//! Run an example with `cargo run --release --example <name>`; each writes its
+//! pictures to `figures/` (or the directory given as its first argument).
+//!
+//! ## Conventions
+//!
+//! - Geometry is `f32` with [`glam::Vec2`] / [`glam::Vec3`]; sums over many samples
+//!   accumulate in `f64`.
+//! - The local shading frame is **z-up**: θ is measured from +z, φ from +x toward +y,
+//!   and `cos θ = w.z`. [`frame::Frame`] maps between it and world space.
+//! - [`vector::refract`] follows the seed and GLSL: `v` points **toward** the surface,
+//!   `n` faces against `v`, `eta = n1 / n2`; it returns `None` on total internal
+//!   reflection. [`vector::fresnel_dielectric`] takes the same `eta = n1 / n2`.
+//! - A PDF is with respect to the measure named in its doc comment: area for points,
+//!   **solid angle** for directions. A PDF returns 0 outside its support.
+//! - Inputs that must be unit length are checked with `debug_assert!`; every function
+//!   documents its preconditions and what it returns for input outside them. No legal
+//!   input produces NaN.
+//!
+//! ## Math in these docs
+//!
+//! Formulas are written in plain Unicode so that they read the same in the source and
+//! in rustdoc. The book's chapters (`docs/src/`) carry the full derivations; their code
+//! blocks are compiled and run as doctests of this crate (see the `book` module below,
+//! visible only to `cargo test`), so the book cannot drift from the code.
+
+#![warn(missing_docs)]
+
+pub mod frame;
+pub mod radiometry;
+pub mod solid_angle;
+pub mod transform;
+pub mod vector;
+
+/// The book's chapters, included so that `cargo test` compiles and runs their code.
+#[cfg(doctest)]
+pub mod book {
+    #[doc = include_str!("../docs/src/introduction.md")]
+    pub struct Introduction;
+    #[doc = include_str!("../docs/src/ch1-1-vector-algebra.md")]
+    pub struct Ch1_1VectorAlgebra;
+    #[doc = include_str!("../docs/src/ch1-2-coordinate-systems.md")]
+    pub struct Ch1_2CoordinateSystems;
+    #[doc = include_str!("../docs/src/ch1-3-radiometry.md")]
+    pub struct Ch1_3Radiometry;
+    #[doc = include_str!("../README.md")]
+    pub struct Readme;
+}

@@ -1,0 +1,271 @@
+//! §1.1 — Vector algebra: reflection, refraction (Snell's law, total internal
+//! reflection) and Fresnel reflectance.
+//!
+//! The dot and cross products themselves are glam's (`Vec3::dot`, `Vec3::cross`);
+//! their derivations (law of cosines, orientation of the cross product) are in the
+//! book's chapter 1.1. This module holds what a path tracer builds on them.
+//!
+//! # Conventions
+//!
+//! Every function follows the seed notes and GLSL:
+//!
+//! * `v` is the **incident** direction and points **toward** the surface;
+//! * `n` is the unit normal on the side `v` comes from, so `v · n ≤ 0`;
+//! * `eta = n1 / n2`, the index of refraction of the side `v` travels in over the
+//!   index of the side it enters;
+//! * directions that must be unit length are checked with `debug_assert!`.
+//!
+//! ```
+//! use glam::Vec3;
+//! use pathmath::vector::{reflect, refract, fresnel_dielectric};
+//!
+//! let n = Vec3::Z;
+//! let v = Vec3::new(1.0, 0.0, -1.0).normalize(); // 45° toward the surface
+//! let r = reflect(v, n);
+//! assert!((r - Vec3::new(v.x, v.y, -v.z)).length() < 1e-6);
+//!
+//! // Air to glass bends toward the normal; glass to air at 45° is past the critical angle.
+//! let t = refract(v, n, 1.0 / 1.5).unwrap();
+//! assert!(t.z < 0.0 && t.x < v.x);
+//! assert!(refract(v, n, 1.5).is_none());
+//! assert_eq!(fresnel_dielectric(v.dot(-n), 1.5), 1.0);
+//! ```
+
+use glam::Vec3;
+
+/// Tolerance for the unit-length preconditions of this module's `debug_assert!`s.
+///
+/// `Vec3::normalize` in f32 returns a vector whose length is 1 within a few ulps
+/// (2⁻²³ ≈ 1.2e-7 each), and a unit vector that went through a rotation or a
+/// frame change keeps its length within ~10 ulps. 1e-4 admits all of those and
+/// still rejects a vector that was never normalised.
+pub(crate) const UNIT_TOLERANCE: f32 = 1e-4;
+
+pub(crate) fn is_unit(v: Vec3) -> bool {
+    (v.length_squared() - 1.0).abs() <= 2.0 * UNIT_TOLERANCE
+}
+
+/// Mirror reflection of `v` about the plane with unit normal `n`:
+/// `r = v − 2 (v · n) n`.
+///
+/// # Derivation
+///
+/// Split `v` into its part along the normal, `(v · n) n`, and the tangential rest,
+/// `v − (v · n) n`. A mirror keeps the tangential part and flips the normal part:
+/// `r = [v − (v · n) n] − (v · n) n = v − 2 (v · n) n`. The map is a Householder
+/// reflection `I − 2 n nᵀ`: orthogonal (it keeps lengths and angles), symmetric, and
+/// its own inverse, so `reflect(reflect(v, n), n) == v`. It needs `|n| = 1`; with
+/// `|n|² = s` it would subtract `2s` times the normal part instead of twice.
+///
+/// `v` may point toward or away from the surface and need not be unit length; `r`
+/// has the same length as `v` and makes the same angle with the plane.
+///
+/// # Preconditions
+///
+/// `n` is unit length (`debug_assert!`ed). A non-finite input gives a non-finite output.
+#[inline]
+pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
+    debug_assert!(is_unit(n), "reflect: n must be unit length, |n| = {}", n.length());
+    v - 2.0 * v.dot(n) * n
+}
+
+/// Refraction of the unit direction `v` through a surface with unit normal `n`, by
+/// Snell's law `n1 sin θ1 = n2 sin θ2`; `None` on total internal reflection.
+///
+/// Conventions as in GLSL's `refract`: `v` points **toward** the surface, `n` faces
+/// against it (`v · n ≤ 0`), and `eta = n1 / n2`.
+///
+/// # Derivation
+///
+/// Write `cos θ1 = −v · n`. The tangential part of `v` is `v + cos θ1 n`, of length
+/// `sin θ1`. Snell's law scales the tangential part by `eta`:
+/// `t∥ = eta (v + cos θ1 n)`, of length `sin θ2 = eta sin θ1`. The refracted ray goes
+/// on through the surface, so its normal part is `t⊥ = −cos θ2 n` with
+/// `cos θ2 = √(1 − sin² θ2) = √k`, where
+///
+/// `k = 1 − eta² (1 − (n · v)²)`.
+///
+/// Hence `t = eta v + (eta cos θ1 − √k) n`, which is GLSL's
+/// `eta v − (eta (n · v) + √k) n`. When `k < 0`, `sin θ2` would exceed 1: no
+/// transmitted ray exists and all light is reflected (total internal reflection).
+/// That can only happen when `eta > 1` (from the denser medium), beyond the critical
+/// angle `sin θc = 1 / eta`. `t` lies in the plane of `v` and `n`, and is unit
+/// length because `|t∥|² + |t⊥|² = sin² θ2 + cos² θ2`.
+///
+/// The test for total internal reflection is exactly `k < 0` in f32, the same
+/// expression as the seed notes; at `k = 0` (the critical angle) the result is the
+/// grazing direction along the surface.
+///
+/// # Preconditions
+///
+/// `v` and `n` unit length and `eta > 0` finite (`debug_assert!`ed). `v · n > 0` (the
+/// normal on the wrong side) is outside the domain: GLSL returns a meaningless
+/// vector there, and so does this function; flip `n` (and invert `eta`) first.
+#[inline]
+pub fn refract(v: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
+    debug_assert!(is_unit(v), "refract: v must be unit length, |v| = {}", v.length());
+    debug_assert!(is_unit(n), "refract: n must be unit length, |n| = {}", n.length());
+    debug_assert!(eta > 0.0 && eta.is_finite(), "refract: eta must be positive and finite, got {eta}");
+    let n_dot_v = n.dot(v);
+    let k = 1.0 - eta * eta * (1.0 - n_dot_v * n_dot_v);
+    if k < 0.0 {
+        return None;
+    }
+    Some(eta * v - (eta * n_dot_v + k.sqrt()) * n)
+}
+
+/// Unpolarised Fresnel reflectance of a smooth dielectric interface: the fraction of
+/// light reflected for an angle of incidence with cosine `cos_theta_i`, with
+/// `eta = n1 / n2` as in [`refract`]. Returns 1 under total internal reflection.
+///
+/// # Derivation
+///
+/// Maxwell's equations at the interface give the amplitude reflection coefficients
+/// for light polarised perpendicular (s) and parallel (p) to the plane of incidence:
+///
+/// `r_s = (n1 cos θi − n2 cos θt) / (n1 cos θi + n2 cos θt)`,
+/// `r_p = (n2 cos θi − n1 cos θt) / (n2 cos θi + n1 cos θt)`.
+///
+/// Dividing by `n2`: `r_s = (eta cos θi − cos θt) / (eta cos θi + cos θt)` and
+/// `r_p = (cos θi − eta cos θt) / (cos θi + eta cos θt)`, with `cos θt` from Snell's
+/// law, `sin² θt = eta² (1 − cos² θi)`. Unpolarised light carries equal power in
+/// both, so `R = (r_s² + r_p²) / 2`. At normal incidence both reduce to
+/// `R0 = ((n1 − n2) / (n1 + n2))²`; at grazing incidence (`cos θi = 0`) `r_s = −1`,
+/// `r_p = 1` and `R = 1`. The transmittance is `1 − R` (energy conservation).
+///
+/// `cos_theta_i` is clamped to `[−1, 1]`. A negative cosine means the light arrives
+/// from the other side of the interface: the function then uses `|cos θi|` and
+/// `1 / eta`, so `fresnel_dielectric(−c, eta) == fresnel_dielectric(c, 1 / eta)`.
+///
+/// # Preconditions
+///
+/// `eta > 0` finite (`debug_assert!`ed). A NaN cosine gives NaN.
+#[inline]
+pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> f32 {
+    let (r_s, r_p) = fresnel_dielectric_polarized(cos_theta_i, eta);
+    0.5 * (r_s + r_p)
+}
+
+/// The s- and p-polarised reflectances `(R_s, R_p) = (r_s², r_p²)` of
+/// [`fresnel_dielectric`], which returns their mean. Same conventions; both are 1 under
+/// total internal reflection. `R_p` vanishes at Brewster's angle ([`brewster_angle`]).
+#[inline]
+pub fn fresnel_dielectric_polarized(cos_theta_i: f32, eta: f32) -> (f32, f32) {
+    debug_assert!(eta > 0.0 && eta.is_finite(), "fresnel_dielectric: eta must be positive and finite, got {eta}");
+    let mut cos_i = cos_theta_i.clamp(-1.0, 1.0);
+    let mut eta = eta;
+    if cos_i < 0.0 {
+        cos_i = -cos_i;
+        eta = 1.0 / eta;
+    }
+    // Snell's law for cos θt; sin² θt ≥ 1 is total internal reflection (and, for
+    // eta = 1 at exactly grazing incidence, the limit R = 1).
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return (1.0, 1.0);
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    // Both denominators are > 0 here: cos_t > 0 because sin2_t < 1.
+    let r_s = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    let r_p = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    (r_s * r_s, r_p * r_p)
+}
+
+/// Schlick's approximation of the Fresnel reflectance,
+/// `R(θ) ≈ f0 + (1 − f0)(1 − cos θ)⁵`, with `f0` the reflectance at normal incidence
+/// (Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering").
+///
+/// For a dielectric `f0 = ((n1 − n2) / (n1 + n2))²` ([`fresnel_f0`]). The
+/// approximation is symmetric in `n1, n2` and so knows nothing of total internal
+/// reflection: inside the denser medium, pass `cos θt` (the cosine on the rarer
+/// side) instead of `cos θi`, and use 1 beyond the critical angle.
+///
+/// Measured against [`fresnel_dielectric`] for glass (`f0 = 0.04`; the test
+/// `schlick_error_for_glass` and the `vectors` example sweep 10⁵ angles):
+/// from air (`eta = 1/1.5`) Schlick underestimates, by at most 0.0357 at θ ≈ 85.0°
+/// and by 0.0192 at 60°; from inside the glass with `cos θi` it is off by up to 0.959
+/// just past the critical angle (41.8°), and with `cos θt` it is exactly as close as
+/// from air (the exact reflectance is reciprocal).
+///
+/// `cos_theta` is clamped to `[0, 1]`.
+#[inline]
+pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
+    let m = (1.0 - cos_theta.clamp(0.0, 1.0)).clamp(0.0, 1.0);
+    let m2 = m * m;
+    f0 + (1.0 - f0) * m2 * m2 * m
+}
+
+/// Reflectance at normal incidence, `((n1 − n2) / (n1 + n2))² = ((eta − 1) / (eta + 1))²`,
+/// for `eta = n1 / n2` (symmetric under `eta → 1 / eta`).
+#[inline]
+pub fn fresnel_f0(eta: f32) -> f32 {
+    let r = (eta - 1.0) / (eta + 1.0);
+    r * r
+}
+
+/// Sine of the critical angle, `1 / eta`, for `eta = n1 / n2 > 1`; `None` when
+/// `eta ≤ 1` (from the rarer medium every angle transmits).
+#[inline]
+pub fn critical_sin(eta: f32) -> Option<f32> {
+    (eta > 1.0).then(|| 1.0 / eta)
+}
+
+/// Brewster's angle `atan(n2 / n1) = atan(1 / eta)`, where `r_p = 0` and the reflected
+/// light is fully s-polarised.
+#[inline]
+pub fn brewster_angle(eta: f32) -> f32 {
+    (1.0 / eta).atan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fresnel_small_identities() {
+        // Equal media reflect nothing except exactly at grazing incidence.
+        assert_eq!(fresnel_dielectric(0.5, 1.0), 0.0);
+        assert_eq!(fresnel_dielectric(0.0, 1.0), 1.0);
+        // Grazing incidence reflects everything from either side.
+        assert_eq!(fresnel_dielectric(0.0, 1.0 / 1.5), 1.0);
+        assert_eq!(fresnel_dielectric(0.0, 1.5), 1.0);
+        // Negative cosine is the other side: eta is inverted.
+        assert_eq!(fresnel_dielectric(-0.7, 1.5), fresnel_dielectric(0.7, 1.0 / 1.5));
+        // Schlick is exact at the ends.
+        assert_eq!(fresnel_schlick(1.0, 0.04), 0.04);
+        assert_eq!(fresnel_schlick(0.0, 0.04), 1.0);
+        assert_eq!(critical_sin(0.9), None);
+    }
+
+    #[test]
+    fn brewster_angle_zeroes_p_polarisation() {
+        for eta in [1.0 / 1.5, 1.5] {
+            let (r_s, r_p) = fresnel_dielectric_polarized(brewster_angle(eta).cos(), eta);
+            // r_p ∝ (cos θi − eta cos θt), which cancels to ~EPS at Brewster: r_p² ~ 1e-13.
+            assert!(r_p < 1e-10 && r_s > 0.01, "R_s {r_s}, R_p {r_p}");
+        }
+        // At Brewster's angle r_p = 0, so R = r_s² / 2 and the transmitted and
+        // reflected rays are perpendicular: θi + θt = 90°.
+        for eta in [1.0 / 1.5, 1.0 / 1.33, 1.5] {
+            let theta_b = brewster_angle(eta);
+            let sin_t = eta * theta_b.sin();
+            let theta_t = sin_t.asin();
+            // f32 atan/asin/sin each within a few ulps of angles ≤ π/2: 1e-6 rad.
+            assert!((theta_b + theta_t - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
+        }
+    }
+
+    #[cfg(debug_assertions)]
+    #[test]
+    #[should_panic(expected = "n must be unit length")]
+    fn reflect_rejects_unnormalised_normal() {
+        reflect(Vec3::X, Vec3::new(0.0, 0.0, 2.0));
+    }
+
+    #[cfg(debug_assertions)]
+    #[test]
+    #[should_panic(expected = "eta must be positive")]
+    fn refract_rejects_bad_eta() {
+        refract(-Vec3::Z, Vec3::Z, f32::NAN);
+    }
+}
