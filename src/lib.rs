@@ -14,7 +14,8 @@
 //! | 1.2 | homogeneous coordinates, inverse-transpose normals | [`transform`] | `transforms` | `tests/transform.rs` |
 //! | 1.3 | flux, irradiance, intensity, radiance | [`radiometry`] | `radiometry` | `tests/radiometry.rs` |
 //! | 1.3 | solid angle, dω = sin θ dθ dφ, area ↔ solid angle | [`solid_angle`] | `solid_angle` | `tests/solid_angle.rs` |
-//! | 1.4 | PDFs, warps, importance sampling | `sampling` (planned) | `sampling` | |
+//! | 1.4 | PDFs, warps, importance sampling | [`sampling`] (in progress) | | `tests/sampling.rs` |
+//! | 1.4 | verifying any warp: normalisation, χ², inverse, Jacobian, finiteness | [`testing`] | | `tests/sampling.rs` |
 //! | 1.4 | Monte Carlo, QMC, convergence rates | `sequence`, `estimate` (planned) | `convergence` | |
 //! | 1.4 | multiple importance sampling | `mis` (planned) | `mis` | |
 //! | 1.5 | the rendering equation | path tracer (planned) | `pathtracer` | |
@@ -49,7 +50,9 @@
 
 pub mod frame;
 pub mod radiometry;
+pub mod sampling;
 pub mod solid_angle;
+pub mod testing;
 pub mod transform;
 pub mod vector;
 

@@ -1,0 +1,150 @@
+//! Uniform sampling of the unit disk: polar and concentric (Shirley–Chiu) maps.
+
+use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+use glam::Vec2;
+
+use super::{Domain, Warp, azimuth_to_unit};
+
+/// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
+/// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
+const RIM: f32 = 1.0 + 8.0 * f32::EPSILON;
+
+/// Uniform density on the unit disk with respect to area: `1/π` inside, 0 outside
+/// (with a few ulps of slack at the rim for rounding).
+#[inline]
+pub fn uniform_disk_pdf() -> f32 {
+    1.0 / PI
+}
+
+#[inline]
+fn disk_pdf_at(p: Vec2) -> f32 {
+    if p.length_squared() <= RIM { uniform_disk_pdf() } else { 0.0 }
+}
+
+/// Uniform point on the unit disk by polar coordinates: `r = √u₀`, `φ = 2π u₁`.
+///
+/// # Derivation
+///
+/// A uniform density over the disk's area is `1/π`; in polar coordinates the area
+/// element is `r dr dφ`, so the joint density of `(r, φ)` is `r / π`, which factors into
+/// `p(r) = 2r` on [0, 1] and `p(φ) = 1/(2π)`. The CDF of `r` is `r²`; inverting it,
+/// `r = √u₀`. (Taking `r = u₀` would crowd points at the centre: density `1/(2πr)`.)
+/// The Jacobian of `u ↦ (r cos φ, r sin φ)` is `r · ∂r/∂u₀ · ∂φ/∂u₁ = r · 1/(2r) · 2π = π`,
+/// and the pdf is its reciprocal. The map squashes strata near the centre and stretches
+/// them around the rim; [`uniform_disk_concentric`] distorts less.
+#[inline]
+pub fn uniform_disk_polar(u: Vec2) -> Vec2 {
+    let r = u.x.max(0.0).sqrt();
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec2::new(r * c, r * s)
+}
+
+/// Inverse of [`uniform_disk_polar`]: `u = (r², φ / 2π)` with `φ ∈ [0, 2π)`.
+#[inline]
+pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
+    Vec2::new(p.length_squared().min(1.0), azimuth_to_unit(p.y.atan2(p.x)))
+}
+
+/// Uniform point on the unit disk by Shirley and Chiu's concentric map ("A Low
+/// Distortion Map Between Disk and Square", JGT 2(3), 1997), in the branch form of
+/// pbrt-v4.
+///
+/// # Derivation
+///
+/// Map `u` to `(a, b) = 2u − 1 ∈ [−1, 1]²` and send each square of "radius"
+/// `max(|a|, |b|)` to the circle of that radius: in the wedge `|a| > |b|` take `r = a`,
+/// `φ = (π/4)(b/a)`; otherwise `r = b`, `φ = π/2 − (π/4)(a/b)`. Concentric squares go to
+/// concentric circles and each wedge's rays to rays, so strata stay compact. In the first
+/// wedge the Jacobian of `(a, b) ↦ (r, φ)` is `(π/4)/a`, and with the area element `r` and
+/// `∂(a, b)/∂u = 4` it is `4 · a · (π/4)/a = π` everywhere: the map preserves area up to
+/// the constant π, so the density is `1/π`.
+#[inline]
+pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
+    let a = 2.0 * u.x - 1.0;
+    let b = 2.0 * u.y - 1.0;
+    if a == 0.0 && b == 0.0 {
+        return Vec2::ZERO;
+    }
+    let (r, phi) = if a.abs() > b.abs() { (a, FRAC_PI_4 * (b / a)) } else { (b, FRAC_PI_2 - FRAC_PI_4 * (a / b)) };
+    let (s, c) = phi.sin_cos();
+    Vec2::new(r * c, r * s)
+}
+
+/// Inverse of [`uniform_disk_concentric`] (pbrt-v4's `InvertUniformDiskConcentricSample`):
+/// find the wedge from the angle, then undo that wedge's map.
+pub fn invert_uniform_disk_concentric(p: Vec2) -> Vec2 {
+    let r = p.length().min(1.0);
+    let mut phi = p.y.atan2(p.x);
+    if phi < -FRAC_PI_4 {
+        phi += 2.0 * PI; // into [−π/4, 7π/4)
+    }
+    let (a, b) = if phi < FRAC_PI_4 {
+        (r, phi * r / FRAC_PI_4)
+    } else if phi < 3.0 * FRAC_PI_4 {
+        (-(phi - FRAC_PI_2) * r / FRAC_PI_4, r)
+    } else if phi < 5.0 * FRAC_PI_4 {
+        (-r, (phi - PI) * -r / FRAC_PI_4)
+    } else {
+        ((phi - 3.0 * FRAC_PI_2) * r / FRAC_PI_4, -r)
+    };
+    Vec2::new(((a + 1.0) * 0.5).clamp(0.0, 1.0), ((b + 1.0) * 0.5).clamp(0.0, 1.0))
+}
+
+/// [`uniform_disk_polar`] as a [`Warp`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UniformDiskPolar;
+
+impl Warp for UniformDiskPolar {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        uniform_disk_polar(u)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        disk_pdf_at(p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Some(invert_uniform_disk_polar(p))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+}
+
+/// [`uniform_disk_concentric`] as a [`Warp`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UniformDiskConcentric;
+
+impl Warp for UniformDiskConcentric {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        uniform_disk_concentric(u)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        disk_pdf_at(p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Some(invert_uniform_disk_concentric(p))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_and_centre() {
+        assert_eq!(uniform_disk_concentric(Vec2::splat(0.5)), Vec2::ZERO);
+        for u in [Vec2::ZERO, Vec2::ONE, Vec2::X, Vec2::Y] {
+            let p = uniform_disk_concentric(u);
+            // Corners go to the rim: |p| = 1 within cos/sin rounding.
+            assert!((p.length() - 1.0).abs() < 4.0 * f32::EPSILON, "{u} -> {p}");
+            assert!(p.is_finite() && disk_pdf_at(p) > 0.0);
+        }
+        assert_eq!(disk_pdf_at(Vec2::new(1.0, 0.01)), 0.0);
+        assert_eq!(invert_uniform_disk_polar(Vec2::ZERO).x, 0.0);
+    }
+}

@@ -1,0 +1,355 @@
+//! Directions: uniform sphere and hemisphere, cosine-weighted hemisphere, uniform cone,
+//! and the power-cosine (Phong) lobe. All in the local z-up frame; densities are per
+//! unit **solid angle**.
+
+use std::f32::consts::{FRAC_1_PI, PI};
+
+use glam::{Vec2, Vec3};
+
+use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, uniform_disk_concentric};
+
+/// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
+#[inline]
+fn spherical(cos_theta: f32, sin2_theta: f32, u: f32) -> Vec3 {
+    let sin_theta = safe_sqrt(sin2_theta);
+    let (s, c) = (2.0 * PI * u).sin_cos();
+    Vec3::new(sin_theta * c, sin_theta * s, cos_theta)
+}
+
+/// Unit length within rounding: directions from this module have `|w|² − 1` of a few
+/// ulps; a density evaluated far off the sphere is a caller's error, but it is not 0.
+#[inline]
+fn on_sphere(w: Vec3) -> bool {
+    (w.length_squared() - 1.0).abs() <= 1e-3
+}
+
+/// Uniform density on the sphere: `1/(4π)` sr⁻¹.
+#[inline]
+pub fn uniform_sphere_pdf() -> f32 {
+    0.25 * FRAC_1_PI
+}
+
+/// Uniform direction on the unit sphere: `z = 1 − 2u₀`, `φ = 2π u₁`.
+///
+/// # Derivation
+///
+/// With `dω = sin θ dθ dφ = d(−cos θ) dφ`, a uniform density `1/(4π)` over solid angle
+/// is uniform in `z = cos θ ∈ [−1, 1]` and in φ (Archimedes' hat-box theorem: equal
+/// slabs of z cut equal areas from the sphere). Inverting the CDFs,
+/// `z = 1 − 2u₀`, `φ = 2π u₁`; the Jacobian is `|dz/du₀| |dφ/du₁| = 4π`.
+#[inline]
+pub fn uniform_sphere(u: Vec2) -> Vec3 {
+    let z = 1.0 - 2.0 * u.x;
+    spherical(z, 1.0 - z * z, u.y)
+}
+
+/// Inverse of [`uniform_sphere`]: `u = ((1 − z)/2, φ/2π)`.
+#[inline]
+pub fn invert_uniform_sphere(w: Vec3) -> Vec2 {
+    Vec2::new(((1.0 - w.z) * 0.5).clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
+}
+
+/// Uniform density on the upper hemisphere: `1/(2π)` sr⁻¹ for `z ≥ 0`, else 0 — the
+/// seed notes' `p(ω) = 1/(2π)`.
+#[inline]
+pub fn uniform_hemisphere_pdf() -> f32 {
+    0.5 * FRAC_1_PI
+}
+
+/// Uniform direction on the upper hemisphere (`z ≥ 0`): `z = u₀`, `φ = 2π u₁`; the
+/// hemisphere half of [`uniform_sphere`], Jacobian `2π`.
+#[inline]
+pub fn uniform_hemisphere(u: Vec2) -> Vec3 {
+    let z = u.x;
+    spherical(z, 1.0 - z * z, u.y)
+}
+
+/// Inverse of [`uniform_hemisphere`]: `u = (z, φ/2π)`.
+#[inline]
+pub fn invert_uniform_hemisphere(w: Vec3) -> Vec2 {
+    Vec2::new(w.z.clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
+}
+
+/// Cosine-weighted density on the upper hemisphere: `cos θ / π` sr⁻¹ for `cos θ ≥ 0`,
+/// else 0 — the seed notes' `p(ω) = cos θ / π`.
+#[inline]
+pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
+    if cos_theta > 0.0 { cos_theta * FRAC_1_PI } else { 0.0 }
+}
+
+/// Cosine-weighted direction on the upper hemisphere, by Malley's method: a uniform point
+/// on the unit disk ([`uniform_disk_concentric`]) lifted vertically onto the hemisphere.
+///
+/// # Derivation
+///
+/// Projecting the hemisphere straight down onto the disk maps a solid angle `dω` at
+/// polar angle θ to the area `dA = cos θ dω` (the patch is tilted by θ from the disk's
+/// plane). A uniform density `1/π` on the disk therefore becomes `cos θ / π` per unit
+/// solid angle on the hemisphere: exactly the density that cancels the cosine of the
+/// rendering equation. `z = √(1 − x² − y²)`.
+#[inline]
+pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
+    let d = uniform_disk_concentric(u);
+    Vec3::new(d.x, d.y, safe_sqrt(1.0 - d.length_squared()))
+}
+
+/// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.
+#[inline]
+pub fn invert_cosine_hemisphere(w: Vec3) -> Vec2 {
+    invert_uniform_disk_concentric(Vec2::new(w.x, w.y))
+}
+
+/// Uniform density on the cone `θ ≤ θmax` around +z: `1 / (2π (1 − cos θmax))` sr⁻¹
+/// inside, 0 outside.
+#[inline]
+pub fn uniform_cone_pdf(cos_theta_max: f32) -> f32 {
+    1.0 / (2.0 * PI * (1.0 - cos_theta_max))
+}
+
+/// Uniform direction in the cone `θ ≤ θmax` around +z, given `cos θmax`:
+/// `cos θ = 1 − u₀ (1 − cos θmax)`, `φ = 2π u₁`. See [`UniformCone`] for tiny cones.
+///
+/// # Derivation
+///
+/// Uniform over the cap's solid angle `2π (1 − cos θmax)` means uniform in `cos θ` over
+/// `[cos θmax, 1]` (as for the sphere) and in φ. The sample is written with `1 − cos θ`,
+/// so `u₀ = 0` gives the axis exactly and `sin² θ = (1 − cos θ)(1 + cos θ)` keeps its
+/// digits near the axis. When θmax is tiny, `1 − cos θmax` itself cancels in f32 (for
+/// θmax = 10⁻³, cos θmax is 0.9999995 and `1 − cos θmax` is off by ~10 %):
+/// construct the cone from the angle with [`UniformCone::from_angle`] instead.
+#[inline]
+pub fn uniform_cone(u: Vec2, cos_theta_max: f32) -> Vec3 {
+    UniformCone::from_cos(cos_theta_max).sample(u)
+}
+
+/// Inverse of [`uniform_cone`].
+#[inline]
+pub fn invert_uniform_cone(w: Vec3, cos_theta_max: f32) -> Vec2 {
+    UniformCone::from_cos(cos_theta_max).invert_direction(w)
+}
+
+/// The uniform cone as a [`Warp`], stored by `1 − cos θmax` so that tiny cones keep
+/// their digits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UniformCone {
+    one_minus_cos_max: f32,
+}
+
+impl UniformCone {
+    /// The cone of half-angle `theta_max` ∈ (0, π]: `1 − cos θmax = 2 sin²(θmax/2)`,
+    /// exact to f32 precision for any angle.
+    ///
+    /// # Panics
+    ///
+    /// If `theta_max` is not in (0, π].
+    pub fn from_angle(theta_max: f32) -> UniformCone {
+        assert!(theta_max > 0.0 && theta_max <= PI, "UniformCone: theta_max must be in (0, π], got {theta_max}");
+        let s = (0.5 * theta_max).sin();
+        UniformCone { one_minus_cos_max: 2.0 * s * s }
+    }
+
+    /// The cone with `cos θmax` = `cos_theta_max` ∈ [−1, 1).
+    ///
+    /// # Panics
+    ///
+    /// If `cos_theta_max` is not in [−1, 1) (a cone of zero solid angle has no density).
+    pub fn from_cos(cos_theta_max: f32) -> UniformCone {
+        assert!(
+            (-1.0..1.0).contains(&cos_theta_max),
+            "UniformCone: cos_theta_max must be in [-1, 1), got {cos_theta_max}"
+        );
+        UniformCone { one_minus_cos_max: 1.0 - cos_theta_max }
+    }
+
+    /// `1 − cos θmax`.
+    pub fn one_minus_cos_max(&self) -> f32 {
+        self.one_minus_cos_max
+    }
+
+    /// The cone's solid angle, `2π (1 − cos θmax)`.
+    pub fn solid_angle(&self) -> f32 {
+        2.0 * PI * self.one_minus_cos_max
+    }
+
+    /// `1 − cos θ` of a unit direction, without cancellation near the axis:
+    /// `(x² + y²) / (1 + z)` for `z > 0`.
+    #[inline]
+    fn one_minus_cos(w: Vec3) -> f32 {
+        if w.z > 0.0 { (w.x * w.x + w.y * w.y) / (1.0 + w.z) } else { 1.0 - w.z }
+    }
+
+    fn invert_direction(&self, w: Vec3) -> Vec2 {
+        let t = (Self::one_minus_cos(w) / self.one_minus_cos_max).clamp(0.0, 1.0);
+        Vec2::new(t, azimuth_to_unit(w.y.atan2(w.x)))
+    }
+}
+
+impl Warp for UniformCone {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        let omc = u.x * self.one_minus_cos_max;
+        spherical(1.0 - omc, omc * (2.0 - omc), u.y)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        // Inside when 1 − cos θ ≤ 1 − cos θmax, with a relative slack of a few ulps so that
+        // u₀ = 1 (the rim) is inside after rounding.
+        if on_sphere(w) && Self::one_minus_cos(w) <= self.one_minus_cos_max * (1.0 + 8.0 * f32::EPSILON) {
+            1.0 / self.solid_angle()
+        } else {
+            0.0
+        }
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(self.invert_direction(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: self.one_minus_cos_max }
+    }
+}
+
+/// The normalised power-cosine (Phong) lobe around +z with exponent `n ≥ 0`:
+/// `p(ω) = (n + 1)/(2π) cosⁿ θ` sr⁻¹ for `cos θ > 0`, else 0.
+///
+/// # Derivation
+///
+/// Normalisation: `∫ cosⁿθ dω = 2π ∫₀¹ zⁿ dz = 2π/(n + 1)`. The marginal density of
+/// `z = cos θ` is `(n + 1) zⁿ` on [0, 1], with CDF `z^(n+1)`; inverting,
+/// `z = u₀^(1/(n+1))`, and φ is uniform. For large n, z is within ~1/n of 1, so the
+/// sample is computed as `1 − z = −expm1(ln u₀ / (n + 1))` and
+/// `sin² θ = (1 − z)(1 + z)` without cancellation. `n = 0` is the uniform hemisphere and
+/// `n = 1` the cosine-weighted one. Glossy BRDFs (Phong, Blinn–Phong) importance-sample
+/// their lobe this way, after rotating +z onto the lobe's axis with a
+/// [`crate::frame::Frame`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PowerCosine {
+    exponent: f32,
+}
+
+impl PowerCosine {
+    /// The lobe with exponent `n`.
+    ///
+    /// # Panics
+    ///
+    /// If `n` is negative or not finite.
+    pub fn new(n: f32) -> PowerCosine {
+        assert!(n >= 0.0 && n.is_finite(), "PowerCosine: exponent must be finite and >= 0, got {n}");
+        PowerCosine { exponent: n }
+    }
+
+    /// The exponent n.
+    pub fn exponent(&self) -> f32 {
+        self.exponent
+    }
+
+    /// The density at a direction with `cos θ = cos_theta`.
+    #[inline]
+    pub fn pdf_cos(&self, cos_theta: f32) -> f32 {
+        if cos_theta > 0.0 {
+            (self.exponent + 1.0) * (0.5 * FRAC_1_PI) * cos_theta.min(1.0).powf(self.exponent)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Warp for PowerCosine {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        // u₀ = 0 would be z = 0 (ln 0 = −∞, expm1 → −1): the rim, legal.
+        let omc = -((u.x.ln() / (self.exponent + 1.0)).exp_m1());
+        spherical(1.0 - omc, omc * (2.0 - omc), u.y)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        if on_sphere(w) { self.pdf_cos(w.z) } else { 0.0 }
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        // u₀ = z^(n+1) = exp((n+1) ln z) with ln z = ln1p(−(1 − z)).
+        let omc = UniformCone::one_minus_cos(w).min(1.0);
+        let u0 = ((self.exponent + 1.0) * (-omc).ln_1p()).exp();
+        Some(Vec2::new(u0.clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x))))
+    }
+    fn domain(&self) -> Domain {
+        // Where the mass is: 1 − z has mean 1/(n + 2); beyond 16/(n + 1) lies a fraction
+        // (1 − 16/(n+1))^(n+1) ≤ e⁻¹⁶ of it. The harness still checks the rest.
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: (16.0 / (self.exponent + 1.0)).min(1.0) }
+    }
+}
+
+/// [`uniform_sphere`] as a [`Warp`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UniformSphere;
+
+impl Warp for UniformSphere {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        uniform_sphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        if on_sphere(w) { uniform_sphere_pdf() } else { 0.0 }
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_uniform_sphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Sphere
+    }
+}
+
+/// [`uniform_hemisphere`] as a [`Warp`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UniformHemisphere;
+
+impl Warp for UniformHemisphere {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        uniform_hemisphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        if on_sphere(w) && w.z >= 0.0 { uniform_hemisphere_pdf() } else { 0.0 }
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_uniform_hemisphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+    }
+}
+
+/// [`cosine_hemisphere`] as a [`Warp`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CosineHemisphere;
+
+impl Warp for CosineHemisphere {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        cosine_hemisphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        if on_sphere(w) { cosine_hemisphere_pdf(w.z) } else { 0.0 }
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_cosine_hemisphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_identities() {
+        assert_eq!(cosine_hemisphere_pdf(-0.1), 0.0);
+        assert_eq!(cosine_hemisphere_pdf(0.0), 0.0);
+        assert_eq!(PowerCosine::new(1.0).pdf_cos(0.5), cosine_hemisphere_pdf(0.5));
+        assert_eq!(PowerCosine::new(0.0).pdf_cos(0.5), uniform_hemisphere_pdf());
+        assert_eq!(uniform_sphere(Vec2::ZERO), Vec3::Z);
+        assert_eq!(UniformCone::from_angle(1e-3).sample(Vec2::ZERO), Vec3::Z);
+        // θmax = 1e-3: 1 − cos θmax = 5e-7 exactly to f32 precision from the angle.
+        let c = UniformCone::from_angle(1e-3);
+        assert!((c.one_minus_cos_max() / 5e-7 - 1.0).abs() < 1e-6);
+        assert_eq!(UniformHemisphere.pdf(Vec3::new(0.0, 0.6, -0.8)), 0.0);
+    }
+}

@@ -1,0 +1,578 @@
+//! The public verification harness: the five checks of "verified" for any [`Warp`],
+//! yours included.
+//!
+//! 1. [`normalisation`] — ∫ pdf over the domain = 1, by deterministic quadrature;
+//! 2. [`chi_square`] — goodness of fit of 10⁶ samples against the pdf integrated per cell;
+//! 3. [`round_trip`] — `invert(sample(u)) == u`;
+//! 4. [`jacobian`] — `pdf(sample(u)) · |det ∂sample/∂u| == 1` by finite differences;
+//! 5. [`finiteness`] — no NaN, no point outside the domain, for `u` on a grid that
+//!    includes 0, 1 and 1 − 2⁻²⁴.
+//!
+//! Each returns a report holding the numbers, with a `passed` method; print the report
+//! when it fails. Binning and integration use a chart of the warp's [`Domain`]:
+//! `(r², φ)` on the disk, `(1 − cos θ, φ)` about the axis on the sphere, so that equal
+//! cells have equal measure.
+//!
+//! ```
+//! use glam::{Vec2, Vec3};
+//! use pathmath::sampling::{Domain, Warp};
+//! use pathmath::testing;
+//!
+//! /// A user's warp: uniform directions on the hemisphere by z = u₀ (correct) ...
+//! struct MyHemisphere;
+//! impl Warp for MyHemisphere {
+//!     type Point = Vec3;
+//!     fn sample(&self, u: Vec2) -> Vec3 { pathmath::sampling::uniform_hemisphere(u) }
+//!     // ... with a density that forgot the 1/(2π):
+//!     fn pdf(&self, w: Vec3) -> f32 { if w.z >= 0.0 { 1.0 } else { 0.0 } }
+//!     fn invert(&self, w: Vec3) -> Option<Vec2> { Some(pathmath::sampling::invert_uniform_hemisphere(w)) }
+//!     fn domain(&self) -> Domain { Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 } }
+//! }
+//! let norm = testing::normalisation(&MyHemisphere, 128);
+//! assert!(!norm.passed(), "the harness catches the missing 1/(2π): ∫ pdf = {}", norm.integral);
+//! assert!((norm.integral - std::f64::consts::TAU).abs() < 1e-3);
+//! ```
+
+use std::fmt;
+
+use glam::{DVec3, Vec2, Vec3};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+use crate::frame::Frame;
+use crate::sampling::{Domain, Warp};
+
+/// A point type a [`Warp`] may produce: `Vec2` (planar domains) or `Vec3` (directions,
+/// barycentrics). The harness works on `Vec3`.
+pub trait DomainPoint: Copy {
+    /// As a `Vec3` (`z = 0` for planar points).
+    fn to_vec3(self) -> Vec3;
+    /// From a `Vec3` (dropping z for planar points).
+    fn from_vec3(v: Vec3) -> Self;
+}
+
+impl DomainPoint for Vec2 {
+    fn to_vec3(self) -> Vec3 {
+        self.extend(0.0)
+    }
+    fn from_vec3(v: Vec3) -> Self {
+        v.truncate()
+    }
+}
+
+impl DomainPoint for Vec3 {
+    fn to_vec3(self) -> Vec3 {
+        self
+    }
+    fn from_vec3(v: Vec3) -> Self {
+        v
+    }
+}
+
+/// One chart `s ∈ [0, 1]² → domain` with its measure density `|J(s)|`.
+#[derive(Clone, Copy, Debug)]
+enum Chart {
+    Square,
+    /// `(r², φ/2π)`, measure π per unit chart area.
+    Disk,
+    /// `(b0, b1 / (1 − b0))`, measure `1 − s₀`.
+    Triangle,
+    /// Directions with `1 − cos θ ∈ [lo, hi]` about `frame.n`, `(… , φ/2π)`; measure
+    /// `2π (hi − lo)`.
+    Band { frame: Frame, lo: f64, hi: f64 },
+}
+
+impl Chart {
+    fn point(&self, s: (f64, f64)) -> (Vec3, f64) {
+        use std::f64::consts::{PI, TAU};
+        match *self {
+            Chart::Square => (Vec3::new(s.0 as f32, s.1 as f32, 0.0), 1.0),
+            Chart::Disk => {
+                let r = s.0.sqrt();
+                let (sp, cp) = (TAU * s.1).sin_cos();
+                (Vec3::new((r * cp) as f32, (r * sp) as f32, 0.0), PI)
+            }
+            Chart::Triangle => {
+                let b0 = s.0;
+                let b1 = s.1 * (1.0 - s.0);
+                (Vec3::new(b0 as f32, b1 as f32, (1.0 - b0 - b1) as f32), 1.0 - s.0)
+            }
+            Chart::Band { frame, lo, hi } => {
+                let omc = lo + s.0 * (hi - lo);
+                let sin = (omc * (2.0 - omc)).max(0.0).sqrt();
+                let (sp, cp) = (TAU * s.1).sin_cos();
+                let local = DVec3::new(sin * cp, sin * sp, 1.0 - omc);
+                let w = frame.t.as_dvec3() * local.x + frame.b.as_dvec3() * local.y + frame.n.as_dvec3() * local.z;
+                (w.as_vec3(), TAU * (hi - lo))
+            }
+        }
+    }
+
+    /// Chart coordinates of `p` (clamped into the chart: points a few ulps outside the
+    /// domain after rounding belong to its boundary cells), or `None` when `p` belongs to
+    /// another chart of the domain.
+    fn coords(&self, p: Vec3) -> Option<(f64, f64)> {
+        let azimuth = |y: f64, x: f64| {
+            let t = y.atan2(x) / std::f64::consts::TAU;
+            if t < 0.0 { (t + 1.0).min(1.0) } else { t }
+        };
+        match *self {
+            Chart::Square => Some(((p.x as f64).clamp(0.0, 1.0), (p.y as f64).clamp(0.0, 1.0))),
+            Chart::Disk => {
+                let (x, y) = (p.x as f64, p.y as f64);
+                Some(((x * x + y * y).min(1.0), azimuth(y, x)))
+            }
+            Chart::Triangle => {
+                let (b0, b1) = ((p.x as f64).clamp(0.0, 1.0), (p.y as f64).max(0.0));
+                let s1 = if b0 < 1.0 { (b1 / (1.0 - b0)).min(1.0) } else { 0.0 };
+                Some((b0, s1))
+            }
+            Chart::Band { frame, lo, hi } => {
+                let (omc, phi) = band_coords(frame, p)?;
+                // The first band takes everything below its top, the last everything above
+                // its bottom: rounding cannot lose a point between bands.
+                let first = lo == 0.0;
+                let last = hi == 2.0;
+                if (omc < lo && !first) || (omc > hi && !last) {
+                    return None;
+                }
+                Some((((omc - lo) / (hi - lo)).clamp(0.0, 1.0), phi))
+            }
+        }
+    }
+}
+
+/// `(1 − cos θ, φ/2π)` of a direction about `frame.n`, normalised in f64, with `1 − cos θ`
+/// from `sin² θ` where `cos θ > 0` (no cancellation near the axis, where caps can be tiny).
+fn band_coords(frame: Frame, p: Vec3) -> Option<(f64, f64)> {
+    let w = p.as_dvec3();
+    let len = w.length();
+    if !(len.is_finite() && len > 0.0) {
+        return None;
+    }
+    let l = DVec3::new(w.dot(frame.t.as_dvec3()), w.dot(frame.b.as_dvec3()), w.dot(frame.n.as_dvec3())) / len;
+    let sin2 = l.x * l.x + l.y * l.y;
+    let omc = if l.z > 0.0 { sin2 / (1.0 + l.z) } else { 1.0 - l.z };
+    let t = l.y.atan2(l.x) / std::f64::consts::TAU;
+    Some((omc, if t < 0.0 { (t + 1.0).min(1.0) } else { t }))
+}
+
+/// The charts covering a domain, with relative resolution weights (the first chart is
+/// where the density is expected to live).
+fn charts(domain: Domain) -> Vec<Chart> {
+    match domain {
+        Domain::Square => vec![Chart::Square],
+        Domain::Disk => vec![Chart::Disk],
+        Domain::Triangle => vec![Chart::Triangle],
+        Domain::Sphere => vec![Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }],
+        Domain::Cap { axis, one_minus_cos } => {
+            let frame = Frame::from_normal(axis);
+            let c = (one_minus_cos as f64).clamp(0.0, 2.0);
+            let mut v = vec![Chart::Band { frame, lo: 0.0, hi: c }];
+            if c < 2.0 {
+                v.push(Chart::Band { frame, lo: c, hi: 2.0 });
+            }
+            v
+        }
+    }
+}
+
+fn pdf_at<W: Warp>(warp: &W, p: Vec3) -> f64
+where
+    W::Point: DomainPoint,
+{
+    warp.pdf(W::Point::from_vec3(p)) as f64
+}
+
+/// Midpoint-rule integral of `pdf · |J|` over chart cells `[i/n, (i+1)/n] × [j/n, (j+1)/n]`
+/// with an `sub × sub` grid per cell: one value per cell, row-major.
+fn cell_integrals<W: Warp>(warp: &W, chart: &Chart, n: (usize, usize), sub: usize) -> Vec<f64>
+where
+    W::Point: DomainPoint,
+{
+    let mut out = vec![0.0; n.0 * n.1];
+    let (h0, h1) = (1.0 / (n.0 * sub) as f64, 1.0 / (n.1 * sub) as f64);
+    for i in 0..n.0 * sub {
+        for j in 0..n.1 * sub {
+            let s = ((i as f64 + 0.5) * h0, (j as f64 + 0.5) * h1);
+            let (p, jac) = chart.point(s);
+            out[(i / sub) * n.1 + j / sub] += pdf_at(warp, p) * jac * h0 * h1;
+        }
+    }
+    out
+}
+
+/// The result of [`normalisation`].
+#[derive(Clone, Debug)]
+pub struct NormalisationReport {
+    /// ∫ pdf over the whole domain, by the midpoint rule on a `2n × 2n` grid per chart.
+    pub integral: f64,
+    /// The same on an `n × n` grid: their difference estimates the quadrature error.
+    pub coarse: f64,
+}
+
+impl NormalisationReport {
+    /// `|∫ pdf − 1| ≤ 2 |I₂ₙ − Iₙ| + 10⁻⁵`. The midpoint rule's error on the fine grid is
+    /// ≈ |I₂ₙ − Iₙ| / 3 for a smooth pdf and ≤ |I₂ₙ − Iₙ| where the pdf has an edge inside
+    /// cells (first order); 2× covers both. 10⁻⁵ covers the f32 rounding of the pdf values
+    /// (≤ 10⁻⁶ relative each, accumulated in f64).
+    pub fn passed(&self) -> bool {
+        self.integral.is_finite() && (self.integral - 1.0).abs() <= 2.0 * (self.integral - self.coarse).abs() + 1e-5
+    }
+}
+
+/// Check 1: integrates the pdf over its domain (both regions of a [`Domain::Cap`]) by the
+/// midpoint rule at resolutions `n` and `2n` per axis of each chart.
+pub fn normalisation<W: Warp>(warp: &W, n: usize) -> NormalisationReport
+where
+    W::Point: DomainPoint,
+{
+    let integrate = |m: usize| -> f64 {
+        charts(warp.domain()).iter().map(|c| cell_integrals(warp, c, (m, m), 1).iter().sum::<f64>()).sum()
+    };
+    NormalisationReport { integral: integrate(2 * n), coarse: integrate(n) }
+}
+
+/// Settings of [`chi_square`].
+#[derive(Clone, Copy, Debug)]
+pub struct ChiSquareConfig {
+    /// Number of samples (10⁶ by default).
+    pub samples: usize,
+    /// Cells per axis of the main chart (a second, coarser chart covers the rest of a
+    /// [`Domain::Cap`] with a quarter of the rows).
+    pub resolution: usize,
+    /// Sub-grid per cell axis for integrating the expected counts.
+    pub sub: usize,
+    /// Seed of the generator of `u`.
+    pub seed: u64,
+    /// Significance level of the whole run, before the Šidák correction.
+    pub alpha: f64,
+    /// Number of tests in the run, for the Šidák correction `1 − (1 − α)^(1/tests)`.
+    pub tests: usize,
+}
+
+impl Default for ChiSquareConfig {
+    fn default() -> Self {
+        ChiSquareConfig { samples: 1_000_000, resolution: 48, sub: 6, seed: 1, alpha: 0.01, tests: 1 }
+    }
+}
+
+/// The result of [`chi_square`].
+#[derive(Clone, Debug)]
+pub struct ChiSquareReport {
+    /// Pearson's statistic Σ (observed − expected)² / expected over the pooled cells.
+    pub statistic: f64,
+    /// Degrees of freedom: pooled cells − 1.
+    pub dof: usize,
+    /// P(χ² ≥ statistic) under the null hypothesis.
+    pub p_value: f64,
+    /// The Šidák-corrected significance level the p-value is compared with.
+    pub alpha_corrected: f64,
+    /// Samples that were not finite, fell outside every chart, or fell where the warp's
+    /// own pdf is 0 in a cell where it integrates to 0: any one is a failure on its own.
+    pub impossible: usize,
+    /// Observed counts per cell of the main chart (row-major, `resolution²`), for plots.
+    pub observed: Vec<f64>,
+    /// Expected counts per cell of the main chart.
+    pub expected: Vec<f64>,
+    /// Cells per axis of the main chart.
+    pub resolution: usize,
+}
+
+impl ChiSquareReport {
+    /// No impossible sample and `p ≥ α` corrected.
+    pub fn passed(&self) -> bool {
+        self.impossible == 0 && self.p_value >= self.alpha_corrected
+    }
+}
+
+impl fmt::Display for ChiSquareReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "chi² = {:.1} on {} dof, p = {:.3e} (α = {:.3e}), {} impossible samples",
+            self.statistic, self.dof, self.p_value, self.alpha_corrected, self.impossible
+        )
+    }
+}
+
+/// Check 2: Pearson's chi-square test of `samples` warped uniform points against the
+/// pdf integrated over each chart cell. Cells with expected count below 5 are pooled
+/// (smallest first, until the pool reaches 5), as in Mitsuba's `chi2.py`.
+pub fn chi_square<W: Warp>(warp: &W, config: &ChiSquareConfig) -> ChiSquareReport
+where
+    W::Point: DomainPoint,
+{
+    let charts = charts(warp.domain());
+    let res = config.resolution.max(2);
+    let dims: Vec<(usize, usize)> = charts.iter().enumerate().map(|(k, _)| if k == 0 { (res, res) } else { ((res / 4).max(2), res) }).collect();
+    let mut expected = Vec::new();
+    let mut offsets = Vec::new();
+    for (c, &d) in charts.iter().zip(&dims) {
+        offsets.push(expected.len());
+        expected.extend(cell_integrals(warp, c, d, config.sub.max(1)).into_iter().map(|m| m * config.samples as f64));
+    }
+    let mut observed = vec![0.0f64; expected.len()];
+    let mut zero_density_hits = vec![0usize; expected.len()];
+    let mut impossible = 0usize;
+    let mut rng = Pcg64::seed_from_u64(config.seed);
+    for _ in 0..config.samples {
+        let u = Vec2::new(open_unit(&mut rng), open_unit(&mut rng));
+        let sample = warp.sample(u);
+        let p = sample.to_vec3();
+        if !p.is_finite() {
+            impossible += 1;
+            continue;
+        }
+        let zero_density = warp.pdf(sample) <= 0.0;
+        let cell = charts.iter().zip(&dims).zip(&offsets).find_map(|((c, &(n0, n1)), &off)| {
+            let (s0, s1) = c.coords(p)?;
+            let i = ((s0 * n0 as f64) as usize).min(n0 - 1);
+            let j = ((s1 * n1 as f64) as usize).min(n1 - 1);
+            Some(off + i * n1 + j)
+        });
+        match cell {
+            Some(k) => {
+                observed[k] += 1.0;
+                if zero_density {
+                    zero_density_hits[k] += 1;
+                }
+            }
+            None => impossible += 1,
+        }
+    }
+    // A sample where the warp's own density is 0, in a cell where the density integrates
+    // to 0, cannot come from that density. (At the boundary of the support — the rim of a
+    // cosine lobe, hit when u₀ rounds to an edge — the density is 0 at the point but not
+    // over its cell: that sample is legitimate.)
+    impossible += (0..expected.len()).filter(|&k| expected[k] <= 0.0).map(|k| zero_density_hits[k]).sum::<usize>();
+    // Pool, smallest expected first.
+    let mut order: Vec<usize> = (0..expected.len()).collect();
+    order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
+    let (mut stat, mut cells) = (0.0f64, 0usize);
+    let (mut pool_e, mut pool_o) = (0.0f64, 0.0f64);
+    for &k in &order {
+        let (e, o) = (expected[k], observed[k]);
+        // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a
+        // coarse sub-grid) join the pool like any small cell; a sample in a region of zero
+        // density was already counted as impossible above.
+        if e < 5.0 {
+            pool_e += e;
+            pool_o += o;
+            if pool_e >= 5.0 {
+                stat += (pool_o - pool_e).powi(2) / pool_e;
+                cells += 1;
+                pool_e = 0.0;
+                pool_o = 0.0;
+            }
+        } else {
+            stat += (o - e).powi(2) / e;
+            cells += 1;
+        }
+    }
+    if pool_e > 0.0 {
+        stat += (pool_o - pool_e).powi(2) / pool_e;
+        cells += 1;
+    }
+    let dof = cells.saturating_sub(1).max(1);
+    let p_value = ChiSquared::new(dof as f64).map(|d| d.sf(stat)).unwrap_or(0.0);
+    let alpha_corrected = 1.0 - (1.0 - config.alpha).powf(1.0 / config.tests.max(1) as f64);
+    let n0 = res * res;
+    ChiSquareReport {
+        statistic: stat,
+        dof,
+        p_value: if stat.is_finite() { p_value } else { 0.0 },
+        alpha_corrected,
+        impossible,
+        observed: observed[..n0].to_vec(),
+        expected: expected[..n0].to_vec(),
+        resolution: res,
+    }
+}
+
+/// A uniform f32 in (0, 1). A float generator returns exactly 0 with probability 2⁻²⁴,
+/// but in the continuum `u₀ = 0` has measure zero, and warps legitimately put it where
+/// the density vanishes (a lobe's rim, where its cell integrates to ~0): drawing it would
+/// report an impossible sample that a correct warp produces. 0 is replaced by 2⁻²⁴,
+/// which changes each coordinate's distribution by less than 2⁻²⁴.
+fn open_unit(rng: &mut Pcg64) -> f32 {
+    let v = rng.random::<f32>();
+    if v == 0.0 { f32::EPSILON / 2.0 } else { v }
+}
+
+/// The result of [`round_trip`] and [`jacobian`]: the worst deviation and where.
+#[derive(Clone, Debug)]
+pub struct WorstCase {
+    /// The largest deviation found (`max |invert(sample(u)) − u|`, or `max |pdf·|J| − 1|`).
+    pub max_error: f64,
+    /// The `u` where it occurred.
+    pub at: Vec2,
+    /// The tolerance it is compared with.
+    pub tolerance: f64,
+    /// Points checked.
+    pub checked: usize,
+}
+
+impl WorstCase {
+    /// `max_error ≤ tolerance` (and finite).
+    pub fn passed(&self) -> bool {
+        self.max_error.is_finite() && self.max_error <= self.tolerance
+    }
+}
+
+impl fmt::Display for WorstCase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "max error {:.3e} at u = {} (tolerance {:.1e}, {} points)", self.max_error, self.at, self.tolerance, self.checked)
+    }
+}
+
+/// Cell centres of an `n × n` grid on the unit square: interior points, away from the
+/// seams where warps are not injective (`φ = 0 ≡ 2π`, the disk's centre).
+fn grid(n: usize) -> impl Iterator<Item = Vec2> {
+    (0..n).flat_map(move |i| (0..n).map(move |j| Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32)))
+}
+
+/// Check 3: `max |invert(sample(u)) − u|` (component-wise) over an `n × n` grid of cell
+/// centres. A warp whose `invert` returns `None` fails with an infinite error.
+pub fn round_trip<W: Warp>(warp: &W, n: usize, tolerance: f64) -> WorstCase {
+    let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
+    for u in grid(n) {
+        let err = match warp.invert(warp.sample(u)) {
+            Some(v) => (v - u).abs().max_element() as f64,
+            None => f64::INFINITY,
+        };
+        worst.checked += 1;
+        if !(err <= worst.max_error) {
+            worst.max_error = err;
+            worst.at = u;
+        }
+    }
+    worst
+}
+
+/// The measure of the parallelogram spanned by two small displacements `a`, `b` of a
+/// point `p` of the domain: area for planar points, solid angle for directions. For
+/// directions the cross product is taken after projecting onto the coordinate plane
+/// most perpendicular to `p` (and dividing by that cosine): small coordinates keep their
+/// digits where the third one is ~1.
+fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    match domain {
+        Domain::Square | Domain::Disk | Domain::Triangle => (a.x * b.y - a.y * b.x).abs(),
+        Domain::Sphere | Domain::Cap { .. } => {
+            let ap = p.abs();
+            let (k, c) = if ap.z >= ap.x && ap.z >= ap.y { (2, ap.z) } else if ap.x >= ap.y { (0, ap.x) } else { (1, ap.y) };
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            (a[i] * b[j] - a[j] * b[i]).abs() / (c / p.length())
+        }
+    }
+}
+
+/// Check 4: `|pdf(sample(u)) · |det ∂sample/∂u| − 1|` over an `n × n` grid, the
+/// determinant in the domain's measure by one-sided finite differences of step `h`.
+/// All four forward/backward combinations are tried and the best kept, so a stencil that
+/// straddles a seam of a piecewise map (the concentric disk's diagonals) still finds a
+/// smooth side. Points where the pdf is 0 (the rim of a cosine lobe) are skipped.
+pub fn jacobian<W: Warp>(warp: &W, n: usize, h: f32, tolerance: f64) -> WorstCase
+where
+    W::Point: DomainPoint,
+{
+    let domain = warp.domain();
+    let at = |u: Vec2| -> DVec3 {
+        let p = warp.sample(u.clamp(Vec2::ZERO, Vec2::ONE)).to_vec3().as_dvec3();
+        if domain == Domain::Triangle { DVec3::new(p.x, p.y, 0.0) } else { p }
+    };
+    let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
+    for u in grid(n) {
+        let pdf = warp.pdf(warp.sample(u)) as f64;
+        if pdf == 0.0 {
+            continue;
+        }
+        let p = at(u);
+        let mut best = f64::INFINITY;
+        for s0 in [h, -h] {
+            for s1 in [h, -h] {
+                let d0 = (at(u + Vec2::new(s0, 0.0)) - p) / s0 as f64;
+                let d1 = (at(u + Vec2::new(0.0, s1)) - p) / s1 as f64;
+                let det = measure(domain, p, d0, d1);
+                best = best.min((pdf * det - 1.0).abs());
+            }
+        }
+        worst.checked += 1;
+        if !(best <= worst.max_error) {
+            worst.max_error = best;
+            worst.at = u;
+        }
+    }
+    worst
+}
+
+/// The result of [`finiteness`].
+#[derive(Clone, Debug)]
+pub struct FinitenessReport {
+    /// Points checked.
+    pub checked: usize,
+    /// `u` values whose sample was non-finite, outside the domain, or whose pdf was
+    /// negative or non-finite (at most 16 are kept).
+    pub failures: Vec<(Vec2, String)>,
+    /// Total number of failures.
+    pub count: usize,
+}
+
+impl FinitenessReport {
+    /// No failure.
+    pub fn passed(&self) -> bool {
+        self.count == 0
+    }
+}
+
+/// Check 5: every `u` on an `n × n` grid of the closed square, plus the edge values 0, 1,
+/// 1 − 2⁻²⁴ and 2⁻²⁴ in every combination, gives a finite sample inside the domain with a
+/// finite, non-negative pdf.
+pub fn finiteness<W: Warp>(warp: &W, n: usize) -> FinitenessReport
+where
+    W::Point: DomainPoint,
+{
+    let domain = warp.domain();
+    let edges = [0.0f32, 1.0, 1.0 - f32::EPSILON / 2.0, f32::EPSILON / 2.0, 0.5];
+    let mut us: Vec<Vec2> = (0..=n).flat_map(|i| (0..=n).map(move |j| Vec2::new(i as f32 / n as f32, j as f32 / n as f32))).collect();
+    for &a in &edges {
+        for &b in &edges {
+            us.push(Vec2::new(a, b));
+        }
+    }
+    let mut report = FinitenessReport { checked: 0, failures: Vec::new(), count: 0 };
+    for u in us {
+        report.checked += 1;
+        let p = warp.sample(u);
+        let v = p.to_vec3();
+        let pdf = warp.pdf(p);
+        let problem = if !v.is_finite() {
+            Some(format!("sample {v} is not finite"))
+        } else if !in_domain(domain, v) {
+            Some(format!("sample {v} is outside {domain:?}"))
+        } else if !(pdf.is_finite() && pdf >= 0.0) {
+            Some(format!("pdf {pdf} at {v}"))
+        } else {
+            None
+        };
+        if let Some(why) = problem {
+            report.count += 1;
+            if report.failures.len() < 16 {
+                report.failures.push((u, why));
+            }
+        }
+    }
+    report
+}
+
+/// Membership with a few ulps of slack for rounding.
+fn in_domain(domain: Domain, p: Vec3) -> bool {
+    const SLACK: f32 = 8.0 * f32::EPSILON;
+    match domain {
+        Domain::Square => (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y),
+        Domain::Disk => p.truncate().length_squared() <= 1.0 + SLACK,
+        Domain::Triangle => p.min_element() >= -SLACK && (p.x + p.y + p.z - 1.0).abs() <= SLACK,
+        Domain::Sphere | Domain::Cap { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
+    }
+}

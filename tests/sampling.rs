@@ -1,0 +1,212 @@
+//! §1.4 — every warp through all five checks of `pathmath::testing`, over its parameter
+//! range; and deliberately wrong warps, each rejected by the check meant to catch it.
+
+mod common;
+
+use std::f32::consts::PI;
+
+use glam::{Vec2, Vec3};
+use pathmath::sampling::*;
+use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
+
+/// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
+/// spherical + 6 cones + 5 lobes, plus the 3 wrong warps, which are tested at the same
+/// corrected level so that their rejection is as strict as the acceptance of the others.
+const CHI2_TESTS: usize = 20;
+
+fn chi2_config(stream: u64) -> ChiSquareConfig {
+    ChiSquareConfig { seed: common::base_seed() ^ stream, tests: CHI2_TESTS, ..ChiSquareConfig::default() }
+}
+
+/// `invert(sample(u))` against u: each direction rounds ~10 times on values of size ≤ 1,
+/// through maps whose derivatives are ≤ 2π (an azimuth), so ≤ 10 · 2π · EPS/2 ≈ 4e-6;
+/// 1e-5 leaves a factor 2.5. (A one-stratum error on a 64-grid is 1/64 ≈ 0.016.)
+const ROUND_TRIP_TOL: f64 = 1e-5;
+
+/// Finite-difference step and tolerance of the Jacobian check. With h = 2⁻¹⁴ ≈ 6e-5:
+/// the one-sided truncation error is ≤ h · max|p''|/|p'|, and on the 64-grid's cell
+/// centres (u ≥ 1/128) the worst curvature is that of √u₀, 1/(2u₀) ≤ 64, giving 4e-3;
+/// f32 rounding of the samples (≤ 6e-8) over h adds ≤ 1e-3 per derivative. The
+/// determinant combines two derivatives: ≤ 1e-2.
+const JACOBIAN_H: f32 = 1.0 / 16384.0;
+const JACOBIAN_TOL: f64 = 1e-2;
+
+fn verify<W: Warp>(name: &str, warp: &W, stream: u64)
+where
+    W::Point: DomainPoint,
+{
+    let norm = testing::normalisation(warp, 256);
+    assert!(norm.passed(), "{name}: ∫ pdf = {} (coarse {})", norm.integral, norm.coarse);
+    let chi2 = testing::chi_square(warp, &chi2_config(stream));
+    assert!(chi2.passed(), "{name}: {chi2}");
+    let rt = testing::round_trip(warp, 64, ROUND_TRIP_TOL);
+    assert!(rt.passed(), "{name}: round trip {rt}");
+    let jac = testing::jacobian(warp, 64, JACOBIAN_H, JACOBIAN_TOL);
+    assert!(jac.passed(), "{name}: Jacobian {jac}");
+    let fin = testing::finiteness(warp, 256);
+    assert!(fin.passed(), "{name}: {} of {} points fail: {:?}", fin.count, fin.checked, fin.failures);
+    println!("{name}: ∫pdf = {:.6}, {chi2}, round trip {:.1e}, Jacobian {:.1e}", norm.integral, rt.max_error, jac.max_error);
+}
+
+#[test]
+fn planar_warps() {
+    verify("uniform_disk_polar", &UniformDiskPolar, 1);
+    verify("uniform_disk_concentric", &UniformDiskConcentric, 2);
+    verify("uniform_triangle", &UniformTriangle, 3);
+}
+
+#[test]
+fn spherical_warps() {
+    verify("uniform_sphere", &UniformSphere, 4);
+    verify("uniform_hemisphere", &UniformHemisphere, 5);
+    verify("cosine_hemisphere", &CosineHemisphere, 6);
+}
+
+#[test]
+fn cones_from_tiny_to_the_whole_sphere() {
+    for (k, theta) in [1e-3f32, 0.1, 1.0, PI / 2.0, 2.5, PI].into_iter().enumerate() {
+        verify(&format!("uniform cone θmax = {theta}"), &UniformCone::from_angle(theta), 10 + k as u64);
+    }
+}
+
+#[test]
+fn power_cosine_lobes() {
+    for (k, n) in [1.0f32, 10.0, 100.0, 1e3, 1e4].into_iter().enumerate() {
+        verify(&format!("power cosine n = {n}"), &PowerCosine::new(n), 20 + k as u64);
+    }
+}
+
+#[test]
+fn free_functions_match_the_warps() {
+    // The contract's free functions are the same maps as the Warp impls.
+    let mut rng = common::rng(41);
+    use rand::RngExt;
+    for _ in 0..10_000 {
+        let u = Vec2::new(rng.random(), rng.random());
+        let c = rng.random_range(-1.0f32..0.999);
+        assert_eq!(uniform_cone(u, c), UniformCone::from_cos(c).sample(u));
+        let w = uniform_cone(u, c);
+        assert_eq!(invert_uniform_cone(w, c), UniformCone::from_cos(c).invert(w).unwrap());
+        assert_eq!(CosineHemisphere.pdf(cosine_hemisphere(u)), cosine_hemisphere_pdf(cosine_hemisphere(u).z));
+        let b = uniform_triangle(u);
+        // b sums to 1 up to one rounding.
+        assert!((b.x + b.y + b.z - 1.0).abs() <= f32::EPSILON);
+    }
+}
+
+// ---- the harness must be shown to fail ------------------------------------------------
+
+/// Cosine-weighted samples with the uniform hemisphere's pdf.
+struct CosineWithUniformPdf;
+impl Warp for CosineWithUniformPdf {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        cosine_hemisphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        UniformHemisphere.pdf(w)
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_cosine_hemisphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+    }
+}
+
+/// Uniform sphere samples with a pdf off by a factor of π.
+struct PdfOffByPi;
+impl Warp for PdfOffByPi {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        uniform_sphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        PI * UniformSphere.pdf(w)
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_uniform_sphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Sphere
+    }
+}
+
+/// A concentric disk whose inverse is off by one stratum of a 64 × 64 grid in u₀.
+struct InverseOffByOneStratum;
+impl Warp for InverseOffByOneStratum {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        uniform_disk_concentric(u)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        UniformDiskConcentric.pdf(p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        let u = invert_uniform_disk_concentric(p);
+        Some(Vec2::new((u.x + 1.0 / 64.0).fract(), u.y))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+}
+
+/// Polar disk with r = u₀^0.55 instead of √u₀: a 5 % error in the exponent.
+struct SlightlyWrongDisk;
+impl Warp for SlightlyWrongDisk {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let r = u.x.powf(0.55);
+        let (s, c) = (2.0 * PI * u.y).sin_cos();
+        Vec2::new(r * c, r * s)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        UniformDiskPolar.pdf(p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        UniformDiskPolar.invert(p)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+}
+
+#[test]
+fn wrong_pdf_for_the_samples_fails_chi_square() {
+    let chi2 = testing::chi_square(&CosineWithUniformPdf, &chi2_config(100));
+    println!("cosine samples, uniform pdf: {chi2}");
+    assert!(!chi2.passed());
+    // It integrates to 1 — normalisation alone cannot see this mistake — but the Jacobian can.
+    assert!(testing::normalisation(&CosineWithUniformPdf, 256).passed());
+    assert!(!testing::jacobian(&CosineWithUniformPdf, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+}
+
+#[test]
+fn pdf_off_by_pi_fails_normalisation_and_jacobian() {
+    let norm = testing::normalisation(&PdfOffByPi, 256);
+    println!("pdf × π: ∫ pdf = {}", norm.integral);
+    assert!(!norm.passed());
+    assert!((norm.integral - std::f64::consts::PI).abs() < 1e-3);
+    let jac = testing::jacobian(&PdfOffByPi, 64, JACOBIAN_H, JACOBIAN_TOL);
+    assert!(!jac.passed() && (jac.max_error - (std::f64::consts::PI - 1.0)).abs() < 0.05, "{jac}");
+    // The chi-square test integrates the same wrong pdf into expected counts π times too
+    // large: it fails too.
+    assert!(!testing::chi_square(&PdfOffByPi, &chi2_config(101)).passed());
+}
+
+#[test]
+fn inverse_off_by_one_stratum_fails_round_trip() {
+    let rt = testing::round_trip(&InverseOffByOneStratum, 64, ROUND_TRIP_TOL);
+    println!("inverse off by a stratum: {rt}");
+    assert!(!rt.passed());
+    // The forward warp itself is fine.
+    assert!(testing::chi_square(&InverseOffByOneStratum, &chi2_config(102)).passed());
+}
+
+#[test]
+fn a_five_percent_error_in_the_warp_fails_chi_square() {
+    let chi2 = testing::chi_square(&SlightlyWrongDisk, &chi2_config(103));
+    println!("r = u^0.55: {chi2}");
+    assert!(!chi2.passed());
+    assert!(!testing::jacobian(&SlightlyWrongDisk, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+}
