@@ -67,6 +67,8 @@ pub mod book {
     pub struct Ch1_2CoordinateSystems;
     #[doc = include_str!("../docs/src/ch1-3-radiometry.md")]
     pub struct Ch1_3Radiometry;
+    #[doc = include_str!("../docs/src/ch1-4-probability.md")]
+    pub struct Ch1_4Probability;
     #[doc = include_str!("../README.md")]
     pub struct Readme;
 }
