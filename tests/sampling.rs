@@ -10,9 +10,9 @@ use pathmath::sampling::*;
 use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
-/// spherical + 6 cones + 5 lobes, plus the 3 wrong warps, which are tested at the same
+/// spherical + 6 cones + 5 lobes, plus the 6 wrong warps, which are tested at the same
 /// corrected level so that their rejection is as strict as the acceptance of the others.
-const CHI2_TESTS: usize = 20;
+const CHI2_TESTS: usize = 23;
 
 fn chi2_config(stream: u64) -> ChiSquareConfig {
     ChiSquareConfig { seed: common::base_seed() ^ stream, tests: CHI2_TESTS, ..ChiSquareConfig::default() }
@@ -209,4 +209,60 @@ fn a_five_percent_error_in_the_warp_fails_chi_square() {
     println!("r = u^0.55: {chi2}");
     assert!(!chi2.passed());
     assert!(!testing::jacobian(&SlightlyWrongDisk, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+}
+
+/// A correct polar disk, except that the last 10⁻⁴ of u₀ lands outside the disk: ~100 of
+/// 10⁶ samples, too few to move the counts of the rim cells (~440 expected each, σ ≈ 21)
+/// noticeably, but each one impossible.
+struct LeaksOutsideTheDisk;
+impl Warp for LeaksOutsideTheDisk {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let p = uniform_disk_polar(u);
+        if u.x > 0.9999 { 1.5 * p } else { p }
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        UniformDiskPolar.pdf(p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        UniformDiskPolar.invert(p)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+}
+
+#[test]
+fn samples_outside_the_domain_are_impossible_however_few() {
+    let chi2 = testing::chi_square(&LeaksOutsideTheDisk, &chi2_config(104));
+    println!("leaks outside the disk: {chi2}");
+    // u₀ > 0.9999 has probability 1e-4: 100 expected of 10⁶, binomial σ ≈ 10.
+    assert!(chi2.impossible > 50 && !chi2.passed(), "{chi2}");
+}
+
+/// A warp whose pdf is 0 everywhere: every check that evaluates the pdf must fail, none
+/// may pass by having nothing to compare.
+struct ZeroPdf;
+impl Warp for ZeroPdf {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        uniform_sphere(u)
+    }
+    fn pdf(&self, _: Vec3) -> f32 {
+        0.0
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_uniform_sphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Sphere
+    }
+}
+
+#[test]
+fn a_zero_pdf_fails_every_density_check() {
+    assert!(!testing::normalisation(&ZeroPdf, 64).passed());
+    assert!(!testing::jacobian(&ZeroPdf, 16, JACOBIAN_H, JACOBIAN_TOL).passed());
+    let chi2 = testing::chi_square(&ZeroPdf, &ChiSquareConfig { samples: 10_000, ..chi2_config(105) });
+    assert!(!chi2.passed(), "{chi2}");
 }

@@ -109,14 +109,10 @@ impl Chart {
         }
     }
 
-    /// Chart coordinates of `p` (clamped into the chart: points a few ulps outside the
-    /// domain after rounding belong to its boundary cells), or `None` when `p` belongs to
-    /// another chart of the domain.
+    /// Chart coordinates of `p`, or `None` when `p` belongs to another chart of the
+    /// domain. `p` must have passed [`in_domain`]; clamping only moves the few ulps of
+    /// rounding slack that it allows into the boundary cells.
     fn coords(&self, p: Vec3) -> Option<(f64, f64)> {
-        let azimuth = |y: f64, x: f64| {
-            let t = y.atan2(x) / std::f64::consts::TAU;
-            if t < 0.0 { (t + 1.0).min(1.0) } else { t }
-        };
         match *self {
             Chart::Square => Some(((p.x as f64).clamp(0.0, 1.0), (p.y as f64).clamp(0.0, 1.0))),
             Chart::Disk => {
@@ -154,12 +150,17 @@ fn band_coords(frame: Frame, p: Vec3) -> Option<(f64, f64)> {
     let l = DVec3::new(w.dot(frame.t.as_dvec3()), w.dot(frame.b.as_dvec3()), w.dot(frame.n.as_dvec3())) / len;
     let sin2 = l.x * l.x + l.y * l.y;
     let omc = if l.z > 0.0 { sin2 / (1.0 + l.z) } else { 1.0 - l.z };
-    let t = l.y.atan2(l.x) / std::f64::consts::TAU;
-    Some((omc, if t < 0.0 { (t + 1.0).min(1.0) } else { t }))
+    Some((omc, azimuth(l.y, l.x)))
 }
 
-/// The charts covering a domain, with relative resolution weights (the first chart is
-/// where the density is expected to live).
+/// `atan2(y, x) / 2π` mapped to [0, 1].
+fn azimuth(y: f64, x: f64) -> f64 {
+    let t = y.atan2(x) / std::f64::consts::TAU;
+    if t < 0.0 { (t + 1.0).min(1.0) } else { t }
+}
+
+/// The charts covering a domain; the first is where the density is expected to live and
+/// gets the finer grid.
 fn charts(domain: Domain) -> Vec<Chart> {
     match domain {
         Domain::Square => vec![Chart::Square],
@@ -269,7 +270,7 @@ pub struct ChiSquareReport {
     pub p_value: f64,
     /// The Šidák-corrected significance level the p-value is compared with.
     pub alpha_corrected: f64,
-    /// Samples that were not finite, fell outside every chart, or fell where the warp's
+    /// Samples that were not finite, fell outside the domain, or fell where the warp's
     /// own pdf is 0 in a cell where it integrates to 0: any one is a failure on its own.
     pub impossible: usize,
     /// Observed counts per cell of the main chart (row-major, `resolution²`), for plots.
@@ -304,7 +305,8 @@ pub fn chi_square<W: Warp>(warp: &W, config: &ChiSquareConfig) -> ChiSquareRepor
 where
     W::Point: DomainPoint,
 {
-    let charts = charts(warp.domain());
+    let domain = warp.domain();
+    let charts = charts(domain);
     let res = config.resolution.max(2);
     let dims: Vec<(usize, usize)> = charts.iter().enumerate().map(|(k, _)| if k == 0 { (res, res) } else { ((res / 4).max(2), res) }).collect();
     let mut expected = Vec::new();
@@ -321,7 +323,7 @@ where
         let u = Vec2::new(open_unit(&mut rng), open_unit(&mut rng));
         let sample = warp.sample(u);
         let p = sample.to_vec3();
-        if !p.is_finite() {
+        if !(p.is_finite() && in_domain(domain, p)) {
             impossible += 1;
             continue;
         }
@@ -415,9 +417,9 @@ pub struct WorstCase {
 }
 
 impl WorstCase {
-    /// `max_error ≤ tolerance` (and finite).
+    /// At least one point checked and `max_error ≤ tolerance` (and finite).
     pub fn passed(&self) -> bool {
-        self.max_error.is_finite() && self.max_error <= self.tolerance
+        self.checked > 0 && self.max_error.is_finite() && self.max_error <= self.tolerance
     }
 }
 
@@ -472,7 +474,8 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
 /// determinant in the domain's measure by one-sided finite differences of step `h`.
 /// All four forward/backward combinations are tried and the best kept, so a stencil that
 /// straddles a seam of a piecewise map (the concentric disk's diagonals) still finds a
-/// smooth side. Points where the pdf is 0 (the rim of a cosine lobe) are skipped.
+/// smooth side. The grid holds cell centres only, where a correct warp's density is
+/// `1/|det J| > 0`; a pdf of 0 there is an error of 1.
 pub fn jacobian<W: Warp>(warp: &W, n: usize, h: f32, tolerance: f64) -> WorstCase
 where
     W::Point: DomainPoint,
@@ -485,9 +488,6 @@ where
     let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
     for u in grid(n) {
         let pdf = warp.pdf(warp.sample(u)) as f64;
-        if pdf == 0.0 {
-            continue;
-        }
         let p = at(u);
         let mut best = f64::INFINITY;
         for s0 in [h, -h] {
