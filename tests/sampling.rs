@@ -7,6 +7,7 @@ use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
+use common::verify::{Checks, JACOBIAN_H, JACOBIAN_TOL, ROUND_TRIP_TOL};
 use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
@@ -14,38 +15,17 @@ use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
 /// corrected level so that their rejection is as strict as the acceptance of the others.
 const CHI2_TESTS: usize = 23;
 
+const CHECKS: Checks = Checks::new(CHI2_TESTS);
+
 fn chi2_config(stream: u64) -> ChiSquareConfig {
-    ChiSquareConfig { seed: common::base_seed() ^ stream, tests: CHI2_TESTS, ..ChiSquareConfig::default() }
+    CHECKS.chi2_config(stream)
 }
-
-/// `invert(sample(u))` against u: each direction rounds ~10 times on values of size ≤ 1,
-/// through maps whose derivatives are ≤ 2π (an azimuth), so ≤ 10 · 2π · EPS/2 ≈ 4e-6;
-/// 1e-5 leaves a factor 2.5. (A one-stratum error on a 64-grid is 1/64 ≈ 0.016.)
-const ROUND_TRIP_TOL: f64 = 1e-5;
-
-/// Finite-difference step and tolerance of the Jacobian check. With h = 2⁻¹⁴ ≈ 6e-5:
-/// the one-sided truncation error is ≤ h · max|p''|/|p'|, and on the 64-grid's cell
-/// centres (u ≥ 1/128) the worst curvature is that of √u₀, 1/(2u₀) ≤ 64, giving 4e-3;
-/// f32 rounding of the samples (≤ 6e-8) over h adds ≤ 1e-3 per derivative. The
-/// determinant combines two derivatives: ≤ 1e-2.
-const JACOBIAN_H: f32 = 1.0 / 16384.0;
-const JACOBIAN_TOL: f64 = 1e-2;
 
 fn verify<W: Warp>(name: &str, warp: &W, stream: u64)
 where
     W::Point: DomainPoint,
 {
-    let norm = testing::normalisation(warp, 256);
-    assert!(norm.passed(), "{name}: ∫ pdf = {} (coarse {})", norm.integral, norm.coarse);
-    let chi2 = testing::chi_square(warp, &chi2_config(stream));
-    assert!(chi2.passed(), "{name}: {chi2}");
-    let rt = testing::round_trip(warp, 64, ROUND_TRIP_TOL);
-    assert!(rt.passed(), "{name}: round trip {rt}");
-    let jac = testing::jacobian(warp, 64, JACOBIAN_H, JACOBIAN_TOL);
-    assert!(jac.passed(), "{name}: Jacobian {jac}");
-    let fin = testing::finiteness(warp, 256);
-    assert!(fin.passed(), "{name}: {} of {} points fail: {:?}", fin.count, fin.checked, fin.failures);
-    println!("{name}: ∫pdf = {:.6}, {chi2}, round trip {:.1e}, Jacobian {:.1e}", norm.integral, rt.max_error, jac.max_error);
+    common::verify::verify(name, warp, stream, &CHECKS);
 }
 
 #[test]

@@ -21,11 +21,17 @@
 //! verification harness, a user's own tests) can loop over all of them.
 
 mod disk;
+mod distribution;
+mod microfacet;
 mod sphere;
+mod spherical_triangle;
 mod triangle;
 
 pub use disk::*;
+pub use distribution::*;
+pub use microfacet::*;
 pub use sphere::*;
+pub use spherical_triangle::*;
 pub use triangle::*;
 
 use glam::{Vec2, Vec3};

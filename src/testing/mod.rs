@@ -81,6 +81,10 @@ enum Chart {
     /// Directions with `1 − cos θ ∈ [lo, hi]` about `frame.n`, `(… , φ/2π)`; measure
     /// `2π (hi − lo)`.
     Band { frame: Frame, lo: f64, hi: f64 },
+    /// The same with `1 − cos θ = lo (hi/lo)^s₀` (`lo > 0`): rows spaced geometrically,
+    /// fine near the cap and coarse far from it, so that a heavy tail (GGX) is resolved
+    /// where it falls fast; measure `2π (1 − cos θ) ln(hi/lo)`.
+    LogBand { frame: Frame, lo: f64, hi: f64 },
 }
 
 impl Chart {
@@ -105,6 +109,12 @@ impl Chart {
                 let local = DVec3::new(sin * cp, sin * sp, 1.0 - omc);
                 let w = frame.t.as_dvec3() * local.x + frame.b.as_dvec3() * local.y + frame.n.as_dvec3() * local.z;
                 (w.as_vec3(), TAU * (hi - lo))
+            }
+            Chart::LogBand { frame, lo, hi } => {
+                let ratio = (hi / lo).ln();
+                let omc = lo * (s.0 * ratio).exp();
+                let (w, _) = Chart::Band { frame, lo: 0.0, hi: 2.0 }.point((omc / 2.0, s.1));
+                (w, TAU * omc * ratio)
             }
         }
     }
@@ -134,6 +144,15 @@ impl Chart {
                     return None;
                 }
                 Some((((omc - lo) / (hi - lo)).clamp(0.0, 1.0), phi))
+            }
+            Chart::LogBand { frame, lo, hi } => {
+                // Charts are tried in order, so everything below `lo` went to the cap;
+                // above `hi`, the next band takes it unless this band is the last.
+                let (omc, phi) = band_coords(frame, p)?;
+                if omc < lo || (omc > hi && hi < 2.0) {
+                    return None;
+                }
+                Some((((omc / lo).ln() / (hi / lo).ln()).clamp(0.0, 1.0), phi))
             }
         }
     }
@@ -171,8 +190,13 @@ fn charts(domain: Domain) -> Vec<Chart> {
             let frame = Frame::from_normal(axis);
             let c = (one_minus_cos as f64).clamp(0.0, 2.0);
             let mut v = vec![Chart::Band { frame, lo: 0.0, hi: c }];
-            if c < 2.0 {
-                v.push(Chart::Band { frame, lo: c, hi: 2.0 });
+            // Beyond the cap, geometric rows; split at the equator (1 − cos θ = 1), where
+            // every hemisphere-supported density ends, so that no cell straddles it.
+            if c < 1.0 {
+                v.push(Chart::LogBand { frame, lo: c, hi: 1.0 });
+                v.push(Chart::Band { frame, lo: 1.0, hi: 2.0 });
+            } else if c < 2.0 {
+                v.push(Chart::LogBand { frame, lo: c, hi: 2.0 });
             }
             v
         }
@@ -186,19 +210,93 @@ where
     warp.pdf(W::Point::from_vec3(p)) as f64
 }
 
+/// Chi-square cells whose count is more than 3σ off are re-integrated with this many
+/// times more sub-cells per axis.
+const REFINE_SPARSE: usize = 16;
+
+/// Sub-cells on an edge of the support are re-integrated on a grid this much finer.
+const EDGE_REFINE: usize = 16;
+/// A sub-cell is on an edge when a sub-cell within this many of its (longer) sides, in
+/// either axis and diagonally, differs from it in being zero. Two, not one: the tip of a
+/// wedge (a triangle's vertex) can pass between the midpoints next to it and first
+/// cover a midpoint two cells on.
+const EDGE_REACH: usize = 2;
+
 /// Midpoint-rule integral of `pdf · |J|` over chart cells `[i/n, (i+1)/n] × [j/n, (j+1)/n]`
 /// with an `sub × sub` grid per cell: one value per cell, row-major.
+///
+/// Where the pdf jumps from 0 to non-zero — the edge of a triangle, a cone, the
+/// hemisphere — the midpoint rule is only first-order accurate, with an error of up to
+/// half a sub-cell's mass per cut sub-cell. Sub-cells whose midpoint value is 0 while a
+/// nearby one's is not (or the reverse) are therefore re-integrated on an
+/// `EDGE_REFINE²` grid, which divides that error by `EDGE_REFINE`.
 fn cell_integrals<W: Warp>(warp: &W, chart: &Chart, n: (usize, usize), sub: usize) -> Vec<f64>
 where
     W::Point: DomainPoint,
 {
+    rect_integrals(warp, chart, (0.0, 0.0), (1.0, 1.0), n, sub)
+}
+
+/// [`cell_integrals`] over the chart rectangle `[lo, hi]` split into `n` cells.
+fn rect_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), hi: (f64, f64), n: (usize, usize), sub: usize) -> Vec<f64>
+where
+    W::Point: DomainPoint,
+{
+    let (m0, m1) = (n.0 * sub, n.1 * sub);
+    let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
+    let value = |s: (f64, f64)| -> f64 {
+        let (p, jac) = chart.point((lo.0 + s.0, lo.1 + s.1));
+        pdf_at(warp, p) * jac
+    };
+    let mut grid = vec![0.0f64; m0 * m1];
+    let mut pos = vec![Vec3::ZERO; m0 * m1];
+    for i in 0..m0 {
+        for j in 0..m1 {
+            let (p, jac) = chart.point((lo.0 + (i as f64 + 0.5) * h0, lo.1 + (j as f64 + 0.5) * h1));
+            grid[i * m1 + j] = pdf_at(warp, p) * jac;
+            pos[i * m1 + j] = p;
+        }
+    }
+    // Summed-area table of the non-zero indicator: the number of non-zero sub-cells in
+    // any window in O(1).
+    let mut sat = vec![0u32; (m0 + 1) * (m1 + 1)];
+    for i in 0..m0 {
+        for j in 0..m1 {
+            sat[(i + 1) * (m1 + 1) + j + 1] = (grid[i * m1 + j] > 0.0) as u32 + sat[i * (m1 + 1) + j + 1] + sat[(i + 1) * (m1 + 1) + j] - sat[i * (m1 + 1) + j];
+        }
+    }
+    let count = |i0: usize, i1: usize, j0: usize, j1: usize| -> u32 {
+        sat[i1 * (m1 + 1) + j1] + sat[i0 * (m1 + 1) + j0] - sat[i0 * (m1 + 1) + j1] - sat[i1 * (m1 + 1) + j0]
+    };
     let mut out = vec![0.0; n.0 * n.1];
-    let (h0, h1) = (1.0 / (n.0 * sub) as f64, 1.0 / (n.1 * sub) as f64);
-    for i in 0..n.0 * sub {
-        for j in 0..n.1 * sub {
-            let s = ((i as f64 + 0.5) * h0, (j as f64 + 0.5) * h1);
-            let (p, jac) = chart.point(s);
-            out[(i / sub) * n.1 + j / sub] += pdf_at(warp, p) * jac * h0 * h1;
+    for i in 0..m0 {
+        for j in 0..m1 {
+            let v = grid[i * m1 + j];
+            // The sub-cell's extent along each chart axis (in the domain's own length):
+            // cells can be long and thin (rows of 1 − cos θ near a cap's rim), so the
+            // window reaches EDGE_REACH times the longer side in both directions.
+            let len = |a: usize, b: usize| -> f32 { (pos[a] - pos[b]).length().max(1e-30) };
+            let l0 = if i + 1 < m0 { len((i + 1) * m1 + j, i * m1 + j) } else if i > 0 { len(i * m1 + j, (i - 1) * m1 + j) } else { 1.0 };
+            let l1 = if j + 1 < m1 { len(i * m1 + j + 1, i * m1 + j) } else if j > 0 { len(i * m1 + j, i * m1 + j - 1) } else { 1.0 };
+            let longest = l0.max(l1);
+            let r0 = (EDGE_REACH as f32 * (longest / l0).ceil()).min(m0 as f32) as usize;
+            let r1 = (EDGE_REACH as f32 * (longest / l1).ceil()).min(m1 as f32) as usize;
+            let (i0, i1, j0, j1) = (i.saturating_sub(r0), (i + r0 + 1).min(m0), j.saturating_sub(r1), (j + r1 + 1).min(m1));
+            let nonzero = count(i0, i1, j0, j1);
+            let on_edge = if v > 0.0 { (nonzero as usize) < (i1 - i0) * (j1 - j0) } else { nonzero > 0 };
+            let integral = if on_edge {
+                let r = EDGE_REFINE as f64;
+                let mut sum = 0.0;
+                for a in 0..EDGE_REFINE {
+                    for b in 0..EDGE_REFINE {
+                        sum += value(((i as f64 + (a as f64 + 0.5) / r) * h0, (j as f64 + (b as f64 + 0.5) / r) * h1));
+                    }
+                }
+                sum / (r * r)
+            } else {
+                v
+            };
+            out[(i / sub) * n.1 + j / sub] += integral * h0 * h1;
         }
     }
     out
@@ -344,12 +442,52 @@ where
             None => impossible += 1,
         }
     }
+    // A density can have support thinner than the sub-grid (the tips of a sliver
+    // triangle), which the quadrature then misses in part or entirely. Cells whose count
+    // is more than 3σ off the expectation are integrated again on a grid REFINE_SPARSE
+    // times finer per axis. The samples only choose where to look harder; the expected
+    // count still comes from the pdf alone (more accurately), so a wrong warp cannot pass
+    // by it: its deviations survive an exact integral.
+    for ((c, &(n0, n1)), &off) in charts.iter().zip(&dims).zip(&offsets) {
+        for i in 0..n0 {
+            for j in 0..n1 {
+                let k = off + i * n1 + j;
+                if (observed[k] - expected[k]).abs() > 3.0 * expected[k].max(1.0).sqrt() {
+                    let lo = (i as f64 / n0 as f64, j as f64 / n1 as f64);
+                    let hi = ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64);
+                    expected[k] = rect_integrals(warp, c, lo, hi, (1, 1), config.sub.max(1) * REFINE_SPARSE)[0] * config.samples as f64;
+                }
+            }
+        }
+    }
     // A sample where the warp's own density is 0, in a cell where the density integrates
     // to 0, cannot come from that density. (At the boundary of the support — the rim of a
     // cosine lobe, hit when u₀ rounds to an edge — the density is 0 at the point but not
     // over its cell: that sample is legitimate.)
     impossible += (0..expected.len()).filter(|&k| expected[k] <= 0.0).map(|k| zero_density_hits[k]).sum::<usize>();
-    // Pool, smallest expected first.
+    let (stat, dof, p_value) = pooled_statistic(&expected, &observed);
+    let alpha_corrected = sidak(config);
+    let n0 = res * res;
+    ChiSquareReport {
+        statistic: stat,
+        dof,
+        p_value,
+        alpha_corrected,
+        impossible,
+        observed: observed[..n0].to_vec(),
+        expected: expected[..n0].to_vec(),
+        resolution: res,
+    }
+}
+
+/// The Šidák-corrected level `1 − (1 − α)^(1/tests)`.
+fn sidak(config: &ChiSquareConfig) -> f64 {
+    1.0 - (1.0 - config.alpha).powf(1.0 / config.tests.max(1) as f64)
+}
+
+/// Pearson's statistic over cells pooled until each expects ≥ 5 (smallest expected
+/// first), its degrees of freedom and p-value.
+fn pooled_statistic(expected: &[f64], observed: &[f64]) -> (f64, usize, f64) {
     let mut order: Vec<usize> = (0..expected.len()).collect();
     order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
     let (mut stat, mut cells) = (0.0f64, 0usize);
@@ -358,7 +496,7 @@ where
         let (e, o) = (expected[k], observed[k]);
         // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a
         // coarse sub-grid) join the pool like any small cell; a sample in a region of zero
-        // density was already counted as impossible above.
+        // density is counted as impossible by the caller.
         if e < 5.0 {
             pool_e += e;
             pool_o += o;
@@ -376,21 +514,32 @@ where
     if pool_e > 0.0 {
         stat += (pool_o - pool_e).powi(2) / pool_e;
         cells += 1;
+    } else if pool_o > 0.0 {
+        // Samples where nothing was expected at all.
+        stat = f64::INFINITY;
     }
     let dof = cells.saturating_sub(1).max(1);
-    let p_value = ChiSquared::new(dof as f64).map(|d| d.sf(stat)).unwrap_or(0.0);
-    let alpha_corrected = 1.0 - (1.0 - config.alpha).powf(1.0 / config.tests.max(1) as f64);
-    let n0 = res * res;
-    ChiSquareReport {
-        statistic: stat,
-        dof,
-        p_value: if stat.is_finite() { p_value } else { 0.0 },
-        alpha_corrected,
-        impossible,
-        observed: observed[..n0].to_vec(),
-        expected: expected[..n0].to_vec(),
-        resolution: res,
+    let p_value = if stat.is_finite() { ChiSquared::new(dof as f64).map(|d| d.sf(stat)).unwrap_or(0.0) } else { 0.0 };
+    (stat, dof, p_value)
+}
+
+/// Check 2 for a discrete distribution (light selection, an [`crate::sampling::AliasTable`]):
+/// `config.samples` draws of `sample(u)` for uniform `u ∈ (0, 1)`, counted per index and
+/// compared with `pmf` by the same pooled chi-square test. An index outside `pmf`, or one
+/// whose pmf is 0, is impossible. `observed` and `expected` hold the counts per index.
+pub fn chi_square_discrete(mut sample: impl FnMut(f32) -> usize, pmf: &[f64], config: &ChiSquareConfig) -> ChiSquareReport {
+    let expected: Vec<f64> = pmf.iter().map(|&p| p * config.samples as f64).collect();
+    let mut observed = vec![0.0f64; pmf.len()];
+    let mut impossible = 0usize;
+    let mut rng = Pcg64::seed_from_u64(config.seed);
+    for _ in 0..config.samples {
+        match sample(open_unit(&mut rng)) {
+            i if i < pmf.len() && pmf[i] > 0.0 => observed[i] += 1.0,
+            _ => impossible += 1,
+        }
     }
+    let (statistic, dof, p_value) = pooled_statistic(&expected, &observed);
+    ChiSquareReport { statistic, dof, p_value, alpha_corrected: sidak(config), impossible, observed, expected, resolution: pmf.len() }
 }
 
 /// A uniform f32 in (0, 1). A float generator returns exactly 0 with probability 2⁻²⁴,

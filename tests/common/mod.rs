@@ -2,6 +2,8 @@
 //! and the random unit vectors every test draws from.
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod verify;
+
 use glam::Vec3;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};

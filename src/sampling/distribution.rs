@@ -1,0 +1,460 @@
+//! Tabulated distributions: piecewise-constant densities in 1-D and 2-D (environment
+//! maps, light selection by power) and Walker–Vose alias tables.
+
+use std::fmt;
+
+use glam::Vec2;
+
+use super::{Domain, Warp};
+
+/// Why a table of weights cannot be a distribution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DistributionError {
+    /// No weights at all.
+    Empty,
+    /// The weight at this index is negative, NaN or infinite.
+    InvalidWeight(usize),
+    /// A 2-D table whose length is not `width × height`.
+    Shape {
+        /// The table's length.
+        len: usize,
+        /// The stated width.
+        width: usize,
+        /// The stated height.
+        height: usize,
+    },
+    /// More than 2³² entries: f32 sample positions cannot address them.
+    TooLarge(usize),
+}
+
+impl fmt::Display for DistributionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            DistributionError::Empty => write!(f, "a distribution needs at least one weight"),
+            DistributionError::InvalidWeight(i) => write!(f, "weight {i} is negative or not finite"),
+            DistributionError::Shape { len, width, height } => {
+                write!(f, "a {width} × {height} table needs {} weights, got {len}", width * height)
+            }
+            DistributionError::TooLarge(n) => write!(f, "{n} weights are too many (at most 2^32)"),
+        }
+    }
+}
+
+impl std::error::Error for DistributionError {}
+
+fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
+    if f.is_empty() {
+        return Err(DistributionError::Empty);
+    }
+    if f.len() as u64 > 1 << 32 {
+        return Err(DistributionError::TooLarge(f.len()));
+    }
+    match f.iter().position(|&w| !(w >= 0.0 && w.is_finite())) {
+        Some(i) => Err(DistributionError::InvalidWeight(i)),
+        None => Ok(()),
+    }
+}
+
+/// The largest f32 `x` with `⌊x n⌋ = i` (computed exactly in f64), and the smallest.
+fn bin_bounds(i: usize, n: usize) -> (f32, f32) {
+    let bin = |x: f32| (x as f64 * n as f64).floor() as i64;
+    let mut lo = (i as f64 / n as f64) as f32;
+    while bin(lo) < i as i64 {
+        lo = lo.next_up();
+    }
+    while lo > 0.0 && bin(lo.next_down()) >= i as i64 {
+        lo = lo.next_down();
+    }
+    let mut hi = ((i + 1) as f64 / n as f64) as f32;
+    while bin(hi) > i as i64 {
+        hi = hi.next_down();
+    }
+    (lo, hi.min(1.0))
+}
+
+/// A piecewise-constant density on `[0, 1]` with `n` equal bins and weights `f`:
+/// `p(x) = f[⌊x n⌋] / I` with `I = (1/n) Σ f` ([`Distribution1D::integral`]).
+///
+/// # Derivation
+///
+/// The CDF is piecewise linear through `F(i/n) = Σ_{j<i} f[j] / Σ f`. Inverting it: find
+/// the bin `i` with `F(i/n) ≤ u < F((i+1)/n)` by binary search, then move linearly
+/// inside it, `x = (i + (u − F_i)/(F_{i+1} − F_i)) / n`. The density of that `x` is the
+/// slope of `F`, `f[i]/I`. Bins of zero weight have zero width in `u` and are never
+/// chosen, even at `u = 0` or `u = 1`.
+///
+/// The CDF is kept in f64 and densities are computed from the weights themselves, so
+/// weights spanning 10⁻³⁰ to 10³⁰ keep their exact densities (a bin whose probability is
+/// below the CDF's 10⁻¹⁶ resolution next to a huge one is simply never drawn). A table of zeros
+/// has integral 0 and samples uniformly (pbrt-v4's convention, so that a black
+/// environment map can still be drawn from): its pdf is 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Distribution1D {
+    func: Vec<f32>,
+    /// `cdf[i] = F(i/n)`, `cdf[0] = 0`, `cdf[n] = 1`.
+    cdf: Vec<f64>,
+    /// `Σ f / n`.
+    integral: f64,
+}
+
+impl Distribution1D {
+    /// The distribution with bin weights `f` (each finite and ≥ 0).
+    pub fn new(f: &[f32]) -> Result<Distribution1D, DistributionError> {
+        check_weights(f)?;
+        let n = f.len();
+        let total: f64 = f.iter().map(|&w| w as f64).sum();
+        let mut cdf = Vec::with_capacity(n + 1);
+        cdf.push(0.0);
+        let mut acc = 0.0f64;
+        for (i, &w) in f.iter().enumerate() {
+            acc += if total > 0.0 { w as f64 } else { 1.0 };
+            cdf.push(if i + 1 == n { 1.0 } else { acc / if total > 0.0 { total } else { n as f64 } });
+        }
+        Ok(Distribution1D { func: f.to_vec(), cdf, integral: total / n as f64 })
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.func.len()
+    }
+
+    /// Never true: a distribution has at least one bin.
+    pub fn is_empty(&self) -> bool {
+        self.func.is_empty()
+    }
+
+    /// The weights.
+    pub fn func(&self) -> &[f32] {
+        &self.func
+    }
+
+    /// `∫₀¹ f = Σ f / n` (in f64).
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// The probability of bin `i` (its weight over the sum; `1/n` for a table of zeros).
+    pub fn pmf(&self, i: usize) -> f32 {
+        self.pmf64(i) as f32
+    }
+
+    /// From the weight, not from the CDF: next to a weight of 10³⁰ the CDF cannot hold
+    /// the width of a bin of weight 10⁻³⁰ (f64 keeps 16 digits), so such a bin is never
+    /// drawn, but its density is still reported exactly.
+    fn pmf64(&self, i: usize) -> f64 {
+        match self.func.get(i) {
+            Some(&w) if self.integral > 0.0 => w as f64 / (self.integral * self.len() as f64),
+            Some(_) => 1.0 / self.len() as f64,
+            None => 0.0,
+        }
+    }
+
+    /// The density at `x ∈ [0, 1]` (0 outside).
+    pub fn pdf(&self, x: f32) -> f32 {
+        self.pdf64(x) as f32
+    }
+
+    /// The density in f64, so that a product of densities (a 2-D table's marginal times
+    /// its conditional) does not underflow in between.
+    fn pdf64(&self, x: f32) -> f64 {
+        if !(0.0..=1.0).contains(&x) {
+            return 0.0;
+        }
+        let n = self.len();
+        let i = ((x as f64 * n as f64) as usize).min(n - 1);
+        self.pmf64(i) * n as f64
+    }
+
+    /// The bin `i` with `F_i ≤ u < F_{i+1}` and non-zero width.
+    fn find(&self, u: f64) -> usize {
+        let n = self.len();
+        // partition_point: the first k with cdf[k] > u; the bin is k − 1.
+        let k = self.cdf.partition_point(|&c| c <= u);
+        let mut i = k.saturating_sub(1).min(n - 1);
+        // u = 1 (or rounding) can land on a trailing zero-width bin: step back to the
+        // last bin with mass. u = F_i of a run of empty bins lands past them already.
+        while i > 0 && self.cdf[i + 1] <= self.cdf[i] {
+            i -= 1;
+        }
+        i
+    }
+
+    /// A bin chosen with probability [`Distribution1D::pmf`]: `(i, pmf)`.
+    pub fn sample_discrete(&self, u: f32) -> (usize, f32) {
+        let i = self.find(u.clamp(0.0, 1.0) as f64);
+        (i, self.pmf(i))
+    }
+
+    /// Like [`Distribution1D::sample_discrete`], also returning `u` remapped to [0, 1)
+    /// within the chosen bin, so that one random number can drive a second choice.
+    pub fn sample_discrete_remapped(&self, u: f32) -> (usize, f32, f32) {
+        let u = u.clamp(0.0, 1.0) as f64;
+        let i = self.find(u);
+        let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
+        let r = (((u - lo) / (hi - lo)) as f32).clamp(0.0, 1.0f32.next_down());
+        (i, self.pmf(i), r)
+    }
+
+    /// A point `x ∈ [0, 1]` with density [`Distribution1D::pdf`]: `(x, pdf, bin)`.
+    /// `x` always lies in the bin it reports (rounding is moved back inside), so
+    /// `pdf(x)` is the returned density.
+    pub fn sample_continuous(&self, u: f32) -> (f32, f32, usize) {
+        let u = u.clamp(0.0, 1.0) as f64;
+        let i = self.find(u);
+        let n = self.len();
+        let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
+        let t = ((u - lo) / (hi - lo)).clamp(0.0, 1.0);
+        let x = ((i as f64 + t) / n as f64) as f32;
+        let (bl, bh) = bin_bounds(i, n);
+        (x.clamp(bl, bh), (self.pmf64(i) * n as f64) as f32, i)
+    }
+
+    /// The `u` that [`Distribution1D::sample_continuous`] maps to `x`; `None` outside
+    /// [0, 1] or in a bin of zero weight (which no `u` reaches).
+    pub fn invert(&self, x: f32) -> Option<f32> {
+        if !(0.0..=1.0).contains(&x) {
+            return None;
+        }
+        let n = self.len();
+        let xs = x as f64 * n as f64;
+        let i = (xs as usize).min(n - 1);
+        let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
+        if hi <= lo {
+            return None;
+        }
+        Some((lo + (xs - i as f64).clamp(0.0, 1.0) * (hi - lo)) as f32)
+    }
+}
+
+/// A piecewise-constant density on `[0, 1]²` from a `width × height` table (row-major,
+/// `f[y * width + x]`): `p(u, v) = f[⌊v h⌋][⌊u w⌋] / I`, `I` the table's mean. An
+/// environment map sampled by luminance (times `sin θ` for a lat-long map) is the usual
+/// use.
+///
+/// # Derivation
+///
+/// Factor the density as the marginal of the row times the conditional within it:
+/// `p(u, v) = p(v) p(u | v)`, `p(v) = ∫ p(u, v) du` — the row sums — and
+/// `p(u | v) = p(u, v)/p(v)`, the row itself. Sampling `v` from the marginal with `u₁`
+/// and then `u` from that row with `u₀` inverts both CDFs; the Jacobian is the product
+/// of the two one-dimensional ones.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Distribution2D {
+    rows: Vec<Distribution1D>,
+    marginal: Distribution1D,
+}
+
+impl Distribution2D {
+    /// The distribution of the `width × height` table `f` (row-major).
+    pub fn new(f: &[f32], width: usize, height: usize) -> Result<Distribution2D, DistributionError> {
+        if width == 0 || height == 0 || f.len() != width.saturating_mul(height) {
+            return Err(if f.is_empty() { DistributionError::Empty } else { DistributionError::Shape { len: f.len(), width, height } });
+        }
+        check_weights(f)?;
+        let rows: Vec<Distribution1D> = f.chunks_exact(width).map(|r| Distribution1D::new(r)).collect::<Result<_, _>>()?;
+        let marginal = Distribution1D::new(&rows.iter().map(|r| r.integral() as f32).collect::<Vec<_>>())?;
+        Ok(Distribution2D { rows, marginal })
+    }
+
+    /// `(width, height)`.
+    pub fn size(&self) -> (usize, usize) {
+        (self.rows[0].len(), self.rows.len())
+    }
+
+    /// The table's mean, `∫∫ f`.
+    pub fn integral(&self) -> f64 {
+        self.marginal.integral()
+    }
+
+    /// A point of `[0, 1]²` and its density: the row from `u.y`, the column from `u.x`.
+    pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
+        let (y, _, row) = self.marginal.sample_continuous(u.y);
+        let (x, _, _) = self.rows[row].sample_continuous(u.x);
+        let p = Vec2::new(x, y);
+        (p, self.pdf(p))
+    }
+
+    /// The density at `p` (0 outside the unit square).
+    pub fn pdf(&self, p: Vec2) -> f32 {
+        if !((0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)) {
+            return 0.0;
+        }
+        let h = self.rows.len();
+        let row = ((p.y as f64 * h as f64) as usize).min(h - 1);
+        (self.marginal.pdf64(p.y) * self.rows[row].pdf64(p.x)) as f32
+    }
+
+    /// The `u` that [`Distribution2D::sample`] maps to `p`; `None` where the density is 0.
+    pub fn invert(&self, p: Vec2) -> Option<Vec2> {
+        let uy = self.marginal.invert(p.y)?;
+        let h = self.rows.len();
+        let row = ((p.y as f64 * h as f64) as usize).min(h - 1);
+        Some(Vec2::new(self.rows[row].invert(p.x)?, uy))
+    }
+}
+
+impl Warp for Distribution2D {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        Distribution2D::sample(self, u).0
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        Distribution2D::pdf(self, p)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Distribution2D::invert(self, p)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Square
+    }
+}
+
+/// Walker's alias method with Vose's construction: draws index `i` with probability
+/// `wᵢ / Σ w` in O(1) from one random number, after O(n) set-up.
+///
+/// # Derivation
+///
+/// Scale the probabilities so that they average 1, `qᵢ = n wᵢ / Σ w`. Split them into
+/// the "small" (`q < 1`) and the "large" (`q ≥ 1`). Repeatedly pair a small `s` with a
+/// large `l`: bucket `s` keeps `q_s` of itself and gives the rest, `1 − q_s`, to `l`
+/// (its alias), whose remaining `q_l − (1 − q_s)` goes back into a list. Each step
+/// completes one bucket of total 1, so after n steps every bucket holds at most two
+/// indices and the mass of `i` is `qᵢ`'s own part plus what it aliases in other buckets,
+/// exactly `qᵢ`. Sampling: pick a bucket uniformly, then keep it with probability
+/// `prob[bucket]` or take its alias. The set-up runs in f64; leftovers of rounding (a
+/// bucket left at 1 − 10⁻¹⁶) are set to 1, but never for a weight of 0, which can
+/// therefore never be drawn.
+///
+/// Source: Walker 1977; Vose 1991, "A Linear Algorithm for Generating Random Numbers with
+/// a Given Distribution"; pbrt-v4 `AliasTable`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AliasTable {
+    /// Probability of keeping bucket i.
+    prob: Vec<f64>,
+    alias: Vec<u32>,
+    /// The normalised probabilities `wᵢ / Σ w`.
+    pmf: Vec<f64>,
+}
+
+impl AliasTable {
+    /// The table for weights `w` (finite, ≥ 0, not all zero).
+    pub fn new(w: &[f32]) -> Result<AliasTable, DistributionError> {
+        check_weights(w)?;
+        let n = w.len();
+        let total: f64 = w.iter().map(|&x| x as f64).sum();
+        if total <= 0.0 {
+            // All zero: there is nothing to draw; report the first weight as invalid.
+            return Err(DistributionError::InvalidWeight(0));
+        }
+        let pmf: Vec<f64> = w.iter().map(|&x| x as f64 / total).collect();
+        let mut q: Vec<f64> = pmf.iter().map(|&p| p * n as f64).collect();
+        let mut prob = vec![0.0f64; n];
+        let mut alias: Vec<u32> = (0..n as u32).collect();
+        let (mut small, mut large): (Vec<usize>, Vec<usize>) = (0..n).partition(|&i| q[i] < 1.0);
+        while let (Some(&s), Some(&l)) = (small.last(), large.last()) {
+            small.pop();
+            prob[s] = q[s];
+            alias[s] = l as u32;
+            q[l] -= 1.0 - q[s];
+            if q[l] < 1.0 {
+                large.pop();
+                small.push(l);
+            }
+        }
+        // Whatever is left holds 1 up to rounding; a zero weight keeps probability 0
+        // and points at a bucket with mass.
+        let some_positive = pmf.iter().position(|&p| p > 0.0).unwrap_or(0) as u32;
+        for i in large.into_iter().chain(small) {
+            if pmf[i] > 0.0 {
+                prob[i] = 1.0;
+            } else {
+                prob[i] = 0.0;
+                alias[i] = some_positive;
+            }
+        }
+        Ok(AliasTable { prob, alias, pmf })
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.prob.len()
+    }
+
+    /// Never true: a table has at least one entry.
+    pub fn is_empty(&self) -> bool {
+        self.prob.is_empty()
+    }
+
+    /// The probability of index `i` (0 out of range).
+    pub fn pmf(&self, i: usize) -> f32 {
+        self.pmf.get(i).map_or(0.0, |&p| p as f32)
+    }
+
+    /// An index with probability [`AliasTable::pmf`], from one `u ∈ [0, 1]`: the bucket
+    /// is `⌊u n⌋` and the keep-or-alias decision uses the fraction `u n − ⌊u n⌋`, so with
+    /// n buckets that decision has `24 − log₂ n` bits. `(index, pmf)`.
+    pub fn sample(&self, u: f32) -> (usize, f32) {
+        let n = self.len();
+        let x = u.clamp(0.0, 1.0) as f64 * n as f64;
+        let bucket = (x as usize).min(n - 1);
+        let frac = (x - bucket as f64).min(1.0);
+        let i = if frac < self.prob[bucket] { bucket } else { self.alias[bucket] as usize };
+        (i, self.pmf(i))
+    }
+
+    /// The probability that [`AliasTable::sample`] returns `i`, recomputed from the
+    /// buckets: `(prob[i] + Σ_{j: alias[j] = i} (1 − prob[j])) / n`. Equal to
+    /// [`AliasTable::pmf`] up to rounding when the construction is right; the tests
+    /// check that.
+    pub fn implied_pmf(&self) -> Vec<f64> {
+        let n = self.len();
+        let mut p = vec![0.0f64; n];
+        for j in 0..n {
+            p[j] += self.prob[j] / n as f64;
+            p[self.alias[j] as usize] += (1.0 - self.prob[j]) / n as f64;
+        }
+        p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_and_edges() {
+        assert_eq!(Distribution1D::new(&[]), Err(DistributionError::Empty));
+        assert_eq!(Distribution1D::new(&[1.0, -1.0]), Err(DistributionError::InvalidWeight(1)));
+        assert_eq!(Distribution1D::new(&[f32::NAN]), Err(DistributionError::InvalidWeight(0)));
+        assert!(matches!(Distribution2D::new(&[1.0; 5], 2, 2), Err(DistributionError::Shape { .. })));
+        assert_eq!(AliasTable::new(&[0.0, 0.0]), Err(DistributionError::InvalidWeight(0)));
+        // Zeros: uniform, integral 0.
+        let z = Distribution1D::new(&[0.0; 4]).unwrap();
+        assert_eq!(z.integral(), 0.0);
+        assert_eq!(z.pdf(0.3), 1.0);
+        // Zero-weight bins are never drawn, even at u = 0 and u = 1.
+        let d = Distribution1D::new(&[0.0, 1.0, 0.0, 3.0, 0.0]).unwrap();
+        assert_eq!(d.sample_discrete(0.0).0, 1);
+        assert_eq!(d.sample_discrete(1.0).0, 3);
+        assert_eq!(d.sample_discrete(0.25).0, 3);
+        let (x, pdf, i) = d.sample_continuous(1.0);
+        assert_eq!((i, pdf), (3, d.pdf(x)));
+        assert!(x < 0.8 && d.pdf(x) > 0.0);
+        assert_eq!(d.invert(0.1), None);
+        assert_eq!(d.pdf(1.5), 0.0);
+    }
+
+    #[test]
+    fn bin_bounds_are_tight() {
+        for n in [1usize, 3, 7, 10, 1000, 4097] {
+            for i in [0, n / 2, n - 1] {
+                let (lo, hi) = bin_bounds(i, n);
+                let bin = |x: f32| (x as f64 * n as f64).floor() as usize;
+                assert_eq!((bin(lo), bin(hi).min(n - 1)), (i, i), "n = {n}, i = {i}");
+                if lo > 0.0 {
+                    assert_eq!(bin(lo.next_down()), i - 1);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! §1.4 — the glossy and geometric warps through all five checks: GGX visible normals
+//! and their reflected directions over roughness 0.01–1 and incidence from normal to
+//! grazing; spherical triangles (Arvo), random, small and sliver.
+
+mod common;
+
+use std::f32::consts::FRAC_PI_2;
+
+use common::verify::{Checks, JACOBIAN_H, verify};
+use glam::{Vec2, Vec3};
+use pathmath::sampling::*;
+use pathmath::testing;
+use rand::RngExt;
+
+/// Chi-square tests in this file (Šidák): 16 + 1 visible-normal, 9 reflection,
+/// 1 + 8 + 1 + 2 triangles, 1 wrong warp.
+const CHI2_TESTS: usize = 39;
+const CHECKS: Checks = Checks::new(CHI2_TESTS);
+
+const ALPHAS: [f32; 4] = [0.01, 0.1, 0.5, 1.0];
+
+/// The incident direction at polar angle θ (azimuth 0.3 rad, off every axis); θ = π/2
+/// is exactly grazing (`z = 0`).
+fn incident(theta: f32) -> Vec3 {
+    let (s, c) = if theta == FRAC_PI_2 { (1.0, 0.0) } else { theta.sin_cos() };
+    Vec3::new(s * 0.3f32.cos(), s * 0.3f32.sin(), c).normalize()
+}
+
+#[test]
+fn ggx_visible_normals() {
+    for (i, &alpha) in ALPHAS.iter().enumerate() {
+        for (j, theta) in [0.0, 0.8, 1.4, FRAC_PI_2].into_iter().enumerate() {
+            let warp = VisibleNormals { distribution: TrowbridgeReitz::new(alpha), wo: incident(theta) };
+            verify(&format!("GGX visible normals α = {alpha}, θo = {theta}"), &warp, 100 + (4 * i + j) as u64, &CHECKS);
+        }
+    }
+    let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.05, 0.4), wo: incident(1.0) };
+    verify("GGX visible normals α = (0.05, 0.4), θo = 1", &warp, 120, &CHECKS);
+}
+
+/// Round trip of reflected directions: `ωi` has O(1) components rounded to δ ≈ 1.2e-7
+/// (two roundings), and `h = (ωo + ωi)/|ωo + ωi|` divides that by `|ωo + ωi| = 2 ωo·h`,
+/// which is small for silhouette normals at grazing incidence; the inverse's un-stretch
+/// `h.x/α` then multiplies by 1/α. From there to u: `u₀ = t₁² + t₂²` changes by ≤ 4 per
+/// unit (t₂ is divided by s ≥ 1/2) and `u₁ = φ/2π` by ≤ 2/(2π r) ≤ 3.6 for r ≥ √(1/128)
+/// (the grid's innermost cell centre). So the error is ≤ 4δ/(2α (ωo·h)_min) on top of the
+/// usual 1e-5, with `(ωo·h)_min` taken over the same grid.
+///
+/// The Jacobian by finite differences cannot see the reflected map of a smooth lobe: a
+/// step of u moves `h` by ~α h and `ωi` by ~2(ωo·h) α h, and with O(1) components
+/// rounded to δ ≈ 6e-8 the relative error of a derivative is ~δ/(2 α h (ωo·h)), which for
+/// α = 0.01 at grazing (ωo·h ~ α) exceeds 1 at any step that keeps the truncation error
+/// small. It is checked for α ≥ 0.3 (≤ 3e-3 rounding error at h = 2⁻¹⁴ and ωo·h ≥ 0.1);
+/// the smooth case's `reflection_pdf` = visible-normal pdf / (4 ωo·h) is covered by the
+/// visible-normal Jacobian at every α and by the chi-square test here.
+fn reflection_checks(warp: &VisibleReflection) -> Checks {
+    let alpha = warp.distribution.alpha().min_element() as f64;
+    let n = 64;
+    let min_cos = (0..n * n)
+        .map(|k| Vec2::new(((k / n) as f32 + 0.5) / n as f32, ((k % n) as f32 + 0.5) / n as f32))
+        .map(|u| warp.wo.dot(warp.distribution.sample_visible_normal(warp.wo, u)) as f64)
+        .fold(1.0, f64::min);
+    let mut c = CHECKS;
+    c.round_trip_tol += 4.0 * 1.2e-7 / (2.0 * alpha * min_cos);
+    c.jacobian = alpha >= 0.3;
+    c
+}
+
+#[test]
+fn ggx_reflected_directions() {
+    for (i, alpha) in [0.01f32, 0.3, 1.0].into_iter().enumerate() {
+        for (j, theta) in [0.0, 1.2, FRAC_PI_2].into_iter().enumerate() {
+            let warp = VisibleReflection { distribution: TrowbridgeReitz::new(alpha), wo: incident(theta) };
+            verify(&format!("GGX reflection α = {alpha}, θo = {theta}"), &warp, 130 + (3 * i + j) as u64, &reflection_checks(&warp));
+        }
+    }
+}
+
+#[test]
+fn ggx_normal_distribution_is_normalised() {
+    // ∫ D(h) cos θh dωh = 1 and ∫ D_ωo(h) dωh = 1 (the latter is Smith's G1 at work):
+    // both by the harness's quadrature, through a Warp whose pdf is the integrand.
+    struct ProjectedD(TrowbridgeReitz);
+    impl Warp for ProjectedD {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            cosine_hemisphere(u)
+        }
+        fn pdf(&self, h: Vec3) -> f32 {
+            self.0.d(h) * h.z.max(0.0)
+        }
+        fn invert(&self, _: Vec3) -> Option<Vec2> {
+            None
+        }
+        fn domain(&self) -> Domain {
+            let a = self.0.alpha().max_element();
+            Domain::Cap { axis: Vec3::Z, one_minus_cos: (8.0 * a * a).min(1.0) }
+        }
+    }
+    for alpha in ALPHAS {
+        let n = testing::normalisation(&ProjectedD(TrowbridgeReitz::new(alpha)), 256);
+        assert!(n.passed(), "α = {alpha}: ∫ D cos = {} (coarse {})", n.integral, n.coarse);
+    }
+}
+
+/// Masking is what makes the visible-normal density integrate to 1: with `G1 = 1` (no
+/// masking) the same density integrates to `1/G1(ωo) > 1` at oblique incidence.
+#[test]
+fn visible_normals_without_masking_fail_normalisation() {
+    struct NoMasking(VisibleNormals);
+    impl Warp for NoMasking {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            self.0.sample(u)
+        }
+        fn pdf(&self, h: Vec3) -> f32 {
+            let d = self.0.distribution;
+            self.0.pdf(h) / d.g1(self.0.wo)
+        }
+        fn invert(&self, h: Vec3) -> Option<Vec2> {
+            self.0.invert(h)
+        }
+        fn domain(&self) -> Domain {
+            self.0.domain()
+        }
+    }
+    let warp = NoMasking(VisibleNormals { distribution: TrowbridgeReitz::new(0.5), wo: incident(1.4) });
+    let g1 = TrowbridgeReitz::new(0.5).g1(incident(1.4)) as f64;
+    let n = testing::normalisation(&warp, 256);
+    println!("no masking: ∫ = {} (1/G1 = {})", n.integral, 1.0 / g1);
+    assert!(!n.passed() && (n.integral * g1 - 1.0).abs() < 1e-3);
+    assert!(!testing::chi_square(&warp, &CHECKS.chi2_config(199)).passed());
+}
+
+/// The smallest altitude of a spherical triangle (rad): the angular distance from each
+/// vertex to the great circle through the other two.
+fn min_altitude(t: &SphericalTriangle) -> f32 {
+    let (a, b, c) = t.vertices();
+    [(a, b, c), (b, c, a), (c, a, b)].iter().map(|&(v, p, q)| v.dot(p.cross(q).normalize()).abs().asin()).fold(f32::INFINITY, f32::min)
+}
+
+/// Checks for a triangle of smallest altitude `h_min` (rad). An f32 direction is off by
+/// δ ≈ 2⁻²³ rad. Round trip: `u₁` changes by ≤ 2/h_min per radian and `u₀` by
+/// ≤ √128/h_min on the grid (cell centres keep w ≥ √(1/128) of the arc from `b`), so
+/// the error grows by ≤ 12 δ / h_min beyond the 1e-5 of well-shaped triangles.
+/// Jacobian: a displacement of h·(size ≥ h_min) carries the rounding δ, relative error
+/// 2δ/(h · h_min) per derivative, added to the 1e-2 of the smooth case.
+fn triangle_checks(t: &SphericalTriangle) -> Checks {
+    let delta = f32::EPSILON as f64;
+    let h_min = min_altitude(t) as f64;
+    let mut c = CHECKS;
+    c.round_trip_tol += 12.0 * delta / h_min;
+    c.jacobian_tol += 2.0 * 2.0 * delta / (JACOBIAN_H as f64 * h_min);
+    c
+}
+
+#[test]
+fn spherical_triangles() {
+    let octant = SphericalTriangle::new(Vec3::X, Vec3::Y, Vec3::Z).unwrap();
+    verify("octant", &octant, 200, &triangle_checks(&octant));
+    let mut rng = common::rng(201);
+    let mut k = 0;
+    while k < 8 {
+        let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
+        // Random triangles, skipping the near-degenerate (tested below on purpose).
+        let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) else { continue };
+        if min_altitude(&t) < 0.05 {
+            continue;
+        }
+        verify(&format!("random triangle {k}: Ω = {}", t.solid_angle()), &t, 210 + k, &triangle_checks(&t));
+        k += 1;
+    }
+    // A small triangle, 0.01 rad across, seen from a point (a distant triangle light).
+    let small = SphericalTriangle::from_point(Vec3::ZERO, Vec3::new(100.0, 0.3, 0.2), Vec3::new(100.0, 1.3, 0.2), Vec3::new(100.0, 0.5, 1.1)).unwrap();
+    verify(&format!("small triangle: Ω = {:.3e}", small.solid_angle()), &small, 220, &triangle_checks(&small));
+    // Slivers: aspect ratio 30, in both orientations of the vertex order.
+    let (a, b, c) = (Vec3::new(1.0, -0.5, 0.0), Vec3::new(1.0, 0.5, 0.0), Vec3::new(1.0, 0.0, 0.035));
+    for (k, t) in [SphericalTriangle::new(a, b, c), SphericalTriangle::new(c, b, a)].into_iter().enumerate() {
+        let t = t.unwrap();
+        verify(&format!("sliver {k}: Ω = {:.3e}, h_min = {:.3}", t.solid_angle(), min_altitude(&t)), &t, 230 + k as u64, &triangle_checks(&t));
+    }
+}
+
+#[test]
+fn spherical_triangle_solid_angle_matches_the_crate() {
+    let mut rng = common::rng(240);
+    for _ in 0..1000 {
+        let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
+        if let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) {
+            let omega = pathmath::solid_angle::spherical_triangle(v[0], v[1], v[2]);
+            // Both are the atan2 form, one in f64: they agree to f32 rounding of a few
+            // operations on Ω ≤ 2π.
+            assert!((t.solid_angle() - omega).abs() <= 1e-5 * omega.max(1.0), "{} vs {omega}", t.solid_angle());
+        }
+    }
+}
