@@ -4,7 +4,7 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::Vec2;
 
-use super::{Domain, Warp, azimuth_to_unit};
+use super::{Domain, Warp, azimuth_to_unit, select, sincos_turns};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -36,7 +36,7 @@ fn disk_pdf_at(p: Vec2) -> f32 {
 #[inline]
 pub fn uniform_disk_polar(u: Vec2) -> Vec2 {
     let r = u.x.max(0.0).sqrt();
-    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    let (s, c) = sincos_turns(u.y);
     Vec2::new(r * c, r * s)
 }
 
@@ -66,8 +66,13 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
     if a == 0.0 && b == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if a.abs() > b.abs() { (a, FRAC_PI_4 * (b / a)) } else { (b, FRAC_PI_2 - FRAC_PI_4 * (a / b)) };
-    let (s, c) = phi.sin_cos();
+    // φ in turns: (π/4)(b/a) = 2π · (b/a)/8, and π/2 − (π/4)(a/b) = 2π · (1/4 − (a/b)/8).
+    // Written as selects, not branches: which wedge a random u falls in is unpredictable.
+    let first = a.abs() > b.abs();
+    let (r, other) = (select(first, a, b), select(first, b, a));
+    let ratio = 0.125 * (other / r);
+    let turns = select(first, ratio, 0.25 - ratio);
+    let (s, c) = sincos_turns(turns);
     Vec2::new(r * c, r * s)
 }
 

@@ -1,11 +1,11 @@
 //! The Trowbridge–Reitz (GGX) microfacet distribution and its visible-normal sampling
 //! (Heitz 2018), in the local z-up frame; densities per unit **solid angle**.
 
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::FRAC_1_PI;
 
 use glam::{Vec2, Vec3};
 
-use super::{Domain, Warp, azimuth_to_unit, safe_sqrt};
+use super::{Domain, Warp, azimuth_to_unit, safe_sqrt, sincos_turns};
 use crate::vector::reflect;
 
 /// The anisotropic Trowbridge–Reitz (GGX) distribution of microfacet normals, with
@@ -151,7 +151,7 @@ impl TrowbridgeReitz {
     pub fn sample_visible_normal(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let (wh, t1v, t2v) = self.visible_frame(wo);
         let r = u.x.sqrt();
-        let (sp, cp) = (2.0 * PI * u.y).sin_cos();
+        let (sp, cp) = sincos_turns(u.y);
         let t1 = r * cp;
         let s = 0.5 * (1.0 + wh.z);
         let t2 = (1.0 - s) * safe_sqrt(1.0 - t1 * t1) + s * (r * sp);
@@ -305,6 +305,7 @@ impl Warp for VisibleReflection {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f32::consts::PI;
 
     #[test]
     fn small_identities() {

@@ -6,13 +6,13 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
-use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, uniform_disk_concentric};
+use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns, uniform_disk_concentric};
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]
 fn spherical(cos_theta: f32, sin2_theta: f32, u: f32) -> Vec3 {
     let sin_theta = safe_sqrt(sin2_theta);
-    let (s, c) = (2.0 * PI * u).sin_cos();
+    let (s, c) = sincos_turns(u);
     Vec3::new(sin_theta * c, sin_theta * s, cos_theta)
 }
 

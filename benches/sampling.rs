@@ -1,0 +1,82 @@
+//! ns per sample of every warp, each drawing its uniforms from the same PCG32 generator,
+//! side by side with what a user would pick instead: `rand_distr`'s `UnitSphere` and
+//! `UnitDisc` (rejection methods, which need a variable number of uniforms and so cannot
+//! be driven by a low-discrepancy sequence).
+//!
+//! `cargo bench --bench sampling`. Each iteration draws 1024 samples and folds them into
+//! a sum, so that nothing is optimised away.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::{Vec2, Vec3};
+use pathmath::sampling::*;
+use rand::{Rng, RngExt, SeedableRng};
+use rand_distr::{Distribution, UnitDisc, UnitSphere};
+use rand_pcg::Pcg32;
+
+const N: usize = 1024;
+
+fn u2(rng: &mut Pcg32) -> Vec2 {
+    Vec2::new(rng.random(), rng.random())
+}
+
+fn sum3(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> Vec3) -> Vec3 {
+    (0..N).fold(Vec3::ZERO, |s, _| s + f(rng))
+}
+
+fn sum2(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> Vec2) -> Vec2 {
+    (0..N).fold(Vec2::ZERO, |s, _| s + f(rng))
+}
+
+fn bench(c: &mut Criterion) {
+    let mut rng = Pcg32::seed_from_u64(3);
+
+    let mut g = c.benchmark_group("baseline (1024 samples)");
+    g.bench_function("two uniforms from Pcg32", |b| b.iter(|| sum2(&mut rng, u2)));
+    g.finish();
+
+    let mut g = c.benchmark_group("sphere (1024 samples)");
+    g.bench_function("pathmath::uniform_sphere", |b| b.iter(|| sum3(&mut rng, |r| uniform_sphere(u2(r)))));
+    g.bench_function("rand_distr::UnitSphere", |b| {
+        b.iter(|| sum3(&mut rng, |r| Vec3::from_array(UnitSphere.sample(r))))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("disk (1024 samples)");
+    g.bench_function("pathmath::uniform_disk_concentric", |b| b.iter(|| sum2(&mut rng, |r| uniform_disk_concentric(u2(r)))));
+    g.bench_function("pathmath::uniform_disk_polar", |b| b.iter(|| sum2(&mut rng, |r| uniform_disk_polar(u2(r)))));
+    g.bench_function("rand_distr::UnitDisc", |b| b.iter(|| sum2(&mut rng, |r| Vec2::from_array(UnitDisc.sample(r)))));
+    g.finish();
+
+    let wo = Vec3::new(0.6, 0.0, 0.8);
+    let ggx = TrowbridgeReitz::new(0.3);
+    let tri = SphericalTriangle::new(Vec3::new(0.9, -0.2, 0.4), Vec3::new(-0.1, 0.8, 0.5), Vec3::new(-0.4, -0.5, 0.8)).unwrap();
+    let cone = UniformCone::from_angle(0.3);
+    let lobe = PowerCosine::new(50.0);
+    let mut g = c.benchmark_group("directions (1024 samples)");
+    g.bench_function("uniform_hemisphere", |b| b.iter(|| sum3(&mut rng, |r| uniform_hemisphere(u2(r)))));
+    g.bench_function("cosine_hemisphere", |b| b.iter(|| sum3(&mut rng, |r| cosine_hemisphere(u2(r)))));
+    g.bench_function("UniformCone", |b| b.iter(|| sum3(&mut rng, |r| cone.sample(u2(r)))));
+    g.bench_function("PowerCosine", |b| b.iter(|| sum3(&mut rng, |r| lobe.sample(u2(r)))));
+    g.bench_function("GGX sample_visible_normal", |b| b.iter(|| sum3(&mut rng, |r| ggx.sample_visible_normal(wo, u2(r)))));
+    g.bench_function("SphericalTriangle (f64)", |b| b.iter(|| sum3(&mut rng, |r| tri.sample(u2(r)))));
+    g.finish();
+
+    let mut w = Pcg32::seed_from_u64(5);
+    let weights: Vec<f32> = (0..4096).map(|_| w.random::<f32>().powi(4)).collect();
+    let d1 = Distribution1D::new(&weights).unwrap();
+    let alias = AliasTable::new(&weights).unwrap();
+    let d2 = Distribution2D::new(&weights, 64, 64).unwrap();
+    let mut g = c.benchmark_group("tables of 4096 (1024 samples)");
+    g.bench_function("Distribution1D::sample_discrete", |b| {
+        b.iter(|| (0..N).map(|_| d1.sample_discrete(rng.random()).0).sum::<usize>())
+    });
+    g.bench_function("AliasTable::sample", |b| b.iter(|| (0..N).map(|_| alias.sample(rng.random()).0).sum::<usize>()));
+    g.bench_function("Distribution2D::sample (64×64)", |b| b.iter(|| sum2(&mut rng, |r| d2.sample(u2(r)).0)));
+    g.finish();
+    black_box(rng.next_u32());
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

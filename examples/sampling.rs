@@ -1,0 +1,322 @@
+//! §1.4 — Importance sampling: a gallery of every warp (1024 points each), all five
+//! checks of `pathmath::testing` run on each and printed, an observed-vs-pdf heatmap for
+//! a correct warp and for a wrong one (the harness's failure picture), and the notes'
+//! lesson: estimating E = ∫ L cos θ dω with uniform vs cosine-weighted directions.
+//!
+//! `cargo run --release --example sampling [OUT_DIR]` writes `sampling_gallery`,
+//! `sampling_heatmap` and `sampling_variance` (PNG and SVG).
+
+mod common;
+
+use std::f64::consts::PI;
+
+use glam::{Vec2, Vec3};
+use pathmath::sampling::*;
+use pathmath::testing::{self, ChiSquareConfig, ChiSquareReport, DomainPoint};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+/// How a gallery panel shows a point: planar points as they are, directions by the
+/// Lambert azimuthal equal-area projection about +z (`(x, y) √(2/(1 + z))`, the whole
+/// sphere onto the disk of radius 2), which keeps equal solid angles equal in area: a
+/// uniform density looks uniform.
+fn project(p: Vec3, planar: bool) -> (f64, f64) {
+    if planar {
+        return (p.x as f64, p.y as f64);
+    }
+    let k = (2.0 / (1.0 + p.z as f64).max(1e-12)).sqrt();
+    (p.x as f64 * k, p.y as f64 * k)
+}
+
+struct Panel {
+    name: String,
+    points: Vec<(f64, f64)>,
+    /// Plot range (square, centred for directions).
+    range: (f64, f64),
+    /// A reference outline: the domain's boundary.
+    outline: Vec<Vec<(f64, f64)>>,
+}
+
+fn circle(r: f64) -> Vec<(f64, f64)> {
+    (0..=128).map(|i| (i as f64 / 128.0 * 2.0 * PI).sin_cos()).map(|(s, c)| (r * c, r * s)).collect()
+}
+
+/// 1024 points of `warp` from a 32 × 32 jittered grid (stratified, so that structure in
+/// the picture is the warp's, not the generator's clumping).
+fn panel<W: Warp>(name: &str, warp: &W, planar: bool, rng: &mut Pcg64) -> Panel
+where
+    W::Point: DomainPoint,
+{
+    let points = (0..1024)
+        .map(|k| Vec2::new(((k / 32) as f32 + rng.random::<f32>()) / 32.0, ((k % 32) as f32 + rng.random::<f32>()) / 32.0))
+        .map(|u| project(warp.sample(u).to_vec3(), planar))
+        .collect();
+    let (range, outline) = match warp.domain() {
+        Domain::Square => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]]),
+        Domain::Disk => ((-1.05, 1.05), vec![circle(1.0)]),
+        Domain::Triangle => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]]),
+        // The equator projects to radius √2, the far pole to 2.
+        Domain::Sphere => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
+        Domain::Cap { .. } => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
+    };
+    Panel { name: name.into(), points, range, outline }
+}
+
+/// Barycentrics drawn as the point `b0 (1, 0) + b1 (0, 1)` of the reference triangle.
+struct TriangleInPlane;
+impl Warp for TriangleInPlane {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let b = uniform_triangle(u);
+        Vec2::new(b.x, b.y)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        if p.min_element() >= 0.0 && p.x + p.y <= 1.0 { 2.0 } else { 0.0 }
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Some(invert_uniform_triangle(Vec3::new(p.x, p.y, 1.0 - p.x - p.y)))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Triangle
+    }
+}
+
+/// Cosine-weighted samples with the uniform hemisphere's pdf: the mistake the heatmap
+/// shows.
+struct CosineWithUniformPdf;
+impl Warp for CosineWithUniformPdf {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        cosine_hemisphere(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        UniformHemisphere.pdf(w)
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        Some(invert_cosine_hemisphere(w))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+    }
+}
+
+/// All five checks, one line. The tolerances are those the test-suite derives.
+fn check<W: Warp>(name: &str, warp: &W, seed: u64, tests: usize) -> bool
+where
+    W::Point: DomainPoint,
+{
+    let norm = testing::normalisation(warp, 128);
+    let chi2 = testing::chi_square(warp, &ChiSquareConfig { seed, tests, ..ChiSquareConfig::default() });
+    let rt = testing::round_trip(warp, 32, 1e-4);
+    let jac = testing::jacobian(warp, 32, 1.0 / 16384.0, 2e-2);
+    let fin = testing::finiteness(warp, 128);
+    let ok = norm.passed() && chi2.passed() && rt.passed() && jac.passed() && fin.passed();
+    println!(
+        "{name:<28} ∫pdf {:.5}  χ² p = {:<9.3e} round trip {:.1e}  |J|·pdf−1 {:.1e}  finite {}  {}",
+        norm.integral,
+        chi2.p_value,
+        rt.max_error,
+        jac.max_error,
+        fin.passed(),
+        if ok { "PASS" } else { "FAIL" }
+    );
+    ok
+}
+
+fn sky() -> Vec<f32> {
+    (0..32 * 16)
+        .map(|k| {
+            let (x, y) = ((k % 32) as f32 / 32.0, (k / 32) as f32 / 16.0);
+            0.1 + (1.0 - y) * 0.5 + 8.0 * (-((x - 0.7).powi(2) + (y - 0.25).powi(2)) * 150.0).exp()
+        })
+        .collect()
+}
+
+fn main() -> common::Result {
+    common::register_font();
+    let dir = common::out_dir()?;
+    let mut rng = Pcg64::seed_from_u64(14);
+
+    let wo = Vec3::new(1.2f32.sin(), 0.0, 1.2f32.cos());
+    let ggx = TrowbridgeReitz::new(0.3);
+    let tri = SphericalTriangle::new(Vec3::new(0.9, -0.2, 0.4), Vec3::new(-0.1, 0.8, 0.5), Vec3::new(-0.4, -0.5, 0.8)).ok_or("degenerate triangle")?;
+    let env = Distribution2D::new(&sky(), 32, 16)?;
+
+    // The gallery, and every check on every warp shown in it.
+    println!("Five checks per warp (10⁶-sample chi-square, Šidák over 13 tests):");
+    let t = 13;
+    let mut all = true;
+    all &= check("disk, polar", &UniformDiskPolar, 1, t);
+    all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
+    all &= check("triangle (barycentric)", &UniformTriangle, 3, t);
+    all &= check("environment map (2-D table)", &env, 4, t);
+    all &= check("sphere", &UniformSphere, 5, t);
+    all &= check("hemisphere", &UniformHemisphere, 6, t);
+    all &= check("cosine hemisphere", &CosineHemisphere, 7, t);
+    all &= check("cone θmax = 0.5", &UniformCone::from_angle(0.5), 8, t);
+    all &= check("power cosine n = 20", &PowerCosine::new(20.0), 9, t);
+    all &= check("GGX visible normals", &VisibleNormals { distribution: ggx, wo }, 10, t);
+    all &= check("GGX reflection", &VisibleReflection { distribution: ggx, wo }, 11, t);
+    all &= check("spherical triangle (Arvo)", &tri, 12, t);
+    let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
+    println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
+
+    let panels = vec![
+        panel("disk, polar", &UniformDiskPolar, true, &mut rng),
+        panel("disk, concentric", &UniformDiskConcentric, true, &mut rng),
+        panel("triangle", &TriangleInPlane, true, &mut rng),
+        panel("2-D table (sky)", &env, true, &mut rng),
+        panel("sphere", &UniformSphere, false, &mut rng),
+        panel("hemisphere", &UniformHemisphere, false, &mut rng),
+        panel("cosine hemisphere", &CosineHemisphere, false, &mut rng),
+        panel("cone θmax = 0.5", &UniformCone::from_angle(0.5), false, &mut rng),
+        panel("power cosine n = 20", &PowerCosine::new(20.0), false, &mut rng),
+        panel("GGX normals α=0.3, θo=1.2", &VisibleNormals { distribution: ggx, wo }, false, &mut rng),
+        panel("GGX reflection α=0.3", &VisibleReflection { distribution: ggx, wo }, false, &mut rng),
+        panel("spherical triangle", &tri, false, &mut rng),
+    ];
+    figure!(dir, "sampling_gallery", (1200, 900), |root| { gallery(&root, &panels) });
+
+    // Heatmaps: observed vs expected counts in the harness's own cells.
+    let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
+    let bad = testing::chi_square(&CosineWithUniformPdf, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
+    println!("heatmap: cosine hemisphere {good}\n         cosine samples, uniform pdf {bad}");
+    figure!(dir, "sampling_heatmap", (1200, 820), |root| { heatmaps(&root, &[("cosine hemisphere", &good), ("cosine samples, uniform pdf", &bad)]) });
+
+    // The notes' lesson: E = ∫ L cos θ dω with L = 1 (E = π), and with a sky L(ω) = 1 + 2 z²
+    // (E = π + 2·2π∫z³dz = π + π = 2π).
+    let n = 100_000;
+    let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [("L = 1", |_| 1.0, PI), ("L = 1 + 2cos²θ", |w| 1.0 + 2.0 * (w.z as f64).powi(2), 2.0 * PI)];
+    let mut bars = Vec::new();
+    println!("E = ∫ L cos θ dω from {n} directions:");
+    for (name, l, exact) in lights {
+        for (strategy, cosine) in [("uniform", false), ("cosine", true)] {
+            let (mut s, mut s2) = (0.0f64, 0.0f64);
+            for _ in 0..n {
+                let u = Vec2::new(rng.random(), rng.random());
+                let (w, p) = if cosine {
+                    let w = cosine_hemisphere(u);
+                    (w, cosine_hemisphere_pdf(w.z) as f64)
+                } else {
+                    (uniform_hemisphere(u), uniform_hemisphere_pdf() as f64)
+                };
+                let f = if p > 0.0 { l(w) * w.z as f64 / p } else { 0.0 };
+                s += f;
+                s2 += f * f;
+            }
+            let mean = s / n as f64;
+            let var = (s2 / n as f64 - mean * mean).max(0.0) * n as f64 / (n - 1) as f64;
+            println!("  {name:<16} {strategy:<8} mean {mean:.5} (exact {exact:.5}), variance per sample {var:.5}, std error {:.1e}", (var / n as f64).sqrt());
+            bars.push((format!("{name}, {strategy}"), var));
+        }
+    }
+    // Uniform, L = 1: f/p = 2π cos θ with cos θ uniform on [0, 1]: variance 4π²/12 = π²/3.
+    println!("  exact variance, uniform, L = 1: π²/3 = {:.5}; cosine, L = 1: 0 (f/p = π for every direction)", PI * PI / 3.0);
+    figure!(dir, "sampling_variance", (900, 500), |root| { variance_bars(&root, &bars) });
+    if !all || wrong {
+        return Err("a check did not come out as expected (see above)".into());
+    }
+    Ok(())
+}
+
+fn gallery<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
+    for (area, p) in root.split_evenly((3, 4)).iter().zip(panels) {
+        let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 17)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
+        for o in &p.outline {
+            chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;
+        }
+        chart.draw_series(p.points.iter().map(|&q| Circle::new(q, 1, common::palette(0).filled())))?;
+    }
+    Ok(())
+}
+
+/// A dark-blue → yellow colour ramp for t in [0, 1] (viridis' end points, linear).
+fn sequential(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let stops = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let x = t * (stops.len() - 1) as f64;
+    let i = (x as usize).min(stops.len() - 2);
+    let f = x - i as f64;
+    let (a, b) = (stops[i], stops[i + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f) as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// A blue–white–red colour for a signed value in [−1, 1].
+fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(-1.0, 1.0);
+    let w = |c: f64| (255.0 * c) as u8;
+    if t >= 0.0 { RGBColor(255, w(1.0 - t), w(1.0 - t)) } else { RGBColor(w(1.0 + t), w(1.0 + t), 255) }
+}
+
+fn heatmaps<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, reports: &[(&str, &ChiSquareReport)]) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    let root = root.titled("Chi-square cells (rows: 1 − cos θ, columns: φ): observed, expected, (obs − exp)/√exp", common::caption_font())?;
+    let rows = root.split_evenly((reports.len(), 3));
+    for (r, (name, rep)) in reports.iter().enumerate() {
+        let n = rep.resolution;
+        let max = rep.observed.iter().chain(&rep.expected).cloned().fold(0.0, f64::max).max(1.0);
+        for (c, kind) in ["observed", "expected", "residual"].iter().enumerate() {
+            let title = format!("{name}: {kind}{}", if c == 2 { format!(" (p = {:.1e})", rep.p_value) } else { String::new() });
+            let mut chart = ChartBuilder::on(&rows[r * 3 + c])
+                .caption(title, ("sans-serif", 15))
+                .margin(8)
+                .x_label_area_size(34)
+                .y_label_area_size(34)
+                .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+            chart.configure_mesh().disable_mesh().x_desc("φ / 2π").y_desc("1 − cos θ").label_style(("sans-serif", 12)).draw()?;
+            chart.draw_series((0..n * n).map(|k| {
+                let (i, j) = (k / n, k % n);
+                let (o, e) = (rep.observed[k], rep.expected[k]);
+                let colour = match c {
+                    0 => sequential(o / max),
+                    1 => sequential(e / max),
+                    // ±5σ saturates.
+                    _ => diverging(if e > 0.0 { (o - e) / e.sqrt() / 5.0 } else { 0.0 }),
+                };
+                let (x0, y0) = (j as f64 / n as f64, i as f64 / n as f64);
+                Rectangle::new([(x0, y0), (x0 + 1.0 / n as f64, y0 + 1.0 / n as f64)], colour.filled())
+            }))?;
+        }
+    }
+    Ok(())
+}
+
+fn variance_bars<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, bars: &[(String, f64)]) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    let top = bars.iter().map(|b| b.1).fold(0.0, f64::max) * 1.15;
+    let mut chart = ChartBuilder::on(root)
+        .caption("Variance per sample of f/p for E = ∫ L cos θ dω (blue: uniform, green: cosine)", ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d((0..bars.len() - 1).into_segmented(), 0.0..top)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(bars.len())
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => bars.get(*i).map_or(String::new(), |b| b.0.clone()),
+            _ => String::new(),
+        })
+        .y_desc("variance")
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    for cosine in [false, true] {
+        let style = common::palette(if cosine { 2 } else { 0 }).filled();
+        let data = bars.iter().enumerate().filter(|(_, b)| b.0.ends_with("cosine") == cosine).map(|(i, b)| (i, b.1));
+        chart.draw_series(Histogram::vertical(&chart).margin(30).style(style).data(data))?;
+    }
+    chart.draw_series(bars.iter().enumerate().map(|(i, b)| Text::new(format!("{:.3}", b.1), (SegmentValue::CenterOf(i), b.1 + top * 0.04), ("sans-serif", 16))))?;
+    Ok(())
+}
