@@ -14,12 +14,13 @@
 //! | 1.2 | homogeneous coordinates, inverse-transpose normals | [`transform`] | `transforms` | `tests/transform.rs` |
 //! | 1.3 | flux, irradiance, intensity, radiance | [`radiometry`] | `radiometry` | `tests/radiometry.rs` |
 //! | 1.3 | solid angle, dω = sin θ dθ dφ, area ↔ solid angle | [`solid_angle`] | `solid_angle` | `tests/solid_angle.rs` |
-//! | 1.4 | PDFs, warps, importance sampling | [`sampling`] (in progress) | | `tests/sampling.rs` |
-//! | 1.4 | verifying any warp: normalisation, χ², inverse, Jacobian, finiteness | [`testing`] | | `tests/sampling.rs` |
-//! | 1.4 | Monte Carlo, QMC, convergence rates | `sequence`, `estimate` (planned) | `convergence` | |
-//! | 1.4 | multiple importance sampling | `mis` (planned) | `mis` | |
-//! | 1.5 | the rendering equation | path tracer (planned) | `pathtracer` | |
-//! | 1.6 | camera model | `camera` (planned) | `pathtracer` | |
+//! | 1.4 | PDFs, warps, importance sampling, GGX, tables | [`sampling`] | `sampling` | `tests/sampling*.rs`, `tests/distributions.rs` |
+//! | 1.4 | verifying any warp: normalisation, χ², inverse, Jacobian, finiteness | [`testing`] | `sampling` | `tests/sampling.rs` |
+//! | 1.4 | Monte Carlo estimators, Welford, intervals, convergence studies | [`estimate`] | `convergence` | `tests/sequence.rs` |
+//! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |
+//! | 1.4 | multiple importance sampling | [`mis`] | `mis` | `tests/mis.rs` |
+//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `pathtracer` | `examples/pathtracer` (furnace) |
+//! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its
 //! pictures to `figures/` (or the directory given as its first argument).
@@ -48,9 +49,13 @@
 
 #![warn(missing_docs)]
 
+pub mod camera;
+pub mod estimate;
 pub mod frame;
+pub mod mis;
 pub mod radiometry;
 pub mod sampling;
+pub mod sequence;
 pub mod solid_angle;
 pub mod testing;
 pub mod transform;

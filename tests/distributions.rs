@@ -15,6 +15,29 @@ use rand::RngExt;
 const CHI2_TESTS: usize = 13;
 const CHECKS: Checks = Checks::new(CHI2_TESTS);
 
+/// The narrowest bin in u of a table read as `rows` rows (1 for a 1-D table): the smallest
+/// non-zero probability of a row within the marginal, or of an entry within its row.
+fn narrowest(f: &[f32], rows: usize) -> f64 {
+    let width = f.len() / rows;
+    let sums: Vec<f64> = f.chunks(width).map(|r| r.iter().map(|&x| x as f64).sum()).collect();
+    let total: f64 = sums.iter().sum();
+    let within = f.chunks(width).zip(&sums).flat_map(|(r, &s)| r.iter().map(move |&x| x as f64 / s));
+    let marginal = sums.iter().map(|&s| if rows > 1 { s / total } else { 1.0 });
+    within.chain(marginal).filter(|&p| p > 0.0).fold(1.0, f64::min)
+}
+
+/// The Jacobian check differentiates the warp one-sidedly over a step h, trying both
+/// sides so that one kink of the piecewise-linear inverse CDF (a bin boundary) is
+/// avoided. A bin narrower in u than 2h puts two kinks inside every stencil near it, and
+/// the derivative is then wrong by the ratio of the bins' densities, however correct the
+/// warp. Tables with such bins (the 10⁻³⁰…10³⁰ one) skip it; their maps are checked by
+/// the chi-square test and the exact round trip instead.
+fn table_checks(f: &[f32], rows: usize) -> Checks {
+    let mut c = CHECKS;
+    c.jacobian = narrowest(f, rows) >= 2.0 * c.jacobian_h as f64;
+    c
+}
+
 /// Test tables. Sizes divide the harness's grid (48 cells × 6 sub-cells = 288 per axis),
 /// so that every chi-square cell is a union of whole table cells or lies inside one and
 /// the midpoint rule integrates the piecewise-constant pdf exactly.
@@ -34,7 +57,7 @@ fn tables() -> Vec<(&'static str, Vec<f32>, usize, usize)> {
 fn distribution_2d_passes_every_check() {
     for (k, (name, f, w, h)) in tables().into_iter().enumerate() {
         let d = Distribution2D::new(&f, w, h).unwrap();
-        verify(name, &d, 310 + k as u64, &CHECKS);
+        verify(name, &d, 310 + k as u64, &table_checks(&f, h));
         // The pdf is the table over its mean, cell by cell.
         let mean = f.iter().map(|&x| x as f64).sum::<f64>() / f.len() as f64;
         for (i, &v) in f.iter().enumerate() {
@@ -71,7 +94,7 @@ fn distribution_1d_continuous_passes_every_check() {
         // The first 96 weights of each table: 96 divides the chi-square grid's 288
         // sub-cells, so the expected counts are exact.
         let f: Vec<f32> = f.into_iter().take(96).collect();
-        verify(&format!("1-D {name} (96 bins)"), &OneD(Distribution1D::new(&f).unwrap()), 320 + k as u64, &CHECKS);
+        verify(&format!("1-D {name} (96 bins)"), &OneD(Distribution1D::new(&f).unwrap()), 320 + k as u64, &table_checks(&f, 1));
     }
 }
 
@@ -85,11 +108,11 @@ fn discrete_sampling_matches_the_weights() {
         let d = Distribution1D::new(&f).unwrap();
         let alias = AliasTable::new(&f).unwrap();
         for i in 0..f.len() {
-            // pmf in f32 from an f64 cdf difference: relative error ≤ 2 ulps of f32
-            // plus the f64 cancellation ε₆₄ / pmf, negligible above 1e-30 · …; compare
-            // against the f64 truth with 1e-6 relative, or absolutely below 1e-300.
-            assert!(((d.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 1e-15, "{name} bin {i}: {} vs {}", d.pmf(i), pmf[i]);
-            assert!(((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 1e-45, "{name} alias {i}");
+            // pmf = weight / sum in f64, rounded once to f32 (relative 6e-8; 1e-6 leaves
+            // room). Entries whose probability is below f32's smallest value (1.4e-45)
+            // are dropped by design, hence the absolute 3e-45.
+            assert!(((d.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} bin {i}: {} vs {}", d.pmf(i), pmf[i]);
+            assert!(((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} alias {i}");
         }
         let config = CHECKS.chi2_config(330 + k as u64);
         let r = testing::chi_square_discrete(|u| d.sample_discrete(u).0, &pmf, &config);
@@ -143,7 +166,8 @@ fn zero_weight_bins_are_never_drawn_even_at_the_ends() {
                 // The drawn cell has weight (its density may still be below f32's
                 // range in the dynamic-range table: 10⁻³⁰/10³⁰).
                 let (p, pdf) = d2.sample(Vec2::new(a, b));
-                let cell = ((p.y * h as f32) as usize).min(h - 1) * w + ((p.x * w as f32) as usize).min(w - 1);
+                // In f64, as the table bins: p.x · w in f32 may round up onto the next cell.
+                let cell = ((p.y as f64 * h as f64) as usize).min(h - 1) * w + ((p.x as f64 * w as f64) as usize).min(w - 1);
                 assert!(f[cell] > 0.0 && d2.pdf(p) == pdf, "{name}: u = ({a}, {b}) → {p}, pdf {pdf} vs {}", d2.pdf(p));
             }
         }

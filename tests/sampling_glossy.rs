@@ -13,8 +13,8 @@ use pathmath::testing;
 use rand::RngExt;
 
 /// Chi-square tests in this file (Šidák): 16 + 1 visible-normal, 9 reflection,
-/// 1 + 8 + 1 + 2 triangles, 1 wrong warp.
-const CHI2_TESTS: usize = 39;
+/// 1 + 8 + 1 + 2 triangles, 1 wrong warp, 2 oriented lobes.
+const CHI2_TESTS: usize = 41;
 const CHECKS: Checks = Checks::new(CHI2_TESTS);
 
 const ALPHAS: [f32; 4] = [0.01, 0.1, 0.5, 1.0];
@@ -63,6 +63,13 @@ fn reflection_checks(warp: &VisibleReflection) -> Checks {
     let mut c = CHECKS;
     c.round_trip_tol += 4.0 * 1.2e-7 / (2.0 * alpha * min_cos);
     c.jacobian = alpha >= 0.3;
+    // At grazing incidence the mirror direction is −ωo itself, and near it the density
+    // of ωi depends only on the direction from −ωo (that direction *is* h's): a fan of
+    // angular width ~2α about +z. The chi-square cells' sub-grid must put ≥ 4 sub-cells
+    // across it: 2π/(48 · sub) ≤ 2α/4, i.e. sub ≥ 0.26/α.
+    if (warp.wo.z as f64) < 2.0 * alpha {
+        c.chi2_sub = ((0.26 / alpha).ceil() as usize).max(c.chi2_sub);
+    }
     c
 }
 
@@ -151,6 +158,11 @@ fn triangle_checks(t: &SphericalTriangle) -> Checks {
     let mut c = CHECKS;
     c.round_trip_tol += 12.0 * delta / h_min;
     c.jacobian_tol += 2.0 * 2.0 * delta / (JACOBIAN_H as f64 * h_min);
+    // Expected counts: the chart is a cap about the vertex centroid, as wide as the
+    // triangle is long, with sub-cells up to 2π/(48 · sub) rad wide along φ at its rim.
+    // Putting ≥ 8 sub-cells across the narrowest part of the triangle needs
+    // sub ≥ 8 · 2π/(48 h_min) ≈ 1/h_min.
+    c.chi2_sub = c.chi2_sub.max((1.0 / h_min).ceil() as usize);
     c
 }
 
@@ -193,4 +205,23 @@ fn spherical_triangle_solid_angle_matches_the_crate() {
             assert!((t.solid_angle() - omega).abs() <= 1e-5 * omega.max(1.0), "{} vs {omega}", t.solid_angle());
         }
     }
+}
+
+#[test]
+fn oriented_warps() {
+    // A lobe about a mirror direction and a cone towards a light: rotation preserves
+    // solid angle, so every check must still pass.
+    let axis = Vec3::new(-0.5, 0.3, 0.81).normalize();
+    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &CHECKS);
+    // Turned away from +z, a direction's components are all O(1), rounded to
+    // δ ≈ 1.2e-7 (two roundings), and a finite difference over h carries 2δ/(h |∂w/∂u|)
+    // relative error per derivative. For a cone of half-angle θm, |∂w/∂u₀| ≥ tan(θm/2)
+    // and |∂w/∂u₁| = 2π sin θ ≥ 2π √(2 (1 − cos θm)/128) on the grid; for θm = 1 both
+    // are ≥ 0.53. (Tiny cones are checked in their own frame, where x and y are small
+    // and keep their digits: `cones_from_tiny_to_the_whole_sphere`.)
+    let theta = 1.0f64;
+    let d_min = (theta / 2.0).tan().min(std::f64::consts::TAU * (2.0 * (1.0 - theta.cos()) / 128.0).sqrt());
+    let mut checks = CHECKS;
+    checks.jacobian_tol += 2.0 * 2.0 * 1.2e-7 / (JACOBIAN_H as f64 * d_min);
+    verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta as f32), -axis), 251, &checks);
 }

@@ -23,7 +23,8 @@ pub enum DistributionError {
         /// The stated height.
         height: usize,
     },
-    /// More than 2³² entries: f32 sample positions cannot address them.
+    /// More entries than one f32 sample can address: 2²⁴ (the resolution of a uniform
+    /// f32 in [0, 1)), since every bin or bucket must be reachable.
     TooLarge(usize),
 }
 
@@ -35,7 +36,7 @@ impl fmt::Display for DistributionError {
             DistributionError::Shape { len, width, height } => {
                 write!(f, "a {width} × {height} table needs {} weights, got {len}", width * height)
             }
-            DistributionError::TooLarge(n) => write!(f, "{n} weights are too many (at most 2^32)"),
+            DistributionError::TooLarge(n) => write!(f, "{n} weights are too many (at most 2^24)"),
         }
     }
 }
@@ -46,13 +47,25 @@ fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
     if f.is_empty() {
         return Err(DistributionError::Empty);
     }
-    if f.len() as u64 > 1 << 32 {
+    if f.len() > 1 << 24 {
         return Err(DistributionError::TooLarge(f.len()));
     }
     match f.iter().position(|&w| !(w >= 0.0 && w.is_finite())) {
         Some(i) => Err(DistributionError::InvalidWeight(i)),
         None => Ok(()),
     }
+}
+
+/// The weights with every entry whose probability `w / Σ w` is 0 in f32 (below 1.4e-45)
+/// set to 0, and their sum (f64). Such an entry could otherwise be drawn — at `u = 0`,
+/// or whenever rounding lands on it — with a pmf or pdf that reads 0 in f32, and a
+/// renderer dividing by it would get ∞. Its true probability is below 10⁻⁴⁵: dropping
+/// it changes nothing measurable.
+fn drawable(f: &[f32]) -> (Vec<f32>, f64) {
+    let total: f64 = f.iter().map(|&w| w as f64).sum();
+    let kept: Vec<f32> = f.iter().map(|&w| if total > 0.0 && ((w as f64 / total) as f32) > 0.0 { w } else { 0.0 }).collect();
+    let sum = kept.iter().map(|&w| w as f64).sum();
+    (kept, sum)
 }
 
 /// The largest f32 `x` with `⌊x n⌋ = i` (computed exactly in f64), and the smallest.
@@ -102,7 +115,8 @@ impl Distribution1D {
     pub fn new(f: &[f32]) -> Result<Distribution1D, DistributionError> {
         check_weights(f)?;
         let n = f.len();
-        let total: f64 = f.iter().map(|&w| w as f64).sum();
+        let (f, total) = drawable(f);
+        let f = &f[..];
         let mut cdf = Vec::with_capacity(n + 1);
         cdf.push(0.0);
         let mut acc = 0.0f64;
@@ -251,6 +265,7 @@ impl Distribution2D {
             return Err(if f.is_empty() { DistributionError::Empty } else { DistributionError::Shape { len: f.len(), width, height } });
         }
         check_weights(f)?;
+        let (f, _) = drawable(f);
         let rows: Vec<Distribution1D> = f.chunks_exact(width).map(|r| Distribution1D::new(r)).collect::<Result<_, _>>()?;
         let marginal = Distribution1D::new(&rows.iter().map(|r| r.integral() as f32).collect::<Vec<_>>())?;
         Ok(Distribution2D { rows, marginal })
@@ -341,7 +356,7 @@ impl AliasTable {
     pub fn new(w: &[f32]) -> Result<AliasTable, DistributionError> {
         check_weights(w)?;
         let n = w.len();
-        let total: f64 = w.iter().map(|&x| x as f64).sum();
+        let (w, total) = drawable(w);
         if total <= 0.0 {
             // All zero: there is nothing to draw; report the first weight as invalid.
             return Err(DistributionError::InvalidWeight(0));
@@ -397,7 +412,11 @@ impl AliasTable {
         let n = self.len();
         let x = u.clamp(0.0, 1.0) as f64 * n as f64;
         let bucket = (x as usize).min(n - 1);
-        let frac = (x - bucket as f64).min(1.0);
+        // u comes on a lattice (2⁻²⁴ for a uniform f32), so the fraction does too, with
+        // step n·2⁻²⁴ — and lands exactly on 0 with that probability, where `frac < prob`
+        // would keep even a bucket of probability 10⁻⁵⁰. Testing the middle of the
+        // lattice step instead makes P(keep) = prob to within half a step.
+        let frac = (x - bucket as f64 + 0.5 * n as f64 * f64::from(f32::EPSILON) * 0.5).min(1.0);
         let i = if frac < self.prob[bucket] { bucket } else { self.alias[bucket] as usize };
         (i, self.pmf(i))
     }

@@ -79,6 +79,50 @@ pub trait Warp {
     fn domain(&self) -> Domain;
 }
 
+/// A direction warp turned to a new axis: the warp's +z becomes `frame.n` (a lobe about a
+/// mirror direction, a cone towards a light). Densities are per solid angle and rotations
+/// preserve solid angle, so the pdf is the original one at the direction brought back to
+/// the local frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Oriented<W> {
+    /// The warp in its own z-up frame.
+    pub warp: W,
+    /// The frame whose `n` is the warp's +z.
+    pub frame: crate::frame::Frame,
+}
+
+impl<W: Warp<Point = Vec3>> Oriented<W> {
+    /// `warp` with its +z turned onto the unit vector `axis`.
+    ///
+    /// # Panics
+    ///
+    /// If the warp's domain is not a set of directions ([`Domain::Sphere`] or
+    /// [`Domain::Cap`]): barycentrics cannot be rotated.
+    pub fn new(warp: W, axis: Vec3) -> Oriented<W> {
+        assert!(matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. }), "Oriented: only direction warps can be rotated");
+        Oriented { warp, frame: crate::frame::Frame::from_normal(axis) }
+    }
+}
+
+impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        self.frame.to_world(self.warp.sample(u))
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        self.warp.pdf(self.frame.to_local(w))
+    }
+    fn invert(&self, w: Vec3) -> Option<Vec2> {
+        self.warp.invert(self.frame.to_local(w))
+    }
+    fn domain(&self) -> Domain {
+        match self.warp.domain() {
+            Domain::Cap { axis, one_minus_cos } => Domain::Cap { axis: self.frame.to_world(axis), one_minus_cos },
+            other => other,
+        }
+    }
+}
+
 /// `(sin 2πt, cos 2πt)` for an angle given in turns, by quadrant reduction and short
 /// polynomials: ~3× faster than `f32::sin_cos`, which every azimuth of every warp pays.
 ///

@@ -210,9 +210,14 @@ where
     warp.pdf(W::Point::from_vec3(p)) as f64
 }
 
-/// Chi-square cells whose count is more than 3σ off are re-integrated with this many
-/// times more sub-cells per axis.
+/// Chi-square cells whose count is more than 3σ off (or that have samples but expect
+/// fewer than 5) are re-integrated with this many times more sub-cells per axis.
 const REFINE_SPARSE: usize = 16;
+
+/// At most this many chi-square cells are re-integrated, and this many a second time
+/// (each of those costs (256 · sub)² pdf evaluations).
+const REFINE_BUDGET: usize = 512;
+const REFINE_BUDGET_FINE: usize = 8;
 
 /// Sub-cells on an edge of the support are re-integrated on a grid this much finer.
 const EDGE_REFINE: usize = 16;
@@ -444,18 +449,30 @@ where
     }
     // A density can have support thinner than the sub-grid (the tips of a sliver
     // triangle), which the quadrature then misses in part or entirely. Cells whose count
-    // is more than 3σ off the expectation are integrated again on a grid REFINE_SPARSE
-    // times finer per axis. The samples only choose where to look harder; the expected
+    // is more than 3σ off the expectation, and cells with samples but fewer than 5
+    // expected, are integrated again on a grid REFINE_SPARSE times finer per axis. The samples only choose where to look harder; the expected
     // count still comes from the pdf alone (more accurately), so a wrong warp cannot pass
     // by it: its deviations survive an exact integral.
+    let initial = expected.clone();
+    // A budget of cells, so that a grossly wrong warp (every cell off) costs seconds, not
+    // hours: a correct one needs a few dozen.
+    let (mut budget, mut budget_fine) = (REFINE_BUDGET, REFINE_BUDGET_FINE);
     for ((c, &(n0, n1)), &off) in charts.iter().zip(&dims).zip(&offsets) {
         for i in 0..n0 {
             for j in 0..n1 {
                 let k = off + i * n1 + j;
-                if (observed[k] - expected[k]).abs() > 3.0 * expected[k].max(1.0).sqrt() {
+                let off = (observed[k] - expected[k]).abs() > 3.0 * expected[k].max(1.0).sqrt();
+                if (off || (observed[k] > 0.0 && expected[k] < 5.0)) && budget > 0 {
+                    budget -= 1;
                     let lo = (i as f64 / n0 as f64, j as f64 / n1 as f64);
                     let hi = ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64);
                     expected[k] = rect_integrals(warp, c, lo, hi, (1, 1), config.sub.max(1) * REFINE_SPARSE)[0] * config.samples as f64;
+                    if observed[k] > 0.0 && expected[k] == 0.0 && budget_fine > 0 {
+                        budget_fine -= 1;
+                        // Still nothing where samples landed: a needle's tip. Once more,
+                        // REFINE_SPARSE times finer again.
+                        expected[k] = rect_integrals(warp, c, lo, hi, (1, 1), config.sub.max(1) * REFINE_SPARSE * REFINE_SPARSE)[0] * config.samples as f64;
+                    }
                 }
             }
         }
@@ -465,7 +482,7 @@ where
     // cosine lobe, hit when u₀ rounds to an edge — the density is 0 at the point but not
     // over its cell: that sample is legitimate.)
     impossible += (0..expected.len()).filter(|&k| expected[k] <= 0.0).map(|k| zero_density_hits[k]).sum::<usize>();
-    let (stat, dof, p_value) = pooled_statistic(&expected, &observed);
+    let (stat, dof, p_value) = pooled_statistic(&expected, &observed, &initial);
     let alpha_corrected = sidak(config);
     let n0 = res * res;
     ChiSquareReport {
@@ -485,11 +502,14 @@ fn sidak(config: &ChiSquareConfig) -> f64 {
     1.0 - (1.0 - config.alpha).powf(1.0 / config.tests.max(1) as f64)
 }
 
-/// Pearson's statistic over cells pooled until each expects ≥ 5 (smallest expected
-/// first), its degrees of freedom and p-value.
-fn pooled_statistic(expected: &[f64], observed: &[f64]) -> (f64, usize, f64) {
+/// Pearson's statistic over cells pooled until each expects ≥ 5 (smallest `key` first),
+/// its degrees of freedom and p-value. The pooling order must not depend on the
+/// observations: `key` is the expected count before any sample-guided refinement
+/// (sorting by refined values would pool exactly the cells that were refined because
+/// they held samples, and inflate the statistic).
+fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) -> (f64, usize, f64) {
     let mut order: Vec<usize> = (0..expected.len()).collect();
-    order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
+    order.sort_by(|&a, &b| key[a].total_cmp(&key[b]));
     let (mut stat, mut cells) = (0.0f64, 0usize);
     let (mut pool_e, mut pool_o) = (0.0f64, 0.0f64);
     for &k in &order {
@@ -538,7 +558,7 @@ pub fn chi_square_discrete(mut sample: impl FnMut(f32) -> usize, pmf: &[f64], co
             _ => impossible += 1,
         }
     }
-    let (statistic, dof, p_value) = pooled_statistic(&expected, &observed);
+    let (statistic, dof, p_value) = pooled_statistic(&expected, &observed, &expected);
     ChiSquareReport { statistic, dof, p_value, alpha_corrected: sidak(config), impossible, observed, expected, resolution: pmf.len() }
 }
 

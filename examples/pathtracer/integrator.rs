@@ -1,0 +1,114 @@
+//! Unidirectional path tracing with next-event estimation, MIS (power heuristic) between
+//! BSDF and light sampling, and Russian roulette.
+//!
+//! At every non-delta vertex the path gathers light twice: a light sample (next-event
+//! estimation) weighted by `w_light`, and, one bounce later, the emission its BSDF sample
+//! happens to hit, weighted by `w_bsdf`; the two weights sum to 1 for every direction,
+//! so the sum is unbiased (chapter 1.4). `Strategy::Bsdf` keeps only the second
+//! (`w_bsdf = 1`), `Strategy::Light` only the first, except after delta bounces and at
+//! the camera, where light sampling cannot help.
+//!
+//! Russian roulette: after `RR_DEPTH` bounces a path survives with probability
+//! `q = min(0.95, max component of its throughput)` and is divided by q if it does:
+//! `E[X'] = q · X/q + (1 − q) · 0 = E[X]`, unbiased, and paths that carry little are cut
+//! short.
+
+use glam::{Vec2, Vec3};
+use pathmath::camera::Ray;
+use pathmath::frame::Frame;
+use pathmath::mis::power_heuristic;
+use pathmath::sequence::Sampler;
+
+use crate::geometry::spawn;
+use crate::scene::Scene;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    Bsdf,
+    Light,
+    Mis,
+}
+
+/// Bounces after which Russian roulette starts.
+pub const RR_DEPTH: u32 = 3;
+/// A hard cap on path length (a path that survives roulette this long is a bug).
+pub const MAX_DEPTH: u32 = 1000;
+
+/// The radiance arriving along `ray`, one path. Uses 2-D samples from `sampler` (already
+/// positioned at this pixel sample; the camera used the first dimensions).
+pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy: Strategy, roulette: bool) -> Vec3 {
+    let mut l = Vec3::ZERO;
+    let mut beta = Vec3::ONE;
+    // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
+    let (mut delta, mut prev_pdf, mut prev_point) = (true, 0.0f32, ray.origin);
+    for depth in 0..MAX_DEPTH {
+        let Some(hit) = scene.intersect(&ray) else { break };
+        let obj = &scene.objects[hit.shape];
+        if obj.emission.max_element() > 0.0 {
+            let w = if delta {
+                1.0
+            } else {
+                match strategy {
+                    Strategy::Bsdf => 1.0,
+                    Strategy::Light => 0.0,
+                    Strategy::Mis => power_heuristic(1, prev_pdf, 1, scene.light_pdf(prev_point, ray.direction, &hit)),
+                }
+            };
+            l += beta * obj.emission * w;
+        }
+        // Shading frame: z is the geometric normal on the side the ray came from.
+        let entering = ray.direction.dot(hit.normal) < 0.0;
+        let n = if entering { hit.normal } else { -hit.normal };
+        let frame = Frame::from_normal(n);
+        let wo = frame.to_local(-ray.direction);
+        let m = obj.material;
+
+        // Next-event estimation.
+        let u_light = sampler.next_2d();
+        let u_pick = sampler.next_1d();
+        if !m.is_delta() && strategy != Strategy::Bsdf {
+            if let Some(ls) = scene.sample_light(hit.point, u_pick, u_light) {
+                let wi_local = frame.to_local(ls.wi);
+                let f = m.eval(wo, wi_local);
+                if f.max_element() > 0.0 {
+                    let shadow = spawn(hit.point, n, ls.wi);
+                    if scene.visible(&shadow, ls.distance) {
+                        let w = if strategy == Strategy::Mis { power_heuristic(1, ls.pdf, 1, m.pdf(wo, wi_local)) } else { 1.0 };
+                        l += beta * f * ls.radiance * (wi_local.z * w / ls.pdf);
+                    }
+                }
+            }
+        }
+
+        // Continue the path by sampling the BSDF.
+        let u_bsdf = sampler.next_2d();
+        let u_lobe = sampler.next_1d();
+        let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering) else { break };
+        beta *= s.weight;
+        delta = s.delta;
+        prev_pdf = s.pdf;
+        prev_point = hit.point;
+        let wi = frame.to_world(s.wi);
+        ray = spawn(hit.point, hit.normal, wi);
+
+        if roulette && depth + 1 >= RR_DEPTH {
+            let q = beta.max_element().min(0.95);
+            if !(sampler.next_1d() < q) {
+                break;
+            }
+            beta /= q;
+        }
+        if beta.max_element() <= 0.0 {
+            break;
+        }
+    }
+    l
+}
+
+/// The sample of the camera for pixel sample: film offset and lens, drawn first.
+pub fn camera_ray(scene: &Scene, pixel: (u32, u32), sampler: &mut dyn Sampler) -> Ray {
+    let offset = sampler.next_2d();
+    let lens: Vec2 = sampler.next_2d();
+    let film = pathmath::camera::Camera::film(pixel, offset, scene.width, scene.height);
+    scene.camera.ray(film, lens)
+}

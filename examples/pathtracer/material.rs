@@ -1,0 +1,131 @@
+//! Materials, each with the three things an integrator needs: evaluate f, sample a
+//! direction with its pdf, and the pdf of a given direction. Directions are in the local
+//! shading frame (z = the normal on the side of `wo`); radiance is RGB in a `Vec3`.
+
+use glam::{Vec2, Vec3};
+use pathmath::sampling::{TrowbridgeReitz, cosine_hemisphere, cosine_hemisphere_pdf};
+use pathmath::vector::{fresnel_dielectric, reflect, refract};
+
+#[derive(Clone, Copy, Debug)]
+pub enum Material {
+    /// Lambertian, `f = ρ/π`.
+    Diffuse(Vec3),
+    /// A perfect mirror (a delta BSDF) with reflectance ρ.
+    Mirror(Vec3),
+    /// A smooth dielectric of index `ior` (outside 1): Fresnel reflection, refraction by
+    /// Snell's law, total internal reflection; `tint` scales both.
+    Glass { ior: f32, tint: Vec3 },
+    /// A rough conductor with GGX roughness `alpha` and constant reflectance ρ:
+    /// `f = ρ D G₂ / (4 cos θo cos θi)`.
+    Glossy { reflectance: Vec3, alpha: f32 },
+}
+
+/// A sampled direction: `wi`, the weight `f cos θi / pdf`, the pdf (solid angle; 0 for a
+/// delta), and whether it was a delta lobe.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    pub wi: Vec3,
+    pub weight: Vec3,
+    pub pdf: f32,
+    pub delta: bool,
+}
+
+impl Material {
+    /// Whether every lobe is a delta (no light sampling possible).
+    pub fn is_delta(&self) -> bool {
+        matches!(self, Material::Mirror(_) | Material::Glass { .. })
+    }
+
+    /// `f(wo, wi)` (0 for delta lobes and across the surface for reflective ones).
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        if wi.z <= 0.0 || wo.z <= 0.0 {
+            return Vec3::ZERO;
+        }
+        match *self {
+            Material::Diffuse(rho) => rho * std::f32::consts::FRAC_1_PI,
+            Material::Glossy { reflectance, alpha } => {
+                let d = TrowbridgeReitz::new(alpha);
+                let h = (wo + wi).normalize();
+                reflectance * (d.d(h) * d.g2(wo, wi) / (4.0 * wo.z * wi.z))
+            }
+            _ => Vec3::ZERO,
+        }
+    }
+
+    /// The pdf of sampling `wi` given `wo` (solid angle; 0 for delta lobes).
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z <= 0.0 {
+            return 0.0;
+        }
+        match *self {
+            Material::Diffuse(_) => cosine_hemisphere_pdf(wi.z),
+            Material::Glossy { alpha, .. } => TrowbridgeReitz::new(alpha).reflection_pdf(wo, wi),
+            _ => 0.0,
+        }
+    }
+
+    /// Samples `wi` from `wo` with two uniforms (`u`) and one more for choosing a lobe.
+    /// `entering` is whether `wo` is on the outside of a dielectric (the geometric
+    /// normal's side). `None` when the sample carries no energy.
+    pub fn sample(&self, wo: Vec3, u: Vec2, choose: f32, entering: bool) -> Option<Sample> {
+        match *self {
+            Material::Diffuse(rho) => {
+                let wi = cosine_hemisphere(u);
+                // f cos/pdf = (ρ/π) cos / (cos/π) = ρ.
+                (wi.z > 0.0).then_some(Sample { wi, weight: rho, pdf: cosine_hemisphere_pdf(wi.z), delta: false })
+            }
+            Material::Mirror(rho) => Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: rho, pdf: 0.0, delta: true }),
+            Material::Glass { ior, tint } => {
+                // eta = n_incident / n_transmitted for the side wo is on.
+                let eta = if entering { 1.0 / ior } else { ior };
+                let f = fresnel_dielectric(wo.z, eta);
+                if choose < f {
+                    Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: tint, pdf: 0.0, delta: true })
+                } else {
+                    // GLSL convention: incident direction −wo toward the surface, normal +z
+                    // facing against it... refract wants n facing the incident side: +z.
+                    match refract(-wo, Vec3::Z, eta) {
+                        Some(wi) => Some(Sample { wi, weight: tint, pdf: 0.0, delta: true }),
+                        None => Some(Sample { wi: reflect(-wo, Vec3::Z), weight: tint, pdf: 0.0, delta: true }),
+                    }
+                }
+            }
+            Material::Glossy { reflectance, alpha } => {
+                let d = TrowbridgeReitz::new(alpha);
+                let wi = d.sample_reflection(wo, u);
+                if wi.z <= 0.0 {
+                    return None;
+                }
+                let pdf = d.reflection_pdf(wo, wi);
+                // f cos θi / p = ρ G₂/G₁ (see the book, 1.4): bounded by ρ.
+                (pdf > 0.0).then(|| Sample { wi, weight: reflectance * (d.g2(wo, wi) / d.g1(wo)), pdf, delta: false })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glass_conserves_energy_and_sampling_matches_eval() {
+        // Smooth glass: every sample has weight = tint (reflection or refraction).
+        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE };
+        let wo = Vec3::new(0.6, 0.0, 0.8);
+        for k in 0..100 {
+            let s = g.sample(wo, Vec2::ZERO, k as f32 / 100.0, true).unwrap();
+            assert_eq!(s.weight, Vec3::ONE);
+            assert!((s.wi.length() - 1.0).abs() < 1e-5);
+        }
+        // Glossy: the sampling weight is f cos / pdf computed from eval and pdf.
+        let m = Material::Glossy { reflectance: Vec3::splat(0.9), alpha: 0.2 };
+        for k in 0..200 {
+            let u = Vec2::new((k as f32 + 0.5) / 200.0, (k as f32 * 0.618).fract());
+            if let Some(s) = m.sample(wo, u, 0.0, true) {
+                let direct = m.eval(wo, s.wi) * s.wi.z / m.pdf(wo, s.wi);
+                assert!((direct - s.weight).abs().max_element() < 1e-3 * s.weight.max_element().max(1e-3), "{direct} vs {}", s.weight);
+            }
+        }
+    }
+}

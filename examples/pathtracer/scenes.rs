@@ -1,0 +1,105 @@
+//! The four scenes: `cornell` (default), `veach` (Veach's MIS plates, as in Nori's
+//! `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's smallpt) and `furnace`
+//! (an analytic test: every pixel's expectation is 1/(1 − ρ)).
+
+use glam::Vec3;
+use pathmath::camera::Camera;
+
+use crate::geometry::Shape;
+use crate::material::Material;
+use crate::scene::{Object, Scene};
+
+fn obj(shape: Shape, material: Material, emission: Vec3) -> Object {
+    Object { shape, material, emission }
+}
+
+fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
+    obj(shape, Material::Diffuse(Vec3::from_array(rho)), Vec3::ZERO)
+}
+
+/// Image size: `(w, h)` or the scene's default.
+pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene, String> {
+    match name {
+        "cornell" => Ok(cornell(size.unwrap_or((512, 512)))),
+        "veach" => Ok(veach(size.unwrap_or((768, 512)))),
+        "smallpt" => Ok(smallpt(size.unwrap_or((1024, 768)))),
+        "furnace" => {
+            if !(0.0..1.0).contains(&albedo) {
+                return Err(format!("--albedo must be in [0, 1) for the furnace, got {albedo}"));
+            }
+            Ok(furnace(size.unwrap_or((64, 64)), albedo))
+        }
+        other => Err(format!("unknown scene {other:?} (cornell, veach, smallpt, furnace)")),
+    }
+}
+
+fn camera(eye: Vec3, target: Vec3, vfov: f32, (w, h): (u32, u32)) -> Camera {
+    Camera::pinhole(eye, target, Vec3::Y, vfov, w as f32 / h as f32).expect("scene cameras are valid")
+}
+
+/// A box 2 × 2 × 2 with a square light in the ceiling, a mirror and a glass sphere.
+pub fn cornell(size: (u32, u32)) -> Scene {
+    let white = [0.725, 0.71, 0.68];
+    let objects = vec![
+        diffuse(Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]), white), // floor
+        diffuse(Shape::quad([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]), white), // ceiling
+        diffuse(Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]), white), // back
+        diffuse(Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.63, 0.065, 0.05]), // left
+        diffuse(Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.14, 0.45, 0.091]), // right
+        obj(Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]), Material::Diffuse(Vec3::ZERO), Vec3::splat(17.0)),
+        obj(Shape::sphere([-0.45, 0.4, -0.35], 0.4), Material::Mirror(Vec3::splat(0.95)), Vec3::ZERO),
+        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { ior: 1.5, tint: Vec3::ONE }, Vec3::ZERO),
+    ];
+    Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1)
+}
+
+/// Veach's MIS scene: four glossy plates of roughness 0.005 … 0.1 and four spherical
+/// lights of equal power (radius × √L constant), camera and geometry as in Nori.
+pub fn veach(size: (u32, u32)) -> Scene {
+    let plates = [
+        ((-2.70651, 0.25609), (-2.08375, -0.526323), 0.005),
+        ((-3.28825, 1.36972), (-2.83856, 0.476536), 0.02),
+        ((-3.73096, 2.70046), (-3.43378, 1.74564), 0.05),
+        ((-3.99615, 4.0667), (-3.82069, 3.08221), 0.1),
+    ];
+    let mut objects: Vec<Object> = plates
+        .iter()
+        .map(|&((y1, z1), (y2, z2), alpha)| {
+            obj(Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]), Material::Glossy { reflectance: Vec3::splat(0.85), alpha }, Vec3::ZERO)
+        })
+        .collect();
+    for (x, r, l) in [(-3.75, 0.0333, 901.8), (-1.25, 0.1, 100.0), (1.25, 0.3, 11.11), (3.75, 0.9, 1.235)] {
+        objects.push(obj(Shape::sphere([x, 0.0, 0.0], r), Material::Diffuse(Vec3::ZERO), Vec3::splat(l)));
+    }
+    objects.push(diffuse(Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]), [0.1, 0.1, 0.1]));
+    objects.push(diffuse(Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]), [0.1, 0.1, 0.1]));
+    Scene::new(objects, camera(Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), 25.0, size), size.0, size.1)
+}
+
+/// smallpt's nine spheres (its camera and pixel filter are reproduced in `main.rs`).
+pub fn smallpt(size: (u32, u32)) -> Scene {
+    let d = |c: [f64; 3], r: f64, rho: [f32; 3]| diffuse(Shape::sphere(c, r), rho);
+    let objects = vec![
+        d([1e5 + 1.0, 40.8, 81.6], 1e5, [0.75, 0.25, 0.25]),
+        d([-1e5 + 99.0, 40.8, 81.6], 1e5, [0.25, 0.25, 0.75]),
+        d([50.0, 40.8, 1e5], 1e5, [0.75, 0.75, 0.75]),
+        d([50.0, 40.8, -1e5 + 170.0], 1e5, [0.0, 0.0, 0.0]),
+        d([50.0, 1e5, 81.6], 1e5, [0.75, 0.75, 0.75]),
+        d([50.0, -1e5 + 81.6, 81.6], 1e5, [0.75, 0.75, 0.75]),
+        obj(Shape::sphere([27.0, 16.5, 47.0], 16.5), Material::Mirror(Vec3::splat(0.999)), Vec3::ZERO),
+        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { ior: 1.5, tint: Vec3::splat(0.999) }, Vec3::ZERO),
+        obj(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), Material::Diffuse(Vec3::ZERO), Vec3::splat(12.0)),
+    ];
+    // The Scene camera is unused for smallpt (see main.rs), but keep a matching one.
+    let eye = Vec3::new(50.0, 52.0, 295.6);
+    let dir = Vec3::new(0.0, -0.042612, -1.0).normalize();
+    let vfov = 2.0 * 0.5135f32.atan().to_degrees();
+    Scene::new(objects, camera(eye, eye + dir, vfov, size), size.0, size.1)
+}
+
+/// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits
+/// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
+pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
+    let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Material::Diffuse(Vec3::splat(albedo)), Vec3::ONE)];
+    Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size.0, size.1)
+}

@@ -1,0 +1,191 @@
+//! §1.6 — The camera model: pinhole and thin-lens cameras, the raster → camera → world
+//! mapping, and primary rays from film samples.
+//!
+//! # The mapping
+//!
+//! A film position `s ∈ [0, 1]²` (raster position divided by the resolution, `(0, 0)`
+//! the top-left corner, y down as in images) becomes normalised device coordinates
+//! `x = 2s₀ − 1`, `y = 1 − 2s₁` (y up), then a point on the image plane one unit in front
+//! of the eye, `(x · a · tan(θv/2), y · tan(θv/2), 1)` in the camera's (right, up,
+//! forward) frame, with `a` the aspect ratio width/height and `θv` the vertical field of
+//! view. The world direction is that point in the look-at frame:
+//! `forward = normalize(target − eye)`, `right = normalize(forward × up)`,
+//! `up' = right × forward`. (Right-handed world, camera looking down its forward axis;
+//! `right` points to the image's +x.)
+//!
+//! # The thin lens
+//!
+//! A lens of radius `r` focused at distance `d` sends every ray through the lens that
+//! leaves one film point to one point on the plane of focus: the point the pinhole ray
+//! reaches at depth `d`, `P = eye + d · dir / (dir · forward)`. A ray starts at a uniform
+//! point of the lens disk, `eye + r (ρ₀ right + ρ₁ up')` with ρ from
+//! [`crate::sampling::uniform_disk_concentric`], and heads for `P`. Points off the focus
+//! plane blur into a circle of confusion of diameter `2r |z − d| / z` at depth z.
+
+use std::fmt;
+
+use glam::{Vec2, Vec3};
+
+use crate::sampling::uniform_disk_concentric;
+
+/// A ray: origin and unit direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: Vec3,
+    /// Unit direction.
+    pub direction: Vec3,
+}
+
+impl Ray {
+    /// The point at parameter `t`.
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + t * self.direction
+    }
+}
+
+/// Why a camera cannot be built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CameraError {
+    /// The eye and the target coincide: no view direction.
+    NoViewDirection,
+    /// The up vector is zero or parallel to the view direction.
+    UpParallelToView,
+    /// The vertical field of view is not in (0°, 180°).
+    FieldOfView(f32),
+    /// The aspect ratio is not finite and > 0.
+    Aspect(f32),
+    /// The aperture radius is negative or not finite.
+    Aperture(f32),
+    /// The focus distance is not finite and > 0.
+    FocusDistance(f32),
+}
+
+impl fmt::Display for CameraError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            CameraError::NoViewDirection => write!(f, "the eye and the target are the same point"),
+            CameraError::UpParallelToView => write!(f, "the up vector is zero or parallel to the view direction"),
+            CameraError::FieldOfView(v) => write!(f, "vertical field of view must be in (0, 180) degrees, got {v}"),
+            CameraError::Aspect(a) => write!(f, "aspect ratio must be finite and > 0, got {a}"),
+            CameraError::Aperture(r) => write!(f, "aperture radius must be finite and >= 0, got {r}"),
+            CameraError::FocusDistance(d) => write!(f, "focus distance must be finite and > 0, got {d}"),
+        }
+    }
+}
+
+impl std::error::Error for CameraError {}
+
+/// A pinhole or thin-lens camera (a pinhole is a thin lens of radius 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// `tan(θv/2)` and `aspect · tan(θv/2)`: the image plane's half-extent at depth 1.
+    half_height: f32,
+    half_width: f32,
+    lens_radius: f32,
+    focus_distance: f32,
+}
+
+impl Camera {
+    /// A pinhole camera at `eye` looking at `target`, with `up` (any vector not parallel
+    /// to the view) giving the image's vertical, a vertical field of view in degrees and
+    /// an aspect ratio width/height.
+    pub fn pinhole(eye: Vec3, target: Vec3, up: Vec3, vfov_degrees: f32, aspect: f32) -> Result<Camera, CameraError> {
+        Camera::thin_lens(eye, target, up, vfov_degrees, aspect, 0.0, 1.0)
+    }
+
+    /// A thin-lens camera: as [`Camera::pinhole`], with a lens of `aperture_radius` (world
+    /// units; 0 is a pinhole) focused at `focus_distance` along the view direction.
+    pub fn thin_lens(eye: Vec3, target: Vec3, up: Vec3, vfov_degrees: f32, aspect: f32, aperture_radius: f32, focus_distance: f32) -> Result<Camera, CameraError> {
+        let forward = (target - eye).try_normalize().ok_or(CameraError::NoViewDirection)?;
+        let right = forward.cross(up).try_normalize().ok_or(CameraError::UpParallelToView)?;
+        // Parallel within rounding: the cross product is tiny and its direction noise.
+        if forward.cross(up).length() < 1e-6 * up.length() {
+            return Err(CameraError::UpParallelToView);
+        }
+        if !(vfov_degrees > 0.0 && vfov_degrees < 180.0) {
+            return Err(CameraError::FieldOfView(vfov_degrees));
+        }
+        if !(aspect > 0.0 && aspect.is_finite()) {
+            return Err(CameraError::Aspect(aspect));
+        }
+        if !(aperture_radius >= 0.0 && aperture_radius.is_finite()) {
+            return Err(CameraError::Aperture(aperture_radius));
+        }
+        if !(focus_distance > 0.0 && focus_distance.is_finite()) {
+            return Err(CameraError::FocusDistance(focus_distance));
+        }
+        let half_height = (0.5 * vfov_degrees.to_radians()).tan();
+        Ok(Camera {
+            eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            half_height,
+            half_width: aspect * half_height,
+            lens_radius: aperture_radius,
+            focus_distance,
+        })
+    }
+
+    /// The eye (the lens centre).
+    pub fn eye(&self) -> Vec3 {
+        self.eye
+    }
+
+    /// The unit view direction.
+    pub fn forward(&self) -> Vec3 {
+        self.forward
+    }
+
+    /// The camera frame `(right, up, forward)`, orthonormal.
+    pub fn frame(&self) -> (Vec3, Vec3, Vec3) {
+        (self.right, self.up, self.forward)
+    }
+
+    /// The film position of raster pixel `(x, y)` plus an offset within it (`0.5, 0.5`
+    /// is the pixel centre), for an image of `width × height` pixels.
+    pub fn film(pixel: (u32, u32), offset: Vec2, width: u32, height: u32) -> Vec2 {
+        Vec2::new((pixel.0 as f32 + offset.x) / width as f32, (pixel.1 as f32 + offset.y) / height as f32)
+    }
+
+    /// The unnormalised pinhole direction through film position `s` (depth 1 along
+    /// `forward`).
+    fn through(&self, s: Vec2) -> Vec3 {
+        let x = (2.0 * s.x - 1.0) * self.half_width;
+        let y = (1.0 - 2.0 * s.y) * self.half_height;
+        x * self.right + y * self.up + self.forward
+    }
+
+    /// The primary ray through film position `s ∈ [0, 1]²` (see the module docs), with
+    /// `lens ∈ [0, 1]²` choosing the point on the lens (ignored by a pinhole).
+    pub fn ray(&self, s: Vec2, lens: Vec2) -> Ray {
+        let d = self.through(s);
+        if self.lens_radius == 0.0 {
+            return Ray { origin: self.eye, direction: d.normalize() };
+        }
+        // d · forward = 1, so the focus point is eye + focus_distance · d.
+        let focus = self.eye + self.focus_distance * d;
+        let p = uniform_disk_concentric(lens) * self.lens_radius;
+        let origin = self.eye + p.x * self.right + p.y * self.up;
+        Ray { origin, direction: (focus - origin).normalize() }
+    }
+
+    /// The film position whose pinhole ray points along `direction` (the inverse
+    /// mapping, for splatting light paths onto the film); `None` behind the camera or
+    /// outside the film.
+    pub fn film_of(&self, direction: Vec3) -> Option<Vec2> {
+        let z = direction.dot(self.forward);
+        if !(z > 0.0) {
+            return None;
+        }
+        let x = direction.dot(self.right) / (z * self.half_width);
+        let y = direction.dot(self.up) / (z * self.half_height);
+        let s = Vec2::new(0.5 * (x + 1.0), 0.5 * (1.0 - y));
+        (s.min_element() >= 0.0 && s.max_element() <= 1.0).then_some(s)
+    }
+}

@@ -1,0 +1,417 @@
+//! §1.4 — Sample sequences behind one [`Sampler`] interface: independent random numbers,
+//! jittered strata, and the low-discrepancy Halton and Sobol sequences, randomised so
+//! that every seed is an independent, unbiased estimate (randomised quasi-Monte Carlo).
+//!
+//! A sampler hands out sample `index` of stream `stream` (a pixel), dimension after
+//! dimension: [`Sampler::start`] then [`Sampler::next_1d`] / [`Sampler::next_2d`]. The
+//! same `(seed, stream, index)` always gives the same numbers, whatever the order in
+//! which pixels or threads ask for them, so renders are reproducible.
+//!
+//! For teaching, the unscrambled sequences are here too: [`radical_inverse`],
+//! [`van_der_corput`] and [`sobol_2d`]. Unscrambled QMC is deterministic (no error
+//! estimate, and aliasing when many pixels share one sequence); the samplers scramble.
+
+use glam::Vec2;
+use rand::RngExt;
+use rand_pcg::Pcg32;
+
+/// A source of sample points, dimension by dimension. See the module docs.
+pub trait Sampler {
+    /// Position at sample `index` of stream `stream`, dimension 0.
+    fn start(&mut self, stream: u32, index: u32);
+    /// The next dimension, in [0, 1).
+    fn next_1d(&mut self) -> f32;
+    /// The next two dimensions, in [0, 1)².
+    fn next_2d(&mut self) -> Vec2;
+}
+
+/// A 32-bit mix (the "lowbias32" finaliser of Wellons' hash prospector): every input bit
+/// affects every output bit.
+#[inline]
+pub(crate) fn mix32(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x21f0_aaad);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x735a_2d97);
+    x ^= x >> 15;
+    x
+}
+
+/// A 64-bit mix of three values (SplitMix64's finaliser applied to a combination).
+#[inline]
+fn mix64(a: u64, b: u64, c: u64) -> u64 {
+    let mut z = a ^ b.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ c.wrapping_mul(0xc2b2_ae3d_27d4_eb4f);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The largest f32 below 1.
+const ONE_MINUS_EPS: f32 = 1.0 - f32::EPSILON / 2.0;
+
+// ---- independent -------------------------------------------------------------------
+
+/// Independent uniform numbers from PCG32, one generator per `(seed, stream, index)`:
+/// reproducible sample by sample, whatever the scheduling. Error falls as N^−½.
+#[derive(Clone, Debug)]
+pub struct Independent {
+    seed: u64,
+    rng: Pcg32,
+}
+
+impl Independent {
+    /// A sampler whose randomisation is `seed`.
+    pub fn new(seed: u64) -> Independent {
+        Independent { seed, rng: Pcg32::new(seed, 0) }
+    }
+}
+
+impl Sampler for Independent {
+    fn start(&mut self, stream: u32, index: u32) {
+        // PCG's increment selects one of 2⁶³ streams; the state is hashed so that
+        // neighbouring indices do not start on nearby states.
+        self.rng = Pcg32::new(mix64(self.seed, stream as u64, index as u64), ((stream as u64) << 32) | index as u64);
+    }
+    fn next_1d(&mut self) -> f32 {
+        self.rng.random()
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        Vec2::new(self.rng.random(), self.rng.random())
+    }
+}
+
+// ---- stratified --------------------------------------------------------------------
+
+/// Jittered sampling: `per_axis²` samples per stream; sample `index` of each 2-D pair of
+/// dimensions falls uniformly in its own cell of a `per_axis × per_axis` grid (and in its
+/// own of `per_axis²` intervals in 1-D), with the cell order shuffled per dimension so
+/// that dimensions are not correlated. Error falls as N^−1 for smooth integrands and
+/// N^−3/4 with an edge in 2-D.
+///
+/// Past `per_axis²` samples the strata are used up: indices `k·per_axis² + i` reuse the
+/// strata of `i` with fresh jitter and a fresh shuffle, so each further block of
+/// `per_axis²` samples is stratified on its own (the union is not).
+#[derive(Clone, Debug)]
+pub struct Stratified {
+    per_axis: u32,
+    seed: u64,
+    stream: u32,
+    index: u32,
+    dimension: u32,
+    rng: Pcg32,
+}
+
+impl Stratified {
+    /// `per_axis²` strata per pair of dimensions.
+    ///
+    /// # Panics
+    ///
+    /// If `per_axis` is 0 or `per_axis²` exceeds 2³².
+    pub fn new(per_axis: u32, seed: u64) -> Stratified {
+        assert!(per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64, "Stratified: per_axis must be in 1..=65535, got {per_axis}");
+        Stratified { per_axis, seed, stream: 0, index: 0, dimension: 0, rng: Pcg32::new(seed, 1) }
+    }
+
+    /// The number of strata, `per_axis²`.
+    pub fn count(&self) -> u32 {
+        self.per_axis * self.per_axis
+    }
+
+    /// The stratum of this sample in the current dimension: a permutation of
+    /// `0..count`, different per (stream, dimension, block of `count`), by a keyed
+    /// bijection (a 4-round Feistel-like cycle-walk on the index).
+    fn stratum(&self) -> u32 {
+        let n = self.count();
+        let block = self.index / n;
+        let key = mix64(self.seed, ((self.stream as u64) << 32) | self.dimension as u64, block as u64);
+        permute(self.index % n, n, key)
+    }
+}
+
+/// A pseudo-random permutation of `0..n` applied to `i`, keyed by `key`: Kensler's
+/// hash-based permutation ("Correlated Multi-Jittered Sampling", 2013), which
+/// cycle-walks a bijection on the next power of two until it lands below `n`.
+fn permute(mut i: u32, n: u32, key: u64) -> u32 {
+    if n <= 1 {
+        return 0;
+    }
+    let p = key as u32;
+    let mut w = n - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    loop {
+        i ^= p;
+        i = i.wrapping_mul(0xe170_893d);
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i = i.wrapping_mul(0x0929_eb3f);
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i = i.wrapping_mul(1 | p >> 27);
+        i = i.wrapping_mul(0x6935_fa69);
+        i ^= (i & w) >> 11;
+        i = i.wrapping_mul(0x74dc_b303);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0x9e50_1cc3);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0xc860_a3df);
+        i &= w;
+        i ^= i >> 5;
+        if i < n {
+            break;
+        }
+    }
+    (i.wrapping_add(p)) % n
+}
+
+impl Sampler for Stratified {
+    fn start(&mut self, stream: u32, index: u32) {
+        self.stream = stream;
+        self.index = index;
+        self.dimension = 0;
+        self.rng = Pcg32::new(mix64(self.seed ^ 0x5354_5241, stream as u64, index as u64), ((stream as u64) << 32) | index as u64);
+    }
+    fn next_1d(&mut self) -> f32 {
+        let s = self.stratum();
+        self.dimension += 1;
+        let jitter: f32 = self.rng.random();
+        (((s as f64 + jitter as f64) / self.count() as f64) as f32).min(ONE_MINUS_EPS)
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        let s = self.stratum();
+        self.dimension += 2;
+        let (x, y) = (s % self.per_axis, s / self.per_axis);
+        let j: Vec2 = Vec2::new(self.rng.random(), self.rng.random());
+        let n = self.per_axis as f64;
+        Vec2::new((((x as f64 + j.x as f64) / n) as f32).min(ONE_MINUS_EPS), (((y as f64 + j.y as f64) / n) as f32).min(ONE_MINUS_EPS))
+    }
+}
+
+// ---- radical inverses and Halton ----------------------------------------------------
+
+/// The first 256 primes: Halton's bases, one per dimension.
+const PRIMES: [u32; 256] = primes();
+
+const fn primes() -> [u32; 256] {
+    let mut out = [0u32; 256];
+    let (mut count, mut n) = (0, 2u32);
+    while count < 256 {
+        let mut d = 2;
+        let mut prime = true;
+        while d * d <= n {
+            if n % d == 0 {
+                prime = false;
+                break;
+            }
+            d += 1;
+        }
+        if prime {
+            out[count] = n;
+            count += 1;
+        }
+        n += 1;
+    }
+    out
+}
+
+/// The radical inverse of `i` in `base`: its base-`b` digits mirrored about the radix
+/// point, `Σ dₖ b^−(k+1)` for `i = Σ dₖ bᵏ` — the van der Corput sequence in base `b`.
+/// Computed in f64 and rounded down below 1.
+///
+/// # Panics
+///
+/// If `base < 2`.
+pub fn radical_inverse(base: u32, mut i: u64) -> f64 {
+    assert!(base >= 2, "radical_inverse: base must be >= 2");
+    let inv = 1.0 / base as f64;
+    let (mut reversed, mut scale) = (0u64, 1.0f64);
+    while i > 0 {
+        let next = i / base as u64;
+        reversed = reversed * base as u64 + (i - next * base as u64);
+        scale *= inv;
+        i = next;
+    }
+    (reversed as f64 * scale).min(1.0 - f64::EPSILON / 2.0)
+}
+
+/// The base-2 radical inverse by bit reversal: `i = 1, 2, 3, …` gives ½, ¼, ¾, ….
+#[inline]
+pub fn van_der_corput(i: u32) -> f32 {
+    (i.reverse_bits() as f64 * (1.0 / 4_294_967_296.0)) as f32
+}
+
+/// The first two dimensions of the unscrambled Sobol sequence: van der Corput, and the
+/// dimension generated by the polynomial `x + 1` (direction numbers `mₖ = 2mₖ₋₁ ⊕ mₖ₋₁`,
+/// `m₁ = 1`: the rows of Pascal's triangle mod 2). Their first `2^m` points form a
+/// (0, m, 2)-net: exactly one point in every elementary interval of area `2^−m`.
+pub fn sobol_2d(i: u32) -> Vec2 {
+    let mut v = 1u32 << 31;
+    let (mut x, mut y, mut bits) = (0u32, 0u32, i);
+    let mut k = 0;
+    while bits != 0 {
+        if bits & 1 == 1 {
+            x ^= 1 << (31 - k);
+            y ^= v;
+        }
+        v ^= v >> 1;
+        bits >>= 1;
+        k += 1;
+    }
+    let f = |a: u32| (a as f64 * (1.0 / 4_294_967_296.0)) as f32;
+    Vec2::new(f(x), f(y))
+}
+
+/// The radical inverse of `i` in `base` with **Owen scrambling**: each digit is permuted
+/// by a random permutation that depends on the digits before it (through a hash of
+/// `seed` and the prefix), including the infinitely many leading zero digits, down to
+/// f32 precision. The scrambled sequence keeps the Halton stratification and gives each
+/// seed an independent randomisation; unlike a random shift (Cranley–Patterson), it does
+/// not break the strata apart.
+pub fn owen_radical_inverse(base: u32, mut i: u64, seed: u32) -> f32 {
+    let inv = 1.0 / base as f64;
+    let (mut reversed, mut scale) = (0.0f64, 1.0f64);
+    let mut prefix = seed as u64;
+    // Digits until base^−k is below f32's resolution of [0, 1).
+    while scale > 1.0 / 16_777_216.0 {
+        let next = i / base as u64;
+        let digit = (i - next * base as u64) as u32;
+        let h = mix64(prefix, base as u64, 0x4f57_454e) as u32;
+        let d = permute(digit, base, h as u64 | ((h as u64) << 32));
+        scale *= inv;
+        reversed += d as f64 * scale;
+        prefix = mix64(prefix, digit as u64 + 1, base as u64);
+        i = next;
+    }
+    (reversed as f32).min(ONE_MINUS_EPS)
+}
+
+/// The Halton sequence, Owen-scrambled per stream: dimension `d` is the radical inverse
+/// in the `d`-th prime. Its first `2^a 3^b` points put exactly as many points in every
+/// box `[i/2^a, (i+1)/2^a) × [j/3^b, (j+1)/3^b)` (checked in the tests). Dimensions past
+/// the 256th fall back to independent numbers (high primes are poorly distributed for
+/// small N anyway).
+#[derive(Clone, Debug)]
+pub struct Halton {
+    seed: u64,
+    stream: u32,
+    index: u32,
+    dimension: u32,
+    fallback: Independent,
+}
+
+impl Halton {
+    /// A sampler whose randomisation is `seed`.
+    pub fn new(seed: u64) -> Halton {
+        Halton { seed, stream: 0, index: 0, dimension: 0, fallback: Independent::new(seed ^ 0x4841_4c54) }
+    }
+
+    fn dim(&mut self) -> f32 {
+        let d = self.dimension;
+        self.dimension += 1;
+        if d as usize >= PRIMES.len() {
+            return self.fallback.next_1d();
+        }
+        let seed = mix64(self.seed, self.stream as u64, d as u64) as u32;
+        owen_radical_inverse(PRIMES[d as usize], self.index as u64, seed)
+    }
+}
+
+impl Sampler for Halton {
+    fn start(&mut self, stream: u32, index: u32) {
+        self.stream = stream;
+        self.index = index;
+        self.dimension = 0;
+        self.fallback.start(stream, index);
+    }
+    fn next_1d(&mut self) -> f32 {
+        self.dim()
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        let x = self.dim();
+        Vec2::new(x, self.dim())
+    }
+}
+
+// ---- Sobol ------------------------------------------------------------------------
+
+/// The Sobol sequence with Burley's (2020) hash-based Owen scrambling and shuffling, from
+/// `sobol_burley`. The seed (mixed with the stream) selects an independent randomisation;
+/// the first point is not dropped (scrambling moves it off the origin).
+///
+/// Limits, from `sobol_burley`: indices below 2¹⁶ (a larger index is a caller's error:
+/// `debug_assert!`ed; in release it is wrapped, which repeats points) and 256 dimensions,
+/// beyond which dimensions are **padded** as its documentation describes, by changing the
+/// seed: dimension `d` is dimension `d mod 256` under a seed derived from `d / 256`, so
+/// each block of 256 dimensions is stratified within itself and randomly decorrelated
+/// from the others.
+#[derive(Clone, Debug)]
+pub struct Sobol {
+    seed: u32,
+    stream_seed: u32,
+    index: u32,
+    dimension: u32,
+}
+
+impl Sobol {
+    /// The most samples per stream.
+    pub const MAX_SAMPLES: u32 = 1 << 16;
+
+    /// A sampler whose randomisation is `seed`.
+    pub fn new(seed: u32) -> Sobol {
+        Sobol { seed, stream_seed: seed, index: 0, dimension: 0 }
+    }
+
+    fn dim(&mut self) -> f32 {
+        let d = self.dimension;
+        self.dimension += 1;
+        let block = d / sobol_burley::NUM_DIMENSIONS;
+        let seed = if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) };
+        sobol_burley::sample(self.index, d % sobol_burley::NUM_DIMENSIONS, seed)
+    }
+}
+
+impl Sampler for Sobol {
+    fn start(&mut self, stream: u32, index: u32) {
+        debug_assert!(index < Sobol::MAX_SAMPLES, "Sobol: at most 2^16 samples per stream (index {index})");
+        self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+        self.index = index % Sobol::MAX_SAMPLES;
+        self.dimension = 0;
+    }
+    fn next_1d(&mut self) -> f32 {
+        self.dim()
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        let x = self.dim();
+        Vec2::new(x, self.dim())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn primes_and_radical_inverses() {
+        assert_eq!(&PRIMES[..6], &[2, 3, 5, 7, 11, 13]);
+        assert_eq!(PRIMES[255], 1619);
+        assert_eq!(radical_inverse(2, 1), 0.5);
+        assert!((radical_inverse(3, 5) - 7.0 / 9.0).abs() < 1e-15); // 5 = 12₃ → 0.21₃
+        assert_eq!(van_der_corput(3), 0.75);
+        assert_eq!(sobol_2d(0), Vec2::ZERO);
+        assert_eq!(sobol_2d(1), Vec2::new(0.5, 0.5));
+        assert_eq!(sobol_2d(2), Vec2::new(0.25, 0.75));
+        assert_eq!(sobol_2d(3), Vec2::new(0.75, 0.25));
+        for n in [1u32, 2, 7, 100, 4096] {
+            let mut seen = vec![false; n as usize];
+            for i in 0..n {
+                let p = permute(i, n, 12345) as usize;
+                assert!(!seen[p], "permute is not a bijection on 0..{n}");
+                seen[p] = true;
+            }
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! §1.6 — the camera: the centre ray, the field of view at the film's edges, the thin
+//! lens's plane of focus, and the pinhole as its zero-aperture limit.
+
+mod common;
+
+use glam::{Vec2, Vec3};
+use pathmath::camera::{Camera, CameraError};
+use rand::RngExt;
+
+fn angle(a: Vec3, b: Vec3) -> f32 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+/// Each direction is a few roundings of O(1) values, and an angle from atan2 of them is
+/// good to ~4 ulps: 1e-6 rad is ≥ 8× that.
+const ANGLE_TOL: f32 = 1e-6;
+
+#[test]
+fn centre_ray_and_field_of_view() {
+    for (eye, target, up, vfov, aspect) in [
+        (Vec3::ZERO, Vec3::NEG_Z, Vec3::Y, 60.0f32, 1.5f32),
+        (Vec3::new(50.0, 52.0, 295.6), Vec3::new(50.0, 52.0 - 0.042612, 294.6), Vec3::Y, 30.0, 4.0 / 3.0),
+        (Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), Vec3::Y, 25.0, 1.5),
+        (Vec3::new(1.0, 2.0, 3.0), Vec3::new(-2.0, 0.5, 1.0), Vec3::new(0.1, 0.0, 1.0), 120.0, 0.5),
+    ] {
+        let cam = Camera::pinhole(eye, target, up, vfov, aspect).unwrap();
+        let c = cam.ray(Vec2::splat(0.5), Vec2::ZERO);
+        assert_eq!(c.origin, eye);
+        assert!(angle(c.direction, (target - eye).normalize()) <= ANGLE_TOL, "centre ray off by {}", angle(c.direction, (target - eye).normalize()));
+        let dir = |x: f32, y: f32| cam.ray(Vec2::new(x, y), Vec2::ZERO).direction;
+        let v = angle(dir(0.5, 0.0), dir(0.5, 1.0));
+        assert!((v - vfov.to_radians()).abs() <= 2.0 * ANGLE_TOL, "vertical fov {} vs {vfov}", v.to_degrees());
+        let h = angle(dir(0.0, 0.5), dir(1.0, 0.5));
+        let expect = 2.0 * (aspect * (0.5 * vfov.to_radians()).tan()).atan();
+        assert!((h - expect).abs() <= 2.0 * ANGLE_TOL, "horizontal fov {} vs {}", h.to_degrees(), expect.to_degrees());
+        // Corners: the top-left ray points up and to the left of the view.
+        let (right, upv, _) = cam.frame();
+        assert!(dir(0.0, 0.0).dot(right) < 0.0 && dir(0.0, 0.0).dot(upv) > 0.0);
+        // film_of inverts the pinhole mapping.
+        let s = Vec2::new(0.3, 0.8);
+        let back = cam.film_of(dir(s.x, s.y)).unwrap();
+        assert!((back - s).abs().max_element() < 1e-5, "{back} vs {s}");
+    }
+}
+
+#[test]
+fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
+    let mut rng = common::rng(700);
+    let (eye, target) = (Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.2, 0.5, -1.0));
+    for &(radius, focus) in &[(0.05f32, 3.0f32), (0.5, 6.0), (2.0, 20.0)] {
+        let cam = Camera::thin_lens(eye, target, Vec3::Y, 40.0, 1.5, radius, focus).unwrap();
+        let forward = cam.forward();
+        for _ in 0..50 {
+            let s = Vec2::new(rng.random(), rng.random());
+            let pinhole = cam.ray(s, Vec2::splat(0.5)); // the lens centre
+            let focus_point = |r: pathmath::camera::Ray| {
+                // Intersect with the plane forward · (x − eye) = focus.
+                let t = (focus - forward.dot(r.origin - eye)) / forward.dot(r.direction);
+                r.at(t)
+            };
+            let p0 = focus_point(pinhole);
+            for _ in 0..20 {
+                let r = cam.ray(s, Vec2::new(rng.random(), rng.random()));
+                assert!((r.direction.length() - 1.0).abs() < 1e-6);
+                assert!((r.origin - eye).length() <= radius * (1.0 + 1e-5), "ray leaves from outside the lens");
+                // Rounding of points at distance ~focus: a few ulps of focus·(1 + tan).
+                let tol = 8.0 * f32::EPSILON * focus * 4.0;
+                assert!((focus_point(r) - p0).length() <= tol, "r = {radius}, d = {focus}: {} apart", (focus_point(r) - p0).length());
+            }
+        }
+    }
+}
+
+#[test]
+fn a_zero_aperture_is_the_pinhole() {
+    let pin = Camera::pinhole(Vec3::ONE, Vec3::ZERO, Vec3::Z, 45.0, 2.0).unwrap();
+    let lens = Camera::thin_lens(Vec3::ONE, Vec3::ZERO, Vec3::Z, 45.0, 2.0, 0.0, 7.0).unwrap();
+    let mut rng = common::rng(701);
+    for _ in 0..1000 {
+        let (s, u) = (Vec2::new(rng.random(), rng.random()), Vec2::new(rng.random(), rng.random()));
+        assert_eq!(pin.ray(s, u), lens.ray(s, u));
+    }
+}
+
+#[test]
+fn bad_cameras_are_refused_clearly() {
+    let ok = |r: Result<Camera, CameraError>| r.map(|_| ());
+    assert_eq!(ok(Camera::pinhole(Vec3::ONE, Vec3::ONE, Vec3::Y, 45.0, 1.0)), Err(CameraError::NoViewDirection));
+    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Y, Vec3::Y, 45.0, 1.0)), Err(CameraError::UpParallelToView));
+    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::ZERO, 45.0, 1.0)), Err(CameraError::UpParallelToView));
+    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 180.0, 1.0)), Err(CameraError::FieldOfView(180.0)));
+    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 0.0)), Err(CameraError::Aspect(0.0)));
+    assert_eq!(ok(Camera::thin_lens(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 1.0, -1.0, 1.0)), Err(CameraError::Aperture(-1.0)));
+    assert_eq!(ok(Camera::thin_lens(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 1.0, 0.1, 0.0)), Err(CameraError::FocusDistance(0.0)));
+    assert!(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, f32::NAN, 1.0).is_err());
+}

@@ -1,0 +1,242 @@
+//! §1.4 — sequences and estimators: the stratification each sequence promises, the
+//! statistics of the running estimator, and the notes' convergence claims measured as
+//! slopes of log RMSE against log N.
+
+mod common;
+
+use glam::Vec2;
+use pathmath::estimate::{ConvergenceStudy, RunningStats, fit_line};
+use pathmath::sequence::*;
+use rand::RngExt;
+
+// ---- structure ----------------------------------------------------------------------
+
+/// Counts of points per box of a `cols × rows` grid.
+fn box_counts(points: &[Vec2], cols: u32, rows: u32) -> Vec<u32> {
+    let mut c = vec![0u32; (cols * rows) as usize];
+    for p in points {
+        let (i, j) = (((p.x * cols as f32) as u32).min(cols - 1), ((p.y * rows as f32) as u32).min(rows - 1));
+        c[(j * cols + i) as usize] += 1;
+    }
+    c
+}
+
+fn first_points(sampler: &mut dyn Sampler, n: u32) -> Vec<Vec2> {
+    (0..n)
+        .map(|i| {
+            sampler.start(0, i);
+            sampler.next_2d()
+        })
+        .collect()
+}
+
+#[test]
+fn sobol_first_2_to_the_m_points_are_a_0_m_2_net() {
+    let base = common::base_seed() as u32;
+    for m in 0..=10u32 {
+        let n = 1u32 << m;
+        let sets: Vec<(String, Vec<Vec2>)> = [0u32, 1, 7, 1234]
+            .iter()
+            .map(|&s| (format!("Owen-Sobol seed {s}"), first_points(&mut Sobol::new(base ^ s), n)))
+            .chain(std::iter::once(("unscrambled".to_string(), (0..n).map(sobol_2d).collect())))
+            .collect();
+        for (name, pts) in sets {
+            for i in 0..=m {
+                let counts = box_counts(&pts, 1 << i, 1 << (m - i));
+                assert!(counts.iter().all(|&c| c == 1), "{name}: 2^{m} points, boxes 2^{i} × 2^{}: counts {:?}", m - i, &counts[..counts.len().min(16)]);
+            }
+        }
+    }
+}
+
+#[test]
+fn halton_first_2a_3b_points_fill_every_box_once() {
+    for seed in [0u64, 3, 99] {
+        let mut h = Halton::new(common::base_seed() ^ seed);
+        for (a, b) in [(1u32, 1u32), (3, 2), (5, 3), (2, 4)] {
+            let (cols, rows) = (2u32.pow(a), 3u32.pow(b));
+            let pts = first_points(&mut h, cols * rows);
+            let counts = box_counts(&pts, cols, rows);
+            assert!(counts.iter().all(|&c| c == 1), "seed {seed}: 2^{a}·3^{b} points in {cols} × {rows} boxes");
+        }
+    }
+}
+
+#[test]
+fn stratified_puts_one_point_per_stratum() {
+    for per_axis in [1u32, 2, 5, 16] {
+        let mut s = Stratified::new(per_axis, common::base_seed());
+        let n = per_axis * per_axis;
+        for stream in [0u32, 7] {
+            let mut pts2 = Vec::new();
+            let mut pts1 = Vec::new();
+            let mut next = Vec::new();
+            for i in 0..n {
+                s.start(stream, i);
+                pts2.push(s.next_2d());
+                pts1.push(s.next_1d());
+                next.push(s.next_2d());
+            }
+            assert!(box_counts(&pts2, per_axis, per_axis).iter().all(|&c| c == 1), "2-D strata, {per_axis}²");
+            assert!(box_counts(&next, per_axis, per_axis).iter().all(|&c| c == 1), "second 2-D pair, {per_axis}²");
+            let xs: Vec<Vec2> = pts1.iter().map(|&x| Vec2::new(x, 0.5)).collect();
+            assert!(box_counts(&xs, n, 1).iter().all(|&c| c == 1), "1-D strata, {n}");
+            // The shuffle decorrelates dimensions: the two 2-D pairs do not reuse one
+            // order of strata (for more than a handful of strata).
+            if n >= 16 {
+                let same = pts2.iter().zip(&next).filter(|(a, b)| (**a * per_axis as f32).floor() == (**b * per_axis as f32).floor()).count();
+                assert!(same < n as usize / 2, "dimensions share their strata order: {same} of {n}");
+            }
+        }
+    }
+}
+
+#[test]
+fn samplers_are_reproducible_and_in_range() {
+    let mut samplers: Vec<(&str, Box<dyn Sampler>)> = vec![
+        ("independent", Box::new(Independent::new(5))),
+        ("stratified", Box::new(Stratified::new(8, 5))),
+        ("halton", Box::new(Halton::new(5))),
+        ("sobol", Box::new(Sobol::new(5))),
+    ];
+    for (name, s) in samplers.iter_mut() {
+        // Sample (3, 17), dimensions 0..600 (past Halton's 256 primes and Sobol's 256
+        // dimensions), twice, with other samples drawn in between.
+        let draw = |s: &mut Box<dyn Sampler>| -> Vec<f32> {
+            s.start(3, 17);
+            (0..300).flat_map(|_| s.next_2d().to_array()).collect()
+        };
+        let a = draw(s);
+        s.start(4, 2);
+        let _ = s.next_2d();
+        let b = draw(s);
+        assert_eq!(a, b, "{name}: not reproducible");
+        assert!(a.iter().all(|x| (0.0..1.0).contains(x)), "{name}: a value outside [0, 1)");
+    }
+}
+
+// ---- statistics -----------------------------------------------------------------------
+
+#[test]
+fn welford_matches_two_pass_and_merges_exactly() {
+    let mut rng = common::rng(600);
+    for n in [2usize, 3, 10, 1000, 100_000] {
+        let offset = rng.random_range(-1e6..1e6);
+        let xs: Vec<f64> = (0..n).map(|_| offset + rng.random::<f64>() * 3.0).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        let s: RunningStats = xs.iter().copied().collect();
+        // Two-pass is the reference (error ~ n ε |x|²/var relative, here ≤ 1e-6);
+        // Welford is as accurate.
+        assert!((s.mean() - mean).abs() <= 1e-9 * offset.abs().max(1.0), "n = {n}: mean");
+        assert!((s.variance() - var).abs() <= 1e-6 * var, "n = {n}: variance {} vs {var}", s.variance());
+        let k = n / 3;
+        let merged = xs[..k].iter().copied().collect::<RunningStats>().merge(&xs[k..].iter().copied().collect());
+        assert_eq!(merged.count(), n as u64);
+        assert!((merged.variance() - s.variance()).abs() <= 1e-9 * var, "n = {n}: merge");
+        assert!((merged.mean() - s.mean()).abs() <= 1e-12 * offset.abs().max(1.0));
+    }
+}
+
+#[test]
+fn the_95_percent_interval_covers_the_mean_95_percent_of_the_time() {
+    // 2000 experiments of 30 uniform values (symmetric, light-tailed: the t interval is
+    // accurate to ~0.1 % at n = 30). Covered count ~ Binomial(2000, 0.95): mean 1900,
+    // σ = √(2000 · 0.95 · 0.05) = 9.75; 3σ both ways.
+    let mut rng = common::rng(601);
+    let covered = (0..2000)
+        .filter(|_| {
+            let s: RunningStats = (0..30).map(|_| rng.random::<f64>()).collect();
+            let (lo, hi) = s.confidence_interval(0.95);
+            lo <= 0.5 && 0.5 <= hi
+        })
+        .count() as f64;
+    let sigma = (2000.0f64 * 0.95 * 0.05).sqrt();
+    assert!((covered - 1900.0).abs() <= 3.0 * sigma, "covered {covered} of 2000");
+}
+
+// ---- rates ----------------------------------------------------------------------------
+
+/// The five standard 2-D test integrands and their integrals.
+fn integrands() -> Vec<(&'static str, fn(Vec2) -> f64, f64, bool)> {
+    use std::f64::consts::PI;
+    let erf1 = 0.842_700_792_949_714_9_f64; // erf(1)
+    vec![
+        ("disk", |p| if (p.x as f64).powi(2) + (p.y as f64).powi(2) < 2.0 / PI { 1.0 } else { 0.0 }, 0.5, false),
+        ("triangle", |p| if p.y < p.x { 1.0 } else { 0.0 }, 0.5, false),
+        ("step", |p| if (p.x as f64) < 1.0 / PI { 1.0 } else { 0.0 }, 1.0 / PI, false),
+        ("gaussian", |p| (-((p.x as f64).powi(2) + (p.y as f64).powi(2))).exp(), (PI.sqrt() / 2.0 * erf1).powi(2), true),
+        ("bilinear", |p| p.x as f64 * p.y as f64, 0.25, true),
+    ]
+}
+
+/// R = 64 randomisations, N = 2⁴ … 2¹⁴.
+const R: u64 = 64;
+const M_MIN: u32 = 4;
+const M_MAX: u32 = 14;
+
+fn study(make: &dyn Fn(u64) -> Box<dyn Sampler>, f: fn(Vec2) -> f64, truth: f64) -> ConvergenceStudy {
+    ConvergenceStudy::run(make, &f, truth, M_MIN, M_MAX, R)
+}
+
+/// Jittered sampling needs N = per_axis², fixed in advance: one run per N = 4ᵏ.
+fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
+    (2..=7u32)
+        .map(|k| {
+            let per_axis = 1u32 << k;
+            let n = per_axis * per_axis;
+            let mse: f64 = (0..R)
+                .map(|seed| {
+                    let mut s = Stratified::new(per_axis, common::base_seed() ^ seed);
+                    let mean = (0..n).map(|i| { s.start(0, i); f(s.next_2d()) }).sum::<f64>() / n as f64;
+                    (mean - truth).powi(2)
+                })
+                .sum::<f64>()
+                / R as f64;
+            ((n as f64).log2(), mse.sqrt().log2())
+        })
+        .collect()
+}
+
+/// The bands, from the asymptotic rates: independent −½; jittered −1 smooth and −¾ with
+/// an edge in 2-D; Owen-scrambled Sobol −3/2 smooth (observed near −1.45, the
+/// (log N)^{1/2} factor), −¾ with an edge. With R = 64 the RMSE at each N has ~9 %
+/// relative spread (1/√(2R)), which over 11 sizes (a decade and a half of log₂ N) moves a
+/// fitted slope by ~0.02; the bands are ±0.1 (or one-sided at a margin of ≥ 0.1 from the
+/// asymptote): 5× that, and each fit's own standard error is printed and asserted
+/// below 0.05.
+#[test]
+fn convergence_rates_are_the_claimed_slopes() {
+    let base = common::base_seed();
+    let independent = |seed: u64| -> Box<dyn Sampler> { Box::new(Independent::new(base ^ seed)) };
+    let sobol = |seed: u64| -> Box<dyn Sampler> { Box::new(Sobol::new((base ^ seed.wrapping_mul(0x9e37_79b9)) as u32)) };
+    println!("{:<10} {:>12} {:>12} {:>12}", "integrand", "independent", "jittered", "Owen-Sobol");
+    for (name, f, truth, smooth) in integrands() {
+        let ind = study(&independent, f, truth);
+        let sob = study(&sobol, f, truth);
+        let jit = fit_line(&stratified_study(f, truth));
+        println!("{name:<10} {:>12.3} {:>12.3} {:>12.3}   (± {:.3}, {:.3}, {:.3})", ind.fit.slope, jit.slope, sob.fit.slope, ind.fit.slope_error, jit.slope_error, sob.fit.slope_error);
+        for fit in [&ind.fit, &jit, &sob.fit] {
+            assert!(fit.slope.is_finite() && fit.slope_error < 0.05, "{name}: unsteady fit {fit:?}");
+        }
+        assert!((-0.6..=-0.4).contains(&ind.fit.slope), "{name}: independent slope {}", ind.fit.slope);
+        if smooth {
+            assert!(jit.slope <= -0.9, "{name}: jittered slope {}", jit.slope);
+            assert!(sob.fit.slope <= -1.3, "{name}: Owen-Sobol slope {}", sob.fit.slope);
+        } else {
+            assert!((-0.85..=-0.65).contains(&jit.slope), "{name}: jittered slope {}", jit.slope);
+            if name != "step" {
+                // The step x < 1/π depends on x alone, where Sobol's first dimension is a
+                // 1-D net: its rate is −1, not −¾ (printed, not banded).
+                assert!((-0.85..=-0.65).contains(&sob.fit.slope), "{name}: Owen-Sobol slope {}", sob.fit.slope);
+            }
+        }
+        // Owen (1997): a scrambled (0, m, 2)-net in base 2 has at most (b/(b−1))^{s−1} = 2
+        // times the Monte Carlo variance, so RMSE ≤ √2 · independent; each RMSE from R
+        // repetitions has relative error ~1/√(2R), hence the factor (1 + 3/√(2R)).
+        let slack = 2f64.sqrt() * (1.0 + 3.0 / (2.0 * R as f64).sqrt());
+        for (&(n, s), &(_, i)) in sob.rmse.iter().zip(&ind.rmse) {
+            assert!(s <= slack * i, "{name}, N = {n}: Owen-Sobol RMSE {s:.3e} > √2 × independent {i:.3e} × (1 + 3/√(2R))");
+        }
+    }
+}
