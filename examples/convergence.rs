@@ -99,9 +99,11 @@ fn main() -> common::Result {
         println!();
     }
     println!(
-        "\nThe notes' claims: Monte Carlo error O(N^−½) — every independent slope is ≈ −0.5; QMC O(N^−1) for smooth \
-         integrands — Owen-scrambled nets do better, ≈ −1.5 on the Gaussian and bilinear integrands; and any edge \
-         not aligned with an axis (disk, triangle) drags every stratified method down to ≈ −0.75."
+        "\nThe notes' claims, answered: Monte Carlo error O(N^−½) — every independent slope is ≈ −0.5. QMC O(N^−1) for \
+         smooth integrands — jittered and Owen-scrambled Halton reach −1; Owen-scrambled Sobol, a (0, m, 2)-net at \
+         every N = 2^m, does better, ≈ −1.4 here (−3/2 times a (log N)^½ factor, and f32's 6e-8 floor at N = 2^16). \
+         Any edge not aligned with an axis (disk, triangle) drags every stratified method down to ≈ −0.75; the step \
+         x < 1/π is one-dimensional, where the nets are 1-D nets again (≈ −1)."
     );
 
     figure!(dir, "convergence", (1500, 560), |root| { plot_rates(&root, &results) });

@@ -79,6 +79,7 @@ impl Shape {
 
 /// The nearest hit among `shapes` along `ray`, with `t < t_max`.
 pub fn nearest(shapes: &[Shape], ray: &Ray, t_max: f64) -> Option<Hit> {
+    // Directions are unit length in f32; renormalised in f64 for the quadratic's b² − c.
     let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
     // Ray origins are offset from their surface by `offset(p)` (see `spawn`); a tenth of
     // that keeps the surface they left out of reach.

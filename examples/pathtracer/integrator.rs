@@ -31,17 +31,16 @@ pub enum Strategy {
 
 /// Bounces after which Russian roulette starts.
 pub const RR_DEPTH: u32 = 3;
-/// A hard cap on path length (a path that survives roulette this long is a bug).
-pub const MAX_DEPTH: u32 = 1000;
 
 /// The radiance arriving along `ray`, one path. Uses 2-D samples from `sampler` (already
 /// positioned at this pixel sample; the camera used the first dimensions).
-pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy: Strategy, roulette: bool) -> Vec3 {
+/// `max_depth` bounds the number of bounces (roulette usually ends paths long before).
+pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf, mut prev_point) = (true, 0.0f32, ray.origin);
-    for depth in 0..MAX_DEPTH {
+    for depth in 0..max_depth {
         let Some(hit) = scene.intersect(&ray) else { break };
         let obj = &scene.objects[hit.shape];
         if obj.emission.max_element() > 0.0 {

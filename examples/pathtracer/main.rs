@@ -3,14 +3,10 @@
 //! sampled by solid angle, next-event estimation with MIS (power heuristic) and Russian
 //! roulette, driven by any of the crate's samplers.
 //!
-//! ```text
-//! cargo run --release --example pathtracer -- [--scene cornell|veach|smallpt|furnace]
-//!     [--spp N] [--size WxH] [--strategy bsdf|light|mis] [--sampler independent|stratified|halton|sobol]
-//!     [--albedo RHO] [--no-roulette] [--seed S] [--out DIR]
-//! ```
-//!
-//! Writes `DIR/<scene>_<strategy>_<sampler>.png` (default `figures/`) and prints the
-//! time, the paths per second and, for the furnace, the mean against 1/(1 − ρ).
+//! `cargo run --release --example pathtracer -- --help` lists the options. The output is
+//! `<scene>.png` by default; `.png` is tonemapped sRGB, `.pfm` and `.exr` are linear
+//! radiance. The image is the same for a given seed whatever the number of threads: each
+//! pixel's samples come from its own stream of the sampler.
 
 #[path = "../common/mod.rs"]
 #[allow(unused_macros)]
@@ -21,109 +17,160 @@ mod material;
 mod scene;
 mod scenes;
 
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+use clap::{Parser, ValueEnum};
 use glam::{DVec3, Vec3};
 use image::ImageEncoder;
+use indicatif::{ProgressBar, ProgressStyle};
 use pathmath::camera::Ray;
 use pathmath::estimate::RunningStats;
 use pathmath::sequence::{Halton, Independent, Sampler, Sobol, Stratified};
+use rayon::prelude::*;
 
 use integrator::{Strategy, camera_ray, radiance};
 use scene::Scene;
 
-#[derive(Clone, Debug)]
-struct Options {
-    scene: String,
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum SceneName {
+    Cornell,
+    Veach,
+    Smallpt,
+    Furnace,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum SamplerName {
+    Independent,
+    Stratified,
+    Halton,
+    Sobol,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum StrategyName {
+    Bsdf,
+    Light,
+    Mis,
+}
+
+/// A compact path tracer built on pathmath.
+#[derive(Clone, Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    /// The scene.
+    #[arg(long, value_enum, default_value_t = SceneName::Cornell)]
+    scene: SceneName,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
     spp: u32,
-    size: Option<(u32, u32)>,
-    strategy: Strategy,
-    sampler: String,
-    albedo: f32,
-    roulette: bool,
+    /// Image width (default: the scene's).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    width: Option<u32>,
+    /// Image height (default: the scene's).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    height: Option<u32>,
+    /// Where the samples come from.
+    #[arg(long, value_enum, default_value_t = SamplerName::Sobol)]
+    sampler: SamplerName,
+    /// How direct light is found: BSDF sampling only, light sampling only, or both with MIS.
+    #[arg(long, value_enum, default_value_t = StrategyName::Mis)]
+    strategy: StrategyName,
+    /// The most bounces of a path.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
+    max_depth: u32,
+    /// The sampler's randomisation.
+    #[arg(long, default_value_t = 0)]
     seed: u64,
-    out: String,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+    /// Output file: .png (tonemapped sRGB), .pfm or .exr (linear). Default `<scene>.png`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The furnace's albedo ρ ∈ [0, 1).
+    #[arg(long, default_value_t = 0.5)]
+    albedo: f32,
+    /// Disable Russian roulette (paths then end only at --max-depth or on a miss).
+    #[arg(long)]
+    no_roulette: bool,
 }
 
-fn parse(args: &[String]) -> Result<Options, String> {
-    let mut o = Options { scene: "cornell".into(), spp: 64, size: None, strategy: Strategy::Mis, sampler: "sobol".into(), albedo: 0.5, roulette: true, seed: 0, out: "figures".into() };
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = || it.next().cloned().ok_or(format!("{a} needs a value"));
-        match a.as_str() {
-            "--scene" => o.scene = value()?,
-            "--spp" => o.spp = value()?.parse().map_err(|e| format!("--spp: {e}"))?,
-            "--size" => {
-                let v = value()?;
-                let (w, h) = v.split_once('x').ok_or("--size is WxH")?;
-                o.size = Some((w.parse().map_err(|e| format!("--size: {e}"))?, h.parse().map_err(|e| format!("--size: {e}"))?));
-            }
-            "--strategy" => {
-                o.strategy = match value()?.as_str() {
-                    "bsdf" => Strategy::Bsdf,
-                    "light" => Strategy::Light,
-                    "mis" => Strategy::Mis,
-                    s => return Err(format!("unknown strategy {s:?} (bsdf, light, mis)")),
-                }
-            }
-            "--sampler" => o.sampler = value()?,
-            "--albedo" => o.albedo = value()?.parse().map_err(|e| format!("--albedo: {e}"))?,
-            "--no-roulette" => o.roulette = false,
-            "--seed" => o.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
-            "--out" => o.out = value()?,
-            other => return Err(format!("unknown argument {other:?}")),
+impl Args {
+    fn strategy(&self) -> Strategy {
+        match self.strategy {
+            StrategyName::Bsdf => Strategy::Bsdf,
+            StrategyName::Light => Strategy::Light,
+            StrategyName::Mis => Strategy::Mis,
         }
     }
-    if o.spp == 0 {
-        return Err("--spp must be at least 1".into());
-    }
-    if o.size.is_some_and(|(w, h)| w == 0 || h == 0) {
-        return Err("--size must be positive".into());
-    }
-    make_sampler(&o.sampler, o.spp, 0)?;
-    Ok(o)
-}
 
-fn make_sampler(name: &str, spp: u32, seed: u64) -> Result<Box<dyn Sampler + Send>, String> {
-    Ok(match name {
-        "independent" => Box::new(Independent::new(seed)),
-        "stratified" => Box::new(Stratified::new((spp as f64).sqrt().ceil() as u32, seed)),
-        "halton" => Box::new(Halton::new(seed)),
-        "sobol" => {
-            if spp > Sobol::MAX_SAMPLES {
-                return Err(format!("the Sobol sampler supports at most {} samples per pixel", Sobol::MAX_SAMPLES));
-            }
-            Box::new(Sobol::new(seed as u32))
+    fn scene_name(&self) -> &'static str {
+        match self.scene {
+            SceneName::Cornell => "cornell",
+            SceneName::Veach => "veach",
+            SceneName::Smallpt => "smallpt",
+            SceneName::Furnace => "furnace",
         }
-        s => return Err(format!("unknown sampler {s:?} (independent, stratified, halton, sobol)")),
-    })
+    }
 }
 
-/// One pixel's mean radiance and the statistics of its paths.
-fn pixel(scene: &Scene, o: &Options, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats) -> Vec3 {
+fn make_sampler(name: SamplerName, spp: u32, seed: u64) -> Box<dyn Sampler> {
+    match name {
+        SamplerName::Independent => Box::new(Independent::new(seed)),
+        SamplerName::Stratified => Box::new(Stratified::new((spp as f64).sqrt().ceil() as u32, seed)),
+        SamplerName::Halton => Box::new(Halton::new(seed)),
+        SamplerName::Sobol => Box::new(Sobol::new(seed as u32)),
+    }
+}
+
+/// What a render produced besides the image.
+#[derive(Clone, Debug, Default)]
+struct Summary {
+    /// Statistics of every path's luminance-free red channel (for the furnace and tests).
+    paths: RunningStats,
+    /// Per-pixel statistics of the red channel (tests look at each pixel's error).
+    pixels: Vec<RunningStats>,
+    /// Path contributions that were NaN or infinite: counted, dropped from the image.
+    non_finite: u64,
+}
+
+/// Radiance of one path, with non-finite results dropped and counted.
+fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, non_finite: &mut u64) -> Vec3 {
+    let l = radiance(scene, ray, sampler, a.strategy(), !a.no_roulette, a.max_depth);
+    if l.is_finite() {
+        l
+    } else {
+        *non_finite += 1;
+        Vec3::ZERO
+    }
+}
+
+/// One pixel's estimate.
+fn pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let stream = y * scene.width + x;
-    if o.scene == "smallpt" {
-        return smallpt_pixel(scene, o, sampler, x, y, stats);
+    if a.scene == SceneName::Smallpt {
+        return smallpt_pixel(scene, a, sampler, x, y, stats, non_finite);
     }
     let mut sum = Vec3::ZERO;
-    for i in 0..o.spp {
+    for i in 0..a.spp {
         sampler.start(stream, i);
         let ray = camera_ray(scene, (x, y), sampler);
-        let l = radiance(scene, ray, sampler, o.strategy, o.roulette);
+        let l = path(scene, a, sampler, ray, non_finite);
         stats.push(l.x as f64);
         sum += l;
     }
-    sum / o.spp as f32
+    sum / a.spp as f32
 }
 
 /// smallpt's image formation, exactly: pixel `(x, y)` with y up, 2 × 2 subpixels, a tent
 /// filter of radius one subpixel, each subpixel's mean clamped to [0, 1], rays starting
 /// 140 units along the unnormalised direction.
-fn smallpt_pixel(scene: &Scene, o: &Options, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats) -> Vec3 {
+fn smallpt_pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let (w, h) = (scene.width as f64, scene.height as f64);
-    let samps = (o.spp / 4).max(1);
+    let samps = (a.spp / 4).max(1);
     let mut c = Vec3::ZERO;
     for sub in 0..4u32 {
         let (sx, sy) = ((sub % 2) as f64, (sub / 2) as f64);
@@ -134,7 +181,7 @@ fn smallpt_pixel(scene: &Scene, o: &Options, sampler: &mut dyn Sampler, x: u32, 
             let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h);
             let ray = Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.normalize().as_vec3() };
             let _lens = sampler.next_2d(); // keep the dimension layout of the other scenes
-            let l = radiance(scene, ray, sampler, o.strategy, o.roulette);
+            let l = path(scene, a, sampler, ray, non_finite);
             stats.push(l.x as f64);
             r += l / samps as f32;
         }
@@ -143,8 +190,9 @@ fn smallpt_pixel(scene: &Scene, o: &Options, sampler: &mut dyn Sampler, x: u32, 
     c
 }
 
-/// smallpt's camera: `d = cx ((sx + ½ + dx)/2 + x)/w − ½) + cy (((sy + ½ + dy)/2 + y)/h − ½) + dir`
+/// smallpt's camera: `d = cx (((sx + ½ + dx)/2 + x)/w − ½) + cy (((sy + ½ + dy)/2 + y)/h − ½) + dir`
 /// with tent-distributed `dx, dy` from `r1, r2 ∈ [0, 2)`.
+#[allow(clippy::too_many_arguments)]
 fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: f64, h: f64) -> DVec3 {
     let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
     let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
@@ -155,100 +203,267 @@ fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: f64,
 }
 
 /// smallpt's 8-bit conversion: ⌊255 · clamp(x)^(1/2.2) + ½⌋.
-fn to_byte(x: f32) -> u8 {
+fn smallpt_byte(x: f32) -> u8 {
     (255.0 * x.clamp(0.0, 1.0).powf(1.0 / 2.2) + 0.5) as u8
 }
 
-/// Renders the image (rows top to bottom) with one sampler per thread.
-fn render(scene: &Scene, o: &Options) -> (Vec<Vec3>, RunningStats) {
-    let (w, h) = (scene.width, scene.height);
-    let next_row = AtomicU32::new(0);
-    let image = Mutex::new(vec![Vec3::ZERO; (w * h) as usize]);
-    let total = Mutex::new(RunningStats::new());
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                let mut sampler = make_sampler(&o.sampler, o.spp, o.seed).expect("validated in parse");
-                let mut stats = RunningStats::new();
-                loop {
-                    let y = next_row.fetch_add(1, Ordering::Relaxed);
-                    if y >= h {
-                        break;
-                    }
-                    let row: Vec<Vec3> = (0..w).map(|x| pixel(scene, o, sampler.as_mut(), x, y, &mut stats)).collect();
-                    // smallpt's y runs up the image; everyone else's down.
-                    let out_row = if o.scene == "smallpt" { h - 1 - y } else { y };
-                    let mut img = image.lock().expect("no thread panics while holding the image");
-                    img[(out_row * w) as usize..((out_row + 1) * w) as usize].copy_from_slice(&row);
-                }
-                let mut t = total.lock().expect("no thread panics while holding the stats");
-                *t = t.merge(&stats);
-            });
-        }
-    });
-    (image.into_inner().expect("threads joined"), total.into_inner().expect("threads joined"))
+/// Linear radiance to an 8-bit sRGB value (the sRGB transfer curve, clamped).
+fn srgb_byte(x: f32) -> u8 {
+    let x = x.clamp(0.0, 1.0);
+    let v = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    (255.0 * v + 0.5) as u8
 }
 
-fn main() -> common::Result {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let o = parse(&args).map_err(|e| format!("{e}\nusage: pathtracer [--scene cornell|veach|smallpt|furnace] [--spp N] [--size WxH] [--strategy bsdf|light|mis] [--sampler independent|stratified|halton|sobol] [--albedo RHO] [--no-roulette] [--seed S] [--out DIR]"))?;
-    let scene = scenes::build(&o.scene, o.size, o.albedo)?;
-    let dir = std::path::PathBuf::from(&o.out);
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let start = Instant::now();
-    let (image, stats) = render(&scene, &o);
-    let secs = start.elapsed().as_secs_f64();
-    let paths = scene.width as f64 * scene.height as f64 * o.spp as f64;
-    println!("{} {}×{} at {} spp ({:?}, {}): {secs:.2} s, {:.2} M paths/s", o.scene, scene.width, scene.height, o.spp, o.strategy, o.sampler, paths / secs / 1e6);
-    let mean: f64 = image.iter().map(|c| c.x as f64).sum::<f64>() / image.len() as f64;
-    if o.scene == "furnace" {
-        let truth = 1.0 / (1.0 - o.albedo as f64);
-        println!("furnace: mean radiance {mean:.5} ± {:.5} (standard error of {} paths); expected 1/(1 − ρ) = {truth:.5} ({:+.2}σ)", stats.standard_error(), stats.count(), (mean - truth) / stats.standard_error());
+const TILE: u32 = 16;
+
+/// Renders the image (rows top to bottom) in 16 × 16 tiles on `threads` threads.
+fn render(scene: &Scene, a: &Args, threads: usize, progress: &ProgressBar) -> (Vec<Vec3>, Summary) {
+    let (w, h) = (scene.width, scene.height);
+    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty))).collect();
+    let non_finite = AtomicU64::new(0);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool of the requested size");
+    let done: Vec<(u32, u32, Vec<Vec3>, Vec<RunningStats>)> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(tx, ty)| {
+                let mut sampler = make_sampler(a.sampler, a.spp, a.seed);
+                let mut bad = 0u64;
+                let (x1, y1) = (((tx + 1) * TILE).min(w), ((ty + 1) * TILE).min(h));
+                let mut colours = Vec::new();
+                let mut stats = Vec::new();
+                for y in ty * TILE..y1 {
+                    for x in tx * TILE..x1 {
+                        let mut s = RunningStats::new();
+                        colours.push(pixel(scene, a, sampler.as_mut(), x, y, &mut s, &mut bad));
+                        stats.push(s);
+                    }
+                }
+                non_finite.fetch_add(bad, Ordering::Relaxed);
+                progress.inc(stats.len() as u64 * a.spp as u64);
+                (tx, ty, colours, stats)
+            })
+            .collect()
+    });
+    let mut image = vec![Vec3::ZERO; (w * h) as usize];
+    let mut summary = Summary { pixels: vec![RunningStats::new(); (w * h) as usize], ..Summary::default() };
+    for (tx, ty, colours, stats) in done {
+        let (x1, y1) = (((tx + 1) * TILE).min(w), ((ty + 1) * TILE).min(h));
+        let mut k = 0;
+        for y in ty * TILE..y1 {
+            // smallpt's y runs up the image; everyone else's down.
+            let row = if a.scene == SceneName::Smallpt { h - 1 - y } else { y };
+            for x in tx * TILE..x1 {
+                image[(row * w + x) as usize] = colours[k];
+                summary.pixels[(row * w + x) as usize] = stats[k];
+                k += 1;
+            }
+        }
     }
-    let rgb: Vec<u8> = image.iter().flat_map(|c| [to_byte(c.x), to_byte(c.y), to_byte(c.z)]).collect();
-    let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png).write_image(&rgb, scene.width, scene.height, image::ExtendedColorType::Rgb8)?;
-    let strategy = format!("{:?}", o.strategy).to_lowercase();
-    let path = dir.join(format!("{}_{strategy}_{}.png", o.scene, o.sampler));
-    common::write_atomic(&path, &png)?;
-    println!("wrote {}", path.display());
+    // Merged in a fixed order, so the statistics do not depend on scheduling either.
+    summary.paths = summary.pixels.iter().fold(RunningStats::new(), |acc, s| acc.merge(s));
+    summary.non_finite = non_finite.into_inner();
+    (image, summary)
+}
+
+/// Encodes the image for `path`'s extension.
+fn encode(path: &Path, image: &[Vec3], w: u32, h: u32, smallpt: bool) -> Result<Vec<u8>, String> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let mut out = Vec::new();
+    match ext.as_deref() {
+        Some("png") => {
+            let byte = if smallpt { smallpt_byte } else { srgb_byte };
+            let rgb: Vec<u8> = image.iter().flat_map(|c| [byte(c.x), byte(c.y), byte(c.z)]).collect();
+            image::codecs::png::PngEncoder::new(&mut out).write_image(&rgb, w, h, image::ExtendedColorType::Rgb8).map_err(|e| e.to_string())?;
+        }
+        Some("pfm") => {
+            // Portable float map: header, then little-endian f32 RGB rows, bottom row first.
+            out.extend_from_slice(format!("PF\n{w} {h}\n-1.0\n").as_bytes());
+            for y in (0..h).rev() {
+                for c in &image[(y * w) as usize..((y + 1) * w) as usize] {
+                    for v in c.to_array() {
+                        out.extend_from_slice(&v.to_le_bytes());
+                    }
+                }
+            }
+        }
+        Some("exr") => {
+            // Rgb32F data as bytes in native order, as `image` expects.
+            let data: Vec<u8> = image.iter().flat_map(|c| c.to_array()).flat_map(f32::to_ne_bytes).collect();
+            let mut cursor = std::io::Cursor::new(&mut out);
+            image::codecs::openexr::OpenExrEncoder::new(&mut cursor)
+                .write_image(&data, w, h, image::ExtendedColorType::Rgb32F)
+                .map_err(|e| e.to_string())?;
+        }
+        _ => return Err(format!("{}: the output must end in .png, .pfm or .exr", path.display())),
+    }
+    Ok(out)
+}
+
+fn run(a: &Args) -> Result<(), String> {
+    if !(0.0..1.0).contains(&a.albedo) {
+        return Err(format!("--albedo must be in [0, 1), got {}", a.albedo));
+    }
+    if a.sampler == SamplerName::Sobol && a.spp > Sobol::MAX_SAMPLES {
+        return Err(format!("the Sobol sampler supports at most {} samples per pixel", Sobol::MAX_SAMPLES));
+    }
+    let size = match (a.width, a.height) {
+        (None, None) => None,
+        (Some(w), Some(h)) => Some((w, h)),
+        (Some(w), None) => Some((w, w)),
+        (None, Some(h)) => Some((h, h)),
+    };
+    let scene = scenes::build(a.scene_name(), size, a.albedo)?;
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene_name())));
+    // Refuse an unusable output before rendering: the extension, and a directory we can
+    // write to (probed with a temporary file, removed at once).
+    encode(&out, &[Vec3::ZERO], 1, 1, false)?;
+    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let probe = dir.join(format!(".pathtracer-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
+    let _ = std::fs::remove_file(&probe);
+
+    let threads = a.threads.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize);
+    let total = scene.width as u64 * scene.height as u64 * a.spp as u64;
+    let progress = ProgressBar::new(total);
+    progress.set_style(
+        ProgressStyle::with_template("{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}")
+            .map_err(|e| e.to_string())?,
+    );
+    let start = Instant::now();
+    let (image, summary) = render(&scene, a, threads, &progress);
+    progress.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let bytes = encode(&out, &image, scene.width, scene.height, a.scene == SceneName::Smallpt)?;
+    common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
+    println!(
+        "{} {}×{}, {} spp, {:?} strategy, {:?} sampler, {threads} threads: {secs:.2} s, {:.3} M samples/s ({:.3} M per thread-second)",
+        a.scene_name(),
+        scene.width,
+        scene.height,
+        a.spp,
+        a.strategy,
+        a.sampler,
+        total as f64 / secs / 1e6,
+        total as f64 / secs / threads as f64 / 1e6
+    );
+    if summary.non_finite > 0 {
+        println!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
+    }
+    if a.scene == SceneName::Furnace {
+        let truth = 1.0 / (1.0 - a.albedo as f64);
+        let (m, se) = (summary.paths.mean(), summary.paths.standard_error());
+        println!("furnace: mean radiance {m:.5} ± {se:.5} ({} paths); expected 1/(1 − ρ) = {truth:.5} ({:+.2}σ)", summary.paths.count(), (m - truth) / se);
+    }
+    println!("wrote {}", out.display());
     Ok(())
+}
+
+fn main() {
+    let args = Args::parse();
+    if let Err(e) = run(&args) {
+        eprintln!("pathtracer: {e}");
+        std::process::exit(1);
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn options(scene: &str, strategy: Strategy, sampler: &str, spp: u32, roulette: bool) -> Options {
-        Options { scene: scene.into(), spp, size: Some((12, 12)), strategy, sampler: sampler.into(), albedo: 0.5, roulette, seed: 11, out: String::new() }
+    /// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
+    /// statistical tests, 11 otherwise.
+    fn seed() -> u64 {
+        std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
     }
 
-    /// The furnace: every path's expectation is 1/(1 − ρ) = 2, for every strategy and
-    /// sampler, with and without roulette. The mean of 12·12·32 = 4608 paths is compared
-    /// at 4.5 standard errors (from the same paths): two-sided 7e-6 per case, < 2e-4 for
-    /// the 24 cases. The samples of different pixels are independent randomisations, so
-    /// the standard error is honest for the QMC samplers too.
+    fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulette: bool) -> Args {
+        let mut v = vec!["pathtracer".to_string(), "--scene".into(), scene.into(), "--strategy".into(), strategy.into(), "--sampler".into(), sampler.into()];
+        v.extend(["--spp".into(), spp.to_string(), "--width".into(), size.to_string(), "--height".into(), size.to_string(), "--seed".into(), seed().to_string()]);
+        if !roulette {
+            v.push("--no-roulette".into());
+        }
+        Args::parse_from(v)
+    }
+
+    fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
+        let scene = scenes::build(a.scene_name(), Some((a.width.unwrap(), a.height.unwrap())), a.albedo).unwrap();
+        let (image, summary) = render(&scene, a, threads, &ProgressBar::hidden());
+        (scene, image, summary)
+    }
+
+    /// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy and
+    /// sampler, with and without roulette. The whole image's mean (12²·64 paths) must be
+    /// within 1 % (its standard error is ≲ 0.3 %). Each pixel of a 4 × 4 render at 1024
+    /// spp must be within 5 of its own standard errors (two-sided 6e-7 per pixel for a
+    /// normal mean, 384 pixels in all) plus the f32 rounding that zero-variance
+    /// estimators show (a few ulps of each of ~25 terms, ≲ 1e-5 of 2). Why 1024: with
+    /// roulette a path's value is nearly two-valued (it survives with q ≈ 1/8 or not), and
+    /// at 64 samples a pixel with one or no survivor has a small mean *and* a small
+    /// sample variance — a 0.2 % event per pixel that no z-test survives; at 1024 the
+    /// survivor count is ~128 ± 11 and the mean is close to normal.
     #[test]
     fn furnace_is_two_for_every_strategy_and_sampler() {
-        for strategy in [Strategy::Bsdf, Strategy::Light, Strategy::Mis] {
+        for strategy in ["bsdf", "light", "mis"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
                 for roulette in [true, false] {
-                    let o = options("furnace", strategy, sampler, 32, roulette);
-                    let scene = scenes::build("furnace", o.size, 0.5).unwrap();
-                    let (image, stats) = render(&scene, &o);
+                    let a = args("furnace", strategy, sampler, 64, 12, roulette);
+                    let (_, image, summary) = render_quiet(&a, 2);
+                    assert_eq!(summary.non_finite, 0);
                     assert!(image.iter().all(|c| c.is_finite()));
-                    let mean = stats.mean();
-                    // BSDF sampling without roulette is a zero-variance estimator here:
-                    // cosine sampling cancels the Lambertian cos θ/π exactly and every
-                    // surface emits 1, so every path returns Σ ρᵏ = 2 to rounding.
-                    // Light sampling is nearly as good: from inside a sphere, NEE returns
-                    // exactly ρ per bounce. What remains is f32 rounding of each path's
-                    // terms (a few ulps of each of ~25 significant terms, ≲ 1e-5 of 2),
-                    // which no standard error covers.
-                    let se = stats.standard_error();
-                    let ok = (mean - 2.0).abs() <= 4.5 * se + 1e-5;
-                    assert!(mean.is_finite() && ok, "{strategy:?}, {sampler}, roulette {roulette}: mean {mean} ± {se}");
+                    let mean = summary.paths.mean();
+                    assert!(mean.is_finite() && (mean / 2.0 - 1.0).abs() < 0.01, "{strategy}, {sampler}, roulette {roulette}: mean {mean}");
+                    let a = args("furnace", strategy, sampler, 1024, 4, roulette);
+                    let (_, image, summary) = render_quiet(&a, 2);
+                    for (k, p) in summary.pixels.iter().enumerate() {
+                        let err = (p.mean() - 2.0).abs();
+                        assert!(image[k].is_finite() && err <= 5.0 * p.standard_error() + 1e-5, "{strategy}, {sampler}, roulette {roulette}, pixel {k}: {} ± {}", p.mean(), p.standard_error());
+                    }
+                }
+            }
+        }
+    }
+
+    /// bsdf, light and mis estimate the same integral: their mean radiance over a small
+    /// Cornell box agrees within 4 combined standard errors (independent sampler, so the
+    /// standard errors are honest; 3 comparisons).
+    #[test]
+    fn strategies_agree_on_the_cornell_box() {
+        let means: Vec<(String, f64, f64)> = ["bsdf", "light", "mis"]
+            .iter()
+            .map(|s| {
+                let (_, image, summary) = render_quiet(&args("cornell", s, "independent", 128, 16, true), 2);
+                assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{s}: non-finite pixels");
+                (s.to_string(), summary.paths.mean(), summary.paths.standard_error())
+            })
+            .collect();
+        for i in 0..3 {
+            for j in i + 1..3 {
+                let (a, b) = (&means[i], &means[j]);
+                let z = (a.1 - b.1) / (a.2 * a.2 + b.2 * b.2).sqrt();
+                assert!(z.abs() < 4.0, "{} {:.4} ± {:.4} vs {} {:.4} ± {:.4}", a.0, a.1, a.2, b.0, b.1, b.2);
+            }
+        }
+    }
+
+    #[test]
+    fn the_image_does_not_depend_on_the_thread_count() {
+        for sampler in ["independent", "sobol"] {
+            let a = args("cornell", "mis", sampler, 4, 20, true);
+            let (_, one, s1) = render_quiet(&a, 1);
+            let (_, three, s3) = render_quiet(&a, 3);
+            assert!(one == three, "{sampler}: images differ between 1 and 3 threads");
+            assert_eq!(s1.paths, s3.paths);
+        }
+    }
+
+    #[test]
+    fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
+        for scene in ["cornell", "veach", "smallpt", "furnace"] {
+            for strategy in ["bsdf", "light", "mis"] {
+                for sampler in ["independent", "stratified", "halton", "sobol"] {
+                    let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
+                    assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");
+                    assert_eq!(summary.non_finite, 0, "{scene}, {strategy}, {sampler}");
                 }
             }
         }
@@ -256,20 +471,19 @@ mod tests {
 
     #[test]
     fn smallpt_camera_is_smallpts() {
-        // The centre of the image plane (dx = dy = 0 at sub-pixel centre, pixel centre
-        // w/2, h/2 minus the half-subpixel) is smallpt's view direction.
+        // The centre of the image plane is smallpt's view direction.
         let (w, h) = (1024.0, 768.0);
         let d = smallpt_direction(w / 2.0 - 0.5, h / 2.0 - 0.5, 0.5, 0.5, 1.0, 1.0, w, h);
         let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
         assert!((d - dir).length() < 1e-12, "{d}");
-        // The tent filter: r = 0 → −1, r = 1 → 0, r → 2 → +1.
+        // The tent filter spans one subpixel each side: r = 0 → −1, r → 2 → +1.
         let a = smallpt_direction(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w, h);
         let b = smallpt_direction(0.0, 0.0, 0.0, 0.0, 2.0, 2.0, w, h);
         let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
-        assert!(((b - a).x - cx.x * (2.0 / 2.0) / w).abs() < 1e-12);
-        assert_eq!(to_byte(1.0), 255);
-        assert_eq!(to_byte(0.0), 0);
-        assert_eq!(to_byte(0.5), (255.0 * 0.5f32.powf(1.0 / 2.2) + 0.5) as u8);
+        assert!(((b - a).x - cx.x / w).abs() < 1e-12);
+        assert_eq!(smallpt_byte(1.0), 255);
+        assert_eq!(smallpt_byte(0.0), 0);
+        assert_eq!(smallpt_byte(0.5), (255.0 * 0.5f32.powf(1.0 / 2.2) + 0.5) as u8);
     }
 
     #[test]
@@ -291,14 +505,23 @@ mod tests {
     }
 
     #[test]
-    fn bad_arguments_are_refused() {
-        let a = |v: &[&str]| parse(&v.iter().map(|s| s.to_string()).collect::<Vec<_>>());
-        assert!(a(&["--spp", "0"]).is_err());
-        assert!(a(&["--strategy", "magic"]).is_err());
-        assert!(a(&["--sampler", "nope"]).is_err());
-        assert!(a(&["--size", "10"]).is_err());
-        assert!(a(&["--bogus"]).is_err());
-        assert!(scenes::build("furnace", None, 1.0).is_err());
-        assert!(a(&["--scene", "veach", "--spp", "16", "--sampler", "halton"]).is_ok());
+    fn bad_arguments_are_refused_and_outputs_encode() {
+        let parse = |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
+        for bad in [&["--spp", "0"][..], &["--scene", "nowhere"], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"]] {
+            assert!(parse(bad).is_err(), "{bad:?} was accepted");
+        }
+        let a = parse(&["--out", "/nonexistent-dir/x.png", "--spp", "1", "--width", "4", "--height", "4"]).unwrap();
+        assert!(run(&a).is_err(), "an unwritable output must be refused");
+        let a = parse(&["--out", "x.tiff"]).unwrap();
+        assert!(run(&a).is_err(), "an unknown extension must be refused");
+        let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
+        assert!(run(&a).is_err());
+        // PFM: header and 3 floats per pixel.
+        let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
+        let pfm = encode(Path::new("a.pfm"), &img, 3, 2, false).unwrap();
+        assert!(pfm.starts_with(b"PF\n3 2\n-1.0\n") && pfm.len() == 12 + 6 * 12);
+        assert!(encode(Path::new("a.exr"), &img, 3, 2, false).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+        assert_eq!(srgb_byte(1.0), 255);
+        assert_eq!(srgb_byte(0.0), 0);
     }
 }

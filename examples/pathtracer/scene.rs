@@ -128,5 +128,6 @@ impl Scene {
 /// `s2 / (1 + cos θmax)`: exact for distant lights, where `1 − √(1 − s2)` is all rounding.
 fn subtended_cone(s2: f64) -> UniformCone {
     let cos = (1.0 - s2).max(0.0).sqrt();
-    UniformCone::from_angle((2.0 * ((s2 / (1.0 + cos)) / 2.0).sqrt().asin()) as f32)
+    // At least the smallest f32, so that a sphere too far to resolve is still a cone.
+    UniformCone::from_one_minus_cos(((s2 / (1.0 + cos)) as f32).max(f32::MIN_POSITIVE))
 }

@@ -161,6 +161,18 @@ impl UniformCone {
         UniformCone { one_minus_cos_max: 1.0 - cos_theta_max }
     }
 
+    /// The cone with `1 − cos θmax = one_minus_cos` ∈ (0, 2], the form that keeps tiny
+    /// cones exact (a sphere of radius r at distance d subtends
+    /// `1 − cos θmax = (r/d)² / (1 + √(1 − (r/d)²))`).
+    ///
+    /// # Panics
+    ///
+    /// If `one_minus_cos` is not in (0, 2].
+    pub fn from_one_minus_cos(one_minus_cos: f32) -> UniformCone {
+        assert!(one_minus_cos > 0.0 && one_minus_cos <= 2.0, "UniformCone: 1 - cos θmax must be in (0, 2], got {one_minus_cos}");
+        UniformCone { one_minus_cos_max: one_minus_cos }
+    }
+
     /// `1 − cos θmax`.
     pub fn one_minus_cos_max(&self) -> f32 {
         self.one_minus_cos_max
@@ -351,5 +363,6 @@ mod tests {
         let c = UniformCone::from_angle(1e-3);
         assert!((c.one_minus_cos_max() / 5e-7 - 1.0).abs() < 1e-6);
         assert_eq!(UniformHemisphere.pdf(Vec3::new(0.0, 0.6, -0.8)), 0.0);
+        assert_eq!(UniformCone::from_one_minus_cos(0.5), UniformCone::from_cos(0.5));
     }
 }

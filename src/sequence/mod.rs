@@ -348,12 +348,18 @@ impl Sampler for Halton {
 /// seed: dimension `d` is dimension `d mod 256` under a seed derived from `d / 256`, so
 /// each block of 256 dimensions is stratified within itself and randomly decorrelated
 /// from the others.
+///
+/// Dimensions are computed four at a time with `sobol_burley::sample_4d` (SIMD on
+/// x86-64; identical values to `sample`) and handed out from a small cache.
 #[derive(Clone, Debug)]
 pub struct Sobol {
     seed: u32,
     stream_seed: u32,
     index: u32,
     dimension: u32,
+    /// `sample_4d` of the 4-D set holding `dimension`, valid when `cached == set + 1`.
+    cache: [f32; 4],
+    cached: u32,
 }
 
 impl Sobol {
@@ -362,15 +368,20 @@ impl Sobol {
 
     /// A sampler whose randomisation is `seed`.
     pub fn new(seed: u32) -> Sobol {
-        Sobol { seed, stream_seed: seed, index: 0, dimension: 0 }
+        Sobol { seed, stream_seed: seed, index: 0, dimension: 0, cache: [0.0; 4], cached: 0 }
     }
 
     fn dim(&mut self) -> f32 {
         let d = self.dimension;
         self.dimension += 1;
-        let block = d / sobol_burley::NUM_DIMENSIONS;
-        let seed = if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) };
-        sobol_burley::sample(self.index, d % sobol_burley::NUM_DIMENSIONS, seed)
+        let set = d / 4;
+        if self.cached != set + 1 {
+            let block = d / sobol_burley::NUM_DIMENSIONS;
+            let seed = if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) };
+            self.cache = sobol_burley::sample_4d(self.index, set % sobol_burley::NUM_DIMENSION_SETS_4D, seed);
+            self.cached = set + 1;
+        }
+        self.cache[(d % 4) as usize]
     }
 }
 
@@ -380,6 +391,7 @@ impl Sampler for Sobol {
         self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
         self.index = index % Sobol::MAX_SAMPLES;
         self.dimension = 0;
+        self.cached = 0;
     }
     fn next_1d(&mut self) -> f32 {
         self.dim()
@@ -393,6 +405,20 @@ impl Sampler for Sobol {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sobol_cache_gives_sobol_burley_values() {
+        let mut s = Sobol::new(9);
+        for (stream, index) in [(0u32, 0u32), (5, 17), (123, 65_535)] {
+            s.start(stream, index);
+            let seed = s.stream_seed;
+            for d in 0..600u32 {
+                let block = d / sobol_burley::NUM_DIMENSIONS;
+                let sd = if block == 0 { seed } else { mix32(seed ^ mix32(block)) };
+                assert_eq!(s.next_1d(), sobol_burley::sample(index, d % sobol_burley::NUM_DIMENSIONS, sd), "dimension {d}");
+            }
+        }
+    }
 
     #[test]
     fn primes_and_radical_inverses() {
