@@ -82,8 +82,8 @@ impl Material {
                 if choose < f {
                     Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: tint, pdf: 0.0, delta: true })
                 } else {
-                    // GLSL convention: incident direction −wo toward the surface, normal +z
-                    // facing against it... refract wants n facing the incident side: +z.
+                    // pathmath's refract follows GLSL: the incident direction −wo points
+                    // toward the surface and the normal (+z, on wo's side) against it.
                     match refract(-wo, Vec3::Z, eta) {
                         Some(wi) => Some(Sample { wi, weight: tint, pdf: 0.0, delta: true }),
                         None => Some(Sample { wi: reflect(-wo, Vec3::Z), weight: tint, pdf: 0.0, delta: true }),
