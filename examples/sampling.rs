@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
+use pathmath::testing::wrong::CosineWithUniformPdf;
 use pathmath::testing::{self, ChiSquareConfig, ChiSquareReport, DomainPoint};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -80,25 +81,6 @@ impl Warp for TriangleInPlane {
     }
     fn domain(&self) -> Domain {
         Domain::Triangle
-    }
-}
-
-/// Cosine-weighted samples with the uniform hemisphere's pdf: the mistake the heatmap
-/// shows.
-struct CosineWithUniformPdf;
-impl Warp for CosineWithUniformPdf {
-    type Point = Vec3;
-    fn sample(&self, u: Vec2) -> Vec3 {
-        cosine_hemisphere(u)
-    }
-    fn pdf(&self, w: Vec3) -> f32 {
-        UniformHemisphere.pdf(w)
-    }
-    fn invert(&self, w: Vec3) -> Option<Vec2> {
-        Some(invert_cosine_hemisphere(w))
-    }
-    fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
     }
 }
 

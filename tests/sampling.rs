@@ -8,6 +8,7 @@ use std::f32::consts::PI;
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
 use common::verify::{Checks, JACOBIAN_H, JACOBIAN_TOL, ROUND_TRIP_TOL};
+use pathmath::testing::wrong::CosineWithUniformPdf;
 use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
@@ -75,24 +76,6 @@ fn free_functions_match_the_warps() {
 }
 
 // ---- the harness must be shown to fail ------------------------------------------------
-
-/// Cosine-weighted samples with the uniform hemisphere's pdf.
-struct CosineWithUniformPdf;
-impl Warp for CosineWithUniformPdf {
-    type Point = Vec3;
-    fn sample(&self, u: Vec2) -> Vec3 {
-        cosine_hemisphere(u)
-    }
-    fn pdf(&self, w: Vec3) -> f32 {
-        UniformHemisphere.pdf(w)
-    }
-    fn invert(&self, w: Vec3) -> Option<Vec2> {
-        Some(invert_cosine_hemisphere(w))
-    }
-    fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
-    }
-}
 
 /// Uniform sphere samples with a pdf off by a factor of π.
 struct PdfOffByPi;

@@ -43,6 +43,35 @@ use statrs::distribution::{ChiSquared, ContinuousCDF};
 use crate::frame::Frame;
 use crate::sampling::{Domain, Warp};
 
+/// Deliberately wrong warps, for showing what the checks catch (the book, the
+/// `sampling` example and the tests use them).
+pub mod wrong {
+    use glam::{Vec2, Vec3};
+
+    use crate::sampling::{Domain, UniformHemisphere, Warp, cosine_hemisphere, invert_cosine_hemisphere};
+
+    /// Cosine-weighted samples scored with the uniform hemisphere's pdf: it still
+    /// integrates to 1, so only the chi-square and Jacobian checks can see it.
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct CosineWithUniformPdf;
+
+    impl Warp for CosineWithUniformPdf {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            cosine_hemisphere(u)
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            UniformHemisphere.pdf(w)
+        }
+        fn invert(&self, w: Vec3) -> Option<Vec2> {
+            Some(invert_cosine_hemisphere(w))
+        }
+        fn domain(&self) -> Domain {
+            Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+        }
+    }
+}
+
 /// A point type a [`Warp`] may produce: `Vec2` (planar domains) or `Vec3` (directions,
 /// barycentrics). The harness works on `Vec3`.
 pub trait DomainPoint: Copy {
