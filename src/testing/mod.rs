@@ -9,9 +9,14 @@
 //!    includes 0, 1 and 1 − 2⁻²⁴.
 //!
 //! Each returns a report holding the numbers, with a `passed` method; print the report
-//! when it fails. Binning and integration use a chart of the warp's [`Domain`]:
-//! `(r², φ)` on the disk, `(1 − cos θ, φ)` about the axis on the sphere, so that equal
-//! cells have equal measure.
+//! when it fails. Binning and integration use charts of the warp's [`Domain`]: `(r², φ)`
+//! on the disk and `(1 − cos θ, φ)` about the axis on a cap, where equal cells have equal
+//! measure; beyond a [`Domain::Cap`], rows spaced geometrically in `1 − cos θ` (split at
+//! the equator), which resolve a heavy tail where it falls fast. Expected counts are
+//! integrated by the midpoint rule, refined next to the edges of the support and in cells
+//! whose counts disagree (the samples choose where to look harder, never the value).
+//! Densities with features thinner than a sub-cell need a larger
+//! [`ChiSquareConfig::sub`].
 //!
 //! ```
 //! use glam::{Vec2, Vec3};
@@ -375,7 +380,10 @@ pub struct ChiSquareConfig {
     /// Cells per axis of the main chart (a second, coarser chart covers the rest of a
     /// [`Domain::Cap`] with a quarter of the rows).
     pub resolution: usize,
-    /// Sub-grid per cell axis for integrating the expected counts.
+    /// Sub-grid per cell axis for integrating the expected counts (6 by default). The
+    /// sub-cells must resolve the narrowest feature of the density — a few across a GGX
+    /// lobe's fan at grazing incidence, a sliver triangle's width — or the expected counts
+    /// are wrong and a correct warp fails at large sample counts.
     pub sub: usize,
     /// Seed of the generator of `u`.
     pub seed: u64,
@@ -479,9 +487,10 @@ where
     // A density can have support thinner than the sub-grid (the tips of a sliver
     // triangle), which the quadrature then misses in part or entirely. Cells whose count
     // is more than 3σ off the expectation, and cells with samples but fewer than 5
-    // expected, are integrated again on a grid REFINE_SPARSE times finer per axis. The samples only choose where to look harder; the expected
-    // count still comes from the pdf alone (more accurately), so a wrong warp cannot pass
-    // by it: its deviations survive an exact integral.
+    // expected, are integrated again on a grid REFINE_SPARSE times finer per axis. The
+    // samples only choose where to look harder; the expected count still comes from the
+    // pdf alone (more accurately), so a wrong warp cannot pass by it: its deviations
+    // survive an exact integral.
     let initial = expected.clone();
     // A budget of cells, so that a grossly wrong warp (every cell off) costs seconds, not
     // hours: a correct one needs a few dozen.
