@@ -121,6 +121,14 @@ mod tests {
     }
 }
 
+/// Whether any shape is hit along `ray` before `t_max` (a shadow ray: the first hit
+/// decides, the nearest is not needed).
+pub fn occluded(shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
+    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
+    let t_min = 0.1 * offset(ray.origin);
+    shapes.iter().any(|s| s.intersect(o, d, t_min, t_max).is_some())
+}
+
 /// How far a new ray's origin is pushed off the surface it leaves: above the f32
 /// rounding of a point (≈ 6e-8 |p|) by a wide margin, and 10⁻⁴ at the unit scale, like
 /// smallpt's ε.

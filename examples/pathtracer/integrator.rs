@@ -18,6 +18,8 @@ use pathmath::camera::Ray;
 use pathmath::frame::Frame;
 use pathmath::mis::power_heuristic;
 use pathmath::sequence::Sampler;
+use rand::RngExt;
+use rand_pcg::Pcg32;
 
 use crate::geometry::spawn;
 use crate::scene::Scene;
@@ -35,7 +37,7 @@ pub const RR_DEPTH: u32 = 3;
 /// The radiance arriving along `ray`, one path. Uses 2-D samples from `sampler` (already
 /// positioned at this pixel sample; the camera used the first dimensions).
 /// `max_depth` bounds the number of bounces (roulette usually ends paths long before).
-pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
+pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices: &mut Pcg32, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
@@ -62,9 +64,11 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy
         let wo = frame.to_local(-ray.direction);
         let m = obj.material;
 
-        // Next-event estimation.
+        // Next-event estimation. Four sampler dimensions per bounce (one `sample_4d` of
+        // Sobol): the light's and the BSDF's 2-D samples; the discrete choices (which
+        // light, which lobe, roulette) come from the path's own generator.
         let u_light = sampler.next_2d();
-        let u_pick = sampler.next_1d();
+        let u_pick: f32 = choices.random();
         if !m.is_delta() && strategy != Strategy::Bsdf {
             if let Some(ls) = scene.sample_light(hit.point, u_pick, u_light) {
                 let wi_local = frame.to_local(ls.wi);
@@ -81,7 +85,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe = sampler.next_1d();
+        let u_lobe: f32 = choices.random();
         let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering) else { break };
         beta *= s.weight;
         delta = s.delta;
@@ -92,7 +96,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy
 
         if roulette && depth + 1 >= RR_DEPTH {
             let q = beta.max_element().min(0.95);
-            if !(sampler.next_1d() < q) {
+            if !(choices.random::<f32>() < q) {
                 break;
             }
             beta /= q;
@@ -102,6 +106,16 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, strategy
         }
     }
     l
+}
+
+/// The generator of a path's discrete choices, one per (seed, stream, index):
+/// SplitMix64's finaliser of the three, so that neighbouring samples do not start on
+/// nearby states.
+pub fn choices(seed: u64, stream: u32, index: u32) -> Pcg32 {
+    let mut z = seed ^ ((stream as u64) << 32 | index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    Pcg32::new(z ^ (z >> 31), 0xa02b_dbf7_bb3c_0a7)
 }
 
 /// The sample of the camera for pixel sample: film offset and lens, drawn first.

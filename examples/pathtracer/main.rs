@@ -138,8 +138,9 @@ struct Summary {
 }
 
 /// Radiance of one path, with non-finite results dropped and counted.
-fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, non_finite: &mut u64) -> Vec3 {
-    let l = radiance(scene, ray, sampler, a.strategy(), !a.no_roulette, a.max_depth);
+fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
+    let mut choices = integrator::choices(a.seed, stream, index);
+    let l = radiance(scene, ray, sampler, &mut choices, a.strategy(), !a.no_roulette, a.max_depth);
     if l.is_finite() {
         l
     } else {
@@ -158,7 +159,7 @@ fn pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, sta
     for i in 0..a.spp {
         sampler.start(stream, i);
         let ray = camera_ray(scene, (x, y), sampler);
-        let l = path(scene, a, sampler, ray, non_finite);
+        let l = path(scene, a, sampler, ray, (stream, i), non_finite);
         stats.push(l.x as f64);
         sum += l;
     }
@@ -181,7 +182,7 @@ fn smallpt_pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: 
             let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h);
             let ray = Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.normalize().as_vec3() };
             let _lens = sampler.next_2d(); // keep the dimension layout of the other scenes
-            let l = path(scene, a, sampler, ray, non_finite);
+            let l = path(scene, a, sampler, ray, (y * scene.width + x, sub * samps + s), non_finite);
             stats.push(l.x as f64);
             r += l / samps as f32;
         }

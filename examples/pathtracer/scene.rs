@@ -7,7 +7,7 @@ use pathmath::camera::{Camera, Ray};
 use pathmath::sampling::{Oriented, UniformCone, Warp, uniform_sphere};
 use pathmath::solid_angle::pdf_area_to_solid_angle;
 
-use crate::geometry::{Hit, Shape, nearest};
+use crate::geometry::{Hit, Shape, nearest, occluded};
 use crate::material::Material;
 
 pub struct Object {
@@ -51,7 +51,7 @@ impl Scene {
     /// `distance`. The segment stops short of its end by a few surface offsets: the
     /// light's own surface lies there (the origin itself was pushed off its surface).
     pub fn visible(&self, ray: &Ray, distance: f64) -> bool {
-        nearest(&self.shapes, ray, distance * (1.0 - 1e-5) - 3.0 * crate::geometry::offset(ray.origin)).is_none()
+        !occluded(&self.shapes, ray, distance * (1.0 - 1e-5) - 3.0 * crate::geometry::offset(ray.origin))
     }
 
     /// Samples a light as seen from `p`, choosing a light uniformly with `pick`.
@@ -72,7 +72,9 @@ impl Scene {
                     let cone = subtended_cone(radius * radius / d2);
                     let warp = Oriented::new(cone, (to / d2.sqrt()).as_vec3());
                     let wi = warp.sample(u);
-                    let pdf = warp.pdf(wi) * choose;
+                    // Uniform in the cone by construction: the pdf is 1/(2π(1 − cos θmax))
+                    // (warp.pdf(wi) gives the same, with a membership test on top).
+                    let pdf = choose / cone.solid_angle();
                     let distance = obj.shape.intersect(p.as_dvec3(), wi.as_dvec3(), 0.0, f64::INFINITY).map_or((d2 - radius * radius).max(0.0).sqrt(), |h| h.0);
                     (pdf > 0.0).then_some(LightSample { wi, distance, radiance: obj.emission, pdf })
                 } else {
