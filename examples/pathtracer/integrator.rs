@@ -34,9 +34,12 @@ pub enum Strategy {
 /// Bounces after which Russian roulette starts.
 pub const RR_DEPTH: u32 = 3;
 
-/// The radiance arriving along `ray`, one path. Uses 2-D samples from `sampler` (already
-/// positioned at this pixel sample; the camera used the first dimensions).
-/// `max_depth` bounds the number of bounces (roulette usually ends paths long before).
+/// The radiance arriving along `ray`, one path. Each bounce takes four dimensions from
+/// `sampler` (already positioned at this pixel sample; the camera used the first four):
+/// the light sample's and the BSDF sample's 2-D points, which is one `sample_4d` block of
+/// Sobol. The discrete choices — which light, which lobe, whether roulette ends the path
+/// — come from `choices`, the path's own generator ([`choices`]). `max_depth` bounds the
+/// number of bounces (roulette usually ends paths long before).
 pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices: &mut Pcg32, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
