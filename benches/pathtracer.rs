@@ -28,7 +28,8 @@ fn render(scene: &scene::Scene, sampler: &mut dyn Sampler, strategy: Strategy) -
             for i in 0..8 {
                 sampler.start(y * scene.width + x, i);
                 let ray = camera_ray(scene, (x, y), sampler);
-                let mut choices = integrator::choices(1, y * scene.width + x, i);
+                let mut choices = Independent::new(2);
+                choices.start(y * scene.width + x, i);
                 sum += radiance(scene, ray, sampler, &mut choices, strategy, true, 64);
             }
         }

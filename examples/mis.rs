@@ -47,11 +47,11 @@ impl Scene {
     }
 }
 
-const STRATEGIES: [(&str, Option<Heuristic>, [u32; 2]); 4] = [
-    ("lobe only", Some(Heuristic::Balance), [2, 0]),
-    ("light only", Some(Heuristic::Balance), [0, 2]),
-    ("balance", Some(Heuristic::Balance), [1, 1]),
-    ("power", Some(Heuristic::Power(2.0)), [1, 1]),
+const STRATEGIES: [(&str, Heuristic, [u32; 2]); 4] = [
+    ("lobe only", Heuristic::Balance, [2, 0]),
+    ("light only", Heuristic::Balance, [0, 2]),
+    ("balance", Heuristic::Balance, [1, 1]),
+    ("power", Heuristic::Power(2.0), [1, 1]),
 ];
 
 fn estimate(scene: &Scene, h: Heuristic, counts: [u32; 2], rng: &mut Pcg64) -> Estimate {
@@ -74,7 +74,7 @@ fn main() -> common::Result {
     for &n in &exponents {
         for &a in &lights {
             let scene = Scene::new(n, a);
-            let e: Vec<Estimate> = STRATEGIES.iter().map(|(_, h, c)| estimate(&scene, h.unwrap(), *c, &mut rng)).collect();
+            let e: Vec<Estimate> = STRATEGIES.iter().map(|(_, h, c)| estimate(&scene, *h, *c, &mut rng)).collect();
             // Every strategy is unbiased: the four means agree within their errors.
             let worst = e.iter().map(|x| ((x.mean - e[2].mean) / (x.standard_error.powi(2) + e[2].standard_error.powi(2)).sqrt()).abs()).fold(0.0, f64::max);
             let best = (0..4).min_by(|&i, &j| e[i].variance.total_cmp(&e[j].variance)).unwrap_or(0);

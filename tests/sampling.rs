@@ -114,14 +114,13 @@ impl Warp for InverseOffByOneStratum {
     }
 }
 
-/// Polar disk with r = u₀^0.55 instead of √u₀: a 5 % error in the exponent.
-struct SlightlyWrongDisk;
-impl Warp for SlightlyWrongDisk {
+/// A sampler of the disk scored with the (correct) polar disk's pdf and inverse: only
+/// its `sample` differs, so each check sees just the mistake put there.
+struct PolarDiskPdf(fn(Vec2) -> Vec2);
+impl Warp for PolarDiskPdf {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
-        let r = u.x.powf(0.55);
-        let (s, c) = (2.0 * PI * u.y).sin_cos();
-        Vec2::new(r * c, r * s)
+        (self.0)(u)
     }
     fn pdf(&self, p: Vec2) -> f32 {
         UniformDiskPolar.pdf(p)
@@ -133,6 +132,13 @@ impl Warp for SlightlyWrongDisk {
         Domain::Disk
     }
 }
+
+/// Polar disk with r = u₀^0.55 instead of √u₀: a 5 % error in the exponent.
+const SLIGHTLY_WRONG_DISK: PolarDiskPdf = PolarDiskPdf(|u| {
+    let r = u.x.powf(0.55);
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec2::new(r * c, r * s)
+});
 
 #[test]
 fn wrong_pdf_for_the_samples_fails_chi_square() {
@@ -168,36 +174,23 @@ fn inverse_off_by_one_stratum_fails_round_trip() {
 
 #[test]
 fn a_five_percent_error_in_the_warp_fails_chi_square() {
-    let chi2 = testing::chi_square(&SlightlyWrongDisk, &chi2_config(103));
+    let chi2 = testing::chi_square(&SLIGHTLY_WRONG_DISK, &chi2_config(103));
     println!("r = u^0.55: {chi2}");
     assert!(!chi2.passed());
-    assert!(!testing::jacobian(&SlightlyWrongDisk, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+    assert!(!testing::jacobian(&SLIGHTLY_WRONG_DISK, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
 }
 
 /// A correct polar disk, except that the last 10⁻⁴ of u₀ lands outside the disk: ~100 of
 /// 10⁶ samples, too few to move the counts of the rim cells (~440 expected each, σ ≈ 21)
 /// noticeably, but each one impossible.
-struct LeaksOutsideTheDisk;
-impl Warp for LeaksOutsideTheDisk {
-    type Point = Vec2;
-    fn sample(&self, u: Vec2) -> Vec2 {
-        let p = uniform_disk_polar(u);
-        if u.x > 0.9999 { 1.5 * p } else { p }
-    }
-    fn pdf(&self, p: Vec2) -> f32 {
-        UniformDiskPolar.pdf(p)
-    }
-    fn invert(&self, p: Vec2) -> Option<Vec2> {
-        UniformDiskPolar.invert(p)
-    }
-    fn domain(&self) -> Domain {
-        Domain::Disk
-    }
-}
+const LEAKS_OUTSIDE_THE_DISK: PolarDiskPdf = PolarDiskPdf(|u| {
+    let p = uniform_disk_polar(u);
+    if u.x > 0.9999 { 1.5 * p } else { p }
+});
 
 #[test]
 fn samples_outside_the_domain_are_impossible_however_few() {
-    let chi2 = testing::chi_square(&LeaksOutsideTheDisk, &chi2_config(104));
+    let chi2 = testing::chi_square(&LEAKS_OUTSIDE_THE_DISK, &chi2_config(104));
     println!("leaks outside the disk: {chi2}");
     // u₀ > 0.9999 has probability 1e-4: 100 expected of 10⁶, binomial σ ≈ 10.
     assert!(chi2.impossible > 50 && !chi2.passed(), "{chi2}");

@@ -17,9 +17,7 @@ use glam::{Vec2, Vec3};
 use pathmath::camera::Ray;
 use pathmath::frame::Frame;
 use pathmath::mis::power_heuristic;
-use pathmath::sequence::Sampler;
-use rand::RngExt;
-use rand_pcg::Pcg32;
+use pathmath::sequence::{Independent, Sampler};
 
 use crate::geometry::spawn;
 use crate::scene::Scene;
@@ -38,9 +36,10 @@ pub const RR_DEPTH: u32 = 3;
 /// `sampler` (already positioned at this pixel sample; the camera used the first four):
 /// the light sample's and the BSDF sample's 2-D points, which is one `sample_4d` block of
 /// Sobol. The discrete choices — which light, which lobe, whether roulette ends the path
-/// — come from `choices`, the path's own generator ([`choices`]). `max_depth` bounds the
+/// — come from `choices`, an [`Independent`] sampler started at the same (stream, index),
+/// so every path has its own reproducible generator. `max_depth` bounds the
 /// number of bounces (roulette usually ends paths long before).
-pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices: &mut Pcg32, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
+pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
@@ -71,7 +70,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
         // Sobol): the light's and the BSDF's 2-D samples; the discrete choices (which
         // light, which lobe, roulette) come from the path's own generator.
         let u_light = sampler.next_2d();
-        let u_pick: f32 = choices.random();
+        let u_pick = choices.next_1d();
         if !m.is_delta() && strategy != Strategy::Bsdf {
             if let Some(ls) = scene.sample_light(hit.point, u_pick, u_light) {
                 let wi_local = frame.to_local(ls.wi);
@@ -88,7 +87,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe: f32 = choices.random();
+        let u_lobe = choices.next_1d();
         let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering) else { break };
         beta *= s.weight;
         delta = s.delta;
@@ -99,7 +98,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
 
         if roulette && depth + 1 >= RR_DEPTH {
             let q = beta.max_element().min(0.95);
-            if !(choices.random::<f32>() < q) {
+            if !(choices.next_1d() < q) {
                 break;
             }
             beta /= q;
@@ -109,16 +108,6 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
         }
     }
     l
-}
-
-/// The generator of a path's discrete choices, one per (seed, stream, index):
-/// SplitMix64's finaliser of the three, so that neighbouring samples do not start on
-/// nearby states.
-pub fn choices(seed: u64, stream: u32, index: u32) -> Pcg32 {
-    let mut z = seed ^ ((stream as u64) << 32 | index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    Pcg32::new(z ^ (z >> 31), 0xa02b_dbf7_bb3c_0a7)
 }
 
 /// The sample of the camera for pixel sample: film offset and lens, drawn first.

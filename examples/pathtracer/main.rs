@@ -139,7 +139,8 @@ struct Summary {
 
 /// Radiance of one path, with non-finite results dropped and counted.
 fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
-    let mut choices = integrator::choices(a.seed, stream, index);
+    let mut choices = Independent::new(a.seed ^ 0x6368_6f69_6365_7321);
+    choices.start(stream, index);
     let l = radiance(scene, ray, sampler, &mut choices, a.strategy(), !a.no_roulette, a.max_depth);
     if l.is_finite() {
         l

@@ -5,7 +5,7 @@
 use glam::{DVec3, Vec2, Vec3};
 use pathmath::camera::{Camera, Ray};
 use pathmath::sampling::{Oriented, UniformCone, Warp, uniform_sphere};
-use pathmath::solid_angle::pdf_area_to_solid_angle;
+use pathmath::solid_angle::{cap_from_sin2, pdf_area_to_solid_angle};
 
 use crate::geometry::{Hit, Shape, nearest, occluded};
 use crate::material::Material;
@@ -126,10 +126,9 @@ impl Scene {
     }
 }
 
-/// The cone subtended by a sphere with `sin²θmax = s2`, with `1 − cos θmax` computed as
-/// `s2 / (1 + cos θmax)`: exact for distant lights, where `1 − √(1 − s2)` is all rounding.
+/// The cone subtended by a sphere with `sin²θmax = s2`, its `1 − cos θmax` from
+/// [`cap_from_sin2`] (exact for distant lights, where `1 − √(1 − s2)` is all rounding).
 fn subtended_cone(s2: f64) -> UniformCone {
-    let cos = (1.0 - s2).max(0.0).sqrt();
     // At least the smallest f32, so that a sphere too far to resolve is still a cone.
-    UniformCone::from_one_minus_cos(((s2 / (1.0 + cos)) as f32).max(f32::MIN_POSITIVE))
+    UniformCone::from_one_minus_cos((cap_from_sin2(s2 as f32) / std::f32::consts::TAU).max(f32::MIN_POSITIVE))
 }
