@@ -29,41 +29,20 @@ impl Shape {
         Shape::Quad { corner: DVec3::from_array(corner), e0: DVec3::from_array(e0), e1: DVec3::from_array(e1) }
     }
 
-    /// The nearest intersection with `t ∈ (t_min, t_max)`.
+    /// The nearest intersection with `t ∈ (t_min, t_max)` and the unit normal there
+    /// (`dir` unit length): one shape alone, for tests (rendering uses [`Shapes`]).
+    #[cfg(test)]
     pub fn intersect(&self, origin: DVec3, dir: DVec3, t_min: f64, t_max: f64) -> Option<(f64, DVec3)> {
         match *self {
             Shape::Sphere { centre, radius } => {
-                // |o + t d − c|² = r², |d| = 1: t = b ± √(b² − |o − c|² + r²), b = d·(c − o).
-                let oc = centre - origin;
-                let b = dir.dot(oc);
-                let disc = b * b - oc.length_squared() + radius * radius;
-                if disc < 0.0 {
-                    return None;
-                }
-                let s = disc.sqrt();
-                let t = if b - s > t_min { b - s } else if b + s > t_min { b + s } else { return None };
-                if t >= t_max {
-                    return None;
-                }
-                let p = origin + t * dir;
-                Some((t, (p - centre) / radius))
+                let s = SphereData::new(centre, radius, 0);
+                let t = s.hit(origin, dir, t_min);
+                (t < t_max).then(|| (t, (origin + t * dir - centre) * s.inv_r))
             }
             Shape::Quad { corner, e0, e1 } => {
-                let n = e0.cross(e1);
-                let denom = n.dot(dir);
-                if denom.abs() < 1e-12 * n.length() {
-                    return None;
-                }
-                let t = n.dot(corner - origin) / denom;
-                if !(t > t_min && t < t_max) {
-                    return None;
-                }
-                let p = origin + t * dir - corner;
-                // Coordinates in the (e0, e1) basis via the dual vectors.
-                let nn = n.length_squared();
-                let s = p.cross(e1).dot(n) / nn;
-                let u = e0.cross(p).dot(n) / nn;
-                ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u)).then(|| (t, n / nn.sqrt()))
+                let q = QuadData::new(corner, e0, e1, 0);
+                let t = q.hit(origin, dir, t_min);
+                (t < t_max).then_some((t, q.normal))
             }
         }
     }
@@ -77,22 +56,146 @@ impl Shape {
     }
 }
 
-/// The nearest hit among `shapes` along `ray`, with `t < t_max`.
-pub fn nearest(shapes: &[Shape], ray: &Ray, t_max: f64) -> Option<Hit> {
-    // Directions are unit length in f32; renormalised in f64 for the quadratic's b² − c.
-    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
-    // Ray origins are offset from their surface by `offset(p)` (see `spawn`); a tenth of
-    // that keeps the surface they left out of reach.
-    let t_min = 0.1 * offset(ray.origin);
-    let mut best: Option<Hit> = None;
-    let mut t_best = t_max;
-    for (k, s) in shapes.iter().enumerate() {
-        if let Some((t, n)) = s.intersect(o, d, t_min, t_best) {
-            t_best = t;
-            best = Some(Hit { point: (o + t * d).as_vec3(), normal: n.as_vec3().normalize(), shape: k });
+/// The shapes prepared for intersection: spheres and quads in separate arrays, each with
+/// the constants its test needs precomputed (r², 1/r; the unit normal, n·corner and the
+/// dual vectors of the quad's edges), so the hot loop is straight-line arithmetic without
+/// a `match`. With ≤ 12 shapes, most of them walls that enclose everything, this flat
+/// list is the acceleration structure: a bounding-volume hierarchy could not cull a wall.
+#[derive(Clone, Debug, Default)]
+pub struct Shapes {
+    spheres: Vec<SphereData>,
+    quads: Vec<QuadData>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct SphereData {
+    centre: DVec3,
+    r2: f64,
+    inv_r: f64,
+    shape: usize,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct QuadData {
+    corner: DVec3,
+    /// Unit normal and its offset `n̂·corner`.
+    normal: DVec3,
+    plane: f64,
+    /// `s = (p − corner)·dual0`, `t = (p − corner)·dual1`: the coordinates in the
+    /// (e0, e1) basis, from `(p × e1)·n / |n|² = p·(e1 × n)/|n|²` and likewise.
+    dual0: DVec3,
+    dual1: DVec3,
+    shape: usize,
+}
+
+thread_local! {
+    /// Rays traced by this thread (nearest-hit and shadow), for the summary's rays/s.
+    static RAYS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Rays traced so far by the calling thread.
+pub fn rays_traced() -> u64 {
+    RAYS.with(|r| r.get())
+}
+
+/// Adds `n` rays to the calling thread's count (the integrator counts a path's rays
+/// locally and adds them once: a thread-local access per ray costs 2 % of the time).
+pub fn count_rays(n: u64) {
+    RAYS.with(|r| r.set(r.get() + n));
+}
+
+impl Shapes {
+    pub fn new(shapes: &[Shape]) -> Shapes {
+        let mut out = Shapes::default();
+        for (k, s) in shapes.iter().enumerate() {
+            match *s {
+                Shape::Sphere { centre, radius } => out.spheres.push(SphereData::new(centre, radius, k)),
+                Shape::Quad { corner, e0, e1 } => out.quads.push(QuadData::new(corner, e0, e1, k)),
+            }
         }
+        out
     }
-    best
+
+    /// The nearest hit along `ray` with `t < t_max`.
+    pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
+        // Directions are unit length in f32; renormalised in f64 for the quadratic's b² − c.
+        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
+        // Ray origins are offset from their surface by `offset(p)` (see `spawn`); a tenth
+        // of that keeps the surface they left out of reach.
+        let t_min = 0.1 * offset(ray.origin);
+        // Which array and index won: normals are computed once, for the winner. The
+        // tests are branch-free (each gives t or ∞) and the minimum is kept with
+        // selects: hit-or-miss is unpredictable, a mispredicted branch per shape cost
+        // more than the arithmetic.
+        let (mut t_best, mut best) = (t_max, None);
+        for (k, s) in self.spheres.iter().enumerate() {
+            let t = s.hit(o, d, t_min);
+            if t < t_best {
+                (t_best, best) = (t, Some((true, k)));
+            }
+        }
+        for (k, q) in self.quads.iter().enumerate() {
+            let t = q.hit(o, d, t_min);
+            if t < t_best {
+                (t_best, best) = (t, Some((false, k)));
+            }
+        }
+        let (is_sphere, k) = best?;
+        let p = o + t_best * d;
+        let (normal, shape) = if is_sphere {
+            let s = &self.spheres[k];
+            ((p - s.centre) * s.inv_r, s.shape)
+        } else {
+            (self.quads[k].normal, self.quads[k].shape)
+        };
+        Some(Hit { point: p.as_vec3(), normal: normal.as_vec3().normalize(), shape })
+    }
+
+    /// Whether anything is hit along `ray` before `t_max` (a shadow ray: the first hit
+    /// decides, the nearest is not needed).
+    pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
+        let t_min = 0.1 * offset(ray.origin);
+        self.spheres.iter().any(|s| s.hit(o, d, t_min) < t_max) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
+    }
+}
+
+impl SphereData {
+    fn new(centre: DVec3, radius: f64, shape: usize) -> SphereData {
+        SphereData { centre, r2: radius * radius, inv_r: 1.0 / radius, shape }
+    }
+
+    /// The nearest `t > t_min` on the sphere, or ∞: `|o + t d − c|² = r²` with
+    /// `|d| = 1` gives `t = b ∓ √(b² − c)`, `b = d·(c − o)`, `c = |c − o|² − r²`.
+    #[inline(always)]
+    fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> f64 {
+        let oc = self.centre - o;
+        let b = d.dot(oc);
+        let disc = b * b - (oc.length_squared() - self.r2);
+        let s = disc.max(0.0).sqrt();
+        let t = if b - s > t_min { b - s } else { b + s };
+        if (disc >= 0.0) & (t > t_min) { t } else { f64::INFINITY }
+    }
+}
+
+impl QuadData {
+    fn new(corner: DVec3, e0: DVec3, e1: DVec3, shape: usize) -> QuadData {
+        let n = e0.cross(e1);
+        let nn = n.length_squared();
+        let normal = n / nn.sqrt();
+        QuadData { corner, normal, plane: normal.dot(corner), dual0: e1.cross(n) / nn, dual1: n.cross(e0) / nn, shape }
+    }
+
+    /// The `t > t_min` where the ray meets the parallelogram, or ∞ (also for a ray
+    /// parallel to its plane: t is then ±∞ or NaN, and every comparison fails).
+    #[inline(always)]
+    fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> f64 {
+        let t = (self.plane - self.normal.dot(o)) / self.normal.dot(d);
+        let p = o + t * d - self.corner;
+        let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
+        let inside = (s >= 0.0) & (s <= 1.0) & (u >= 0.0) & (u <= 1.0);
+        if inside & (t > t_min) { t } else { f64::INFINITY }
+    }
 }
 
 #[cfg(test)]
@@ -119,14 +222,92 @@ mod tests {
         assert!(q.intersect(DVec3::new(1.5, 0.0, 0.0), DVec3::NEG_Z, 1e-9, f64::INFINITY).is_none());
         assert!((q.area() - 4.0).abs() < 1e-12);
     }
-}
 
-/// Whether any shape is hit along `ray` before `t_max` (a shadow ray: the first hit
-/// decides, the nearest is not needed).
-pub fn occluded(shapes: &[Shape], ray: &Ray, t_max: f64) -> bool {
-    let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
-    let t_min = 0.1 * offset(ray.origin);
-    shapes.iter().any(|s| s.intersect(o, d, t_min, t_max).is_some())
+    /// The textbook intersections, written independently of `SphereData`/`QuadData`:
+    /// the quadratic's two roots in turn, and the plane's t with the hit point's
+    /// coordinates from Cramer's rule in the (e0, e1) basis.
+    fn reference(s: &Shape, o: DVec3, d: DVec3, t_min: f64) -> Option<(f64, DVec3)> {
+        match *s {
+            Shape::Sphere { centre, radius } => {
+                let oc = o - centre;
+                let (b, c) = (oc.dot(d), oc.length_squared() - radius * radius);
+                let disc = b * b - c;
+                if disc < 0.0 {
+                    return None;
+                }
+                let t = [-b - disc.sqrt(), -b + disc.sqrt()].into_iter().find(|&t| t > t_min)?;
+                Some((t, (o + t * d - centre) / radius))
+            }
+            Shape::Quad { corner, e0, e1 } => {
+                let n = e0.cross(e1);
+                let t = (corner - o).dot(n) / d.dot(n);
+                if !(t > t_min && t.is_finite()) {
+                    return None;
+                }
+                let p = o + t * d - corner;
+                let nn = n.length_squared();
+                let (a, b) = (p.cross(e1).dot(n) / nn, e0.cross(p).dot(n) / nn);
+                ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then(|| (t, n / nn.sqrt()))
+            }
+        }
+    }
+
+    #[test]
+    fn the_prepared_list_agrees_with_each_shape_alone() {
+        // `Shapes` (precomputed constants, branch-free tests, spheres before quads) must
+        // find the same nearest hit as the textbook test of each shape on its own, and
+        // `occluded` must agree with it. Rays: 20 000 from points inside smallpt's room and a box of quads
+        // (the Cornell walls plus two spheres), in directions from a fixed-seed `Independent` sampler.
+        use pathmath::sequence::{Independent, Sampler};
+        let smallpt = [
+            Shape::sphere([1e5 + 1.0, 40.8, 81.6], 1e5),
+            Shape::sphere([-1e5 + 99.0, 40.8, 81.6], 1e5),
+            Shape::sphere([50.0, 40.8, 1e5], 1e5),
+            Shape::sphere([50.0, 40.8, -1e5 + 170.0], 1e5),
+            Shape::sphere([50.0, 1e5, 81.6], 1e5),
+            Shape::sphere([50.0, -1e5 + 81.6, 81.6], 1e5),
+            Shape::sphere([27.0, 16.5, 47.0], 16.5),
+            Shape::sphere([73.0, 16.5, 78.0], 16.5),
+            Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0),
+        ];
+        let boxed = [
+            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+            Shape::quad([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
+            Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+            Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+            Shape::sphere([-0.45, 0.4, -0.35], 0.4),
+            Shape::sphere([0.45, 0.4, 0.35], 0.4),
+        ];
+        let mut rng = Independent::new(17);
+        rng.start(0, 0);
+        for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99))] {
+            let prepared = Shapes::new(shapes);
+            for _ in 0..10_000 {
+                let o = lo + (hi - lo) * Vec3::new(rng.next_1d(), rng.next_1d(), rng.next_1d());
+                let d = pathmath::sampling::uniform_sphere(rng.next_2d());
+                let ray = Ray { origin: o, direction: d };
+                let (od, dd) = (o.as_dvec3(), d.as_dvec3().normalize());
+                let t_min = 0.1 * offset(o);
+                let alone = shapes.iter().enumerate().filter_map(|(k, s)| reference(s, od, dd, t_min).map(|(t, n)| (t, n, k))).min_by(|a, b| a.0.total_cmp(&b.0));
+                let hit = prepared.nearest(&ray, f64::INFINITY);
+                match (alone, hit) {
+                    (None, None) => {}
+                    (Some((t, n, k)), Some(h)) => {
+                        assert_eq!(h.shape, k, "ray {o} {d}");
+                        // Both in f64 from the same t; the point and normal are rounded to
+                        // f32 (relative 6e-8 of |p| ≤ 10⁵ in smallpt's walls' hits).
+                        let p = (od + t * dd).as_vec3();
+                        assert!((h.point - p).length() <= 1e-6 * (1.0 + p.length()), "{} vs {p}", h.point);
+                        assert!((h.normal - n.as_vec3()).length() < 1e-5, "{} vs {n}", h.normal);
+                        // Shadow rays: blocked before the hit, not before half of it.
+                        assert!(prepared.occluded(&ray, t * 1.001 + 1e-9) && !prepared.occluded(&ray, 0.5 * t), "ray {o} {d}, t = {t}");
+                    }
+                    (a, b) => panic!("ray {o} {d}: alone {a:?}, prepared {b:?}"),
+                }
+            }
+        }
+    }
 }
 
 /// How far a new ray's origin is pushed off the surface it leaves: above the f32

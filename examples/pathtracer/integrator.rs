@@ -39,12 +39,14 @@ pub const RR_DEPTH: u32 = 3;
 /// — come from `choices`, an [`Independent`] sampler started at the same (stream, index),
 /// so every path has its own reproducible generator. `max_depth` bounds the
 /// number of bounces (roulette usually ends paths long before).
-pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
+pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut S, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf, mut prev_point) = (true, 0.0f32, ray.origin);
+    let mut rays = 0;
     for depth in 0..max_depth {
+        rays += 1;
         let Some(hit) = scene.intersect(&ray) else { break };
         let obj = &scene.objects[hit.shape];
         if obj.emission.max_element() > 0.0 {
@@ -77,6 +79,7 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
                 let f = m.eval(wo, wi_local);
                 if f.max_element() > 0.0 {
                     let shadow = spawn(hit.point, n, ls.wi);
+                    rays += 1;
                     if scene.visible(&shadow, ls.distance) {
                         let w = if strategy == Strategy::Mis { power_heuristic(1, ls.pdf, 1, m.pdf(wo, wi_local)) } else { 1.0 };
                         l += beta * f * ls.radiance * (wi_local.z * w / ls.pdf);
@@ -107,11 +110,12 @@ pub fn radiance(scene: &Scene, mut ray: Ray, sampler: &mut dyn Sampler, choices:
             break;
         }
     }
+    crate::geometry::count_rays(rays);
     l
 }
 
 /// The sample of the camera for pixel sample: film offset and lens, drawn first.
-pub fn camera_ray(scene: &Scene, pixel: (u32, u32), sampler: &mut dyn Sampler) -> Ray {
+pub fn camera_ray<S: Sampler + ?Sized>(scene: &Scene, pixel: (u32, u32), sampler: &mut S) -> Ray {
     let offset = sampler.next_2d();
     let lens: Vec2 = sampler.next_2d();
     let film = pathmath::camera::Camera::film(pixel, offset, scene.width, scene.height);

@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use image::ImageEncoder;
 use indicatif::{ProgressBar, ProgressStyle};
 use pathmath::camera::Ray;
@@ -117,12 +117,29 @@ impl Args {
     }
 }
 
-fn make_sampler(name: SamplerName, spp: u32, seed: u64) -> Box<dyn Sampler> {
-    match name {
-        SamplerName::Independent => Box::new(Independent::new(seed)),
-        SamplerName::Stratified => Box::new(Stratified::new((spp as f64).sqrt().ceil() as u32, seed)),
-        SamplerName::Halton => Box::new(Halton::new(seed)),
-        SamplerName::Sobol => Box::new(Sobol::new(seed as u32)),
+/// Renders tile `(tx, ty)` with `sampler`: its pixels' colours and statistics (row by row)
+/// and the number of non-finite path contributions dropped. Generic over the sampler, so
+/// that each sampler's calls inline into the integrator (no virtual call per dimension).
+fn render_tile<S: Sampler>(scene: &Scene, a: &Args, mut sampler: S, (tx, ty): (u32, u32)) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
+    let (x1, y1) = (((tx + 1) * TILE).min(scene.width), ((ty + 1) * TILE).min(scene.height));
+    let (mut colours, mut stats, mut bad) = (Vec::new(), Vec::new(), 0u64);
+    for y in ty * TILE..y1 {
+        for x in tx * TILE..x1 {
+            let mut s = RunningStats::new();
+            colours.push(pixel(scene, a, &mut sampler, x, y, &mut s, &mut bad));
+            stats.push(s);
+        }
+    }
+    (colours, stats, bad)
+}
+
+/// [`render_tile`] with the sampler `a` names.
+fn render_tile_with(scene: &Scene, a: &Args, tile: (u32, u32)) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
+    match a.sampler {
+        SamplerName::Independent => render_tile(scene, a, Independent::new(a.seed), tile),
+        SamplerName::Stratified => render_tile(scene, a, Stratified::new((a.spp as f64).sqrt().ceil() as u32, a.seed), tile),
+        SamplerName::Halton => render_tile(scene, a, Halton::new(a.seed), tile),
+        SamplerName::Sobol => render_tile(scene, a, Sobol::new(a.seed as u32), tile),
     }
 }
 
@@ -135,10 +152,12 @@ struct Summary {
     pixels: Vec<RunningStats>,
     /// Path contributions that were NaN or infinite: counted, dropped from the image.
     non_finite: u64,
+    /// Rays traced (nearest-hit and shadow).
+    rays: u64,
 }
 
 /// Radiance of one path, with non-finite results dropped and counted.
-fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
+fn path<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
     let mut choices = Independent::new(a.seed ^ 0x6368_6f69_6365_7321);
     choices.start(stream, index);
     let l = radiance(scene, ray, sampler, &mut choices, a.strategy(), !a.no_roulette, a.max_depth);
@@ -151,7 +170,7 @@ fn path(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, ray: Ray, (stream, i
 }
 
 /// One pixel's estimate.
-fn pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
+fn pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let stream = y * scene.width + x;
     if a.scene == SceneName::Smallpt {
         return smallpt_pixel(scene, a, sampler, x, y, stats, non_finite);
@@ -170,7 +189,7 @@ fn pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, sta
 /// smallpt's image formation, exactly: pixel `(x, y)` with y up, 2 × 2 subpixels, a tent
 /// filter of radius one subpixel, each subpixel's mean clamped to [0, 1], rays starting
 /// 140 units along the unnormalised direction.
-fn smallpt_pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
+fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let (w, h) = (scene.width as f64, scene.height as f64);
     let samps = (a.spp / 4).max(1);
     let mut c = Vec3::ZERO;
@@ -179,9 +198,7 @@ fn smallpt_pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: 
         let mut r = Vec3::ZERO;
         for s in 0..samps {
             sampler.start(y * scene.width + x, sub * samps + s);
-            let u = sampler.next_2d();
-            let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h);
-            let ray = Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.normalize().as_vec3() };
+            let ray = scenes::smallpt_ray((x, y), (sx, sy), sampler.next_2d(), (w, h));
             let _lens = sampler.next_2d(); // keep the dimension layout of the other scenes
             let l = path(scene, a, sampler, ray, (y * scene.width + x, sub * samps + s), non_finite);
             stats.push(l.x as f64);
@@ -190,18 +207,6 @@ fn smallpt_pixel(scene: &Scene, a: &Args, sampler: &mut dyn Sampler, x: u32, y: 
         c += r.clamp(Vec3::ZERO, Vec3::ONE) * 0.25;
     }
     c
-}
-
-/// smallpt's camera: `d = cx (((sx + ½ + dx)/2 + x)/w − ½) + cy (((sy + ½ + dy)/2 + y)/h − ½) + dir`
-/// with tent-distributed `dx, dy` from `r1, r2 ∈ [0, 2)`.
-#[allow(clippy::too_many_arguments)]
-fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: f64, h: f64) -> DVec3 {
-    let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
-    let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
-    let cy = cx.cross(dir).normalize() * 0.5135;
-    let tent = |r: f64| if r < 1.0 { r.sqrt() - 1.0 } else { 1.0 - (2.0 - r).sqrt() };
-    let (dx, dy) = (tent(r1), tent(r2));
-    cx * (((sx + 0.5 + dx) / 2.0 + x) / w - 0.5) + cy * (((sy + 0.5 + dy) / 2.0 + y) / h - 0.5) + dir
 }
 
 /// smallpt's 8-bit conversion: ⌊255 · clamp(x)^(1/2.2) + ½⌋.
@@ -223,24 +228,18 @@ fn render(scene: &Scene, a: &Args, threads: usize, progress: &ProgressBar) -> (V
     let (w, h) = (scene.width, scene.height);
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty))).collect();
     let non_finite = AtomicU64::new(0);
+    let rays = AtomicU64::new(0);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool of the requested size");
     let done: Vec<(u32, u32, Vec<Vec3>, Vec<RunningStats>)> = pool.install(|| {
         tiles
             .par_iter()
             .map(|&(tx, ty)| {
-                let mut sampler = make_sampler(a.sampler, a.spp, a.seed);
-                let mut bad = 0u64;
-                let (x1, y1) = (((tx + 1) * TILE).min(w), ((ty + 1) * TILE).min(h));
-                let mut colours = Vec::new();
-                let mut stats = Vec::new();
-                for y in ty * TILE..y1 {
-                    for x in tx * TILE..x1 {
-                        let mut s = RunningStats::new();
-                        colours.push(pixel(scene, a, sampler.as_mut(), x, y, &mut s, &mut bad));
-                        stats.push(s);
-                    }
-                }
+                // A tile runs on one thread from start to end: its rays are the
+                // difference of that thread's count.
+                let rays_before = geometry::rays_traced();
+                let (colours, stats, bad) = render_tile_with(scene, a, (tx, ty));
                 non_finite.fetch_add(bad, Ordering::Relaxed);
+                rays.fetch_add(geometry::rays_traced() - rays_before, Ordering::Relaxed);
                 progress.inc(stats.len() as u64 * a.spp as u64);
                 (tx, ty, colours, stats)
             })
@@ -264,6 +263,7 @@ fn render(scene: &Scene, a: &Args, threads: usize, progress: &ProgressBar) -> (V
     // Merged in a fixed order, so the statistics do not depend on scheduling either.
     summary.paths = summary.pixels.iter().fold(RunningStats::new(), |acc, s| acc.merge(s));
     summary.non_finite = non_finite.into_inner();
+    summary.rays = rays.into_inner();
     (image, summary)
 }
 
@@ -348,6 +348,12 @@ fn run(a: &Args) -> Result<(), String> {
         total as f64 / secs / 1e6,
         total as f64 / secs / threads as f64 / 1e6
     );
+    println!(
+        "{:.1} rays per sample (camera, bounce and shadow rays): {:.2} M rays/s ({:.2} M per thread-second)",
+        summary.rays as f64 / total as f64,
+        summary.rays as f64 / secs / 1e6,
+        summary.rays as f64 / secs / threads as f64 / 1e6
+    );
     if summary.non_finite > 0 {
         println!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
     }
@@ -371,6 +377,7 @@ fn main() {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
 
     /// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
     /// statistical tests, 11 otherwise.
@@ -475,12 +482,12 @@ mod tests {
     fn smallpt_camera_is_smallpts() {
         // The centre of the image plane is smallpt's view direction.
         let (w, h) = (1024.0, 768.0);
-        let d = smallpt_direction(w / 2.0 - 0.5, h / 2.0 - 0.5, 0.5, 0.5, 1.0, 1.0, w, h);
+        let d = scenes::smallpt_direction(w / 2.0 - 0.5, h / 2.0 - 0.5, 0.5, 0.5, 1.0, 1.0, w, h);
         let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
         assert!((d - dir).length() < 1e-12, "{d}");
         // The tent filter spans one subpixel each side: r = 0 → −1, r → 2 → +1.
-        let a = smallpt_direction(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w, h);
-        let b = smallpt_direction(0.0, 0.0, 0.0, 0.0, 2.0, 2.0, w, h);
+        let a = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w, h);
+        let b = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 2.0, 2.0, w, h);
         let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
         assert!(((b - a).x - cx.x / w).abs() < 1e-12);
         assert_eq!(smallpt_byte(1.0), 255);

@@ -7,7 +7,7 @@ use pathmath::camera::{Camera, Ray};
 use pathmath::sampling::{Oriented, UniformCone, Warp, uniform_sphere};
 use pathmath::solid_angle::{cap_from_sin2, pdf_area_to_solid_angle};
 
-use crate::geometry::{Hit, Shape, nearest, occluded};
+use crate::geometry::{Hit, Shape, Shapes};
 use crate::material::Material;
 
 pub struct Object {
@@ -19,7 +19,7 @@ pub struct Object {
 
 pub struct Scene {
     pub objects: Vec<Object>,
-    pub shapes: Vec<Shape>,
+    pub shapes: Shapes,
     pub lights: Vec<usize>,
     pub camera: Camera,
     /// Image size.
@@ -38,20 +38,20 @@ pub struct LightSample {
 
 impl Scene {
     pub fn new(objects: Vec<Object>, camera: Camera, width: u32, height: u32) -> Scene {
-        let shapes = objects.iter().map(|o| o.shape).collect();
+        let shapes = Shapes::new(&objects.iter().map(|o| o.shape).collect::<Vec<_>>());
         let lights = (0..objects.len()).filter(|&k| objects[k].emission.max_element() > 0.0).collect();
         Scene { objects, shapes, lights, camera, width, height }
     }
 
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        nearest(&self.shapes, ray, f64::INFINITY)
+        self.shapes.nearest(ray, f64::INFINITY)
     }
 
     /// Whether nothing blocks the segment from `ray.origin` to the light point at
     /// `distance`. The segment stops short of its end by a few surface offsets: the
     /// light's own surface lies there (the origin itself was pushed off its surface).
     pub fn visible(&self, ray: &Ray, distance: f64) -> bool {
-        !occluded(&self.shapes, ray, distance * (1.0 - 1e-5) - 3.0 * crate::geometry::offset(ray.origin))
+        !self.shapes.occluded(ray, distance * (1.0 - 1e-5) - 3.0 * crate::geometry::offset(ray.origin))
     }
 
     /// Samples a light as seen from `p`, choosing a light uniformly with `pick`.
@@ -75,7 +75,12 @@ impl Scene {
                     // Uniform in the cone by construction: the pdf is 1/(2π(1 − cos θmax))
                     // (warp.pdf(wi) gives the same, with a membership test on top).
                     let pdf = choose / cone.solid_angle();
-                    let distance = obj.shape.intersect(p.as_dvec3(), wi.as_dvec3(), 0.0, f64::INFINITY).map_or((d2 - radius * radius).max(0.0).sqrt(), |h| h.0);
+                    // The near root of |p + t wi − c|² = r²: t = b − √(b² − k) with
+                    // b = wi·(c − p) > 0, k = d² − r² > 0, written k / (b + √(b² − k)) so
+                    // that a distant light loses no digits. wi lies in the cone, so the
+                    // discriminant is ≥ 0 up to rounding (clamped: the tangent point).
+                    let (b, k) = (wi.as_dvec3().dot(to), d2 - radius * radius);
+                    let distance = k / (b + (b * b - k).max(0.0).sqrt());
                     (pdf > 0.0).then_some(LightSample { wi, distance, radiance: obj.emission, pdf })
                 } else {
                     // Inside (the furnace): uniform by area.

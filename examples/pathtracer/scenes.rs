@@ -2,8 +2,8 @@
 //! `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's smallpt) and `furnace`
 //! (an analytic test: every pixel's expectation is 1/(1 − ρ)).
 
-use glam::Vec3;
-use pathmath::camera::Camera;
+use glam::{DVec3, Vec2, Vec3};
+use pathmath::camera::{Camera, Ray};
 
 use crate::geometry::Shape;
 use crate::material::Material;
@@ -90,11 +90,32 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { ior: 1.5, tint: Vec3::splat(0.999) }, Vec3::ZERO),
         obj(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), Material::Diffuse(Vec3::ZERO), Vec3::splat(12.0)),
     ];
-    // The Scene camera is unused for smallpt (see main.rs), but keep a matching one.
+    // smallpt's rays come from `smallpt_ray` (they start 140 units in front of the eye,
+    // inside the box); this pinhole looks the same way for completeness.
     let eye = Vec3::new(50.0, 52.0, 295.6);
     let dir = Vec3::new(0.0, -0.042612, -1.0).normalize();
     let vfov = 2.0 * 0.5135f32.atan().to_degrees();
     Scene::new(objects, camera(eye, eye + dir, vfov, size), size.0, size.1)
+}
+
+/// smallpt's camera: `d = cx (((sx + ½ + dx)/2 + x)/w − ½) + cy (((sy + ½ + dy)/2 + y)/h − ½) + dir`
+/// with tent-distributed `dx, dy` from `r1, r2 ∈ [0, 2)`.
+#[allow(clippy::too_many_arguments)]
+pub fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: f64, h: f64) -> DVec3 {
+    let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
+    let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
+    let cy = cx.cross(dir).normalize() * 0.5135;
+    let tent = |r: f64| if r < 1.0 { r.sqrt() - 1.0 } else { 1.0 - (2.0 - r).sqrt() };
+    let (dx, dy) = (tent(r1), tent(r2));
+    cx * (((sx + 0.5 + dx) / 2.0 + x) / w - 0.5) + cy * (((sy + 0.5 + dy) / 2.0 + y) / h - 0.5) + dir
+}
+
+/// smallpt's primary ray for subpixel `(sx, sy)` of pixel `(x, y)` (y up) of a `w × h`
+/// image: tent-filtered offsets from `u`, the origin 140 units along the unnormalised
+/// direction from the eye at (50, 52, 295.6).
+pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f64, f64)) -> Ray {
+    let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h);
+    Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.normalize().as_vec3() }
 }
 
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits

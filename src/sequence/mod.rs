@@ -338,26 +338,32 @@ impl Sampler for Halton {
 
 // ---- Sobol ------------------------------------------------------------------------
 
-/// The Sobol sequence with Burley's (2020) hash-based Owen scrambling and shuffling, from
-/// `sobol_burley`. The seed (mixed with the stream) selects an independent randomisation;
-/// the first point is not dropped (scrambling moves it off the origin).
+/// The Sobol sequence with Burley's (2020) hash-based Owen scrambling and shuffling, built
+/// from `sobol_burley`'s parts (its direction numbers, its Laine–Karras-style scramble and
+/// hash). The seed (mixed with the stream) selects an independent randomisation; the
+/// first point is not dropped (scrambling moves it off the origin).
 ///
 /// Limits, from `sobol_burley`: indices below 2¹⁶ (a larger index is a caller's error:
 /// `debug_assert!`ed; in release it is wrapped, which repeats points) and 256 dimensions,
-/// beyond which dimensions are **padded** as its documentation describes, by changing the
-/// seed: dimension `d` is dimension `d mod 256` under a seed derived from `d / 256`, so
-/// each block of 256 dimensions is stratified within itself and randomly decorrelated
-/// from the others.
+/// beyond which dimensions are **padded** by changing the seed: dimension `d` is
+/// dimension `d mod 256` under a seed derived from `d / 256`, so each block of 256
+/// dimensions is stratified within itself and randomly decorrelated from the others.
 ///
-/// Dimensions are computed four at a time with `sobol_burley::sample_4d` (SIMD on
-/// x86-64; identical values to `sample`) and handed out from a small cache.
+/// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
+/// every dimension of a block) is computed once per `start`, not once per dimension, and
+/// dimensions are computed four at a time (SIMD on x86-64) and handed out from a small
+/// cache: about 28 ns per 4-D block where `sobol_burley::sample_4d` takes 40.
 #[derive(Clone, Debug)]
 pub struct Sobol {
     seed: u32,
     stream_seed: u32,
     index: u32,
+    /// The shuffled, bit-reversed index under the seed of 256-dimension block
+    /// `shuffled_block`.
+    shuffled: u32,
+    shuffled_block: u32,
     dimension: u32,
-    /// `sample_4d` of the 4-D set holding `dimension`, valid when `cached == set + 1`.
+    /// The 4-D set holding `dimension`, valid when `cached == set + 1`.
     cache: [f32; 4],
     cached: u32,
 }
@@ -368,17 +374,41 @@ impl Sobol {
 
     /// A sampler whose randomisation is `seed`.
     pub fn new(seed: u32) -> Sobol {
-        Sobol { seed, stream_seed: seed, index: 0, dimension: 0, cache: [0.0; 4], cached: 0 }
+        let mut s = Sobol { seed, stream_seed: seed, index: 0, shuffled: 0, shuffled_block: 0, dimension: 0, cache: [0.0; 4], cached: 0 };
+        s.start(0, 0);
+        s
+    }
+
+    /// The seed of 256-dimension block `block`.
+    fn block_seed(&self, block: u32) -> u32 {
+        if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) }
+    }
+
+    /// Owen-scrambles the index's bits (reversed, so that the scramble's carries run from
+    /// high digits of the point to low ones): the first 2^m samples stay the first 2^m
+    /// points of the sequence, in a random order.
+    fn shuffle(index: u32, seed: u32) -> u32 {
+        use sobol_burley::parts::{hash, owen_scramble_rev};
+        owen_scramble_rev(index.reverse_bits(), hash(mix32(seed ^ 0x5851_f42d)))
     }
 
     fn dim(&mut self) -> f32 {
+        use sobol_burley::parts::{Int4, hash_int4, owen_scramble_int4_rev, sobol_int4_rev};
         let d = self.dimension;
         self.dimension += 1;
         let set = d / 4;
         if self.cached != set + 1 {
             let block = d / sobol_burley::NUM_DIMENSIONS;
-            let seed = if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) };
-            self.cache = sobol_burley::sample_4d(self.index, set % sobol_burley::NUM_DIMENSION_SETS_4D, seed);
+            let seed = self.block_seed(block);
+            if block != self.shuffled_block {
+                (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, seed), block);
+            }
+            let set_in_block = set % sobol_burley::NUM_DIMENSION_SETS_4D;
+            let sobol = sobol_int4_rev(self.shuffled, set_in_block);
+            // One scramble per dimension: the seed and the dimension, hashed.
+            let lane = |k: u32| seed ^ (4 * set_in_block + k).wrapping_mul(0x9e37_79b9);
+            let scramble = hash_int4(Int4::from([lane(0), lane(1), lane(2), lane(3)]));
+            self.cache = owen_scramble_int4_rev(sobol, scramble).reverse_bits().to_f32_norm();
             self.cached = set + 1;
         }
         self.cache[(d % 4) as usize]
@@ -390,6 +420,7 @@ impl Sampler for Sobol {
         debug_assert!(index < Sobol::MAX_SAMPLES, "Sobol: at most 2^16 samples per stream (index {index})");
         self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
         self.index = index % Sobol::MAX_SAMPLES;
+        (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, self.stream_seed), 0);
         self.dimension = 0;
         self.cached = 0;
     }
@@ -407,17 +438,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sobol_cache_gives_sobol_burley_values() {
+    fn every_sobol_dimension_is_stratified_in_1d() {
+        // Each Sobol dimension is a (0, 1)-sequence in base 2, and a nested scramble keeps
+        // that: the first 2^m samples fall one in each interval [k/2^m, (k+1)/2^m), for
+        // every m, every dimension (here 0..600, past two 256-dimension blocks) and every
+        // stream. A scramble that touched low digits from high ones, a shuffle that mixed
+        // samples across blocks of 2^m, or a wrong 4-D set would break it.
         let mut s = Sobol::new(9);
-        for (stream, index) in [(0u32, 0u32), (5, 17), (123, 65_535)] {
-            s.start(stream, index);
-            let seed = s.stream_seed;
-            for d in 0..600u32 {
-                let block = d / sobol_burley::NUM_DIMENSIONS;
-                let sd = if block == 0 { seed } else { mix32(seed ^ mix32(block)) };
-                assert_eq!(s.next_1d(), sobol_burley::sample(index, d % sobol_burley::NUM_DIMENSIONS, sd), "dimension {d}");
+        for stream in [0u32, 5, 123_456] {
+            let values: Vec<Vec<f32>> = (0..1024u32)
+                .map(|i| {
+                    s.start(stream, i);
+                    (0..600).map(|_| s.next_1d()).collect()
+                })
+                .collect();
+            for d in 0..600 {
+                for m in 0..=10u32 {
+                    let n = 1usize << m;
+                    let mut seen = vec![false; n];
+                    for v in &values[..n] {
+                        let x = v[d];
+                        assert!(x.is_finite() && (0.0..1.0).contains(&x), "stream {stream} dimension {d}: {x}");
+                        let k = (x as f64 * n as f64) as usize;
+                        assert!(!seen[k], "stream {stream} dimension {d}: two of the first 2^{m} samples in interval {k}");
+                        seen[k] = true;
+                    }
+                }
             }
+            // Padding: dimension 256 is dimension 0 under another seed, not a repeat.
+            assert_ne!(values[1][0], values[1][256], "stream {stream}: block 1 repeats block 0");
         }
+    }
+
+    #[test]
+    fn sobol_dimensions_read_in_any_grouping_agree() {
+        // 1-D and 2-D reads through the 4-D cache, and a restart, give the same values.
+        let mut s = Sobol::new(3);
+        s.start(7, 41);
+        let ones: Vec<f32> = (0..520).map(|_| s.next_1d()).collect();
+        s.start(7, 41);
+        let twos: Vec<f32> = (0..260).flat_map(|_| s.next_2d().to_array()).collect();
+        assert_eq!(ones, twos);
     }
 
     #[test]
