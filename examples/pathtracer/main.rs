@@ -96,6 +96,11 @@ struct Args {
     /// Disable Russian roulette (paths then end only at --max-depth or on a miss).
     #[arg(long)]
     no_roulette: bool,
+    /// A .pfm image of the same size to compare with (a long render of the same scene):
+    /// prints the mean squared error over pixels and channels and the efficiency
+    /// 1/(MSE · CPU-seconds).
+    #[arg(long)]
+    reference: Option<PathBuf>,
 }
 
 impl Args {
@@ -105,6 +110,12 @@ impl Args {
             StrategyName::Light => Strategy::Light,
             StrategyName::Mis => Strategy::Mis,
         }
+    }
+
+    /// Whether the output is 8-bit (smallpt's subpixel clamp belongs to its 8-bit image
+    /// formation; linear outputs keep the unclamped mean radiance).
+    fn png_output(&self) -> bool {
+        self.out.as_ref().is_none_or(|p| p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png")))
     }
 
     fn scene_name(&self) -> &'static str {
@@ -187,11 +198,13 @@ fn pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, 
 }
 
 /// smallpt's image formation, exactly: pixel `(x, y)` with y up, 2 × 2 subpixels, a tent
-/// filter of radius one subpixel, each subpixel's mean clamped to [0, 1], rays starting
-/// 140 units along the unnormalised direction.
+/// filter of radius one subpixel, each subpixel's mean clamped to [0, 1] (for 8-bit output;
+/// .pfm and .exr keep the unclamped, linear mean), rays starting 140 units along the
+/// unnormalised direction. `a.spp` is a multiple of 4 (checked in `run`).
 fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let (w, h) = (scene.width as f64, scene.height as f64);
-    let samps = (a.spp / 4).max(1);
+    let samps = a.spp / 4;
+    let clamp = a.png_output();
     let mut c = Vec3::ZERO;
     for sub in 0..4u32 {
         let (sx, sy) = ((sub % 2) as f64, (sub / 2) as f64);
@@ -204,7 +217,7 @@ fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, 
             stats.push(l.x as f64);
             r += l / samps as f32;
         }
-        c += r.clamp(Vec3::ZERO, Vec3::ONE) * 0.25;
+        c += if clamp { r.clamp(Vec3::ZERO, Vec3::ONE) } else { r } * 0.25;
     }
     c
 }
@@ -301,12 +314,55 @@ fn encode(path: &Path, image: &[Vec3], w: u32, h: u32, smallpt: bool) -> Result<
     Ok(out)
 }
 
+/// Reads a `w × h` portable float map (3 channels, either byte order) as rows top to
+/// bottom, like the rendered image.
+fn read_pfm(path: &Path, w: u32, h: u32) -> Result<Vec<Vec3>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the reference {}: {e}", path.display()))?;
+    let bad = |why: &str| format!("{}: not a colour PFM of {w}×{h} ({why})", path.display());
+    // Three whitespace-separated header lines: "PF", "width height", "scale".
+    let mut fields = Vec::new();
+    let mut at = 0;
+    while fields.len() < 4 {
+        let start = at + bytes[at..].iter().position(|b| !b.is_ascii_whitespace()).ok_or_else(|| bad("short header"))?;
+        let end = start + bytes[start..].iter().position(|b| b.is_ascii_whitespace()).ok_or_else(|| bad("short header"))?;
+        fields.push(std::str::from_utf8(&bytes[start..end]).map_err(|_| bad("header"))?.to_string());
+        at = end + 1; // one whitespace byte ends the header
+    }
+    let (size, scale) = ((fields[1].parse::<u32>(), fields[2].parse::<u32>()), fields[3].parse::<f32>());
+    if fields[0] != "PF" || size != (Ok(w), Ok(h)) {
+        return Err(bad(&format!("header {} {} {}", fields[0], fields[1], fields[2])));
+    }
+    let little = scale.map_err(|_| bad("scale"))? < 0.0;
+    let data = &bytes[at..];
+    if data.len() != 12 * (w * h) as usize {
+        return Err(bad(&format!("{} bytes of pixels", data.len())));
+    }
+    let value = |k: usize| {
+        let b = [data[4 * k], data[4 * k + 1], data[4 * k + 2], data[4 * k + 3]];
+        if little { f32::from_le_bytes(b) } else { f32::from_be_bytes(b) }
+    };
+    let mut image = vec![Vec3::ZERO; (w * h) as usize];
+    for (k, c) in image.iter_mut().enumerate() {
+        // PFM rows run bottom to top.
+        let (x, y) = (k % w as usize, k / w as usize);
+        let src = (h as usize - 1 - y) * w as usize + x;
+        *c = Vec3::new(value(3 * src), value(3 * src + 1), value(3 * src + 2));
+    }
+    if image.iter().any(|c| !c.is_finite()) {
+        return Err(bad("a non-finite pixel"));
+    }
+    Ok(image)
+}
+
 fn run(a: &Args) -> Result<(), String> {
     if !(0.0..1.0).contains(&a.albedo) {
         return Err(format!("--albedo must be in [0, 1), got {}", a.albedo));
     }
     if a.sampler == SamplerName::Sobol && a.spp > Sobol::MAX_SAMPLES {
         return Err(format!("the Sobol sampler supports at most {} samples per pixel", Sobol::MAX_SAMPLES));
+    }
+    if a.scene == SceneName::Smallpt && a.spp % 4 != 0 {
+        return Err(format!("smallpt's pixels are 2 × 2 subpixels: --spp must be a multiple of 4, got {}", a.spp));
     }
     let size = match (a.width, a.height) {
         (None, None) => None,
@@ -323,6 +379,8 @@ fn run(a: &Args) -> Result<(), String> {
     let probe = dir.join(format!(".pathtracer-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
+
+    let reference = a.reference.as_deref().map(|p| read_pfm(p, scene.width, scene.height)).transpose()?;
 
     let threads = a.threads.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize);
     let total = scene.width as u64 * scene.height as u64 * a.spp as u64;
@@ -354,6 +412,12 @@ fn run(a: &Args) -> Result<(), String> {
         summary.rays as f64 / secs / 1e6,
         summary.rays as f64 / secs / threads as f64 / 1e6
     );
+    if let Some(reference) = reference {
+        // Over pixels and the three channels, in f64.
+        let mse = image.iter().zip(&reference).map(|(c, r)| (*c - *r).as_dvec3().length_squared()).sum::<f64>() / (3 * image.len()) as f64;
+        let cpu = secs * threads as f64;
+        println!("MSE against the reference: {mse:.4e}; efficiency 1/(MSE · {cpu:.2} CPU-seconds) = {:.4e}", 1.0 / (mse * cpu));
+    }
     if summary.non_finite > 0 {
         println!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
     }
@@ -433,23 +497,26 @@ mod tests {
     }
 
     /// bsdf, light and mis estimate the same integral: their mean radiance over a small
-    /// Cornell box agrees within 4 combined standard errors (independent sampler, so the
-    /// standard errors are honest; 3 comparisons).
+    /// Cornell box, and over smallpt's room (whose light is sampled through its learned
+    /// focus cap), agrees within 4 combined standard errors (independent sampler, so the
+    /// standard errors are honest; 6 comparisons, two-sided 6e-5 each).
     #[test]
-    fn strategies_agree_on_the_cornell_box() {
-        let means: Vec<(String, f64, f64)> = ["bsdf", "light", "mis"]
-            .iter()
-            .map(|s| {
-                let (_, image, summary) = render_quiet(&args("cornell", s, "independent", 128, 16, true), 2);
-                assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{s}: non-finite pixels");
-                (s.to_string(), summary.paths.mean(), summary.paths.standard_error())
-            })
-            .collect();
-        for i in 0..3 {
-            for j in i + 1..3 {
-                let (a, b) = (&means[i], &means[j]);
-                let z = (a.1 - b.1) / (a.2 * a.2 + b.2 * b.2).sqrt();
-                assert!(z.abs() < 4.0, "{} {:.4} ± {:.4} vs {} {:.4} ± {:.4}", a.0, a.1, a.2, b.0, b.1, b.2);
+    fn strategies_agree_on_the_cornell_box_and_smallpt() {
+        for (scene, spp) in [("cornell", 128), ("smallpt", 256)] {
+            let means: Vec<(String, f64, f64)> = ["bsdf", "light", "mis"]
+                .iter()
+                .map(|s| {
+                    let (_, image, summary) = render_quiet(&args(scene, s, "independent", spp, 16, true), 2);
+                    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {s}: non-finite pixels");
+                    (s.to_string(), summary.paths.mean(), summary.paths.standard_error())
+                })
+                .collect();
+            for i in 0..3 {
+                for j in i + 1..3 {
+                    let (a, b) = (&means[i], &means[j]);
+                    let z = (a.1 - b.1) / (a.2 * a.2 + b.2 * b.2).sqrt();
+                    assert!(z.abs() < 4.0, "{scene}: {} {:.4} ± {:.4} vs {} {:.4} ± {:.4}", a.0, a.1, a.2, b.0, b.1, b.2);
+                }
             }
         }
     }
@@ -476,6 +543,22 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn pfm_round_trips_and_a_wrong_reference_is_refused() {
+        let (w, h) = (5u32, 3u32);
+        let image: Vec<Vec3> = (0..w * h).map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3)).collect();
+        let dir = std::env::temp_dir().join(format!("pathtracer-pfm-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.pfm");
+        std::fs::write(&path, encode(&path, &image, w, h, false).unwrap()).unwrap();
+        assert_eq!(read_pfm(&path, w, h).unwrap(), image);
+        assert!(read_pfm(&path, h, w).unwrap_err().contains("not a colour PFM"));
+        std::fs::write(&path, b"PF\n5 3\n-1.0\n\0\0").unwrap();
+        assert!(read_pfm(&path, w, h).unwrap_err().contains("bytes of pixels"));
+        assert!(read_pfm(&dir.join("missing.pfm"), w, h).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -525,6 +608,10 @@ mod tests {
         assert!(run(&a).is_err(), "an unknown extension must be refused");
         let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
         assert!(run(&a).is_err());
+        let a = parse(&["--scene", "smallpt", "--spp", "6", "--width", "4", "--height", "4"]).unwrap();
+        assert!(run(&a).unwrap_err().contains("multiple of 4"));
+        let a = parse(&["--reference", "/nonexistent-dir/r.pfm", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
+        assert!(run(&a).unwrap_err().contains("cannot read the reference"));
         // PFM: header and 3 floats per pixel.
         let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
         let pfm = encode(Path::new("a.pfm"), &img, 3, 2, false).unwrap();

@@ -50,7 +50,14 @@ pub fn cornell(size: (u32, u32)) -> Scene {
         obj(Shape::sphere([-0.45, 0.4, -0.35], 0.4), Material::Mirror(Vec3::splat(0.95)), Vec3::ZERO),
         obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { ior: 1.5, tint: Vec3::ONE }, Vec3::ZERO),
     ];
-    Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1)
+    focused(Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1))
+}
+
+/// The scene with its sphere lights' foci learned from its own camera's rays.
+fn focused(mut scene: Scene) -> Scene {
+    let camera = scene.camera.clone();
+    scene.focus_lights(|s| camera.ray(s, Vec2::splat(0.5)));
+    scene
 }
 
 /// Veach's MIS scene: four glossy plates of roughness 0.005 … 0.1 and four spherical
@@ -73,7 +80,7 @@ pub fn veach(size: (u32, u32)) -> Scene {
     }
     objects.push(diffuse(Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]), [0.1, 0.1, 0.1]));
     objects.push(diffuse(Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]), [0.1, 0.1, 0.1]));
-    Scene::new(objects, camera(Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), 25.0, size), size.0, size.1)
+    focused(Scene::new(objects, camera(Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), 25.0, size), size.0, size.1))
 }
 
 /// smallpt's nine spheres (its camera and pixel filter are reproduced in `main.rs`).
@@ -95,7 +102,10 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
     let eye = Vec3::new(50.0, 52.0, 295.6);
     let dir = Vec3::new(0.0, -0.042612, -1.0).normalize();
     let vfov = 2.0 * 0.5135f32.atan().to_degrees();
-    Scene::new(objects, camera(eye, eye + dir, vfov, size), size.0, size.1)
+    let mut scene = Scene::new(objects, camera(eye, eye + dir, vfov, size), size.0, size.1);
+    let (w, h) = (size.0 as f64, size.1 as f64);
+    scene.focus_lights(|s| smallpt_ray(((s.x as f64 * w) as u32, (s.y as f64 * h) as u32), (0.5, 0.5), Vec2::ONE, (w, h)));
+    scene
 }
 
 /// smallpt's camera: `d = cx (((sx + ½ + dx)/2 + x)/w − ½) + cy (((sy + ½ + dy)/2 + y)/h − ½) + dir`
@@ -122,5 +132,5 @@ pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f
 /// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
     let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Material::Diffuse(Vec3::splat(albedo)), Vec3::ONE)];
-    Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size.0, size.1)
+    focused(Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size.0, size.1))
 }
