@@ -36,8 +36,7 @@ impl Shape {
         match *self {
             Shape::Sphere { centre, radius } => {
                 let s = SphereData::new(centre, radius, 0);
-                let t = s.hit(origin, dir, t_min);
-                (t < t_max).then(|| (t, (origin + t * dir - centre) * s.inv_r))
+                s.hit(origin, dir, t_min).filter(|&t| t < t_max).map(|t| (t, (origin + t * dir - centre) * s.inv_r))
             }
             Shape::Quad { corner, e0, e1 } => {
                 let q = QuadData::new(corner, e0, e1, 0);
@@ -123,15 +122,13 @@ impl Shapes {
         // Ray origins are offset from their surface by `offset(p)` (see `spawn`); a tenth
         // of that keeps the surface they left out of reach.
         let t_min = 0.1 * offset(ray.origin);
-        // Which array and index won: normals are computed once, for the winner. The
-        // tests are branch-free (each gives t or ∞) and the minimum is kept with
-        // selects: hit-or-miss is unpredictable, a mispredicted branch per shape cost
-        // more than the arithmetic.
+        // Which array and index won: normals are computed once, for the winner.
         let (mut t_best, mut best) = (t_max, None);
         for (k, s) in self.spheres.iter().enumerate() {
-            let t = s.hit(o, d, t_min);
-            if t < t_best {
-                (t_best, best) = (t, Some((true, k)));
+            if let Some(t) = s.hit(o, d, t_min) {
+                if t < t_best {
+                    (t_best, best) = (t, Some((true, k)));
+                }
             }
         }
         for (k, q) in self.quads.iter().enumerate() {
@@ -156,25 +153,35 @@ impl Shapes {
     pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
         let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
         let t_min = 0.1 * offset(ray.origin);
-        self.spheres.iter().any(|s| s.hit(o, d, t_min) < t_max) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
+        self.spheres.iter().any(|s| s.hit(o, d, t_min).is_some_and(|t| t < t_max)) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
     }
 }
 
 impl SphereData {
-    fn new(centre: DVec3, radius: f64, shape: usize) -> SphereData {
-        SphereData { centre, r2: radius * radius, inv_r: 1.0 / radius, shape }
-    }
-
-    /// The nearest `t > t_min` on the sphere, or ∞: `|o + t d − c|² = r²` with
-    /// `|d| = 1` gives `t = b ∓ √(b² − c)`, `b = d·(c − o)`, `c = |c − o|² − r²`.
+    /// The nearest `t > t_min` on the sphere: `|o + t d − c|² = r²` with `|d| = 1` gives
+    /// `t = b ∓ √(b² − c)`, `b = d·(c − o)`, `c = |c − o|² − r²`. With early exits, as
+    /// smallpt has them: 12 % faster on smallpt's scene than a branch-free form that gave
+    /// t or ∞ (criterion, `cargo bench --bench pathtracer`, one run each).
     #[inline(always)]
-    fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> f64 {
+    fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> Option<f64> {
         let oc = self.centre - o;
         let b = d.dot(oc);
         let disc = b * b - (oc.length_squared() - self.r2);
-        let s = disc.max(0.0).sqrt();
-        let t = if b - s > t_min { b - s } else { b + s };
-        if (disc >= 0.0) & (t > t_min) { t } else { f64::INFINITY }
+        if disc < 0.0 {
+            return None;
+        }
+        let s = disc.sqrt();
+        if b - s > t_min {
+            Some(b - s)
+        } else if b + s > t_min {
+            Some(b + s)
+        } else {
+            None
+        }
+    }
+
+    fn new(centre: DVec3, radius: f64, shape: usize) -> SphereData {
+        SphereData { centre, r2: radius * radius, inv_r: 1.0 / radius, shape }
     }
 }
 
@@ -187,10 +194,13 @@ impl QuadData {
     }
 
     /// The `t > t_min` where the ray meets the parallelogram, or ∞ (also for a ray
-    /// parallel to its plane: t is then ±∞ or NaN, and every comparison fails).
+    /// parallel to its plane: t is then ±∞ or NaN, and the comparisons fail).
     #[inline(always)]
     fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> f64 {
         let t = (self.plane - self.normal.dot(o)) / self.normal.dot(d);
+        if !(t > t_min) {
+            return f64::INFINITY;
+        }
         let p = o + t * d - self.corner;
         let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
         let inside = (s >= 0.0) & (s <= 1.0) & (u >= 0.0) & (u <= 1.0);

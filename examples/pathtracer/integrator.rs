@@ -20,6 +20,7 @@ use pathmath::mis::power_heuristic;
 use pathmath::sequence::{Independent, Sampler};
 
 use crate::geometry::spawn;
+use crate::material::Material;
 use crate::scene::Scene;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,7 +91,9 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe = choices.next_1d();
+        // A delta vertex draws no light sample: its light dimensions choose the lobe
+        // (reflection or refraction), so that choice is stratified too.
+        let u_lobe = if m.is_delta() { u_light.x } else { choices.next_1d() };
         let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering) else { break };
         beta *= s.weight;
         delta = s.delta;
@@ -120,4 +123,70 @@ pub fn camera_ray<S: Sampler + ?Sized>(scene: &Scene, pixel: (u32, u32), sampler
     let lens: Vec2 = sampler.next_2d();
     let film = pathmath::camera::Camera::film(pixel, offset, scene.width, scene.height);
     scene.camera.ray(film, lens)
+}
+
+/// smallpt's own estimator, the baseline of the efficiency comparison (chapter 1.5): no
+/// light sampling — emission is added wherever a path hits it; cosine-sampled diffuse
+/// bounces; Schlick's Fresnel for glass, with *both* the reflected and the refracted
+/// branch traced at the first two bounces and one of them chosen with probability
+/// `P = ¼ + ½ Re` afterwards; after five bounces Russian roulette with the surface's
+/// largest reflectance. Every random number comes from `rng` (independent, as smallpt's
+/// `erand48`). Recursive, as smallpt is; `depth` counts bounces so far, `rays` the rays
+/// traced. Glossy surfaces (not in smallpt's scene) are sampled by their own BSDF.
+pub fn smallpt_radiance(scene: &Scene, ray: Ray, rng: &mut Independent, depth: u32, max_depth: u32, rays: &mut u64) -> Vec3 {
+    *rays += 1;
+    let Some(hit) = scene.intersect(&ray) else { return Vec3::ZERO };
+    let obj = &scene.objects[hit.shape];
+    let e = obj.emission;
+    let entering = ray.direction.dot(hit.normal) < 0.0;
+    let nl = if entering { hit.normal } else { -hit.normal };
+    let (mut f, m) = match obj.material {
+        Material::Diffuse(rho) | Material::Mirror(rho) | Material::Glossy { reflectance: rho, .. } => (rho, obj.material),
+        Material::Glass { tint, .. } => (tint, obj.material),
+    };
+    let depth = depth + 1;
+    if depth > max_depth {
+        return e;
+    }
+    if depth > 5 {
+        let p = f.max_element();
+        if rng.next_1d() < p {
+            f /= p;
+        } else {
+            return e;
+        }
+    }
+    let mut trace = |d: Vec3, rng: &mut Independent| smallpt_radiance(scene, spawn(hit.point, hit.normal, d), rng, depth, max_depth, rays);
+    match m {
+        Material::Diffuse(_) => {
+            let frame = Frame::from_normal(nl);
+            let d = frame.to_world(pathmath::sampling::cosine_hemisphere(rng.next_2d()));
+            e + f * trace(d, rng)
+        }
+        Material::Mirror(_) => e + f * trace(pathmath::vector::reflect(ray.direction, hit.normal), rng),
+        Material::Glass { ior, .. } => {
+            let refl = pathmath::vector::reflect(ray.direction, nl);
+            let eta = if entering { 1.0 / ior } else { ior };
+            let Some(tdir) = pathmath::vector::refract(ray.direction, nl, eta) else {
+                return e + f * trace(refl, rng); // total internal reflection
+            };
+            // Schlick with the cosine on the air side: −d·n entering, t·n leaving.
+            let c = if entering { -ray.direction.dot(nl) } else { tdir.dot(hit.normal) };
+            let re = pathmath::vector::fresnel_schlick(c, pathmath::vector::fresnel_f0(ior));
+            let tr = 1.0 - re;
+            if depth > 2 {
+                let p = 0.25 + 0.5 * re;
+                if rng.next_1d() < p { e + f * trace(refl, rng) * (re / p) } else { e + f * trace(tdir, rng) * (tr / (1.0 - p)) }
+            } else {
+                e + f * (trace(refl, rng) * re + trace(tdir, rng) * tr)
+            }
+        }
+        Material::Glossy { .. } => {
+            let frame = Frame::from_normal(nl);
+            match m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering) {
+                Some(s) => e + s.weight * trace(frame.to_world(s.wi), rng),
+                None => e,
+            }
+        }
+    }
 }

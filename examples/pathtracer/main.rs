@@ -54,6 +54,10 @@ enum StrategyName {
     Bsdf,
     Light,
     Mis,
+    /// smallpt's own estimator (no light sampling, Schlick, glass split at the first two
+    /// bounces, its roulette; independent random numbers after the camera sample): the
+    /// baseline of the efficiency comparison.
+    Smallpt,
 }
 
 /// A compact path tracer built on pathmath.
@@ -96,6 +100,10 @@ struct Args {
     /// Disable Russian roulette (paths then end only at --max-depth or on a miss).
     #[arg(long)]
     no_roulette: bool,
+    /// smallpt scene: do not clamp each subpixel's mean to [0, 1] (smallpt's image
+    /// formation does), so that .pfm and .exr hold the unclamped mean radiance.
+    #[arg(long)]
+    no_clamp: bool,
     /// A .pfm image of the same size to compare with (a long render of the same scene):
     /// prints the mean squared error over pixels and channels and the efficiency
     /// 1/(MSE · CPU-seconds).
@@ -109,13 +117,9 @@ impl Args {
             StrategyName::Bsdf => Strategy::Bsdf,
             StrategyName::Light => Strategy::Light,
             StrategyName::Mis => Strategy::Mis,
+            // Not used: `path` calls smallpt's estimator instead of `radiance`.
+            StrategyName::Smallpt => Strategy::Bsdf,
         }
-    }
-
-    /// Whether the output is 8-bit (smallpt's subpixel clamp belongs to its 8-bit image
-    /// formation; linear outputs keep the unclamped mean radiance).
-    fn png_output(&self) -> bool {
-        self.out.as_ref().is_none_or(|p| p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png")))
     }
 
     fn scene_name(&self) -> &'static str {
@@ -171,7 +175,14 @@ struct Summary {
 fn path<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
     let mut choices = Independent::new(a.seed ^ 0x6368_6f69_6365_7321);
     choices.start(stream, index);
-    let l = radiance(scene, ray, sampler, &mut choices, a.strategy(), !a.no_roulette, a.max_depth);
+    let l = if a.strategy == StrategyName::Smallpt {
+        let mut rays = 0;
+        let l = integrator::smallpt_radiance(scene, ray, &mut choices, 0, a.max_depth, &mut rays);
+        geometry::count_rays(rays);
+        l
+    } else {
+        radiance(scene, ray, sampler, &mut choices, a.strategy(), !a.no_roulette, a.max_depth)
+    };
     if l.is_finite() {
         l
     } else {
@@ -198,13 +209,13 @@ fn pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, 
 }
 
 /// smallpt's image formation, exactly: pixel `(x, y)` with y up, 2 × 2 subpixels, a tent
-/// filter of radius one subpixel, each subpixel's mean clamped to [0, 1] (for 8-bit output;
-/// .pfm and .exr keep the unclamped, linear mean), rays starting 140 units along the
-/// unnormalised direction. `a.spp` is a multiple of 4 (checked in `run`).
+/// filter of radius one subpixel, each subpixel's mean clamped to [0, 1] (unless
+/// `--no-clamp`), rays starting 140 units along the unnormalised direction. `a.spp` is a
+/// multiple of 4 (checked in `run`).
 fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, a: &Args, sampler: &mut S, x: u32, y: u32, stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
     let (w, h) = (scene.width as f64, scene.height as f64);
     let samps = a.spp / 4;
-    let clamp = a.png_output();
+    let clamp = !a.no_clamp;
     let mut c = Vec3::ZERO;
     for sub in 0..4u32 {
         let (sx, sy) = ((sub % 2) as f64, (sub / 2) as f64);
@@ -464,11 +475,11 @@ mod tests {
         (scene, image, summary)
     }
 
-    /// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy and
-    /// sampler, with and without roulette. The whole image's mean (12²·64 paths) must be
+    /// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy
+    /// (smallpt's baseline estimator included) and sampler, with and without roulette. The whole image's mean (12²·64 paths) must be
     /// within 1 % (its standard error is ≲ 0.3 %). Each pixel of a 4 × 4 render at 1024
     /// spp must be within 5 of its own standard errors (two-sided 6e-7 per pixel for a
-    /// normal mean, 384 pixels in all) plus the f32 rounding that zero-variance
+    /// normal mean, 512 pixels in all) plus the f32 rounding that zero-variance
     /// estimators show (a few ulps of each of ~25 terms, ≲ 1e-5 of 2). Why 1024: with
     /// roulette a path's value is nearly two-valued (it survives with q ≈ 1/8 or not), and
     /// at 64 samples a pixel with one or no survivor has a small mean *and* a small
@@ -476,7 +487,7 @@ mod tests {
     /// survivor count is ~128 ± 11 and the mean is close to normal.
     #[test]
     fn furnace_is_two_for_every_strategy_and_sampler() {
-        for strategy in ["bsdf", "light", "mis"] {
+        for strategy in ["bsdf", "light", "mis", "smallpt"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
                 for roulette in [true, false] {
                     let a = args("furnace", strategy, sampler, 64, 12, roulette);
@@ -535,7 +546,7 @@ mod tests {
     #[test]
     fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
         for scene in ["cornell", "veach", "smallpt", "furnace"] {
-            for strategy in ["bsdf", "light", "mis"] {
+            for strategy in ["bsdf", "light", "mis", "smallpt"] {
                 for sampler in ["independent", "stratified", "halton", "sobol"] {
                     let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
                     assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");

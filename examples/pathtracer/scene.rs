@@ -40,13 +40,13 @@ pub struct Scene {
     pub height: u32,
 }
 
-/// A cap of a sphere light: the points whose outward normal is within the cone `cap`
-/// around `axis` (uniform over the cap's area, as the directions of a `UniformCone` are
-/// uniform over its solid angle).
+/// A cap of a sphere light: the points whose outward normal lies in the cone `normals`
+/// (an oriented `UniformCone`, whose directions are uniform over its solid angle, so the
+/// points `centre + r · normal` are uniform over the cap's area, `r² · solid_angle`).
 #[derive(Clone, Copy, Debug)]
 pub struct Focus {
-    pub axis: Vec3,
-    pub cap: UniformCone,
+    pub normals: Oriented<UniformCone>,
+    pub solid_angle: f32,
 }
 
 /// The probability of drawing from the whole sphere's cone when a light has a focus.
@@ -98,8 +98,9 @@ impl Scene {
                         if (centre - hit.point.as_dvec3()).length_squared() <= radius * radius * (1.0 + 1e-6) {
                             continue; // inside the light: area sampling, no cone
                         }
+                        let cone = cone_towards(hit.point, centre, radius).0;
                         for _ in 0..8 {
-                            let wi = cone_towards(hit.point, centre, radius).0.sample(rng.next_2d());
+                            let wi = cone.sample(rng.next_2d());
                             if let Some(distance) = sphere_distance(hit.point, wi, centre, radius) {
                                 if wi.dot(n) > 0.0 && self.visible(&crate::geometry::spawn(hit.point, n, wi), distance) {
                                     seen[li].push((hit.point.as_dvec3() + wi.as_dvec3() * distance - centre) / radius);
@@ -125,7 +126,8 @@ impl Scene {
             // mixture still covers.
             let beta = widest * (1.0 + 4.0 / normals.len() as f64) + 0.01f64.to_radians();
             if beta < 60f64.to_radians() {
-                self.focus[li] = Some(Focus { axis: axis.as_vec3(), cap: UniformCone::from_one_minus_cos((1.0 - beta.cos()) as f32) });
+                let cap = UniformCone::from_one_minus_cos((1.0 - beta.cos()) as f32);
+                self.focus[li] = Some(Focus { normals: Oriented::new(cap, axis.as_vec3()), solid_angle: cap.solid_angle() });
             }
         }
     }
@@ -161,7 +163,7 @@ impl Scene {
                     let which = pick * n as f32 - li as f32;
                     let (wi, distance) = match self.focus[li] {
                         Some(f) if which >= DEFENSIVE => {
-                            let normal = Oriented::new(f.cap, f.axis).sample(u).as_dvec3();
+                            let normal = f.normals.sample(u).as_dvec3();
                             let d = centre + radius * normal - p.as_dvec3();
                             // A point on the far side is not where its direction meets the
                             // sphere first: no sample.
@@ -240,10 +242,10 @@ impl Scene {
         let whole = cone_towards(p, centre, radius).0.pdf(wi);
         let Some(f) = self.focus[li] else { return whole };
         let normal = ((q - centre) / radius).as_vec3();
-        let on_cap = Oriented::new(f.cap, f.axis).pdf(normal) > 0.0;
+        let on_cap = f.normals.pdf(normal) > 0.0;
         let cap = if on_cap {
             // Uniform over the cap's area r²Ω: p_A = 1/(r²Ω).
-            let p_area = 1.0 / ((radius * radius) as f32 * f.cap.solid_angle());
+            let p_area = 1.0 / ((radius * radius) as f32 * f.solid_angle);
             pdf_area_to_solid_angle(p_area, distance as f32, (-normal.dot(wi)).max(0.0))
         } else {
             0.0

@@ -404,7 +404,12 @@ impl Sobol {
                 (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, seed), block);
             }
             let set_in_block = set % sobol_burley::NUM_DIMENSION_SETS_4D;
-            let sobol = sobol_int4_rev(self.shuffled, set_in_block);
+            let sobol = match sobol_tables().get(set_in_block as usize) {
+                // The 16 index bits a byte at a time: two lookups instead of a loop over
+                // the set bits (the matrices are linear over GF(2) in the index).
+                Some(t) => Int4::from(t[0][(self.shuffled >> 24) as usize]) ^ Int4::from(t[1][((self.shuffled >> 16) & 0xff) as usize]),
+                None => sobol_int4_rev(self.shuffled, set_in_block),
+            };
             // One scramble per dimension: the seed and the dimension, hashed.
             let lane = |k: u32| seed ^ (4 * set_in_block + k).wrapping_mul(0x9e37_79b9);
             let scramble = hash_int4(Int4::from([lane(0), lane(1), lane(2), lane(3)]));
@@ -413,6 +418,31 @@ impl Sobol {
         }
         self.cache[(d % 4) as usize]
     }
+}
+
+/// The first `SOBOL_TABLE_SETS` 4-D sets of Sobol matrices, tabulated by index byte: entry
+/// `[set][half][b]` is `sobol_int4_rev` of the reversed index whose top bits `8·half..8·half + 8`
+/// are `b` (and whose others are 0). 16 sets (64 dimensions: a camera sample and 15
+/// bounces at 4 per bounce) take 128 KiB; dimensions past them use the loop.
+const SOBOL_TABLE_SETS: u32 = 16;
+
+type SobolTable = [[[u32; 4]; 256]; 2];
+
+fn sobol_tables() -> &'static [SobolTable] {
+    static TABLES: std::sync::OnceLock<Vec<SobolTable>> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        (0..SOBOL_TABLE_SETS)
+            .map(|set| {
+                let mut t = [[[0u32; 4]; 256]; 2];
+                for (half, row) in t.iter_mut().enumerate() {
+                    for (b, entry) in row.iter_mut().enumerate() {
+                        *entry = sobol_burley::parts::sobol_int4_rev((b as u32) << (24 - 8 * half), set).into();
+                    }
+                }
+                t
+            })
+            .collect()
+    })
 }
 
 impl Sampler for Sobol {
@@ -467,6 +497,23 @@ mod tests {
             }
             // Padding: dimension 256 is dimension 0 under another seed, not a repeat.
             assert_ne!(values[1][0], values[1][256], "stream {stream}: block 1 repeats block 0");
+        }
+    }
+
+    #[test]
+    fn sobol_tables_equal_the_matrices() {
+        // Every 16-bit reversed index, for each tabulated set and one past them: the two
+        // lookups give what `sobol_int4_rev` gives.
+        use sobol_burley::parts::{Int4, sobol_int4_rev};
+        let t = sobol_tables();
+        assert_eq!(t.len() as u32, SOBOL_TABLE_SETS);
+        for set in 0..SOBOL_TABLE_SETS {
+            for i in 0..=0xffffu32 {
+                let rev = i << 16;
+                let table: [u32; 4] = (Int4::from(t[set as usize][0][(rev >> 24) as usize]) ^ Int4::from(t[set as usize][1][((rev >> 16) & 0xff) as usize])).into();
+                let direct: [u32; 4] = sobol_int4_rev(rev, set).into();
+                assert_eq!(table, direct, "set {set}, reversed index {rev:#x}");
+            }
         }
     }
 
