@@ -72,7 +72,10 @@ impl Heuristic {
                 debug_assert!(beta > 0.0, "power heuristic: beta must be > 0");
                 // Σⱼ (qⱼ/qᵢ)^β ≥ 1 (the j = i term); powf of a huge ratio gives ∞ and a
                 // weight of 0, of a tiny one 0: no overflow can produce NaN.
-                1.0 / (0..strategies.len()).map(|j| (q(j) / qi).powf(beta)).sum::<f64>()
+                // β = 2 (Veach's choice, `power_heuristic`) squares: `powf` costs a libm
+                // call, 5 % of a path tracer's time.
+                let pow = |r: f64| if beta == 2.0 { r * r } else { r.powf(beta) };
+                1.0 / (0..strategies.len()).map(|j| pow(q(j) / qi)).sum::<f64>()
             }
             Heuristic::Maximum => {
                 let max = (0..strategies.len()).map(q).fold(0.0, f64::max);

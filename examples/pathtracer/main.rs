@@ -365,6 +365,15 @@ fn read_pfm(path: &Path, w: u32, h: u32) -> Result<Vec<Vec3>, String> {
     Ok(image)
 }
 
+/// `println!` that does not panic when stdout is gone (`pathtracer | head -1`): the
+/// image is already written by then, and a closed pipe is not worth a crash.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 fn run(a: &Args) -> Result<(), String> {
     if !(0.0..1.0).contains(&a.albedo) {
         return Err(format!("--albedo must be in [0, 1), got {}", a.albedo));
@@ -406,7 +415,7 @@ fn run(a: &Args) -> Result<(), String> {
     let secs = start.elapsed().as_secs_f64();
     let bytes = encode(&out, &image, scene.width, scene.height, a.scene == SceneName::Smallpt)?;
     common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
-    println!(
+    say!(
         "{} {}×{}, {} spp, {:?} strategy, {:?} sampler, {threads} threads: {secs:.2} s, {:.3} M samples/s ({:.3} M per thread-second)",
         a.scene_name(),
         scene.width,
@@ -417,7 +426,7 @@ fn run(a: &Args) -> Result<(), String> {
         total as f64 / secs / 1e6,
         total as f64 / secs / threads as f64 / 1e6
     );
-    println!(
+    say!(
         "{:.1} rays per sample (camera, bounce and shadow rays): {:.2} M rays/s ({:.2} M per thread-second)",
         summary.rays as f64 / total as f64,
         summary.rays as f64 / secs / 1e6,
@@ -427,17 +436,17 @@ fn run(a: &Args) -> Result<(), String> {
         // Over pixels and the three channels, in f64.
         let mse = image.iter().zip(&reference).map(|(c, r)| (*c - *r).as_dvec3().length_squared()).sum::<f64>() / (3 * image.len()) as f64;
         let cpu = secs * threads as f64;
-        println!("MSE against the reference: {mse:.4e}; efficiency 1/(MSE · {cpu:.2} CPU-seconds) = {:.4e}", 1.0 / (mse * cpu));
+        say!("MSE against the reference: {mse:.4e}; efficiency 1/(MSE · {cpu:.2} CPU-seconds) = {:.4e}", 1.0 / (mse * cpu));
     }
     if summary.non_finite > 0 {
-        println!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
+        say!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
     }
     if a.scene == SceneName::Furnace {
         let truth = 1.0 / (1.0 - a.albedo as f64);
         let (m, se) = (summary.paths.mean(), summary.paths.standard_error());
-        println!("furnace: mean radiance {m:.5} ± {se:.5} ({} paths); expected 1/(1 − ρ) = {truth:.5} ({:+.2}σ)", summary.paths.count(), (m - truth) / se);
+        say!("furnace: mean radiance {m:.5} ± {se:.5} ({} paths); expected 1/(1 − ρ) = {truth:.5} ({:+.2}σ)", summary.paths.count(), (m - truth) / se);
     }
-    println!("wrote {}", out.display());
+    say!("wrote {}", out.display());
     Ok(())
 }
 

@@ -161,7 +161,8 @@ impl Scene {
                     // where the direction first meets the sphere.
                     let li = ((pick * n as f32) as usize).min(n - 1);
                     let which = pick * n as f32 - li as f32;
-                    let (wi, distance) = match self.focus[li] {
+                    let (whole, whole_sr) = cone_towards(p, centre, radius);
+                    let (wi, distance, pdf) = match self.focus[li] {
                         Some(f) if which >= DEFENSIVE => {
                             let normal = f.normals.sample(u).as_dvec3();
                             let d = centre + radius * normal - p.as_dvec3();
@@ -171,18 +172,29 @@ impl Scene {
                                 return None;
                             }
                             let distance = d.length();
-                            ((d / distance).as_vec3(), distance)
+                            let wi = (d / distance).as_vec3();
+                            let cap = f.density(radius, normal.as_vec3(), wi, distance);
+                            (wi, distance, DEFENSIVE * whole.pdf(wi) + (1.0 - DEFENSIVE) * cap)
                         }
-                        _ => {
-                            let wi = cone_towards(p, centre, radius).0.sample(u);
+                        focus => {
+                            let wi = whole.sample(u);
                             // In the cone, so the ray meets the sphere up to rounding (a
                             // grazing one: the tangent point).
                             let distance = sphere_distance(p, wi, centre, radius).unwrap_or_else(|| ((centre - p.as_dvec3()).length_squared() - radius * radius).max(0.0).sqrt());
-                            (wi, distance)
+                            let pdf = match focus {
+                                None => 1.0 / whole_sr,
+                                Some(f) => {
+                                    let normal = ((p.as_dvec3() + wi.as_dvec3() * distance - centre) / radius).as_vec3();
+                                    let cap = if f.contains(normal) { f.density(radius, normal, wi, distance) } else { 0.0 };
+                                    DEFENSIVE / whole_sr + (1.0 - DEFENSIVE) * cap
+                                }
+                            };
+                            (wi, distance, pdf)
                         }
                     };
-                    let q = p.as_dvec3() + wi.as_dvec3() * distance;
-                    let pdf = choose * self.sphere_light_pdf(li, p, wi, centre, radius, q, distance);
+                    // The sampled component's density is exact (1/Ω, or the cap's by
+                    // construction); the other's needs a membership test.
+                    let pdf = choose * pdf;
                     (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, distance, radiance: obj.emission, pdf })
                 } else {
                     // Inside (the furnace): uniform by area.
@@ -242,16 +254,24 @@ impl Scene {
         let whole = cone_towards(p, centre, radius).0.pdf(wi);
         let Some(f) = self.focus[li] else { return whole };
         let normal = ((q - centre) / radius).as_vec3();
-        let on_cap = f.normals.pdf(normal) > 0.0;
-        let cap = if on_cap {
-            // Uniform over the cap's area r²Ω: p_A = 1/(r²Ω).
-            let p_area = 1.0 / ((radius * radius) as f32 * f.solid_angle);
-            pdf_area_to_solid_angle(p_area, distance as f32, (-normal.dot(wi)).max(0.0))
-        } else {
-            0.0
-        };
-        let mixed = DEFENSIVE * whole + (1.0 - DEFENSIVE) * cap;
-        if mixed.is_finite() { mixed } else { 0.0 }
+        let cap = if f.contains(normal) { f.density(radius, normal, wi, distance) } else { 0.0 };
+        DEFENSIVE * whole + (1.0 - DEFENSIVE) * cap
+    }
+}
+
+impl Focus {
+    /// Whether the unit `normal` of a light point is on the cap.
+    fn contains(&self, normal: Vec3) -> bool {
+        self.normals.pdf(normal) > 0.0
+    }
+
+    /// The solid-angle density, seen from `distance` along `wi`, of the cap point with
+    /// `normal` on a light of `radius`: uniform over the cap's area r²Ω, so
+    /// p_A = 1/(r²Ω), converted by d²/|cos θ_l| (0 at grazing, never ∞ or NaN).
+    fn density(&self, radius: f64, normal: Vec3, wi: Vec3, distance: f64) -> f32 {
+        let p_area = 1.0 / ((radius * radius) as f32 * self.solid_angle);
+        let pdf = pdf_area_to_solid_angle(p_area, distance as f32, (-normal.dot(wi)).max(0.0));
+        if pdf.is_finite() { pdf } else { 0.0 }
     }
 }
 
