@@ -125,10 +125,10 @@ impl Shapes {
         // Which array and index won: normals are computed once, for the winner.
         let (mut t_best, mut best) = (t_max, None);
         for (k, s) in self.spheres.iter().enumerate() {
-            if let Some(t) = s.hit(o, d, t_min) {
-                if t < t_best {
-                    (t_best, best) = (t, Some((true, k)));
-                }
+            if let Some(t) = s.hit(o, d, t_min)
+                && t < t_best
+            {
+                (t_best, best) = (t, Some((true, k)));
             }
         }
         for (k, q) in self.quads.iter().enumerate() {
@@ -203,9 +203,24 @@ impl QuadData {
         }
         let p = o + t * d - self.corner;
         let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
-        let inside = (s >= 0.0) & (s <= 1.0) & (u >= 0.0) & (u <= 1.0);
+        let inside = (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u);
         if inside & (t > t_min) { t } else { f64::INFINITY }
     }
+}
+
+
+/// How far a new ray's origin is pushed off the surface it leaves: above the f32
+/// rounding of a point (≈ 6e-8 |p|) by a wide margin, and 10⁻⁴ at the unit scale, like
+/// smallpt's ε.
+pub fn offset(p: Vec3) -> f64 {
+    1e-4 * (1.0 + p.abs().max_element() as f64)
+}
+
+/// A ray leaving `p` in direction `d`, pushed off the surface with normal `n` to the side
+/// `d` goes.
+pub fn spawn(p: Vec3, n: Vec3, d: Vec3) -> Ray {
+    let side = if d.dot(n) >= 0.0 { n } else { -n };
+    Ray { origin: p + side * offset(p) as f32, direction: d }
 }
 
 #[cfg(test)]
@@ -318,18 +333,4 @@ mod tests {
             }
         }
     }
-}
-
-/// How far a new ray's origin is pushed off the surface it leaves: above the f32
-/// rounding of a point (≈ 6e-8 |p|) by a wide margin, and 10⁻⁴ at the unit scale, like
-/// smallpt's ε.
-pub fn offset(p: Vec3) -> f64 {
-    1e-4 * (1.0 + p.abs().max_element() as f64)
-}
-
-/// A ray leaving `p` in direction `d`, pushed off the surface with normal `n` to the side
-/// `d` goes.
-pub fn spawn(p: Vec3, n: Vec3, d: Vec3) -> Ray {
-    let side = if d.dot(n) >= 0.0 { n } else { -n };
-    Ray { origin: p + side * offset(p) as f32, direction: d }
 }

@@ -36,9 +36,11 @@ pub const RR_DEPTH: u32 = 3;
 /// The radiance arriving along `ray`, one path. Each bounce takes four dimensions from
 /// `sampler` (already positioned at this pixel sample; the camera used the first four):
 /// the light sample's and the BSDF sample's 2-D points, which is one `sample_4d` block of
-/// Sobol. The discrete choices — which light, which lobe, whether roulette ends the path
-/// — come from `choices`, an [`Independent`] sampler started at the same (stream, index),
-/// so every path has its own reproducible generator. `max_depth` bounds the
+/// Sobol. The discrete choices — which light (and whether from its focus cap), which lobe
+/// of a non-delta BSDF, whether roulette ends the path — come from `choices`, an
+/// [`Independent`] sampler started at the same (stream, index), so every path has its own
+/// reproducible generator; a delta vertex (mirror, glass), which takes no light sample,
+/// chooses its lobe with its light sample's first dimension instead. `max_depth` bounds the
 /// number of bounces (roulette usually ends paths long before).
 pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut S, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;

@@ -79,7 +79,7 @@ impl Scene {
     /// worth of light is seen: the cone serves). Deterministic.
     pub fn focus_lights(&mut self, primary: impl Fn(Vec2) -> Ray) {
         use pathmath::sequence::{Independent, Sampler};
-        let mut rng = Independent::new(0x666f_6375_73);
+        let mut rng = Independent::new(0x0066_6f63_7573);
         let mut seen: Vec<Vec<DVec3>> = vec![Vec::new(); self.lights.len()];
         for i in 0..32 * 32u32 {
             rng.start(0, i);
@@ -101,10 +101,11 @@ impl Scene {
                         let cone = cone_towards(hit.point, centre, radius).0;
                         for _ in 0..8 {
                             let wi = cone.sample(rng.next_2d());
-                            if let Some(distance) = sphere_distance(hit.point, wi, centre, radius) {
-                                if wi.dot(n) > 0.0 && self.visible(&crate::geometry::spawn(hit.point, n, wi), distance) {
-                                    seen[li].push((hit.point.as_dvec3() + wi.as_dvec3() * distance - centre) / radius);
-                                }
+                            if let Some(distance) = sphere_distance(hit.point, wi, centre, radius)
+                                && wi.dot(n) > 0.0
+                                && self.visible(&crate::geometry::spawn(hit.point, n, wi), distance)
+                            {
+                                seen[li].push((hit.point.as_dvec3() + wi.as_dvec3() * distance - centre) / radius);
                             }
                         }
                     }

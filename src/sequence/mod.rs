@@ -350,9 +350,11 @@ impl Sampler for Halton {
 /// dimensions is stratified within itself and randomly decorrelated from the others.
 ///
 /// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
-/// every dimension of a block) is computed once per `start`, not once per dimension, and
-/// dimensions are computed four at a time (SIMD on x86-64) and handed out from a small
-/// cache: about 28 ns per 4-D block where `sobol_burley::sample_4d` takes 40.
+/// every dimension of a block) is computed once per `start`, not once per dimension; the
+/// Sobol matrices of the first 64 dimensions are tabulated a byte of the index at a time
+/// (128 KiB, built on first use); dimensions are computed four at a time (SIMD on
+/// x86-64) and handed out from a small cache. A `start` and one 2-D draw take 26 ns,
+/// two `sobol_burley::sample` calls 44 (`cargo bench --bench sequence`, one run).
 #[derive(Clone, Debug)]
 pub struct Sobol {
     seed: u32,
