@@ -57,9 +57,11 @@ impl Shape {
 
 /// The shapes prepared for intersection: spheres and quads in separate arrays, each with
 /// the constants its test needs precomputed (r², 1/r; the unit normal, n·corner and the
-/// dual vectors of the quad's edges), so the hot loop is straight-line arithmetic without
-/// a `match`. With ≤ 12 shapes, most of them walls that enclose everything, this flat
-/// list is the acceleration structure: a bounding-volume hierarchy could not cull a wall.
+/// dual vectors of the quad's edges), so the hot loop has no `match` and no per-test setup.
+/// With ≤ 12 shapes, most of them walls around everything, this flat list is the
+/// acceleration structure: a bounding-volume hierarchy would test about as many boxes as
+/// there are shapes (smallpt's walls are spheres of radius 10⁵, whose boxes hold the
+/// whole room). Not measured: argued.
 #[derive(Clone, Debug, Default)]
 pub struct Shapes {
     spheres: Vec<SphereData>,
@@ -194,7 +196,8 @@ impl QuadData {
     }
 
     /// The `t > t_min` where the ray meets the parallelogram, or ∞ (also for a ray
-    /// parallel to its plane: t is then ±∞ or NaN, and the comparisons fail).
+    /// parallel to its plane: t is then ±∞ or NaN, and `t > t_min` or the coordinate
+    /// tests fail).
     #[inline(always)]
     fn hit(&self, o: DVec3, d: DVec3, t_min: f64) -> f64 {
         let t = (self.plane - self.normal.dot(o)) / self.normal.dot(d);
@@ -203,11 +206,9 @@ impl QuadData {
         }
         let p = o + t * d - self.corner;
         let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
-        let inside = (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u);
-        if inside & (t > t_min) { t } else { f64::INFINITY }
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) { t } else { f64::INFINITY }
     }
 }
-
 
 /// How far a new ray's origin is pushed off the surface it leaves: above the f32
 /// rounding of a point (≈ 6e-8 |p|) by a wide margin, and 10⁻⁴ at the unit scale, like
