@@ -186,7 +186,7 @@ impl Scene {
                                 None => 1.0 / whole_sr,
                                 Some(f) => {
                                     let normal = ((p.as_dvec3() + wi.as_dvec3() * distance - centre) / radius).as_vec3();
-                                    let cap = if f.contains(normal) { f.density(radius, normal, wi, distance) } else { 0.0 };
+                                    let cap = f.density_if_on_cap(radius, normal, wi, distance);
                                     DEFENSIVE / whole_sr + (1.0 - DEFENSIVE) * cap
                                 }
                             };
@@ -255,15 +255,16 @@ impl Scene {
         let whole = cone_towards(p, centre, radius).0.pdf(wi);
         let Some(f) = self.focus[li] else { return whole };
         let normal = ((q - centre) / radius).as_vec3();
-        let cap = if f.contains(normal) { f.density(radius, normal, wi, distance) } else { 0.0 };
+        let cap = f.density_if_on_cap(radius, normal, wi, distance);
         DEFENSIVE * whole + (1.0 - DEFENSIVE) * cap
     }
 }
 
 impl Focus {
-    /// Whether the unit `normal` of a light point is on the cap.
-    fn contains(&self, normal: Vec3) -> bool {
-        self.normals.pdf(normal) > 0.0
+    /// [`Focus::density`] if the light point with unit `normal` is on the cap, else 0 (the
+    /// mixture's cap part for a direction the cap did not sample).
+    fn density_if_on_cap(&self, radius: f64, normal: Vec3, wi: Vec3, distance: f64) -> f32 {
+        if self.normals.pdf(normal) > 0.0 { self.density(radius, normal, wi, distance) } else { 0.0 }
     }
 
     /// The solid-angle density, seen from `distance` along `wi`, of the cap point with
@@ -314,7 +315,8 @@ mod tests {
     /// that `light_pdf` (what MIS uses for BSDF-sampled hits) gives the same pdf. From
     /// five points of smallpt's room, whose light has a learned focus, 2·10⁵ samples
     /// each: the mean is within 5 standard errors (two-sided 6e-7) of the cone's solid
-    /// angle, and the two pdfs agree to 1e-3 (f32 cones and distances) plus what f32
+    /// angle, plus 1e-4 of it for f32 (the cone's Ω and each pdf carry relative rounding
+    /// of a few 1e-7, and the membership tests' slack is 8 ulps), and the two pdfs agree to 1e-3 (f32 cones and distances) plus what f32
     /// directions cost at grazing angles.
     #[test]
     fn sphere_light_sampling_covers_the_cone_with_its_own_density() {

@@ -474,8 +474,10 @@ mod tests {
         // Each Sobol dimension is a (0, 1)-sequence in base 2, and a nested scramble keeps
         // that: the first 2^m samples fall one in each interval [k/2^m, (k+1)/2^m), for
         // every m, every dimension (here 0..600, past two 256-dimension blocks) and every
-        // stream. A scramble that touched low digits from high ones, a shuffle that mixed
-        // samples across blocks of 2^m, or a wrong 4-D set would break it.
+        // stream. A scramble that let low digits change high ones, or a shuffle that mixed
+        // samples across blocks of 2^m, would break it. (It cannot tell the 4-D sets
+        // apart — every Sobol dimension is stratified — which is what
+        // `sobol_dimension_pairs_are_nets` checks.)
         let mut s = Sobol::new(9);
         for stream in [0u32, 5, 123_456] {
             let values: Vec<Vec<f32>> = (0..1024u32)
@@ -502,6 +504,34 @@ mod tests {
         }
     }
 
+    #[test]
+    fn sobol_dimension_pairs_are_nets() {
+        // Every pair of the first 64 dimensions is a (t, m, 2)-net of Sobol's matrices
+        // (Owen scrambling keeps t): the first 2^8 samples put exactly 2^t points in each
+        // elementary box of volume 2^(t−8), so at most 2^t in a 16 × 16 cell, and t ≤ 3
+        // for these pairs (measured once: max 8, three pairs). Two dimensions drawn from
+        // the same matrix — a wrong 4-D set, a table indexed by the wrong set — have
+        // t = 8 and put 16 points in a cell; this is what the 1-D test cannot see.
+        let mut s = Sobol::new(9);
+        for stream in [3u32, 77] {
+            let pts: Vec<Vec<f32>> = (0..256u32)
+                .map(|i| {
+                    s.start(stream, i);
+                    (0..64).map(|_| s.next_1d()).collect()
+                })
+                .collect();
+            for a in 0..64 {
+                for b in a + 1..64 {
+                    let mut cells = [[0u32; 16]; 16];
+                    for p in &pts {
+                        cells[(p[a] * 16.0) as usize][(p[b] * 16.0) as usize] += 1;
+                    }
+                    let most = cells.iter().flatten().copied().max().unwrap();
+                    assert!(most <= 8, "stream {stream}, dimensions {a} and {b}: {most} of 256 points in one 16 × 16 cell");
+                }
+            }
+        }
+    }
     #[test]
     fn sobol_tables_equal_the_matrices() {
         // Every 16-bit reversed index, for each tabulated set and one past them: the two
