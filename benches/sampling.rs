@@ -61,6 +61,27 @@ fn bench(c: &mut Criterion) {
     g.bench_function("PowerCosine", |b| b.iter(|| sum3(&mut rng, |r| lobe.sample(u2(r)))));
     g.bench_function("GGX sample_visible_normal", |b| b.iter(|| sum3(&mut rng, |r| ggx.sample_visible_normal(wo, u2(r)))));
     g.bench_function("SphericalTriangle (f64)", |b| b.iter(|| sum3(&mut rng, |r| tri.sample(u2(r)))));
+    // A light sample by solid angle, as a path tracer draws it: the rectangle seen from a
+    // new point each time (set-up included), then one direction.
+    let (corner, e0, e1) = (Vec3::new(-0.25, 1.98, -0.25), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.5));
+    g.bench_function("SphericalRectangle::new + sample (f64)", |b| {
+        b.iter(|| {
+            sum3(&mut rng, |r| {
+                let p = Vec3::new(r.random::<f32>() - 0.5, r.random::<f32>(), r.random::<f32>() - 0.5);
+                SphericalRectangle::new(p, corner, e0, e1).map_or(Vec3::ZERO, |s| s.sample(u2(r)))
+            })
+        })
+    });
+    g.bench_function("SphericalRectangle::new (f64)", |b| {
+        b.iter(|| {
+            (0..N)
+                .map(|_| {
+                    let p = Vec3::new(rng.random::<f32>() - 0.5, rng.random::<f32>(), rng.random::<f32>() - 0.5);
+                    SphericalRectangle::new(p, corner, e0, e1).map_or(0.0, |s| s.solid_angle())
+                })
+                .sum::<f32>()
+        })
+    });
     g.finish();
 
     let mut w = Pcg32::seed_from_u64(5);

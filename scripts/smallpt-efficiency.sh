@@ -1,34 +1,63 @@
 #!/usr/bin/env bash
-# Efficiency 1/(MSE · CPU-seconds) on smallpt's scene of smallpt's own estimator
-# (`--strategy smallpt`) and of the path tracer's, against reference renders: the
-# measurement behind chapter 1.5's comparison with smallpt. About 25 minutes on 2 cores.
-# Usage: scripts/smallpt-efficiency.sh [DIR]   (default target/smallpt-efficiency)
+# Efficiency 1/(MSE · CPU-seconds) on smallpt's scene, 256 × 192, linear radiance
+# (--no-clamp), of smallpt's own estimator (`--strategy smallpt`) and of the path
+# tracer's, each against a reference that a *different* estimator rendered: BSDF
+# sampling, light sampling and MIS against a long render of smallpt's estimator, and
+# smallpt's estimator against a long render of BSDF sampling. (A reference made by the
+# estimator under test shares its bias, and the MSE then leaves the bias out.) The
+# measurement behind chapter 1.5's comparison with smallpt.
 #
-# Two image spaces: `linear` (the unclamped mean radiance, --no-clamp) and `clamped`
-# (smallpt's image formation: each subpixel's mean clamped to [0, 1]). Per space, a
-# reference of 16384 spp (MIS, Sobol) and a check render of 4096 spp with another seed:
-# the check's MSE against the reference is the sum of both renders' own MSEs, so at
-# least 5× the reference's (MSE falls at least as 1/N) — an upper bound on how much of
-# each measured MSE is the reference's. Images are 256 × 192; every measured render
-# runs on one thread, so CPU-seconds = seconds.
+# A reference's own error adds to every MSE measured against it (independent errors
+# add). Two smallpt references with different seeds differ by twice that error: it is
+# printed and subtracted from the MSEs measured against the first. Against the BSDF
+# reference nothing is subtracted: its own MSE is of the same size, ≤ 1/64 of smallpt's
+# estimator's at 256 spp (it has 64× the samples and a similar variance per sample).
+#
+# Usage: scripts/smallpt-efficiency.sh [DIR]   (default target/smallpt-efficiency;
+# REF_SPP=… sets the references' samples per pixel, 16384 by default). About 40 minutes
+# on 2 cores: the references use both, the measured renders one thread (so CPU-seconds
+# are seconds). Nothing else should run meanwhile: the timings are the measurement.
+# The references are kept in DIR and reused by later runs.
 set -euo pipefail
 dir=${1:-target/smallpt-efficiency}
 mkdir -p "$dir"
 cargo build --release --example pathtracer
-pt=target/release/examples/pathtracer
-size=(--scene smallpt --width 256 --height 192)
-for space in linear clamped; do
-    clamp=(); [ "$space" = linear ] && clamp=(--no-clamp)
-    ref="$dir/ref-$space.pfm"
-    [ -f "$ref" ] || "$pt" "${size[@]}" "${clamp[@]}" --spp 16384 --seed 201 --out "$ref"
-    echo "== $space: reference check (4096 spp, another seed)"
-    "$pt" "${size[@]}" "${clamp[@]}" --spp 4096 --seed 202 --out "$dir/check-$space.pfm" --reference "$ref" | grep MSE
-    for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol"; do
-        set -- $config
-        for spp in 16 64 256; do
-            echo "== $space: --strategy $1 --sampler $2 --spp $spp"
-            "$pt" "${size[@]}" "${clamp[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
-                --out "$dir/$space-$1-$2-$spp.pfm" --reference "$ref" | grep -E "samples/s|MSE"
-        done
+# A copy, so that a rebuild during the run cannot change the program being measured.
+cp target/release/examples/pathtracer "$dir/pathtracer"
+pt="$dir/pathtracer"
+size=(--scene smallpt --width 256 --height 192 --no-clamp)
+ref_spp=${REF_SPP:-16384}
+[ -f "$dir/ref-smallpt-a.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
+[ -f "$dir/ref-smallpt-b.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-smallpt-b.pfm"
+[ -f "$dir/ref-bsdf.pfm" ] || "$pt" "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
+
+# Each smallpt reference's own MSE: half the MSE between the two.
+ref_mse=$(python3 - "$dir/ref-smallpt-a.pfm" "$dir/ref-smallpt-b.pfm" <<'PY'
+import struct, sys
+def read(path):
+    parts = open(path, 'rb').read().split(b'\n', 3)
+    w, h = map(int, parts[1].split())
+    n = 3 * w * h
+    return struct.unpack(('<' if float(parts[2]) < 0 else '>') + 'f' * n, parts[3][:4 * n])
+a, b = read(sys.argv[1]), read(sys.argv[2])
+print(sum((x - y) ** 2 for x, y in zip(a, b)) / len(a) / 2)
+PY
+)
+echo "== each smallpt reference's own MSE: $ref_mse (half the MSE between the two); subtracted below"
+
+for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol"; do
+    set -- $config
+    ref="$dir/ref-smallpt-a.pfm"
+    sub=$ref_mse
+    if [ "$1" = smallpt ]; then ref="$dir/ref-bsdf.pfm"; sub=0; fi
+    for spp in 16 64 256; do
+        out=$("$pt" "${size[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
+            --out "$dir/$1-$2-$spp.pfm" --reference "$ref")
+        rate=$(grep -oE "[0-9.]+ M samples/s" <<<"$out" | head -1)
+        mse=$(grep -oE "MSE against the reference: [0-9.e+-]+" <<<"$out" | grep -oE "[0-9.e+-]+$")
+        cpu=$(grep -oE "[0-9.]+ CPU-seconds" <<<"$out" | grep -oE "^[0-9.]+")
+        python3 -c "
+m, r, c = $mse, $sub, $cpu
+print(f'$1 ($2) {$spp:>3} spp: $rate, MSE {m:.4e}, less the reference\'s {m - r:.4e}, {c:.2f} CPU-s: efficiency {1 / ((m - r) * c):.4g}')"
     done
 done

@@ -135,6 +135,98 @@ pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f
     (l * (sin2_a * (cos_t * y.acos() - x * z) + z.atan2(x))) as f32
 }
 
+/// Irradiance (W/m²) at the point `p` with unit normal `normal` from a planar polygonal
+/// emitter of uniform radiance `radiance` (a quad light: 4 vertices), unoccluded, by
+/// Lambert's formula (J. H. Lambert, *Photometria*, 1760; in the form of J. Arvo,
+/// "Applications of Irradiance Tensors to the Simulation of Non-Lambertian Phenomena",
+/// SIGGRAPH 1995):
+///
+/// `E = (L/2) |Σᵢ Θᵢ (n · Γᵢ)|`, `Θᵢ = ∠(vᵢ, vᵢ₊₁)`, `Γᵢ = (vᵢ × vᵢ₊₁)/|vᵢ × vᵢ₊₁|`,
+///
+/// with `vᵢ = verticesᵢ − p`.
+///
+/// # Derivation
+///
+/// `E = L ∫_Ω n·ω dω`: the cosine-weighted solid angle of the polygon. The vector field
+/// whose flux through the unit sphere this is has a potential along great circles, and
+/// by Stokes' theorem the integral over the spherical polygon becomes a sum over its
+/// edges: the edge from `vᵢ` to `vᵢ₊₁` spans the angle `Θᵢ` on the great circle whose
+/// plane has normal `Γᵢ`, and contributes `½ Θᵢ Γᵢ` to the *irradiance vector* (Arvo's
+/// first-order tensor). Dotting with `n` gives `E / L`. A polygon seen edge-on, or a
+/// vertex at `p`, gives 0.
+///
+/// The formula needs the polygon above the horizon of `p` (the cosine is clipped at 0):
+/// the polygon is clipped to the half-space `n · v ≥ 0` on the fly (Sutherland–Hodgman,
+/// one edge at a time, without allocating), and the pieces of horizon that close the
+/// clipped polygon are edges too — in the tangent plane, so `Γ = ±n` and they count in
+/// full. Computed in f64.
+///
+/// ```
+/// use glam::Vec3;
+/// use pathmath::radiometry::{irradiance_polygon, irradiance_uniform_hemisphere};
+/// // A huge square light just above a point fills its hemisphere: E → πL.
+/// let big = [Vec3::new(-1e4, 1.0, -1e4), Vec3::new(1e4, 1.0, -1e4), Vec3::new(1e4, 1.0, 1e4), Vec3::new(-1e4, 1.0, 1e4)];
+/// let e = irradiance_polygon(2.0, Vec3::ZERO, Vec3::Y, &big);
+/// assert!((e / irradiance_uniform_hemisphere(2.0) - 1.0).abs() < 1e-3);
+/// // Below the horizon it gives nothing; straddling it, the part above.
+/// assert_eq!(irradiance_polygon(2.0, Vec3::ZERO, Vec3::NEG_Y, &big), 0.0);
+/// ```
+///
+/// # Preconditions
+///
+/// `normal` unit length (`debug_assert!`ed); the vertices of a simple planar polygon, in
+/// either orientation; all finite.
+pub fn irradiance_polygon(radiance: f32, p: glam::Vec3, normal: glam::Vec3, vertices: &[glam::Vec3]) -> f32 {
+    use glam::DVec3;
+    debug_assert!((normal.length_squared() - 1.0).abs() < 1e-4, "irradiance_polygon: normal must be unit length, got {normal}");
+    let n = normal.as_dvec3();
+    let p = p.as_dvec3();
+    // ½ Θ (n·Γ) of the great-circle arc from a to b (both above or on the horizon).
+    let arc = |a: DVec3, b: DVec3| -> f64 {
+        let c = a.cross(b);
+        let s = c.length();
+        if s == 0.0 { 0.0 } else { s.atan2(a.dot(b)) * c.dot(n) / s }
+    };
+    let count = vertices.len();
+    if count < 3 {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    // Where the boundary last went below the horizon, waiting to be joined by a horizon
+    // edge to where it comes back up; and the first exit, if the walk started below.
+    let mut exit: Option<DVec3> = None;
+    let mut entry_before_exit: Option<DVec3> = None;
+    for i in 0..count {
+        let a = vertices[i].as_dvec3() - p;
+        let b = vertices[(i + 1) % count].as_dvec3() - p;
+        let (ha, hb) = (a.dot(n), b.dot(n));
+        // The point of the edge on the horizon.
+        let cross = || a + (b - a) * (ha / (ha - hb));
+        match (ha >= 0.0, hb >= 0.0) {
+            (true, true) => sum += arc(a, b),
+            (true, false) => {
+                let x = cross();
+                sum += arc(a, x);
+                exit = Some(x);
+            }
+            (false, true) => {
+                let x = cross();
+                sum += arc(x, b);
+                match exit.take() {
+                    Some(e) => sum += arc(e, x),
+                    None => entry_before_exit = Some(x),
+                }
+            }
+            (false, false) => {}
+        }
+    }
+    // The walk began below the horizon: its last exit joins its first entry.
+    if let (Some(e), Some(x)) = (exit, entry_before_exit) {
+        sum += arc(e, x);
+    }
+    (radiance as f64 * 0.5 * sum.abs()) as f32
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

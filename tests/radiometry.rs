@@ -114,3 +114,76 @@ fn lambertian_flux_by_integration() {
     let by_area = flux_lambertian(rad, 4.0 * std::f32::consts::PI * r * r);
     assert!((by_intensity - by_area).abs() <= 8.0 * f32::EPSILON * by_area);
 }
+
+/// E = L ∫_A max(0, n·ω) |cos θ_l| / d² dA over the parallelogram `corner + s e0 + t e1`,
+/// by the midpoint rule on an `m × m` grid in f64.
+fn polygon_irradiance_quadrature(l: f64, p: [f64; 3], n: [f64; 3], corner: [f64; 3], e0: [f64; 3], e1: [f64; 3], m: usize) -> f64 {
+    let v = |a: [f64; 3]| glam::DVec3::from_array(a);
+    let (p, n, corner, e0, e1) = (v(p), v(n), v(corner), v(e0), v(e1));
+    let normal = e0.cross(e1);
+    let area = normal.length();
+    let nl = normal / area;
+    let mut sum = 0.0;
+    for i in 0..m {
+        for j in 0..m {
+            let q = corner + e0 * ((i as f64 + 0.5) / m as f64) + e1 * ((j as f64 + 0.5) / m as f64);
+            let d = q - p;
+            let d2 = d.length_squared();
+            let w = d / d2.sqrt();
+            sum += n.dot(w).max(0.0) * nl.dot(w).abs() / d2;
+        }
+    }
+    l * sum * area / (m * m) as f64
+}
+
+/// Lambert's polygon formula against direct integration over the light's area, for quads
+/// above, straddling and below the receiver's horizon, near and far, tilted both ways.
+/// The midpoint rule is second order here (the integrand is smooth on the quad, and the
+/// horizon, where it has a kink, crosses O(m) cells each erring by O(h³)): the error of
+/// the fine grid is ≈ |I₂ₘ − Iₘ| / 3, so 2 |I₂ₘ − Iₘ| bounds it with room; plus the f32
+/// result's rounding (4 EPS relative) and the inputs' (vertices rounded to f32: 1e-6
+/// relative in each distance, ×2 for d², ×4 with margin). A version that forgets the
+/// horizon edges of a clipped quad is off by far more (checked below).
+#[test]
+fn polygon_irradiance_matches_quadrature() {
+    let cases: [([f64; 3], [f64; 3], [f64; 3], [f64; 3]); 7] = [
+        // (receiver normal, corner, e0, e1), receiver at the origin
+        ([0.0, 1.0, 0.0], [-0.5, 1.0, -0.3], [1.0, 0.0, 0.0], [0.0, 0.0, 0.6]), // overhead
+        ([0.0, 1.0, 0.0], [2.0, 0.3, -0.5], [0.5, 0.0, 0.0], [0.0, 0.4, 1.0]), // low, tilted
+        ([0.0, 1.0, 0.0], [0.5, -0.5, -0.5], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]), // straddling, wall (walk starts below)
+        ([0.0, 1.0, 0.0], [0.5, 0.5, -0.5], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]), // the same wall, walk starts above
+        ([0.6, 0.8, 0.0], [-1.0, -0.2, 0.3], [0.7, 0.5, 0.0], [0.0, 0.3, 0.8]), // straddling, tilted receiver
+        ([0.0, 1.0, 0.0], [-0.1, 0.02, -0.1], [0.2, 0.0, 0.0], [0.0, 0.0, 0.2]), // 2 cm above: nearly a hemisphere's worth
+        ([0.0, -1.0, 0.0], [-0.5, 1.0, -0.3], [1.0, 0.0, 0.0], [0.0, 0.0, 0.6]), // below the horizon: 0
+    ];
+    let mut clipped_seen = 0;
+    for (k, &(n, corner, e0, e1)) in cases.iter().enumerate() {
+        let f = |a: [f64; 3]| glam::Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32);
+        let c = f(corner);
+        let (a, b) = (f(e0), f(e1));
+        let verts = [c, c + a, c + a + b, c + b];
+        let e = irradiance_polygon(3.0, glam::Vec3::ZERO, f(n), &verts) as f64;
+        assert!(e.is_finite() && e >= 0.0, "case {k}: E = {e}");
+        let coarse = polygon_irradiance_quadrature(3.0, [0.0; 3], n, corner, e0, e1, 1000);
+        let fine = polygon_irradiance_quadrature(3.0, [0.0; 3], n, corner, e0, e1, 2000);
+        let tol = 2.0 * (fine - coarse).abs() + (4.0 * f32::EPSILON as f64 + 4e-6) * fine + 1e-12;
+        assert!((e - fine).abs() <= tol, "case {k}: Lambert {e}, quadrature {fine} ± {tol:e}");
+        // The three straddling quads: Lambert's sum over the unclipped edges (the formula
+        // used without clipping) is far off — the horizon handling is what the test sees.
+        if (2..=4).contains(&k) {
+            let nd = glam::DVec3::from_array(n);
+            let naive: f64 = (0..4)
+                .map(|i| {
+                    let (a, b) = (verts[i].as_dvec3(), verts[(i + 1) % 4].as_dvec3());
+                    let c = a.cross(b);
+                    c.length().atan2(a.dot(b)) * c.dot(nd) / c.length()
+                })
+                .sum::<f64>()
+                .abs()
+                * 1.5;
+            assert!((naive - fine).abs() > 10.0 * tol, "case {k}: unclipped {naive} vs {fine}: the case does not test clipping");
+            clipped_seen += 1;
+        }
+    }
+    assert_eq!(clipped_seen, 3);
+}

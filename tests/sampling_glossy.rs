@@ -1,6 +1,7 @@
 //! §1.4 — the glossy and geometric warps through all five checks: GGX visible normals
 //! and their reflected directions over roughness 0.01–1 and incidence from normal to
-//! grazing; spherical triangles (Arvo), random, small and sliver.
+//! grazing; spherical triangles (Arvo), random, small and sliver; spherical rectangles
+//! (Ureña et al.), from above, the side, edge-on and afar.
 
 mod common;
 
@@ -13,8 +14,8 @@ use pathmath::testing;
 use rand::RngExt;
 
 /// Chi-square tests in this file (Šidák): 16 + 1 visible-normal, 9 reflection,
-/// 1 + 8 + 1 + 2 triangles, 1 wrong warp, 2 oriented lobes.
-const CHI2_TESTS: usize = 41;
+/// 1 + 8 + 1 + 2 triangles, 1 wrong warp, 2 oriented lobes, 4 rectangles.
+const CHI2_TESTS: usize = 45;
 const CHECKS: Checks = Checks::new(CHI2_TESTS);
 
 const ALPHAS: [f32; 4] = [0.01, 0.1, 0.5, 1.0];
@@ -224,4 +225,26 @@ fn oriented_warps() {
     let mut checks = CHECKS;
     checks.jacobian_tol += 2.0 * 2.0 * 1.2e-7 / (JACOBIAN_H as f64 * d_min);
     verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta as f32), -axis), 251, &checks);
+}
+
+/// Spherical rectangles (Ureña et al. 2013) seen from: straight above (a cube's face),
+/// off to the side, 2 cm from a 0.5 m light as the Cornell ceiling sees it edge-on, and
+/// far away (Ω ~ 10⁻³), with the crate's default tolerances: a rectangle's map is smooth
+/// and, in f64, its directions carry only their final f32 rounding. Its solid angle
+/// agrees with `solid_angle::parallelogram_from_point` (two triangles, f32) to 1e-6
+/// relative (a few f32 roundings of the triangles' atan2 forms).
+#[test]
+fn spherical_rectangles() {
+    let cases = [
+        ("cube face", Vec3::ZERO, Vec3::new(-1.0, -1.0, 1.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)),
+        ("off to the side", Vec3::new(0.3, -0.2, 0.1), Vec3::new(1.0, 0.5, 2.0), Vec3::new(0.0, 1.5, 0.0), Vec3::new(-0.4, 0.0, 0.0)),
+        ("edge-on from the ceiling", Vec3::new(0.32, 2.0, 0.0), Vec3::new(-0.25, 1.98, -0.25), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.5)),
+        ("distant", Vec3::ZERO, Vec3::new(30.0, -0.5, 10.0), Vec3::new(0.0, 1.0, 0.0), Vec3::new(-0.3, 0.0, 0.9)),
+    ];
+    for (k, (what, p, corner, e0, e1)) in cases.into_iter().enumerate() {
+        let r = SphericalRectangle::new(p, corner, e0, e1).unwrap();
+        let omega = pathmath::solid_angle::parallelogram_from_point(p, corner, e0, e1);
+        assert!(((r.solid_angle() - omega) / omega).abs() < 1e-6, "{what}: Ω = {} vs {omega}", r.solid_angle());
+        verify(&format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()), &r, 260 + k as u64, &CHECKS);
+    }
 }

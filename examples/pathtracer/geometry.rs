@@ -45,14 +45,6 @@ impl Shape {
             }
         }
     }
-
-    /// Surface area.
-    pub fn area(&self) -> f64 {
-        match *self {
-            Shape::Sphere { radius, .. } => 4.0 * std::f64::consts::PI * radius * radius,
-            Shape::Quad { e0, e1, .. } => e0.cross(e1).length(),
-        }
-    }
 }
 
 /// The shapes prepared for intersection: spheres and quads in separate arrays, each with
@@ -150,12 +142,16 @@ impl Shapes {
         Some(Hit { point: p.as_vec3(), normal: normal.as_vec3().normalize(), shape })
     }
 
-    /// Whether anything is hit along `ray` before `t_max` (a shadow ray: the first hit
-    /// decides, the nearest is not needed).
-    pub fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+    /// Whether a shape other than `skip` is hit along `ray` before `t_max` (a shadow ray:
+    /// the first hit decides, the nearest is not needed). `skip` is the light the ray
+    /// aims at, whose sampled point is by construction its first point along the ray:
+    /// testing it too would let the light hide itself where the ray, pushed off its
+    /// surface, meets the light a little before the sampled point (grazing rays).
+    pub fn occluded(&self, ray: &Ray, t_max: f64, skip: usize) -> bool {
         let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
         let t_min = 0.1 * offset(ray.origin);
-        self.spheres.iter().any(|s| s.hit(o, d, t_min).is_some_and(|t| t < t_max)) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
+        self.spheres.iter().any(|s| s.shape != skip && s.hit(o, d, t_min).is_some_and(|t| t < t_max))
+            || self.quads.iter().any(|q| q.shape != skip && q.hit(o, d, t_min) < t_max)
     }
 }
 
@@ -210,18 +206,33 @@ impl QuadData {
     }
 }
 
-/// How far a new ray's origin is pushed off the surface it leaves: above the f32
-/// rounding of a point (≈ 6e-8 |p|) by a wide margin, and 10⁻⁴ at the unit scale, like
-/// smallpt's ε.
+/// How far a new ray's origin is pushed off the surface it leaves: 10⁻⁶ (1 + max |pᵢ|).
+///
+/// Large enough: a hit point is computed in f64 and rounded to f32, which moves it off
+/// the true surface by at most √3 · 2⁻²⁴ max |pᵢ| ≈ 1.0e-7 max |pᵢ|, and its f32 normal
+/// is off by ~1e-7 rad; the offset is ten times that, so the new origin is on the right
+/// side of the surface, and the next intersection ignores hits closer than a tenth of it.
+///
+/// Small enough: every ray of a vertex starts from the pushed-off point, so the renderer
+/// estimates the light arriving *there*, not at the surface. Light falls off with
+/// distance, so the offset is a bias of about 2 · offset / d relative for a light at
+/// distance d: smallpt's ε of 10⁻⁴, used before, brightened the direct-sphere scene by
+/// 0.015 % (10 standard errors at 16 384 spp, measured); 10⁻⁶ leaves ≲ 10⁻⁶.
 pub fn offset(p: Vec3) -> f64 {
-    1e-4 * (1.0 + p.abs().max_element() as f64)
+    1e-6 * (1.0 + p.abs().max_element() as f64)
 }
 
-/// A ray leaving `p` in direction `d`, pushed off the surface with normal `n` to the side
-/// `d` goes.
+/// The point `p` of a surface pushed off it along `n` (the side a ray leaves by), where
+/// rays leaving `p` start.
+pub fn lift(p: Vec3, n: Vec3) -> Vec3 {
+    p + n * offset(p) as f32
+}
+
+/// A ray leaving `p` in direction `d`, from `p` pushed off the surface with normal `n` to
+/// the side `d` goes.
 pub fn spawn(p: Vec3, n: Vec3, d: Vec3) -> Ray {
     let side = if d.dot(n) >= 0.0 { n } else { -n };
-    Ray { origin: p + side * offset(p) as f32, direction: d }
+    Ray { origin: lift(p, side), direction: d }
 }
 
 #[cfg(test)]
@@ -246,7 +257,6 @@ mod tests {
         let q = Shape::quad([-1.0, -1.0, -2.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
         assert!(q.intersect(DVec3::ZERO, DVec3::NEG_Z, 1e-9, f64::INFINITY).is_some());
         assert!(q.intersect(DVec3::new(1.5, 0.0, 0.0), DVec3::NEG_Z, 1e-9, f64::INFINITY).is_none());
-        assert!((q.area() - 4.0).abs() < 1e-12);
     }
 
     /// The textbook intersections, written independently of `SphereData`/`QuadData`:
@@ -327,7 +337,9 @@ mod tests {
                         assert!((h.point - p).length() <= 1e-6 * (1.0 + p.length()), "{} vs {p}", h.point);
                         assert!((h.normal - n.as_vec3()).length() < 1e-5, "{} vs {n}", h.normal);
                         // Shadow rays: blocked before the hit, not before half of it.
-                        assert!(prepared.occluded(&ray, t * 1.001 + 1e-9) && !prepared.occluded(&ray, 0.5 * t), "ray {o} {d}, t = {t}");
+                        assert!(prepared.occluded(&ray, t * 1.001 + 1e-9, usize::MAX) && !prepared.occluded(&ray, 0.5 * t, usize::MAX), "ray {o} {d}, t = {t}");
+                        // Skipping the shape that is hit first leaves only what lies beyond it.
+                        assert!(!prepared.occluded(&ray, t * 0.999, k), "ray {o} {d}, t = {t}");
                     }
                     (a, b) => panic!("ray {o} {d}: alone {a:?}, prepared {b:?}"),
                 }

@@ -36,7 +36,8 @@ pub const RR_DEPTH: u32 = 3;
 /// The radiance arriving along `ray`, one path. Each bounce takes four dimensions from
 /// `sampler` (already positioned at this pixel sample; the camera used the first four):
 /// the light sample's and the BSDF sample's 2-D points, which is one `sample_4d` block of
-/// Sobol. The discrete choices — which light (and whether from its focus cap), which lobe
+/// Sobol (a sphere light with a focus cap also takes its mixture's choice from the light
+/// sample's first dimension, rescaled). The discrete choices — which light, which lobe
 /// of a non-delta BSDF, whether roulette ends the path — come from `choices`, an
 /// [`Independent`] sampler started at the same (stream, index), so every path has its own
 /// reproducible generator; a delta vertex (mirror, glass), which takes no light sample,
@@ -46,7 +47,7 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
-    let (mut delta, mut prev_pdf, mut prev_point) = (true, 0.0f32, ray.origin);
+    let (mut delta, mut prev_pdf) = (true, 0.0f32);
     let mut rays = 0;
     for depth in 0..max_depth {
         rays += 1;
@@ -59,7 +60,9 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
                 match strategy {
                     Strategy::Bsdf => 1.0,
                     Strategy::Light => 0.0,
-                    Strategy::Mis => power_heuristic(1, prev_pdf, 1, scene.light_pdf(prev_point, ray.direction, &hit)),
+                    // The light's density as seen from where this ray started, which is
+                    // where the previous vertex drew its light sample (see below).
+                    Strategy::Mis => power_heuristic(1, prev_pdf, 1, scene.lights.pdf(ray.origin, ray.direction, hit.shape)),
                 }
             };
             l += beta * obj.emission * w;
@@ -73,19 +76,27 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
 
         // Next-event estimation. Four sampler dimensions per bounce (one `sample_4d` of
         // Sobol): the light's and the BSDF's 2-D samples; the discrete choices (which
-        // light, which lobe, roulette) come from the path's own generator.
+        // light, which lobe, roulette) come from the path's own generator. The light is
+        // sampled from `from`, the point pushed off the surface where the BSDF sample's
+        // ray will start too (every non-delta material here reflects only): both
+        // strategies then integrate over the same directions of the same point, and their
+        // MIS weights sum to 1 for every direction. Sampled from the surface point itself,
+        // the two cones of directions towards a light differ by a sliver at its rim
+        // (where the BSDF ray, starting higher, still meets the light and the light
+        // sample from below does not), where the weights do not sum to 1: +0.024 % on
+        // the direct-sphere scene, measured.
         let u_light = sampler.next_2d();
         let u_pick = choices.next_1d();
         if !m.is_delta() && strategy != Strategy::Bsdf {
-            if let Some(ls) = scene.sample_light(hit.point, u_pick, u_light) {
+            let from = crate::geometry::lift(hit.point, n);
+            if let Some((light, ls)) = scene.lights.sample(from, u_pick, u_light) {
                 let wi_local = frame.to_local(ls.wi);
                 let f = m.eval(wo, wi_local);
                 if f.max_element() > 0.0 {
-                    let shadow = spawn(hit.point, n, ls.wi);
                     rays += 1;
-                    if scene.visible(&shadow, ls.distance) {
+                    if scene.unoccluded(from, light, &ls) {
                         let w = if strategy == Strategy::Mis { power_heuristic(1, ls.pdf, 1, m.pdf(wo, wi_local)) } else { 1.0 };
-                        l += beta * f * ls.radiance * (wi_local.z * w / ls.pdf);
+                        l += beta * f * scene.objects[light].emission * (wi_local.z * w / ls.pdf);
                     }
                 }
             }
@@ -100,7 +111,6 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
         beta *= s.weight;
         delta = s.delta;
         prev_pdf = s.pdf;
-        prev_point = hit.point;
         let wi = frame.to_world(s.wi);
         ray = spawn(hit.point, hit.normal, wi);
 

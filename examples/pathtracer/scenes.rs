@@ -1,12 +1,14 @@
-//! The four scenes: `cornell` (default), `veach` (Veach's MIS plates, as in Nori's
-//! `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's smallpt) and `furnace`
-//! (an analytic test: every pixel's expectation is 1/(1 − ρ)).
+//! The scenes: `cornell` (default), `veach` (Veach's MIS plates, as in Nori's
+//! `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's smallpt), and three whose
+//! every pixel has a closed form (`reference.rs`): `furnace` (1/(1 − ρ) everywhere), and
+//! `direct-quad` and `direct-sphere`, a diffuse floor under one light and nothing else.
 
 use glam::{DVec3, Vec2, Vec3};
 use pathmath::camera::{Camera, Ray};
 
 use crate::geometry::Shape;
 use crate::material::Material;
+use crate::render::Film;
 use crate::scene::{Object, Scene};
 
 fn obj(shape: Shape, material: Material, emission: Vec3) -> Object {
@@ -23,13 +25,15 @@ pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene,
         "cornell" => Ok(cornell(size.unwrap_or((512, 512)))),
         "veach" => Ok(veach(size.unwrap_or((768, 512)))),
         "smallpt" => Ok(smallpt(size.unwrap_or((1024, 768)))),
+        "direct-quad" => Ok(direct(size.unwrap_or((256, 256)), DirectLight::Quad)),
+        "direct-sphere" => Ok(direct(size.unwrap_or((256, 256)), DirectLight::Sphere)),
         "furnace" => {
             if !(0.0..1.0).contains(&albedo) {
                 return Err(format!("--albedo must be in [0, 1) for the furnace, got {albedo}"));
             }
             Ok(furnace(size.unwrap_or((64, 64)), albedo))
         }
-        other => Err(format!("unknown scene {other:?} (cornell, veach, smallpt, furnace)")),
+        other => Err(format!("unknown scene {other:?} (cornell, veach, smallpt, furnace, direct-quad, direct-sphere)")),
     }
 }
 
@@ -103,6 +107,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
     let dir = Vec3::new(0.0, -0.042612, -1.0).normalize();
     let vfov = 2.0 * 0.5135f32.atan().to_degrees();
     let mut scene = Scene::new(objects, camera(eye, eye + dir, vfov, size), size.0, size.1);
+    scene.film = Film::Smallpt;
     let (w, h) = (size.0 as f64, size.1 as f64);
     scene.focus_lights(|s| smallpt_ray(((s.x as f64 * w) as u32, (s.y as f64 * h) as u32), (0.5, 0.5), Vec2::ONE, (w, h)));
     scene
@@ -121,11 +126,19 @@ pub fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: 
 }
 
 /// smallpt's primary ray for subpixel `(sx, sy)` of pixel `(x, y)` (y up) of a `w × h`
-/// image: tent-filtered offsets from `u`, the origin 140 units along the unnormalised
+/// image: tent-filtered offsets from `u`, the origin 140 units along the *normalised*
 /// direction from the eye at (50, 52, 295.6).
+///
+/// smallpt's source reads `radiance(Ray(cam.o + d*140, d.norm()), 0, Xi)`, which looks
+/// like 140 units along the unnormalised `d`. But `norm()` normalises `d` in place, and
+/// C++ leaves the order in which a call's arguments are evaluated unspecified: g++
+/// evaluates `d.norm()` first, so by the time `cam.o + d*140` is computed, `d` is unit
+/// length. The program everyone compares with is g++'s, so this is what we reproduce.
+/// (The difference shows in the top rows: along the unnormalised direction, those rays
+/// start above the ceiling and see the light from outside the room.)
 pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f64, f64)) -> Ray {
-    let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h);
-    Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.normalize().as_vec3() }
+    let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h).normalize();
+    Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.as_vec3() }
 }
 
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits
@@ -133,4 +146,46 @@ pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
     let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Material::Diffuse(Vec3::splat(albedo)), Vec3::ONE)];
     focused(Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size.0, size.1))
+}
+
+/// The light of a direct-lighting scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DirectLight {
+    /// [`DIRECT_QUAD`].
+    Quad,
+    /// [`DIRECT_SPHERE`].
+    Sphere,
+}
+
+/// The direct scenes' floor: the square `[−12, 12]²` at y = 0, Lambertian with this albedo.
+pub const DIRECT_ALBEDO: f32 = 0.5;
+/// A 1 × 0.6 rectangle at height 1 of radiance 10, its normal (e0 × e1) facing *up*, away
+/// from the floor: only a two-sided light lights the floor. `(corner, e0, e1, radiance)`.
+pub const DIRECT_QUAD: ([f64; 3], [f64; 3], [f64; 3], f32) = ([-0.5, 1.0, -0.3], [0.0, 0.0, 0.6], [1.0, 0.0, 0.0], 10.0);
+/// A sphere of radius 0.3 whose bottom is at height 1, radiance 20. `(centre, radius, radiance)`.
+pub const DIRECT_SPHERE: ([f64; 3], f64, f32) = ([0.0, 1.3, 0.0], 0.3, 20.0);
+/// The camera of the direct scenes: below the light (at height 0.95) and looking down
+/// steeply, so that even its frustum's top corners point below the horizon — it never
+/// sees the light — and every pixel sees the floor within ~2.5 of the light's foot.
+/// `(eye, target, vertical fov in degrees)`.
+pub const DIRECT_CAMERA: ([f32; 3], [f32; 3], f32) = ([0.0, 0.95, 0.6], [0.0, 0.0, -0.5], 50.0);
+
+/// A diffuse floor under one light, and nothing else: every path is camera → floor →
+/// light (the light reflects nothing, the floor cannot see itself), so the image is
+/// direct light alone and each pixel's expectation is the floor's `ρ E / π`, averaged
+/// over the pixel, with E in closed form (`reference::direct`).
+pub fn direct(size: (u32, u32), light: DirectLight) -> Scene {
+    let floor = diffuse(Shape::quad([-12.0, 0.0, -12.0], [0.0, 0.0, 24.0], [24.0, 0.0, 0.0]), [DIRECT_ALBEDO; 3]);
+    let emitter = match light {
+        DirectLight::Quad => {
+            let (corner, e0, e1, l) = DIRECT_QUAD;
+            obj(Shape::quad(corner, e0, e1), Material::Diffuse(Vec3::ZERO), Vec3::splat(l))
+        }
+        DirectLight::Sphere => {
+            let (centre, radius, l) = DIRECT_SPHERE;
+            obj(Shape::sphere(centre, radius), Material::Diffuse(Vec3::ZERO), Vec3::splat(l))
+        }
+    };
+    let (eye, target, vfov) = DIRECT_CAMERA;
+    focused(Scene::new(vec![floor, emitter], camera(Vec3::from_array(eye), Vec3::from_array(target), vfov, size), size.0, size.1))
 }

@@ -24,6 +24,7 @@ mod disk;
 mod distribution;
 mod microfacet;
 mod sphere;
+mod spherical_rectangle;
 mod spherical_triangle;
 mod triangle;
 
@@ -31,6 +32,7 @@ pub use disk::*;
 pub use distribution::*;
 pub use microfacet::*;
 pub use sphere::*;
+pub use spherical_rectangle::*;
 pub use spherical_triangle::*;
 pub use triangle::*;
 

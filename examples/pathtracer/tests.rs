@@ -1,0 +1,431 @@
+//! The path tracer's tests: estimators against closed forms (the furnace, direct light
+//! from a quad and a sphere) and against each other region by region (the Cornell box;
+//! smallpt's scene against smallpt's own estimator), and the program's plumbing.
+
+use clap::Parser;
+use glam::{DVec3, Vec3};
+use indicatif::ProgressBar;
+
+use crate::Args;
+use crate::image_io::{encode, read_pfm, smallpt_byte, srgb_byte};
+use crate::render::{Film, Summary, render};
+use crate::scene::Scene;
+use crate::{geometry, run, scenes};
+
+/// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
+/// statistical tests, 11 otherwise.
+fn seed() -> u64 {
+    std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
+}
+
+/// Without roulette, paths stop at 20 bounces: in the furnace that truncates
+/// `Σ ρᵏ = 2` at `2 (1 − 2⁻²⁰)`, 2e-6 low, inside the f32 slack of its test, and saves
+/// two thirds of the time of running all 64.
+fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulette: bool) -> Args {
+    let mut v = vec!["pathtracer".to_string(), "--scene".into(), scene.into(), "--strategy".into(), strategy.into(), "--sampler".into(), sampler.into()];
+    v.extend(["--spp".into(), spp.to_string(), "--width".into(), size.to_string(), "--height".into(), size.to_string(), "--seed".into(), seed().to_string()]);
+    if !roulette {
+        v.extend(["--no-roulette".into(), "--max-depth".into(), "20".into()]);
+    }
+    Args::parse_from(v)
+}
+
+fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
+    let scene = scenes::build(a.scene_name(), Some((a.width.unwrap(), a.height.unwrap())), a.albedo).unwrap();
+    let (image, summary) = render(&scene, &a.settings(), threads, &ProgressBar::hidden());
+    (scene, image, summary)
+}
+
+/// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy
+/// (smallpt's baseline estimator included) and sampler, with and without roulette.
+///
+/// The whole image's mean (24² pixels × 512 paths) is compared at 5 standard errors
+/// ≤ 0.5 % (asserted; the per-path standard errors overstate the QMC samplers' error, so
+/// for them the check is conservative). Each pixel of a 4 × 4 render at 1024 spp is
+/// compared with its own standard error. All 32 + 512 comparisons at a family-wise 1 %
+/// (Šidák, |z| ≤ 4.4), plus the f32 rounding that zero-variance estimators show (BSDF
+/// sampling without roulette returns 2 up to a few ulps of each of ~20 terms: ≲ 1e-5 of
+/// 2; `args` says why it stops at 20). Why 1024 per pixel: with roulette a path's value is nearly two-valued (it
+/// survives with q ≈ 1/8 or not), and at 64 samples a pixel with one or no survivor has a
+/// small mean *and* a small sample variance — a 0.2 % event per pixel that no z-test
+/// survives; at 1024 the survivor count is ~128 ± 11 and the mean is close to normal.
+#[test]
+fn furnace_is_two_for_every_strategy_and_sampler() {
+    let z_max = z_critical(32 + 32 * 16);
+    let truth = crate::reference::furnace(0.5);
+    for strategy in ["bsdf", "light", "mis", "smallpt"] {
+        for sampler in ["independent", "stratified", "halton", "sobol"] {
+            for roulette in [true, false] {
+                let what = format!("{strategy}, {sampler}, roulette {roulette}");
+                let a = args("furnace", strategy, sampler, 512, 24, roulette);
+                let (_, image, summary) = render_quiet(&a, 2);
+                assert_eq!(summary.non_finite, 0);
+                assert!(image.iter().all(|c| c.is_finite()));
+                let (mean, se) = region(&summary, 24, 0..24, 0..24);
+                assert!(5.0 * se <= 0.005 * truth, "{what}: standard error {se} is too large to see a 0.5 % bias");
+                assert!(mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5, "{what}: mean {mean} ± {se}");
+                let a = args("furnace", strategy, sampler, 1024, 4, roulette);
+                let (_, image, summary) = render_quiet(&a, 2);
+                for (k, p) in summary.pixels.iter().enumerate() {
+                    let err = (p.mean() - truth).abs();
+                    assert!(image[k].is_finite() && err <= z_max * p.standard_error() + 1e-5, "{what}, pixel {k}: {} ± {}", p.mean(), p.standard_error());
+                }
+            }
+        }
+    }
+}
+
+/// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
+/// errors are honest), unclamped, seed offset by `stream` so that two renders compared
+/// with each other are independent; returns the image's statistics.
+fn independent_render(scene: &str, estimator: &str, (w, h): (u32, u32), spp: u32, stream: u64) -> Summary {
+    let v: Vec<String> = ["--scene", scene, "--strategy", estimator, "--sampler", "independent", "--no-clamp"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), (seed() * 1000 + stream).to_string()])
+        .collect();
+    let a = Args::parse_from(std::iter::once("pathtracer".to_string()).chain(v));
+    let (_, image, summary) = render_quiet(&a, 2);
+    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {estimator}: non-finite pixels");
+    summary
+}
+
+/// A region's mean over its pixels and the standard error of that mean (from each pixel's
+/// paths: the pixels are independent).
+fn region(summary: &Summary, w: u32, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> (f64, f64) {
+    let (mut sum, mut var, mut n) = (0.0, 0.0, 0.0);
+    for y in ys {
+        for x in xs.clone() {
+            let p = &summary.pixels[(y * w + x) as usize];
+            sum += p.mean();
+            var += p.standard_error().powi(2);
+            n += 1.0;
+        }
+    }
+    (sum / n, var.sqrt() / n)
+}
+
+/// One comparison of two estimates: the z-score of their difference, and the standard
+/// error of the difference relative to the reference (the test's resolution).
+struct Comparison {
+    what: String,
+    z: f64,
+    relative_se: f64,
+    difference: f64,
+}
+
+/// The two-sided critical value of `z` for `tests` comparisons at a family-wise level of
+/// 1 % (Šidák: each at `1 − 0.99^(1/tests)`), from the normal distribution.
+fn z_critical(tests: usize) -> f64 {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    let alpha = 1.0 - 0.99f64.powf(1.0 / tests as f64);
+    Normal::new(0.0, 1.0).unwrap().inverse_cdf(1.0 - alpha / 2.0)
+}
+
+/// Checks comparisons at a family-wise level of 1 %, after checking that each has the
+/// resolution it is meant to have: its standard error must be at most `resolution` / 5
+/// of the reference (a difference of `resolution` is then 5 standard errors). A test
+/// whose noise hides the bias it is for fails here instead of passing.
+fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
+    let z_max = z_critical(family);
+    for (c, resolution) in comparisons {
+        assert!(c.z.is_finite() && c.relative_se.is_finite(), "{}: not finite", c.what);
+        assert!(c.relative_se <= resolution / 5.0, "{}: the standard error {:.3} % is above {:.3} %: this comparison could not see a {:.1} % bias", c.what, 100.0 * c.relative_se, 100.0 * resolution / 5.0, 100.0 * resolution);
+        assert!(c.z.abs() <= z_max, "{}: {:+.3} % = {:+.2} standard errors (family-wise 1 % allows {z_max:.2})", c.what, 100.0 * c.difference, c.z);
+    }
+}
+
+/// Direct light on a diffuse floor from a two-sided quad light and from a sphere light,
+/// every pixel against the closed form (`reference::direct`: Lambert's polygon formula and
+/// the sphere's irradiance, averaged over the pixel by quadrature), for BSDF sampling,
+/// light sampling and MIS with the independent sampler, and MIS with Owen-scrambled
+/// Sobol (the default; its per-path standard errors overstate its error, so that check
+/// is conservative).
+///
+/// Resolution (asserted; in units of the image's mean radiance, as the floor far from the
+/// light is ten times darker than under it): 5 standard errors are ≤ 0.5 % for the image
+/// mean, ≤ 1 % for each of 4 × 4 regions (light, MIS; their per-path σ is 0.07–0.4 of the
+/// mean) or ≤ 3 % (BSDF sampling, whose σ is 3–5× the mean: it finds a small light only
+/// by chance), and, for light sampling and MIS, ≤ 8 % for each of the 1024 pixels (a
+/// local error — a light's edge, a visibility seam — that the means would dilute).
+/// All comparisons together at a family-wise 1 % (Šidák; |z| ≲ 4.9).
+///
+/// What it catches: a one-sided quad light (its lit face points away from the floor:
+/// every pixel 100 % dark), a pdf off by a constant, a cone or cap density that is not
+/// the sampler's, MIS weights that do not sum to 1 (the spawn-offset sliver at a light's
+/// rim was 0.024 % — below this test; `offset`'s doc says how it was found).
+#[test]
+fn direct_light_matches_the_closed_form() {
+    let (w, h) = (32u32, 32u32);
+    let configs = [("bsdf", "independent", 40960u32), ("light", "independent", 2048), ("mis", "independent", 2048), ("mis", "sobol", 2048)];
+    let mut all = Vec::new();
+    for scene_name in ["direct-quad", "direct-sphere"] {
+        let scene = scenes::build(scene_name, Some((w, h)), 0.5).unwrap();
+        let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
+        let truth = expected.iter().sum::<f64>() / expected.len() as f64;
+        assert!(truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0), "every pixel sees the lit floor");
+        for (stream, &(estimator, sampler, spp)) in configs.iter().enumerate() {
+            let a = Args::parse_from(["pathtracer", "--scene", scene_name, "--strategy", estimator, "--sampler", sampler, "--spp", &spp.to_string(), "--width", "32", "--height", "32", "--seed", &(seed() * 1000 + stream as u64).to_string()]);
+            let (_, image, summary) = render_quiet(&a, 2);
+            assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0);
+            let what = format!("{scene_name}, {estimator}, {sampler}");
+            // The closed form as a "render" with no noise.
+            let exact = |xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
+                let (mut sum, mut n) = (0.0, 0.0);
+                for y in ys {
+                    for x in xs.clone() {
+                        sum += expected[(y * w + x) as usize];
+                        n += 1.0;
+                    }
+                }
+                (sum / n, 0.0)
+            };
+            // Resolutions relative to the image's mean radiance: the floor far from the
+            // light is ten times darker than under it, and a relative 1 % there would cost
+            // BSDF sampling a hundred times the paths.
+            let cmp = |label: String, got: (f64, f64), want: (f64, f64)| Comparison {
+                what: format!("{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}", got.0, got.1, want.0),
+                z: (got.0 - want.0) / got.1,
+                relative_se: got.1 / truth,
+                difference: (got.0 - want.0) / truth,
+            };
+            all.push((cmp("whole image".into(), region(&summary, w, 0..w, 0..h), exact(0..w, 0..h)), 0.005));
+            let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
+            for ry in 0..4 {
+                for rx in 0..4 {
+                    let (xs, ys) = (rx * w / 4..(rx + 1) * w / 4, ry * h / 4..(ry + 1) * h / 4);
+                    all.push((cmp(format!("region ({rx}, {ry})"), region(&summary, w, xs.clone(), ys.clone()), exact(xs, ys)), regional));
+                }
+            }
+            if estimator != "bsdf" {
+                for y in 0..h {
+                    for x in 0..w {
+                        all.push((cmp(format!("pixel ({x}, {y})"), region(&summary, w, x..x + 1, y..y + 1), exact(x..x + 1, y..y + 1)), 0.08));
+                    }
+                }
+            }
+        }
+    }
+    let family = all.len();
+    assert_agree(&all, family);
+}
+
+/// A stored reference: the region table of a long render by another estimator (written
+/// by [`write_region_reference`]), `(k, rx, ry, mean, se)` per line.
+fn stored_regions(text: &str) -> Vec<(u32, u32, u32, f64, f64)> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap())
+        })
+        .collect()
+}
+
+/// Compares a render with a stored reference: over the whole image at `resolution`
+/// (relative), over 2 × 2 regions at twice that (relative to each region's mean), and
+/// over 4 × 4 regions at four times that, relative to the region's mean or the image's,
+/// whichever is larger (a dark corner would otherwise need several times the paths of
+/// the rest; a bias there of that size relative to the image is still caught).
+fn compare_with_stored(what: &str, s: &Summary, (w, h): (u32, u32), table: &[(u32, u32, u32, f64, f64)], resolution: f64) -> Vec<(Comparison, f64)> {
+    assert_eq!(table.len(), 1 + 4 + 16, "{what}: the stored reference has the wrong number of regions");
+    let image_mean = table[0].3;
+    table
+        .iter()
+        .map(|&(k, rx, ry, mb, sb)| {
+            let (ma, sa) = region(s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+            let se = (sa * sa + sb * sb).sqrt();
+            let scale = if k == 4 { mb.max(image_mean) } else { mb };
+            let c = Comparison {
+                what: format!("{what}, {k}×{k} region ({rx}, {ry}): {ma:.5} ± {sa:.5} vs {mb:.5} ± {sb:.5}"),
+                z: (ma - mb) / se,
+                relative_se: se / scale,
+                difference: (ma - mb) / scale,
+            };
+            (c, resolution * k as f64)
+        })
+        .collect()
+}
+
+/// The Cornell box: MIS and light sampling converge to the image of BSDF sampling (an
+/// independent unbiased estimator: it never samples a light, so no light-sampling error
+/// can reach it; on this scene it agrees with a production renderer's path tracer),
+/// region by region. The reference is stored (`references/cornell-32x32-bsdf.txt`: 10⁹
+/// BSDF-sampled paths, 0.015 % standard error over the image and ≤ 0.14 % in any of the
+/// 4 × 4 regions), so only the estimators under test are rendered here.
+///
+/// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
+/// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's,
+/// if brighter) in each of 4 × 4 (`compare_with_stored`). Light sampling alone can be held
+/// to that only because the light is sampled by solid angle near it: by area, the ceiling
+/// beside the light gave it a per-path σ of 20× the mean, and this test 20× less
+/// resolution at the same cost. What it catches: the shadow rays that let the light hide
+/// itself from the ceiling around it (−1.9 % over the image for MIS when put back, 30
+/// standard errors; before the fix −1.5 % over the image and −12 % next to the light for
+/// MIS, −2 % and −20 % for light sampling); any lost part of the two-sided light's upper
+/// face (a tenth of the image's light comes through the 2 cm gap).
+#[test]
+fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
+    let table = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
+    agree_with_stored("cornell", (32, 32), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005)]);
+}
+
+/// Renders `scene` with each `(estimator, spp, resolution)` and checks every one against
+/// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
+fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
+    let mut all = Vec::new();
+    for (stream, &(estimator, spp, resolution)) in configs.iter().enumerate() {
+        let s = independent_render(scene, estimator, size, spp, stream as u64 + 1);
+        all.extend(compare_with_stored(&format!("{scene}, {estimator} vs the reference"), &s, size, table, resolution));
+    }
+    let family = all.len();
+    assert_agree(&all, family);
+}
+
+/// smallpt's scene: our MIS, light sampling and BSDF sampling converge to the image of
+/// smallpt's own estimator (`--strategy smallpt`, which reproduces what g++'s smallpt
+/// computes; the unclamped mean, which smallpt's clamp would bias), region by region.
+/// This is what makes "reproduces smallpt" a test rather than a claim. The reference is
+/// stored (`references/smallpt-32x24-smallpt.txt`: 6·10⁸ paths of smallpt's estimator).
+///
+/// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
+/// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the
+/// region's, if brighter) in each of 4 × 4 (the caustic under the glass sphere, found only
+/// by BSDF sampling, sets the cost); BSDF sampling (a second check of the reference) at
+/// ≤ 1 %, 2 % and 4 %. What it catches: the shadow rays that stopped short and let light through the ceiling next to the light's seam
+/// (+2.8 % over the image, +5–8 % along the floor, before the fix); a focus cap whose
+/// density is not the mixture's.
+#[test]
+fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
+    let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
+    agree_with_stored("smallpt", (32, 24), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005), ("bsdf", 24576, 0.01)]);
+}
+
+#[test]
+fn the_image_does_not_depend_on_the_thread_count() {
+    for sampler in ["independent", "sobol"] {
+        let a = args("cornell", "mis", sampler, 4, 20, true);
+        let (_, one, s1) = render_quiet(&a, 1);
+        let (_, three, s3) = render_quiet(&a, 3);
+        assert!(one == three, "{sampler}: images differ between 1 and 3 threads");
+        assert_eq!(s1.paths, s3.paths);
+    }
+}
+
+#[test]
+fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
+    for scene in ["cornell", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
+        for strategy in ["bsdf", "light", "mis", "smallpt"] {
+            for sampler in ["independent", "stratified", "halton", "sobol"] {
+                let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
+                assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");
+                assert_eq!(summary.non_finite, 0, "{scene}, {strategy}, {sampler}");
+            }
+        }
+    }
+}
+
+#[test]
+fn pfm_round_trips_and_a_wrong_reference_is_refused() {
+    let (w, h) = (5u32, 3u32);
+    let image: Vec<Vec3> = (0..w * h).map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3)).collect();
+    let dir = std::env::temp_dir().join(format!("pathtracer-pfm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("a.pfm");
+    std::fs::write(&path, encode(&path, &image, w, h, Film::Camera).unwrap()).unwrap();
+    assert_eq!(read_pfm(&path, w, h).unwrap(), image);
+    assert!(read_pfm(&path, h, w).unwrap_err().contains("not a colour PFM"));
+    std::fs::write(&path, b"PF\n5 3\n-1.0\n\0\0").unwrap();
+    assert!(read_pfm(&path, w, h).unwrap_err().contains("bytes of pixels"));
+    assert!(read_pfm(&dir.join("missing.pfm"), w, h).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn smallpt_camera_is_smallpts() {
+    // The centre of the image plane is smallpt's view direction.
+    let (w, h) = (1024.0, 768.0);
+    let d = scenes::smallpt_direction(w / 2.0 - 0.5, h / 2.0 - 0.5, 0.5, 0.5, 1.0, 1.0, w, h);
+    let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
+    assert!((d - dir).length() < 1e-12, "{d}");
+    // The tent filter spans one subpixel each side: r = 0 → −1, r → 2 → +1.
+    let a = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w, h);
+    let b = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 2.0, 2.0, w, h);
+    let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
+    assert!(((b - a).x - cx.x / w).abs() < 1e-12);
+    // What g++'s smallpt computes: the ray starts 140 along the *normalised* direction
+    // (`d.norm()` is evaluated first and normalises d in place; see `smallpt_ray`).
+    let ray = scenes::smallpt_ray((3, 100), (1.0, 0.0), glam::Vec2::new(0.2, 0.9), (256.0, 192.0));
+    let eye = Vec3::new(50.0, 52.0, 295.6);
+    assert!(((ray.origin - eye).length() - 140.0).abs() < 1e-3, "{}", (ray.origin - eye).length());
+    assert!((ray.origin - eye).normalize().dot(ray.direction) > 1.0 - 1e-6);
+    assert_eq!(smallpt_byte(1.0), 255);
+    assert_eq!(smallpt_byte(0.0), 0);
+    assert_eq!(smallpt_byte(0.5), (255.0 * 0.5f32.powf(1.0 / 2.2) + 0.5) as u8);
+}
+
+#[test]
+fn veach_lights_have_equal_power() {
+    // Power of a spherical light of radius r and radiance L: Φ = π L · 4π r².
+    let scene = scenes::veach((96, 64));
+    let powers: Vec<f64> = scene
+        .lights
+        .shapes
+        .iter()
+        .map(|&k| match scene.objects[k].shape {
+            geometry::Shape::Sphere { radius, .. } => scene.objects[k].emission.x as f64 * radius * radius,
+            _ => 0.0,
+        })
+        .collect();
+    assert_eq!(powers.len(), 4);
+    for p in &powers {
+        assert!((p / powers[0] - 1.0).abs() < 0.01, "{powers:?}");
+    }
+}
+
+#[test]
+fn bad_arguments_are_refused_and_outputs_encode() {
+    let parse = |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
+    for bad in [&["--spp", "0"][..], &["--scene", "nowhere"], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"]] {
+        assert!(parse(bad).is_err(), "{bad:?} was accepted");
+    }
+    let a = parse(&["--out", "/nonexistent-dir/x.png", "--spp", "1", "--width", "4", "--height", "4"]).unwrap();
+    assert!(run(&a).is_err(), "an unwritable output must be refused");
+    let a = parse(&["--out", "x.tiff"]).unwrap();
+    assert!(run(&a).is_err(), "an unknown extension must be refused");
+    let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
+    assert!(run(&a).is_err());
+    let a = parse(&["--scene", "smallpt", "--spp", "6", "--width", "4", "--height", "4"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("multiple of 4"));
+    let a = parse(&["--reference", "/nonexistent-dir/r.pfm", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("cannot read the reference"));
+    // PFM: header and 3 floats per pixel.
+    let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
+    let pfm = encode(std::path::Path::new("a.pfm"), &img, 3, 2, Film::Camera).unwrap();
+    assert!(pfm.starts_with(b"PF\n3 2\n-1.0\n") && pfm.len() == 12 + 6 * 12);
+    assert!(encode(std::path::Path::new("a.exr"), &img, 3, 2, Film::Camera).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+    assert_eq!(srgb_byte(1.0), 255);
+    assert_eq!(srgb_byte(0.0), 0);
+}
+
+/// Writes the region table of a long render: `k rx ry mean se` for the whole image
+/// (k = 1) and the k × k regions, k = 2, 4. Run by hand to make a stored reference:
+/// `PATHTRACER_REFERENCE=cornell,bsdf,32,32,1048576 cargo test --release --example
+/// pathtracer -- --ignored write_region_reference --nocapture > file`.
+#[test]
+#[ignore]
+fn write_region_reference() {
+    let spec = std::env::var("PATHTRACER_REFERENCE").expect("PATHTRACER_REFERENCE=scene,estimator,w,h,spp");
+    let f: Vec<&str> = spec.split(',').collect();
+    let (w, h, spp): (u32, u32, u32) = (f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap());
+    let s = independent_render(f[0], f[1], (w, h), spp, 999);
+    println!("# {} {w}x{h}, --strategy {} --sampler independent --no-clamp, {spp} spp, seed {}: k rx ry mean se", f[0], f[1], seed() * 1000 + 999);
+    for k in [1u32, 2, 4] {
+        for ry in 0..k {
+            for rx in 0..k {
+                let (m, se) = region(&s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+                println!("{k} {rx} {ry} {m:.9} {se:.9}");
+            }
+        }
+    }
+}
