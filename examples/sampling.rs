@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
 use pathmath::testing::wrong::CosineWithUniformPdf;
-use pathmath::testing::{self, ChiSquareConfig, ChiSquareReport, DomainPoint};
+use pathmath::testing::{self, ChiSquareConfig, ChiSquareReport, Checks, DomainPoint};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -84,27 +84,25 @@ impl Warp for TriangleInPlane {
     }
 }
 
-/// All five checks, one line. The tolerances are those the test-suite derives.
+/// Every check of `testing::verify` with the crate's defaults, one line (the whole
+/// report when something fails).
 fn check<W: Warp>(name: &str, warp: &W, seed: u64, tests: usize) -> bool
 where
     W::Point: DomainPoint,
 {
-    let norm = testing::normalisation(warp, 128);
-    let chi2 = testing::chi_square(warp, &ChiSquareConfig { seed, tests, ..ChiSquareConfig::default() });
-    let rt = testing::round_trip(warp, 32, 1e-4);
-    let jac = testing::jacobian(warp, 32, 1.0 / 16384.0, 2e-2);
-    let fin = testing::finiteness(warp, 128);
-    let ok = norm.passed() && chi2.passed() && rt.passed() && jac.passed() && fin.passed();
+    let v = testing::verify(warp, &Checks::default().seed(seed).tests(tests));
     println!(
-        "{name:<28} ∫pdf {:.5}  χ² p = {:<9.3e} round trip {:.1e}  |J|·pdf−1 {:.1e}  finite {}  {}",
-        norm.integral,
-        chi2.p_value,
-        rt.max_error,
-        jac.max_error,
-        fin.passed(),
-        if ok { "PASS" } else { "FAIL" }
+        "{name:<28} ∫pdf {:.5}  χ² p = {:<9.3e} round trip {:.1e}  |J|·pdf−1 {:.1e}  {}",
+        v.normalisation.integral,
+        v.chi_square.p_value,
+        v.round_trip.as_ref().map_or(0.0, |r| r.max_error),
+        v.jacobian.max_error,
+        if v.passed() { "PASS" } else { "FAIL" }
     );
-    ok
+    if !v.passed() {
+        println!("{v}");
+    }
+    v.passed()
 }
 
 fn sky() -> Vec<f32> {
@@ -127,7 +125,7 @@ fn main() -> common::Result {
     let env = Distribution2D::new(&sky(), 32, 16)?;
 
     // The gallery, and every check on every warp shown in it.
-    println!("Five checks per warp (10⁶-sample chi-square, Šidák over 13 tests):");
+    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 13 tests):");
     let t = 13;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);

@@ -4,38 +4,17 @@
 
 mod common;
 
-use common::verify::{Checks, verify};
+use common::verify::verify;
 use glam::Vec2;
 use pathmath::sampling::*;
-use pathmath::testing::{self, ChiSquareConfig};
+use pathmath::testing::{self, ChiSquareConfig, Checks};
 use rand::RngExt;
 
 /// Chi-square tests in this file (Šidák): 3 tables × 2 (2-D, 1-D continuous),
 /// 3 × 2 discrete (Distribution1D, AliasTable), 1 wrong table.
 const CHI2_TESTS: usize = 13;
-const CHECKS: Checks = Checks::new(CHI2_TESTS);
-
-/// The narrowest bin in u of a table read as `rows` rows (1 for a 1-D table): the smallest
-/// non-zero probability of a row within the marginal, or of an entry within its row.
-fn narrowest(f: &[f32], rows: usize) -> f64 {
-    let width = f.len() / rows;
-    let sums: Vec<f64> = f.chunks(width).map(|r| r.iter().map(|&x| x as f64).sum()).collect();
-    let total: f64 = sums.iter().sum();
-    let within = f.chunks(width).zip(&sums).flat_map(|(r, &s)| r.iter().map(move |&x| x as f64 / s));
-    let marginal = sums.iter().map(|&s| if rows > 1 { s / total } else { 1.0 });
-    within.chain(marginal).filter(|&p| p > 0.0).fold(1.0, f64::min)
-}
-
-/// The Jacobian check differentiates the warp one-sidedly over a step h, trying both
-/// sides so that one kink of the piecewise-linear inverse CDF (a bin boundary) is
-/// avoided. A bin narrower in u than 2h puts two kinks inside every stencil near it, and
-/// the derivative is then wrong by the ratio of the bins' densities, however correct the
-/// warp. Tables with such bins (the 10⁻³⁰…10³⁰ one) skip it; their maps are checked by
-/// the chi-square test and the exact round trip instead.
-fn table_checks(f: &[f32], rows: usize) -> Checks {
-    let mut c = CHECKS;
-    c.jacobian = narrowest(f, rows) >= 2.0 * c.jacobian_h as f64;
-    c
+fn checks() -> Checks {
+    common::verify::checks(CHI2_TESTS)
 }
 
 /// Test tables. Sizes divide the harness's grid (48 cells × 6 sub-cells = 288 per axis),
@@ -57,7 +36,7 @@ fn tables() -> Vec<(&'static str, Vec<f32>, usize, usize)> {
 fn distribution_2d_passes_every_check() {
     for (k, (name, f, w, h)) in tables().into_iter().enumerate() {
         let d = Distribution2D::new(&f, w, h).unwrap();
-        verify(name, &d, 310 + k as u64, &table_checks(&f, h));
+        verify(name, &d, 310 + k as u64, &checks());
         // The pdf is the table over its mean, cell by cell.
         let mean = f.iter().map(|&x| x as f64).sum::<f64>() / f.len() as f64;
         for (i, &v) in f.iter().enumerate() {
@@ -94,7 +73,7 @@ fn distribution_1d_continuous_passes_every_check() {
         // The first 96 weights of each table: 96 divides the chi-square grid's 288
         // sub-cells, so the expected counts are exact.
         let f: Vec<f32> = f.into_iter().take(96).collect();
-        verify(&format!("1-D {name} (96 bins)"), &OneD(Distribution1D::new(&f).unwrap()), 320 + k as u64, &table_checks(&f, 1));
+        verify(&format!("1-D {name} (96 bins)"), &OneD(Distribution1D::new(&f).unwrap()), 320 + k as u64, &checks());
     }
 }
 
@@ -114,7 +93,7 @@ fn discrete_sampling_matches_the_weights() {
             assert!(((d.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} bin {i}: {} vs {}", d.pmf(i), pmf[i]);
             assert!(((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} alias {i}");
         }
-        let config = CHECKS.chi2_config(330 + k as u64);
+        let config = checks().seed(common::base_seed() ^ (330 + k as u64)).chi_square;
         let r = testing::chi_square_discrete(|u| d.sample_discrete(u).0, &pmf, &config);
         assert!(r.passed(), "{name}: Distribution1D discrete: {r}");
         let r = testing::chi_square_discrete(|u| alias.sample(u).0, &pmf, &ChiSquareConfig { seed: config.seed ^ 1, ..config });
@@ -198,5 +177,5 @@ fn an_unnormalised_table_fails() {
     let mean = f.iter().sum::<f32>() / f.len() as f32;
     let warp = Unnormalised(Distribution2D::new(&f, w, h).unwrap(), mean);
     assert!(!testing::normalisation(&warp, 256).passed());
-    assert!(!testing::chi_square(&warp, &CHECKS.chi2_config(350)).passed());
+    assert!(!testing::chi_square(&warp, &checks().seed(common::base_seed() ^ 350).chi_square).passed());
 }

@@ -7,26 +7,36 @@ use std::f32::consts::PI;
 
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
-use common::verify::{Checks, JACOBIAN_H, JACOBIAN_TOL, ROUND_TRIP_TOL};
 use pathmath::testing::wrong::CosineWithUniformPdf;
-use pathmath::testing::{self, ChiSquareConfig, DomainPoint};
+use pathmath::testing::{self, ChiSquareConfig, Checks, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
 /// spherical + 6 cones + 5 lobes, plus the 6 wrong warps, which are tested at the same
 /// corrected level so that their rejection is as strict as the acceptance of the others.
 const CHI2_TESTS: usize = 23;
 
-const CHECKS: Checks = Checks::new(CHI2_TESTS);
+fn checks() -> Checks {
+    common::verify::checks(CHI2_TESTS)
+}
 
 fn chi2_config(stream: u64) -> ChiSquareConfig {
-    CHECKS.chi2_config(stream)
+    checks().seed(common::base_seed() ^ stream).chi_square
+}
+
+/// The crate's default Jacobian check (`Checks::default()`), for the wrong warps.
+fn jacobian<W: Warp>(warp: &W) -> testing::JacobianReport
+where
+    W::Point: DomainPoint,
+{
+    let (n, tolerance) = checks().jacobian;
+    testing::jacobian_adaptive(warp, n, tolerance)
 }
 
 fn verify<W: Warp>(name: &str, warp: &W, stream: u64)
 where
     W::Point: DomainPoint,
 {
-    common::verify::verify(name, warp, stream, &CHECKS);
+    common::verify::verify(name, warp, stream, &checks());
 }
 
 #[test]
@@ -146,17 +156,17 @@ fn wrong_pdf_for_the_samples_fails_chi_square() {
     println!("cosine samples, uniform pdf: {chi2}");
     assert!(!chi2.passed());
     // It integrates to 1 — normalisation alone cannot see this mistake — but the Jacobian can.
-    assert!(testing::normalisation(&CosineWithUniformPdf, 256).passed());
-    assert!(!testing::jacobian(&CosineWithUniformPdf, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+    assert!(testing::normalisation(&CosineWithUniformPdf, 128).passed());
+    assert!(!jacobian(&CosineWithUniformPdf).passed());
 }
 
 #[test]
 fn pdf_off_by_pi_fails_normalisation_and_jacobian() {
-    let norm = testing::normalisation(&PdfOffByPi, 256);
+    let norm = testing::normalisation(&PdfOffByPi, 128);
     println!("pdf × π: ∫ pdf = {}", norm.integral);
     assert!(!norm.passed());
     assert!((norm.integral - std::f64::consts::PI).abs() < 1e-3);
-    let jac = testing::jacobian(&PdfOffByPi, 64, JACOBIAN_H, JACOBIAN_TOL);
+    let jac = jacobian(&PdfOffByPi);
     assert!(!jac.passed() && (jac.max_error - (std::f64::consts::PI - 1.0)).abs() < 0.05, "{jac}");
     // The chi-square test integrates the same wrong pdf into expected counts π times too
     // large: it fails too.
@@ -165,7 +175,8 @@ fn pdf_off_by_pi_fails_normalisation_and_jacobian() {
 
 #[test]
 fn inverse_off_by_one_stratum_fails_round_trip() {
-    let rt = testing::round_trip(&InverseOffByOneStratum, 64, ROUND_TRIP_TOL);
+    let (n, tolerance) = checks().round_trip;
+    let rt = testing::round_trip_derived(&InverseOffByOneStratum, n, tolerance);
     println!("inverse off by a stratum: {rt}");
     assert!(!rt.passed());
     // The forward warp itself is fine.
@@ -177,7 +188,7 @@ fn a_five_percent_error_in_the_warp_fails_chi_square() {
     let chi2 = testing::chi_square(&SLIGHTLY_WRONG_DISK, &chi2_config(103));
     println!("r = u^0.55: {chi2}");
     assert!(!chi2.passed());
-    assert!(!testing::jacobian(&SLIGHTLY_WRONG_DISK, 64, JACOBIAN_H, JACOBIAN_TOL).passed());
+    assert!(!jacobian(&SLIGHTLY_WRONG_DISK).passed());
 }
 
 /// A correct polar disk, except that the last 10⁻⁴ of u₀ lands outside the disk: ~100 of
@@ -218,7 +229,7 @@ impl Warp for ZeroPdf {
 #[test]
 fn a_zero_pdf_fails_every_density_check() {
     assert!(!testing::normalisation(&ZeroPdf, 64).passed());
-    assert!(!testing::jacobian(&ZeroPdf, 16, JACOBIAN_H, JACOBIAN_TOL).passed());
+    assert!(!jacobian(&ZeroPdf).passed());
     let chi2 = testing::chi_square(&ZeroPdf, &ChiSquareConfig { samples: 10_000, ..chi2_config(105) });
     assert!(!chi2.passed(), "{chi2}");
 }

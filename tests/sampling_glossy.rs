@@ -7,16 +7,18 @@ mod common;
 
 use std::f32::consts::FRAC_PI_2;
 
-use common::verify::{Checks, JACOBIAN_H, verify};
+use common::verify::verify;
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
-use pathmath::testing;
+use pathmath::testing::{self, Checks};
 use rand::RngExt;
 
 /// Chi-square tests in this file (Šidák): 16 + 1 visible-normal, 9 reflection,
 /// 1 + 8 + 1 + 2 triangles, 1 wrong warp, 2 oriented lobes, 4 rectangles.
 const CHI2_TESTS: usize = 45;
-const CHECKS: Checks = Checks::new(CHI2_TESTS);
+fn checks() -> Checks {
+    common::verify::checks(CHI2_TESTS)
+}
 
 const ALPHAS: [f32; 4] = [0.01, 0.1, 0.5, 1.0];
 
@@ -32,11 +34,11 @@ fn ggx_visible_normals() {
     for (i, &alpha) in ALPHAS.iter().enumerate() {
         for (j, theta) in [0.0, 0.8, 1.4, FRAC_PI_2].into_iter().enumerate() {
             let warp = VisibleNormals { distribution: TrowbridgeReitz::new(alpha), wo: incident(theta) };
-            verify(&format!("GGX visible normals α = {alpha}, θo = {theta}"), &warp, 100 + (4 * i + j) as u64, &CHECKS);
+            verify(&format!("GGX visible normals α = {alpha}, θo = {theta}"), &warp, 100 + (4 * i + j) as u64, &checks());
         }
     }
     let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.05, 0.4), wo: incident(1.0) };
-    verify("GGX visible normals α = (0.05, 0.4), θo = 1", &warp, 120, &CHECKS);
+    verify("GGX visible normals α = (0.05, 0.4), θo = 1", &warp, 120, &checks());
 }
 
 /// Round trip of reflected directions: `ωi` has O(1) components rounded to δ ≈ 1.2e-7
@@ -47,31 +49,17 @@ fn ggx_visible_normals() {
 /// (the grid's innermost cell centre). So the error is ≤ 4δ/(2α (ωo·h)_min) on top of the
 /// usual 1e-5, with `(ωo·h)_min` taken over the same grid.
 ///
-/// The Jacobian by finite differences cannot see the reflected map of a smooth lobe: a
-/// step of u moves `h` by ~α h and `ωi` by ~2(ωo·h) α h, and with O(1) components
-/// rounded to δ ≈ 6e-8 the relative error of a derivative is ~δ/(2 α h (ωo·h)), which for
-/// α = 0.01 at grazing (ωo·h ~ α) exceeds 1 at any step that keeps the truncation error
-/// small. It is checked for α ≥ 0.3 (≤ 3e-3 rounding error at h = 2⁻¹⁴ and ωo·h ≥ 0.1);
-/// the smooth case's `reflection_pdf` = visible-normal pdf / (4 ωo·h) is covered by the
-/// visible-normal Jacobian at every α and by the chi-square test here.
+/// The crate's default checks, with one setting a derivation asks for: at grazing
+/// incidence the mirror direction is −ωo itself, and near it the density of ωi depends
+/// only on the direction from −ωo (that direction *is* h's): a fan of angular width ~2α
+/// about +z. The χ² cells' sub-grid must put ≥ 4 sub-cells across it:
+/// 2π/(48 · sub) ≤ 2α/4, i.e. sub ≥ 0.26/α. (The round trip's and the Jacobian's
+/// tolerances follow the map's conditioning by themselves: a step of u moves ωi by only
+/// ~2(ωo·h) α h for a sharp lobe, which the derived checks allow for and report.)
 fn reflection_checks(warp: &VisibleReflection) -> Checks {
     let alpha = warp.distribution.alpha().min_element() as f64;
-    let n = 64;
-    let min_cos = (0..n * n)
-        .map(|k| Vec2::new(((k / n) as f32 + 0.5) / n as f32, ((k % n) as f32 + 0.5) / n as f32))
-        .map(|u| warp.wo.dot(warp.distribution.sample_visible_normal(warp.wo, u)) as f64)
-        .fold(1.0, f64::min);
-    let mut c = CHECKS;
-    c.round_trip_tol += 4.0 * 1.2e-7 / (2.0 * alpha * min_cos);
-    c.jacobian = alpha >= 0.3;
-    // At grazing incidence the mirror direction is −ωo itself, and near it the density
-    // of ωi depends only on the direction from −ωo (that direction *is* h's): a fan of
-    // angular width ~2α about +z. The chi-square cells' sub-grid must put ≥ 4 sub-cells
-    // across it: 2π/(48 · sub) ≤ 2α/4, i.e. sub ≥ 0.26/α.
-    if (warp.wo.z as f64) < 2.0 * alpha {
-        c.chi2_sub = ((0.26 / alpha).ceil() as usize).max(c.chi2_sub);
-    }
-    c
+    let c = checks();
+    if (warp.wo.z as f64) < 2.0 * alpha { c.sub(((0.26 / alpha).ceil() as usize).max(c.chi_square.sub)) } else { c }
 }
 
 #[test]
@@ -137,7 +125,7 @@ fn visible_normals_without_masking_fail_normalisation() {
     let n = testing::normalisation(&warp, 256);
     println!("no masking: ∫ = {} (1/G1 = {})", n.integral, 1.0 / g1);
     assert!(!n.passed() && (n.integral * g1 - 1.0).abs() < 1e-3);
-    assert!(!testing::chi_square(&warp, &CHECKS.chi2_config(199)).passed());
+    assert!(!testing::chi_square(&warp, &checks().seed(common::base_seed() ^ 199).chi_square).passed());
 }
 
 /// The smallest altitude of a spherical triangle (rad): the angular distance from each
@@ -147,24 +135,16 @@ fn min_altitude(t: &SphericalTriangle) -> f32 {
     [(a, b, c), (b, c, a), (c, a, b)].iter().map(|&(v, p, q)| v.dot(p.cross(q).normalize()).abs().asin()).fold(f32::INFINITY, f32::min)
 }
 
-/// Checks for a triangle of smallest altitude `h_min` (rad). An f32 direction is off by
-/// δ ≈ 2⁻²³ rad. Round trip: `u₁` changes by ≤ 2/h_min per radian and `u₀` by
-/// ≤ √128/h_min on the grid (cell centres keep w ≥ √(1/128) of the arc from `b`), so
-/// the error grows by ≤ 12 δ / h_min beyond the 1e-5 of well-shaped triangles.
-/// Jacobian: a displacement of h·(size ≥ h_min) carries the rounding δ, relative error
-/// 2δ/(h · h_min) per derivative, added to the 1e-2 of the smooth case.
+/// The crate's default checks, with the χ² sub-grid a sliver needs: the chart is a cap
+/// about the vertex centroid, as wide as the triangle is long, with sub-cells up to
+/// 2π/(48 · sub) rad wide along φ at its rim; putting ≥ 8 sub-cells across the narrowest
+/// part of the triangle (its smallest altitude `h_min`) needs sub ≥ 8 · 2π/(48 h_min)
+/// ≈ 1/h_min. (The round trip's and the Jacobian's tolerances follow the map's
+/// conditioning by themselves.)
 fn triangle_checks(t: &SphericalTriangle) -> Checks {
-    let delta = f32::EPSILON as f64;
     let h_min = min_altitude(t) as f64;
-    let mut c = CHECKS;
-    c.round_trip_tol += 12.0 * delta / h_min;
-    c.jacobian_tol += 2.0 * 2.0 * delta / (JACOBIAN_H as f64 * h_min);
-    // Expected counts: the chart is a cap about the vertex centroid, as wide as the
-    // triangle is long, with sub-cells up to 2π/(48 · sub) rad wide along φ at its rim.
-    // Putting ≥ 8 sub-cells across the narrowest part of the triangle needs
-    // sub ≥ 8 · 2π/(48 h_min) ≈ 1/h_min.
-    c.chi2_sub = c.chi2_sub.max((1.0 / h_min).ceil() as usize);
-    c
+    let c = checks();
+    c.sub(c.chi_square.sub.max((1.0 / h_min).ceil() as usize))
 }
 
 #[test]
@@ -201,9 +181,20 @@ fn spherical_triangle_solid_angle_matches_the_crate() {
         let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
         if let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) {
             let omega = pathmath::solid_angle::spherical_triangle(v[0], v[1], v[2]);
-            // Both are the atan2 form, one in f64: they agree to f32 rounding of a few
-            // operations on Ω ≤ 2π.
-            assert!((t.solid_angle() - omega).abs() <= 1e-5 * omega.max(1.0), "{} vs {omega}", t.solid_angle());
+            // Both are the atan2 form `2 atan2(N, D)`, `N = |a·(b×c)|`, `D = 1 + a·b + b·c
+            // + c·a`; the f64 one (on the same f32 vertices) is the reference. In f32, N and
+            // D each carry an absolute error of at most a few ulps of the unit-size terms
+            // they sum (≤ 8 ε, with ε = 2⁻²³: five products and four sums), and atan2 turns
+            // that into `δΩ ≤ 2 (δN + δD) / √(N² + D²)`, which grows where both are small
+            // (large triangles whose vertices are nearly on a great circle); plus the f32
+            // result's own rounding (2 ε Ω). A fixed 1e-5 failed for such a triangle under
+            // one seed in ten.
+            let (a, b, c) = (v[0].as_dvec3(), v[1].as_dvec3(), v[2].as_dvec3());
+            let (n, d) = (a.dot(b.cross(c)).abs(), 1.0 + a.dot(b) + b.dot(c) + c.dot(a));
+            let eps = f32::EPSILON as f64;
+            let tol = 2.0 * (8.0 * eps + 8.0 * eps) / (n * n + d * d).sqrt() + 2.0 * eps * omega as f64;
+            let err = (t.solid_angle() as f64 - omega as f64).abs();
+            assert!(err.is_finite() && err <= tol, "{} vs {omega}: error {err:.3e} > {tol:.3e}", t.solid_angle());
         }
     }
 }
@@ -213,18 +204,11 @@ fn oriented_warps() {
     // A lobe about a mirror direction and a cone towards a light: rotation preserves
     // solid angle, so every check must still pass.
     let axis = Vec3::new(-0.5, 0.3, 0.81).normalize();
-    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &CHECKS);
-    // Turned away from +z, a direction's components are all O(1), rounded to
-    // δ ≈ 1.2e-7 (two roundings), and a finite difference over h carries 2δ/(h |∂w/∂u|)
-    // relative error per derivative. For a cone of half-angle θm, |∂w/∂u₀| ≥ tan(θm/2)
-    // and |∂w/∂u₁| = 2π sin θ ≥ 2π √(2 (1 − cos θm)/128) on the grid; for θm = 1 both
-    // are ≥ 0.53. (Tiny cones are checked in their own frame, where x and y are small
-    // and keep their digits: `cones_from_tiny_to_the_whole_sphere`.)
-    let theta = 1.0f64;
-    let d_min = (theta / 2.0).tan().min(std::f64::consts::TAU * (2.0 * (1.0 - theta.cos()) / 128.0).sqrt());
-    let mut checks = CHECKS;
-    checks.jacobian_tol += 2.0 * 2.0 * 1.2e-7 / (JACOBIAN_H as f64 * d_min);
-    verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta as f32), -axis), 251, &checks);
+    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &checks());
+    // Turned away from +z, a direction's components are all O(1) and round to ~6e-8: the
+    // derived checks allow for the finite differences' larger rounding there.
+    let theta = 1.0f32;
+verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta), -axis), 251, &checks());
 }
 
 /// Spherical rectangles (Ureña et al. 2013) seen from: straight above (a cube's face),
@@ -245,6 +229,6 @@ fn spherical_rectangles() {
         let r = SphericalRectangle::new(p, corner, e0, e1).unwrap();
         let omega = pathmath::solid_angle::parallelogram_from_point(p, corner, e0, e1);
         assert!(((r.solid_angle() - omega) / omega).abs() < 1e-6, "{what}: Ω = {} vs {omega}", r.solid_angle());
-        verify(&format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()), &r, 260 + k as u64, &CHECKS);
+        verify(&format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()), &r, 260 + k as u64, &checks());
     }
 }

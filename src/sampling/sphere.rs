@@ -203,9 +203,14 @@ impl Warp for UniformCone {
         spherical(1.0 - omc, omc * (2.0 - omc), u.y)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        // Inside when 1 − cos θ ≤ 1 − cos θmax, with a relative slack of a few ulps so that
-        // u₀ = 1 (the rim) is inside after rounding.
-        if on_sphere(w) && Self::one_minus_cos(w) <= self.one_minus_cos_max * (1.0 + 8.0 * f32::EPSILON) {
+        // Inside when 1 − cos θ ≤ 1 − cos θmax, with a slack for rounding so that the rim
+        // (u₀ = 1) is inside: a few ulps relatively, plus 4 ε sin θmax for the angle
+        // (≈ 4 ε rad) by which a direction turned to an arbitrary axis and back is off
+        // (`Oriented`: without it, 13 of 2·10⁶ samples of a sun-sized cone about random
+        // axes had pdf 0). The slack is a band of relative measure ≲ 10⁻⁶ / θmax.
+        let omc = self.one_minus_cos_max;
+        let sin = (omc * (2.0 - omc)).max(0.0).sqrt();
+        if on_sphere(w) && Self::one_minus_cos(w) <= omc * (1.0 + 8.0 * f32::EPSILON) + 4.0 * f32::EPSILON * sin {
             1.0 / self.solid_angle()
         } else {
             0.0

@@ -1,0 +1,133 @@
+//! The Sobol sampler: Owen-scrambled and shuffled (Burley 2020), from `sobol_burley`'s
+//! parts, with its matrices tabulated for speed.
+
+use glam::Vec2;
+
+use super::{Sampler, mix32};
+
+/// The Sobol sequence with Burley's (2020) hash-based Owen scrambling and shuffling, built
+/// from `sobol_burley`'s parts (its direction numbers, its Laine–Karras-style scramble and
+/// hash). The seed (mixed with the stream) selects an independent randomisation; the
+/// first point is not dropped (scrambling moves it off the origin).
+///
+/// Limits, from `sobol_burley`: indices below 2¹⁶ (a larger index is a caller's error:
+/// `debug_assert!`ed; in release it is wrapped, which repeats points) and 256 dimensions,
+/// beyond which dimensions are **padded** by changing the seed: dimension `d` is
+/// dimension `d mod 256` under a seed derived from `d / 256`, so each block of 256
+/// dimensions is stratified within itself and randomly decorrelated from the others.
+///
+/// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
+/// every dimension of a block) is computed once per `start`, not once per dimension; the
+/// Sobol matrices of the first 64 dimensions are tabulated a byte of the index at a time
+/// (128 KiB, built on first use); dimensions are computed four at a time (SIMD on
+/// x86-64) and handed out from a small cache. A `start` and one 2-D draw take 26 ns,
+/// two `sobol_burley::sample` calls 44 (`cargo bench --bench sequence`, one run).
+#[derive(Clone, Debug)]
+pub struct Sobol {
+    seed: u32,
+    stream_seed: u32,
+    index: u32,
+    /// The shuffled, bit-reversed index under the seed of 256-dimension block
+    /// `shuffled_block`.
+    shuffled: u32,
+    shuffled_block: u32,
+    dimension: u32,
+    /// The 4-D set holding `dimension`, valid when `cached == set + 1`.
+    cache: [f32; 4],
+    cached: u32,
+}
+
+impl Sobol {
+    /// The most samples per stream.
+    pub const MAX_SAMPLES: u32 = 1 << 16;
+
+    /// A sampler whose randomisation is `seed`.
+    pub fn new(seed: u32) -> Sobol {
+        let mut s = Sobol { seed, stream_seed: seed, index: 0, shuffled: 0, shuffled_block: 0, dimension: 0, cache: [0.0; 4], cached: 0 };
+        s.start(0, 0);
+        s
+    }
+
+    /// The seed of 256-dimension block `block`.
+    fn block_seed(&self, block: u32) -> u32 {
+        if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) }
+    }
+
+    /// Owen-scrambles the index's bits (reversed, so that the scramble's carries run from
+    /// high digits of the point to low ones): the first 2^m samples stay the first 2^m
+    /// points of the sequence, in a random order.
+    fn shuffle(index: u32, seed: u32) -> u32 {
+        use sobol_burley::parts::{hash, owen_scramble_rev};
+        owen_scramble_rev(index.reverse_bits(), hash(mix32(seed ^ 0x5851_f42d)))
+    }
+
+    fn dim(&mut self) -> f32 {
+        use sobol_burley::parts::{Int4, hash_int4, owen_scramble_int4_rev, sobol_int4_rev};
+        let d = self.dimension;
+        self.dimension += 1;
+        let set = d / 4;
+        if self.cached != set + 1 {
+            let block = d / sobol_burley::NUM_DIMENSIONS;
+            let seed = self.block_seed(block);
+            if block != self.shuffled_block {
+                (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, seed), block);
+            }
+            let set_in_block = set % sobol_burley::NUM_DIMENSION_SETS_4D;
+            let sobol = match sobol_tables().get(set_in_block as usize) {
+                // The 16 index bits a byte at a time: two lookups instead of a loop over
+                // the set bits (the matrices are linear over GF(2) in the index).
+                Some(t) => Int4::from(t[0][(self.shuffled >> 24) as usize]) ^ Int4::from(t[1][((self.shuffled >> 16) & 0xff) as usize]),
+                None => sobol_int4_rev(self.shuffled, set_in_block),
+            };
+            // One scramble per dimension: the seed and the dimension, hashed.
+            let lane = |k: u32| seed ^ (4 * set_in_block + k).wrapping_mul(0x9e37_79b9);
+            let scramble = hash_int4(Int4::from([lane(0), lane(1), lane(2), lane(3)]));
+            self.cache = owen_scramble_int4_rev(sobol, scramble).reverse_bits().to_f32_norm();
+            self.cached = set + 1;
+        }
+        self.cache[(d % 4) as usize]
+    }
+}
+
+/// The first `SOBOL_TABLE_SETS` 4-D sets of Sobol matrices, tabulated by index byte: entry
+/// `[set][half][b]` is `sobol_int4_rev` of the reversed index whose top bits `8·half..8·half + 8`
+/// are `b` (and whose others are 0). 16 sets (64 dimensions: a camera sample and 15
+/// bounces at 4 per bounce) take 128 KiB; dimensions past them use the loop.
+pub(super) const SOBOL_TABLE_SETS: u32 = 16;
+
+pub(super) type SobolTable = [[[u32; 4]; 256]; 2];
+
+pub(super) fn sobol_tables() -> &'static [SobolTable] {
+    static TABLES: std::sync::OnceLock<Vec<SobolTable>> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        (0..SOBOL_TABLE_SETS)
+            .map(|set| {
+                let mut t = [[[0u32; 4]; 256]; 2];
+                for (half, row) in t.iter_mut().enumerate() {
+                    for (b, entry) in row.iter_mut().enumerate() {
+                        *entry = sobol_burley::parts::sobol_int4_rev((b as u32) << (24 - 8 * half), set).into();
+                    }
+                }
+                t
+            })
+            .collect()
+    })
+}
+
+impl Sampler for Sobol {
+    fn start(&mut self, stream: u32, index: u32) {
+        debug_assert!(index < Sobol::MAX_SAMPLES, "Sobol: at most 2^16 samples per stream (index {index})");
+        self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+        self.index = index % Sobol::MAX_SAMPLES;
+        (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, self.stream_seed), 0);
+        self.dimension = 0;
+        self.cached = 0;
+    }
+    fn next_1d(&mut self) -> f32 {
+        self.dim()
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        let x = self.dim();
+        Vec2::new(x, self.dim())
+    }
+}

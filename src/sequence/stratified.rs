@@ -1,0 +1,117 @@
+//! The stratified (jittered) sampler: one stratum per sample, in a random order per
+//! dimension pair, jittered inside it.
+
+use glam::Vec2;
+use rand::RngExt;
+use rand_pcg::Pcg32;
+
+use super::{ONE_MINUS_EPS, Sampler, mix64};
+
+/// Jittered sampling: `per_axis²` samples per stream; sample `index` of each 2-D pair of
+/// dimensions falls uniformly in its own cell of a `per_axis × per_axis` grid (and in its
+/// own of `per_axis²` intervals in 1-D), with the cell order shuffled per dimension so
+/// that dimensions are not correlated. Error falls as N^−1 for smooth integrands and
+/// N^−3/4 with an edge in 2-D.
+///
+/// Past `per_axis²` samples the strata are used up: indices `k·per_axis² + i` reuse the
+/// strata of `i` with fresh jitter and a fresh shuffle, so each further block of
+/// `per_axis²` samples is stratified on its own (the union is not).
+#[derive(Clone, Debug)]
+pub struct Stratified {
+    per_axis: u32,
+    seed: u64,
+    stream: u32,
+    index: u32,
+    dimension: u32,
+    rng: Pcg32,
+}
+
+impl Stratified {
+    /// `per_axis²` strata per pair of dimensions.
+    ///
+    /// # Panics
+    ///
+    /// If `per_axis` is 0 or `per_axis²` exceeds 2³².
+    pub fn new(per_axis: u32, seed: u64) -> Stratified {
+        assert!(per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64, "Stratified: per_axis must be in 1..=65535, got {per_axis}");
+        Stratified { per_axis, seed, stream: 0, index: 0, dimension: 0, rng: Pcg32::new(seed, 1) }
+    }
+
+    /// The number of strata, `per_axis²`.
+    pub fn count(&self) -> u32 {
+        self.per_axis * self.per_axis
+    }
+
+    /// The stratum of this sample in the current dimension: a permutation of
+    /// `0..count`, different per (stream, dimension, block of `count`), by a keyed
+    /// bijection (a 4-round Feistel-like cycle-walk on the index).
+    fn stratum(&self) -> u32 {
+        let n = self.count();
+        let block = self.index / n;
+        let key = mix64(self.seed, ((self.stream as u64) << 32) | self.dimension as u64, block as u64);
+        permute(self.index % n, n, key)
+    }
+}
+
+/// A pseudo-random permutation of `0..n` applied to `i`, keyed by `key`: Kensler's
+/// hash-based permutation ("Correlated Multi-Jittered Sampling", 2013), which
+/// cycle-walks a bijection on the next power of two until it lands below `n`.
+pub(super) fn permute(mut i: u32, n: u32, key: u64) -> u32 {
+    if n <= 1 {
+        return 0;
+    }
+    let p = key as u32;
+    let mut w = n - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    loop {
+        i ^= p;
+        i = i.wrapping_mul(0xe170_893d);
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i = i.wrapping_mul(0x0929_eb3f);
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i = i.wrapping_mul(1 | p >> 27);
+        i = i.wrapping_mul(0x6935_fa69);
+        i ^= (i & w) >> 11;
+        i = i.wrapping_mul(0x74dc_b303);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0x9e50_1cc3);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0xc860_a3df);
+        i &= w;
+        i ^= i >> 5;
+        if i < n {
+            break;
+        }
+    }
+    (i.wrapping_add(p)) % n
+}
+
+impl Sampler for Stratified {
+    fn start(&mut self, stream: u32, index: u32) {
+        self.stream = stream;
+        self.index = index;
+        self.dimension = 0;
+        self.rng = Pcg32::new(mix64(self.seed ^ 0x5354_5241, stream as u64, index as u64), ((stream as u64) << 32) | index as u64);
+    }
+    fn next_1d(&mut self) -> f32 {
+        let s = self.stratum();
+        self.dimension += 1;
+        let jitter: f32 = self.rng.random();
+        (((s as f64 + jitter as f64) / self.count() as f64) as f32).min(ONE_MINUS_EPS)
+    }
+    fn next_2d(&mut self) -> Vec2 {
+        let s = self.stratum();
+        self.dimension += 2;
+        let (x, y) = (s % self.per_axis, s / self.per_axis);
+        let j: Vec2 = Vec2::new(self.rng.random(), self.rng.random());
+        let n = self.per_axis as f64;
+        Vec2::new((((x as f64 + j.x as f64) / n) as f32).min(ONE_MINUS_EPS), (((y as f64 + j.y as f64) / n) as f32).min(ONE_MINUS_EPS))
+    }
+}

@@ -1,0 +1,146 @@
+//! Integrals of a density over chart cells by the midpoint rule, refined at the edges of
+//! the support, and check 1: normalisation.
+
+use glam::Vec3;
+
+use super::DomainPoint;
+use super::charts::{Chart, charts};
+use crate::sampling::Warp;
+
+pub(crate) fn pdf_at<W: Warp>(warp: &W, p: Vec3) -> f64
+where
+    W::Point: DomainPoint,
+{
+    warp.pdf(W::Point::from_vec3(p)) as f64
+}
+
+
+/// Sub-cells on an edge of the support are re-integrated on a grid this much finer.
+const EDGE_REFINE: usize = 16;
+/// A sub-cell is on an edge when a sub-cell within this many of its (longer) sides, in
+/// either axis and diagonally, differs from it in being zero. Two, not one: the tip of a
+/// wedge (a triangle's vertex) can pass between the midpoints next to it and first
+/// cover a midpoint two cells on.
+const EDGE_REACH: usize = 2;
+
+/// Midpoint-rule integral of `pdf · |J|` over chart cells `[i/n, (i+1)/n] × [j/n, (j+1)/n]`
+/// with an `sub × sub` grid per cell: one value per cell, row-major.
+///
+/// Where the pdf jumps from 0 to non-zero — the edge of a triangle, a cone, the
+/// hemisphere — the midpoint rule is only first-order accurate, with an error of up to
+/// half a sub-cell's mass per cut sub-cell. Sub-cells whose midpoint value is 0 while a
+/// nearby one's is not (or the reverse) are therefore re-integrated on an
+/// `EDGE_REFINE²` grid, which divides that error by `EDGE_REFINE`.
+pub(crate) fn cell_integrals<W: Warp>(warp: &W, chart: &Chart, n: (usize, usize), sub: usize) -> Vec<f64>
+where
+    W::Point: DomainPoint,
+{
+    rect_integrals(warp, chart, (0.0, 0.0), (1.0, 1.0), n, sub)
+}
+
+/// [`cell_integrals`] over the chart rectangle `[lo, hi]` split into `n` cells.
+pub(crate) fn rect_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), hi: (f64, f64), n: (usize, usize), sub: usize) -> Vec<f64>
+where
+    W::Point: DomainPoint,
+{
+    let (m0, m1) = (n.0 * sub, n.1 * sub);
+    let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
+    let value = |s: (f64, f64)| -> f64 {
+        let (p, jac) = chart.point((lo.0 + s.0, lo.1 + s.1));
+        pdf_at(warp, p) * jac
+    };
+    let mut grid = vec![0.0f64; m0 * m1];
+    let mut pos = vec![Vec3::ZERO; m0 * m1];
+    for i in 0..m0 {
+        for j in 0..m1 {
+            let (p, jac) = chart.point((lo.0 + (i as f64 + 0.5) * h0, lo.1 + (j as f64 + 0.5) * h1));
+            grid[i * m1 + j] = pdf_at(warp, p) * jac;
+            pos[i * m1 + j] = p;
+        }
+    }
+    // Summed-area table of the non-zero indicator: the number of non-zero sub-cells in
+    // any window in O(1).
+    let mut sat = vec![0u32; (m0 + 1) * (m1 + 1)];
+    for i in 0..m0 {
+        for j in 0..m1 {
+            sat[(i + 1) * (m1 + 1) + j + 1] = (grid[i * m1 + j] > 0.0) as u32 + sat[i * (m1 + 1) + j + 1] + sat[(i + 1) * (m1 + 1) + j] - sat[i * (m1 + 1) + j];
+        }
+    }
+    let count = |i0: usize, i1: usize, j0: usize, j1: usize| -> u32 {
+        sat[i1 * (m1 + 1) + j1] + sat[i0 * (m1 + 1) + j0] - sat[i0 * (m1 + 1) + j1] - sat[i1 * (m1 + 1) + j0]
+    };
+    let mut out = vec![0.0; n.0 * n.1];
+    for i in 0..m0 {
+        for j in 0..m1 {
+            let v = grid[i * m1 + j];
+            // The sub-cell's extent along each chart axis (in the domain's own length):
+            // cells can be long and thin (rows of 1 − cos θ near a cap's rim), so the
+            // window reaches EDGE_REACH times the longer side in both directions.
+            let len = |a: usize, b: usize| -> f32 { (pos[a] - pos[b]).length().max(1e-30) };
+            let l0 = if i + 1 < m0 { len((i + 1) * m1 + j, i * m1 + j) } else if i > 0 { len(i * m1 + j, (i - 1) * m1 + j) } else { 1.0 };
+            let l1 = if j + 1 < m1 { len(i * m1 + j + 1, i * m1 + j) } else if j > 0 { len(i * m1 + j, i * m1 + j - 1) } else { 1.0 };
+            let longest = l0.max(l1);
+            let r0 = (EDGE_REACH as f32 * (longest / l0).ceil()).min(m0 as f32) as usize;
+            let r1 = (EDGE_REACH as f32 * (longest / l1).ceil()).min(m1 as f32) as usize;
+            let (i0, i1, j0, j1) = (i.saturating_sub(r0), (i + r0 + 1).min(m0), j.saturating_sub(r1), (j + r1 + 1).min(m1));
+            let nonzero = count(i0, i1, j0, j1);
+            let on_edge = if v > 0.0 { (nonzero as usize) < (i1 - i0) * (j1 - j0) } else { nonzero > 0 };
+            let integral = if on_edge {
+                let r = EDGE_REFINE as f64;
+                let mut sum = 0.0;
+                for a in 0..EDGE_REFINE {
+                    for b in 0..EDGE_REFINE {
+                        sum += value(((i as f64 + (a as f64 + 0.5) / r) * h0, (j as f64 + (b as f64 + 0.5) / r) * h1));
+                    }
+                }
+                sum / (r * r)
+            } else {
+                v
+            };
+            out[(i / sub) * n.1 + j / sub] += integral * h0 * h1;
+        }
+    }
+    out
+}
+
+/// The result of [`normalisation`].
+#[derive(Clone, Debug)]
+pub struct NormalisationReport {
+    /// ∫ pdf over the whole domain, by the midpoint rule on a `4n × 4n` grid per chart.
+    pub integral: f64,
+    /// The same on a `2n × 2n` grid.
+    pub coarse: f64,
+    /// The same on an `n × n` grid.
+    pub coarser: f64,
+}
+
+impl NormalisationReport {
+    /// `|I₄ₙ − 1| ≤ 2 max(|I₄ₙ − I₂ₙ|, |I₂ₙ − Iₙ| / 2) + 10⁻⁵`.
+    ///
+    /// The midpoint rule's error falls as h² for a smooth density — then the last change
+    /// is 3× the finest grid's error — and as h where the density jumps inside cells (a
+    /// cone's rim, a table's pixel edges) — then the last change *is* that error. Either
+    /// way twice the last change bounds it. Why three grids: with a jump, the error of a
+    /// grid depends on where the jump falls in its cells and is not monotone, and two grids
+    /// can agree by chance while both are off (a correct environment map passed at one
+    /// resolution and failed at another with two); the change from the coarsest grid,
+    /// halved as first-order convergence would halve it, guards against that. 10⁻⁵ covers
+    /// the f32 rounding of the pdf values (≤ 10⁻⁶ relative each, accumulated in f64).
+    pub fn passed(&self) -> bool {
+        let change = (self.integral - self.coarse).abs().max(0.5 * (self.coarse - self.coarser).abs());
+        self.integral.is_finite() && (self.integral - 1.0).abs() <= 2.0 * change + 1e-5
+    }
+}
+
+/// Check 1: integrates the pdf over its domain (every chart of its [`Domain`](crate::sampling::Domain))
+/// by the midpoint rule at resolutions `n`, `2n` and `4n` per axis of each chart, refined
+/// where the support ends inside a cell.
+pub fn normalisation<W: Warp>(warp: &W, n: usize) -> NormalisationReport
+where
+    W::Point: DomainPoint,
+{
+    let integrate = |m: usize| -> f64 {
+        charts(warp.domain()).iter().map(|c| cell_integrals(warp, c, (m, m), 1).iter().sum::<f64>()).sum()
+    };
+    NormalisationReport { integral: integrate(4 * n), coarse: integrate(2 * n), coarser: integrate(n) }
+}

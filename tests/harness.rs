@@ -1,0 +1,123 @@
+//! §1.4 — the harness itself: what `testing::verify` can detect, measured with wrong
+//! warps of known error sizes (the detection table of chapter 1.4), and no false verdicts
+//! on the cases that used to give them (tiny cones about arbitrary axes, 10⁷ samples).
+
+mod common;
+
+use glam::Vec3;
+use pathmath::sampling::*;
+use pathmath::testing::wrong::Skewed;
+use pathmath::testing::{self, Checks, Verification};
+
+/// The χ² tests of this file, for the Šidák correction: 2 warps × 6 skews in the table,
+/// and 5 cones × 3 axes + 1 at 10⁷ samples for the verdicts.
+const CHI2_TESTS: usize = 12 + 16;
+
+fn checks(stream: u64) -> Checks {
+    common::verify::checks(CHI2_TESTS).seed(common::base_seed() ^ stream)
+}
+
+/// Which checks reject a warp: normalisation, χ², round trip, Jacobian.
+fn rejected_by(v: &Verification) -> [bool; 4] {
+    [!v.normalisation.passed(), !v.chi_square.passed(), !v.round_trip.as_ref().is_some_and(|r| r.passed()), !v.jacobian.passed()]
+}
+
+/// The detection table: correct warps driven by a skewed square, `u₀ ↦ u₀^k`, and scored
+/// with their own pdf (`testing::wrong::Skewed`) — a density error of `|k − 1|` relative
+/// near `u₀ = 1`, more towards 0. Normalisation and the round trip cannot see such an
+/// error by construction (the pdf is the correct warp's, and the skew is inverted); the
+/// χ² test sees it once it is large enough for 10⁶ samples, and the Jacobian check at
+/// any size above its finite differences' resolution. Printed as the table in the book.
+///
+/// Asserted: every k ≥ 1.05 is caught by χ², and every k ≥ 1.005 by the Jacobian; k = 1
+/// (the correct warp) by nothing. (χ² at 10⁶ samples does not reliably see 1.01 — it is
+/// *not* asserted that it misses it, which would be asserting a lack of power.)
+#[test]
+fn the_detection_table() {
+    let exponents = [1.0f32, 1.005, 1.01, 1.02, 1.05, 1.1];
+    println!("| warp | k | normalisation | χ² (10⁶) | round trip | Jacobian |");
+    println!("|---|---|---|---|---|---|");
+    let mut stream = 0;
+    let mut rows = Vec::new();
+    for name in ["uniform_disk_polar", "cosine_hemisphere"] {
+        for &k in &exponents {
+            stream += 1;
+            let v = match name {
+                "uniform_disk_polar" => testing::verify(&Skewed { warp: UniformDiskPolar, exponent: k }, &checks(stream)),
+                _ => testing::verify(&Skewed { warp: CosineHemisphere, exponent: k }, &checks(stream)),
+            };
+            let r = rejected_by(&v);
+            let cell = |caught: bool| if caught { "caught" } else { "passes" };
+            println!("| {name} | {k} | {} | {} (p = {:.1e}) | {} | {} ({:.1e}) |", cell(r[0]), cell(r[1]), v.chi_square.p_value, cell(r[2]), cell(r[3]), v.jacobian.max_error);
+            rows.push((name, k, r, v));
+        }
+    }
+    for (name, k, r, v) in &rows {
+        if *k == 1.0 {
+            assert!(v.passed(), "{name}, the correct warp: {v}");
+            continue;
+        }
+        assert!(!r[0] && !r[2], "{name}, k = {k}: normalisation and the round trip cannot see a skew: {v}");
+        assert!(r[3], "{name}, k = {k}: the Jacobian check must catch it: {v}");
+        if *k >= 1.05 {
+            assert!(r[1], "{name}, k = {k}: χ² must catch it: {v}");
+        }
+    }
+}
+
+/// No false verdicts: uniform cones from 0.4 rad down to 0.001 rad (the sun is 0.00465),
+/// in their own frame and about arbitrary axes, pass every check with the defaults —
+/// where a fixed finite-difference step failed the Jacobian check of every small cap
+/// about a tilted axis (its rounding error is ~10⁻³/θ), and rim samples pushed out by the
+/// rotation had pdf 0 or χ² = ∞. And the default checks still reject a cone whose pdf is
+/// 0.5 % off, at every size: normalisation sees it.
+#[test]
+fn cones_of_every_size_about_any_axis() {
+    let axes = [Vec3::Z, Vec3::new(0.3, -0.5, 0.81).normalize(), Vec3::new(-0.7, 0.1, -0.7).normalize(), Vec3::new(0.01, 0.99, 0.1).normalize()];
+    let mut stream = 100;
+    for theta in [0.4f32, 0.05, 0.01, 0.00465, 0.001] {
+        for (k, &axis) in axes.iter().enumerate() {
+            if k == 0 && theta < 0.4 {
+                continue; // their own frame: `tests/sampling.rs`
+            }
+            stream += 1;
+            let cone = Oriented::new(UniformCone::from_angle(theta), axis);
+            let v = testing::verify(&cone, &checks(stream));
+            assert!(v.passed(), "cone θ = {theta} about {axis}: {v}");
+            println!("cone θ = {theta} about {axis}: Jacobian resolution {:.1e}", v.jacobian.noise);
+        }
+    }
+}
+
+/// A pdf 0.5 % too large, on the smallest cone about a tilted axis: caught.
+#[test]
+fn a_half_percent_pdf_error_is_caught_on_a_tiny_tilted_cone() {
+    struct Scaled(Oriented<UniformCone>);
+    impl Warp for Scaled {
+        type Point = Vec3;
+        fn sample(&self, u: glam::Vec2) -> Vec3 {
+            self.0.sample(u)
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            1.005 * self.0.pdf(w)
+        }
+        fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
+            self.0.invert(w)
+        }
+        fn domain(&self) -> Domain {
+            self.0.domain()
+        }
+    }
+    let v = testing::verify(&Scaled(Oriented::new(UniformCone::from_angle(0.001), Vec3::new(0.3, -0.5, 0.81).normalize())), &checks(200));
+    assert!(!v.normalisation.passed(), "{v}");
+}
+
+/// 10⁷ samples: the χ² test resolves the expected counts' quadrature error ~3× better than
+/// at 10⁶, and a correct warp must still pass (it once got χ² = ∞ from rim samples binned
+/// past the rim).
+#[test]
+fn ten_million_samples_of_a_cone() {
+    let config = checks(300).samples(10_000_000).chi_square;
+    let r = testing::chi_square(&UniformCone::from_angle(0.4), &config);
+    assert!(r.passed(), "{r}");
+}
