@@ -93,8 +93,16 @@ impl Heuristic {
         }
     }
 
-    /// [`Heuristic::weight64`] for f32 pdfs, as f32.
+    /// [`Heuristic::weight64`] for f32 pdfs, as f32. Up to 8 strategies are converted on
+    /// the stack; more (rare) in a temporary vector.
     pub fn weight(&self, i: usize, strategies: &[(u32, f32)]) -> f32 {
+        let mut buf = [(0u32, 0.0f64); 8];
+        if strategies.len() <= buf.len() {
+            for (b, &(n, p)) in buf.iter_mut().zip(strategies) {
+                *b = (n, p as f64);
+            }
+            return self.weight64(i, &buf[..strategies.len()]) as f32;
+        }
         let s: Vec<(u32, f64)> = strategies.iter().map(|&(n, p)| (n, p as f64)).collect();
         self.weight64(i, &s) as f32
     }
@@ -114,9 +122,23 @@ pub fn balance_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 }
 
 /// Power heuristic with β = 2 for two strategies: `(nf f)² / ((nf f)² + (ng g)²)`.
+///
+/// The path tracer's hot path (every light sample and every BSDF hit on a light): written
+/// out for two strategies as `1 / (1 + r²)` with `r = ng g / (nf f)`, in f64, with the
+/// general form's cases — 0 where `f` is 0, an infinite density (a delta) taking
+/// everything or sharing a tie — so that it equals `Heuristic::Power(2.0).weight2`
+/// (`tests/mis.rs` checks it), at a tenth of its instructions.
 #[inline]
 pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
-    Heuristic::Power(2.0).weight2(nf, f_pdf, ng, g_pdf)
+    let (f, g) = (density(nf, f_pdf as f64), density(ng, g_pdf as f64));
+    if f == 0.0 {
+        return 0.0;
+    }
+    if f == f64::INFINITY || g == f64::INFINITY {
+        return if f < g { 0.0 } else if f > g { 1.0 } else { 0.5 };
+    }
+    let r = g / f;
+    (1.0 / (1.0 + r * r)) as f32
 }
 
 /// Power heuristic with exponent `beta > 0` (β = 1 is the balance heuristic, β → ∞ the

@@ -142,16 +142,17 @@ impl Shapes {
         Some(Hit { point: p.as_vec3(), normal: normal.as_vec3().normalize(), shape })
     }
 
-    /// Whether a shape other than `skip` is hit along `ray` before `t_max` (a shadow ray:
-    /// the first hit decides, the nearest is not needed). `skip` is the light the ray
-    /// aims at, whose sampled point is by construction its first point along the ray:
-    /// testing it too would let the light hide itself where the ray, pushed off its
-    /// surface, meets the light a little before the sampled point (grazing rays).
-    pub fn occluded(&self, ray: &Ray, t_max: f64, skip: usize) -> bool {
-        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
-        let t_min = 0.1 * offset(ray.origin);
-        self.spheres.iter().any(|s| s.shape != skip && s.hit(o, d, t_min).is_some_and(|t| t < t_max))
-            || self.quads.iter().any(|q| q.shape != skip && q.hit(o, d, t_min) < t_max)
+    /// The same shapes without `shape`: what may block a shadow ray aimed at that light.
+    pub fn without(&self, shape: usize) -> Shapes {
+        Shapes { spheres: self.spheres.iter().copied().filter(|s| s.shape != shape).collect(), quads: self.quads.iter().copied().filter(|q| q.shape != shape).collect() }
+    }
+
+    /// Whether anything is hit on the segment from `o` along the unit `d` before `t_max`
+    /// (a shadow ray: the first hit decides, the nearest is not needed), ignoring hits
+    /// closer than a tenth of the surface offset at `o` (the surface the ray left).
+    pub fn occluded(&self, o: DVec3, d: DVec3, t_max: f64) -> bool {
+        let t_min = 0.1 * offset(o.as_vec3());
+        self.spheres.iter().any(|s| s.hit(o, d, t_min).is_some_and(|t| t < t_max)) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
     }
 }
 
@@ -337,9 +338,9 @@ mod tests {
                         assert!((h.point - p).length() <= 1e-6 * (1.0 + p.length()), "{} vs {p}", h.point);
                         assert!((h.normal - n.as_vec3()).length() < 1e-5, "{} vs {n}", h.normal);
                         // Shadow rays: blocked before the hit, not before half of it.
-                        assert!(prepared.occluded(&ray, t * 1.001 + 1e-9, usize::MAX) && !prepared.occluded(&ray, 0.5 * t, usize::MAX), "ray {o} {d}, t = {t}");
-                        // Skipping the shape that is hit first leaves only what lies beyond it.
-                        assert!(!prepared.occluded(&ray, t * 0.999, k), "ray {o} {d}, t = {t}");
+                        assert!(prepared.occluded(od, dd, t * 1.001 + 1e-9) && !prepared.occluded(od, dd, 0.5 * t), "ray {o} {d}, t = {t}");
+                        // Without the shape that is hit first, only what lies beyond it.
+                        assert!(!prepared.without(k).occluded(od, dd, t * 0.999), "ray {o} {d}, t = {t}");
                     }
                     (a, b) => panic!("ray {o} {d}: alone {a:?}, prepared {b:?}"),
                 }

@@ -28,6 +28,9 @@ pub struct Scene {
     pub objects: Vec<Object>,
     pub shapes: Shapes,
     pub lights: Lights,
+    /// For each shape, the shapes that may block a shadow ray aimed at it (all the
+    /// others), for the shapes that are lights.
+    pub occluders: Vec<Option<Shapes>>,
     pub camera: Camera,
     /// How paths become pixels (the camera's box filter, or smallpt's image formation).
     pub film: Film,
@@ -40,7 +43,9 @@ impl Scene {
     pub fn new(objects: Vec<Object>, camera: Camera, width: u32, height: u32) -> Scene {
         let shapes: Vec<Shape> = objects.iter().map(|o| o.shape).collect();
         let lights = Lights::new(&shapes, |k| objects[k].emission.max_element() > 0.0);
-        Scene { shapes: Shapes::new(&shapes), objects, lights, camera, film: Film::Camera, width, height }
+        let all = Shapes::new(&shapes);
+        let occluders = (0..shapes.len()).map(|k| lights.shapes.contains(&k).then(|| all.without(k))).collect();
+        Scene { shapes: all, objects, lights, occluders, camera, film: Film::Camera, width, height }
     }
 
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
@@ -49,19 +54,20 @@ impl Scene {
 
     /// Whether nothing blocks the segment from `from` — a shading point already pushed off
     /// its surface, where the light sample was drawn — to the point of light `shape` that
-    /// the sample `ls` aims at. The ray is aimed at the light point itself and the light is
-    /// not tested against (its point is its first along the ray, by construction of the
-    /// sample): every other shape is tested up to the light point, less 10⁻⁶ of the
-    /// distance for rounding. Stopping short by a fixed offset instead lets rays through a
-    /// blocker that lies just before the light (the part of smallpt's light above its
-    /// ceiling: +3.3 % on its image); a ray parallel to the sample's direction instead of
-    /// aimed at its point can meet the light before its end (grazing rays from the
-    /// Cornell ceiling: −2 %). Both measured, chapter 1.5.
+    /// the sample `ls` aims at. The ray is aimed at the light point itself, in f64, and the
+    /// light is not tested against (its point is its first along the ray, by construction
+    /// of the sample; its occluder list leaves it out): every other shape is tested up to
+    /// the light point, less 10⁻⁶ of the distance for rounding. Stopping short by a fixed
+    /// offset instead lets rays through a blocker that lies just before the light (the
+    /// part of smallpt's light above its ceiling: +3.3 % on its image); a ray parallel to
+    /// the sample's direction instead of aimed at its point can meet the light before its
+    /// end (grazing rays from the Cornell ceiling: −2 %). Both measured, chapter 1.5.
     pub fn unoccluded(&self, from: Vec3, shape: usize, ls: &LightSample) -> bool {
-        let d = ls.point - from.as_dvec3();
+        let o = from.as_dvec3();
+        let d = ls.point - o;
         let length = d.length();
-        let ray = Ray { origin: from, direction: (d / length).as_vec3() };
-        !self.shapes.occluded(&ray, length * (1.0 - 1e-6), shape)
+        let blockers = self.occluders[shape].as_ref().expect("a light sample aims at a light");
+        !blockers.occluded(o, d / length, length * (1.0 - 1e-6))
     }
 
     /// Learns each sphere light's [`Cap`] (module docs) from the scene points that paths
