@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The path tracer's figures for the README and chapter 1.5: each scene under several
 # estimators, side by side, each panel labelled with its estimator, samples per pixel
-# and render time. Needs Python 3 with Pillow (`pip install pillow`) for the montage.
+# and render time. Needs Python 3 with Pillow ≥ 10.1 (`pip install pillow`) for the montage.
 # Usage: scripts/pathtracer-figures.sh [OUT_DIR]   (default docs/src/figures)
 set -euo pipefail
 out=${1:-docs/src/figures}
@@ -22,7 +22,13 @@ render() {
     strategy=$(grep -oE "[A-Za-z]+ strategy" <<<"$line" | cut -d' ' -f1)
     sampler=$(grep -oE "[A-Za-z]+ sampler" <<<"$line" | cut -d' ' -f1)
     secs=$(grep -oE ": [0-9.]+ s" <<<"$line" | grep -oE "[0-9.]+")
-    echo "$strategy ($sampler), $spp, ${secs} s" > "$tmp/$name.label"
+    case $strategy in
+        Bsdf) strategy="BSDF sampling" ;;
+        Light) strategy="light sampling" ;;
+        Mis) strategy="MIS" ;;
+        Smallpt) strategy="smallpt's estimator" ;;
+    esac
+    echo "$strategy, ${sampler,,}, $spp, ${secs} s on 2 cores" > "$tmp/$name.label"
 }
 
 for s in bsdf light mis; do render "cornell-$s" --scene cornell --width 256 --height 256 --spp 32 --strategy "$s"; done
@@ -32,8 +38,9 @@ render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy 
 
 python3 - "$tmp" "$out" <<'PY'
 import sys
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 tmp, out = sys.argv[1], sys.argv[2]
+font = ImageFont.load_default(size=13)
 def montage(names, path):
     panels = [Image.open(f"{tmp}/{n}.png").convert("RGB") for n in names]
     labels = [open(f"{tmp}/{n}.label").read().strip() for n in names]
@@ -44,9 +51,9 @@ def montage(names, path):
     x = 0
     for p, label in zip(panels, labels):
         d = ImageDraw.Draw(p)
-        box = d.textbbox((0, 0), label)
-        d.rectangle((0, p.height - box[3] - 6, box[2] + 8, p.height), fill=(0, 0, 0))
-        d.text((4, p.height - box[3] - 3), label, fill=(255, 255, 255))
+        box = d.textbbox((0, 0), label, font=font)
+        d.rectangle((0, p.height - box[3] - 8, box[2] + 8, p.height), fill=(0, 0, 0))
+        d.text((4, p.height - box[3] - 4), label, fill=(255, 255, 255), font=font)
         sheet.paste(p, (x, 0))
         x += p.width + gap
     sheet.save(path, optimize=True)

@@ -206,21 +206,12 @@ fn run(a: &Args) -> Result<(), String> {
     let n = summary.pixels.len() as f64;
     let mean = summary.pixels.iter().map(|p| p.mean()).sum::<f64>() / n;
     let se = summary.pixels.iter().map(|p| p.standard_error().powi(2)).sum::<f64>().sqrt() / n;
-    say!("image mean {mean:.5} ± {se:.5} (paths' standard error); 1/(se² · CPU-s) = {:.4e}", 1.0 / (se * se * secs * threads as f64));
+    say!("image mean {mean:.5} ± {se:.1e} (paths' standard error); 1/(se² · CPU-s) = {:.4e}", 1.0 / (se * se * secs * threads as f64));
     if let Some(expected) = reference::expected(a.scene_name(), &scene, a.albedo as f64) {
-        // The scene's closed form: the image mean, and the worst pixel in its own
-        // standard errors (each pixel's from its paths' variance).
+        // The scene's closed form against the image mean. (Pixel by pixel the tests
+        // compare it too, with enough paths per pixel for each mean to be near normal.)
         let truth = expected.iter().sum::<f64>() / n;
-        let z = |p: &pathmath::estimate::RunningStats, e: f64| {
-            let d = p.mean() - e;
-            if p.standard_error() > 0.0 { d / p.standard_error() } else if d == 0.0 { 0.0 } else { d.signum() * f64::INFINITY }
-        };
-        let worst = summary.pixels.iter().zip(&expected).map(|(p, &e)| z(p, e)).fold(0.0f64, |w, z| if z.abs() > w.abs() { z } else { w });
-        say!(
-            "closed form: image mean {truth:.5}, rendered {mean:.5} ± {se:.5} ({:+.2}σ, {:+.3} %); worst pixel {worst:+.2}σ",
-            (mean - truth) / se,
-            100.0 * (mean / truth - 1.0)
-        );
+        say!("closed form: image mean {truth:.5}, rendered {mean:.5} ± {se:.1e} ({:+.2}σ, {:+.3} %)", (mean - truth) / se, 100.0 * (mean / truth - 1.0));
     }
     say!("wrote {}", out.display());
     Ok(())
