@@ -15,11 +15,11 @@
 //! | 1.3 | flux, irradiance, intensity, radiance | [`radiometry`] | `radiometry` | `tests/radiometry.rs` |
 //! | 1.3 | solid angle, dω = sin θ dθ dφ, area ↔ solid angle | [`solid_angle`] | `solid_angle` | `tests/solid_angle.rs` |
 //! | 1.4 | PDFs, warps, importance sampling, GGX, tables | [`sampling`] | `sampling` | `tests/sampling*.rs`, `tests/distributions.rs` |
-//! | 1.4 | verifying any warp: normalisation, χ², inverse, Jacobian, finiteness | [`testing`] | `sampling` | `tests/sampling.rs` |
+//! | 1.4 | verifying any warp in one call ([`testing::verify`]): normalisation, χ², inverse, Jacobian, finiteness, positivity | [`testing`] | `sampling` | `tests/harness.rs`, `tests/properties.rs` |
 //! | 1.4 | Monte Carlo estimators, Welford, intervals, convergence studies | [`estimate`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | multiple importance sampling | [`mis`] | `mis` | `tests/mis.rs` |
-//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `pathtracer` | `examples/pathtracer` (furnace) |
+//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its
@@ -28,7 +28,12 @@
 //! ## Conventions
 //!
 //! - Geometry is `f32` with [`glam::Vec2`] / [`glam::Vec3`]; sums over many samples
-//!   accumulate in `f64`.
+//!   accumulate in `f64`. f32 because a renderer's directions and points are f32 (half
+//!   the memory and twice the SIMD width of f64), and its rounding is what a renderer's
+//!   warps must survive; where f32 would lose the answer (spherical triangles and
+//!   rectangles, the sphere's irradiance near the horizon), the computation runs in f64
+//!   inside and says so. The crate re-exports the glam it is written against
+//!   ([`glam`]), so that a user's `Vec3` is the crate's.
 //! - The local shading frame is **z-up**: θ is measured from +z, φ from +x toward +y,
 //!   and `cos θ = w.z`. [`frame::Frame`] maps between it and world space.
 //! - [`vector::refract`] follows the seed and GLSL: `v` points **toward** the surface,
@@ -48,6 +53,10 @@
 //! visible only to `cargo test`), so the book cannot drift from the code.
 
 #![warn(missing_docs)]
+
+/// The exact `glam` the API is written in: `use pathmath::glam::Vec3;` gives the `Vec3`
+/// that every function here takes (another glam version's `Vec3` is another type).
+pub use glam;
 
 pub mod camera;
 pub mod estimate;
