@@ -2,8 +2,8 @@
 //!
 //! Each light is a warp from the unit square to the directions of a shading point `p`,
 //! written as the crate's warps are: [`Light::sample`] and [`Light::pdf`] side by side,
-//! and `pdf` is *exactly* the density of the directions `sample` returns — `sample`
-//! computes its pdf by calling `pdf` on the direction it returns. That identity is what
+//! and `pdf` is *exactly* the density of the directions `sample` returns — `sample` takes
+//! its pdf from the same function at the direction it returns. That identity is what
 //! makes next-event estimation unbiased (`E[f/p] = ∫ f` needs the true `p`) and what
 //! makes the MIS weights of BSDF-sampled hits sum to 1 with the light sample's; the
 //! tests below check it as the harness checks a warp (χ² and `E[1/p]` = the light's
@@ -71,6 +71,19 @@ pub enum Light {
     Sphere { centre: DVec3, radius: f64, cap: Option<Cap> },
 }
 
+/// How a light is sampled from a given point (see [`Light::view`]).
+#[derive(Clone, Copy, Debug)]
+enum View {
+    /// A rectangle near the point, by solid angle.
+    Rectangle(SphericalRectangle),
+    /// A quad by area.
+    Area,
+    /// A sphere from outside, subtending `omega`: its cone, or the mixture with its cap.
+    Cone { omega: f32, cap: Option<Cap> },
+    /// A sphere from inside (or on it): uniform directions.
+    Inside,
+}
+
 /// Where a direction from `p` first meets a light: the point, its distance and the
 /// light's unit normal there.
 #[derive(Clone, Copy, Debug)]
@@ -91,92 +104,77 @@ impl Light {
         }
     }
 
-    /// A direction from `p` towards the light for `u ∈ [0, 1]²`, or `None` when the drawn
-    /// point carries no density from `p` (seen edge-on; a cap point on the sphere's far
-    /// side, which is not where its direction meets the sphere).
-    pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
-        let pd = p.as_dvec3();
-        let target = match *self {
-            Light::Quad { corner, e0, e1, .. } => match self.spherical_rectangle(p) {
-                Some(r) => {
-                    // Its density is 1/Ω on every direction that meets the quad.
-                    let wi = r.sample(u);
-                    let hit = self.first_point(p, wi)?;
-                    return Some(LightSample { wi, point: hit.point, pdf: 1.0 / r.solid_angle() });
-                }
-                None => corner + u.x as f64 * e0 + u.y as f64 * e1,
-            },
+    /// How the light is sampled from `p`: which of its samplers applies there, with what
+    /// it needs computed once. A function of `p` alone, so that [`Light::sample`] and
+    /// [`Light::pdf`] always agree on it.
+    fn view(&self, p: Vec3) -> View {
+        match *self {
+            Light::Quad { .. } => self.spherical_rectangle(p).map_or(View::Area, View::Rectangle),
             Light::Sphere { centre, radius, cap } => {
-                if !outside(pd, centre, radius) {
-                    return self.sample_direction(p, uniform_sphere(u));
+                if outside(p.as_dvec3(), centre, radius) {
+                    View::Cone { omega: cone_solid_angle(p, centre, radius), cap }
                 } else {
-                    // u₀ chooses the mixture's component and is reused, rescaled, inside it.
-                    let a = DEFENSIVE as f32;
-                    match cap {
-                        Some(cap) if u.x >= a => {
-                            let normal = cap.normal(Vec2::new((u.x - a) / (1.0 - a), u.y));
-                            let q = centre + radius * normal;
-                            let d = q - pd;
-                            if normal.dot(d) >= 0.0 {
-                                return None; // the far side: this direction meets the sphere elsewhere first
-                            }
-                            // The density is taken where the f32 direction meets the sphere,
-                            // not at q itself: taken at q, a sample at the cap's rim seen at a
-                            // grazing angle could count the cap's density where `pdf` of the
-                            // same direction (a BSDF hit's, for MIS) does not.
-                            let distance = d.length();
-                            let wi = (d / distance).as_vec3();
-                            let hit = self.first_point(p, wi)?;
-                            let pdf = sphere_density(cone_solid_angle(p, centre, radius), Some(cap), radius, &hit, wi.as_dvec3()) as f32;
-                            return (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: hit.point, pdf });
-                        }
-                        _ => {
-                            let u = if cap.is_some() { Vec2::new(u.x / a, u.y) } else { u };
-                            let (cone, omega) = cone_towards(p, centre, radius);
-                            let wi = cone.sample(u.min(Vec2::ONE));
-                            // The cone's solid angle is known here: the density without
-                            // computing the cone again.
-                            let hit = self.first_point(p, wi)?;
-                            let pdf = sphere_density(omega, cap, radius, &hit, wi.as_dvec3()) as f32;
-                            return (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: hit.point, pdf });
-                        }
-                    }
+                    View::Inside
                 }
             }
-        };
-        let d = target - pd;
-        self.sample_direction(p, (d / d.length()).as_vec3())
+        }
     }
 
-    /// The sample in direction `wi` (`None` if it misses the light): the point is found
-    /// from the f32 direction itself, so that the point, the distance and the pdf are
-    /// those of the direction returned.
-    pub fn sample_direction(&self, p: Vec3, wi: Vec3) -> Option<LightSample> {
+    /// A direction from `p` towards the light for `u ∈ [0, 1]²`, with the light point it
+    /// aims at and its pdf; `None` when the drawn point carries no density from `p` (seen
+    /// edge-on; a cap point on the sphere's far side, which is not where its direction
+    /// meets the sphere).
+    pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let pd = p.as_dvec3();
+        let view = self.view(p);
+        let towards = |q: DVec3| ((q - pd) / (q - pd).length()).as_vec3();
+        let wi = match (*self, view) {
+            (_, View::Rectangle(r)) => r.sample(u),
+            (Light::Quad { corner, e0, e1, .. }, _) => towards(corner + u.x as f64 * e0 + u.y as f64 * e1),
+            (_, View::Inside) => uniform_sphere(u),
+            (Light::Sphere { centre, radius, .. }, View::Cone { cap, .. }) => {
+                // u₀ chooses the mixture's component and is reused, rescaled, inside it.
+                let a = DEFENSIVE as f32;
+                match cap {
+                    Some(cap) if u.x >= a => {
+                        let normal = cap.normal(Vec2::new((u.x - a) / (1.0 - a), u.y));
+                        let q = centre + radius * normal;
+                        if normal.dot(q - pd) >= 0.0 {
+                            return None; // the far side: this direction meets the sphere elsewhere first
+                        }
+                        towards(q)
+                    }
+                    _ => cone_towards(p, centre, radius).0.sample(if cap.is_some() { Vec2::new(u.x / a, u.y) } else { u }.min(Vec2::ONE)),
+                }
+            }
+            (Light::Sphere { .. }, View::Area) => unreachable!("a sphere is not sampled by area"),
+        };
+        // The point and the density are those of the f32 direction returned, found where it
+        // meets the light (a cap point's own normal would put a sample at the cap's rim,
+        // seen at a grazing angle, on the other side of the rim from where `pdf` of the
+        // same direction — a BSDF hit's, for MIS — puts it).
         let hit = self.first_point(p, wi)?;
-        let pdf = self.density(p, wi, &hit);
+        let pdf = self.density(&view, wi, &hit);
         (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: hit.point, pdf })
     }
 
     /// The density per solid angle with which [`Light::sample`] from `p` returns the unit
     /// direction `wi`: 0 when `wi` misses the light.
     pub fn pdf(&self, p: Vec3, wi: Vec3) -> f32 {
-        self.first_point(p, wi).map_or(0.0, |hit| self.density(p, wi, &hit))
+        self.first_point(p, wi).map_or(0.0, |hit| self.density(&self.view(p), wi, &hit))
     }
 
-    fn density(&self, p: Vec3, wi: Vec3, hit: &LightPoint) -> f32 {
+    /// The density at the direction `wi`, which first meets the light at `hit`, under
+    /// `view`: 1/Ω for a rectangle by solid angle; `p_A d² / |cos θ_l|` by area; 1/(4π)
+    /// from inside a sphere; the cone's 1/Ω or the cap mixture outside it.
+    fn density(&self, view: &View, wi: Vec3, hit: &LightPoint) -> f32 {
         let wd = wi.as_dvec3();
-        let pdf = match *self {
-            Light::Quad { area, .. } => match self.spherical_rectangle(p) {
-                Some(r) => 1.0 / r.solid_angle() as f64,
-                None => area_density(1.0 / area, hit, wd),
-            },
-            Light::Sphere { centre, radius, cap } => {
-                if !outside(p.as_dvec3(), centre, radius) {
-                    uniform_sphere_pdf() as f64
-                } else {
-                    sphere_density(cone_solid_angle(p, centre, radius), cap, radius, hit, wd)
-                }
-            }
+        let pdf = match (*self, *view) {
+            (_, View::Rectangle(r)) => 1.0 / r.solid_angle() as f64,
+            (Light::Quad { area, .. }, _) => area_density(1.0 / area, hit, wd),
+            (_, View::Inside) => uniform_sphere_pdf() as f64,
+            (Light::Sphere { radius, .. }, View::Cone { omega, cap }) => sphere_density(omega, cap, radius, hit, wd),
+            (Light::Sphere { .. }, View::Area) => unreachable!("a sphere is not sampled by area"),
         };
         if pdf.is_finite() { pdf as f32 } else { 0.0 }
     }

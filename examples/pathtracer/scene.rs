@@ -13,7 +13,7 @@ use glam::{DVec3, Vec2, Vec3};
 use pathmath::camera::{Camera, Ray};
 
 use crate::geometry::{Hit, Shape, Shapes};
-use crate::lights::{Cap, Light, LightSample, Lights, cone_towards};
+use crate::lights::{Cap, Light, LightSample, Lights};
 use crate::material::Material;
 use crate::render::Film;
 
@@ -97,17 +97,14 @@ impl Scene {
                     for (li, light) in self.lights.lights.iter().enumerate() {
                         let Light::Sphere { centre, radius, .. } = *light else { continue };
                         if (centre - hit.point.as_dvec3()).length_squared() <= radius * radius * (1.0 + 1e-6) {
-                            continue; // inside the light: area sampling, no cone
+                            continue; // inside the light: uniform directions, no cone
                         }
-                        // The plain cone (no cap yet) aims at the first point of the sphere.
+                        // The plain cone (no cap yet), from where light samples are drawn.
                         let plain = Light::Sphere { centre, radius, cap: None };
-                        let cone = cone_towards(crate::geometry::lift(hit.point, n), centre, radius).0;
                         let from = crate::geometry::lift(hit.point, n);
                         for _ in 0..8 {
-                            use pathmath::sampling::Warp;
-                            let wi = cone.sample(rng.next_2d());
-                            let Some(ls) = plain.sample_direction(from, wi) else { continue };
-                            if wi.dot(n) > 0.0 && self.unoccluded(from, self.lights.shapes[li], &ls) {
+                            let Some(ls) = plain.sample(from, rng.next_2d()) else { continue };
+                            if ls.wi.dot(n) > 0.0 && self.unoccluded(from, self.lights.shapes[li], &ls) {
                                 seen[li].push((ls.point - centre) / radius);
                             }
                         }
