@@ -96,7 +96,7 @@ where
         v.normalisation.integral,
         v.chi_square.p_value,
         v.round_trip.as_ref().map_or(0.0, |r| r.max_error),
-        v.jacobian.max_error,
+        v.jacobian.as_ref().map_or(0.0, |j| j.max_error),
         if v.passed() { "PASS" } else { "FAIL" }
     );
     if !v.passed() {

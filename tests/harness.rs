@@ -19,7 +19,7 @@ fn checks(stream: u64) -> Checks {
 
 /// Which checks reject a warp: normalisation, χ², round trip, Jacobian.
 fn rejected_by(v: &Verification) -> [bool; 4] {
-    [!v.normalisation.passed(), !v.chi_square.passed(), !v.round_trip.as_ref().is_some_and(|r| r.passed()), !v.jacobian.passed()]
+    [!v.normalisation.passed(), !v.chi_square.passed(), !v.round_trip.as_ref().is_some_and(|r| r.passed()), !v.jacobian.as_ref().is_some_and(|j| j.passed())]
 }
 
 /// The detection table: correct warps driven by a skewed square, `u₀ ↦ u₀^k`, and scored
@@ -48,7 +48,7 @@ fn the_detection_table() {
             };
             let r = rejected_by(&v);
             let cell = |caught: bool| if caught { "caught" } else { "passes" };
-            println!("| {name} | {k} | {} | {} (p = {:.1e}) | {} | {} ({:.1e}) |", cell(r[0]), cell(r[1]), v.chi_square.p_value, cell(r[2]), cell(r[3]), v.jacobian.max_error);
+            println!("| {name} | {k} | {} | {} (p = {:.1e}) | {} | {} ({:.1e}) |", cell(r[0]), cell(r[1]), v.chi_square.p_value, cell(r[2]), cell(r[3]), v.jacobian.as_ref().map_or(f64::NAN, |j| j.max_error));
             rows.push((name, k, r, v));
         }
     }
@@ -84,7 +84,7 @@ fn cones_of_every_size_about_any_axis() {
             let cone = Oriented::new(UniformCone::from_angle(theta), axis);
             let v = testing::verify(&cone, &checks(stream));
             assert!(v.passed(), "cone θ = {theta} about {axis}: {v}");
-            println!("cone θ = {theta} about {axis}: Jacobian resolution {:.1e}", v.jacobian.noise);
+            println!("cone θ = {theta} about {axis}: Jacobian resolution {:.1e}", v.jacobian.as_ref().map_or(f64::NAN, |j| j.noise));
         }
     }
 }
@@ -120,4 +120,59 @@ fn ten_million_samples_of_a_cone() {
     let config = checks(300).samples(10_000_000).chi_square;
     let r = testing::chi_square(&UniformCone::from_angle(0.4), &config);
     assert!(r.passed(), "{r}");
+}
+
+/// A user's lat-long environment map built on `Distribution2D` (row 0 at the +z pole,
+/// `θ = π v`, `φ = 2π u`; per solid angle the table's density over `[0, 1]²` divided by
+/// `2π² sin θ`): a density that jumps at every pixel edge and grows like 1/sin θ at the
+/// poles, which the sphere's chart (uniform in cos θ) integrates slowly: 0.978, 0.981,
+/// 0.988 on the finest grids 128, 256, 512. Its normalisation verdict must not depend on
+/// the grid: with the old two-grid rule this map passed at n = 32 and 128 and failed at
+/// 64 (the two grids of n = 64 happened to agree better than their error). With three
+/// grids it passes at every n, and the integral is seen to converge towards 1. The
+/// check's resolution here is that of its quadrature, ~1 %: a chart in (θ, φ), where
+/// the map's density is piecewise constant, would do better (an environment-map
+/// `Domain`, not yet in the crate).
+#[test]
+fn an_environment_map_normalises_at_every_resolution() {
+    struct LatLong(Distribution2D);
+    impl Warp for LatLong {
+        type Point = Vec3;
+        fn sample(&self, u: glam::Vec2) -> Vec3 {
+            let (uv, _) = self.0.sample(u);
+            let (theta, phi) = (std::f32::consts::PI * uv.y, std::f32::consts::TAU * uv.x);
+            Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            let theta = w.z.clamp(-1.0, 1.0).acos();
+            let sin = theta.sin();
+            if sin <= 0.0 {
+                return 0.0;
+            }
+            let phi = w.y.atan2(w.x).rem_euclid(std::f32::consts::TAU);
+            let uv = glam::Vec2::new(phi / std::f32::consts::TAU, theta / std::f32::consts::PI);
+            self.0.pdf(uv.min(glam::Vec2::splat(1.0 - f32::EPSILON))) / (2.0 * std::f32::consts::PI * std::f32::consts::PI * sin)
+        }
+        fn invert(&self, _: Vec3) -> Option<glam::Vec2> {
+            None
+        }
+        fn domain(&self) -> Domain {
+            Domain::Sphere
+        }
+    }
+    // A sky: a smooth gradient and a sun 20 pixels wide, 37 × 23 pixels (sizes that do not
+    // divide the chart's grid, so pixel edges fall inside cells).
+    let (w, h) = (37usize, 23usize);
+    let sky: Vec<f32> = (0..w * h).map(|k| {
+        let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
+        0.3 + (1.0 - y) + 20.0 * (-((x - 0.3).powi(2) + (y - 0.3).powi(2)) * 300.0).exp()
+    }).collect();
+    let map = LatLong(Distribution2D::new(&sky, w, h).unwrap());
+    let mut errors = Vec::new();
+    for n in [32, 64, 128] {
+        let r = testing::normalisation(&map, n);
+        assert!(r.passed(), "n = {n}: ∫ pdf = {} (coarser grids {}, {})", r.integral, r.coarse, r.coarser);
+        errors.push((r.integral - 1.0).abs());
+    }
+    assert!(errors[2] < errors[1] && errors[1] < errors[0], "the quadrature must converge: {errors:?}");
 }

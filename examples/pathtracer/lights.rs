@@ -383,7 +383,7 @@ mod tests {
     use glam::{Vec2, Vec3};
     use pathmath::sampling::{Domain, Warp};
     use pathmath::solid_angle::parallelogram_from_point;
-    use pathmath::testing::{ChiSquareConfig, chi_square, normalisation};
+    use pathmath::testing::{Checks, verify};
 
     use super::*;
 
@@ -458,10 +458,12 @@ mod tests {
         ]
     }
 
-    /// Each light, from each point, as a warp: its pdf integrates to 1 over the sphere of
-    /// directions (the harness's quadrature, refined at the light's edges), and 10⁶ of its
-    /// samples pass the χ² test against that pdf (Šidák over the points, α = 1 %):
-    /// `pdf` is the density that `sample` draws from. And the samples measure the light:
+    /// Each light, from each point, as a warp through the crate's `testing::verify` (all
+    /// its checks but the round trip: a light sample is not inverted): its pdf integrates
+    /// to 1 over the sphere of directions, 10⁶ of its samples pass the χ² test against that
+    /// pdf (Šidák over the points, α = 1 %), its Jacobian is its pdf's reciprocal (not for
+    /// the cap mixture, which is not one-to-one), and no sample has pdf 0: `pdf` is the
+    /// density that `sample` draws from. And the samples measure the light:
     /// E[1/pdf] is the solid angle on which the pdf is positive, which must be the solid
     /// angle the light subtends (closed form), to within 5 standard errors plus 2·10⁻⁴ of
     /// it for f32 directions (a direction rounds by ~6e-8; the pdf's d² and cos θ_l
@@ -480,14 +482,19 @@ mod tests {
     #[test]
     fn each_light_is_a_warp_whose_pdf_is_its_density() {
         let all = cases();
-        let config = ChiSquareConfig { tests: all.iter().filter(|c| c.3).count(), ..ChiSquareConfig::default() };
+        let tests = all.iter().filter(|c| c.3).count();
         for (what, light, p, whole) in all {
             if whole {
                 let warp = FromPoint { light, p, refused: Cell::new(0) };
-                let norm = normalisation(&warp, 128);
-                assert!(norm.passed(), "{what}: ∫ pdf = {} (coarse {})", norm.integral, norm.coarse);
-                let chi = chi_square(&warp, &config);
-                assert!(chi.passed() && warp.refused.get() == 0, "{what}: {chi}, {} refused samples", warp.refused.get());
+                // A sphere light with a cap is a mixture, not one-to-one (see `Checks`).
+                let mixture = matches!(light, Light::Sphere { centre, radius, cap: Some(_) } if outside(p.as_dvec3(), centre, radius));
+                let checks = if mixture { Checks::default().not_injective() } else { Checks::default().not_invertible() }.tests(tests);
+                // A refused sample lands opposite the light, where the pdf is 0: the χ²
+                // test counts it as impossible, the positivity check as a zero. (On the
+                // square's edges, which only the finiteness check visits, the corner of an
+                // area-sampled quad may round off the quad and be refused: measure 0.)
+                let v = verify(&warp, &checks);
+                assert!(v.passed(), "{what}: {v}\n{} refused samples in all", warp.refused.get());
             }
 
             let mut rng = pathmath::sequence::Independent::new(5);

@@ -58,6 +58,10 @@ pub struct Checks {
     pub positivity: usize,
     /// Whether to run the round trip (off for warps that cannot be inverted).
     pub invertible: bool,
+    /// Whether the warp is one-to-one, so that its density is `1/|det J|` (off for a
+    /// mixture of samplers, whose density at a point sums every branch that reaches it:
+    /// then neither the Jacobian check nor the round trip applies).
+    pub injective: bool,
     /// Whether `pdf(sample(u)) > 0` is required everywhere (off for a density that is
     /// truly 0 on part of the square's image, such as a power-cosine lobe's rim).
     pub positive: bool,
@@ -73,6 +77,7 @@ impl Default for Checks {
             finiteness: 256,
             positivity: 256,
             invertible: true,
+            injective: true,
             positive: true,
         }
     }
@@ -128,6 +133,15 @@ impl Checks {
         self
     }
 
+    /// Not one-to-one: a mixture (a defensive light sampler drawing from a cap or its whole
+    /// cone) has at a point the density of every branch that reaches it, which no single
+    /// branch's Jacobian gives. Skips the Jacobian check and the round trip.
+    pub fn not_injective(mut self) -> Checks {
+        self.injective = false;
+        self.invertible = false;
+        self
+    }
+
     /// No positivity requirement: for a density that is truly 0 on part of the square's
     /// image (say why where you use it).
     pub fn zero_density_allowed(mut self) -> Checks {
@@ -147,8 +161,8 @@ pub struct Verification {
     /// Check 3: `invert(sample(u)) = u`; `None` when the checks said the warp is not
     /// invertible.
     pub round_trip: Option<WorstCase>,
-    /// Check 4: `pdf · |det J| = 1`.
-    pub jacobian: JacobianReport,
+    /// Check 4: `pdf · |det J| = 1`; `None` for a warp that is not one-to-one.
+    pub jacobian: Option<JacobianReport>,
     /// Check 5: finite samples in the domain, finite non-negative pdfs, on the closed
     /// square.
     pub finiteness: FinitenessReport,
@@ -162,7 +176,7 @@ impl Verification {
         self.normalisation.passed()
             && self.chi_square.passed()
             && self.round_trip.as_ref().is_none_or(WorstCase::passed)
-            && self.jacobian.passed()
+            && self.jacobian.as_ref().is_none_or(JacobianReport::passed)
             && self.finiteness.passed()
             && self.positivity.as_ref().is_none_or(PositivityReport::passed)
     }
@@ -179,7 +193,10 @@ impl fmt::Display for Verification {
             Some(r) => writeln!(f, "  {} round trip: {r}", mark(r.passed()))?,
             None => writeln!(f, "  -    round trip: not run (not invertible)")?,
         }
-        writeln!(f, "  {} Jacobian: {}", mark(self.jacobian.passed()), self.jacobian)?;
+        match &self.jacobian {
+            Some(j) => writeln!(f, "  {} Jacobian: {j}", mark(j.passed()))?,
+            None => writeln!(f, "  -    Jacobian: not run (not one-to-one)")?,
+        }
         let fin = &self.finiteness;
         write!(f, "  {} finiteness: {} of {} points fail", mark(fin.passed()), fin.count, fin.checked)?;
         for (u, why) in fin.failures.iter().take(4) {
@@ -222,7 +239,7 @@ where
         normalisation: normalisation(warp, checks.normalisation),
         chi_square: chi_square(warp, &checks.chi_square),
         round_trip: checks.invertible.then(|| round_trip_derived(warp, checks.round_trip.0, checks.round_trip.1)),
-        jacobian: jacobian_adaptive(warp, checks.jacobian.0, checks.jacobian.1),
+        jacobian: checks.injective.then(|| jacobian_adaptive(warp, checks.jacobian.0, checks.jacobian.1)),
         finiteness: finiteness(warp, checks.finiteness),
         positivity: checks.positive.then(|| positivity(warp, checks.positivity)),
     }
