@@ -49,20 +49,23 @@
 //! The parts, one file each: `verify.rs` ([`verify`], [`Checks`]), `charts.rs` (how a
 //! domain is binned and integrated over), `quadrature.rs` (cell integrals;
 //! [`normalisation`]), `chi_square.rs` ([`chi_square`], [`chi_square_discrete`]),
-//! `pointwise.rs` (the round trip, the Jacobian, [`finiteness`], [`positivity`]),
+//! `pointwise.rs` (the round trip, [`finiteness`], [`positivity`]), `jacobian.rs` (the
+//! Jacobian check),
 //! `wrong.rs` (deliberately wrong warps).
 
 use glam::{Vec2, Vec3};
 
 mod charts;
 mod chi_square;
+mod jacobian;
 mod pointwise;
 mod quadrature;
 mod verify;
 pub mod wrong;
 
 pub use chi_square::{ChiSquareConfig, ChiSquareReport, chi_square, chi_square_discrete};
-pub use pointwise::{FinitenessReport, JacobianReport, PositivityReport, WorstCase, finiteness, jacobian, jacobian_adaptive, positivity, round_trip, round_trip_derived};
+pub use jacobian::{JacobianReport, jacobian, jacobian_adaptive};
+pub use pointwise::{FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip, round_trip_derived};
 pub use verify::{Checks, Verification, verify};
 pub use quadrature::{NormalisationReport, normalisation};
 

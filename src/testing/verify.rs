@@ -4,7 +4,8 @@ use std::fmt;
 
 use super::DomainPoint;
 use super::chi_square::{ChiSquareConfig, ChiSquareReport, chi_square};
-use super::pointwise::{FinitenessReport, JacobianReport, PositivityReport, WorstCase, finiteness, jacobian_adaptive, positivity, round_trip_derived};
+use super::jacobian::{JacobianReport, jacobian_adaptive};
+use super::pointwise::{FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip_derived};
 use super::quadrature::{NormalisationReport, normalisation};
 use crate::sampling::Warp;
 
