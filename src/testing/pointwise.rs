@@ -10,7 +10,8 @@ use super::DomainPoint;
 use super::charts::in_domain;
 use crate::sampling::{Domain, Warp};
 
-/// The result of [`round_trip`] and [`jacobian`]: the worst deviation and where.
+/// The result of [`round_trip`], [`round_trip_derived`] and [`super::jacobian`]: the worst
+/// deviation and where.
 #[derive(Clone, Debug)]
 pub struct WorstCase {
     /// The largest deviation found (`max |invert(sample(u)) − u|`, or `max |pdf·|J| − 1|`).
