@@ -81,6 +81,31 @@ pub trait Warp {
     fn domain(&self) -> Domain;
 }
 
+/// Any warp as a [`rand::distr::Distribution`] of its points: it draws `u` uniform in
+/// `[0, 1)²` from the generator and warps it, so that `rand` users sample a warp without
+/// an adapter of their own.
+///
+/// ```
+/// use pathmath::sampling::{AsDistribution, UniformSphere};
+/// use rand::{SeedableRng, distr::Distribution};
+///
+/// let mut rng = rand_pcg::Pcg64::seed_from_u64(1);
+/// let n = 100_000;
+/// let mean = (0..n).map(|_| AsDistribution(UniformSphere).sample(&mut rng)).sum::<glam::Vec3>() / n as f32;
+/// // Uniform on the sphere: each coordinate has mean 0 and variance 1/3, so the mean of
+/// // 10⁵ has a standard error of 0.0018 per coordinate; 0.01 is 5.5 of them.
+/// assert!(mean.abs().max_element() < 0.01, "{mean}");
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AsDistribution<W>(pub W);
+
+impl<W: Warp> rand::distr::Distribution<W::Point> for AsDistribution<W> {
+    fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> W::Point {
+        use rand::RngExt;
+        self.0.sample(Vec2::new(rng.random(), rng.random()))
+    }
+}
+
 /// A direction warp turned to a new axis: the warp's +z becomes `frame.n` (a lobe about a
 /// mirror direction, a cone towards a light). Densities are per solid angle and rotations
 /// preserve solid angle, so the pdf is the original one at the direction brought back to

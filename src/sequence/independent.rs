@@ -34,3 +34,47 @@ impl Sampler for Independent {
         Vec2::new(self.rng.random(), self.rng.random())
     }
 }
+
+/// A [`Sampler`] made from any [`rand::Rng`]: independent uniform numbers in `[0, 1)` from
+/// the generator, so that `rand` users drive the crate's samplers' callers without an
+/// adapter. `start` does nothing — the generator's own state decides what comes next —
+/// so unlike [`Independent`] a render with it depends on the order in which pixels ask
+/// (threads, tiles); give each thread its own.
+///
+/// ```
+/// use pathmath::sequence::{RngSampler, Sampler};
+/// use rand::SeedableRng;
+///
+/// let mut s = RngSampler::new(rand_pcg::Pcg32::seed_from_u64(7));
+/// s.start(0, 0);
+/// let u = s.next_2d();
+/// assert!((0.0..1.0).contains(&u.x) && (0.0..1.0).contains(&u.y) && (0.0..1.0).contains(&s.next_1d()));
+/// ```
+#[derive(Clone, Debug)]
+pub struct RngSampler<R> {
+    rng: R,
+}
+
+impl<R: rand::Rng> RngSampler<R> {
+    /// The sampler drawing from `rng`.
+    pub fn new(rng: R) -> RngSampler<R> {
+        RngSampler { rng }
+    }
+
+    /// The generator back.
+    pub fn into_inner(self) -> R {
+        self.rng
+    }
+}
+
+impl<R: rand::Rng> Sampler for RngSampler<R> {
+    fn start(&mut self, _stream: u32, _index: u32) {}
+
+    fn next_1d(&mut self) -> f32 {
+        self.rng.random()
+    }
+
+    fn next_2d(&mut self) -> Vec2 {
+        Vec2::new(self.rng.random(), self.rng.random())
+    }
+}
