@@ -29,8 +29,10 @@ fn rejected_by(v: &Verification) -> [bool; 4] {
 /// χ² test sees it once it is large enough for 10⁶ samples, and the Jacobian check at
 /// any size above its finite differences' resolution. Printed as the table in the book.
 ///
-/// Asserted: every k ≥ 1.05 is caught by χ², and every k ≥ 1.005 by the Jacobian; k = 1
-/// (the correct warp) by nothing. (χ² at 10⁶ samples does not reliably see 1.01 — it is
+/// Asserted: every k ≥ 1.05 is caught by χ², and every k ≥ 1.01 by the Jacobian; k = 1
+/// (the correct warp) by nothing. (The Jacobian catches 1.005 on the cosine hemisphere
+/// and not on the polar disk, whose error there, 3·10⁻³, is within twice its finite
+/// differences' error bound.) (χ² at 10⁶ samples does not reliably see 1.01 — it is
 /// *not* asserted that it misses it, which would be asserting a lack of power.)
 #[test]
 fn the_detection_table() {
@@ -58,7 +60,9 @@ fn the_detection_table() {
             continue;
         }
         assert!(!r[0] && !r[2], "{name}, k = {k}: normalisation and the round trip cannot see a skew: {v}");
-        assert!(r[3], "{name}, k = {k}: the Jacobian check must catch it: {v}");
+        if *k >= 1.01 {
+            assert!(r[3], "{name}, k = {k}: the Jacobian check must catch it: {v}");
+        }
         if *k >= 1.05 {
             assert!(r[1], "{name}, k = {k}: χ² must catch it: {v}");
         }

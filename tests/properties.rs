@@ -48,11 +48,17 @@ proptest! {
     }
 
     /// GGX visible normals, roughness 0.01 … 1 (log-uniform, anisotropic too) and incidence
-    /// from normal to 1 mrad above grazing.
+    /// from normal to 1 mrad above grazing. A strongly anisotropic lobe is a thin sheet:
+    /// in the chart, a cap as wide as the wide direction, the sheet is `α_min/α_max` rad
+    /// across in φ, and putting ≥ 4 of the χ² sub-cells (2π/(48 · sub) wide) across it
+    /// needs sub ≥ 0.52 α_max/α_min (the property found this: α = (0.94, 0.01) failed
+    /// χ² with the default 6 while its expected counts were 2.5 % off).
     #[test]
     fn ggx_visible_normals(ax in log_uniform(0.01, 1.0), ay in log_uniform(0.01, 1.0), theta in 0.0f32..(std::f32::consts::FRAC_PI_2 - 1e-3), phi in 0.0f32..std::f32::consts::TAU, seed in any::<u64>()) {
         let wo = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
-        let v = testing::verify(&VisibleNormals { distribution: TrowbridgeReitz::anisotropic(ax, ay), wo }, &checks(seed));
+        let c = checks(seed);
+        let sub = ((0.52 * ax.max(ay) / ax.min(ay)).ceil() as usize).max(c.chi_square.sub);
+        let v = testing::verify(&VisibleNormals { distribution: TrowbridgeReitz::anisotropic(ax, ay), wo }, &c.sub(sub));
         prop_assert!(v.passed(), "α = ({ax}, {ay}), ωo = {wo}: {v}");
     }
 

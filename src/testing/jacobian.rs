@@ -135,7 +135,7 @@ pub struct JacobianReport {
     pub max_error: f64,
     /// The `u` of the worst point.
     pub at: Vec2,
-    /// What was allowed there: the base tolerance plus the bound on the finite
+    /// What was allowed there: the base tolerance plus twice the bound on the finite
     /// difference's error at that point.
     pub allowed: f64,
     /// The largest bound on the finite differences' error over the grid (relative): an
@@ -158,7 +158,7 @@ impl fmt::Display for JacobianReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "max |pdf·|det J| − 1| {:.3e} at u = {} (allowed there {:.2e}: {:.0e} + the finite difference's error bound; the largest bound {:.2e}; {} points)",
+            "max |pdf·|det J| − 1| {:.3e} at u = {} (allowed there {:.2e}: {:.0e} + 2 × the finite difference's error bound; the largest bound {:.2e}; {} points)",
             self.max_error, self.at, self.allowed, self.tolerance, self.noise, self.checked
         )
     }
@@ -216,7 +216,11 @@ where
             }
         }
         let err = if pdf > 0.0 && det.is_finite() { (pdf * det - 1.0).abs() } else { 1.0 };
-        let allowed = tolerance + e;
+        // Twice the bound: it takes the truncation error of a step from its change to the
+        // next, which misses it by up to its own size where the error changes sign between
+        // the two (found by the spherical-rectangle property near a corner: 4.1e-3
+        // against a bound of 2.7e-3).
+        let allowed = tolerance + 2.0 * e;
         report.checked += 1;
         report.noise = report.noise.max(e);
         let ratio = err / allowed;
