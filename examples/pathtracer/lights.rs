@@ -188,7 +188,9 @@ impl Light {
     /// f64, `cargo bench --bench sampling`). Measured on the Cornell box (32², 4096 spp,
     /// one thread, 1/(se² · CPU-s)): solid angle everywhere 8.2e5 (light sampling) and
     /// 7.8e5 (MIS); area everywhere 6.6e4 and 1.17e6; within one diagonal 1.20e6 and
-    /// 1.34e6 — the variance of solid-angle sampling at the cost of area sampling.
+    /// 1.34e6 — the variance of solid-angle sampling at the cost of area sampling. With
+    /// the default MIS and Sobol (64², 256 spp, MSE against a long BSDF-sampled render, two
+    /// seeds): within one diagonal 9.1–9.5e2, area everywhere 7.9–8.1e2.
     fn spherical_rectangle(&self, p: Vec3) -> Option<SphericalRectangle> {
         match *self {
             Light::Quad { corner, e0, e1, .. } => {
