@@ -83,8 +83,9 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
         // MIS weights sum to 1 for every direction. Sampled from the surface point itself,
         // the two cones of directions towards a light differ by a sliver at its rim
         // (where the BSDF ray, starting higher, still meets the light and the light
-        // sample from below does not), where the weights do not sum to 1: +0.024 % on
-        // the direct-sphere scene, measured.
+        // sample from below does not), where the weights do not sum to 1: 0.009 % of the
+        // direct-sphere scene's image (of the +0.024 % it was off; the rest was the ray
+        // offset, `geometry::offset`), measured.
         let u_light = sampler.next_2d();
         let u_pick = choices.next_1d();
         if !m.is_delta() && strategy != Strategy::Bsdf {
