@@ -93,7 +93,7 @@ fn discrete_sampling_matches_the_weights() {
             assert!(((d.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} bin {i}: {} vs {}", d.pmf(i), pmf[i]);
             assert!(((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} alias {i}");
         }
-        let config = checks().seed(common::base_seed() ^ (330 + k as u64)).chi_square;
+        let config = checks().seed(common::stream_seed(330 + k as u64)).chi_square;
         let r = testing::chi_square_discrete(|u| d.sample_discrete(u).0, &pmf, &config);
         assert!(r.passed(), "{name}: Distribution1D discrete: {r}");
         let r = testing::chi_square_discrete(|u| alias.sample(u).0, &pmf, &ChiSquareConfig { seed: config.seed ^ 1, ..config });
@@ -177,5 +177,5 @@ fn an_unnormalised_table_fails() {
     let mean = f.iter().sum::<f32>() / f.len() as f32;
     let warp = Unnormalised(Distribution2D::new(&f, w, h).unwrap(), mean);
     assert!(!testing::normalisation(&warp, 256).passed());
-    assert!(!testing::chi_square(&warp, &checks().seed(common::base_seed() ^ 350).chi_square).passed());
+    assert!(!testing::chi_square(&warp, &checks().seed(common::stream_seed(350)).chi_square).passed());
 }

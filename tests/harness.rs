@@ -14,7 +14,7 @@ use pathmath::testing::{self, Checks, Verification};
 const CHI2_TESTS: usize = 12 + 16;
 
 fn checks(stream: u64) -> Checks {
-    common::verify::checks(CHI2_TESTS).seed(common::base_seed() ^ stream)
+    common::verify::checks(CHI2_TESTS).seed(common::stream_seed(stream))
 }
 
 /// Which checks reject a warp: normalisation, χ², round trip, Jacobian.
@@ -179,4 +179,30 @@ fn an_environment_map_normalises_at_every_resolution() {
         errors.push((r.integral - 1.0).abs());
     }
     assert!(errors[2] < errors[1] && errors[1] < errors[0], "the quadrature must converge: {errors:?}");
+}
+
+/// The χ² test's own calibration: run on a correct sampler again and again, it must reject
+/// at no more than its level. A pmf whose small cells expect 0.3 samples between them
+/// (10⁴ draws of 0.9, 0.09, 0.00997, 2·10⁻⁵, 10⁻⁵) is the hard case for pooling: those
+/// cells grouped on their own made a Poisson(0.3) term that χ² misreads (2 samples there,
+/// probability 3.7 %, add 9.6 to the statistic), and the test rejected far more often
+/// than α. 4000 runs at α = 1 % and 0.1 %: a correct test rejects ~40 and ~4 (binomial σ
+/// 6.3 and 2); the bounds are 4σ above (Poisson(4) exceeds 12 with probability 0.1 %).
+/// Measured: 43 and 4 at the default seed, 34–51 and 2–9 under seeds 101–108; the old
+/// pooling rejected 100 and 23.
+#[test]
+fn the_chi_square_test_rejects_a_correct_sampler_at_its_level() {
+    let pmf = [0.9, 0.09, 0.00997, 2e-5, 1e-5];
+    let cdf: Vec<f64> = pmf.iter().scan(0.0, |acc, p| { *acc += p; Some(*acc) }).collect();
+    let runs = 4000;
+    let (mut at1, mut at01) = (0, 0);
+    for r in 0..runs {
+        let config = testing::ChiSquareConfig { samples: 10_000, seed: common::stream_seed(7000 + r as u64), ..Default::default() };
+        let rep = testing::chi_square_discrete(|u| cdf.iter().position(|&c| (u as f64) < c).unwrap_or(pmf.len() - 1), &pmf, &config);
+        assert!(rep.p_value.is_finite());
+        at1 += (rep.p_value < 0.01) as usize;
+        at01 += (rep.p_value < 0.001) as usize;
+    }
+    println!("rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
+    assert!(at1 <= 40 + 4 * 7 && at01 <= 4 + 4 * 2, "rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
 }

@@ -20,7 +20,7 @@ fn checks() -> Checks {
 }
 
 fn chi2_config(stream: u64) -> ChiSquareConfig {
-    checks().seed(common::base_seed() ^ stream).chi_square
+    checks().seed(common::stream_seed(stream)).chi_square
 }
 
 /// The crate's default Jacobian check (`Checks::default()`), for the wrong warps.

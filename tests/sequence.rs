@@ -52,7 +52,7 @@ fn sobol_first_2_to_the_m_points_are_a_0_m_2_net() {
 #[test]
 fn halton_first_2a_3b_points_fill_every_box_once() {
     for seed in [0u64, 3, 99] {
-        let mut h = Halton::new(common::base_seed() ^ seed);
+        let mut h = Halton::new(common::stream_seed(seed));
         for (a, b) in [(1u32, 1u32), (3, 2), (5, 3), (2, 4)] {
             let (cols, rows) = (2u32.pow(a), 3u32.pow(b));
             let pts = first_points(&mut h, cols * rows);
@@ -187,7 +187,7 @@ fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
             let n = per_axis * per_axis;
             let mse: f64 = (0..R)
                 .map(|seed| {
-                    let mut s = Stratified::new(per_axis, common::base_seed() ^ seed);
+                    let mut s = Stratified::new(per_axis, common::stream_seed(seed));
                     let mean = (0..n).map(|i| { s.start(0, i); f(s.next_2d()) }).sum::<f64>() / n as f64;
                     (mean - truth).powi(2)
                 })

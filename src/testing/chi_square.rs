@@ -198,38 +198,47 @@ pub(crate) fn sidak(config: &ChiSquareConfig) -> f64 {
 /// observations: `key` is the expected count before any sample-guided refinement
 /// (sorting by refined values would pool exactly the cells that were refined because
 /// they held samples, and inflate the statistic).
+///
+/// Cells are taken in that order and added to the pool until it expects ≥ 5, then the pool
+/// is one term of the statistic. The small cells, which come first, therefore join the
+/// smallest large one when they do not reach 5 between them; whatever is left at the end
+/// joins the last term. (Small cells once formed a group of their own even when they
+/// expected less than 5 together: a group expecting 0.88 that received 5 samples, a
+/// Poisson event of probability 0.2 %, added 19 to the statistic, which χ² reads as
+/// 10⁻⁵; a table with a 10⁶⁰ range failed twice in 20 seeds at α = 7.7·10⁻⁴.)
 fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) -> (f64, usize, f64) {
     let mut order: Vec<usize> = (0..expected.len()).collect();
     order.sort_by(|&a, &b| key[a].total_cmp(&key[b]));
-    let (mut stat, mut cells) = (0.0f64, 0usize);
+    // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a
+    // coarse sub-grid) join the pool like any small cell; a sample in a region of zero
+    // density is counted as impossible by the caller.
+    let mut groups: Vec<(f64, f64)> = Vec::new();
     let (mut pool_e, mut pool_o) = (0.0f64, 0.0f64);
     for &k in &order {
-        let (e, o) = (expected[k], observed[k]);
-        // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a
-        // coarse sub-grid) join the pool like any small cell; a sample in a region of zero
-        // density is counted as impossible by the caller.
-        if e < 5.0 {
-            pool_e += e;
-            pool_o += o;
-            if pool_e >= 5.0 {
-                stat += (pool_o - pool_e).powi(2) / pool_e;
-                cells += 1;
-                pool_e = 0.0;
-                pool_o = 0.0;
-            }
-        } else {
-            stat += (o - e).powi(2) / e;
-            cells += 1;
+        pool_e += expected[k];
+        pool_o += observed[k];
+        if pool_e >= 5.0 {
+            groups.push((pool_e, pool_o));
+            pool_e = 0.0;
+            pool_o = 0.0;
         }
     }
-    if pool_e > 0.0 {
-        stat += (pool_o - pool_e).powi(2) / pool_e;
-        cells += 1;
-    } else if pool_o > 0.0 {
-        // Samples where nothing was expected at all.
-        stat = f64::INFINITY;
+    if pool_e > 0.0 || pool_o > 0.0 {
+        match groups.last_mut() {
+            Some(last) => {
+                last.0 += pool_e;
+                last.1 += pool_o;
+            }
+            None => groups.push((pool_e, pool_o)),
+        }
     }
-    let dof = cells.saturating_sub(1).max(1);
+    // Samples where nothing at all was expected.
+    let stat = if groups.iter().any(|&(e, o)| e <= 0.0 && o > 0.0) {
+        f64::INFINITY
+    } else {
+        groups.iter().filter(|g| g.0 > 0.0).map(|&(e, o)| (o - e).powi(2) / e).sum()
+    };
+    let dof = groups.len().saturating_sub(1).max(1);
     let p_value = if stat.is_finite() { ChiSquared::new(dof as f64).map(|d| d.sf(stat)).unwrap_or(0.0) } else { 0.0 };
     (stat, dof, p_value)
 }

@@ -20,10 +20,18 @@ pub fn base_seed() -> u64 {
     }
 }
 
-/// A generator for one test: the base seed mixed with a per-test stream id, so that
-/// tests draw independent numbers and adding a test does not change the others.
+/// The seed of one test's stream: the base seed mixed with a per-test stream id (times
+/// an odd 64-bit constant), so that tests draw independent numbers and adding a test does
+/// not change the others. Not `base ^ stream`: with small ids that made base seed 113's
+/// stream 2 the same numbers as base seed 115's stream 0, so one chance event of two
+/// equivalent warps showed up under several base seeds of a sweep.
+pub fn stream_seed(stream: u64) -> u64 {
+    base_seed() ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03)
+}
+
+/// A generator for one test's stream ([`stream_seed`]).
 pub fn rng(stream: u64) -> Pcg64 {
-    Pcg64::seed_from_u64(base_seed() ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03))
+    Pcg64::seed_from_u64(stream_seed(stream))
 }
 
 /// Proptest settings: `cases` cases from a fixed seed (derived from the base seed), so

@@ -15,7 +15,7 @@ pub fn verify<W: Warp>(name: &str, warp: &W, stream: u64, checks: &Checks)
 where
     W::Point: DomainPoint,
 {
-    let report = testing::verify(warp, &checks.seed(super::base_seed() ^ stream));
+    let report = testing::verify(warp, &checks.seed(super::stream_seed(stream)));
     println!("{name}: {report}");
     assert!(report.passed(), "{name}: {report}");
 }
