@@ -125,7 +125,7 @@ fn visible_normals_without_masking_fail_normalisation() {
     let n = testing::normalisation(&warp, 256);
     println!("no masking: ∫ = {} (1/G1 = {})", n.integral, 1.0 / g1);
     assert!(!n.passed() && (n.integral * g1 - 1.0).abs() < 1e-3);
-    assert!(!testing::chi_square(&warp, &checks().seed(common::base_seed() ^ 199).chi_square).passed());
+    assert!(!testing::chi_square(&warp, &checks().seed(common::stream_seed(199)).chi_square).passed());
 }
 
 /// The smallest altitude of a spherical triangle (rad): the angular distance from each
@@ -209,6 +209,25 @@ fn oriented_warps() {
     // derived checks allow for the finite differences' larger rounding there.
     let theta = 1.0f32;
 verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta), -axis), 251, &checks());
+}
+
+/// A sharp lobe turned by a frame must integrate as it does unturned: rotation preserves
+/// solid angle, so the two quadratures of the same grid differ only by rounding. The
+/// pdf once took `cos θ` from the turned f32 direction's `z`, and a frame axis 5e-8
+/// longer than 1 made `n = 5452` integrate to 1.00054 against 0.99996 unturned (the
+/// quadrature converging from below): `n` times the axis' rounding. A precision test,
+/// independent of the seed: 10⁻⁵ is the f32 rounding of ~10⁶ pdf values summed in f64
+/// (≤ 16 ε relative each), with a margin of 5; it fails at a tenth of the old error.
+#[test]
+fn sharp_lobes_integrate_the_same_about_any_axis() {
+    let axes = [Vec3::new(0.0152591, 0.9778637, 0.20868587), Vec3::new(-0.5, 0.3, 0.81), Vec3::new(0.577, -0.577, -0.577), Vec3::new(1e-4, -1e-4, -1.0)];
+    for n in [100.0f32, 5452.0, 10_000.0] {
+        let flat = testing::normalisation(&PowerCosine::new(n), 64).integral;
+        for axis in axes {
+            let turned = testing::normalisation(&Oriented::new(PowerCosine::new(n), axis.normalize()), 64).integral;
+            assert!(flat.is_finite() && turned.is_finite() && (turned - flat).abs() < 1e-5, "n = {n}, axis {axis}: {turned} turned vs {flat}");
+        }
+    }
 }
 
 /// Spherical rectangles (Ureña et al. 2013) seen from: straight above (a cube's face),

@@ -276,8 +276,21 @@ impl Warp for PowerCosine {
         let omc = -((u.x.ln() / (self.exponent + 1.0)).exp_m1());
         spherical(1.0 - omc, omc * (2.0 - omc), u.y)
     }
+    /// From the direction itself rather than `pdf_cos(w.z)`: `cosⁿ θ = exp(n ln(1 − (1 − cos θ)))`
+    /// with `1 − cos θ = (x² + y²)/(|w| (|w| + z))`, which neither cancels near the axis nor
+    /// depends on `|w|`. Through `w.z` the density's relative error is `n` times that of
+    /// `z`: an f32 direction turned by a frame whose axis is 5e-8 longer than 1 (rounding)
+    /// made a lobe of `n = 5452` integrate to 1.00054 (found by `tests/properties.rs`); this
+    /// form is within ~16 ε of the true density wherever the lobe has its mass.
     fn pdf(&self, w: Vec3) -> f32 {
-        if on_sphere(w) { self.pdf_cos(w.z) } else { 0.0 }
+        if !on_sphere(w) || w.z <= 0.0 {
+            return 0.0;
+        }
+        let len = w.length();
+        let omc = ((w.x * w.x + w.y * w.y) / (len * (len + w.z))).min(1.0);
+        // n = 0 is exactly uniform (and 0 · ln 0 at the rim would be NaN).
+        let cos_n = if self.exponent == 0.0 { 1.0 } else { (self.exponent * (-omc).ln_1p()).exp() };
+        (self.exponent + 1.0) * (0.5 * FRAC_1_PI) * cos_n
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         // u₀ = z^(n+1) = exp((n+1) ln z) with ln z = ln1p(−(1 − z)).
