@@ -216,18 +216,6 @@ where
     Ok(())
 }
 
-/// A dark-blue → yellow colour ramp for t in [0, 1] (viridis' end points, linear).
-fn sequential(t: f64) -> RGBColor {
-    let t = t.clamp(0.0, 1.0);
-    let stops = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
-    let x = t * (stops.len() - 1) as f64;
-    let i = (x as usize).min(stops.len() - 2);
-    let f = x - i as f64;
-    let (a, b) = (stops[i], stops[i + 1]);
-    let mix = |p: f64, q: f64| (p + (q - p) * f) as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
 /// A blue–white–red colour for a signed value in [−1, 1].
 fn diverging(t: f64) -> RGBColor {
     let t = t.clamp(-1.0, 1.0);
@@ -257,8 +245,8 @@ where
                 let (i, j) = (k / n, k % n);
                 let (o, e) = (rep.observed[k], rep.expected[k]);
                 let colour = match c {
-                    0 => sequential(o / max),
-                    1 => sequential(e / max),
+                    0 => common::sequential(o / max),
+                    1 => common::sequential(e / max),
                     // ±5σ saturates.
                     _ => diverging(if e > 0.0 { (o - e) / e.sqrt() / 5.0 } else { 0.0 }),
                 };

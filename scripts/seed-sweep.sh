@@ -14,7 +14,7 @@ last=${2:-120}
 dir=target/seed-sweep
 mkdir -p "$dir"
 cargo build --release --tests --examples >/dev/null 2>&1 || { echo "build failed"; exit 1; }
-binaries=(sampling sampling_glossy distributions harness properties sequence mis radiometry solid_angle)
+binaries=(sampling sampling_glossy distributions environment harness properties sequence mis radiometry solid_angle)
 declare -A failed
 for seed in $(seq "$first" "$last"); do
     for b in "${binaries[@]}" pathtracer; do

@@ -134,9 +134,9 @@ fn ten_million_samples_of_a_cone() {
 /// the grid: with the old two-grid rule this map passed at n = 32 and 128 and failed at
 /// 64 (the two grids of n = 64 happened to agree better than their error). With three
 /// grids it passes at every n, and the integral is seen to converge towards 1. The
-/// check's resolution here is that of its quadrature, ~1 %: a chart in (θ, φ), where
-/// the map's density is piecewise constant, would do better (an environment-map
-/// `Domain`, not yet in the crate).
+/// check's resolution here is that of its quadrature, ~1 %: a chart cut at the pixel
+/// edges does better — `Domain::LatLong` integrates this very warp to 3·10⁻⁵ and the
+/// crate's `EnvironmentMap` exactly (`tests/environment.rs`).
 #[test]
 fn an_environment_map_normalises_at_every_resolution() {
     struct LatLong(Distribution2D);

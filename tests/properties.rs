@@ -1,6 +1,7 @@
 //! §1.4 — every warp's checks as properties over its *parameters*: cone angles from 10⁻³
 //! to π about any axis, lobe exponents, GGX roughness and incidence up to grazing,
-//! spherical triangles and rectangles anywhere, tables with zeros and a 10⁶⁰ range. A
+//! spherical triangles and rectangles anywhere, tables and environment maps of any size
+//! with zeros and a 10⁶⁰ range. A
 //! failure shrinks to the smallest parameters that show it, and proptest prints them.
 //!
 //! Each case runs the crate's `testing::verify` with its defaults, but 2·10⁵ χ² samples
@@ -16,12 +17,12 @@ use pathmath::sampling::*;
 use pathmath::testing::{self, Checks};
 use proptest::prelude::*;
 
-/// Cases per property, and the properties: 6 × 12 = 72 χ² tests in all.
+/// Cases per property, and the properties: 7 × 12 = 84 χ² tests in all.
 const CASES: u32 = 12;
-const PROPERTIES: usize = 6;
+const PROPERTIES: usize = 7;
 
 fn checks(seed: u64) -> Checks {
-    Checks::default().samples(200_000).tests(CASES as usize * PROPERTIES).seed(common::base_seed() ^ seed)
+    Checks::default().samples(200_000).tests(CASES as usize * PROPERTIES).seed(common::stream_seed(seed))
 }
 
 /// A log-uniform value in `[lo, hi]`.
@@ -94,5 +95,17 @@ proptest! {
         let Ok(d) = Distribution2D::new(&values, 8, 6) else { return Ok(()) };
         let v = testing::verify(&d, &checks(seed));
         prop_assert!(v.passed(), "table {values:?}: {v}");
+    }
+
+    /// Environment maps of 1…40 × 1…20 pixels (sizes that divide nothing: the harness
+    /// cuts its cells at the pixel edges) with black pixels and values from 10⁻³⁰ to 10³⁰.
+    #[test]
+    fn environment_maps(
+        (w, h, values) in (1usize..=40, 1usize..=20).prop_flat_map(|(w, h)| (Just(w), Just(h), prop::collection::vec(prop_oneof![Just(0.0f32), (-30i32..=30, 1.0f32..10.0).prop_map(|(e, m)| m * 10f32.powi(e)), 0.0f32..1.0], w * h))),
+        seed in any::<u64>(),
+    ) {
+        let map = EnvironmentMap::new(&values, w, h).unwrap();
+        let v = testing::verify(&map, &checks(seed));
+        prop_assert!(v.passed(), "{w} × {h} map {values:?}: {v}");
     }
 }

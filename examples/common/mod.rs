@@ -89,6 +89,18 @@ pub fn caption_font() -> TextStyle<'static> {
     ("sans-serif", 22).into_font().into()
 }
 
+/// A dark-blue → yellow colour ramp for t in [0, 1] (viridis' end points, linear).
+pub fn sequential(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let stops = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let x = t * (stops.len() - 1) as f64;
+    let i = (x as usize).min(stops.len() - 2);
+    let f = x - i as f64;
+    let (a, b) = (stops[i], stops[i + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f) as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// Line styles for up to eight series, distinguishable in colour.
 pub fn palette(i: usize) -> RGBColor {
     const COLORS: [RGBColor; 8] = [

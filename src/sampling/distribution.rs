@@ -43,7 +43,7 @@ impl fmt::Display for DistributionError {
 
 impl std::error::Error for DistributionError {}
 
-fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
+pub(crate) fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
     if f.is_empty() {
         return Err(DistributionError::Empty);
     }
@@ -223,6 +223,16 @@ impl Distribution1D {
         (x.clamp(bl, bh), (self.pmf64(i) * n as f64) as f32, i)
     }
 
+    /// The `u` that [`Distribution1D::sample_discrete_remapped`] maps to bin `i` and the
+    /// remapped `t ∈ [0, 1]`; `None` for a bin of zero weight (which no `u` reaches).
+    pub(crate) fn invert_in_bin(&self, i: usize, t: f64) -> Option<f32> {
+        let (lo, hi) = (*self.cdf.get(i)?, *self.cdf.get(i + 1)?);
+        if hi <= lo {
+            return None;
+        }
+        Some((lo + t.clamp(0.0, 1.0) * (hi - lo)) as f32)
+    }
+
     /// The `u` that [`Distribution1D::sample_continuous`] maps to `x`; `None` outside
     /// [0, 1] or in a bin of zero weight (which no `u` reaches).
     pub fn invert(&self, x: f32) -> Option<f32> {
@@ -297,6 +307,20 @@ impl Distribution2D {
         let h = self.rows.len();
         let row = ((p.y as f64 * h as f64) as usize).min(h - 1);
         (self.marginal.pdf64(p.y) * self.rows[row].pdf64(p.x)) as f32
+    }
+
+    /// The density of cell `(column, row)` on `[0, 1]²` (f64), 0 outside the table.
+    pub(crate) fn cell_density(&self, column: usize, row: usize) -> f64 {
+        let (w, h) = self.size();
+        match self.rows.get(row) {
+            Some(r) => self.marginal.pmf64(row) * h as f64 * r.pmf64(column) * w as f64,
+            None => 0.0,
+        }
+    }
+
+    /// The marginal over rows and the conditional of `row`.
+    pub(crate) fn parts(&self, row: usize) -> (&Distribution1D, &Distribution1D) {
+        (&self.marginal, &self.rows[row])
     }
 
     /// The `u` that [`Distribution2D::sample`] maps to `p`; `None` where the density is 0.

@@ -22,6 +22,7 @@
 
 mod disk;
 mod distribution;
+pub(crate) mod environment;
 mod microfacet;
 mod sphere;
 mod spherical_rectangle;
@@ -30,6 +31,7 @@ mod triangle;
 
 pub use disk::*;
 pub use distribution::*;
+pub use environment::*;
 pub use microfacet::*;
 pub use sphere::*;
 pub use spherical_rectangle::*;
@@ -62,6 +64,19 @@ pub enum Domain {
         axis: Vec3,
         /// `1 − cos θmax` ∈ (0, 2].
         one_minus_cos: f32,
+    },
+    /// Unit directions, solid-angle measure, for a density that is **constant on each
+    /// pixel** of a `width × height` lat-long grid ([`EnvironmentMap`]'s conventions: row 0
+    /// at the +z pole, rows equal in θ, columns equal in φ from +x). The harness's chart is
+    /// `(φ/2π, row + fraction of the row's band in z)`, and it cuts its cells at the pixel
+    /// edges, where such a density may jump: its integrals are then exact, not first-order.
+    /// (A density that varies inside the pixels is still integrated correctly, to the
+    /// midpoint rule's accuracy; one that jumps elsewhere belongs to [`Domain::Sphere`].)
+    LatLong {
+        /// Columns (φ).
+        width: u32,
+        /// Rows (θ).
+        height: u32,
     },
 }
 
@@ -123,10 +138,10 @@ impl<W: Warp<Point = Vec3>> Oriented<W> {
     ///
     /// # Panics
     ///
-    /// If the warp's domain is not a set of directions ([`Domain::Sphere`] or
-    /// [`Domain::Cap`]): barycentrics cannot be rotated.
+    /// If the warp's domain is not a set of directions ([`Domain::Sphere`],
+    /// [`Domain::Cap`] or [`Domain::LatLong`]): barycentrics cannot be rotated.
     pub fn new(warp: W, axis: Vec3) -> Oriented<W> {
-        assert!(matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. }), "Oriented: only direction warps can be rotated");
+        assert!(matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. }), "Oriented: only direction warps can be rotated");
         Oriented { warp, frame: crate::frame::Frame::from_normal(axis) }
     }
 }
@@ -145,6 +160,8 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
     fn domain(&self) -> Domain {
         match self.warp.domain() {
             Domain::Cap { axis, one_minus_cos } => Domain::Cap { axis: self.frame.to_world(axis), one_minus_cos },
+            // A turned grid's pixel edges are no longer the chart's.
+            Domain::LatLong { .. } => Domain::Sphere,
             other => other,
         }
     }

@@ -2,12 +2,14 @@
 //! which the harness bins samples and integrates densities. `(r², φ)` on the disk,
 //! `(1 − cos θ, φ)` about the axis on a cap, where equal cells have equal measure;
 //! beyond a [`Domain::Cap`], rows spaced geometrically in `1 − cos θ` (split at the
-//! equator), which resolve a heavy tail where it falls fast.
+//! equator), which resolve a heavy tail where it falls fast; on a lat-long grid, the
+//! pixels' own rows and columns.
 
 use glam::{DVec3, Vec3};
 
 use crate::frame::Frame;
 use crate::sampling::Domain;
+use crate::sampling::environment::{latlong_direction, latlong_dz, latlong_pixel, latlong_z};
 
 /// One chart `s ∈ [0, 1]² → domain` with its measure density `|J(s)|`.
 #[derive(Clone, Copy, Debug)]
@@ -24,6 +26,10 @@ pub(crate) enum Chart {
     /// fine near the cap and coarse far from it, so that a heavy tail (GGX) is resolved
     /// where it falls fast; measure `2π (1 − cos θ) ln(hi/lo)`.
     LogBand { frame: Frame, lo: f64, hi: f64 },
+    /// A lat-long pixel grid: `(φ/2π, (row + t)/h)` with `t` the fraction of the row's
+    /// band in `z`, so that the measure `2π h Δz_row` is constant on each row and pixel
+    /// edges are chart lines ([`Domain::LatLong`]).
+    LatLong { width: usize, height: usize },
 }
 
 impl Chart {
@@ -54,6 +60,14 @@ impl Chart {
                 let omc = lo * (s.0 * ratio).exp();
                 let (w, _) = Chart::Band { frame, lo: 0.0, hi: 2.0 }.point((omc / 2.0, s.1));
                 (w, TAU * omc * ratio)
+            }
+            Chart::LatLong { width, height } => {
+                let ts = s.1 * height as f64;
+                let row = (ts.max(0.0) as usize).min(height - 1);
+                let t = (ts - row as f64).clamp(0.0, 1.0);
+                let (z, dz) = (latlong_z(row, height), latlong_dz(row, height));
+                let w = latlong_direction(0, (s.0 * width as f64, t), width, z, dz);
+                (w.as_vec3(), TAU * height as f64 * dz)
             }
         }
     }
@@ -95,6 +109,12 @@ impl Chart {
                     return None;
                 }
                 Some((((omc / lo).ln() / (hi / lo).ln()).clamp(0.0, 1.0), phi))
+            }
+            Chart::LatLong { width, height } => {
+                // The pixel and fractions that `EnvironmentMap::pixel` gives: a sample is
+                // binned in the pixel whose density the warp reports for it.
+                let (x, y, t0, t1) = latlong_pixel(p, width, height);
+                Some(((x as f64 + t0) / width as f64, (y as f64 + t1) / height as f64))
             }
         }
     }
@@ -141,6 +161,7 @@ pub(crate) fn charts(domain: Domain) -> Vec<Chart> {
         Domain::Disk => vec![Chart::Disk],
         Domain::Triangle => vec![Chart::Triangle],
         Domain::Sphere => vec![Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }],
+        Domain::LatLong { width, height } => vec![Chart::LatLong { width: width.max(1) as usize, height: height.max(1) as usize }],
         Domain::Cap { axis, one_minus_cos } => {
             let frame = Frame::from_normal(axis);
             let c = (one_minus_cos as f64).clamp(0.0, 2.0);
@@ -165,6 +186,6 @@ pub(crate) fn in_domain(domain: Domain, p: Vec3) -> bool {
         Domain::Square => (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y),
         Domain::Disk => p.truncate().length_squared() <= 1.0 + SLACK,
         Domain::Triangle => p.min_element() >= -SLACK && (p.x + p.y + p.z - 1.0).abs() <= SLACK,
-        Domain::Sphere | Domain::Cap { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
+        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
     }
 }

@@ -43,6 +43,9 @@ pub(crate) fn rect_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), h
 where
     W::Point: DomainPoint,
 {
+    if let Chart::LatLong { width, height } = *chart {
+        return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (width, height));
+    }
     let (m0, m1) = (n.0 * sub, n.1 * sub);
     let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
     let value = |s: (f64, f64)| -> f64 {
@@ -98,6 +101,67 @@ where
                 v
             };
             out[(i / sub) * n.1 + j / sub] += integral * h0 * h1;
+        }
+    }
+    out
+}
+
+/// [`rect_integrals`] on a chart whose density may jump only on the lines of a
+/// `grid.0 × grid.1` grid (a lat-long map's pixel edges): each cell is cut at those lines
+/// and each piece integrated by an `sub × sub` midpoint rule. Where the density is
+/// constant on the pieces, as it is on an environment map's pixels, that is exact (up to
+/// the pdf's own rounding) whatever the resolution; the cost is one evaluation per piece,
+/// about `(n₀ + grid₀)(n₁ + grid₁) sub²`.
+fn pixel_aligned_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), hi: (f64, f64), n: (usize, usize), sub: usize, grid: (usize, usize)) -> Vec<f64>
+where
+    W::Point: DomainPoint,
+{
+    // The cell edge a, the grid lines strictly inside (a, b), and b.
+    let cuts = |a: f64, b: f64, k: usize| -> Vec<f64> {
+        let mut v = vec![a];
+        let mut m = (a * k as f64).floor() as usize + 1;
+        while (m as f64) / (k as f64) < b {
+            v.push(m as f64 / k as f64);
+            m += 1;
+        }
+        v.push(b);
+        v
+    };
+    let sub = sub.max(1);
+    let mut out = vec![0.0; n.0 * n.1];
+    for i in 0..n.0 {
+        let (a0, b0) = (lo.0 + (hi.0 - lo.0) * i as f64 / n.0 as f64, lo.0 + (hi.0 - lo.0) * (i + 1) as f64 / n.0 as f64);
+        let c0 = cuts(a0, b0, grid.0);
+        for j in 0..n.1 {
+            let (a1, b1) = (lo.1 + (hi.1 - lo.1) * j as f64 / n.1 as f64, lo.1 + (hi.1 - lo.1) * (j + 1) as f64 / n.1 as f64);
+            let c1 = cuts(a1, b1, grid.1);
+            let mut sum = 0.0;
+            for x in c0.windows(2) {
+                for y in c1.windows(2) {
+                    let (h0, len1) = ((x[1] - x[0]) / sub as f64, y[1] - y[0]);
+                    for a in 0..sub {
+                        for b in 0..sub {
+                            // Next to a pole (a piece starting at s₁ = 0 or ending at 1)
+                            // the chart coordinate is graded, s₁ = pole ± len τ², with
+                            // weight 2 len τ: a density constant on the piece stays exact
+                            // (the integrand in τ is linear), and one growing like
+                            // 1/sin θ ∝ 1/√(distance to the pole) — pbrt-v3's lat-long
+                            // density — becomes bounded.
+                            let tau = (b as f64 + 0.5) / sub as f64;
+                            let (s1, w1) = if y[0] == 0.0 {
+                                (len1 * tau * tau, 2.0 * len1 * tau)
+                            } else if y[1] == 1.0 {
+                                (1.0 - len1 * tau * tau, 2.0 * len1 * tau)
+                            } else {
+                                (y[0] + tau * len1, len1)
+                            };
+                            let (p, jac) = chart.point((x[0] + (a as f64 + 0.5) * h0, s1));
+                            sum += pdf_at(warp, p) * jac * h0 * w1 / sub as f64;
+                        }
+                    }
+                }
+            }
+            out[i * n.1 + j] = sum;
         }
     }
     out

@@ -1,0 +1,219 @@
+//! §1.4 — Environment maps: a lat-long sky sampled in proportion to its luminance
+//! (`sampling::EnvironmentMap`), every check of the harness run on it, and the lesson:
+//! the irradiance `E = ∫ L cos θ dω` under the sky by cosine-weighted directions, by
+//! directions from the map, and by both combined with MIS, against the closed form (a
+//! sum over the pixels).
+//!
+//! `cargo run --release --example environment [OUT_DIR]` writes `environment` (PNG and
+//! SVG): the map, 2048 of its samples, and where on the image they fall.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use glam::{Vec2, Vec3};
+use pathmath::mis::power_heuristic;
+use pathmath::sampling::{EnvironmentMap, Warp, cosine_hemisphere, cosine_hemisphere_pdf};
+use pathmath::testing::{self, Checks};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+/// Map size (lat-long, 2:1) and the sun: radius (radians), brightness over the sky, and
+/// its direction `(θ, φ)`.
+const W: usize = 128;
+const H: usize = 64;
+const SUN_RADIUS: f64 = 0.06;
+const SUN_GAIN: f32 = 300.0;
+const SUN: (f64, f64) = (1.05, 2.2);
+
+/// A sky: brighter towards the zenith, a dim ground, a sun. Its pixel values are what
+/// the map samples by.
+fn sky() -> Vec<f32> {
+    let s = Vec3::new((SUN.0.sin() * SUN.1.cos()) as f32, (SUN.0.sin() * SUN.1.sin()) as f32, SUN.0.cos() as f32);
+    (0..W * H)
+        .map(|k| {
+            let (x, y) = (k % W, k / W);
+            let (phi, theta) = (2.0 * PI * (x as f64 + 0.5) / W as f64, PI * (y as f64 + 0.5) / H as f64);
+            let d = Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32);
+            let base = if d.z > 0.0 { 0.3 + 0.7 * d.z } else { 0.08 };
+            if (d.dot(s).clamp(-1.0, 1.0) as f64).acos() < SUN_RADIUS { base + SUN_GAIN } else { base }
+        })
+        .collect()
+}
+
+/// `E(+z) = Σ L_xy ∫_pixel max(z, 0) dω = Σ L_xy (2π/w) (z_top⁺² − z_bottom⁺²)/2`: Archimedes
+/// again (`dω = dφ dz`), exact for the piecewise-constant map.
+fn irradiance_exact(l: &[f32]) -> f64 {
+    (0..W * H)
+        .map(|k| {
+            let y = k / W;
+            let top = (PI * y as f64 / H as f64).cos().max(0.0);
+            let bottom = (PI * (y + 1) as f64 / H as f64).cos().max(0.0);
+            l[k] as f64 * 2.0 * PI / W as f64 * (top * top - bottom * bottom) / 2.0
+        })
+        .sum()
+}
+
+struct Estimate {
+    name: &'static str,
+    mean: f64,
+    /// Variance of one estimate times the directions it traces: comparable at equal cost.
+    variance_per_direction: f64,
+    directions: usize,
+}
+
+fn main() -> common::Result {
+    common::register_font();
+    let dir = common::out_dir()?;
+    let l = sky();
+    let map = EnvironmentMap::new(&l, W, H)?;
+    let radiance = |w: Vec3| -> f64 {
+        let (x, y) = map.pixel(w);
+        l[y * W + x] as f64
+    };
+
+    let report = testing::verify(&map, &Checks::default());
+    println!("{W} × {H} sky, sun {SUN_GAIN}× the sky over {:.1}° radius: {report}", SUN_RADIUS.to_degrees());
+    let sun_share = {
+        let sun: f64 = (0..W * H).filter(|&k| l[k] > SUN_GAIN).map(|k| l[k] as f64 * map.pixel_solid_angle(k / W)).sum();
+        sun / map.integral()
+    };
+    println!("The sun covers {:.2} % of the sphere and sends {:.1} % of ∫ L dω: the map sends that share of its samples there.", 100.0 * (1.0 - (SUN_RADIUS).cos()) / 2.0, 100.0 * sun_share);
+
+    // The lesson: E(+z) three ways, each from 10⁵ estimates of one (or, for MIS, two)
+    // directions.
+    let exact = irradiance_exact(&l);
+    let mut rng = Pcg64::seed_from_u64(1);
+    let n = 100_000usize;
+    let mut u2 = || Vec2::new(rng.random(), rng.random());
+    let mut run = |name: &'static str, directions: usize, mut one: Box<dyn FnMut(Vec2, Vec2) -> f64>| -> Estimate {
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let f = one(u2(), u2());
+            s += f;
+            s2 += f * f;
+        }
+        let mean = s / n as f64;
+        let var = (s2 / n as f64 - mean * mean).max(0.0) * n as f64 / (n - 1) as f64;
+        Estimate { name, mean, variance_per_direction: var * directions as f64, directions }
+    };
+    let cosine = |w: Vec3| cosine_hemisphere_pdf(w.z);
+    let estimates = [
+        run("cosine-weighted", 1, Box::new(|u, _| {
+            let w = cosine_hemisphere(u);
+            let p = cosine(w) as f64;
+            if p > 0.0 { radiance(w) * w.z as f64 / p } else { 0.0 }
+        })),
+        run("from the map", 1, Box::new(|u, _| {
+            let (w, p) = map.sample_with_pdf(u);
+            if w.z > 0.0 && p > 0.0 { radiance(w) * w.z as f64 / p as f64 } else { 0.0 }
+        })),
+        run("MIS, one of each", 2, Box::new(|u, v| {
+            // Power heuristic; each sample weighted by the other strategy's density at it.
+            let wc = cosine_hemisphere(u);
+            let (pc, pe_c) = (cosine(wc), map.pdf(wc));
+            let (we, pe) = map.sample_with_pdf(v);
+            let pc_e = cosine(we);
+            let mut f = 0.0;
+            if pc > 0.0 {
+                f += power_heuristic(1, pc, 1, pe_c) as f64 * radiance(wc) * wc.z as f64 / pc as f64;
+            }
+            if we.z > 0.0 && pe > 0.0 {
+                f += power_heuristic(1, pe, 1, pc_e) as f64 * radiance(we) * we.z as f64 / pe as f64;
+            }
+            f
+        })),
+    ];
+    println!("E(+z) = ∫ L cos θ dω, closed form (a sum over the pixels): {exact:.4}; {n} estimates each:");
+    let mut ok = report.passed();
+    for e in &estimates {
+        let se = (e.variance_per_direction / e.directions as f64 / n as f64).sqrt();
+        let z = (e.mean - exact) / se;
+        // |z| ≤ 4.0: three estimators at a family-wise 0.02 %. A 1 % bias is ≥ 6.8 SE for
+        // the map and MIS estimators (SE ≤ 0.15 %); the cosine-weighted one, whose SE is
+        // 3 % (it finds the sun by chance), only sees a bias of ≥ 15 %.
+        ok &= z.is_finite() && z.abs() <= 4.0;
+        println!(
+            "  {:<16} {:.4} ± {se:.4} ({z:+.1} SE), variance × directions per estimate {:.3e}{}",
+            e.name,
+            e.mean,
+            e.variance_per_direction,
+            if e.directions == 1 && e.name.starts_with("cosine") { String::new() } else { format!(" ({:.0}× less than cosine-weighted)", estimates[0].variance_per_direction / e.variance_per_direction) }
+        );
+    }
+
+    let mut rng = Pcg64::seed_from_u64(2);
+    let samples: Vec<Vec3> = (0..2048).map(|_| map.sample(Vec2::new(rng.random(), rng.random()))).collect();
+    let in_sun = samples.iter().filter(|&&w| { let (x, y) = map.pixel(w); l[y * W + x] > SUN_GAIN }).count();
+    println!("Of 2048 samples drawn, {in_sun} ({:.0} %) are in the sun (binomial SE {:.1} %).", 100.0 * in_sun as f64 / 2048.0, 100.0 * (sun_share * (1.0 - sun_share) / 2048.0).sqrt());
+    let share = in_sun as f64 / samples.len() as f64;
+    figure!(dir, "environment", (1000, 1140), |root| { draw(&root, &map, &l, &samples, share) });
+    if !ok {
+        return Err("a check or an estimate did not come out as expected (see above)".into());
+    }
+    Ok(())
+}
+
+/// `(azimuth°, elevation°)` of a direction: the lat-long image's own axes.
+fn image_coords(w: Vec3) -> (f64, f64) {
+    let phi = (w.y as f64).atan2(w.x as f64).rem_euclid(2.0 * PI);
+    (phi.to_degrees(), (w.z as f64).clamp(-1.0, 1.0).asin().to_degrees())
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &EnvironmentMap, l: &[f32], samples: &[Vec3], in_sun: f64) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    let panels = root.split_evenly((3, 1));
+    // Samples per unit of image area: pdf × dω/d(image area) = pdf · 2π² sin θ. It is
+    // what the dots follow; the pdf itself is proportional to the map.
+    let per_area: Vec<f64> = (0..W * H)
+        .map(|k| {
+            let y = k / W;
+            let sin = (PI * (y as f64 + 0.5) / H as f64).sin();
+            l[k] as f64 / map.integral() * 2.0 * PI * PI * sin
+        })
+        .collect();
+    let lum: Vec<f64> = l.iter().map(|&v| v as f64).collect();
+    let titles = [
+        format!("The map: luminance L (row 0 is the +z pole; the sun, {SUN_GAIN}× the sky at 30° elevation, saturates)"),
+        format!("{} samples: density per solid angle L/Φ, constant on each pixel ({:.0} % in the sun)", samples.len(), 100.0 * in_sun),
+        "Samples per unit of image area, L/Φ · 2π² sin θ: why the dots thin out towards the poles".to_string(),
+    ];
+    for (p, panel) in panels.iter().enumerate() {
+        let mut chart = ChartBuilder::on(panel)
+            .caption(&titles[p], ("sans-serif", 17))
+            .margin(10)
+            .x_label_area_size(36)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0.0..360.0, -90.0..90.0)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("azimuth φ (°)")
+            .y_desc("elevation (°)")
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        let values = if p == 2 { &per_area } else { &lum };
+        // A linear scale up to the brightest sky pixel: the sun saturates, the sky's
+        // gradient (and in the last panel the sin θ) stays visible.
+        let cap = (0..W * H).filter(|&k| l[k] <= SUN_GAIN).map(|k| values[k]).fold(0.0, f64::max).max(1e-30);
+        chart.draw_series((0..W * H).map(|k| {
+            let (x, y) = (k % W, k / W);
+            let t = (values[k] / cap).min(1.0);
+            // The samples' panel shows the map faintly, in grey, under the dots.
+            let colour = if p == 1 { let g = (235.0 - 60.0 * t) as u8; RGBColor(g, g, g) } else { common::sequential(t) };
+            let (x0, x1) = (360.0 * x as f64 / W as f64, 360.0 * (x + 1) as f64 / W as f64);
+            let (e0, e1) = (90.0 - 180.0 * y as f64 / H as f64, 90.0 - 180.0 * (y + 1) as f64 / H as f64);
+            Rectangle::new([(x0, e0), (x1, e1)], colour.filled())
+        }))?;
+        if p == 1 {
+            chart.draw_series(samples.iter().map(|&w| Circle::new(image_coords(w), 2, common::palette(1).filled())))?;
+        }
+    }
+    Ok(())
+}
