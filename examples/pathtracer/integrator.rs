@@ -140,7 +140,7 @@ pub fn camera_ray<S: Sampler + ?Sized>(scene: &Scene, pixel: (u32, u32), sampler
 
 /// smallpt's own estimator, the baseline of the efficiency comparison (chapter 1.5): no
 /// light sampling — emission is added wherever a path hits it; cosine-sampled diffuse
-/// bounces; Schlick's Fresnel for glass, with *both* the reflected and the refracted
+/// bounces; the glass's own Fresnel reflectance (Schlick's, on smallpt's scene), with *both* the reflected and the refracted
 /// branch traced at the first two bounces and one of them chosen with probability
 /// `P = ¼ + ½ Re` afterwards; after five bounces Russian roulette with the surface's
 /// largest reflectance. Every random number comes from `rng` (independent, as smallpt's
@@ -177,15 +177,15 @@ pub fn smallpt_radiance(scene: &Scene, ray: Ray, rng: &mut Independent, depth: u
             e + f * trace(d, rng)
         }
         Material::Mirror(_) => e + f * trace(pathmath::vector::reflect(ray.direction, hit.normal), rng),
-        Material::Glass { ior, .. } => {
+        Material::Glass { .. } => {
             let refl = pathmath::vector::reflect(ray.direction, nl);
-            let eta = if entering { 1.0 / ior } else { ior };
-            let Some(tdir) = pathmath::vector::refract(ray.direction, nl, eta) else {
+            // The material's own reflectance (Schlick on smallpt's scene, as smallpt).
+            let frame = Frame::from_normal(nl);
+            let (re, wt) = m.dielectric(frame.to_local(-ray.direction), entering);
+            let Some(wt) = wt else {
                 return e + f * trace(refl, rng); // total internal reflection
             };
-            // Schlick with the cosine on the air side: −d·n entering, t·n leaving.
-            let c = if entering { -ray.direction.dot(nl) } else { tdir.dot(hit.normal) };
-            let re = pathmath::vector::fresnel_schlick(c, pathmath::vector::fresnel_f0(ior));
+            let tdir = frame.to_world(wt);
             let tr = 1.0 - re;
             if depth > 2 {
                 let p = 0.25 + 0.5 * re;

@@ -4,7 +4,7 @@
 
 use glam::{Vec2, Vec3};
 use pathmath::sampling::{TrowbridgeReitz, cosine_hemisphere, cosine_hemisphere_pdf};
-use pathmath::vector::{fresnel_dielectric, reflect, refract};
+use pathmath::vector::{fresnel_dielectric, fresnel_f0, fresnel_schlick, reflect, refract};
 
 #[derive(Clone, Copy, Debug)]
 pub enum Material {
@@ -13,8 +13,13 @@ pub enum Material {
     /// A perfect mirror (a delta BSDF) with reflectance ρ.
     Mirror(Vec3),
     /// A smooth dielectric of index `ior` (outside 1): Fresnel reflection, refraction by
-    /// Snell's law, total internal reflection; `tint` scales both.
-    Glass { ior: f32, tint: Vec3 },
+    /// Snell's law, total internal reflection; `tint` scales both. `schlick` replaces the
+    /// exact Fresnel reflectance by Schlick's approximation with the cosine on the air side,
+    /// as smallpt computes it: its scene is that material, and every estimator must render
+    /// the same one (exact Fresnel made our glass sphere 0.57 % brighter than smallpt's in
+    /// the region test, an 8-standard-error difference that was the material, not an
+    /// estimator).
+    Glass { ior: f32, tint: Vec3, schlick: bool },
     /// A rough conductor with GGX roughness `alpha` and constant reflectance ρ:
     /// `f = ρ D G₂ / (4 cos θo cos θi)`.
     Glossy { reflectance: Vec3, alpha: f32 },
@@ -64,6 +69,26 @@ impl Material {
         }
     }
 
+    /// A dielectric's reflectance for `cos_o = wo.z` (> 0, on `wo`'s side) — 1 under total
+    /// internal reflection — and the refracted direction (`None` under TIR); `entering` as
+    /// in [`Material::sample`]. 0 and `None` for other materials.
+    pub fn dielectric(&self, wo: Vec3, entering: bool) -> (f32, Option<Vec3>) {
+        let Material::Glass { ior, schlick, .. } = *self else { return (0.0, None) };
+        // eta = n_incident / n_transmitted for the side wo is on. pathmath's refract
+        // follows GLSL: the incident direction −wo points toward the surface and the
+        // normal (+z, on wo's side) against it.
+        let eta = if entering { 1.0 / ior } else { ior };
+        let Some(wt) = refract(-wo, Vec3::Z, eta) else { return (1.0, None) };
+        let re = if schlick {
+            // The cosine on the air side: wo's entering, the transmitted one's leaving.
+            let c = if entering { wo.z } else { -wt.z };
+            fresnel_schlick(c, fresnel_f0(ior))
+        } else {
+            fresnel_dielectric(wo.z, eta)
+        };
+        (re, Some(wt))
+    }
+
     /// Samples `wi` from `wo` with two uniforms (`u`) and one more for choosing a lobe.
     /// `entering` is whether `wo` is on the outside of a dielectric (the geometric
     /// normal's side). `None` when the sample carries no energy.
@@ -75,20 +100,13 @@ impl Material {
                 (wi.z > 0.0).then_some(Sample { wi, weight: rho, pdf: cosine_hemisphere_pdf(wi.z), delta: false })
             }
             Material::Mirror(rho) => Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: rho, pdf: 0.0, delta: true }),
-            Material::Glass { ior, tint } => {
-                // eta = n_incident / n_transmitted for the side wo is on.
-                let eta = if entering { 1.0 / ior } else { ior };
-                let f = fresnel_dielectric(wo.z, eta);
-                if choose < f {
-                    Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: tint, pdf: 0.0, delta: true })
-                } else {
-                    // pathmath's refract follows GLSL: the incident direction −wo points
-                    // toward the surface and the normal (+z, on wo's side) against it.
-                    match refract(-wo, Vec3::Z, eta) {
-                        Some(wi) => Some(Sample { wi, weight: tint, pdf: 0.0, delta: true }),
-                        None => Some(Sample { wi: reflect(-wo, Vec3::Z), weight: tint, pdf: 0.0, delta: true }),
-                    }
-                }
+            Material::Glass { tint, .. } => {
+                let (re, wt) = self.dielectric(wo, entering);
+                let wi = match wt {
+                    Some(wt) if choose >= re => wt,
+                    _ => reflect(-wo, Vec3::Z),
+                };
+                Some(Sample { wi, weight: tint, pdf: 0.0, delta: true })
             }
             Material::Glossy { reflectance, alpha } => {
                 let d = TrowbridgeReitz::new(alpha);
@@ -111,7 +129,7 @@ mod tests {
     #[test]
     fn glass_conserves_energy_and_sampling_matches_eval() {
         // Smooth glass: every sample has weight = tint (reflection or refraction).
-        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE };
+        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: false };
         let wo = Vec3::new(0.6, 0.0, 0.8);
         for k in 0..100 {
             let s = g.sample(wo, Vec2::ZERO, k as f32 / 100.0, true).unwrap();

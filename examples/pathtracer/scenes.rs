@@ -52,7 +52,7 @@ pub fn cornell(size: (u32, u32)) -> Scene {
         diffuse(Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.14, 0.45, 0.091]), // right
         obj(Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]), Material::Diffuse(Vec3::ZERO), Vec3::splat(17.0)),
         obj(Shape::sphere([-0.45, 0.4, -0.35], 0.4), Material::Mirror(Vec3::splat(0.95)), Vec3::ZERO),
-        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { ior: 1.5, tint: Vec3::ONE }, Vec3::ZERO),
+        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: false }, Vec3::ZERO),
     ];
     focused(Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1))
 }
@@ -98,7 +98,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         d([50.0, 1e5, 81.6], 1e5, [0.75, 0.75, 0.75]),
         d([50.0, -1e5 + 81.6, 81.6], 1e5, [0.75, 0.75, 0.75]),
         obj(Shape::sphere([27.0, 16.5, 47.0], 16.5), Material::Mirror(Vec3::splat(0.999)), Vec3::ZERO),
-        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { ior: 1.5, tint: Vec3::splat(0.999) }, Vec3::ZERO),
+        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { ior: 1.5, tint: Vec3::splat(0.999), schlick: true }, Vec3::ZERO),
         obj(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), Material::Diffuse(Vec3::ZERO), Vec3::splat(12.0)),
     ];
     // smallpt's rays come from `smallpt_ray` (they start 140 units in front of the eye,

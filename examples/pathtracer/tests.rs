@@ -76,18 +76,25 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
 }
 
 /// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
-/// errors are honest), unclamped, seed offset by `stream` so that two renders compared
-/// with each other are independent; returns the image's statistics.
-fn independent_render(scene: &str, estimator: &str, (w, h): (u32, u32), spp: u32, stream: u64) -> Summary {
+/// errors are honest), unclamped, with the render seed `render_seed` (see
+/// [`render_seed`]); returns the image's statistics.
+fn independent_render(scene: &str, estimator: &str, (w, h): (u32, u32), spp: u32, render_seed: u64) -> Summary {
     let v: Vec<String> = ["--scene", scene, "--strategy", estimator, "--sampler", "independent", "--no-clamp"]
         .iter()
         .map(|s| s.to_string())
-        .chain(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), (seed() * 1000 + stream).to_string()])
+        .chain(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()])
         .collect();
     let a = Args::parse_from(std::iter::once("pathtracer".to_string()).chain(v));
     let (_, image, summary) = render_quiet(&a, 2);
     assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {estimator}: non-finite pixels");
     summary
+}
+
+/// The render seed of `stream` (< 10⁶) under the test seed: distinct for every stream and
+/// test seed, so that renders compared with each other, and the same render under two
+/// test seeds of a sweep, are independent.
+fn render_seed(stream: u64) -> u64 {
+    seed() * 1_000_000 + stream
 }
 
 /// A region's mean over its pixels and the standard error of that mean (from each pixel's
@@ -112,6 +119,9 @@ struct Comparison {
     z: f64,
     relative_se: f64,
     difference: f64,
+    /// Degrees of freedom of the standard error when it comes from batch means (Student
+    /// t), `None` when from per-path variances over many paths (normal).
+    dof: Option<f64>,
 }
 
 /// The two-sided critical value of `z` for `tests` comparisons at a family-wise level of
@@ -122,13 +132,28 @@ fn z_critical(tests: usize) -> f64 {
     Normal::new(0.0, 1.0).unwrap().inverse_cdf(1.0 - alpha / 2.0)
 }
 
+/// The same from Student's t with `dof` degrees of freedom.
+fn t_critical(tests: usize, dof: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let alpha = 1.0 - 0.99f64.powf(1.0 / tests as f64);
+    StudentsT::new(0.0, 1.0, dof).unwrap().inverse_cdf(1.0 - alpha / 2.0)
+}
+
 /// Checks comparisons at a family-wise level of 1 %, after checking that each has the
 /// resolution it is meant to have: its standard error must be at most `resolution` / 5
 /// of the reference (a difference of `resolution` is then 5 standard errors). A test
 /// whose noise hides the bias it is for fails here instead of passing.
 fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
-    let z_max = z_critical(family);
+    // For the log: how close the worst comparison came to each limit.
+    let worst = |f: &dyn Fn(&(Comparison, f64)) -> f64| comparisons.iter().max_by(|a, b| f(a).total_cmp(&f(b))).map(|c| (f(c), c.0.what.clone()));
+    if let Some((r, what)) = worst(&|(c, res)| c.relative_se / (res / 5.0)) {
+        println!("largest standard error: {:.2} of the allowed, {what}", r);
+    }
+    if let Some((r, what)) = worst(&|(c, _)| c.z.abs() / c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof))) {
+        println!("largest |z|: {:.2} of the allowed, {what}", r);
+    }
     for (c, resolution) in comparisons {
+        let z_max = c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof));
         assert!(c.z.is_finite() && c.relative_se.is_finite(), "{}: not finite", c.what);
         assert!(c.relative_se <= resolution / 5.0, "{}: the standard error {:.3} % is above {:.3} %: this comparison could not see a {:.1} % bias", c.what, 100.0 * c.relative_se, 100.0 * resolution / 5.0, 100.0 * resolution);
         assert!(c.z.abs() <= z_max, "{}: {:+.3} % = {:+.2} standard errors (family-wise 1 % allows {z_max:.2})", c.what, 100.0 * c.difference, c.z);
@@ -188,6 +213,7 @@ fn direct_light_matches_the_closed_form() {
                 z: (got.0 - want.0) / got.1,
                 relative_se: got.1 / truth,
                 difference: (got.0 - want.0) / truth,
+                dof: None,
             };
             all.push((cmp("whole image".into(), region(&summary, w, 0..w, 0..h), exact(0..w, 0..h)), 0.005));
             let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
@@ -222,18 +248,31 @@ fn stored_regions(text: &str) -> Vec<(u32, u32, u32, f64, f64)> {
         .collect()
 }
 
-/// Compares a render with a stored reference: over the whole image at `resolution`
-/// (relative), over 2 × 2 regions at twice that (relative to each region's mean), and
-/// over 4 × 4 regions at four times that, relative to the region's mean or the image's,
-/// whichever is larger (a dark corner would otherwise need several times the paths of
-/// the rest; a bias there of that size relative to the image is still caught).
-fn compare_with_stored(what: &str, s: &Summary, (w, h): (u32, u32), table: &[(u32, u32, u32, f64, f64)], resolution: f64) -> Vec<(Comparison, f64)> {
+/// Independent batches of each region test's render: a region's standard error comes
+/// from the spread of its 32 batch means (Student t, 31 degrees of freedom), not from the
+/// per-path variances. Measured over 11 independent full renders of smallpt's scene, the
+/// per-path standard errors understated the actual spread of region means by up to 1.65×
+/// in the regions lit through the glass sphere (rare paths with large weights: the
+/// sample variance of a heavy-tailed path value is usually low), where the normal test
+/// then failed several times more often than its level. Batch means of 37 000 paths are
+/// close to normal there, and their spread contains what the rare paths do.
+const BATCHES: u32 = 32;
+
+/// Compares `batches` of a render with a stored reference: over the whole image at
+/// `resolution` (relative), over 2 × 2 regions at twice that (relative to each region's
+/// mean), and over 4 × 4 regions at four times that, relative to the region's mean or the
+/// image's, whichever is larger (a dark corner would otherwise need several times the
+/// paths of the rest; a bias there of that size relative to the image is still caught).
+fn compare_with_stored(what: &str, batches: &[Summary], (w, h): (u32, u32), table: &[(u32, u32, u32, f64, f64)], resolution: f64) -> Vec<(Comparison, f64)> {
     assert_eq!(table.len(), 1 + 4 + 16, "{what}: the stored reference has the wrong number of regions");
     let image_mean = table[0].3;
+    let k_b = batches.len() as f64;
     table
         .iter()
         .map(|&(k, rx, ry, mb, sb)| {
-            let (ma, sa) = region(s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+            let means: Vec<f64> = batches.iter().map(|s| region(s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k).0).collect();
+            let ma = means.iter().sum::<f64>() / k_b;
+            let sa = (means.iter().map(|m| (m - ma).powi(2)).sum::<f64>() / (k_b - 1.0) / k_b).sqrt();
             let se = (sa * sa + sb * sb).sqrt();
             let scale = if k == 4 { mb.max(image_mean) } else { mb };
             let c = Comparison {
@@ -241,6 +280,9 @@ fn compare_with_stored(what: &str, s: &Summary, (w, h): (u32, u32), table: &[(u3
                 z: (ma - mb) / se,
                 relative_se: se / scale,
                 difference: (ma - mb) / scale,
+                // The reference's standard error (10⁹ paths, a few times smaller than the
+                // batches') is treated as known: t with the batches' dof is conservative.
+                dof: Some(k_b - 1.0),
             };
             (c, resolution * k as f64)
         })
@@ -256,7 +298,11 @@ fn compare_with_stored(what: &str, s: &Summary, (w, h): (u32, u32), table: &[(u3
 ///
 /// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's,
-/// if brighter) in each of 4 × 4 (`compare_with_stored`). Light sampling alone can be held
+/// if brighter) in each of 4 × 4 (`compare_with_stored`), standard errors from 32 batch
+/// means ([`BATCHES`]). 61 440 paths per pixel: the bottom-right quarter (the caustic of
+/// the glass sphere) has a batch standard error of 0.14 % there, 0.71 of the 0.2 % allowed
+/// — at 24 576 it was 0.23 %, which the per-path standard errors (below 0.2 %) had hidden, so
+/// the old test did not have the 1 % resolution it claimed. Light sampling alone can be held
 /// to that only because the light is sampled by solid angle near it: by area, the ceiling
 /// beside the light gave it a per-path σ of 20× the mean, and this test 20× less
 /// resolution at the same cost. What it catches: the shadow rays that let the light hide
@@ -267,7 +313,7 @@ fn compare_with_stored(what: &str, s: &Summary, (w, h): (u32, u32), table: &[(u3
 #[test]
 fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
-    agree_with_stored("cornell", (32, 32), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005)]);
+    agree_with_stored("cornell", (32, 32), &table, &[("mis", 61440, 0.005), ("light", 61440, 0.005)]);
 }
 
 /// Renders `scene` with each `(estimator, spp, resolution)` and checks every one against
@@ -275,8 +321,8 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
 fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
     let mut all = Vec::new();
     for (stream, &(estimator, spp, resolution)) in configs.iter().enumerate() {
-        let s = independent_render(scene, estimator, size, spp, stream as u64 + 1);
-        all.extend(compare_with_stored(&format!("{scene}, {estimator} vs the reference"), &s, size, table, resolution));
+        let batches: Vec<Summary> = (0..BATCHES).map(|b| independent_render(scene, estimator, size, spp / BATCHES, render_seed(1000 * (stream as u64 + 1) + b as u64))).collect();
+        all.extend(compare_with_stored(&format!("{scene}, {estimator} vs the reference"), &batches, size, table, resolution));
     }
     let family = all.len();
     assert_agree(&all, family);
@@ -292,9 +338,14 @@ fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the
 /// region's, if brighter) in each of 4 × 4 (the caustic under the glass sphere, found only
 /// by BSDF sampling, sets the cost); BSDF sampling (a second check of the reference) at
-/// ≤ 1 %, 2 % and 4 %. What it catches: the shadow rays that stopped short and let light through the ceiling next to the light's seam
-/// (+2.8 % over the image, +5–8 % along the floor, before the fix); a focus cap whose
-/// density is not the mixture's.
+/// ≤ 1 %, 2 % and 4 %; standard errors from 32 batch means ([`BATCHES`]). What it
+/// catches: the shadow rays that stopped short and let light through the ceiling next to
+/// the light's seam (+2.8 % over the image, +5–8 % along the floor, before the fix); a
+/// focus cap whose density is not the mixture's; a glass whose Fresnel reflectance is not
+/// smallpt's (the exact one made our three estimators 0.57 % brighter than smallpt's in
+/// the region of the glass sphere, > 6 standard errors over 11 renders: it failed this
+/// test under 2 of 14 seeds of a sweep, by 3.8 and 5.0 standard errors, and looked like
+/// chance until the renders were put side by side).
 #[test]
 fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
     let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
@@ -418,7 +469,8 @@ fn write_region_reference() {
     let spec = std::env::var("PATHTRACER_REFERENCE").expect("PATHTRACER_REFERENCE=scene,estimator,w,h,spp");
     let f: Vec<&str> = spec.split(',').collect();
     let (w, h, spp): (u32, u32, u32) = (f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap());
-    let s = independent_render(f[0], f[1], (w, h), spp, 999);
+    // The stored tables' headers give the render seed: seed() · 1000 + 999.
+    let s = independent_render(f[0], f[1], (w, h), spp, seed() * 1000 + 999);
     println!("# {} {w}x{h}, --strategy {} --sampler independent --no-clamp, {spp} spp, seed {}: k rx ry mean se", f[0], f[1], seed() * 1000 + 999);
     for k in [1u32, 2, 4] {
         for ry in 0..k {
