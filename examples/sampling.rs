@@ -59,8 +59,9 @@ where
         Domain::Disk => ((-1.05, 1.05), vec![circle(1.0)]),
         Domain::Triangle => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]]),
         // The equator projects to radius √2, the far pole to 2.
-        Domain::Sphere => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
-        Domain::Cap { .. } => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
+        // Directions (the sphere, caps, lat-long maps; `Domain` is non-exhaustive, and a
+        // domain added later is most likely one of directions too).
+        _ => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
     };
     Panel { name: name.into(), points, range, outline }
 }

@@ -43,7 +43,11 @@ use glam::{Vec2, Vec3};
 /// Which set and which measure a warp's points and pdf live in, with a chart
 /// `[0, 1]² → domain` that the verification harness uses to bin points and integrate
 /// densities.
+///
+/// Non-exhaustive: domains are added as warps need them (`LatLong` was), so a `match` on
+/// a domain outside the crate needs a `_` arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Domain {
     /// The unit square `[0, 1]²`, area measure (points are `Vec2`).
     Square,
