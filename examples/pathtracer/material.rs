@@ -136,6 +136,15 @@ mod tests {
             assert_eq!(s.weight, Vec3::ONE);
             assert!((s.wi.length() - 1.0).abs() < 1e-5);
         }
+        // The fraction of reflected samples is the reflectance, for both Fresnel models.
+        for schlick in [false, true] {
+            let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick };
+            let (re, _) = g.dielectric(wo, true);
+            let n = 10_000;
+            let reflected = (0..n).filter(|&k| g.sample(wo, Vec2::ZERO, (k as f32 + 0.5) / n as f32, true).unwrap().wi.z > 0.0).count();
+            // Stratified choices: the count is within 1 of re · n.
+            assert!((reflected as f32 - re * n as f32).abs() <= 1.0, "schlick {schlick}: {reflected} of {n} vs {re}");
+        }
         // Glossy: the sampling weight is f cos / pdf computed from eval and pdf.
         let m = Material::Glossy { reflectance: Vec3::splat(0.9), alpha: 0.2 };
         for k in 0..200 {
@@ -145,5 +154,36 @@ mod tests {
                 assert!((direct - s.weight).abs().max_element() < 1e-3 * s.weight.max_element().max(1e-3), "{direct} vs {}", s.weight);
             }
         }
+    }
+
+    /// smallpt's glass is Schlick's approximation with the cosine on the air side
+    /// (`c = cos θ_i` entering, `cos θ_t` leaving: smallpt's `1 − (into ? −ddn : tdir·n)`),
+    /// and smallpt's scene uses it: with the exact Fresnel reflectance every estimator
+    /// rendered a glass sphere 0.57 % brighter than smallpt's, a difference below the
+    /// region test's resolution that 11 renders side by side found. Checked here
+    /// structurally, against the formula, for both sides and at grazing.
+    #[test]
+    fn smallpts_glass_is_schlicks_with_the_air_side_cosine() {
+        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: true };
+        let f0 = ((1.5f32 - 1.0) / 2.5).powi(2);
+        let schlick = |c: f32| f0 + (1.0 - f0) * (1.0 - c).powi(5);
+        for cos_i in [1.0f32, 0.8, 0.3, 0.05] {
+            let wo = Vec3::new((1.0 - cos_i * cos_i).sqrt(), 0.0, cos_i);
+            // Entering: the incident cosine is on the air side.
+            let (re, wt) = g.dielectric(wo, true);
+            assert!((re - schlick(cos_i)).abs() < 1e-6 && wt.is_some(), "entering at {cos_i}: {re}");
+            // Leaving along the reversed refracted ray: the same air-side cosine, the same
+            // reflectance (Schlick's is symmetric by construction), unless beyond the
+            // critical angle.
+            let inside = -wt.unwrap();
+            let (re_out, wt_out) = g.dielectric(inside, false);
+            let out = wt_out.expect("the reversed refracted ray leaves");
+            assert!((-out.z - cos_i).abs() < 1e-5 && (re_out - schlick(cos_i)).abs() < 1e-5, "leaving at {cos_i}: {re_out} vs {}", schlick(cos_i));
+        }
+        // Past the critical angle inside: total internal reflection.
+        let (re, wt) = g.dielectric(Vec3::new(0.9, 0.0, 0.19f32.sqrt()), false);
+        assert!(re == 1.0 && wt.is_none());
+        let scene = crate::scenes::build("smallpt", Some((8, 6)), 0.5).unwrap();
+        assert!(scene.objects.iter().any(|o| matches!(o.material, Material::Glass { schlick: true, .. })), "smallpt's scene has smallpt's glass");
     }
 }

@@ -341,11 +341,12 @@ fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64
 /// ≤ 1 %, 2 % and 4 %; standard errors from 32 batch means ([`BATCHES`]). What it
 /// catches: the shadow rays that stopped short and let light through the ceiling next to
 /// the light's seam (+2.8 % over the image, +5–8 % along the floor, before the fix); a
-/// focus cap whose density is not the mixture's; a glass whose Fresnel reflectance is not
-/// smallpt's (the exact one made our three estimators 0.57 % brighter than smallpt's in
-/// the region of the glass sphere, > 6 standard errors over 11 renders: it failed this
-/// test under 2 of 14 seeds of a sweep, by 3.8 and 5.0 standard errors, and looked like
-/// chance until the renders were put side by side).
+/// focus cap whose density is not the mixture's. What it cannot see: a glass whose
+/// Fresnel reflectance is not smallpt's — the exact one made our three estimators 0.57 %
+/// brighter than smallpt's over the glass sphere (0.5 % of the image mean: 2–3 standard
+/// errors of this region, where about 4.3 are allowed), so it failed this test only under 2 of 14
+/// seeds of a sweep and looked like chance until 11 renders were put side by side;
+/// `material::tests::smallpts_glass_is_schlicks_with_the_air_side_cosine` guards it.
 #[test]
 fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
     let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));

@@ -162,7 +162,7 @@ impl EnvironmentMap {
 
     /// The pixel `(x, y)` that the direction `w` (any non-zero length) falls in: the one
     /// whose radiance a ray escaping along `w` sees, and whose value [`Warp::pdf`] is
-    /// proportional to.
+    /// proportional to. (A zero or NaN `w` has no direction; it gets pixel `(0, 0)`.)
     pub fn pixel(&self, w: Vec3) -> (usize, usize) {
         let (x, y, _, _) = latlong_pixel(w, self.width, self.height);
         (x, y)
