@@ -178,8 +178,9 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
 /// `x = r π/2 ∈ [−π/4, π/4]`, where minimax polynomials of degree 7 (sine) and 8
 /// (cosine; the coefficients of Cephes' `sinf`/`cosf`) are accurate to f32 rounding; the
 /// quadrant then swaps and negates. The absolute error is below 1.2e-7 (2⁻²³) for
-/// `|t| < 2²⁰` (measured against f64 in the tests), like a correctly rounded `sin_cos`
-/// of the f32 angle `2πt` — which itself rounds — to within an ulp.
+/// `|t| < 2²⁰` (measured against f64 in the tests, over that whole range), like a
+/// correctly rounded `sin_cos` of the f32 angle `2πt` — which itself rounds — to within
+/// an ulp.
 #[inline]
 pub fn sincos_turns(t: f32) -> (f32, f32) {
     // Round 4t to the nearest integer with the 1.5·2²³ trick (`f32::round` is a library
@@ -241,6 +242,17 @@ mod tests {
             let t = k as f32 / (1 << 18) as f32;
             let (s, c) = sincos_turns(t);
             let x = std::f64::consts::TAU * t as f64;
+            worst = worst.max((s as f64 - x.sin()).abs()).max((c as f64 - x.cos()).abs());
+        }
+        // And over the whole documented range |t| < 2²⁰, where the f32 t keeps fewer
+        // fraction bits (at 2¹⁹ only 4): 2·10⁵ values from an LCG, against f64 of the same
+        // f32 t.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..200_000 {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            let t = ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) as f32 * ((1 << 20) as f32).next_down();
+            let (s, c) = sincos_turns(t);
+            let x = std::f64::consts::TAU * (t as f64).rem_euclid(1.0);
             worst = worst.max((s as f64 - x.sin()).abs()).max((c as f64 - x.cos()).abs());
         }
         println!("sincos_turns: max abs error {worst:e}");
