@@ -39,6 +39,7 @@ pub struct Ray {
 
 impl Ray {
     /// The point at parameter `t`.
+    #[must_use]
     pub fn at(&self, t: f32) -> Vec3 {
         self.origin + t * self.direction
     }
@@ -133,22 +134,26 @@ impl Camera {
     }
 
     /// The eye (the lens centre).
+    #[must_use]
     pub fn eye(&self) -> Vec3 {
         self.eye
     }
 
     /// The unit view direction.
+    #[must_use]
     pub fn forward(&self) -> Vec3 {
         self.forward
     }
 
     /// The camera frame `(right, up, forward)`, orthonormal.
+    #[must_use]
     pub fn frame(&self) -> (Vec3, Vec3, Vec3) {
         (self.right, self.up, self.forward)
     }
 
     /// The film position of raster pixel `(x, y)` plus an offset within it (`0.5, 0.5`
     /// is the pixel centre), for an image of `width × height` pixels.
+    #[must_use]
     pub fn film(pixel: (u32, u32), offset: Vec2, width: u32, height: u32) -> Vec2 {
         Vec2::new((pixel.0 as f32 + offset.x) / width as f32, (pixel.1 as f32 + offset.y) / height as f32)
     }
@@ -163,6 +168,7 @@ impl Camera {
 
     /// The primary ray through film position `s ∈ [0, 1]²` (see the module docs), with
     /// `lens ∈ [0, 1]²` choosing the point on the lens (ignored by a pinhole).
+    #[must_use]
     pub fn ray(&self, s: Vec2, lens: Vec2) -> Ray {
         let d = self.through(s);
         if self.lens_radius == 0.0 {
@@ -178,6 +184,7 @@ impl Camera {
     /// The film position whose pinhole ray points along `direction` (the inverse
     /// mapping, for splatting light paths onto the film); `None` behind the camera or
     /// outside the film.
+    #[must_use]
     pub fn film_of(&self, direction: Vec3) -> Option<Vec2> {
         let z = direction.dot(self.forward);
         if !(z > 0.0) {

@@ -55,6 +55,7 @@ use crate::vector::is_unit;
 ///
 /// `n` is unit length (`debug_assert!`ed). A non-finite `n` gives non-finite vectors.
 #[inline]
+#[must_use]
 pub fn onb_duff(n: Vec3) -> (Vec3, Vec3) {
     debug_assert!(is_unit(n), "onb_duff: n must be unit length, |n| = {}", n.length());
     let s = 1.0f32.copysign(n.z);
@@ -91,6 +92,7 @@ pub fn onb_duff(n: Vec3) -> (Vec3, Vec3) {
 ///
 /// `n` is unit length (`debug_assert!`ed).
 #[inline]
+#[must_use]
 pub fn onb_frisvad(n: Vec3) -> (Vec3, Vec3) {
     debug_assert!(is_unit(n), "onb_frisvad: n must be unit length, |n| = {}", n.length());
     if n.z < -0.999_999_9 {
@@ -105,6 +107,7 @@ pub fn onb_frisvad(n: Vec3) -> (Vec3, Vec3) {
 /// orthonormality, `((|t| − 1)² + (|b| − 1)² + (|n| − 1)² + (t·b)² + (b·n)² + (n·t)²) / 6`,
 /// evaluated in f64 so the metric adds no error of its own. A perfectly rounded f32
 /// basis scores ~10⁻¹⁵; Duff et al. (and pbrt-v4's test) accept < 10⁻¹⁰.
+#[must_use]
 pub fn basis_error(t: Vec3, b: Vec3, n: Vec3) -> f64 {
     let (t, b, n) = (t.as_dvec3(), b.as_dvec3(), n.as_dvec3());
     let sq = |x: f64| x * x;
@@ -136,6 +139,7 @@ impl Frame {
     ///
     /// `n` is unit length (`debug_assert!`ed).
     #[inline]
+    #[must_use]
     pub fn from_normal(n: Vec3) -> Frame {
         let (t, b) = onb_duff(n);
         Frame { t, b, n }
@@ -151,6 +155,7 @@ impl Frame {
     /// # Preconditions
     ///
     /// `n` is unit length (`debug_assert!`ed).
+    #[must_use]
     pub fn from_normal_tangent(n: Vec3, tangent: Vec3) -> Frame {
         debug_assert!(is_unit(n), "Frame::from_normal_tangent: n must be unit length, |n| = {}", n.length());
         let projected = tangent - tangent.dot(n) * n;
@@ -171,12 +176,14 @@ impl Frame {
 
     /// World → local: the coordinates `(v · t, v · b, v · n)`.
     #[inline]
+    #[must_use]
     pub fn to_local(&self, v: Vec3) -> Vec3 {
         Vec3::new(v.dot(self.t), v.dot(self.b), v.dot(self.n))
     }
 
     /// Local → world: `v.x t + v.y b + v.z n`.
     #[inline]
+    #[must_use]
     pub fn to_world(&self, v: Vec3) -> Vec3 {
         v.x * self.t + v.y * self.b + v.z * self.n
     }

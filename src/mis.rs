@@ -95,6 +95,7 @@ impl Heuristic {
 
     /// [`Heuristic::weight64`] for f32 pdfs, as f32. Up to 8 strategies are converted on
     /// the stack; more (rare) in a temporary vector.
+    #[must_use]
     pub fn weight(&self, i: usize, strategies: &[(u32, f32)]) -> f32 {
         let mut buf = [(0u32, 0.0f64); 8];
         if strategies.len() <= buf.len() {
@@ -109,6 +110,7 @@ impl Heuristic {
 
     /// The weight of the first of two strategies, `f` against `g`.
     #[inline]
+    #[must_use]
     pub fn weight2(&self, nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
         self.weight64(0, &[(nf, f_pdf as f64), (ng, g_pdf as f64)]) as f32
     }
@@ -117,6 +119,7 @@ impl Heuristic {
 /// Balance heuristic for two strategies: `nf·f / (nf·f + ng·g)`, robust at 0, ∞ and
 /// extreme magnitudes (see the module docs).
 #[inline]
+#[must_use]
 pub fn balance_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
     Heuristic::Balance.weight2(nf, f_pdf, ng, g_pdf)
 }
@@ -129,6 +132,7 @@ pub fn balance_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 /// everything or sharing a tie — so that it equals `Heuristic::Power(2.0).weight2`
 /// (`tests/mis.rs` checks it), at a tenth of its instructions.
 #[inline]
+#[must_use]
 pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
     let (f, g) = (density(nf, f_pdf as f64), density(ng, g_pdf as f64));
     if f == 0.0 {
@@ -144,18 +148,21 @@ pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 /// Power heuristic with exponent `beta > 0` (β = 1 is the balance heuristic, β → ∞ the
 /// maximum heuristic).
 #[inline]
+#[must_use]
 pub fn power_heuristic_beta(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, beta: f32) -> f32 {
     Heuristic::Power(beta as f64).weight2(nf, f_pdf, ng, g_pdf)
 }
 
 /// Maximum heuristic for two strategies: 1 if `nf f > ng g`, 0 if less, ½ on a tie.
 #[inline]
+#[must_use]
 pub fn maximum_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
     Heuristic::Maximum.weight2(nf, f_pdf, ng, g_pdf)
 }
 
 /// Cutoff heuristic for two strategies with threshold `alpha ∈ [0, 1]`.
 #[inline]
+#[must_use]
 pub fn cutoff_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, alpha: f32) -> f32 {
     Heuristic::Cutoff(alpha as f64).weight2(nf, f_pdf, ng, g_pdf)
 }

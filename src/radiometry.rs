@@ -38,6 +38,7 @@ use std::f32::consts::PI;
 /// Irradiance (W/m²) on a surface under uniform radiance `radiance` from the whole
 /// hemisphere: `E = ∫ L cos θ dω = π L`.
 #[inline]
+#[must_use]
 pub fn irradiance_uniform_hemisphere(radiance: f32) -> f32 {
     PI * radiance
 }
@@ -46,6 +47,7 @@ pub fn irradiance_uniform_hemisphere(radiance: f32) -> f32 {
 /// the surface normal: `E = ∫₀²ᵖ ∫₀^θmax L cos θ sin θ dθ dφ = π L sin² θmax`.
 /// `sin2_theta_max` ∈ [0, 1] (clamped).
 #[inline]
+#[must_use]
 pub fn irradiance_uniform_cap(radiance: f32, sin2_theta_max: f32) -> f32 {
     PI * radiance * sin2_theta_max.clamp(0.0, 1.0)
 }
@@ -54,6 +56,7 @@ pub fn irradiance_uniform_cap(radiance: f32, sin2_theta_max: f32) -> f32 {
 /// radiance `radiance`: each point emits exitance `M = π L` (the hemisphere integral
 /// above, run outward), so `Φ = π A L`.
 #[inline]
+#[must_use]
 pub fn flux_lambertian(radiance: f32, area: f32) -> f32 {
     PI * area * radiance
 }
@@ -62,6 +65,7 @@ pub fn flux_lambertian(radiance: f32, area: f32) -> f32 {
 /// `L = Φ / (π A)`, the inverse of [`flux_lambertian`]. Zero area gives +∞ (a point
 /// cannot emit finite flux with finite radiance).
 #[inline]
+#[must_use]
 pub fn radiance_lambertian(flux: f32, area: f32) -> f32 {
     flux / (PI * area)
 }
@@ -71,6 +75,7 @@ pub fn radiance_lambertian(flux: f32, area: f32) -> f32 {
 /// square law; the source subtends `dω = dA cos θ / d²` of a receiver patch).
 /// Negative `cos_theta` (source below the horizon) gives 0.
 #[inline]
+#[must_use]
 pub fn irradiance_point(intensity: f32, distance: f32, cos_theta: f32) -> f32 {
     intensity * cos_theta.max(0.0) / (distance * distance)
 }
@@ -80,6 +85,7 @@ pub fn irradiance_point(intensity: f32, distance: f32, cos_theta: f32) -> f32 {
 /// direction. Its flux is `4π · I = 4π² r² L = π (4π r²) L`, as [`flux_lambertian`]
 /// gives for the sphere's area.
 #[inline]
+#[must_use]
 pub fn sphere_intensity(radiance: f32, radius: f32) -> f32 {
     PI * radius * radius * radiance
 }
@@ -113,6 +119,7 @@ pub fn sphere_intensity(radiance: f32, radius: f32) -> f32 {
 ///
 /// `radius ≥ 0`, `distance ≥ 0`, `cos_theta ∈ [−1, 1]` (clamped), all finite
 /// (`debug_assert!`ed).
+#[must_use]
 pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f32) -> f32 {
     debug_assert!(
         radius >= 0.0 && distance >= 0.0 && radius.is_finite() && distance.is_finite() && cos_theta.is_finite(),
@@ -176,6 +183,7 @@ pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f
 ///
 /// `normal` unit length (`debug_assert!`ed); the vertices of a simple planar polygon, in
 /// either orientation; all finite.
+#[must_use]
 pub fn irradiance_polygon(radiance: f32, p: glam::Vec3, normal: glam::Vec3, vertices: &[glam::Vec3]) -> f32 {
     use glam::DVec3;
     debug_assert!((normal.length_squared() - 1.0).abs() < 1e-4, "irradiance_polygon: normal must be unit length, got {normal}");

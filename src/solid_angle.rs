@@ -41,6 +41,7 @@ use crate::vector::is_unit;
 ///
 /// `cos_theta_max ∈ [−1, 1]` (`debug_assert!`ed; clamped in release). NaN gives NaN.
 #[inline]
+#[must_use]
 pub fn cap(cos_theta_max: f32) -> f32 {
     debug_assert!(
         cos_theta_max.is_nan() || (-1.0..=1.0).contains(&cos_theta_max),
@@ -52,6 +53,7 @@ pub fn cap(cos_theta_max: f32) -> f32 {
 /// Solid angle of a cap of half-angle `theta_max` ∈ [0, π]: `4π sin²(θmax / 2)`, the
 /// same as [`cap`] by `1 − cos θ = 2 sin²(θ/2)`, without the cancellation.
 #[inline]
+#[must_use]
 pub fn cap_from_angle(theta_max: f32) -> f32 {
     let s = (0.5 * theta_max.clamp(0.0, PI)).sin();
     4.0 * PI * s * s
@@ -61,6 +63,7 @@ pub fn cap_from_angle(theta_max: f32) -> f32 {
 /// `2π sin²θmax / (1 + √(1 − sin²θmax))`, which is `2π (1 − cos θmax)` multiplied out
 /// by `(1 + cos θmax) / (1 + cos θmax)`: no subtraction of nearly equal numbers.
 #[inline]
+#[must_use]
 pub fn cap_from_sin2(sin2_theta_max: f32) -> f32 {
     let s2 = sin2_theta_max.clamp(0.0, 1.0);
     2.0 * PI * s2 / (1.0 + (1.0 - s2).sqrt())
@@ -77,6 +80,7 @@ pub fn cap_from_sin2(sin2_theta_max: f32) -> f32 {
 /// # Preconditions
 ///
 /// `radius ≥ 0` and everything finite (`debug_assert!`ed). A zero radius gives 0.
+#[must_use]
 pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
     debug_assert!(
         radius >= 0.0 && radius.is_finite() && center.is_finite() && p.is_finite(),
@@ -108,6 +112,7 @@ pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
 ///
 /// `a`, `b`, `c` unit length (`debug_assert!`ed). For vertices seen from a point,
 /// unnormalised, use [`triangle_from_point`].
+#[must_use]
 pub fn spherical_triangle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
     debug_assert!(is_unit(a) && is_unit(b) && is_unit(c), "spherical_triangle: vertices must be unit vectors");
     let det = a.dot(b.cross(c)).abs();
@@ -123,6 +128,7 @@ pub fn spherical_triangle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
 /// (divide numerator and denominator by `|a||b||c|` to get [`spherical_triangle`]),
 /// which saves normalising the three directions. A triangle whose plane passes through
 /// `p` (seen edge-on) gives 0; so does a vertex at `p`.
+#[must_use]
 pub fn triangle_from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> f32 {
     let (a, b, c) = (v0 - p, v1 - p, v2 - p);
     let (la, lb, lc) = (a.length(), b.length(), c.length());
@@ -136,6 +142,7 @@ pub fn triangle_from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> f32 {
 /// triangles `(corner, corner + e0, corner + e0 + e1)` and
 /// `(corner, corner + e0 + e1, corner + e1)`, each by [`triangle_from_point`].
 /// Both triangles lie in one plane, so their solid angles add without overlap.
+#[must_use]
 pub fn parallelogram_from_point(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> f32 {
     let c2 = corner + e0 + e1;
     triangle_from_point(p, corner, corner + e0, c2) + triangle_from_point(p, corner, c2, corner + e1)
@@ -154,6 +161,7 @@ pub fn parallelogram_from_point(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> f3
 ///
 /// `pdf_area ≥ 0` and `distance ≥ 0`, finite (`debug_assert!`ed).
 #[inline]
+#[must_use]
 pub fn pdf_area_to_solid_angle(pdf_area: f32, distance: f32, cos_at_surface: f32) -> f32 {
     debug_assert!(
         pdf_area >= 0.0 && distance >= 0.0 && pdf_area.is_finite() && distance.is_finite(),
@@ -170,6 +178,7 @@ pub fn pdf_area_to_solid_angle(pdf_area: f32, distance: f32, cos_at_surface: f32
 /// a zero density; a zero distance (the two points coincide) gives +∞ for a positive
 /// density, which callers must treat as a degenerate sample.
 #[inline]
+#[must_use]
 pub fn pdf_solid_angle_to_area(pdf_solid_angle: f32, distance: f32, cos_at_surface: f32) -> f32 {
     if pdf_solid_angle == 0.0 {
         return 0.0;

@@ -86,6 +86,7 @@ impl Transform {
     }
 
     /// Translation by `d`: moves points, leaves vectors and normals alone.
+    #[must_use]
     pub fn translate(d: Vec3) -> Transform {
         Transform { m: Mat4::from_translation(d), m_inv: Mat4::from_translation(-d) }
     }
@@ -96,6 +97,7 @@ impl Transform {
     ///
     /// If a component of `s` is zero or non-finite (the transform would not be
     /// invertible). Use [`Transform::from_matrix`] to get an error instead.
+    #[must_use]
     pub fn scale(s: Vec3) -> Transform {
         assert!(
             s.is_finite() && s.x != 0.0 && s.y != 0.0 && s.z != 0.0,
@@ -109,22 +111,26 @@ impl Transform {
     /// # Preconditions
     ///
     /// `axis` is unit length (`debug_assert!`ed by glam in tests).
+    #[must_use]
     pub fn rotate(axis: Vec3, angle: f32) -> Transform {
         let r = Mat4::from_axis_angle(axis, angle);
         Transform { m: r, m_inv: r.transpose() }
     }
 
     /// The matrix `M`.
+    #[must_use]
     pub fn matrix(&self) -> Mat4 {
         self.m
     }
 
     /// The matrix `M⁻¹`.
+    #[must_use]
     pub fn inverse_matrix(&self) -> Mat4 {
         self.m_inv
     }
 
     /// The inverse transform: `M` and `M⁻¹` swapped, no arithmetic.
+    #[must_use]
     pub fn inverse(&self) -> Transform {
         Transform { m: self.m_inv, m_inv: self.m }
     }
@@ -132,6 +138,7 @@ impl Transform {
     /// A point, `w = 1`: `M (p, 1)`, divided by the resulting `w` when it is not 1
     /// (projective transforms). A point that a projective transform sends to infinity
     /// (`w = 0`) comes back non-finite.
+    #[must_use]
     pub fn point(&self, p: Vec3) -> Vec3 {
         let h = self.m * p.extend(1.0);
         if h.w == 1.0 { h.truncate() } else { h.truncate() / h.w }
@@ -139,6 +146,7 @@ impl Transform {
 
     /// A vector, `w = 0`: `M (v, 0)`; translation does not apply. Meaningful for affine
     /// transforms.
+    #[must_use]
     pub fn vector(&self, v: Vec3) -> Vec3 {
         (self.m * Vec4::new(v.x, v.y, v.z, 0.0)).truncate()
     }
@@ -146,6 +154,7 @@ impl Transform {
     /// A surface normal: `(M⁻¹)ᵀ n`, so that it stays perpendicular to every transformed
     /// tangent. The result is **not** normalised (non-uniform scale changes its
     /// length); normalise it when a unit normal is needed.
+    #[must_use]
     pub fn normal(&self, n: Vec3) -> Vec3 {
         // (M⁻¹)ᵀ n using the upper-left 3×3 block: the normal has w = 0, and the
         // translation column of M⁻¹ becomes a row of (M⁻¹)ᵀ that meets w = 0.
@@ -154,6 +163,7 @@ impl Transform {
 
     /// Whether the transform swaps handedness (negative determinant of the 3×3 part):
     /// then cross products, triangle windings and the `t × b = n` of a frame flip.
+    #[must_use]
     pub fn swaps_handedness(&self) -> bool {
         Mat3::from_mat4(self.m).determinant() < 0.0
     }
@@ -184,7 +194,7 @@ mod tests {
     #[test]
     #[should_panic(expected = "every factor must be finite and non-zero")]
     fn zero_scale_panics_clearly() {
-        Transform::scale(Vec3::new(1.0, 0.0, 1.0));
+        let _ = Transform::scale(Vec3::new(1.0, 0.0, 1.0));
     }
 
     #[test]

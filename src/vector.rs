@@ -64,6 +64,7 @@ pub(crate) fn is_unit(v: Vec3) -> bool {
 ///
 /// `n` is unit length (`debug_assert!`ed). A non-finite input gives a non-finite output.
 #[inline]
+#[must_use]
 pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
     debug_assert!(is_unit(n), "reflect: n must be unit length, |n| = {}", n.length());
     v - 2.0 * v.dot(n) * n
@@ -102,6 +103,7 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 /// normal on the wrong side) is outside the domain: GLSL returns a meaningless
 /// vector there, and so does this function; flip `n` (and invert `eta`) first.
 #[inline]
+#[must_use]
 pub fn refract(v: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
     debug_assert!(is_unit(v), "refract: v must be unit length, |v| = {}", v.length());
     debug_assert!(is_unit(n), "refract: n must be unit length, |n| = {}", n.length());
@@ -141,6 +143,7 @@ pub fn refract(v: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
 ///
 /// `eta > 0` finite (`debug_assert!`ed). A NaN cosine gives NaN.
 #[inline]
+#[must_use]
 pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> f32 {
     let (r_s, r_p) = fresnel_dielectric_polarized(cos_theta_i, eta);
     0.5 * (r_s + r_p)
@@ -150,6 +153,7 @@ pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> f32 {
 /// [`fresnel_dielectric`], which returns their mean. Same conventions; both are 1 under
 /// total internal reflection. `R_p` vanishes at Brewster's angle ([`brewster_angle`]).
 #[inline]
+#[must_use]
 pub fn fresnel_dielectric_polarized(cos_theta_i: f32, eta: f32) -> (f32, f32) {
     debug_assert!(eta > 0.0 && eta.is_finite(), "fresnel_dielectric: eta must be positive and finite, got {eta}");
     let mut cos_i = cos_theta_i.clamp(-1.0, 1.0);
@@ -189,6 +193,7 @@ pub fn fresnel_dielectric_polarized(cos_theta_i: f32, eta: f32) -> (f32, f32) {
 ///
 /// `cos_theta` is clamped to `[0, 1]`.
 #[inline]
+#[must_use]
 pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     let m = (1.0 - cos_theta.clamp(0.0, 1.0)).clamp(0.0, 1.0);
     let m2 = m * m;
@@ -198,6 +203,7 @@ pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
 /// Reflectance at normal incidence, `((n1 − n2) / (n1 + n2))² = ((eta − 1) / (eta + 1))²`,
 /// for `eta = n1 / n2` (symmetric under `eta → 1 / eta`).
 #[inline]
+#[must_use]
 pub fn fresnel_f0(eta: f32) -> f32 {
     let r = (eta - 1.0) / (eta + 1.0);
     r * r
@@ -206,6 +212,7 @@ pub fn fresnel_f0(eta: f32) -> f32 {
 /// Sine of the critical angle, `1 / eta`, for `eta = n1 / n2 > 1`; `None` when
 /// `eta ≤ 1` (from the rarer medium every angle transmits).
 #[inline]
+#[must_use]
 pub fn critical_sin(eta: f32) -> Option<f32> {
     (eta > 1.0).then(|| 1.0 / eta)
 }
@@ -213,6 +220,7 @@ pub fn critical_sin(eta: f32) -> Option<f32> {
 /// Brewster's angle `atan(n2 / n1) = atan(1 / eta)`, where `r_p = 0` and the reflected
 /// light is fully s-polarised.
 #[inline]
+#[must_use]
 pub fn brewster_angle(eta: f32) -> f32 {
     (1.0 / eta).atan()
 }

@@ -49,6 +49,7 @@ pub struct LineFit {
 /// # Panics
 ///
 /// With fewer than 3 points.
+#[must_use]
 pub fn fit_line(points: &[(f64, f64)]) -> LineFit {
     assert!(points.len() >= 3, "fit_line: need at least 3 points");
     let n = points.len() as f64;

@@ -33,6 +33,7 @@ pub struct RunningStats {
 
 impl RunningStats {
     /// No values yet.
+    #[must_use]
     pub fn new() -> RunningStats {
         RunningStats::default()
     }
@@ -49,6 +50,7 @@ impl RunningStats {
     }
 
     /// The statistics of both sets together.
+    #[must_use]
     pub fn merge(&self, other: &RunningStats) -> RunningStats {
         if self.n == 0 {
             return *other;
@@ -64,21 +66,25 @@ impl RunningStats {
     }
 
     /// Number of values.
+    #[must_use]
     pub fn count(&self) -> u64 {
         self.n
     }
 
     /// The mean (0 for no values).
+    #[must_use]
     pub fn mean(&self) -> f64 {
         self.mean
     }
 
     /// The unbiased sample variance `M₂/(n − 1)` (0 for fewer than two values).
+    #[must_use]
     pub fn variance(&self) -> f64 {
         if self.n < 2 { 0.0 } else { self.m2 / (self.n - 1) as f64 }
     }
 
     /// The standard error of the mean, `√(variance/n)`.
+    #[must_use]
     pub fn standard_error(&self) -> f64 {
         if self.n < 2 { f64::INFINITY } else { (self.variance() / self.n as f64).sqrt() }
     }
@@ -90,6 +96,7 @@ impl RunningStats {
     /// # Panics
     ///
     /// If `level` is not in (0, 1).
+    #[must_use]
     pub fn confidence_interval(&self, level: f64) -> (f64, f64) {
         assert!(level > 0.0 && level < 1.0, "confidence level must be in (0, 1), got {level}");
         if self.n < 2 {
@@ -101,6 +108,7 @@ impl RunningStats {
     }
 
     /// The summary of these statistics.
+    #[must_use]
     pub fn estimate(&self) -> Estimate {
         Estimate { mean: self.mean(), variance: self.variance(), standard_error: self.standard_error(), interval: self.confidence_interval(0.95), count: self.n }
     }
@@ -134,6 +142,7 @@ pub struct Estimate {
 
 impl Estimate {
     /// How many standard errors the estimate lies from `truth` (signed).
+    #[must_use]
     pub fn sigmas_from(&self, truth: f64) -> f64 {
         (self.mean - truth) / self.standard_error
     }

@@ -13,6 +13,7 @@ const RIM: f32 = 1.0 + 8.0 * f32::EPSILON;
 /// Uniform density on the unit disk with respect to area: `1/π` inside, 0 outside
 /// (with a few ulps of slack at the rim for rounding).
 #[inline]
+#[must_use]
 pub fn uniform_disk_pdf() -> f32 {
     1.0 / PI
 }
@@ -34,6 +35,7 @@ fn disk_pdf_at(p: Vec2) -> f32 {
 /// and the pdf is its reciprocal. The map squashes strata near the centre and stretches
 /// them around the rim; [`uniform_disk_concentric`] distorts less.
 #[inline]
+#[must_use]
 pub fn uniform_disk_polar(u: Vec2) -> Vec2 {
     let r = u.x.max(0.0).sqrt();
     let (s, c) = sincos_turns(u.y);
@@ -42,6 +44,7 @@ pub fn uniform_disk_polar(u: Vec2) -> Vec2 {
 
 /// Inverse of [`uniform_disk_polar`]: `u = (r², φ / 2π)` with `φ ∈ [0, 2π)`.
 #[inline]
+#[must_use]
 pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
     Vec2::new(p.length_squared().min(1.0), azimuth_to_unit(p.y.atan2(p.x)))
 }
@@ -60,6 +63,7 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 /// `∂(a, b)/∂u = 4` it is `4 · a · (π/4)/a = π` everywhere: the map preserves area up to
 /// the constant π, so the density is `1/π`.
 #[inline]
+#[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
@@ -78,6 +82,7 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
 
 /// Inverse of [`uniform_disk_concentric`] (pbrt-v4's `InvertUniformDiskConcentricSample`):
 /// find the wedge from the angle, then undo that wedge's map.
+#[must_use]
 pub fn invert_uniform_disk_concentric(p: Vec2) -> Vec2 {
     let r = p.length().min(1.0);
     let mut phi = p.y.atan2(p.x);

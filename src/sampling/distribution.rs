@@ -128,26 +128,31 @@ impl Distribution1D {
     }
 
     /// Number of bins.
+    #[must_use]
     pub fn len(&self) -> usize {
         self.func.len()
     }
 
     /// Never true: a distribution has at least one bin.
+    #[must_use]
     pub fn is_empty(&self) -> bool {
         self.func.is_empty()
     }
 
     /// The weights.
+    #[must_use]
     pub fn func(&self) -> &[f32] {
         &self.func
     }
 
     /// `∫₀¹ f = Σ f / n` (in f64).
+    #[must_use]
     pub fn integral(&self) -> f64 {
         self.integral
     }
 
     /// The probability of bin `i` (its weight over the sum; `1/n` for a table of zeros).
+    #[must_use]
     pub fn pmf(&self, i: usize) -> f32 {
         self.pmf64(i) as f32
     }
@@ -164,6 +169,7 @@ impl Distribution1D {
     }
 
     /// The density at `x ∈ [0, 1]` (0 outside).
+    #[must_use]
     pub fn pdf(&self, x: f32) -> f32 {
         self.pdf64(x) as f32
     }
@@ -194,6 +200,7 @@ impl Distribution1D {
     }
 
     /// A bin chosen with probability [`Distribution1D::pmf`]: `(i, pmf)`.
+    #[must_use]
     pub fn sample_discrete(&self, u: f32) -> (usize, f32) {
         let i = self.find(u.clamp(0.0, 1.0) as f64);
         (i, self.pmf(i))
@@ -201,6 +208,7 @@ impl Distribution1D {
 
     /// Like [`Distribution1D::sample_discrete`], also returning `u` remapped to [0, 1)
     /// within the chosen bin, so that one random number can drive a second choice.
+    #[must_use]
     pub fn sample_discrete_remapped(&self, u: f32) -> (usize, f32, f32) {
         let u = u.clamp(0.0, 1.0) as f64;
         let i = self.find(u);
@@ -212,6 +220,7 @@ impl Distribution1D {
     /// A point `x ∈ [0, 1]` with density [`Distribution1D::pdf`]: `(x, pdf, bin)`.
     /// `x` always lies in the bin it reports (rounding is moved back inside), so
     /// `pdf(x)` is the returned density.
+    #[must_use]
     pub fn sample_continuous(&self, u: f32) -> (f32, f32, usize) {
         let u = u.clamp(0.0, 1.0) as f64;
         let i = self.find(u);
@@ -235,6 +244,7 @@ impl Distribution1D {
 
     /// The `u` that [`Distribution1D::sample_continuous`] maps to `x`; `None` outside
     /// [0, 1] or in a bin of zero weight (which no `u` reaches).
+    #[must_use]
     pub fn invert(&self, x: f32) -> Option<f32> {
         if !(0.0..=1.0).contains(&x) {
             return None;
@@ -282,16 +292,19 @@ impl Distribution2D {
     }
 
     /// `(width, height)`.
+    #[must_use]
     pub fn size(&self) -> (usize, usize) {
         (self.rows[0].len(), self.rows.len())
     }
 
     /// The table's mean, `∫∫ f`.
+    #[must_use]
     pub fn integral(&self) -> f64 {
         self.marginal.integral()
     }
 
     /// A point of `[0, 1]²` and its density: the row from `u.y`, the column from `u.x`.
+    #[must_use]
     pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
         let (y, _, row) = self.marginal.sample_continuous(u.y);
         let (x, _, _) = self.rows[row].sample_continuous(u.x);
@@ -300,6 +313,7 @@ impl Distribution2D {
     }
 
     /// The density at `p` (0 outside the unit square).
+    #[must_use]
     pub fn pdf(&self, p: Vec2) -> f32 {
         if !((0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y)) {
             return 0.0;
@@ -324,6 +338,7 @@ impl Distribution2D {
     }
 
     /// The `u` that [`Distribution2D::sample`] maps to `p`; `None` where the density is 0.
+    #[must_use]
     pub fn invert(&self, p: Vec2) -> Option<Vec2> {
         let uy = self.marginal.invert(p.y)?;
         let h = self.rows.len();
@@ -415,16 +430,19 @@ impl AliasTable {
     }
 
     /// Number of entries.
+    #[must_use]
     pub fn len(&self) -> usize {
         self.prob.len()
     }
 
     /// Never true: a table has at least one entry.
+    #[must_use]
     pub fn is_empty(&self) -> bool {
         self.prob.is_empty()
     }
 
     /// The probability of index `i` (0 out of range).
+    #[must_use]
     pub fn pmf(&self, i: usize) -> f32 {
         self.pmf.get(i).map_or(0.0, |&p| p as f32)
     }
@@ -432,6 +450,7 @@ impl AliasTable {
     /// An index with probability [`AliasTable::pmf`], from one `u ∈ [0, 1]`: the bucket
     /// is `⌊u n⌋` and the keep-or-alias decision uses the fraction `u n − ⌊u n⌋`, so with
     /// n buckets that decision has `24 − log₂ n` bits. `(index, pmf)`.
+    #[must_use]
     pub fn sample(&self, u: f32) -> (usize, f32) {
         let n = self.len();
         let x = u.clamp(0.0, 1.0) as f64 * n as f64;
@@ -449,6 +468,7 @@ impl AliasTable {
     /// buckets: `(prob[i] + Σ_{j: alias[j] = i} (1 − prob[j])) / n`. Equal to
     /// [`AliasTable::pmf`] up to rounding when the construction is right; the tests
     /// check that.
+    #[must_use]
     pub fn implied_pmf(&self) -> Vec<f64> {
         let n = self.len();
         let mut p = vec![0.0f64; n];

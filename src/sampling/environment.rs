@@ -150,12 +150,14 @@ impl EnvironmentMap {
     }
 
     /// `(width, height)`.
+    #[must_use]
     pub fn size(&self) -> (usize, usize) {
         (self.width, self.height)
     }
 
     /// `Φ = ∫ L dω` over the sphere (in f64): the normalisation of the density, and the
     /// map's radiance integrated over all directions (`4π L` for a constant map).
+    #[must_use]
     pub fn integral(&self) -> f64 {
         self.integral
     }
@@ -163,12 +165,14 @@ impl EnvironmentMap {
     /// The pixel `(x, y)` that the direction `w` (any non-zero length) falls in: the one
     /// whose radiance a ray escaping along `w` sees, and whose value [`Warp::pdf`] is
     /// proportional to. (A zero or NaN `w` has no direction; it gets pixel `(0, 0)`.)
+    #[must_use]
     pub fn pixel(&self, w: Vec3) -> (usize, usize) {
         let (x, y, _, _) = latlong_pixel(w, self.width, self.height);
         (x, y)
     }
 
     /// The solid angle of a pixel of row `y`: `(2π/w)(cos θ_y − cos θ_{y+1})`.
+    #[must_use]
     pub fn pixel_solid_angle(&self, y: usize) -> f64 {
         self.dz.get(y).map_or(0.0, |dz| std::f64::consts::TAU / self.width as f64 * dz)
     }

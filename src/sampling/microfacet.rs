@@ -51,6 +51,7 @@ impl TrowbridgeReitz {
     ///
     /// If `α` is not finite or not > 0 (a perfectly smooth surface is a mirror: a delta
     /// distribution, not a density).
+    #[must_use]
     pub fn new(alpha: f32) -> TrowbridgeReitz {
         TrowbridgeReitz::anisotropic(alpha, alpha)
     }
@@ -60,6 +61,7 @@ impl TrowbridgeReitz {
     /// # Panics
     ///
     /// If either is not finite or not > 0.
+    #[must_use]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32) -> TrowbridgeReitz {
         assert!(
             alpha_x.is_finite() && alpha_y.is_finite() && alpha_x > 0.0 && alpha_y > 0.0,
@@ -69,6 +71,7 @@ impl TrowbridgeReitz {
     }
 
     /// `(αx, αy)`.
+    #[must_use]
     pub fn alpha(&self) -> Vec2 {
         Vec2::new(self.alpha_x, self.alpha_y)
     }
@@ -76,6 +79,7 @@ impl TrowbridgeReitz {
     /// The normal distribution `D(h)` (per unit solid angle of `h`; not a pdf: it is
     /// `D(h) cos θh` that integrates to 1).
     #[inline]
+    #[must_use]
     pub fn d(&self, h: Vec3) -> f32 {
         if h.z <= 0.0 {
             return 0.0;
@@ -95,6 +99,7 @@ impl TrowbridgeReitz {
     /// `a² / (2 |cos θ| (|cos θ| + √(cos²θ + a²)))`, `a² = αx² ωx² + αy² ωy²`, which
     /// has no cancellation near the normal. `+∞` at `cos θ = 0`.
     #[inline]
+    #[must_use]
     pub fn lambda(&self, w: Vec3) -> f32 {
         let a = self.alpha_sin(w);
         let c = w.z.abs();
@@ -107,6 +112,7 @@ impl TrowbridgeReitz {
 
     /// Smith's masking function `G1(ω) = 1/(1 + Λ(ω))` ∈ [0, 1].
     #[inline]
+    #[must_use]
     pub fn g1(&self, w: Vec3) -> f32 {
         let c = w.z.abs();
         let r = Vec2::new(c, self.alpha_sin(w)).length();
@@ -116,6 +122,7 @@ impl TrowbridgeReitz {
     /// `G1(ω) / |cos θ|` = `2 / (|cos θ| + √(cos²θ + αx² ωx² + αy² ωy²))`, finite for
     /// every unit `ω` (`2/α` at grazing incidence, isotropic case).
     #[inline]
+    #[must_use]
     pub fn g1_over_cos(&self, w: Vec3) -> f32 {
         let c = w.z.abs();
         2.0 / (c + Vec2::new(c, self.alpha_sin(w)).length())
@@ -124,6 +131,7 @@ impl TrowbridgeReitz {
     /// The height-correlated masking-shadowing function
     /// `G2(ωo, ωi) = 1/(1 + Λ(ωo) + Λ(ωi))` (Heitz 2014, eq. 99).
     #[inline]
+    #[must_use]
     pub fn g2(&self, wo: Vec3, wi: Vec3) -> f32 {
         1.0 / (1.0 + self.lambda(wo) + self.lambda(wi))
     }
@@ -148,6 +156,7 @@ impl TrowbridgeReitz {
     ///
     /// `wo` unit length with `wo.z ≥ 0` (flip the frame for directions below the
     /// macro-surface); `debug_assert!`ed. Grazing `wo.z = 0` is legal.
+    #[must_use]
     pub fn sample_visible_normal(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let (wh, t1v, t2v) = self.visible_frame(wo);
         let r = u.x.sqrt();
@@ -174,6 +183,7 @@ impl TrowbridgeReitz {
     /// The visible-normal density `D_ωo(h) = G1(ωo)/cos θo · max(0, ωo · h) · D(h)`
     /// per unit solid angle of `h`; 0 for back-facing or below-surface normals.
     #[inline]
+    #[must_use]
     pub fn visible_normal_pdf(&self, wo: Vec3, h: Vec3) -> f32 {
         let cos = wo.dot(h);
         if cos <= 0.0 || h.z <= 0.0 {
@@ -184,6 +194,7 @@ impl TrowbridgeReitz {
 
     /// Inverse of [`TrowbridgeReitz::sample_visible_normal`]; `None` for a normal that is
     /// not visible from `wo` (`ωo · h ≤ 0` or `h.z ≤ 0`), where the density is 0.
+    #[must_use]
     pub fn invert_visible_normal(&self, wo: Vec3, h: Vec3) -> Option<Vec2> {
         if wo.dot(h) <= 0.0 || h.z <= 0.0 {
             return None;
@@ -203,6 +214,7 @@ impl TrowbridgeReitz {
     /// renderer then has no contribution); the density still integrates to 1 over the
     /// whole sphere.
     #[inline]
+    #[must_use]
     pub fn sample_reflection(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let h = self.sample_visible_normal(wo, u);
         reflect(-wo, h).normalize()
@@ -218,6 +230,7 @@ impl TrowbridgeReitz {
     /// `dωi/dωh = 2 sin 2θh' / sin θh' = 4 cos θh' = 4 ωo·h` (Walter et al. 2007, eq. 14).
     /// Since `D_ωo` holds the factor `ωo·h`, `p(ωi) = G1(ωo)/cos θo · D(h)/4`.
     #[inline]
+    #[must_use]
     pub fn reflection_pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let h = wo + wi;
         let len = h.length();
@@ -232,6 +245,7 @@ impl TrowbridgeReitz {
     }
 
     /// Inverse of [`TrowbridgeReitz::sample_reflection`]: the `u` of the half vector.
+    #[must_use]
     pub fn invert_reflection(&self, wo: Vec3, wi: Vec3) -> Option<Vec2> {
         let h = (wo + wi).try_normalize()?;
         self.invert_visible_normal(wo, h)
@@ -329,6 +343,6 @@ mod tests {
     #[test]
     #[should_panic(expected = "roughness must be finite and > 0")]
     fn zero_roughness_is_rejected() {
-        TrowbridgeReitz::new(0.0);
+        let _ = TrowbridgeReitz::new(0.0);
     }
 }

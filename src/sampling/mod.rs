@@ -182,6 +182,7 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
 /// correctly rounded `sin_cos` of the f32 angle `2πt` — which itself rounds — to within
 /// an ulp.
 #[inline]
+#[must_use]
 pub fn sincos_turns(t: f32) -> (f32, f32) {
     // Round 4t to the nearest integer with the 1.5·2²³ trick (`f32::round` is a library
     // call on baseline x86-64): adding it leaves no fraction bits, so the sum is rounded

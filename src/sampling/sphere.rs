@@ -25,6 +25,7 @@ fn on_sphere(w: Vec3) -> bool {
 
 /// Uniform density on the sphere: `1/(4π)` sr⁻¹.
 #[inline]
+#[must_use]
 pub fn uniform_sphere_pdf() -> f32 {
     0.25 * FRAC_1_PI
 }
@@ -38,6 +39,7 @@ pub fn uniform_sphere_pdf() -> f32 {
 /// slabs of z cut equal areas from the sphere). Inverting the CDFs,
 /// `z = 1 − 2u₀`, `φ = 2π u₁`; the Jacobian is `|dz/du₀| |dφ/du₁| = 4π`.
 #[inline]
+#[must_use]
 pub fn uniform_sphere(u: Vec2) -> Vec3 {
     let z = 1.0 - 2.0 * u.x;
     spherical(z, 1.0 - z * z, u.y)
@@ -45,6 +47,7 @@ pub fn uniform_sphere(u: Vec2) -> Vec3 {
 
 /// Inverse of [`uniform_sphere`]: `u = ((1 − z)/2, φ/2π)`.
 #[inline]
+#[must_use]
 pub fn invert_uniform_sphere(w: Vec3) -> Vec2 {
     Vec2::new(((1.0 - w.z) * 0.5).clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
 }
@@ -52,6 +55,7 @@ pub fn invert_uniform_sphere(w: Vec3) -> Vec2 {
 /// Uniform density on the upper hemisphere: `1/(2π)` sr⁻¹ for `z ≥ 0`, else 0 — the
 /// seed notes' `p(ω) = 1/(2π)`.
 #[inline]
+#[must_use]
 pub fn uniform_hemisphere_pdf() -> f32 {
     0.5 * FRAC_1_PI
 }
@@ -59,6 +63,7 @@ pub fn uniform_hemisphere_pdf() -> f32 {
 /// Uniform direction on the upper hemisphere (`z ≥ 0`): `z = u₀`, `φ = 2π u₁`; the
 /// hemisphere half of [`uniform_sphere`], Jacobian `2π`.
 #[inline]
+#[must_use]
 pub fn uniform_hemisphere(u: Vec2) -> Vec3 {
     let z = u.x;
     spherical(z, 1.0 - z * z, u.y)
@@ -66,6 +71,7 @@ pub fn uniform_hemisphere(u: Vec2) -> Vec3 {
 
 /// Inverse of [`uniform_hemisphere`]: `u = (z, φ/2π)`.
 #[inline]
+#[must_use]
 pub fn invert_uniform_hemisphere(w: Vec3) -> Vec2 {
     Vec2::new(w.z.clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
 }
@@ -73,6 +79,7 @@ pub fn invert_uniform_hemisphere(w: Vec3) -> Vec2 {
 /// Cosine-weighted density on the upper hemisphere: `cos θ / π` sr⁻¹ for `cos θ ≥ 0`,
 /// else 0 — the seed notes' `p(ω) = cos θ / π`.
 #[inline]
+#[must_use]
 pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
     if cos_theta > 0.0 { cos_theta * FRAC_1_PI } else { 0.0 }
 }
@@ -88,6 +95,7 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 /// solid angle on the hemisphere: exactly the density that cancels the cosine of the
 /// rendering equation. `z = √(1 − x² − y²)`.
 #[inline]
+#[must_use]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
     let d = uniform_disk_concentric(u);
     Vec3::new(d.x, d.y, safe_sqrt(1.0 - d.length_squared()))
@@ -95,6 +103,7 @@ pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
 
 /// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.
 #[inline]
+#[must_use]
 pub fn invert_cosine_hemisphere(w: Vec3) -> Vec2 {
     invert_uniform_disk_concentric(Vec2::new(w.x, w.y))
 }
@@ -102,6 +111,7 @@ pub fn invert_cosine_hemisphere(w: Vec3) -> Vec2 {
 /// Uniform density on the cone `θ ≤ θmax` around +z: `1 / (2π (1 − cos θmax))` sr⁻¹
 /// inside, 0 outside.
 #[inline]
+#[must_use]
 pub fn uniform_cone_pdf(cos_theta_max: f32) -> f32 {
     1.0 / (2.0 * PI * (1.0 - cos_theta_max))
 }
@@ -118,12 +128,14 @@ pub fn uniform_cone_pdf(cos_theta_max: f32) -> f32 {
 /// θmax = 10⁻³, cos θmax is 0.9999995 and `1 − cos θmax` is off by ~10 %):
 /// construct the cone from the angle with [`UniformCone::from_angle`] instead.
 #[inline]
+#[must_use]
 pub fn uniform_cone(u: Vec2, cos_theta_max: f32) -> Vec3 {
     UniformCone::from_cos(cos_theta_max).sample(u)
 }
 
 /// Inverse of [`uniform_cone`].
 #[inline]
+#[must_use]
 pub fn invert_uniform_cone(w: Vec3, cos_theta_max: f32) -> Vec2 {
     UniformCone::from_cos(cos_theta_max).invert_direction(w)
 }
@@ -142,6 +154,7 @@ impl UniformCone {
     /// # Panics
     ///
     /// If `theta_max` is not in (0, π].
+    #[must_use]
     pub fn from_angle(theta_max: f32) -> UniformCone {
         assert!(theta_max > 0.0 && theta_max <= PI, "UniformCone: theta_max must be in (0, π], got {theta_max}");
         let s = (0.5 * theta_max).sin();
@@ -153,6 +166,7 @@ impl UniformCone {
     /// # Panics
     ///
     /// If `cos_theta_max` is not in [−1, 1) (a cone of zero solid angle has no density).
+    #[must_use]
     pub fn from_cos(cos_theta_max: f32) -> UniformCone {
         assert!(
             (-1.0..1.0).contains(&cos_theta_max),
@@ -168,17 +182,20 @@ impl UniformCone {
     /// # Panics
     ///
     /// If `one_minus_cos` is not in (0, 2].
+    #[must_use]
     pub fn from_one_minus_cos(one_minus_cos: f32) -> UniformCone {
         assert!(one_minus_cos > 0.0 && one_minus_cos <= 2.0, "UniformCone: 1 - cos θmax must be in (0, 2], got {one_minus_cos}");
         UniformCone { one_minus_cos_max: one_minus_cos }
     }
 
     /// `1 − cos θmax`.
+    #[must_use]
     pub fn one_minus_cos_max(&self) -> f32 {
         self.one_minus_cos_max
     }
 
     /// The cone's solid angle, `2π (1 − cos θmax)`.
+    #[must_use]
     pub fn solid_angle(&self) -> f32 {
         2.0 * PI * self.one_minus_cos_max
     }
@@ -248,18 +265,21 @@ impl PowerCosine {
     /// # Panics
     ///
     /// If `n` is negative or not finite.
+    #[must_use]
     pub fn new(n: f32) -> PowerCosine {
         assert!(n >= 0.0 && n.is_finite(), "PowerCosine: exponent must be finite and >= 0, got {n}");
         PowerCosine { exponent: n }
     }
 
     /// The exponent n.
+    #[must_use]
     pub fn exponent(&self) -> f32 {
         self.exponent
     }
 
     /// The density at a direction with `cos θ = cos_theta`.
     #[inline]
+    #[must_use]
     pub fn pdf_cos(&self, cos_theta: f32) -> f32 {
         if cos_theta > 0.0 {
             (self.exponent + 1.0) * (0.5 * FRAC_1_PI) * cos_theta.min(1.0).powf(self.exponent)

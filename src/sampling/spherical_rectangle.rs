@@ -85,6 +85,7 @@ impl SphericalRectangle {
     /// it is not a rectangle (`|ê₀ · ê₁| > 10⁻⁴`), is degenerate (a zero or non-finite
     /// edge), when `p` lies in its plane, or when its solid angle is not a positive finite
     /// number (too small to represent): callers then sample it by area.
+    #[must_use]
     pub fn new(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> Option<SphericalRectangle> {
         let (e0, e1) = (e0.as_dvec3(), e1.as_dvec3());
         let (l0, l1) = (e0.length(), e1.length());
@@ -119,6 +120,7 @@ impl SphericalRectangle {
     }
 
     /// The solid angle Ω (sr).
+    #[must_use]
     pub fn solid_angle(&self) -> f32 {
         self.area as f32
     }
@@ -136,11 +138,13 @@ impl SphericalRectangle {
     }
 
     /// Whether the direction `w` (any length > 0) meets the rectangle (edges included).
+    #[must_use]
     pub fn contains(&self, w: Vec3) -> bool {
         self.on_plane(w).is_some_and(|(x, y)| (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y))
     }
 
     /// The density `1/Ω` for directions that meet the rectangle, 0 for the others.
+    #[must_use]
     pub fn pdf(&self, w: Vec3) -> f32 {
         if self.contains(w) { (1.0 / self.area) as f32 } else { 0.0 }
     }
@@ -151,6 +155,7 @@ impl SphericalRectangle {
     }
 
     /// A direction uniform in solid angle on the rectangle (see the type's derivation).
+    #[must_use]
     pub fn sample(&self, u: Vec2) -> Vec3 {
         let (u0, u1) = (u.x.clamp(0.0, 1.0) as f64, u.y.clamp(0.0, 1.0) as f64);
         // 1. x by area.
@@ -176,6 +181,7 @@ impl SphericalRectangle {
     /// `u₀ = Ω(xᵤ)/Ω` for the sub-rectangle left of where `w` meets the plane (its
     /// corners at `xᵤ` have the edge normals `n₀`, `n₂` and the new `n₁(xᵤ)`), and
     /// `u₁ = (h(y) − h(y₀)) / (h(y₁) − h(y₀))`.
+    #[must_use]
     pub fn invert(&self, w: Vec3) -> Option<Vec2> {
         let (x, y) = self.on_plane(w)?;
         if !((self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)) {

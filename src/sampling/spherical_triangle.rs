@@ -67,6 +67,7 @@ impl SphericalTriangle {
     /// The triangle with vertices in the directions `a`, `b`, `c` (normalised here, in
     /// f64). `None` when the triangle is degenerate: a zero or non-finite vertex, two
     /// equal or antipodal vertices, or zero solid angle (the three on one great circle).
+    #[must_use]
     pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Option<SphericalTriangle> {
         let (a, b, c) = (a.as_dvec3().try_normalize()?, b.as_dvec3().try_normalize()?, c.as_dvec3().try_normalize()?);
         let det = a.dot(b.cross(c));
@@ -87,32 +88,38 @@ impl SphericalTriangle {
     }
 
     /// The triangle `v0 v1 v2` as seen from the point `p` (the directions `vᵢ − p`).
+    #[must_use]
     pub fn from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<SphericalTriangle> {
         SphericalTriangle::new(v0 - p, v1 - p, v2 - p)
     }
 
     /// The solid angle Ω (sr).
+    #[must_use]
     pub fn solid_angle(&self) -> f32 {
         self.area as f32
     }
 
     /// The unit vertices `(a, b, c)`.
+    #[must_use]
     pub fn vertices(&self) -> (Vec3, Vec3, Vec3) {
         (self.a.as_vec3(), self.b.as_vec3(), self.c.as_vec3())
     }
 
     /// Whether the direction `w` (any length > 0) lies inside or on the triangle.
+    #[must_use]
     pub fn contains(&self, w: Vec3) -> bool {
         let w = w.as_dvec3();
         w.dot(self.n_ab) >= 0.0 && w.dot(self.n_bc) >= 0.0 && w.dot(self.n_ca) >= 0.0 && w != DVec3::ZERO
     }
 
     /// The density `1/Ω` inside the triangle, 0 outside.
+    #[must_use]
     pub fn pdf(&self, w: Vec3) -> f32 {
         if self.contains(w) { (1.0 / self.area) as f32 } else { 0.0 }
     }
 
     /// A direction uniform in solid angle on the triangle (see the type's derivation).
+    #[must_use]
     pub fn sample(&self, u: Vec2) -> Vec3 {
         let (u0, u1) = (u.x.clamp(0.0, 1.0) as f64, u.y.clamp(0.0, 1.0) as f64);
         let sub = u0 * self.area;
@@ -139,6 +146,7 @@ impl SphericalTriangle {
     /// `c'` is where the great circle through `b` and `w` meets the edge `ac`:
     /// `c' ∥ (b × w) × (c × a)`. Then `u₀ = Ω(a, b, c')/Ω` and
     /// `u₁ = (1 − w·b)/(1 − c'·b) = |w − b|²/|c' − b|²`.
+    #[must_use]
     pub fn invert(&self, w: Vec3) -> Option<Vec2> {
         if !self.contains(w) {
             return None;

@@ -17,6 +17,7 @@ use super::{Domain, Warp};
 /// `1/A` on a triangle of area A), and nearby `u` stay nearby: strata keep their shape
 /// better than with the classic `b0 = 1 − √u₀` map.
 #[inline]
+#[must_use]
 pub fn uniform_triangle(u: Vec2) -> Vec3 {
     let (b0, b1) = if u.x < u.y {
         let b0 = 0.5 * u.x;
@@ -31,6 +32,7 @@ pub fn uniform_triangle(u: Vec2) -> Vec3 {
 /// Inverse of [`uniform_triangle`], half by half (pbrt-v4's `InvertUniformTriangleSample`):
 /// `u = (b0 + b1, 2 b1)` where `b0 > b1`, else `u = (2 b0, b0 + b1)`.
 #[inline]
+#[must_use]
 pub fn invert_uniform_triangle(b: Vec3) -> Vec2 {
     if b.x > b.y {
         // b0 = u₀ − u₁/2, b1 = u₁/2

@@ -22,6 +22,7 @@ pub struct Halton {
 
 impl Halton {
     /// A sampler whose randomisation is `seed`.
+    #[must_use]
     pub fn new(seed: u64) -> Halton {
         Halton { seed, stream: 0, index: 0, dimension: 0, fallback: Independent::new(seed ^ 0x4841_4c54) }
     }

@@ -16,6 +16,7 @@ pub struct Independent {
 
 impl Independent {
     /// A sampler whose randomisation is `seed`.
+    #[must_use]
     pub fn new(seed: u64) -> Independent {
         Independent { seed, rng: Pcg32::new(seed, 0) }
     }

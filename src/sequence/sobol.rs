@@ -42,6 +42,7 @@ impl Sobol {
     pub const MAX_SAMPLES: u32 = 1 << 16;
 
     /// A sampler whose randomisation is `seed`.
+    #[must_use]
     pub fn new(seed: u32) -> Sobol {
         let mut s = Sobol { seed, stream_seed: seed, index: 0, shuffled: 0, shuffled_block: 0, dimension: 0, cache: [0.0; 4], cached: 0 };
         s.start(0, 0);

@@ -32,12 +32,14 @@ impl Stratified {
     /// # Panics
     ///
     /// If `per_axis` is 0 or `per_axis²` exceeds 2³².
+    #[must_use]
     pub fn new(per_axis: u32, seed: u64) -> Stratified {
         assert!(per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64, "Stratified: per_axis must be in 1..=65535, got {per_axis}");
         Stratified { per_axis, seed, stream: 0, index: 0, dimension: 0, rng: Pcg32::new(seed, 1) }
     }
 
     /// The number of strata, `per_axis²`.
+    #[must_use]
     pub fn count(&self) -> u32 {
         self.per_axis * self.per_axis
     }

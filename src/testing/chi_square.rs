@@ -50,6 +50,7 @@ impl Default for ChiSquareConfig {
 }
 
 /// The result of [`chi_square`].
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct ChiSquareReport {
     /// Pearson's statistic Σ (observed − expected)² / expected over the pooled cells.
@@ -75,6 +76,7 @@ pub struct ChiSquareReport {
 
 impl ChiSquareReport {
     /// No impossible sample and `p ≥ α` corrected.
+    #[must_use]
     pub fn passed(&self) -> bool {
         self.impossible == 0 && self.p_value >= self.alpha_corrected
     }

@@ -129,6 +129,7 @@ where
 
 /// The result of [`jacobian_adaptive`]: the worst point, by its error relative to what
 /// is allowed there, and the finite differences' own error estimates.
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct JacobianReport {
     /// `|pdf · |det J| − 1|` at the worst point.
@@ -149,6 +150,7 @@ pub struct JacobianReport {
 
 impl JacobianReport {
     /// At least one point checked, and at every point the error within what is allowed.
+    #[must_use]
     pub fn passed(&self) -> bool {
         self.checked > 0 && self.max_error.is_finite() && self.max_error <= self.allowed
     }

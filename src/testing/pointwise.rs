@@ -12,6 +12,7 @@ use crate::sampling::{Domain, Warp};
 
 /// The result of [`round_trip`], [`round_trip_derived`] and [`super::jacobian`]: the worst
 /// deviation and where.
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct WorstCase {
     /// The largest deviation found (`max |invert(sample(u)) − u|`, or `max |pdf·|J| − 1|`).
@@ -26,6 +27,7 @@ pub struct WorstCase {
 
 impl WorstCase {
     /// At least one point checked and `max_error ≤ tolerance` (and finite).
+    #[must_use]
     pub fn passed(&self) -> bool {
         self.checked > 0 && self.max_error.is_finite() && self.max_error <= self.tolerance
     }
@@ -62,6 +64,7 @@ pub fn round_trip<W: Warp>(warp: &W, n: usize, tolerance: f64) -> WorstCase {
 }
 
 /// The result of [`finiteness`].
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct FinitenessReport {
     /// Points checked.
@@ -75,6 +78,7 @@ pub struct FinitenessReport {
 
 impl FinitenessReport {
     /// No failure.
+    #[must_use]
     pub fn passed(&self) -> bool {
         self.count == 0
     }
@@ -175,6 +179,7 @@ where
 }
 
 /// The result of [`positivity`].
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct PositivityReport {
     /// Points checked.
@@ -187,6 +192,7 @@ pub struct PositivityReport {
 
 impl PositivityReport {
     /// No sample with a zero density.
+    #[must_use]
     pub fn passed(&self) -> bool {
         self.checked > 0 && self.count == 0
     }

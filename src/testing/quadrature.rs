@@ -168,6 +168,7 @@ where
 }
 
 /// The result of [`normalisation`].
+#[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
 pub struct NormalisationReport {
     /// ∫ pdf over the whole domain, by the midpoint rule on a `4n × 4n` grid per chart.
@@ -190,6 +191,7 @@ impl NormalisationReport {
     /// resolution and failed at another with two); the change from the coarsest grid,
     /// halved as first-order convergence would halve it, guards against that. 10⁻⁵ covers
     /// the f32 rounding of the pdf values (≤ 10⁻⁶ relative each, accumulated in f64).
+    #[must_use]
     pub fn passed(&self) -> bool {
         let change = (self.integral - self.coarse).abs().max(0.5 * (self.coarse - self.coarser).abs());
         self.integral.is_finite() && (self.integral - 1.0).abs() <= 2.0 * change + 1e-5

@@ -86,18 +86,21 @@ impl Default for Checks {
 
 impl Checks {
     /// The number of χ² tests in the run, for the Šidák correction.
+    #[must_use]
     pub fn tests(mut self, tests: usize) -> Checks {
         self.chi_square.tests = tests;
         self
     }
 
     /// The seed of the χ² test's uniform samples.
+    #[must_use]
     pub fn seed(mut self, seed: u64) -> Checks {
         self.chi_square.seed = seed;
         self
     }
 
     /// The χ² test's sample count.
+    #[must_use]
     pub fn samples(mut self, samples: usize) -> Checks {
         self.chi_square.samples = samples;
         self
@@ -105,30 +108,35 @@ impl Checks {
 
     /// The χ² test's sub-grid per cell axis for integrating expected counts (raise it for
     /// densities with features thinner than a cell: see [`ChiSquareConfig::sub`]).
+    #[must_use]
     pub fn sub(mut self, sub: usize) -> Checks {
         self.chi_square.sub = sub;
         self
     }
 
     /// The family-wise significance level of the χ² tests.
+    #[must_use]
     pub fn alpha(mut self, alpha: f64) -> Checks {
         self.chi_square.alpha = alpha;
         self
     }
 
     /// The round trip's base tolerance.
+    #[must_use]
     pub fn round_trip_tolerance(mut self, tolerance: f64) -> Checks {
         self.round_trip.1 = tolerance;
         self
     }
 
     /// The Jacobian check's base tolerance.
+    #[must_use]
     pub fn jacobian_tolerance(mut self, tolerance: f64) -> Checks {
         self.jacobian.1 = tolerance;
         self
     }
 
     /// No round trip: for a warp whose `invert` returns `None`.
+    #[must_use]
     pub fn not_invertible(mut self) -> Checks {
         self.invertible = false;
         self
@@ -137,6 +145,7 @@ impl Checks {
     /// Not one-to-one: a mixture (a defensive light sampler drawing from a cap or its whole
     /// cone) has at a point the density of every branch that reaches it, which no single
     /// branch's Jacobian gives. Skips the Jacobian check and the round trip.
+    #[must_use]
     pub fn not_injective(mut self) -> Checks {
         self.injective = false;
         self.invertible = false;
@@ -145,6 +154,7 @@ impl Checks {
 
     /// No positivity requirement: for a density that is truly 0 on part of the square's
     /// image (say why where you use it).
+    #[must_use]
     pub fn zero_density_allowed(mut self) -> Checks {
         self.positive = false;
         self
