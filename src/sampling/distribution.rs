@@ -7,8 +7,10 @@ use glam::Vec2;
 
 use super::{Domain, Warp};
 
-/// Why a table of weights cannot be a distribution.
+/// Why a table of weights cannot be a distribution. Non-exhaustive: a `match` outside
+/// the crate needs a `_` arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum DistributionError {
     /// No weights at all.
     Empty,
@@ -23,6 +25,9 @@ pub enum DistributionError {
         /// The stated height.
         height: usize,
     },
+    /// Every weight is 0, where the table has no uniform fallback (an [`AliasTable`]
+    /// chooses lights by power: with none, there is nothing to choose).
+    AllZero,
     /// More entries than one f32 sample can address: 2²⁴ (the resolution of a uniform
     /// f32 in [0, 1)), since every bin or bucket must be reachable.
     TooLarge(usize),
@@ -36,6 +41,7 @@ impl fmt::Display for DistributionError {
             DistributionError::Shape { len, width, height } => {
                 write!(f, "a {width} × {height} table needs {} weights, got {len}", width * height)
             }
+            DistributionError::AllZero => write!(f, "every weight is 0: there is nothing to choose"),
             DistributionError::TooLarge(n) => write!(f, "{n} weights are too many (at most 2^24)"),
         }
     }
@@ -392,13 +398,18 @@ pub struct AliasTable {
 
 impl AliasTable {
     /// The table for weights `w` (finite, ≥ 0, not all zero).
+    ///
+    /// # Errors
+    ///
+    /// [`DistributionError::AllZero`] when every weight is 0; the errors of
+    /// [`Distribution1D::new`] otherwise.
     pub fn new(w: &[f32]) -> Result<AliasTable, DistributionError> {
         check_weights(w)?;
         let n = w.len();
         let (w, total) = drawable(w);
         if total <= 0.0 {
-            // All zero: there is nothing to draw; report the first weight as invalid.
-            return Err(DistributionError::InvalidWeight(0));
+            // All zero: there is nothing to draw.
+            return Err(DistributionError::AllZero);
         }
         let pmf: Vec<f64> = w.iter().map(|&x| x as f64 / total).collect();
         let mut q: Vec<f64> = pmf.iter().map(|&p| p * n as f64).collect();
@@ -490,7 +501,8 @@ mod tests {
         assert_eq!(Distribution1D::new(&[1.0, -1.0]), Err(DistributionError::InvalidWeight(1)));
         assert_eq!(Distribution1D::new(&[f32::NAN]), Err(DistributionError::InvalidWeight(0)));
         assert!(matches!(Distribution2D::new(&[1.0; 5], 2, 2), Err(DistributionError::Shape { .. })));
-        assert_eq!(AliasTable::new(&[0.0, 0.0]), Err(DistributionError::InvalidWeight(0)));
+        assert_eq!(AliasTable::new(&[0.0, 0.0]), Err(DistributionError::AllZero));
+        assert!(DistributionError::AllZero.to_string().contains("every weight is 0"));
         // Zeros: uniform, integral 0.
         let z = Distribution1D::new(&[0.0; 4]).unwrap();
         assert_eq!(z.integral(), 0.0);
