@@ -42,7 +42,7 @@ fn rmse(sampler: usize, f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
     let make: Box<dyn Fn(u64) -> Box<dyn Sampler>> = match sampler {
         0 => Box::new(|s| Box::new(Independent::new(s)) as Box<dyn Sampler>),
         2 => Box::new(|s| Box::new(Halton::new(s)) as Box<dyn Sampler>),
-        3 => Box::new(|s| Box::new(Sobol::new(s as u32)) as Box<dyn Sampler>),
+        3 => Box::new(|s| Box::new(Sobol::new(s)) as Box<dyn Sampler>),
         _ => {
             return (M_MIN / 2..=M_MAX / 2)
                 .map(|k| {

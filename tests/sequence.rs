@@ -37,7 +37,7 @@ fn sobol_first_2_to_the_m_points_are_a_0_m_2_net() {
         let n = 1u32 << m;
         let sets: Vec<(String, Vec<Vec2>)> = [0u32, 1, 7, 1234]
             .iter()
-            .map(|&s| (format!("Owen-Sobol seed {s}"), first_points(&mut Sobol::new(base ^ s), n)))
+            .map(|&s| (format!("Owen-Sobol seed {s}"), first_points(&mut Sobol::new(u64::from(base ^ s)), n)))
             .chain(std::iter::once(("unscrambled".to_string(), (0..n).map(sobol_2d).collect())))
             .collect();
         for (name, pts) in sets {
@@ -209,7 +209,7 @@ fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
 fn convergence_rates_are_the_claimed_slopes() {
     let base = common::base_seed();
     let independent = |seed: u64| -> Box<dyn Sampler> { Box::new(Independent::new(base ^ seed)) };
-    let sobol = |seed: u64| -> Box<dyn Sampler> { Box::new(Sobol::new((base ^ seed.wrapping_mul(0x9e37_79b9)) as u32)) };
+    let sobol = |seed: u64| -> Box<dyn Sampler> { Box::new(Sobol::new(u64::from((base ^ seed.wrapping_mul(0x9e37_79b9)) as u32))) };
     println!("{:<10} {:>12} {:>12} {:>12}", "integrand", "independent", "jittered", "Owen-Sobol");
     for (name, f, truth, smooth) in integrands() {
         let ind = study(&independent, f, truth);

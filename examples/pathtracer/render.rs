@@ -130,7 +130,7 @@ fn render_tile_with(scene: &Scene, s: &Settings, tile: (u32, u32)) -> (Vec<Vec3>
         SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), tile),
         SamplerName::Stratified => render_tile(scene, s, Stratified::new((s.spp as f64).sqrt().ceil() as u32, s.seed), tile),
         SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile),
-        SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed as u32), tile),
+        SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile),
     }
 }
 

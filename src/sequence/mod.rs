@@ -31,6 +31,17 @@ pub use sobol::*;
 pub use stratified::*;
 
 /// A source of sample points, dimension by dimension. See the module docs.
+///
+/// Seeds are `u64` for every sampler. The trait has no `Send` bound, so that a sampler
+/// may hold a non-`Send` generator ([`RngSampler`] over a thread-local one); every
+/// sampler of the crate is `Send` (and `Sync`), so a renderer that hands samplers to
+/// threads writes `Box<dyn Sampler + Send>`:
+///
+/// ```
+/// use pathmath::sequence::{Independent, Sampler, Sobol};
+/// let samplers: Vec<Box<dyn Sampler + Send>> = vec![Box::new(Sobol::new(1)), Box::new(Independent::new(1))];
+/// std::thread::spawn(move || samplers.len()).join().unwrap();
+/// ```
 pub trait Sampler {
     /// Position at sample `index` of stream `stream`, dimension 0.
     fn start(&mut self, stream: u32, index: u32);

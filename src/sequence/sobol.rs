@@ -41,9 +41,12 @@ impl Sobol {
     /// The most samples per stream.
     pub const MAX_SAMPLES: u32 = 1 << 16;
 
-    /// A sampler whose randomisation is `seed`.
+    /// A sampler whose randomisation is `seed` (a `u64`, like every sampler's seed; the
+    /// scrambles take 32 bits: a seed below 2³² is used as it is, higher bits are mixed
+    /// into it, so that seeds differing only there still differ).
     #[must_use]
-    pub fn new(seed: u32) -> Sobol {
+    pub fn new(seed: u64) -> Sobol {
+        let seed = seed as u32 ^ mix32((seed >> 32) as u32);
         let mut s = Sobol { seed, stream_seed: seed, index: 0, shuffled: 0, shuffled_block: 0, dimension: 0, cache: [0.0; 4], cached: 0 };
         s.start(0, 0);
         s

@@ -115,3 +115,15 @@ fn primes_and_radical_inverses() {
         }
     }
 }
+
+/// Every sampler of the crate can move to another thread and be shared (the trait's docs
+/// promise it; a field that is not `Send` would break renderers at compile time, here).
+#[test]
+fn every_sampler_is_send_and_sync() {
+    fn check<T: Send + Sync>() {}
+    check::<Independent>();
+    check::<Stratified>();
+    check::<Halton>();
+    check::<Sobol>();
+    check::<RngSampler<rand_pcg::Pcg64>>();
+}
