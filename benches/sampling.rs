@@ -94,7 +94,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| (0..N).map(|_| d1.sample_discrete(rng.random()).0).sum::<usize>())
     });
     g.bench_function("AliasTable::sample", |b| b.iter(|| (0..N).map(|_| alias.sample(rng.random()).0).sum::<usize>()));
-    g.bench_function("Distribution2D::sample (64×64)", |b| b.iter(|| sum2(&mut rng, |r| d2.sample(u2(r)).0)));
+    g.bench_function("Distribution2D::sample (64×64)", |b| b.iter(|| sum2(&mut rng, |r| d2.sample(u2(r)))));
     g.finish();
     black_box(rng.next_u32());
 }

@@ -144,7 +144,7 @@ fn zero_weight_bins_are_never_drawn_even_at_the_ends() {
             for &b in &edges {
                 // The drawn cell has weight (its density may still be below f32's
                 // range in the dynamic-range table: 10⁻³⁰/10³⁰).
-                let (p, pdf) = d2.sample(Vec2::new(a, b));
+                let (p, pdf) = d2.sample_with_pdf(Vec2::new(a, b));
                 // In f64, as the table bins: p.x · w in f32 may round up onto the next cell.
                 let cell = ((p.y as f64 * h as f64) as usize).min(h - 1) * w + ((p.x as f64 * w as f64) as usize).min(w - 1);
                 assert!(f[cell] > 0.0 && d2.pdf(p) == pdf, "{name}: u = ({a}, {b}) → {p}, pdf {pdf} vs {}", d2.pdf(p));
@@ -158,7 +158,7 @@ struct Unnormalised(Distribution2D, f32);
 impl Warp for Unnormalised {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
-        self.0.sample(u).0
+        self.0.sample_with_pdf(u).0
     }
     fn pdf(&self, p: Vec2) -> f32 {
         self.0.pdf(p) * self.1

@@ -136,7 +136,7 @@ impl SinThetaMap {
 impl Warp for SinThetaMap {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        let (uv, _) = self.0.sample(u);
+        let (uv, _) = self.0.sample_with_pdf(u);
         let (theta, phi) = (PI * uv.y as f64, 2.0 * PI * uv.x as f64);
         Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32)
     }

@@ -143,7 +143,7 @@ fn an_environment_map_normalises_at_every_resolution() {
     impl Warp for LatLong {
         type Point = Vec3;
         fn sample(&self, u: glam::Vec2) -> Vec3 {
-            let (uv, _) = self.0.sample(u);
+            let (uv, _) = self.0.sample_with_pdf(u);
             let (theta, phi) = (std::f32::consts::PI * uv.y, std::f32::consts::TAU * uv.x);
             Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
         }
@@ -205,4 +205,34 @@ fn the_chi_square_test_rejects_a_correct_sampler_at_its_level() {
     }
     println!("rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
     assert!(at1 <= 40 + 4 * 7 && at01 <= 4 + 4 * 2, "rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
+}
+
+/// A warp that overrides `sample_with_pdf` to save work must return what `sample` and
+/// `pdf` return: the finiteness check compares them at every point it visits. A 1 %
+/// drift of the returned pdf (the kind of error a hand-fused fast path makes) fails it.
+#[test]
+fn sample_with_pdf_must_agree_with_sample_and_pdf() {
+    struct FastPath(f32);
+    impl Warp for FastPath {
+        type Point = Vec3;
+        fn sample(&self, u: glam::Vec2) -> Vec3 {
+            CosineHemisphere.sample(u)
+        }
+        fn sample_with_pdf(&self, u: glam::Vec2) -> (Vec3, f32) {
+            let w = CosineHemisphere.sample(u);
+            (w, CosineHemisphere.pdf(w) * self.0)
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            CosineHemisphere.pdf(w)
+        }
+        fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
+            CosineHemisphere.invert(w)
+        }
+        fn domain(&self) -> Domain {
+            CosineHemisphere.domain()
+        }
+    }
+    assert!(testing::finiteness(&FastPath(1.0), 64).passed());
+    let r = testing::finiteness(&FastPath(1.01), 64);
+    assert!(!r.passed() && r.count > 4000, "{} of {}", r.count, r.checked);
 }

@@ -309,15 +309,6 @@ impl Distribution2D {
         self.marginal.integral()
     }
 
-    /// A point of `[0, 1]²` and its density: the row from `u.y`, the column from `u.x`.
-    #[must_use]
-    pub fn sample(&self, u: Vec2) -> (Vec2, f32) {
-        let (y, _, row) = self.marginal.sample_continuous(u.y);
-        let (x, _, _) = self.rows[row].sample_continuous(u.x);
-        let p = Vec2::new(x, y);
-        (p, self.pdf(p))
-    }
-
     /// The density at `p` (0 outside the unit square).
     #[must_use]
     pub fn pdf(&self, p: Vec2) -> f32 {
@@ -343,7 +334,7 @@ impl Distribution2D {
         (&self.marginal, &self.rows[row])
     }
 
-    /// The `u` that [`Distribution2D::sample`] maps to `p`; `None` where the density is 0.
+    /// The `u` that [`Warp::sample`] maps to `p`; `None` where the density is 0.
     #[must_use]
     pub fn invert(&self, p: Vec2) -> Option<Vec2> {
         let uy = self.marginal.invert(p.y)?;
@@ -355,8 +346,15 @@ impl Distribution2D {
 
 impl Warp for Distribution2D {
     type Point = Vec2;
+    /// The row from `u.y`, the column from `u.x`.
     fn sample(&self, u: Vec2) -> Vec2 {
-        Distribution2D::sample(self, u).0
+        self.sample_with_pdf(u).0
+    }
+    /// The point and its density, from the two bins the walk chose.
+    fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
+        let (y, _, row) = self.marginal.sample_continuous(u.y);
+        let (x, _, column) = self.rows[row].sample_continuous(u.x);
+        (Vec2::new(x, y), self.cell_density(column, row) as f32)
     }
     fn pdf(&self, p: Vec2) -> f32 {
         Distribution2D::pdf(self, p)

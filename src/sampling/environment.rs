@@ -182,11 +182,16 @@ impl EnvironmentMap {
         // The table's density on [0, 1]² over the chart's measure 2π h Δz_y.
         self.table.cell_density(x, y) / (std::f64::consts::TAU * self.height as f64 * self.dz[y])
     }
+}
 
+impl Warp for EnvironmentMap {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        self.sample_with_pdf(u).0
+    }
     /// A direction and its density per solid angle (the value [`Warp::pdf`] gives it),
     /// from one table walk.
-    #[must_use]
-    pub fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
+    fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
         let (marginal, _) = self.table.parts(0);
         let (y, _, t1) = marginal.sample_discrete_remapped(u.y);
         let (_, row) = self.table.parts(y);
@@ -207,13 +212,6 @@ impl EnvironmentMap {
             w = at((0.5, 0.5));
         }
         (w, self.density(x, y) as f32)
-    }
-}
-
-impl Warp for EnvironmentMap {
-    type Point = Vec3;
-    fn sample(&self, u: Vec2) -> Vec3 {
-        self.sample_with_pdf(u).0
     }
     /// `L_xy / Φ` on the pixel of `w` (any non-zero length); 0 on black pixels.
     fn pdf(&self, w: Vec3) -> f32 {

@@ -92,6 +92,13 @@ pub trait Warp {
     type Point: Copy;
     /// The point for the uniform sample `u ∈ [0, 1]²`.
     fn sample(&self, u: Vec2) -> Self::Point;
+    /// The point for `u` and its density, `(sample(u), pdf(sample(u)))`. Warps that know
+    /// the density on the way (a table's bin, an environment map's pixel) override it to
+    /// save the second lookup, as pbrt-v4's samplers return their pdf.
+    fn sample_with_pdf(&self, u: Vec2) -> (Self::Point, f32) {
+        let p = self.sample(u);
+        (p, self.pdf(p))
+    }
     /// The density at `p` with respect to [`Warp::domain`]'s measure; 0 outside the support.
     fn pdf(&self, p: Self::Point) -> f32;
     /// The `u` that [`Warp::sample`] maps to `p`, when the warp can be inverted.

@@ -86,7 +86,9 @@ impl FinitenessReport {
 
 /// Check 5: every `u` on an `n × n` grid of the closed square, plus the edge values 0, 1,
 /// 1 − 2⁻²⁴ and 2⁻²⁴ in every combination, gives a finite sample inside the domain with a
-/// finite, non-negative pdf.
+/// finite, non-negative pdf — and [`Warp::sample_with_pdf`] gives the same point and, to
+/// 10⁻⁵ relative (two f32 computations of one density), the same pdf, so that a warp
+/// that overrides it to save work cannot drift from its own `pdf`.
 pub fn finiteness<W: Warp>(warp: &W, n: usize) -> FinitenessReport
 where
     W::Point: DomainPoint,
@@ -112,7 +114,13 @@ where
         } else if !(pdf.is_finite() && pdf >= 0.0) {
             Some(format!("pdf {pdf} at {v}"))
         } else {
-            None
+            let (q, q_pdf) = warp.sample_with_pdf(u);
+            let w = q.to_vec3();
+            if w != v || !((q_pdf - pdf).abs() <= 1e-5 * pdf.max(q_pdf)) {
+                Some(format!("sample_with_pdf gives {w} with pdf {q_pdf}, sample and pdf give {v} with {pdf}"))
+            } else {
+                None
+            }
         };
         if let Some(why) = problem {
             report.count += 1;
