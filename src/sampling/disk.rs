@@ -10,8 +10,10 @@ use super::{Domain, Warp, azimuth_to_unit, select, sincos_turns};
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
 const RIM: f32 = 1.0 + 8.0 * f32::EPSILON;
 
-/// Uniform density on the unit disk with respect to area: `1/π` inside, 0 outside
-/// (with a few ulps of slack at the rim for rounding).
+/// The uniform density on the unit disk with respect to area, `1/π`: the value inside
+/// the disk. This function takes no point, so it cannot say 0 outside; the warps'
+/// [`Warp::pdf`](super::Warp::pdf) (on [`UniformDiskPolar`] and
+/// [`UniformDiskConcentric`]) does, with a few ulps of slack at the rim for rounding.
 #[inline]
 #[must_use]
 pub fn uniform_disk_pdf() -> f32 {

@@ -52,8 +52,10 @@ pub fn invert_uniform_sphere(w: Vec3) -> Vec2 {
     Vec2::new(((1.0 - w.z) * 0.5).clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
 }
 
-/// Uniform density on the upper hemisphere: `1/(2π)` sr⁻¹ for `z ≥ 0`, else 0 — the
-/// seed notes' `p(ω) = 1/(2π)`.
+/// The uniform density on the upper hemisphere, `1/(2π)` sr⁻¹ — the seed notes'
+/// `p(ω) = 1/(2π)` — for directions with `z ≥ 0`. This function takes no direction, so
+/// the caller is the one to give 0 below the horizon; [`UniformHemisphere`]'s
+/// [`Warp::pdf`](super::Warp::pdf) does.
 #[inline]
 #[must_use]
 pub fn uniform_hemisphere_pdf() -> f32 {
