@@ -5,6 +5,7 @@
 # Usage: scripts/pathtracer-figures.sh [OUT_DIR]   (default docs/src/figures)
 set -euo pipefail
 out=${1:-docs/src/figures}
+mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cargo build --release --example pathtracer
