@@ -17,7 +17,7 @@ pub enum Material {
     /// exact Fresnel reflectance by Schlick's approximation with the cosine on the air side,
     /// as smallpt computes it: its scene is that material, and every estimator must render
     /// the same one (exact Fresnel made our glass sphere 0.57 % brighter than smallpt's in
-    /// the region test, an 8-standard-error difference that was the material, not an
+    /// the region test, more than 6 standard errors over 11 renders: the material, not an
     /// estimator).
     Glass { ior: f32, tint: Vec3, schlick: bool },
     /// A rough conductor with GGX roughness `alpha` and constant reflectance ρ:

@@ -144,16 +144,17 @@ fn t_critical(tests: usize, dof: f64) -> f64 {
 /// of the reference (a difference of `resolution` is then 5 standard errors). A test
 /// whose noise hides the bias it is for fails here instead of passing.
 fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
+    let critical = |c: &Comparison| c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof));
     // For the log: how close the worst comparison came to each limit.
     let worst = |f: &dyn Fn(&(Comparison, f64)) -> f64| comparisons.iter().max_by(|a, b| f(a).total_cmp(&f(b))).map(|c| (f(c), c.0.what.clone()));
     if let Some((r, what)) = worst(&|(c, res)| c.relative_se / (res / 5.0)) {
         println!("largest standard error: {:.2} of the allowed, {what}", r);
     }
-    if let Some((r, what)) = worst(&|(c, _)| c.z.abs() / c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof))) {
+    if let Some((r, what)) = worst(&|(c, _)| c.z.abs() / critical(c)) {
         println!("largest |z|: {:.2} of the allowed, {what}", r);
     }
     for (c, resolution) in comparisons {
-        let z_max = c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof));
+        let z_max = critical(c);
         assert!(c.z.is_finite() && c.relative_se.is_finite(), "{}: not finite", c.what);
         assert!(c.relative_se <= resolution / 5.0, "{}: the standard error {:.3} % is above {:.3} %: this comparison could not see a {:.1} % bias", c.what, 100.0 * c.relative_se, 100.0 * resolution / 5.0, 100.0 * resolution);
         assert!(c.z.abs() <= z_max, "{}: {:+.3} % = {:+.2} standard errors (family-wise 1 % allows {z_max:.2})", c.what, 100.0 * c.difference, c.z);
@@ -321,6 +322,7 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
 fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
     let mut all = Vec::new();
     for (stream, &(estimator, spp, resolution)) in configs.iter().enumerate() {
+        assert_eq!(spp % BATCHES, 0, "{estimator}: {spp} spp do not split into {BATCHES} batches");
         let batches: Vec<Summary> = (0..BATCHES).map(|b| independent_render(scene, estimator, size, spp / BATCHES, render_seed(1000 * (stream as u64 + 1) + b as u64))).collect();
         all.extend(compare_with_stored(&format!("{scene}, {estimator} vs the reference"), &batches, size, table, resolution));
     }
@@ -344,7 +346,7 @@ fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64
 /// focus cap whose density is not the mixture's. What it cannot see: a glass whose
 /// Fresnel reflectance is not smallpt's — the exact one made our three estimators 0.57 %
 /// brighter than smallpt's over the glass sphere (0.5 % of the image mean: 2–3 standard
-/// errors of this region, where about 4.3 are allowed), so it failed this test only under 2 of 14
+/// errors of this region, where 4.30 are allowed: t with 31 dof, Šidák over 63), so it failed this test only under 2 of 14
 /// seeds of a sweep and looked like chance until 11 renders were put side by side;
 /// `material::tests::smallpts_glass_is_schlicks_with_the_air_side_cosine` guards it.
 #[test]
