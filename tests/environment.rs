@@ -121,42 +121,13 @@ impl Warp for HalfPixelOff<'_> {
     }
 }
 
-/// pbrt-v3's lat-long light, written by a user: `(u, v)` from the table `L sin θ_centre`,
-/// `θ = π v`, `φ = 2π u`, density `p(u, v) / (2π² sin θ)` — correct, but not constant on
-/// a pixel (it varies as `sin θ_centre / sin θ` within a row, without bound at the poles).
-struct SinThetaMap(pathmath::sampling::Distribution2D);
-
-impl SinThetaMap {
-    fn new(l: &[f32], w: usize, h: usize) -> SinThetaMap {
-        let f: Vec<f32> = l.iter().enumerate().map(|(k, &v)| v * (PI * ((k / w) as f64 + 0.5) / h as f64).sin() as f32).collect();
-        SinThetaMap(pathmath::sampling::Distribution2D::new(&f, w, h).unwrap())
-    }
-}
-
-impl Warp for SinThetaMap {
-    type Point = Vec3;
-    fn sample(&self, u: Vec2) -> Vec3 {
-        let (uv, _) = self.0.sample_with_pdf(u);
-        let (theta, phi) = (PI * uv.y as f64, 2.0 * PI * uv.x as f64);
-        Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32)
-    }
-    fn pdf(&self, w: Vec3) -> f32 {
-        let d = w.as_dvec3();
-        let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
-        let phi = d.y.atan2(d.x).rem_euclid(2.0 * PI);
-        let uv = Vec2::new((phi / (2.0 * PI)) as f32, (theta / PI) as f32).min(Vec2::splat(1.0f32.next_down()));
-        (self.0.pdf(uv) as f64 / (2.0 * PI * PI * theta.sin().max(1e-30))) as f32
-    }
-    fn invert(&self, w: Vec3) -> Option<Vec2> {
-        let d = w.as_dvec3();
-        let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
-        let phi = d.y.atan2(d.x).rem_euclid(2.0 * PI);
-        self.0.invert(Vec2::new((phi / (2.0 * PI)) as f32, (theta / PI) as f32))
-    }
-    fn domain(&self) -> Domain {
-        let (w, h) = self.0.size();
-        Domain::LatLong { width: w as u32, height: h as u32 }
-    }
+/// pbrt-v3's lat-long light: `(u, v)` from the table `L sin θ_centre`, then
+/// `common::SinThetaMap` (`θ = π v`, `φ = 2π u`, density `p(u, v) / (2π² sin θ)`) —
+/// correct, but not constant on a pixel (it varies as `sin θ_centre / sin θ` within a
+/// row, without bound at the poles). Declared on the pixel-aligned domain.
+fn sin_theta_map(l: &[f32], w: usize, h: usize) -> common::SinThetaMap {
+    let f: Vec<f32> = l.iter().enumerate().map(|(k, &v)| v * (PI * ((k / w) as f64 + 0.5) / h as f64).sin() as f32).collect();
+    common::SinThetaMap { table: pathmath::sampling::Distribution2D::new(&f, w, h).unwrap(), domain: Domain::LatLong { width: w as u32, height: h as u32 } }
 }
 
 /// The bugs a user makes writing an environment map, each rejected, by the checks that
@@ -191,10 +162,10 @@ fn the_harness_rejects_wrong_environment_maps() {
     let v = testing::verify(&HalfPixelOff(&right), &c);
     println!("half a pixel off: {v}");
     assert_eq!(rejected(&v), [true, true], "half a pixel off:\n{v}");
-    let v = testing::verify(&Mixed { sampler: SinThetaMap::new(&l, w, h), scorer: right.clone() }, &c.not_invertible());
+    let v = testing::verify(&Mixed { sampler: sin_theta_map(&l, w, h), scorer: right.clone() }, &c.not_invertible());
     println!("sin θ sampling, hat-box density: {v}");
     assert_eq!(rejected(&v), [true, true], "sin θ sampling, hat-box density:\n{v}");
-    let v = testing::verify(&SinThetaMap::new(&l, w, h), &c);
+    let v = testing::verify(&sin_theta_map(&l, w, h), &c);
     println!("pbrt-v3: {v}");
     assert!(v.passed(), "pbrt-v3's form is correct:\n{v}");
 }

@@ -139,31 +139,6 @@ fn ten_million_samples_of_a_cone() {
 /// crate's `EnvironmentMap` exactly (`tests/environment.rs`).
 #[test]
 fn an_environment_map_normalises_at_every_resolution() {
-    struct LatLong(Distribution2D);
-    impl Warp for LatLong {
-        type Point = Vec3;
-        fn sample(&self, u: glam::Vec2) -> Vec3 {
-            let (uv, _) = self.0.sample_with_pdf(u);
-            let (theta, phi) = (std::f32::consts::PI * uv.y, std::f32::consts::TAU * uv.x);
-            Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
-        }
-        fn pdf(&self, w: Vec3) -> f32 {
-            let theta = w.z.clamp(-1.0, 1.0).acos();
-            let sin = theta.sin();
-            if sin <= 0.0 {
-                return 0.0;
-            }
-            let phi = w.y.atan2(w.x).rem_euclid(std::f32::consts::TAU);
-            let uv = glam::Vec2::new(phi / std::f32::consts::TAU, theta / std::f32::consts::PI);
-            self.0.pdf(uv.min(glam::Vec2::splat(1.0 - f32::EPSILON))) / (2.0 * std::f32::consts::PI * std::f32::consts::PI * sin)
-        }
-        fn invert(&self, _: Vec3) -> Option<glam::Vec2> {
-            None
-        }
-        fn domain(&self) -> Domain {
-            Domain::Sphere
-        }
-    }
     // A sky: a smooth gradient and a sun 20 pixels wide, 37 × 23 pixels (sizes that do not
     // divide the chart's grid, so pixel edges fall inside cells).
     let (w, h) = (37usize, 23usize);
@@ -171,7 +146,7 @@ fn an_environment_map_normalises_at_every_resolution() {
         let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
         0.3 + (1.0 - y) + 20.0 * (-((x - 0.3).powi(2) + (y - 0.3).powi(2)) * 300.0).exp()
     }).collect();
-    let map = LatLong(Distribution2D::new(&sky, w, h).unwrap());
+    let map = common::SinThetaMap { table: Distribution2D::new(&sky, w, h).unwrap(), domain: Domain::Sphere };
     let mut errors = Vec::new();
     for n in [32, 64, 128] {
         let r = testing::normalisation(&map, n);

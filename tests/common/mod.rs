@@ -61,3 +61,45 @@ pub fn unit_vector() -> impl Strategy<Value = Vec3> {
 /// f32 machine epsilon, 2⁻²³: the spacing of floats in [1, 2), twice the largest
 /// relative rounding error of one correctly rounded operation.
 pub const EPS: f32 = f32::EPSILON;
+
+/// A lat-long environment map as users write it on a `Distribution2D` (pbrt-v3's
+/// `InfiniteAreaLight`): `(u, v)` from the table, `θ = π v` from the +z pole,
+/// `φ = 2π u`, and per solid angle the table's density over `[0, 1]²` divided by
+/// `2π² sin θ` (the lat-long Jacobian). Correct for any table; `domain` is what the user
+/// declares to the harness.
+pub struct SinThetaMap {
+    pub table: pathmath::sampling::Distribution2D,
+    pub domain: pathmath::sampling::Domain,
+}
+
+impl SinThetaMap {
+    /// `(u, v)` of a direction, in f64 (θ from atan2, accurate at the poles), and sin θ.
+    fn uv(w: Vec3) -> (glam::Vec2, f64) {
+        use std::f64::consts::PI;
+        let d = w.as_dvec3();
+        let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
+        let phi = d.y.atan2(d.x).rem_euclid(2.0 * PI);
+        (glam::Vec2::new((phi / (2.0 * PI)) as f32, (theta / PI) as f32), theta.sin())
+    }
+}
+
+impl pathmath::sampling::Warp for SinThetaMap {
+    type Point = Vec3;
+    fn sample(&self, u: glam::Vec2) -> Vec3 {
+        use std::f64::consts::PI;
+        let (uv, _) = self.table.sample_with_pdf(u);
+        let (theta, phi) = (PI * uv.y as f64, 2.0 * PI * uv.x as f64);
+        Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        let (uv, sin) = Self::uv(w);
+        let uv = uv.min(glam::Vec2::splat(1.0f32.next_down()));
+        (self.table.pdf(uv) as f64 / (2.0 * std::f64::consts::PI.powi(2) * sin.max(1e-30))) as f32
+    }
+    fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
+        self.table.invert(Self::uv(w).0)
+    }
+    fn domain(&self) -> pathmath::sampling::Domain {
+        self.domain
+    }
+}
