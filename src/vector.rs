@@ -267,13 +267,13 @@ mod tests {
     #[test]
     #[should_panic(expected = "n must be unit length")]
     fn reflect_rejects_unnormalised_normal() {
-        reflect(Vec3::X, Vec3::new(0.0, 0.0, 2.0));
+        let _ = reflect(Vec3::X, Vec3::new(0.0, 0.0, 2.0));
     }
 
     #[cfg(debug_assertions)]
     #[test]
     #[should_panic(expected = "eta must be positive")]
     fn refract_rejects_bad_eta() {
-        refract(-Vec3::Z, Vec3::Z, f32::NAN);
+        let _ = refract(-Vec3::Z, Vec3::Z, f32::NAN);
     }
 }
