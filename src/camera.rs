@@ -133,6 +133,32 @@ impl Camera {
         })
     }
 
+    /// The same camera — eye, view, field of view and aspect — with another lens: a thin
+    /// lens of `aperture_radius` focused at `focus_distance` along the view (radius 0 is
+    /// a pinhole, and the focus distance then changes no ray). Refuses what
+    /// [`Camera::thin_lens`] refuses.
+    pub fn with_lens(&self, aperture_radius: f32, focus_distance: f32) -> Result<Camera, CameraError> {
+        if !(aperture_radius >= 0.0 && aperture_radius.is_finite()) {
+            return Err(CameraError::Aperture(aperture_radius));
+        }
+        if !(focus_distance > 0.0 && focus_distance.is_finite()) {
+            return Err(CameraError::FocusDistance(focus_distance));
+        }
+        Ok(Camera { lens_radius: aperture_radius, focus_distance, ..*self })
+    }
+
+    /// The lens radius (0 for a pinhole).
+    #[must_use]
+    pub fn aperture_radius(&self) -> f32 {
+        self.lens_radius
+    }
+
+    /// The distance of the plane of focus along the view direction.
+    #[must_use]
+    pub fn focus_distance(&self) -> f32 {
+        self.focus_distance
+    }
+
     /// The eye (the lens centre).
     #[must_use]
     pub fn eye(&self) -> Vec3 {

@@ -94,3 +94,19 @@ fn bad_cameras_are_refused_clearly() {
     assert_eq!(ok(Camera::thin_lens(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 1.0, 0.1, 0.0)), Err(CameraError::FocusDistance(0.0)));
     assert!(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, f32::NAN, 1.0).is_err());
 }
+
+#[test]
+fn with_lens_keeps_the_view_and_changes_only_the_lens() {
+    // The camera rebuilt with another lens is, bit for bit, the camera built with that
+    // lens from the start (so the path tracer's --aperture changes nothing else), and the
+    // lens is refused exactly as thin_lens refuses it.
+    let (eye, target) = (Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0));
+    let pin = Camera::pinhole(eye, target, Vec3::Y, 40.0, 1.5).unwrap();
+    let lens = pin.with_lens(0.15, 3.2).unwrap();
+    assert_eq!(lens, Camera::thin_lens(eye, target, Vec3::Y, 40.0, 1.5, 0.15, 3.2).unwrap());
+    assert_eq!((lens.aperture_radius(), lens.focus_distance()), (0.15, 3.2));
+    assert_eq!(lens.with_lens(0.0, 1.0).unwrap(), pin);
+    assert_eq!(pin.with_lens(-0.1, 1.0), Err(CameraError::Aperture(-0.1)));
+    assert_eq!(pin.with_lens(0.1, f32::INFINITY), Err(CameraError::FocusDistance(f32::INFINITY)));
+    assert!(pin.with_lens(f32::NAN, 1.0).is_err());
+}

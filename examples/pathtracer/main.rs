@@ -91,6 +91,14 @@ struct Args {
     /// formation does), so that .pfm and .exr hold the unclamped mean radiance.
     #[arg(long)]
     no_clamp: bool,
+    /// Depth of field: the radius of a thin lens (world units; the Cornell box is 2
+    /// wide). 0, the default, is the pinhole.
+    #[arg(long)]
+    aperture: Option<f32>,
+    /// The distance of the plane of focus along the view direction (default: the
+    /// distance to the surface at the centre of the image, as an autofocus would find it).
+    #[arg(long)]
+    focus_distance: Option<f32>,
     /// A .pfm image of the same size to compare with (a long render of the same scene):
     /// prints the mean squared error over pixels and channels and the efficiency
     /// 1/(MSE · CPU-seconds).
@@ -123,6 +131,33 @@ impl Args {
     }
 }
 
+/// Gives the scene's camera the thin lens that `--aperture` and `--focus-distance` ask
+/// for (nothing when neither is given).
+fn apply_lens(scene: &mut scene::Scene, a: &Args) -> Result<(), String> {
+    if a.aperture.is_none() && a.focus_distance.is_none() {
+        return Ok(());
+    }
+    if scene.film != Film::Camera {
+        return Err("--aperture and --focus-distance need a scene seen through the camera; smallpt's scene forms its image as smallpt does".into());
+    }
+    let focus = match a.focus_distance {
+        Some(d) => d,
+        None => autofocus(scene).ok_or("autofocus: the centre of the image sees no surface; give --focus-distance")?,
+    };
+    // The sphere lights' caps stay those learned through the pinhole: the lights sample
+    // them in a defensive mixture with the whole cone, so any lens is unbiased.
+    scene.camera = scene.camera.with_lens(a.aperture.unwrap_or(0.0), focus).map_err(|e| format!("--aperture/--focus-distance: {e}"))?;
+    Ok(())
+}
+
+/// The distance, along the view direction, from the eye to the surface seen through the
+/// centre of the film.
+fn autofocus(scene: &scene::Scene) -> Option<f32> {
+    let ray = scene.camera.ray(glam::Vec2::splat(0.5), glam::Vec2::splat(0.5));
+    let hit = scene.intersect(&ray)?;
+    Some((hit.point - ray.origin).dot(scene.camera.forward()))
+}
+
 /// `println!` that does not panic when stdout is gone (`pathtracer | head -1`): the
 /// image is already written by then, and a closed pipe is not worth a crash.
 macro_rules! say {
@@ -148,7 +183,8 @@ fn run(a: &Args) -> Result<(), String> {
         (Some(w), None) => Some((w, w)),
         (None, Some(h)) => Some((h, h)),
     };
-    let scene = scenes::build(a.scene_name(), size, a.albedo)?;
+    let mut scene = scenes::build(a.scene_name(), size, a.albedo)?;
+    apply_lens(&mut scene, a)?;
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene_name())));
     // Refuse an unusable output before rendering: the extension, and a directory we can
     // write to (probed with a temporary file, removed at once).
@@ -158,6 +194,9 @@ fn run(a: &Args) -> Result<(), String> {
     std::fs::write(&probe, b"").map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
 
+    if scene.camera.aperture_radius() > 0.0 {
+        say!("thin lens: aperture radius {}, focus distance {:.4}", scene.camera.aperture_radius(), scene.camera.focus_distance());
+    }
     let reference = a.reference.as_deref().map(|p| read_pfm(p, scene.width, scene.height)).transpose()?;
 
     let threads = a.threads.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize);

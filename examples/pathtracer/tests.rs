@@ -31,7 +31,8 @@ fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulett
 }
 
 fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
-    let scene = scenes::build(a.scene_name(), Some((a.width.unwrap(), a.height.unwrap())), a.albedo).unwrap();
+    let mut scene = scenes::build(a.scene_name(), Some((a.width.unwrap(), a.height.unwrap())), a.albedo).unwrap();
+    crate::apply_lens(&mut scene, a).unwrap();
     let (image, summary) = render(&scene, &a.settings(), threads, &ProgressBar::hidden());
     (scene, image, summary)
 }
@@ -73,6 +74,35 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
             }
         }
     }
+}
+
+/// The thin lens of `--aperture`: autofocus finds the Cornell box's back wall through the
+/// centre of the image (eye at z = 3.9, wall at z = −1: 4.9, to f32 rounding of a
+/// ~5-unit intersection, 1e-5), and in the furnace — where every ray, from any point of
+/// the lens, sees radiance 2 — BSDF sampling without roulette still returns 2 in every
+/// pixel up to rounding (the 1e-5 of the furnace test above): lens rays start inside the
+/// sphere and leave the eye's neighbourhood as they should. A lens that put rays outside
+/// the furnace, or a NaN from the disk warp, fails it. The smallpt scene refuses a lens.
+#[test]
+fn a_thin_lens_autofocuses_and_sees_the_furnace() {
+    let parse = |extra: &[&str]| {
+        let mut v = vec!["pathtracer", "--spp", "16", "--width", "8", "--height", "8"];
+        v.extend_from_slice(extra);
+        Args::parse_from(v)
+    };
+    let a = parse(&["--scene", "cornell", "--aperture", "0.1"]);
+    let mut scene = scenes::build(a.scene_name(), Some((8, 8)), a.albedo).unwrap();
+    crate::apply_lens(&mut scene, &a).unwrap();
+    let d = scene.camera.focus_distance();
+    assert!(d.is_finite() && (d - 4.9).abs() < 1e-5 && scene.camera.aperture_radius() == 0.1, "autofocus at {d}");
+    let a = parse(&["--scene", "furnace", "--strategy", "bsdf", "--no-roulette", "--max-depth", "20", "--aperture", "0.3", "--focus-distance", "0.5"]);
+    let (scene, image, summary) = render_quiet(&a, 2);
+    assert_eq!(scene.camera.aperture_radius(), 0.3);
+    let truth = crate::reference::furnace(0.5) as f32;
+    assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite() && (c.max_element() - truth).abs() <= 1e-5 && (c.min_element() - truth).abs() <= 1e-5));
+    let a = parse(&["--scene", "smallpt", "--aperture", "0.1"]);
+    let mut scene = scenes::build(a.scene_name(), Some((8, 8)), a.albedo).unwrap();
+    assert!(crate::apply_lens(&mut scene, &a).is_err());
 }
 
 /// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
