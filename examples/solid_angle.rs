@@ -63,7 +63,20 @@ fn main() -> common::Result {
         stable.push((s, (((st as f64) - reference).abs() / reference).clamp(1e-9, 1.0)));
     }
     let worst = stable.iter().map(|p| p.1).fold(0.0, f64::max);
-    println!("sphere of radius r at distance 1, r from 1e-6 to 1: stable form worst relative error {worst:.1e}; naive form is exactly 0 (100 % error) below r ≈ 3.4e-4");
+    // Where the naive forms lose every digit: the largest f32 input whose naive result
+    // is exactly 0 (both results are monotone in it, so a walk up the f32s from 1e-5
+    // finds the edge; about 5·10⁶ steps).
+    let last_zero = |naive: &dyn Fn(f32) -> f32| {
+        let mut x = 1e-5f32;
+        while naive(f32::from_bits(x.to_bits() + 1)) == 0.0 {
+            x = f32::from_bits(x.to_bits() + 1);
+        }
+        x
+    };
+    let r0 = last_zero(&|r| 1.0 - (1.0 - r * r).sqrt());
+    let theta0 = last_zero(&|t| 1.0 - t.cos());
+    println!("sphere of radius r at distance 1, r from 1e-6 to 1: stable form worst relative error {worst:.1e}; naive form is exactly 0 (100 % error) for r ≤ {r0:.3e}");
+    println!("cap of half-angle θ: 1 − cos θ is exactly 0 in f32 for θ ≤ {theta0:.3e} rad (cos θ rounds to 1)");
     let sun = sphere_from_point(Vec3::ZERO, 6.96e8, Vec3::new(1.496e11, 0.0, 0.0));
     println!("the Sun from the Earth: {sun:.4e} sr (naive f32: {:.4e})", 2.0 * PI * (1.0 - (1.0 - (6.96e8f32 / 1.496e11).powi(2)).sqrt()));
 

@@ -34,7 +34,7 @@ use crate::vector::is_unit;
 /// Solid angle of a spherical cap of half-angle θmax, given `cos θmax`:
 /// `2π (1 − cos θmax)` sr. `cap(1) = 0`, `cap(0) = 2π` (hemisphere), `cap(−1) = 4π`.
 ///
-/// For tiny caps `1 − cos θmax` cancels in f32 (cos θ rounds to 1 below θ ≈ 3·10⁻⁴);
+/// For tiny caps `1 − cos θmax` cancels in f32 (cos θ rounds to 1 for θ below 2⁻¹² ≈ 2.44·10⁻⁴);
 /// use [`cap_from_angle`] when θmax is known, or [`cap_from_sin2`] when `sin² θmax` is.
 ///
 /// # Preconditions

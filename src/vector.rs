@@ -132,8 +132,8 @@ pub fn refract(v: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
 /// `r_p = (cos θi − eta cos θt) / (cos θi + eta cos θt)`, with `cos θt` from Snell's
 /// law, `sin² θt = eta² (1 − cos² θi)`. Unpolarised light carries equal power in
 /// both, so `R = (r_s² + r_p²) / 2`. At normal incidence both reduce to
-/// `R0 = ((n1 − n2) / (n1 + n2))²`; at grazing incidence (`cos θi = 0`) `r_s = −1`,
-/// `r_p = 1` and `R = 1`. The transmittance is `1 − R` (energy conservation).
+/// `R0 = ((n1 − n2) / (n1 + n2))²`; at grazing incidence (`cos θi = 0`) `r_s = r_p = −1`
+/// and `R = 1`. The transmittance is `1 − R` (energy conservation).
 ///
 /// `cos_theta_i` is clamped to `[−1, 1]`. A negative cosine means the light arrives
 /// from the other side of the interface: the function then uses `|cos θi|` and
@@ -186,8 +186,9 @@ pub fn fresnel_dielectric_polarized(cos_theta_i: f32, eta: f32) -> (f32, f32) {
 ///
 /// Measured against [`fresnel_dielectric`] for glass (`f0 = 0.04`; the test
 /// `schlick_error_for_glass` and the `vectors` example sweep 10⁵ angles):
-/// from air (`eta = 1/1.5`) Schlick underestimates, by at most 0.0357 at θ ≈ 85.0°
-/// and by 0.0192 at 60°; from inside the glass with `cos θi` it is off by up to 0.959
+/// from air (`eta = 1/1.5`) Schlick underestimates at middle angles (by 0.0192 at 60°,
+/// at most 0.0196 at 62.3°) and overestimates towards grazing, by at most 0.0357 at
+/// θ ≈ 85.0°, its largest error; from inside the glass with `cos θi` it is off by up to 0.959
 /// just past the critical angle (41.8°), and with `cos θt` it is exactly as close as
 /// from air (the exact reflectance is reciprocal).
 ///

@@ -165,9 +165,11 @@ fn far_spheres_keep_their_digits() {
         // 16 EPS leaves a factor 2. (The issue asks for 1e-3; this is 2e-6.)
         let rel = (omega as f64 - reference).abs() / reference;
         assert!(rel <= 16.0 * EPS as f64, "r {r}, d {d}: {omega} vs {reference} (rel {rel:e})");
-        // The naive f32 formula loses everything: √(1 − s²) rounds to 1 for s < 3.4e-4.
+        // The naive f32 formula loses everything: f32 spacing below 1 is 2⁻²⁴, so 1 − s²
+        // rounds to 1 for s² < 2⁻²⁵, i.e. s < 2^−12.5 = 1.726e-4 (the `solid_angle` example
+        // finds that edge by walking the f32s). 1.7e-4 keeps clear of the rounding of s.
         let naive = 2.0 * PI * (1.0 - (1.0 - (r / d) * (r / d)).sqrt());
-        if s < 3e-4 {
+        if s < 1.7e-4 {
             assert_eq!(naive, 0.0, "the cancellation this formula avoids");
         }
     }

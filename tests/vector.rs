@@ -173,8 +173,15 @@ fn fresnel_at_grazing_is_one() {
 
 /// The largest |Schlick − exact| over a dense sweep of angles, and where it is.
 fn schlick_max_error(eta: f32, use_cos_t: bool, theta_max_deg: f64) -> (f32, f64) {
+    let (over, under) = schlick_signed_errors(eta, use_cos_t, theta_max_deg);
+    if over.0 >= under.0 { over } else { under }
+}
+
+/// The largest overestimate and the largest underestimate of Schlick's approximation
+/// against the exact reflectance, each with its angle in degrees (0 where there is none).
+fn schlick_signed_errors(eta: f32, use_cos_t: bool, theta_max_deg: f64) -> ((f32, f64), (f32, f64)) {
     let f0 = fresnel_f0(eta);
-    let mut worst = (0.0f32, 0.0f64);
+    let (mut over, mut under) = ((0.0f32, 0.0f64), (0.0f32, 0.0f64));
     for i in 0..=100_000 {
         let theta = (theta_max_deg * i as f64 / 100_000.0).to_radians();
         let ci = theta.cos() as f32;
@@ -187,26 +194,39 @@ fn schlick_max_error(eta: f32, use_cos_t: bool, theta_max_deg: f64) -> (f32, f64
         } else {
             fresnel_schlick((1.0 - sin2_t).sqrt(), f0)
         };
-        let e = (approx - exact).abs();
+        let e = approx - exact;
         assert!(e.is_finite());
-        if e > worst.0 {
-            worst = (e, theta.to_degrees());
+        if e > over.0 {
+            over = (e, theta.to_degrees());
+        }
+        if -e > under.0 {
+            under = (-e, theta.to_degrees());
         }
     }
-    worst
+    (over, under)
 }
 
 #[test]
 fn schlick_error_for_glass() {
     // The figures stated in `fresnel_schlick`'s documentation, measured here on a sweep
     // of 10⁵ + 1 angles (the printed numbers are rounded to the stated digits, so each
-    // check has a margin of half a unit in the last stated digit).
+    // check has a margin of half a unit in the last stated digit). From air Schlick
+    // overestimates near grazing and underestimates at middle angles; the largest error
+    // is the overestimate.
+    let ((over, at_over), (under, at_under)) = schlick_signed_errors(1.0 / 1.5, false, 90.0);
+    println!("air→glass: Schlick over by up to {over:.5} at {at_over:.2}°, under by up to {under:.5} at {at_under:.2}°");
+    assert!((over - 0.0357).abs() < 0.00005, "max overestimate {over}");
+    assert!((at_over - 85.0).abs() < 0.05, "at {at_over}°");
+    assert!((under - 0.0196).abs() < 0.00005, "max underestimate {under}");
+    assert!((at_under - 62.3).abs() < 0.05, "at {at_under}°");
     let (e, at) = schlick_max_error(1.0 / 1.5, false, 90.0);
-    println!("air→glass: max |Schlick − exact| = {e:.5} at θ = {at:.2}°");
-    assert!((e - 0.0357).abs() < 0.00005, "max error {e}");
-    assert!((at - 85.0).abs() < 0.05, "at {at}°");
-    let (e60, _) = schlick_max_error(1.0 / 1.5, false, 60.0);
-    assert!((e60 - 0.0192).abs() < 0.00005, "max error up to 60°: {e60}");
+    assert!(e == over && at == at_over);
+    let ((over60, _), (under60, at60)) = schlick_signed_errors(1.0 / 1.5, false, 60.0);
+    // Below 60° the exact reflectance is the larger (Schlick's error there is of order
+    // θ¹⁰ against the exact curve's θ²); 1e-6 leaves room for f32 rounding of values
+    // near 0.04 (ulp 3.7e-9) at the smallest angles, where the two agree.
+    assert!(over60 < 1e-6, "Schlick overestimates below 60°: {over60}");
+    assert!((under60 - 0.0192).abs() < 0.00005 && (at60 - 60.0).abs() < 0.05, "up to 60°: {under60} at {at60}°");
     // Glass to air with cos θi, Schlick ignores total internal reflection: off by up to
     // 0.959 just past the critical angle; with cos θt (and 1 past θc) it is exactly as
     // good as the air→glass case, because the exact formula is reciprocal.
