@@ -49,8 +49,11 @@
 //!
 //! Formulas are written in plain Unicode so that they read the same in the source and
 //! in rustdoc. The book's chapters (`docs/src/`) carry the full derivations; their code
-//! blocks are compiled and run as doctests of this crate (see the `book` module below,
-//! visible only to `cargo test`), so the book cannot drift from the code.
+//! blocks are compiled and run as doctests of this crate (a `book` module visible only
+//! to `cargo test`), so the book cannot drift from the code. To read the book with its
+//! formulas typeset, offline, run `scripts/book.sh` in the repository and open
+//! `docs/book/index.html` (the script installs mdBook and mdbook-katex at pinned
+//! versions; the math is rendered at build time, with no JavaScript or CDN).
 
 #![warn(missing_docs)]
 
