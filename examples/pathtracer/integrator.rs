@@ -42,14 +42,16 @@ pub const RR_DEPTH: u32 = 3;
 /// [`Independent`] sampler started at the same (stream, index), so every path has its own
 /// reproducible generator; a delta vertex (mirror, glass), which takes no light sample,
 /// chooses its lobe with its light sample's first dimension instead. `max_depth` bounds the
-/// number of bounces (roulette usually ends paths long before).
+/// number of bounces (scattering events; roulette usually ends paths long before), as
+/// pbrt's `maxDepth` and [`smallpt_radiance`] do: 0 sees only emission, 1 is direct
+/// lighting, for every strategy.
 pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut S, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
     let mut l = Vec3::ZERO;
     let mut beta = Vec3::ONE;
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf) = (true, 0.0f32);
     let mut rays = 0;
-    for depth in 0..max_depth {
+    for depth in 0..=max_depth {
         rays += 1;
         let Some(hit) = scene.intersect(&ray) else { break };
         let obj = &scene.objects[hit.shape];
@@ -66,6 +68,13 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
                 }
             };
             l += beta * obj.emission * w;
+        }
+        // `depth` bounces so far: the last vertex only adds what it emits, so that a path
+        // has at most `max_depth` bounces whichever strategy found its light (NEE here
+        // would add a path of max_depth + 1; stopping before this vertex, one of
+        // max_depth − 1 for BSDF sampling).
+        if depth == max_depth {
+            break;
         }
         // Shading frame: z is the geometric normal on the side the ray came from.
         let entering = ray.direction.dot(hit.normal) < 0.0;

@@ -69,8 +69,9 @@ struct Args {
     /// smallpt's own estimator.
     #[arg(long, value_enum, default_value_t = Estimator::Mis)]
     strategy: Estimator,
-    /// The most bounces of a path.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
+    /// The most bounces (scattering events) of a path: 0 shows only the emission that
+    /// camera rays see, 1 is direct lighting.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..))]
     max_depth: u32,
     /// The sampler's randomisation.
     #[arg(long, default_value_t = 0)]

@@ -76,6 +76,31 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
     }
 }
 
+/// `--max-depth D` means at most D bounces for every estimator (pbrt's `maxDepth`): in the
+/// furnace without roulette the image is then exactly the partial sum Σ_{k ≤ D} ρ^k —
+/// 1 (emission only), 1.5 (direct light), 1.875 — whichever strategy found the light.
+/// Before, `radiance` stopped BSDF paths one bounce short of light sampling's (1.75
+/// against 1.875 at D = 3, a 6.7 % difference), and smallpt's estimator counted as this
+/// test does. Whole-image means of 16² pixels × 1024 paths, each against its partial sum at
+/// 5 standard errors ≤ 0.5 % of it (asserted), within a family-wise 1 % over the 4 × 3
+/// comparisons (Šidák, |z| ≤ 3.8; BSDF sampling is zero-variance here, so its tolerance
+/// is the f32 rounding of a few terms, 1e-5).
+#[test]
+fn max_depth_bounds_the_bounces_of_every_estimator() {
+    let z_max = z_critical(4 * 3);
+    for (depth, truth) in [(0u32, 1.0f64), (1, 1.5), (3, 1.875)] {
+        for strategy in ["bsdf", "light", "mis", "smallpt"] {
+            let mut a = args("furnace", strategy, "independent", 1024, 16, false);
+            a.max_depth = depth;
+            let (_, image, summary) = render_quiet(&a, 2);
+            assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite()));
+            let (mean, se) = region(&summary, 16, 0..16, 0..16);
+            assert!(5.0 * se <= 0.005 * truth, "{strategy}, depth {depth}: standard error {se} cannot see a 0.5 % error");
+            assert!(mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5, "{strategy}, max depth {depth}: mean {mean} ± {se}, expected {truth}");
+        }
+    }
+}
+
 /// The thin lens of `--aperture`: autofocus finds the Cornell box's back wall through the
 /// centre of the image (eye at z = 3.9, wall at z = −1: 4.9, to f32 rounding of a
 /// ~5-unit intersection, 1e-5), and in the furnace — where every ray, from any point of
