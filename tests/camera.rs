@@ -5,6 +5,7 @@ mod common;
 
 use glam::{Vec2, Vec3};
 use pathmath::camera::{Camera, CameraError};
+use pathmath::estimate::RunningStats;
 use rand::RngExt;
 
 fn angle(a: Vec3, b: Vec3) -> f32 {
@@ -48,6 +49,7 @@ fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
     let mut rng = common::rng(700);
     let (eye, target) = (Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.2, 0.5, -1.0));
     for &(radius, focus) in &[(0.05f32, 3.0f32), (0.5, 6.0), (2.0, 20.0)] {
+        let mut lens_spread = RunningStats::new();
         let cam = Camera::thin_lens(eye, target, Vec3::Y, 40.0, 1.5, radius, focus).unwrap();
         let forward = cam.forward();
         for _ in 0..50 {
@@ -59,6 +61,7 @@ fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
                 r.at(t)
             };
             let p0 = focus_point(pinhole);
+            let mut spread = RunningStats::new();
             for _ in 0..20 {
                 let r = cam.ray(s, Vec2::new(rng.random(), rng.random()));
                 assert!((r.direction.length() - 1.0).abs() < 1e-6);
@@ -66,8 +69,19 @@ fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
                 // Rounding of points at distance ~focus: a few ulps of focus·(1 + tan).
                 let tol = 8.0 * f32::EPSILON * focus * 4.0;
                 assert!((focus_point(r) - p0).length() <= tol, "r = {radius}, d = {focus}: {} apart", (focus_point(r) - p0).length());
+                spread.push(((r.origin - eye).length() / radius) as f64);
             }
+            lens_spread = lens_spread.merge(&spread);
         }
+        // Rays that meet at the focus could still all leave from the eye (a lens that
+        // ignores its sample passes everything above): the origins must fill the lens.
+        // For a uniform disk of radius R, |p|/R has mean 2/3 and variance 1/18, so over
+        // 1000 rays the mean is 2/3 ± 0.0075; 5 standard errors is 0.037. A lens that
+        // used only its centre (|p| = 0) or its rim (|p| = R) is 9 and 45 SE away.
+        let n = lens_spread.count() as f64;
+        assert_eq!(n, 1000.0);
+        let se = (1.0f64 / 18.0 / n).sqrt();
+        assert!(lens_spread.mean().is_finite() && (lens_spread.mean() - 2.0 / 3.0).abs() <= 5.0 * se, "r = {radius}: mean |origin − eye| / r = {}", lens_spread.mean());
     }
 }
 
