@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The path tracer's figures for the README and chapter 1.5: each scene under several
 # estimators, side by side, each panel labelled with its estimator, samples per pixel
-# and render time. Needs Python 3 with Pillow ≥ 10.1 (`pip install pillow`) for the montage.
+# and render time. Needs Python 3 with Pillow ≥ 10.1 (`pip install pillow`) for the montage
+# (scripts/montage.py).
 # Usage: scripts/pathtracer-figures.sh [OUT_DIR]   (default docs/src/figures)
 set -euo pipefail
 out=${1:-docs/src/figures}
@@ -37,29 +38,13 @@ for s in bsdf light mis; do render "veach-$s" --scene veach --width 384 --height
 render smallpt-smallpt --scene smallpt --width 400 --height 300 --spp 64 --strategy smallpt --sampler independent
 render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy mis
 
-python3 - "$tmp" "$out" <<'PY'
-import sys
-from PIL import Image, ImageDraw, ImageFont
-tmp, out = sys.argv[1], sys.argv[2]
-font = ImageFont.load_default(size=13)
-def montage(names, path):
-    panels = [Image.open(f"{tmp}/{n}.png").convert("RGB") for n in names]
-    labels = [open(f"{tmp}/{n}.label").read().strip() for n in names]
-    gap = 4
-    w = sum(p.width for p in panels) + gap * (len(panels) - 1)
-    h = max(p.height for p in panels)
-    sheet = Image.new("RGB", (w, h), "white")
-    x = 0
-    for p, label in zip(panels, labels):
-        d = ImageDraw.Draw(p)
-        box = d.textbbox((0, 0), label, font=font)
-        d.rectangle((0, p.height - box[3] - 8, box[2] + 8, p.height), fill=(0, 0, 0))
-        d.text((4, p.height - box[3] - 4), label, fill=(255, 255, 255), font=font)
-        sheet.paste(p, (x, 0))
-        x += p.width + gap
-    sheet.save(path, optimize=True)
-montage(["cornell-bsdf", "cornell-light", "cornell-mis"], f"{out}/pathtracer_cornell.png")
-montage(["veach-bsdf", "veach-light", "veach-mis"], f"{out}/pathtracer_veach.png")
-montage(["smallpt-smallpt", "smallpt-mis"], f"{out}/pathtracer_smallpt.png")
-PY
+m() { # OUT NAME...: the montage of the named renders with their labels
+    local out=$1; shift
+    local args=()
+    for n in "$@"; do args+=("$tmp/$n.png" "$(cat "$tmp/$n.label")"); done
+    python3 scripts/montage.py "$out" "${args[@]}"
+}
+m "$out/pathtracer_cornell.png" cornell-bsdf cornell-light cornell-mis
+m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
+m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
 echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png"

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Chapter 1.5's path tracer built in stages, each stage one command line of the same
+# program: direct light by BSDF sampling, by light sampling, by MIS; then indirect light,
+# without and with Russian roulette; then QMC (Sobol) instead of independent samples.
+# Each stage renders the Cornell box at 128² × 64 spp on 2 threads and is scored by its MSE
+# against a long render by *another* estimator (light sampling, or BSDF sampling for the
+# light-sampling stage), and by its efficiency 1/(MSE · CPU-seconds): the inverse of the
+# MSE it reaches in one CPU-second, i.e. the MSE at equal time. The references' own MSE
+# adds to every figure: at 64× (direct) and 64× (full) the stages' samples it is about
+# 1/64 of a stage's MSE (1.5 %), below the differences the table shows.
+#
+# Writes docs/src/figures/pathtracer_stages.png (the six stages, labelled) and prints the
+# table for the chapter. Needs Python 3 with Pillow (scripts/montage.py). ~6 minutes.
+# Usage: scripts/pathtracer-stages.sh [OUT_DIR]   (default docs/src/figures)
+set -euo pipefail
+out=${1:-docs/src/figures}
+mkdir -p "$out"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cargo build --release --example pathtracer
+pt=target/release/examples/pathtracer
+common=(--scene cornell --width 128 --height 128 --threads 2)
+
+echo "references (long renders by other estimators) ..."
+"$pt" "${common[@]}" --strategy light --sampler independent --max-depth 1 --spp 4096 --seed 9001 --out "$tmp/direct-light.pfm" | head -1
+"$pt" "${common[@]}" --strategy bsdf --sampler independent --max-depth 1 --spp 16384 --seed 9002 --out "$tmp/direct-bsdf.pfm" | head -1
+"$pt" "${common[@]}" --strategy light --sampler independent --spp 4096 --seed 9003 --out "$tmp/full-light.pfm" | head -1
+
+# stage NAME LABEL REFERENCE ARGS...
+stage() {
+    local name=$1 label=$2 ref=$3
+    shift 3
+    local log
+    log=$("$pt" "${common[@]}" --spp 64 --seed 1 --reference "$tmp/$ref.pfm" --out "$tmp/$name.png" "$@")
+    local secs mse eff
+    secs=$(grep -oE 'threads: [0-9.]+ s' <<<"$log" | grep -oE '[0-9.]+ s' | cut -d' ' -f1)
+    mse=$(grep -oE 'reference: [0-9.e+-]+' <<<"$log" | cut -d' ' -f2)
+    eff=$(grep 'MSE against' <<<"$log" | grep -oE '= [0-9.e+-]+$' | cut -d' ' -f2)
+    printf '| %s | `%s` | %s | %s | %.3g |\n' "$label" "$*" "$secs" "$mse" "$eff" | tee -a "$tmp/table"
+    echo "$label" > "$tmp/$name.label"
+}
+echo "| stage | flags (with --scene cornell --width 128 --height 128 --spp 64) | seconds | MSE | efficiency |" > "$tmp/table"
+echo "|---|---|---|---|---|" >> "$tmp/table"
+stage s1 "1 BSDF, direct" direct-light --strategy bsdf --sampler independent --max-depth 1
+stage s2 "2 light, direct" direct-bsdf --strategy light --sampler independent --max-depth 1
+stage s3 "3 MIS, direct" direct-light --strategy mis --sampler independent --max-depth 1
+stage s4 "4 + indirect" full-light --strategy mis --sampler independent --no-roulette
+stage s5 "5 + roulette" full-light --strategy mis --sampler independent
+stage s6 "6 + Sobol" full-light --strategy mis --sampler sobol
+
+args=()
+for n in s1 s2 s3 s4 s5 s6; do args+=("$tmp/$n.png" "$(cat "$tmp/$n.label")"); done
+python3 scripts/montage.py "$out/pathtracer_stages.png" "${args[@]}"
+echo
+cat "$tmp/table"
+echo "wrote $out/pathtracer_stages.png"
