@@ -115,7 +115,7 @@ fn plot_rates<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, results: &[Vec<
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("RMSE against N (log–log), 64 randomisations; slopes in the legend", common::caption_font())?;
+    let root = root.titled("RMSE against N (log–log), 64 randomisations; fitted slopes in the legend, reference slopes in grey", common::caption_font())?;
     for (area, ((name, _, _), row)) in root.split_evenly((1, 5)).iter().zip(integrands().iter().zip(results)) {
         let (lo, hi) = row.iter().flat_map(|r| r.0.iter().map(|p| p.1)).fold((f64::INFINITY, 0.0f64), |(a, b), e| (a.min(e), b.max(e)));
         let mut chart = ChartBuilder::on(area)
@@ -124,7 +124,7 @@ where
             .x_label_area_size(30)
             .y_label_area_size(48)
             .build_cartesian_2d((10f64..1e5f64).log_scale(), ((lo * 0.5).max(1e-12)..hi * 2.0).log_scale())?;
-        chart.configure_mesh().x_desc("N").light_line_style(WHITE).label_style(("sans-serif", 11)).y_label_formatter(&|v| format!("{v:.0e}")).x_label_formatter(&|v| format!("{v:.0e}")).draw()?;
+        chart.configure_mesh().x_desc("N").y_desc("RMSE").light_line_style(WHITE).label_style(("sans-serif", 11)).y_label_formatter(&|v| format!("{v:.0e}")).x_label_formatter(&|v| format!("{v:.0e}")).draw()?;
         for (k, (pts, fit)) in row.iter().enumerate() {
             let style = common::palette(k).stroke_width(2);
             chart.draw_series(PointSeries::of_element(pts.clone(), 3, style, &|c, s, st| Circle::new(c, s, st.filled())))?;
@@ -132,9 +132,12 @@ where
         }
         // Reference slopes −½, −1, −3/2 through the independent sampler's first point.
         let (n0, e0) = row[0].0[0];
-        for (k, slope) in [-0.5f64, -1.0, -1.5].into_iter().enumerate() {
+        for (k, (slope, label)) in [(-0.5f64, "N^−½"), (-1.0, "N^−1"), (-1.5, "N^−3/2")].into_iter().enumerate() {
             let pts = vec![(n0, e0), (1e5, e0 * (1e5 / n0).powf(slope))];
             chart.draw_series(LineSeries::new(pts, ShapeStyle::from(&BLACK.mix(0.25 + 0.15 * k as f64)).stroke_width(1)))?;
+            // The label sits on its line, a decade and a half to the right of its start.
+            let x = n0 * 10f64.powf(1.5);
+            chart.draw_series(std::iter::once(Text::new(label, (x, e0 * (x / n0).powf(slope)), ("sans-serif", 12).into_font().color(&BLACK.mix(0.8)))))?;
         }
         common::legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     }

@@ -133,10 +133,17 @@ where
     let mut chart = ChartBuilder::on(&top)
         .caption("Lobe n = 1000 times a light of radius 0.03 rad, along the plane of both axes", common::caption_font())
         .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(60)
+        .margin_right(24)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
         .build_cartesian_2d(lo.to_degrees()..hi.to_degrees(), (1e-2f64..1e5f64).log_scale())?;
-    chart.configure_mesh().x_desc("θ (degrees)").y_desc("per steradian").label_style(common::label_font()).draw()?;
+    chart
+        .configure_mesh()
+        .x_desc("θ (degrees)")
+        .y_desc("per steradian")
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(common::label_font())
+        .draw()?;
     let series: [(&str, Box<dyn Fn(Vec3) -> f64>); 3] = [
         ("integrand f", Box::new(|w| s.f(w))),
         ("lobe pdf", Box::new(|w| s.lobe.pdf(w) as f64)),
@@ -151,7 +158,8 @@ where
     let mut chart = ChartBuilder::on(&bottom)
         .caption("weight of the light strategy", common::caption_font())
         .margin(10)
-        .x_label_area_size(35)
+        .margin_right(24)
+        .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(lo.to_degrees()..hi.to_degrees(), 0.0..1.05)?;
     chart.configure_mesh().x_desc("θ (degrees)").y_desc("w_light").label_style(common::label_font()).draw()?;
@@ -180,11 +188,12 @@ where
             .caption(format!("lobe n = {}", chunk[0].0), ("sans-serif", 17))
             .margin(8)
             .x_label_area_size(35)
-            .y_label_area_size(55)
+            .y_label_area_size(70)
             .build_cartesian_2d((0.008f64..0.4f64).log_scale(), ((vmin * 0.5).max(1e-12)..vmax * 2.0).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("light radius (rad)")
+            .y_desc("variance of one estimate")
             .x_labels(4)
             .x_label_formatter(&|v| format!("{v:.2}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))

@@ -228,14 +228,23 @@ fn heatmaps<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, reports: &[(&str,
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("Chi-square cells (rows: 1 − cos θ, columns: φ): observed, expected, (obs − exp)/√exp", common::caption_font())?;
+    let root = root.titled("Chi-square cells (rows: 1 − cos θ, columns: φ): samples per cell observed and expected; residual (obs − exp)/√exp", common::caption_font())?;
     let rows = root.split_evenly((reports.len(), 3));
     for (r, (name, rep)) in reports.iter().enumerate() {
         let n = rep.resolution;
         let max = rep.observed.iter().chain(&rep.expected).cloned().fold(0.0, f64::max).max(1.0);
         for (c, kind) in ["observed", "expected", "residual"].iter().enumerate() {
             let title = format!("{name}: {kind}{}", if c == 2 { format!(" (p = {:.1e})", rep.p_value) } else { String::new() });
-            let mut chart = ChartBuilder::on(&rows[r * 3 + c])
+            // The panel, and at its right a colour bar: counts per cell, or the residual
+            // in standard deviations (±5 saturates).
+            let (w, _) = rows[r * 3 + c].dim_in_pixel();
+            let (panel, bar) = rows[r * 3 + c].split_horizontally(w as i32 - 84);
+            if c < 2 {
+                colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
+            } else {
+                colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
+            }
+            let mut chart = ChartBuilder::on(&panel)
                 .caption(title, ("sans-serif", 15))
                 .margin(8)
                 .x_label_area_size(34)
@@ -256,6 +265,34 @@ where
             }))?;
         }
     }
+    Ok(())
+}
+
+/// A vertical colour bar from `lo` to `hi` (labelled on its right), coloured by
+/// `colour(t)` for t ∈ [0, 1].
+fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi: f64, colour: &dyn Fn(f64) -> RGBColor) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(30)
+        .margin_bottom(42)
+        .margin_left(6)
+        .right_y_label_area_size(50)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(("sans-serif", 11))
+        .draw()?;
+    let steps = 64;
+    chart.draw_series((0..steps).map(|k| {
+        let (t0, t1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
+        Rectangle::new([(0.0, lo + (hi - lo) * t0), (1.0, lo + (hi - lo) * t1)], colour(0.5 * (t0 + t1)).filled())
+    }))?;
     Ok(())
 }
 

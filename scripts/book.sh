@@ -8,7 +8,8 @@
 #   - MathJax-style delimiters \( \) \[ \] in the chapters' prose (the book's delimiters
 #     are $ and $$, which mdbook-katex reads before Markdown can eat a backslash);
 #   - a KaTeX error or a stray $ in the built pages (math that did not render);
-#   - any link to a CDN or to MathJax in the built HTML (the book must read offline).
+#   - any link to a CDN or to MathJax in the built HTML (the book must read offline);
+#   - a picture that a chapter shows and docs/src/figures does not have.
 #
 # The tools are installed once, at pinned versions, into $BOOK_TOOLS (default
 # target/book-tools): mdbook 0.5.3 (the version mdbook-katex 0.10.0 is built against;
@@ -45,6 +46,11 @@ for f in docs/src/*.md; do
         { line = $0; gsub(/`[^`]*`/, "", line)
           if (line ~ /\\[][()]/) { print f ":" NR ": " $0; bad = 1 } }
         END { exit bad }' "$f" || complain "MathJax-style delimiters in $f (above); use \$…\$ and \$\$…\$\$"
+done
+
+# Every picture a chapter shows must exist (mdbook does not check).
+for img in $(grep -oh '](figures/[^)]*)' docs/src/*.md | sed 's/^](//; s/)$//' | sort -u); do
+    [ -f "docs/src/$img" ] || complain "docs/src/$img is shown by a chapter but does not exist"
 done
 
 rm -rf docs/book

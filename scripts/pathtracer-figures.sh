@@ -17,7 +17,7 @@ render() {
     local name=$1
     shift
     local line
-    line=$("$pt" "$@" --out "$tmp/$name.png" | head -1)
+    line=$("$pt" "$@" --out "$tmp/$name.png" | grep -m1 ' spp, ')
     # "<scene> W×H, N spp, <Strategy> strategy, <Sampler> sampler, T threads: S s, …"
     local spp strategy sampler secs
     spp=$(grep -oE "[0-9]+ spp" <<<"$line")
@@ -37,6 +37,12 @@ for s in bsdf light mis; do render "cornell-$s" --scene cornell --width 256 --he
 for s in bsdf light mis; do render "veach-$s" --scene veach --width 384 --height 256 --spp 32 --strategy "$s"; done
 render smallpt-smallpt --scene smallpt --width 400 --height 300 --spp 64 --strategy smallpt --sampler independent
 render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy mis
+# Chapter 1.6's depth of field: the pinhole and a thin lens focused just in front of the
+# glass sphere, same samples per pixel.
+render cornell-pinhole --scene cornell --width 256 --height 256 --spp 256
+echo "pinhole, 256 spp" > "$tmp/cornell-pinhole.label"
+render cornell-lens --scene cornell --width 256 --height 256 --spp 256 --aperture 0.1 --focus-distance 3.3
+echo "thin lens R = 0.1, focus 3.3, 256 spp" > "$tmp/cornell-lens.label"
 
 m() { # OUT NAME...: the montage of the named renders with their labels
     local out=$1; shift
@@ -47,4 +53,5 @@ m() { # OUT NAME...: the montage of the named renders with their labels
 m "$out/pathtracer_cornell.png" cornell-bsdf cornell-light cornell-mis
 m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
 m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
-echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png"
+m "$out/pathtracer_dof.png" cornell-pinhole cornell-lens
+echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png"

@@ -30,13 +30,18 @@ echo "references (long renders by other estimators) ..."
 stage() {
     local name=$1 label=$2 ref=$3
     shift 3
-    local log
-    log=$("$pt" "${common[@]}" --spp 64 --seed 1 --reference "$tmp/$ref.pfm" --out "$tmp/$name.png" "$@")
-    local secs mse eff
-    secs=$(grep -oE 'threads: [0-9.]+ s' <<<"$log" | grep -oE '[0-9.]+ s' | cut -d' ' -f1)
+    # Three runs of the same (deterministic) render: the MSE is the same each time, and
+    # the median time tames the noise of sub-second runs on a shared machine.
+    local log times=()
+    for run in 1 2 3; do
+        log=$("$pt" "${common[@]}" --spp 64 --seed 1 --reference "$tmp/$ref.pfm" --out "$tmp/$name.png" "$@")
+        times+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$log" | grep -oE '[0-9.]+ s' | cut -d' ' -f1)")
+    done
+    local secs mse
+    secs=$(printf '%s\n' "${times[@]}" | sort -g | sed -n 2p)
     mse=$(grep -oE 'reference: [0-9.e+-]+' <<<"$log" | cut -d' ' -f2)
-    eff=$(grep 'MSE against' <<<"$log" | grep -oE '= [0-9.e+-]+$' | cut -d' ' -f2)
-    printf '| %s | `%s` | %s | %s | %.3g |\n' "$label" "$*" "$secs" "$mse" "$eff" | tee -a "$tmp/table"
+    # Efficiency 1/(MSE · CPU-seconds), CPU-seconds = wall seconds × 2 threads.
+    printf '| %s | `%s` | %s | %.3g | %.3g |\n' "$label" "$*" "$secs" "$mse" "$(awk -v m="$mse" -v s="$secs" 'BEGIN { print 1 / (m * s * 2) }')" | tee -a "$tmp/table"
     echo "$label" > "$tmp/$name.label"
 }
 echo "| stage | flags (with --scene cornell --width 128 --height 128 --spp 64) | seconds | MSE | efficiency |" > "$tmp/table"
