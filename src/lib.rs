@@ -19,8 +19,8 @@
 //! | 1.4 | Monte Carlo estimators, Welford, intervals, convergence studies | [`estimate`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | multiple importance sampling | [`mis`] | `mis` | `tests/mis.rs` |
-//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
-//! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `pathtracer` | `tests/camera.rs` |
+//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `rendering_equation`, `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
+//! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its
 //! pictures to `figures/` (or the directory given as its first argument).
