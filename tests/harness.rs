@@ -211,3 +211,41 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
     let r = testing::finiteness(&FastPath(1.01), 64);
     assert!(!r.passed() && r.count > 4000, "{} of {}", r.count, r.checked);
 }
+
+/// The false verdict a 20-seed sweep found (`PATHMATH_TEST_SEED=117`, the GGX property):
+/// anisotropic visible normals, α = (0.315, 0.027), ωo 88° from the normal. On the
+/// default grids (128², 256², 512² per chart) the integral is 0.999908, 0.999934,
+/// 0.999912: the grids agree with each other to 2·10⁻⁵ and with 1 only to 9·10⁻⁵, so the
+/// three-grid rule failed a correct density. `normalisation` now halves the cells (up to
+/// twice) before it reports a failure, and this density passes (on 1024² cells, at
+/// 0.999977; 2048² gives 0.999994). The same density 2·10⁻⁴ too large must still fail
+/// after refinement: on 2048² cells its integral is 1.000194 where the rule allows
+/// 7.5·10⁻⁵ — refinement cannot pass a density whose integral is not 1. (At 10⁻⁴ too
+/// large the 512² grid's −9·10⁻⁵ midpoint error hides the error and it passes: for a lobe
+/// this thin that is the check's resolution, which the book's detection table states.)
+#[test]
+fn a_lobe_thinner_than_the_grid_is_refined_not_failed() {
+    struct Scaled<W>(W, f32);
+    impl<W: Warp<Point = Vec3>> Warp for Scaled<W> {
+        type Point = Vec3;
+        fn sample(&self, u: glam::Vec2) -> Vec3 {
+            self.0.sample(u)
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            self.1 * self.0.pdf(w)
+        }
+        fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
+            self.0.invert(w)
+        }
+        fn domain(&self) -> Domain {
+            self.0.domain()
+        }
+    }
+    let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.31499556, 0.027221786), wo: Vec3::new(0.99933684, 0.0, 0.036413323) };
+    let n = testing::normalisation(&warp, 128);
+    println!("α = (0.315, 0.027) at grazing: ∫ pdf = {:.6} on {}² cells (coarser {:.6}, {:.6})", n.integral, n.resolution, n.coarse, n.coarser);
+    assert!(n.passed() && n.resolution > 512, "{n:?}");
+    let wrong = testing::normalisation(&Scaled(warp, 1.0002), 128);
+    println!("the same, 2·10⁻⁴ too large: ∫ pdf = {:.6} on {}² cells", wrong.integral, wrong.resolution);
+    assert!(!wrong.passed() && wrong.resolution == 2048, "{wrong:?}");
+}

@@ -170,13 +170,18 @@ where
 /// The result of [`normalisation`].
 #[must_use = "a report that is not looked at checks nothing"]
 #[derive(Clone, Debug)]
+#[non_exhaustive]
 pub struct NormalisationReport {
-    /// ∫ pdf over the whole domain, by the midpoint rule on a `4n × 4n` grid per chart.
+    /// ∫ pdf over the whole domain, by the midpoint rule on the finest grid,
+    /// `resolution × resolution` per chart.
     pub integral: f64,
-    /// The same on a `2n × 2n` grid.
+    /// The same on the grid half as fine.
     pub coarse: f64,
-    /// The same on an `n × n` grid.
+    /// The same on the grid a quarter as fine.
     pub coarser: f64,
+    /// The finest grid's cells per chart axis: `4n` for [`normalisation`]`(warp, n)`, or
+    /// `8n` or `16n` where the rule needed finer grids to decide (see there).
+    pub resolution: usize,
 }
 
 impl NormalisationReport {
@@ -200,7 +205,19 @@ impl NormalisationReport {
 
 /// Check 1: integrates the pdf over its domain (every chart of its [`Domain`](crate::sampling::Domain))
 /// by the midpoint rule at resolutions `n`, `2n` and `4n` per axis of each chart, refined
-/// where the support ends inside a cell.
+/// where the support ends inside a cell, and judges the result by
+/// [`NormalisationReport::passed`].
+///
+/// Where that rule fails, the grids may simply be too coarse to show how the error
+/// falls: a lobe thinner than a cell (anisotropic GGX seen at grazing, α = (0.315,
+/// 0.027), ωo 88° from the normal) has a midpoint error that stays near 8·10⁻⁵ from 128²
+/// to 512² — the three grids then agree with each other better than with 1 and a
+/// correct density fails — and only falls once the cells resolve the lobe (10⁻⁶ at
+/// 2048²). So before it reports a failure the check halves the cells, up to twice (to
+/// `16n`), and applies the same rule to the three finest grids. A density that is wrong
+/// by a constant stays wrong on every grid, so refinement cannot pass it (the tests of the
+/// wrong warps, which fail normalisation, fail at `16n` too); it only spends time on
+/// failing or borderline densities, up to 15× the first three grids' cost.
 pub fn normalisation<W: Warp>(warp: &W, n: usize) -> NormalisationReport
 where
     W::Point: DomainPoint,
@@ -208,5 +225,13 @@ where
     let integrate = |m: usize| -> f64 {
         charts(warp.domain()).iter().map(|c| cell_integrals(warp, c, (m, m), 1).iter().sum::<f64>()).sum()
     };
-    NormalisationReport { integral: integrate(4 * n), coarse: integrate(2 * n), coarser: integrate(n) }
+    let mut report = NormalisationReport { integral: integrate(4 * n), coarse: integrate(2 * n), coarser: integrate(n), resolution: 4 * n };
+    for _ in 0..2 {
+        if report.passed() || !report.integral.is_finite() {
+            break;
+        }
+        let finer = 2 * report.resolution;
+        report = NormalisationReport { integral: integrate(finer), coarse: report.integral, coarser: report.coarse, resolution: finer };
+    }
+    report
 }

@@ -198,7 +198,7 @@ impl fmt::Display for Verification {
         let mark = |ok: bool| if ok { "ok  " } else { "FAIL" };
         writeln!(f, "{}", if self.passed() { "verified" } else { "NOT verified" })?;
         let n = &self.normalisation;
-        writeln!(f, "  {} normalisation: ∫ pdf = {:.6} (on the coarser grids {:.6}, {:.6})", mark(n.passed()), n.integral, n.coarse, n.coarser)?;
+        writeln!(f, "  {} normalisation: ∫ pdf = {:.6} on {}² cells per chart (on the coarser grids {:.6}, {:.6})", mark(n.passed()), n.integral, n.resolution, n.coarse, n.coarser)?;
         writeln!(f, "  {} χ²: {} ({} samples)", mark(self.chi_square.passed()), self.chi_square, self.chi_square.samples)?;
         match &self.round_trip {
             Some(r) => writeln!(f, "  {} round trip: {r}", mark(r.passed()))?,
