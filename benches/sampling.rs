@@ -91,9 +91,9 @@ fn bench(c: &mut Criterion) {
     let d2 = Distribution2D::new(&weights, 64, 64).unwrap();
     let mut g = c.benchmark_group("tables of 4096 (1024 samples)");
     g.bench_function("Distribution1D::sample_discrete", |b| {
-        b.iter(|| (0..N).map(|_| d1.sample_discrete(rng.random()).0).sum::<usize>())
+        b.iter(|| (0..N).map(|_| d1.sample_discrete(rng.random()).index).sum::<usize>())
     });
-    g.bench_function("AliasTable::sample", |b| b.iter(|| (0..N).map(|_| alias.sample(rng.random()).0).sum::<usize>()));
+    g.bench_function("AliasTable::sample", |b| b.iter(|| (0..N).map(|_| alias.sample(rng.random()).index).sum::<usize>()));
     g.bench_function("Distribution2D::sample (64×64)", |b| b.iter(|| sum2(&mut rng, |r| d2.sample(u2(r)))));
     g.finish();
     black_box(rng.next_u32());

@@ -54,7 +54,7 @@ struct OneD(Distribution1D);
 impl Warp for OneD {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
-        Vec2::new(self.0.sample_continuous(u.x).0, u.y)
+        Vec2::new(self.0.sample_continuous(u.x).x, u.y)
     }
     fn pdf(&self, p: Vec2) -> f32 {
         if (0.0..=1.0).contains(&p.y) { self.0.pdf(p.x) } else { 0.0 }
@@ -94,9 +94,9 @@ fn discrete_sampling_matches_the_weights() {
             assert!(((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45, "{name} alias {i}");
         }
         let config = checks().seed(common::stream_seed(330 + k as u64)).chi_square;
-        let r = testing::chi_square_discrete(|u| d.sample_discrete(u).0, &pmf, &config);
+        let r = testing::chi_square_discrete(|u| d.sample_discrete(u).index, &pmf, &config);
         assert!(r.passed(), "{name}: Distribution1D discrete: {r}");
-        let r = testing::chi_square_discrete(|u| alias.sample(u).0, &pmf, &ChiSquareConfig { seed: config.seed ^ 1, ..config });
+        let r = testing::chi_square_discrete(|u| alias.sample(u).index, &pmf, &ChiSquareConfig { seed: config.seed ^ 1, ..config });
         assert!(r.passed(), "{name}: alias table: {r}");
         println!("{name}: discrete and alias pass");
     }
@@ -136,11 +136,11 @@ fn zero_weight_bins_are_never_drawn_even_at_the_ends() {
         let alias = AliasTable::new(&f).unwrap();
         let edges = [0.0f32, f32::EPSILON / 2.0, 0.5, 1.0 - f32::EPSILON / 2.0, 1.0];
         for &a in &edges {
-            let (i, pmf) = d1.sample_discrete(a);
+            let DiscreteSample { index: i, pmf } = d1.sample_discrete(a);
             assert!(f[i] > 0.0 && pmf > 0.0, "{name}: u = {a} drew bin {i}");
-            let (x, pdf, i) = d1.sample_continuous(a);
+            let ContinuousSample { x, pdf, index: i } = d1.sample_continuous(a);
             assert!(f[i] > 0.0 && d1.pdf(x) == pdf && (0.0..=1.0).contains(&x), "{name}: u = {a}: x = {x} in bin {i}");
-            assert!(f[alias.sample(a).0] > 0.0, "{name}: alias at u = {a}");
+            assert!(f[alias.sample(a).index] > 0.0, "{name}: alias at u = {a}");
             for &b in &edges {
                 // The drawn cell has weight (its density may still be below f32's
                 // range in the dynamic-range table: 10⁻³⁰/10³⁰).

@@ -91,6 +91,40 @@ fn bin_bounds(i: usize, n: usize) -> (f32, f32) {
     (lo, hi.min(1.0))
 }
 
+/// A bin drawn from a discrete distribution ([`Distribution1D::sample_discrete`],
+/// [`AliasTable::sample`]): its index and the probability of drawing it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiscreteSample {
+    /// The bin.
+    pub index: usize,
+    /// The probability that this bin is drawn.
+    pub pmf: f32,
+}
+
+/// A bin drawn by [`Distribution1D::sample_discrete_remapped`], with the uniform number
+/// that chose it stretched back over [0, 1) within the bin, for a second choice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RemappedSample {
+    /// The bin.
+    pub index: usize,
+    /// The probability that this bin is drawn.
+    pub pmf: f32,
+    /// `u` remapped to [0, 1) within the bin: uniform, and independent of the choice.
+    pub remapped: f32,
+}
+
+/// A point drawn by [`Distribution1D::sample_continuous`] from the piecewise-constant
+/// density over [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContinuousSample {
+    /// The point, in [0, 1], inside its bin.
+    pub x: f32,
+    /// The density at `x` ([`Distribution1D::pdf`]).
+    pub pdf: f32,
+    /// The bin that holds `x`.
+    pub index: usize,
+}
+
 /// A piecewise-constant density on `[0, 1]` with `n` equal bins and weights `f`:
 /// `p(x) = f[⌊x n⌋] / I` with `I = (1/n) Σ f` ([`Distribution1D::integral`]).
 ///
@@ -205,29 +239,29 @@ impl Distribution1D {
         i
     }
 
-    /// A bin chosen with probability [`Distribution1D::pmf`]: `(i, pmf)`.
+    /// A bin chosen with probability [`Distribution1D::pmf`], and that probability.
     #[must_use]
-    pub fn sample_discrete(&self, u: f32) -> (usize, f32) {
+    pub fn sample_discrete(&self, u: f32) -> DiscreteSample {
         let i = self.find(u.clamp(0.0, 1.0) as f64);
-        (i, self.pmf(i))
+        DiscreteSample { index: i, pmf: self.pmf(i) }
     }
 
     /// Like [`Distribution1D::sample_discrete`], also returning `u` remapped to [0, 1)
     /// within the chosen bin, so that one random number can drive a second choice.
     #[must_use]
-    pub fn sample_discrete_remapped(&self, u: f32) -> (usize, f32, f32) {
+    pub fn sample_discrete_remapped(&self, u: f32) -> RemappedSample {
         let u = u.clamp(0.0, 1.0) as f64;
         let i = self.find(u);
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
         let r = (((u - lo) / (hi - lo)) as f32).clamp(0.0, 1.0f32.next_down());
-        (i, self.pmf(i), r)
+        RemappedSample { index: i, pmf: self.pmf(i), remapped: r }
     }
 
-    /// A point `x ∈ [0, 1]` with density [`Distribution1D::pdf`]: `(x, pdf, bin)`.
-    /// `x` always lies in the bin it reports (rounding is moved back inside), so
+    /// A point `x ∈ [0, 1]` with density [`Distribution1D::pdf`], its density and its
+    /// bin. `x` always lies in the bin it reports (rounding is moved back inside), so
     /// `pdf(x)` is the returned density.
     #[must_use]
-    pub fn sample_continuous(&self, u: f32) -> (f32, f32, usize) {
+    pub fn sample_continuous(&self, u: f32) -> ContinuousSample {
         let u = u.clamp(0.0, 1.0) as f64;
         let i = self.find(u);
         let n = self.len();
@@ -235,7 +269,7 @@ impl Distribution1D {
         let t = ((u - lo) / (hi - lo)).clamp(0.0, 1.0);
         let x = ((i as f64 + t) / n as f64) as f32;
         let (bl, bh) = bin_bounds(i, n);
-        (x.clamp(bl, bh), (self.pmf64(i) * n as f64) as f32, i)
+        ContinuousSample { x: x.clamp(bl, bh), pdf: (self.pmf64(i) * n as f64) as f32, index: i }
     }
 
     /// The `u` that [`Distribution1D::sample_discrete_remapped`] maps to bin `i` and the
@@ -352,8 +386,8 @@ impl Warp for Distribution2D {
     }
     /// The point and its density, from the two bins the walk chose.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
-        let (y, _, row) = self.marginal.sample_continuous(u.y);
-        let (x, _, column) = self.rows[row].sample_continuous(u.x);
+        let ContinuousSample { x: y, index: row, .. } = self.marginal.sample_continuous(u.y);
+        let ContinuousSample { x, index: column, .. } = self.rows[row].sample_continuous(u.x);
         (Vec2::new(x, y), self.cell_density(column, row) as f32)
     }
     fn pdf(&self, p: Vec2) -> f32 {
@@ -458,9 +492,9 @@ impl AliasTable {
 
     /// An index with probability [`AliasTable::pmf`], from one `u ∈ [0, 1]`: the bucket
     /// is `⌊u n⌋` and the keep-or-alias decision uses the fraction `u n − ⌊u n⌋`, so with
-    /// n buckets that decision has `24 − log₂ n` bits. `(index, pmf)`.
+    /// n buckets that decision has `24 − log₂ n` bits.
     #[must_use]
-    pub fn sample(&self, u: f32) -> (usize, f32) {
+    pub fn sample(&self, u: f32) -> DiscreteSample {
         let n = self.len();
         let x = u.clamp(0.0, 1.0) as f64 * n as f64;
         let bucket = (x as usize).min(n - 1);
@@ -470,7 +504,7 @@ impl AliasTable {
         // lattice step instead makes P(keep) = prob to within half a step.
         let frac = (x - bucket as f64 + 0.5 * n as f64 * f64::from(f32::EPSILON) * 0.5).min(1.0);
         let i = if frac < self.prob[bucket] { bucket } else { self.alias[bucket] as usize };
-        (i, self.pmf(i))
+        DiscreteSample { index: i, pmf: self.pmf(i) }
     }
 
     /// The probability that [`AliasTable::sample`] returns `i`, recomputed from the
@@ -507,10 +541,10 @@ mod tests {
         assert_eq!(z.pdf(0.3), 1.0);
         // Zero-weight bins are never drawn, even at u = 0 and u = 1.
         let d = Distribution1D::new(&[0.0, 1.0, 0.0, 3.0, 0.0]).unwrap();
-        assert_eq!(d.sample_discrete(0.0).0, 1);
-        assert_eq!(d.sample_discrete(1.0).0, 3);
-        assert_eq!(d.sample_discrete(0.25).0, 3);
-        let (x, pdf, i) = d.sample_continuous(1.0);
+        assert_eq!(d.sample_discrete(0.0).index, 1);
+        assert_eq!(d.sample_discrete(1.0).index, 3);
+        assert_eq!(d.sample_discrete(0.25).index, 3);
+        let ContinuousSample { x, pdf, index: i } = d.sample_continuous(1.0);
         assert_eq!((i, pdf), (3, d.pdf(x)));
         assert!(x < 0.8 && d.pdf(x) > 0.0);
         assert_eq!(d.invert(0.1), None);

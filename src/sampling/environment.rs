@@ -2,7 +2,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::distribution::{Distribution2D, DistributionError, check_weights};
+use super::distribution::{Distribution2D, DistributionError, RemappedSample, check_weights};
 use super::{Domain, Warp};
 
 /// An equirectangular (lat-long) environment map as a warp: directions drawn with a
@@ -193,9 +193,9 @@ impl Warp for EnvironmentMap {
     /// from one table walk.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
         let (marginal, _) = self.table.parts(0);
-        let (y, _, t1) = marginal.sample_discrete_remapped(u.y);
+        let RemappedSample { index: y, remapped: t1, .. } = marginal.sample_discrete_remapped(u.y);
         let (_, row) = self.table.parts(y);
-        let (x, _, t0) = row.sample_discrete_remapped(u.x);
+        let RemappedSample { index: x, remapped: t0, .. } = row.sample_discrete_remapped(u.x);
         let (t0, t1) = (t0 as f64, t1 as f64);
         let at = |t: (f64, f64)| latlong_direction(x, t, self.width, self.z[y], self.dz[y]).as_vec3();
         let mut w = at((t0, t1));
