@@ -94,13 +94,20 @@ const LADDER: [f32; 7] = [1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0, 1
 /// times the other factors, relative to the determinant itself. It is large exactly where
 /// rounding is: small displacements of large coordinates (a tiny cap about an arbitrary
 /// axis), or nearly parallel derivatives.
-fn determinants<W: Warp>(warp: &W, u: Vec2, h: f32) -> [(f64, f64); 5]
+///
+/// Each estimate also carries the largest relative difference between the density at
+/// its stencil's ends and at `u` (see [`jacobian_adaptive`]: a stencil that straddles a
+/// jump of the density measures a blend of both sides).
+fn determinants<W: Warp>(warp: &W, u: Vec2, h: f32) -> [(f64, f64, f64); 5]
 where
     W::Point: DomainPoint,
 {
     let domain = warp.domain();
     let p = point_at(warp, u);
     let at = |du: Vec2| point_at(warp, u + du);
+    let density = |du: Vec2| warp.pdf(warp.sample((u + du).clamp(Vec2::ZERO, Vec2::ONE))) as f64;
+    let centre = density(Vec2::ZERO);
+    let jump = |ends: &[Vec2]| ends.iter().map(|&du| (density(du) / centre - 1.0).abs()).fold(0.0, f64::max);
     let (x, y) = (Vec2::new(h, 0.0), Vec2::new(0.0, h));
     let h64 = h as f64;
     let delta = |q: DVec3| q.abs() * (4.0 * f32::EPSILON as f64);
@@ -114,14 +121,16 @@ where
         let err = (na[i] * b[j].abs() + a[i].abs() * nb[j] + na[j] * b[i].abs() + a[j].abs() * nb[i]) / cross;
         (det, if err.is_finite() { err } else { f64::INFINITY })
     };
-    let mut out = [(f64::NAN, f64::INFINITY); 5];
+    let mut out = [(f64::NAN, f64::INFINITY, f64::INFINITY); 5];
     if u.x - h >= 0.0 && u.x + h <= 1.0 && u.y - h >= 0.0 && u.y + h <= 1.0 {
-        out[0] = estimate((at(-x), at(x)), 2.0 * h64, (at(-y), at(y)), 2.0 * h64);
+        let (det, err) = estimate((at(-x), at(x)), 2.0 * h64, (at(-y), at(y)), 2.0 * h64);
+        out[0] = (det, err, jump(&[-x, x, -y, y]));
     }
     let inside = |v: f32| (0.0..=1.0).contains(&v);
     for (k, (s0, s1)) in [(1.0f32, 1.0f32), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].into_iter().enumerate() {
         if inside(u.x + s0 * h) && inside(u.y + s1 * h) {
-            out[k + 1] = estimate((p, at(x * s0)), s0 as f64 * h64, (p, at(y * s1)), s1 as f64 * h64);
+            let (det, err) = estimate((p, at(x * s0)), s0 as f64 * h64, (p, at(y * s1)), s1 as f64 * h64);
+            out[k + 1] = (det, err, jump(&[x * s0, y * s1]));
         }
     }
     out
@@ -199,22 +208,37 @@ where
     let mut worst_ratio = -1.0f64;
     for u in grid(n) {
         let pdf = warp.pdf(warp.sample(u)) as f64;
-        let ladder: Vec<[(f64, f64); 5]> = LADDER.iter().map(|&h| determinants(warp, u, h)).collect();
+        let ladder: Vec<[(f64, f64, f64); 5]> = LADDER.iter().map(|&h| determinants(warp, u, h)).collect();
         // Each stencil and step gives an estimate and a bound on its error: its change to
         // the next finer step (its truncation error, while the finer one's is smaller)
         // plus both rounding bounds (which no coincidence can shrink). The point is judged
         // by the estimate with the smallest max(error, bound): an estimate across a seam
         // is far off and never wins; a noisy one has a large bound and wins only if no
         // settled estimate exists — then its bound is what the check can resolve there.
+        //
+        // A stencil whose ends see a density more than `tolerance` away from the centre's
+        // may straddle a jump of the density (the edge of an environment map's pixel,
+        // which a bright sun can make narrower in u than the finest step): its estimate
+        // blends both sides and can settle on the wrong value with a small bound. Such
+        // estimates are used only where no other exists (a density that changes faster
+        // than that over every step: then the bound, as before, says what is resolved).
         let (mut det, mut e, mut score) = (f64::NAN, 0.0, f64::INFINITY);
-        for s in 0..5 {
-            for k in 0..ladder.len() - 1 {
-                let ((a, ra), (b, rb)) = (ladder[k][s], ladder[k + 1][s]);
-                let bound = ((b - a) / a).abs() + ra + rb;
-                let err = (pdf * a - 1.0).abs();
-                if bound.is_finite() && err.is_finite() && err.max(bound) < score {
-                    (det, e, score) = (a, bound, err.max(bound));
+        for smooth_only in [true, false] {
+            for s in 0..5 {
+                for k in 0..ladder.len() - 1 {
+                    let ((a, ra, ja), (b, rb, jb)) = (ladder[k][s], ladder[k + 1][s]);
+                    if smooth_only && !(ja.max(jb) <= tolerance) {
+                        continue;
+                    }
+                    let bound = ((b - a) / a).abs() + ra + rb;
+                    let err = (pdf * a - 1.0).abs();
+                    if bound.is_finite() && err.is_finite() && err.max(bound) < score {
+                        (det, e, score) = (a, bound, err.max(bound));
+                    }
                 }
+            }
+            if score.is_finite() {
+                break;
             }
         }
         let err = if pdf > 0.0 && det.is_finite() { (pdf * det - 1.0).abs() } else { 1.0 };
