@@ -4,7 +4,7 @@
 # fails more often than α says is wrong (or tuned to its default seed), whatever its
 # default run shows.
 #
-# Usage: scripts/seed-sweep.sh [FIRST [LAST]]   (default seeds 101..120: outside the
+# Usage: [SWEEP_BINARIES="…"] scripts/seed-sweep.sh [FIRST [LAST]]   (default seeds 101..120: outside the
 # default and outside 1..20). About 3 minutes per seed on 2 cores. Prints one line per
 # binary and seed, then the totals; the failing tests' messages are kept in
 # target/seed-sweep/<binary>-<seed>.log.
@@ -14,10 +14,11 @@ last=${2:-120}
 dir=target/seed-sweep
 mkdir -p "$dir"
 cargo build --release --tests --examples >/dev/null 2>&1 || { echo "build failed"; exit 1; }
-binaries=(sampling sampling_glossy distributions environment harness properties sequence mis radiometry solid_angle)
+# SWEEP_BINARIES="a b …" limits the sweep to those binaries ("pathtracer" for the example).
+read -r -a binaries <<<"${SWEEP_BINARIES:-sampling sampling_glossy distributions environment octahedral harness properties sequence mis radiometry solid_angle pathtracer}"
 declare -A failed
 for seed in $(seq "$first" "$last"); do
-    for b in "${binaries[@]}" pathtracer; do
+    for b in "${binaries[@]}"; do
         if [ "$b" = pathtracer ]; then
             args=(--example pathtracer)
         else
@@ -34,6 +35,6 @@ for seed in $(seq "$first" "$last"); do
     done
 done
 echo "== failures per binary over seeds $first..$last:"
-for b in "${binaries[@]}" pathtracer; do
+for b in "${binaries[@]}"; do
     echo "$b: ${failed[$b]:-0}"
 done
