@@ -4,7 +4,7 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::Vec2;
 
-use super::{Domain, Warp, azimuth_to_unit, select, sincos_turns};
+use super::{Domain, Warp, azimuth_to_unit, select, sincos_octant, sincos_turns};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -72,14 +72,14 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
     if a == 0.0 && b == 0.0 {
         return Vec2::ZERO;
     }
-    // φ in turns: (π/4)(b/a) = 2π · (b/a)/8, and π/2 − (π/4)(a/b) = 2π · (1/4 − (a/b)/8).
-    // Written as selects, not branches: which wedge a random u falls in is unpredictable.
+    // φ = x = (π/4)(b/a) in the wedges |a| > |b|, and φ = π/2 − x with x = (π/4)(a/b) in
+    // the others, where (cos φ, sin φ) = (sin x, cos x). Either way |x| ≤ π/4, so the
+    // polynomials need no range reduction. Written as selects, not branches: which wedge
+    // a random u falls in is unpredictable.
     let first = a.abs() > b.abs();
     let (r, other) = (select(first, a, b), select(first, b, a));
-    let ratio = 0.125 * (other / r);
-    let turns = select(first, ratio, 0.25 - ratio);
-    let (s, c) = sincos_turns(turns);
-    Vec2::new(r * c, r * s)
+    let (s, c) = sincos_octant(FRAC_PI_4 * (other / r));
+    Vec2::new(r * select(first, c, s), r * select(first, s, c))
 }
 
 /// Inverse of [`uniform_disk_concentric`] (pbrt-v4's `InvertUniformDiskConcentricSample`):
@@ -158,5 +158,31 @@ mod tests {
         }
         assert_eq!(disk_pdf_at(Vec2::new(1.0, 0.01)), 0.0);
         assert_eq!(invert_uniform_disk_polar(Vec2::ZERO).x, 0.0);
+    }
+
+    /// Against Shirley and Chiu's map written out in f64, wedge by wedge with atan-free
+    /// angles, on a 1025² grid that includes the diagonals and the axes: the f32 map,
+    /// whichever way it evaluates the angle, must agree to a few roundings of O(1)
+    /// values (r, the ratio, the polynomial, the product: 4 ulps of 1, 4.8e-7).
+    #[test]
+    fn concentric_matches_shirley_chiu_in_f64() {
+        let mut worst = 0.0f64;
+        for i in 0..=1024 {
+            for j in 0..=1024 {
+                let u = Vec2::new(i as f32 / 1024.0, j as f32 / 1024.0);
+                let (a, b) = (2.0 * u.x as f64 - 1.0, 2.0 * u.y as f64 - 1.0);
+                let (r, phi) = if a == 0.0 && b == 0.0 {
+                    (0.0, 0.0)
+                } else if a.abs() > b.abs() {
+                    (a, std::f64::consts::FRAC_PI_4 * (b / a))
+                } else {
+                    (b, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b))
+                };
+                let p = uniform_disk_concentric(u);
+                let err = ((p.x as f64 - r * phi.cos()).abs()).max((p.y as f64 - r * phi.sin()).abs());
+                worst = worst.max(err);
+            }
+        }
+        assert!(worst <= 4.0 * f32::EPSILON as f64, "worst {worst:e}");
     }
 }

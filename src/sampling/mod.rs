@@ -201,11 +201,7 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
     let m = y + MAGIC;
     let r = y - (m - MAGIC); // exact: 4t is exact, and the integer is within ½ of it
     let qi = m.to_bits() as i32;
-    let x = r * std::f32::consts::FRAC_PI_2;
-    let x2 = x * x;
-    // Minimax coefficients of Moshier's Cephes `sinf`/`cosf` (degree 7 and 8).
-    let s = x + x * x2 * (-1.666_665_5e-1 + x2 * (8.332_161e-3 + x2 * -1.951_529_6e-4));
-    let c = 1.0 - 0.5 * x2 + x2 * x2 * (4.166_664_6e-2 + x2 * (-1.388_731_6e-3 + x2 * 2.443_315_7e-5));
+    let (s, c) = sincos_octant(r * std::f32::consts::FRAC_PI_2);
     // Quadrant q: odd swaps the two; bit 1 of q negates the sine, bit 1 of q + 1 the
     // cosine ((s, c), (c, −s), (−s, −c), (−c, s)). Done on the bits, without branches:
     // the quadrant of a random azimuth is unpredictable.
@@ -214,6 +210,18 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
     let sin = (sb & !swap) | (cb & swap);
     let cos = (cb & !swap) | (sb & swap);
     (f32::from_bits(sin ^ (((qi & 2) as u32) << 30)), f32::from_bits(cos ^ ((((qi + 1) & 2) as u32) << 30)))
+}
+
+/// `(sin x, cos x)` for `|x| ≤ π/4` (radians), no range reduction: the minimax
+/// polynomials of Moshier's Cephes `sinf`/`cosf` (degree 7 and 8), accurate to f32
+/// rounding there. [`sincos_turns`] reduces to this range; the concentric disk's angle
+/// is in it already.
+#[inline]
+pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
+    let x2 = x * x;
+    let s = x + x * x2 * (-1.666_665_5e-1 + x2 * (8.332_161e-3 + x2 * -1.951_529_6e-4));
+    let c = 1.0 - 0.5 * x2 + x2 * x2 * (4.166_664_6e-2 + x2 * (-1.388_731_6e-3 + x2 * 2.443_315_7e-5));
+    (s, c)
 }
 
 /// `if cond { x } else { y }` on the bits, so that the compiler keeps it free of branches
