@@ -27,13 +27,13 @@
 //!
 //! ## Conventions
 //!
-//! - Geometry is `f32` with [`glam::Vec2`] / [`glam::Vec3`]; sums over many samples
+//! - Geometry is `f32` with `glam::Vec2` / `glam::Vec3`; sums over many samples
 //!   accumulate in `f64`. f32 because a renderer's directions and points are f32 (half
 //!   the memory and twice the SIMD width of f64), and its rounding is what a renderer's
 //!   warps must survive; where f32 would lose the answer (spherical triangles and
 //!   rectangles, the sphere's irradiance near the horizon), the computation runs in f64
 //!   inside and says so. The crate re-exports the glam it is written against
-//!   ([`glam`]), so that a user's `Vec3` is the crate's.
+//!   (`pathmath::glam`), so that a user's `Vec3` is the crate's.
 //! - The local shading frame is **z-up**: θ is measured from +z, φ from +x toward +y,
 //!   and `cos θ = w.z`. [`frame::Frame`] maps between it and world space.
 //! - [`vector::refract`] follows the seed and GLSL: `v` points **toward** the surface,

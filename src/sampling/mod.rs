@@ -109,7 +109,7 @@ pub trait Warp {
     fn domain(&self) -> Domain;
 }
 
-/// Any warp as a [`rand::distr::Distribution`] of its points: it draws `u` uniform in
+/// Any warp as a `rand::distr::Distribution` of its points: it draws `u` uniform in
 /// `[0, 1)²` from the generator and warps it, so that `rand` users sample a warp without
 /// an adapter of their own.
 ///

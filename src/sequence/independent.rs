@@ -36,7 +36,7 @@ impl Sampler for Independent {
     }
 }
 
-/// A [`Sampler`] made from any [`rand::Rng`]: independent uniform numbers in `[0, 1)` from
+/// A [`Sampler`] made from any `rand::Rng`: independent uniform numbers in `[0, 1)` from
 /// the generator, so that `rand` users drive the crate's samplers' callers without an
 /// adapter. `start` does nothing — the generator's own state decides what comes next —
 /// so unlike [`Independent`] a render with it depends on the order in which pixels ask
