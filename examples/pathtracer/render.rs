@@ -128,7 +128,7 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
 fn render_tile_with(scene: &Scene, s: &Settings, tile: (u32, u32)) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
     match s.sampler {
         SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), tile),
-        SamplerName::Stratified => render_tile(scene, s, Stratified::new((s.spp as f64).sqrt().ceil() as u32, s.seed), tile),
+        SamplerName::Stratified => render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile),
         SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile),
         SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile),
     }

@@ -52,4 +52,17 @@ impl Sampler for Halton {
         let x = self.dim();
         Vec2::new(x, self.dim())
     }
+    /// A jump over the dimensions that have a prime; past the last prime the numbers come
+    /// from a generator in order, which draws the skipped ones.
+    fn skip(&mut self, dimensions: u32) {
+        let end = self.dimension.saturating_add(dimensions);
+        let primes = PRIMES.len() as u32;
+        for _ in self.dimension.max(primes)..end {
+            let _ = self.fallback.next_1d();
+        }
+        self.dimension = end;
+    }
+    fn dimension(&self) -> Option<u32> {
+        Some(self.dimension)
+    }
 }

@@ -12,13 +12,14 @@ use super::{Sampler, mix64};
 pub struct Independent {
     seed: u64,
     rng: Pcg32,
+    dimension: u32,
 }
 
 impl Independent {
     /// A sampler whose randomisation is `seed`.
     #[must_use]
     pub fn new(seed: u64) -> Independent {
-        Independent { seed, rng: Pcg32::new(seed, 0) }
+        Independent { seed, rng: Pcg32::new(seed, 0), dimension: 0 }
     }
 }
 
@@ -27,12 +28,23 @@ impl Sampler for Independent {
         // PCG's increment selects one of 2⁶³ streams; the state is hashed so that
         // neighbouring indices do not start on nearby states.
         self.rng = Pcg32::new(mix64(self.seed, stream as u64, index as u64), ((stream as u64) << 32) | index as u64);
+        self.dimension = 0;
     }
     fn next_1d(&mut self) -> f32 {
+        self.dimension += 1;
         self.rng.random()
     }
     fn next_2d(&mut self) -> Vec2 {
+        self.dimension += 2;
         Vec2::new(self.rng.random(), self.rng.random())
+    }
+    /// PCG32 jumps ahead in O(log n) (`advance`); each dimension is one 32-bit draw.
+    fn skip(&mut self, dimensions: u32) {
+        self.rng.advance(dimensions as u64);
+        self.dimension += dimensions;
+    }
+    fn dimension(&self) -> Option<u32> {
+        Some(self.dimension)
     }
 }
 

@@ -42,6 +42,21 @@ pub use stratified::*;
 /// let samplers: Vec<Box<dyn Sampler + Send>> = vec![Box::new(Sobol::new(1)), Box::new(Independent::new(1))];
 /// std::thread::spawn(move || samplers.len()).join().unwrap();
 /// ```
+///
+/// A dimension is one number: `next_1d` consumes one, `next_2d` two. A renderer that
+/// gives each use its own dimensions (pbrt-v4's `StartPixelSample(p, index, dim)`) starts
+/// there with [`Sampler::start_at`], or jumps with [`Sampler::skip`], and asks where it is
+/// with [`Sampler::dimension`]:
+///
+/// ```
+/// use pathmath::sequence::{Sampler, Sobol};
+/// let (mut a, mut b) = (Sobol::new(3), Sobol::new(3));
+/// a.start(0, 5);
+/// let _lens = a.next_2d();
+/// let time = a.next_1d();
+/// b.start_at(0, 5, 2);                       // straight to dimension 2
+/// assert_eq!((b.next_1d(), b.dimension()), (time, Some(3)));
+/// ```
 pub trait Sampler {
     /// Position at sample `index` of stream `stream`, dimension 0.
     fn start(&mut self, stream: u32, index: u32);
@@ -49,6 +64,25 @@ pub trait Sampler {
     fn next_1d(&mut self) -> f32;
     /// The next two dimensions, in [0, 1)².
     fn next_2d(&mut self) -> Vec2;
+    /// Skips `dimensions` dimensions: afterwards the sampler returns what it would have
+    /// after `dimensions` calls of [`Sampler::next_1d`]. The default makes those calls;
+    /// the crate's Sobol and Halton samplers jump.
+    fn skip(&mut self, dimensions: u32) {
+        for _ in 0..dimensions {
+            let _ = self.next_1d();
+        }
+    }
+    /// [`Sampler::start`], then [`Sampler::skip`] to `dimension`.
+    fn start_at(&mut self, stream: u32, index: u32, dimension: u32) {
+        self.start(stream, index);
+        self.skip(dimension);
+    }
+    /// The dimension the next number comes from, counted from the last `start`; `None`
+    /// for a sampler that does not count (the default; [`RngSampler`], whose `start` does
+    /// nothing). Every other sampler of the crate counts.
+    fn dimension(&self) -> Option<u32> {
+        None
+    }
 }
 
 /// A 32-bit mix (the "lowbias32" finaliser of Wellons' hash prospector): every input bit

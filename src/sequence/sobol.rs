@@ -134,4 +134,11 @@ impl Sampler for Sobol {
         let x = self.dim();
         Vec2::new(x, self.dim())
     }
+    /// A jump: each dimension is computed from the index and its own number alone.
+    fn skip(&mut self, dimensions: u32) {
+        self.dimension += dimensions;
+    }
+    fn dimension(&self) -> Option<u32> {
+        Some(self.dimension)
+    }
 }

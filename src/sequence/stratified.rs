@@ -38,6 +38,30 @@ impl Stratified {
         Stratified { per_axis, seed, stream: 0, index: 0, dimension: 0, rng: Pcg32::new(seed, 1) }
     }
 
+    /// A sampler for `samples` samples per stream: `per_axis = ⌈√samples⌉`, so that every
+    /// sample has a stratum of its own. For a square count every stratum is used once;
+    /// otherwise `per_axis² − samples` strata stay empty (the estimate is still unbiased:
+    /// each sample is uniform over the square, the strata just do not tile it).
+    ///
+    /// ```
+    /// use pathmath::sequence::Stratified;
+    /// assert_eq!(Stratified::for_samples(64, 1).count(), 64);
+    /// assert_eq!(Stratified::for_samples(65, 1).count(), 81);
+    /// ```
+    ///
+    /// # Panics
+    ///
+    /// If `samples` is 0.
+    #[must_use]
+    pub fn for_samples(samples: u32, seed: u64) -> Stratified {
+        assert!(samples > 0, "Stratified::for_samples: needs at least one sample");
+        let mut per_axis = (samples as f64).sqrt() as u32;
+        while (per_axis as u64).pow(2) < samples as u64 {
+            per_axis += 1;
+        }
+        Stratified::new(per_axis, seed)
+    }
+
     /// The number of strata, `per_axis²`.
     #[must_use]
     pub fn count(&self) -> u32 {
@@ -115,5 +139,8 @@ impl Sampler for Stratified {
         let j: Vec2 = Vec2::new(self.rng.random(), self.rng.random());
         let n = self.per_axis as f64;
         Vec2::new((((x as f64 + j.x as f64) / n) as f32).min(ONE_MINUS_EPS), (((y as f64 + j.y as f64) / n) as f32).min(ONE_MINUS_EPS))
+    }
+    fn dimension(&self) -> Option<u32> {
+        Some(self.dimension)
     }
 }

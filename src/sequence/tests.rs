@@ -127,3 +127,39 @@ fn every_sampler_is_send_and_sync() {
     check::<Sobol>();
     check::<RngSampler<rand_pcg::Pcg64>>();
 }
+
+/// `start_at(stream, index, k)` (and `skip`) lands exactly where `start` and `k` calls of
+/// `next_1d` land, bit for bit, for every sampler of the crate — across Sobol's
+/// 256-dimension blocks and past Halton's last prime (dimension 256), where its numbers
+/// come from a generator in order — and `dimension` counts what was consumed.
+#[test]
+fn start_at_and_skip_agree_with_drawing() {
+    let mut samplers: Vec<(&str, Box<dyn Sampler>, Box<dyn Sampler>)> = vec![
+        ("independent", Box::new(Independent::new(4)), Box::new(Independent::new(4))),
+        ("stratified", Box::new(Stratified::new(4, 4)), Box::new(Stratified::new(4, 4))),
+        ("halton", Box::new(Halton::new(4)), Box::new(Halton::new(4))),
+        ("sobol", Box::new(Sobol::new(4)), Box::new(Sobol::new(4))),
+    ];
+    assert_eq!(PRIMES.len(), 256);
+    for (name, drawn, jumped) in samplers.iter_mut() {
+        for (stream, index) in [(0u32, 0u32), (3, 17), (77, 1000)] {
+            for k in [0u32, 1, 2, 3, 7, 64, 255, 256, 300, 513] {
+                drawn.start(stream, index);
+                for _ in 0..k {
+                    let _ = drawn.next_1d();
+                }
+                jumped.start_at(stream, index, k);
+                assert_eq!(jumped.dimension(), Some(k), "{name}");
+                let (a, b) = ((drawn.next_1d(), drawn.next_2d()), (jumped.next_1d(), jumped.next_2d()));
+                assert_eq!(a, b, "{name}: stream {stream}, index {index}, dimension {k}");
+                assert_eq!((drawn.dimension(), jumped.dimension()), (Some(k + 3), Some(k + 3)), "{name}");
+                // A skip in the middle of a sample, too.
+                jumped.skip(5);
+                for _ in 0..5 {
+                    let _ = drawn.next_1d();
+                }
+                assert_eq!(drawn.next_1d(), jumped.next_1d(), "{name}: skip after dimension {}", k + 3);
+            }
+        }
+    }
+}
