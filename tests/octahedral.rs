@@ -62,8 +62,7 @@ fn landmarks() {
     assert_eq!(equal_area_sphere_to_square(Vec3::NAN), Vec2::splat(0.5));
 }
 
-/// Environment maps on the square through every check, with the harness's sphere chart
-/// (the pixels are curved regions there; the quadrature refines where the density jumps).
+/// Environment maps on the square through every check, on their pixel-aligned chart.
 ///
 /// A limit of the Jacobian check, not of the map: at 256² with a sun 10⁴ × the sky of
 /// radius 0.03, one grid point (u = (0.047, 0.984)) fails it with 5.8·10⁻³ against
@@ -112,6 +111,23 @@ fn density_pixels_and_samples_agree() {
         // f32 density of an f64 ratio: 1e-6 relative.
         assert!(pdf.is_finite() && ((pdf as f64) - expected).abs() <= 1e-6 * expected, "{u}: {pdf} vs {expected}");
         assert_eq!(map.pdf(w), pdf, "{u}");
+    }
+}
+
+/// On its pixel-aligned chart (`Domain::EqualAreaSquare`: the square itself, measure 4π,
+/// cells cut at the pixel edges) the quadrature of a density constant on pixels is exact
+/// on any grid, 7 × 7 included, up to the f32 rounding of the pdf values (1e-6). On the
+/// plain sphere chart the same map's χ² p-values were skewed (21 of 60 seeds below 0.05,
+/// from the first-order error of cells cut by curved pixel edges); on this chart they are
+/// not (3 of 60 below 0.05, 2 below 0.01: what chance gives).
+#[test]
+fn normalisation_is_exact_on_the_pixel_grid() {
+    for (n, map) in [(32, EqualAreaEnvironmentMap::new(&sky(32, 0.2, 20.0), 32).unwrap()), (5, EqualAreaEnvironmentMap::new(&[1.0, 0.0, 3.0, 0.5, 7.0].repeat(5), 5).unwrap())] {
+        assert_eq!(map.domain(), pathmath::sampling::Domain::EqualAreaSquare { size: n as u32 });
+        for grid in [7, 16, 64] {
+            let r = pathmath::testing::normalisation(&map, grid);
+            assert!((r.integral - 1.0).abs() < 1e-6 && (r.coarser - 1.0).abs() < 1e-6, "{n}² map, grid {grid}: {r:?}");
+        }
     }
 }
 

@@ -84,6 +84,15 @@ pub enum Domain {
         /// Rows (θ).
         height: u32,
     },
+    /// Unit directions, solid-angle measure, for a density that is **constant on each
+    /// pixel** of a `size × size` image on the equal-area octahedral square
+    /// ([`EqualAreaEnvironmentMap`], [`equal_area_square_to_sphere`]). The harness's chart
+    /// is that square, whose measure is the constant 4π, and it cuts its cells at the
+    /// pixel edges: exact integrals, as for [`Domain::LatLong`].
+    EqualAreaSquare {
+        /// Pixels per side.
+        size: u32,
+    },
 }
 
 /// A warp from the unit square to a domain, with its density and inverse.
@@ -152,9 +161,13 @@ impl<W: Warp<Point = Vec3>> Oriented<W> {
     /// # Panics
     ///
     /// If the warp's domain is not a set of directions ([`Domain::Sphere`],
-    /// [`Domain::Cap`] or [`Domain::LatLong`]): barycentrics cannot be rotated.
+    /// [`Domain::Cap`], [`Domain::LatLong`] or [`Domain::EqualAreaSquare`]): barycentrics
+    /// cannot be rotated.
     pub fn new(warp: W, axis: Vec3) -> Oriented<W> {
-        assert!(matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. }), "Oriented: only direction warps can be rotated");
+        assert!(
+            matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. }),
+            "Oriented: only direction warps can be rotated"
+        );
         Oriented { warp, frame: crate::frame::Frame::from_normal(axis) }
     }
 }
@@ -174,7 +187,7 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
         match self.warp.domain() {
             Domain::Cap { axis, one_minus_cos } => Domain::Cap { axis: self.frame.to_world(axis), one_minus_cos },
             // A turned grid's pixel edges are no longer the chart's.
-            Domain::LatLong { .. } => Domain::Sphere,
+            Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => Domain::Sphere,
             other => other,
         }
     }

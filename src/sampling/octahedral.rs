@@ -112,7 +112,8 @@ impl Warp for EqualAreaSphere {
 /// light): a `size × size` image whose pixel `(x, y)` covers the square
 /// `[x/n, (x + 1)/n] × [y/n, (y + 1)/n]` of [`equal_area_square_to_sphere`]'s domain.
 /// Directions are drawn with a density per solid angle proportional to the pixel's
-/// value and constant over each pixel.
+/// value and constant over each pixel; its [`Domain::EqualAreaSquare`] lets the harness
+/// integrate that density exactly, pixel by pixel.
 ///
 /// # Derivation
 ///
@@ -238,6 +239,6 @@ impl Warp for EqualAreaEnvironmentMap {
         self.table.invert(inside)
     }
     fn domain(&self) -> Domain {
-        Domain::Sphere
+        Domain::EqualAreaSquare { size: self.size as u32 }
     }
 }

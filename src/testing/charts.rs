@@ -8,7 +8,7 @@
 use glam::{DVec3, Vec3};
 
 use crate::frame::Frame;
-use crate::sampling::Domain;
+use crate::sampling::{Domain, equal_area_sphere_to_square, equal_area_square_to_sphere};
 use crate::sampling::environment::{latlong_direction, latlong_dz, latlong_pixel, latlong_z};
 
 /// One chart `s ∈ [0, 1]² → domain` with its measure density `|J(s)|`.
@@ -30,6 +30,9 @@ pub(crate) enum Chart {
     /// band in `z`, so that the measure `2π h Δz_row` is constant on each row and pixel
     /// edges are chart lines ([`Domain::LatLong`]).
     LatLong { width: usize, height: usize },
+    /// The equal-area octahedral square itself, measure 4π everywhere, pixel edges of a
+    /// `size × size` image as chart lines ([`Domain::EqualAreaSquare`]).
+    EqualArea { size: usize },
 }
 
 impl Chart {
@@ -69,6 +72,7 @@ impl Chart {
                 let w = latlong_direction(0, (s.0 * width as f64, t), width, z, dz);
                 (w.as_vec3(), TAU * height as f64 * dz)
             }
+            Chart::EqualArea { .. } => (equal_area_square_to_sphere(glam::Vec2::new(s.0 as f32, s.1 as f32)), 4.0 * PI),
         }
     }
 
@@ -116,6 +120,11 @@ impl Chart {
                 let (x, y, t0, t1) = latlong_pixel(p, width, height);
                 Some(((x as f64 + t0) / width as f64, (y as f64 + t1) / height as f64))
             }
+            // The point `EqualAreaEnvironmentMap::pixel` looks the density up at.
+            Chart::EqualArea { .. } => {
+                let s = equal_area_sphere_to_square(p);
+                Some((s.x as f64, s.y as f64))
+            }
         }
     }
 }
@@ -162,6 +171,7 @@ pub(crate) fn charts(domain: Domain) -> Vec<Chart> {
         Domain::Triangle => vec![Chart::Triangle],
         Domain::Sphere => vec![Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }],
         Domain::LatLong { width, height } => vec![Chart::LatLong { width: width.max(1) as usize, height: height.max(1) as usize }],
+        Domain::EqualAreaSquare { size } => vec![Chart::EqualArea { size: size.max(1) as usize }],
         Domain::Cap { axis, one_minus_cos } => {
             let frame = Frame::from_normal(axis);
             let c = (one_minus_cos as f64).clamp(0.0, 2.0);
@@ -186,6 +196,6 @@ pub(crate) fn in_domain(domain: Domain, p: Vec3) -> bool {
         Domain::Square => (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y),
         Domain::Disk => p.truncate().length_squared() <= 1.0 + SLACK,
         Domain::Triangle => p.min_element() >= -SLACK && (p.x + p.y + p.z - 1.0).abs() <= SLACK,
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
+        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
     }
 }

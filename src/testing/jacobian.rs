@@ -20,7 +20,7 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let cross = (a[i] * b[j] - a[j] * b[i]).abs();
     match domain {
         Domain::Square | Domain::Disk | Domain::Triangle => cross,
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } => {
+        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
             let k = 3 - i - j;
             cross / (p[k].abs() / p.length())
         }
@@ -32,7 +32,7 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
 fn projection(domain: Domain, p: DVec3) -> (usize, usize) {
     match domain {
         Domain::Square | Domain::Disk | Domain::Triangle => (0, 1),
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } => {
+        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
             let ap = p.abs();
             let k = if ap.z >= ap.x && ap.z >= ap.y { 2 } else if ap.x >= ap.y { 0 } else { 1 };
             ((k + 1) % 3, (k + 2) % 3)

@@ -43,8 +43,10 @@ pub(crate) fn rect_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), h
 where
     W::Point: DomainPoint,
 {
-    if let Chart::LatLong { width, height } = *chart {
-        return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (width, height));
+    match *chart {
+        Chart::LatLong { width, height } => return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (width, height)),
+        Chart::EqualArea { size } => return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (size, size)),
+        _ => {}
     }
     let (m0, m1) = (n.0 * sub, n.1 * sub);
     let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
