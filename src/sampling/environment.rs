@@ -1,6 +1,6 @@
 //! Environment maps: directions drawn in proportion to a lat-long image's luminance.
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use super::distribution::{Distribution2D, DistributionError, RemappedSample, check_weights};
 use super::{Domain, Warp};
@@ -124,6 +124,22 @@ pub(crate) fn latlong_direction(column: usize, t: (f64, f64), width: usize, z_to
     DVec3::new(sin * phi.cos(), sin * phi.sin(), z)
 }
 
+/// The direction `at(start)`, pulled back into its pixel if it left it. Rounding a
+/// direction to f32 can carry a sample within ~1e-7 of a pixel's edge into the next
+/// pixel, where the density differs (or is 0: a sample whose own pdf is 0). The point
+/// moves from `start` towards `centre` (the pixel's centre in the same coordinates,
+/// whose direction `inside` accepts) by the smallest step — 10⁻⁶ of the way, growing 4×
+/// at a time — that lands inside; the centre itself if none does.
+pub(crate) fn pulled_into_pixel(start: DVec2, centre: DVec2, at: impl Fn(DVec2) -> Vec3, inside: impl Fn(Vec3) -> bool) -> Vec3 {
+    let mut w = at(start);
+    let mut step = 1e-6;
+    while !inside(w) && step < 1.0 {
+        w = at(start + step * (centre - start));
+        step *= 4.0;
+    }
+    if inside(w) { w } else { at(centre) }
+}
+
 impl EnvironmentMap {
     /// The map of the `width × height` table of luminance values `luminance` (row-major,
     /// `luminance[y * width + x]`, each finite and ≥ 0). A map of zeros samples the
@@ -197,20 +213,8 @@ impl Warp for EnvironmentMap {
         let (_, row) = self.table.parts(y);
         let RemappedSample { index: x, remapped: t0, .. } = row.sample_discrete_remapped(u.x);
         let (t0, t1) = (t0 as f64, t1 as f64);
-        let at = |t: (f64, f64)| latlong_direction(x, t, self.width, self.z[y], self.dz[y]).as_vec3();
-        let mut w = at((t0, t1));
-        // Rounding the direction to f32 can move a sample within ~1e-7 rad of a pixel's
-        // edge into the next pixel, where the density differs (or is 0: a sample whose
-        // own pdf is 0). Pull it back towards the pixel's centre by the smallest step
-        // that lands inside; the centre itself is always inside.
-        let mut step = 1e-6;
-        while self.pixel(w) != (x, y) && step < 1.0 {
-            w = at((t0 + step * (0.5 - t0), t1 + step * (0.5 - t1)));
-            step *= 4.0;
-        }
-        if self.pixel(w) != (x, y) {
-            w = at((0.5, 0.5));
-        }
+        let at = |t: DVec2| latlong_direction(x, (t.x, t.y), self.width, self.z[y], self.dz[y]).as_vec3();
+        let w = pulled_into_pixel(DVec2::new(t0, t1), DVec2::splat(0.5), at, |w| self.pixel(w) == (x, y));
         (w, self.density(x, y) as f32)
     }
     /// `L_xy / Φ` on the pixel of `w` (any non-zero length); 0 on black pixels.

@@ -2,9 +2,10 @@
 //! environment map on it that pbrt-v4 uses: every pixel of a square image covers the
 //! same solid angle, so sampling a pixel by its value is sampling by radiance.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec2, Vec2, Vec3};
 
 use super::distribution::{Distribution2D, DistributionError, check_weights};
+use super::environment::pulled_into_pixel;
 use super::{Domain, Warp, sincos_turns};
 
 /// The point of the sphere that the equal-area octahedral map sends `u ∈ [0, 1]²` to.
@@ -201,20 +202,11 @@ impl Warp for EqualAreaEnvironmentMap {
     fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
         let (p, pdf) = self.table.sample_with_pdf(u);
         let pixel = self.pixel_of(p);
-        let mut w = equal_area_square_to_sphere(p);
-        // As in `EnvironmentMap`: f32 rounding can carry a point within ~1e-7 of a pixel's
-        // edge into its neighbour, whose density differs (or is 0). Pull it towards the
-        // pixel's centre by the smallest step that lands back inside.
-        let n = self.size as f32;
-        let centre = (Vec2::new(pixel.0 as f32, pixel.1 as f32) + 0.5) / n;
-        let mut step = 1e-6;
-        while self.pixel(w) != pixel && step < 1.0 {
-            w = equal_area_square_to_sphere(p + step * (centre - p));
-            step *= 4.0;
-        }
-        if self.pixel(w) != pixel {
-            w = equal_area_square_to_sphere(centre);
-        }
+        // As in `EnvironmentMap`: a direction that rounding carried into the neighbouring
+        // pixel is pulled back towards this pixel's centre.
+        let centre = (DVec2::new(pixel.0 as f64, pixel.1 as f64) + 0.5) / self.size as f64;
+        let at = |q: DVec2| equal_area_square_to_sphere(q.as_vec2());
+        let w = pulled_into_pixel(p.as_dvec2(), centre, at, |w| self.pixel(w) == pixel);
         (w, pdf * 0.25 * std::f32::consts::FRAC_1_PI)
     }
     /// `L_xy / Φ` on the pixel of `w`; 0 on black pixels and for a zero or NaN `w`.
