@@ -6,8 +6,9 @@
 # against a long render by *another* estimator (light sampling, or BSDF sampling for the
 # light-sampling stage), and by its efficiency 1/(MSE · CPU-seconds): the inverse of the
 # MSE it reaches in one CPU-second, i.e. the MSE at equal time. The references' own MSE
-# adds to every figure: at 64× (direct) and 64× (full) the stages' samples it is about
-# 1/64 of a stage's MSE (1.5 %), below the differences the table shows.
+# adds to every figure: they have 64× (light sampling, 4096 spp) and 256× (BSDF sampling,
+# 16 384 spp) the stages' samples, so it is about 1/64 of the MSE of a stage with the
+# reference's own variance (1.5 %), and less for the noisier stages.
 #
 # Writes docs/src/figures/pathtracer_stages.png (the six stages, labelled) and prints the
 # table for the chapter. Needs Python 3 with Pillow (scripts/montage.py). ~6 minutes.

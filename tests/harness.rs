@@ -17,6 +17,26 @@ fn checks(stream: u64) -> Checks {
     common::verify::checks(CHI2_TESTS).seed(common::stream_seed(stream))
 }
 
+/// A direction warp whose pdf is `self.1` times the true density: an error of known size
+/// that only normalisation (and, where large enough, χ²) can see.
+struct Scaled<W>(W, f32);
+
+impl<W: Warp<Point = Vec3>> Warp for Scaled<W> {
+    type Point = Vec3;
+    fn sample(&self, u: glam::Vec2) -> Vec3 {
+        self.0.sample(u)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        self.1 * self.0.pdf(w)
+    }
+    fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
+        self.0.invert(w)
+    }
+    fn domain(&self) -> Domain {
+        self.0.domain()
+    }
+}
+
 /// Which checks reject a warp: normalisation, χ², round trip, Jacobian.
 fn rejected_by(v: &Verification) -> [bool; 4] {
     [!v.normalisation.passed(), !v.chi_square.passed(), !v.round_trip.as_ref().is_some_and(|r| r.passed()), !v.jacobian.as_ref().is_some_and(|j| j.passed())]
@@ -96,23 +116,7 @@ fn cones_of_every_size_about_any_axis() {
 /// A pdf 0.5 % too large, on the smallest cone about a tilted axis: caught.
 #[test]
 fn a_half_percent_pdf_error_is_caught_on_a_tiny_tilted_cone() {
-    struct Scaled(Oriented<UniformCone>);
-    impl Warp for Scaled {
-        type Point = Vec3;
-        fn sample(&self, u: glam::Vec2) -> Vec3 {
-            self.0.sample(u)
-        }
-        fn pdf(&self, w: Vec3) -> f32 {
-            1.005 * self.0.pdf(w)
-        }
-        fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
-            self.0.invert(w)
-        }
-        fn domain(&self) -> Domain {
-            self.0.domain()
-        }
-    }
-    let v = testing::verify(&Scaled(Oriented::new(UniformCone::from_angle(0.001), Vec3::new(0.3, -0.5, 0.81).normalize())), &checks(200));
+    let v = testing::verify(&Scaled(Oriented::new(UniformCone::from_angle(0.001), Vec3::new(0.3, -0.5, 0.81).normalize()), 1.005), &checks(200));
     assert!(!v.normalisation.passed(), "{v}");
 }
 
@@ -225,22 +229,6 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
 /// this thin that is the check's resolution, which the book's detection table states.)
 #[test]
 fn a_lobe_thinner_than_the_grid_is_refined_not_failed() {
-    struct Scaled<W>(W, f32);
-    impl<W: Warp<Point = Vec3>> Warp for Scaled<W> {
-        type Point = Vec3;
-        fn sample(&self, u: glam::Vec2) -> Vec3 {
-            self.0.sample(u)
-        }
-        fn pdf(&self, w: Vec3) -> f32 {
-            self.1 * self.0.pdf(w)
-        }
-        fn invert(&self, w: Vec3) -> Option<glam::Vec2> {
-            self.0.invert(w)
-        }
-        fn domain(&self) -> Domain {
-            self.0.domain()
-        }
-    }
     let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.31499556, 0.027221786), wo: Vec3::new(0.99933684, 0.0, 0.036413323) };
     let n = testing::normalisation(&warp, 128);
     println!("α = (0.315, 0.027) at grazing: ∫ pdf = {:.6} on {}² cells (coarser {:.6}, {:.6})", n.integral, n.resolution, n.coarse, n.coarser);
