@@ -79,6 +79,12 @@ struct QuadData {
     dual0: DVec3,
     dual1: DVec3,
     shape: usize,
+    /// `Some(σ)` if every shape of the scene lies on the side `σ (n̂·x − plane) ≥ 0` of the
+    /// quad's plane (σ = ±1): a wall of a convex room. Such a quad cannot block a segment
+    /// between a point on that side and a point of the scene (both ends in one closed
+    /// half-space: the segment meets the plane at most at an end), which a shadow ray
+    /// checks with one dot product instead of the intersection (`Shapes::occluded`).
+    bounds_scene: Option<f64>,
 }
 
 thread_local! {
@@ -103,7 +109,11 @@ impl Shapes {
         for (k, s) in shapes.iter().enumerate() {
             match *s {
                 Shape::Sphere { centre, radius } => out.spheres.push(SphereData::new(centre, radius, k)),
-                Shape::Quad { corner, e0, e1 } => out.quads.push(QuadData::new(corner, e0, e1, k)),
+                Shape::Quad { corner, e0, e1 } => {
+                    let mut q = QuadData::new(corner, e0, e1, k);
+                    q.bounds_scene = scene_side(q.normal, q.plane, shapes);
+                    out.quads.push(q);
+                }
             }
         }
         out
@@ -150,9 +160,18 @@ impl Shapes {
     /// Whether anything is hit on the segment from `o` along the unit `d` before `t_max`
     /// (a shadow ray: the first hit decides, the nearest is not needed), ignoring hits
     /// closer than a tenth of the surface offset at `o` (the surface the ray left).
+    /// Precondition: the segment's end `o + t_max d` is in the scene's convex hull (a point
+    /// of a shape, as a light sample is), or at least on the scene's side of every quad
+    /// whose plane has the whole scene on one side: those walls are not intersected when
+    /// `o` is on that side too (`QuadData::bounds_scene`).
     pub fn occluded(&self, o: DVec3, d: DVec3, t_max: f64) -> bool {
         let t_min = 0.1 * offset(o.as_vec3());
-        self.spheres.iter().any(|s| s.hit(o, d, t_min).is_some_and(|t| t < t_max)) || self.quads.iter().any(|q| q.hit(o, d, t_min) < t_max)
+        self.spheres.iter().any(|s| s.hit(o, d, t_min).is_some_and(|t| t < t_max))
+            || self.quads.iter().any(|q| {
+                // A wall of the room cannot block a ray from inside it to a light.
+                let inside = q.bounds_scene.is_some_and(|side| side * (q.normal.dot(o) - q.plane) >= 0.0);
+                !inside && q.hit(o, d, t_min) < t_max
+            })
     }
 }
 
@@ -189,7 +208,7 @@ impl QuadData {
         let n = e0.cross(e1);
         let nn = n.length_squared();
         let normal = n / nn.sqrt();
-        QuadData { corner, normal, plane: normal.dot(corner), dual0: e1.cross(n) / nn, dual1: n.cross(e0) / nn, shape }
+        QuadData { corner, normal, plane: normal.dot(corner), dual0: e1.cross(n) / nn, dual1: n.cross(e0) / nn, shape, bounds_scene: None }
     }
 
     /// The `t > t_min` where the ray meets the parallelogram, or ∞ (also for a ray
@@ -204,6 +223,42 @@ impl QuadData {
         let p = o + t * d - self.corner;
         let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
         if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) { t } else { f64::INFINITY }
+    }
+}
+
+/// The side σ = ±1 of the plane `n̂·x = plane` on which every one of `shapes` lies
+/// (`σ (n̂·x − plane) ≥ 0` for all their points: a quad's four corners, a sphere's
+/// nearest and farthest points), if there is one. Shapes that touch the plane (walls
+/// meeting at an edge) lie on both sides; a shape that pokes through by more than
+/// rounding (10⁻¹² of the scene's coordinates) makes it `None`.
+fn scene_side(n: DVec3, plane: f64, shapes: &[Shape]) -> Option<f64> {
+    let (mut lo, mut hi, mut scale) = (f64::INFINITY, f64::NEG_INFINITY, plane.abs());
+    let mut extend = |distance: f64, size: f64| {
+        lo = lo.min(distance);
+        hi = hi.max(distance);
+        scale = scale.max(size);
+    };
+    for s in shapes {
+        match *s {
+            Shape::Sphere { centre, radius } => {
+                let d = n.dot(centre) - plane;
+                extend(d - radius, centre.abs().max_element() + radius);
+                extend(d + radius, 0.0);
+            }
+            Shape::Quad { corner, e0, e1 } => {
+                for p in [corner, corner + e0, corner + e1, corner + e0 + e1] {
+                    extend(n.dot(p) - plane, p.abs().max_element());
+                }
+            }
+        }
+    }
+    let slack = 1e-12 * scale;
+    if lo >= -slack {
+        Some(1.0)
+    } else if hi <= slack {
+        Some(-1.0)
+    } else {
+        None
     }
 }
 
@@ -293,7 +348,7 @@ mod tests {
     fn the_prepared_list_agrees_with_each_shape_alone() {
         // `Shapes` (precomputed constants, branch-free tests, spheres before quads) must
         // find the same nearest hit as the textbook test of each shape on its own, and
-        // `occluded` must agree with it. Rays: 20 000 from points inside smallpt's room and a box of quads
+        // `occluded` must agree with it. Rays: 30 000 from points inside smallpt's room, inside a box of quads and around it
         // (the Cornell walls plus two spheres), in directions from a fixed-seed `Independent` sampler.
         use pathmath::sequence::{Independent, Sampler};
         let smallpt = [
@@ -318,8 +373,11 @@ mod tests {
         ];
         let mut rng = Independent::new(17);
         rng.start(0, 0);
-        for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99))] {
+        // The box's origins: inside it, and half of them in a shell around it (outside
+        // its walls, where a wall blocks rays into the box).
+        for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99)), (&boxed[..], Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, 3.0, 2.0))] {
             let prepared = Shapes::new(shapes);
+            let mut blocked = 0;
             for _ in 0..10_000 {
                 let o = lo + (hi - lo) * Vec3::new(rng.next_1d(), rng.next_1d(), rng.next_1d());
                 let d = pathmath::sampling::uniform_sphere(rng.next_2d());
@@ -337,14 +395,32 @@ mod tests {
                         let p = (od + t * dd).as_vec3();
                         assert!((h.point - p).length() <= 1e-6 * (1.0 + p.length()), "{} vs {p}", h.point);
                         assert!((h.normal - n.as_vec3()).length() < 1e-5, "{} vs {n}", h.normal);
-                        // Shadow rays: blocked before the hit, not before half of it.
-                        assert!(prepared.occluded(od, dd, t * 1.001 + 1e-9) && !prepared.occluded(od, dd, 0.5 * t), "ray {o} {d}, t = {t}");
+                        // Shadow rays: not blocked before the hit or half of it; blocked by it
+                        // on the way to the next point of the scene along the ray, if there
+                        // is one (`occluded` needs its segment to end in the scene: the walls
+                        // of a room are not tested from inside; origins outside the box test
+                        // that they still block from outside).
+                        assert!(!prepared.occluded(od, dd, t * (1.0 - 1e-6)) && !prepared.occluded(od, dd, 0.5 * t), "ray {o} {d}, t = {t}");
+                        let next = shapes.iter().filter_map(|s| reference(s, od, dd, t * (1.0 + 1e-6)).map(|(t, _)| t)).min_by(f64::total_cmp);
+                        if let Some(t2) = next {
+                            assert!(prepared.occluded(od, dd, t2 * (1.0 - 1e-6)), "ray {o} {d}, t = {t}, next {t2}");
+                            blocked += 1;
+                        }
                         // Without the shape that is hit first, only what lies beyond it.
                         assert!(!prepared.without(k).occluded(od, dd, t * 0.999), "ray {o} {d}, t = {t}");
                     }
                     (a, b) => panic!("ray {o} {d}: alone {a:?}, prepared {b:?}"),
                 }
             }
+            // Most rays have a next point (inside the box, the open front lets some out).
+            assert!(blocked > 1000, "only {blocked} blocked segments tested");
         }
+        // The five walls of the box bound it. A quad poking through the floor does not,
+        // and the floor then no longer does; the other four still do.
+        assert!(Shapes::new(&boxed).quads.iter().all(|q| q.bounds_scene.is_some()));
+        let mut poked = boxed.to_vec();
+        poked.push(Shape::quad([0.0, -0.5, -0.5], [0.0, 1.5, 0.0], [0.0, 0.0, 1.0]));
+        let bounding: Vec<usize> = Shapes::new(&poked).quads.iter().filter(|q| q.bounds_scene.is_some()).map(|q| q.shape).collect();
+        assert_eq!(bounding, [1, 2, 3, 4], "ceiling, back, left and right");
     }
 }
