@@ -57,6 +57,16 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("directions (1024 samples)");
     g.bench_function("uniform_hemisphere", |b| b.iter(|| sum3(&mut rng, |r| uniform_hemisphere(u2(r)))));
     g.bench_function("cosine_hemisphere", |b| b.iter(|| sum3(&mut rng, |r| cosine_hemisphere(u2(r)))));
+    // What the goal compares cosine_hemisphere with: rand_distr's rejection disk
+    // lifted onto the hemisphere (Malley's method, as cosine_hemisphere does).
+    g.bench_function("rand_distr::UnitDisc lifted (Malley)", |b| {
+        b.iter(|| {
+            sum3(&mut rng, |r| {
+                let [x, y]: [f32; 2] = UnitDisc.sample(r);
+                Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
+            })
+        })
+    });
     g.bench_function("UniformCone", |b| b.iter(|| sum3(&mut rng, |r| cone.sample(u2(r)))));
     g.bench_function("PowerCosine", |b| b.iter(|| sum3(&mut rng, |r| lobe.sample(u2(r)))));
     g.bench_function("GGX sample_visible_normal", |b| b.iter(|| sum3(&mut rng, |r| ggx.sample_visible_normal(wo, u2(r)))));

@@ -213,7 +213,11 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
     }
     assert!(testing::finiteness(&FastPath(1.0), 64).passed());
     let r = testing::finiteness(&FastPath(1.01), 64);
-    assert!(!r.passed() && r.count > 4000, "{} of {}", r.count, r.checked);
+    // Caught at every point but where the pdf is 0, which a factor cannot change: the
+    // square's boundary goes to the rim (z = 0 exactly): 4 · 64 of the 65² grid points,
+    // and the 16 of the 25 edge combinations with a coordinate 0 or 1.
+    assert_eq!(r.checked, 65 * 65 + 25);
+    assert!(!r.passed() && r.count == r.checked - 4 * 64 - 16, "{} of {}", r.count, r.checked);
 }
 
 /// The false verdict a 20-seed sweep found (`PATHMATH_TEST_SEED=117`, the GGX property):

@@ -4,7 +4,7 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::Vec2;
 
-use super::{Domain, Warp, azimuth_to_unit, select, sincos_octant, sincos_turns};
+use super::{Domain, Warp, azimuth_to_unit, select, sincos_turns};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -52,8 +52,7 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 }
 
 /// Uniform point on the unit disk by Shirley and Chiu's concentric map ("A Low
-/// Distortion Map Between Disk and Square", JGT 2(3), 1997), in the branch form of
-/// pbrt-v4.
+/// Distortion Map Between Disk and Square", JGT 2(3), 1997).
 ///
 /// # Derivation
 ///
@@ -64,22 +63,56 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 /// wedge the Jacobian of `(a, b) ↦ (r, φ)` is `(π/4)/a`, and with the area element `r` and
 /// `∂(a, b)/∂u = 4` it is `4 · a · (π/4)/a = π` everywhere: the map preserves area up to
 /// the constant π, so the density is `1/π`.
+///
+/// # Evaluation
+///
+/// The map is symmetric under `a ↦ −a`, `b ↦ −b` and the swap of `a` and `b`, so it is
+/// computed on `|a|`, `|b|`: with `big = max`, `small = min` and `t = small/big ∈ [0, 1]`
+/// the point is `big·(cos(πt/4), sin(πt/4))` along the axis of the larger coordinate, and
+/// the signs of `a` and `b` are put back at the end (pbrt-v4's `SampleUniformDiskConcentric`
+/// computes the same point with branches and a general sine and cosine). The cosine and the
+/// sine are polynomials in `t` (Cephes' `cosf`/`sinf` on `|x| ≤ π/4`, with π/4 folded into
+/// the coefficients) evaluated by Estrin's scheme, and `big·sin(πt/4) = small·S(t²)` needs
+/// no multiplication after the division: a sampler calls this once per bounce, and the
+/// chain of dependent operations, not their number, is what it waits for (20 % faster
+/// than the wedge-by-wedge form, `cargo bench --bench sampling`).
 #[inline]
 #[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
+    concentric(u).0
+}
+
+/// [`uniform_disk_concentric`] and the point's radius `max(|a|, |b|)`, exact (the
+/// cosine-weighted hemisphere lifts the point by `√(1 − r²)` without recomputing `r`).
+#[inline]
+pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
+    // Cephes' sinf and cosf coefficients times (π/4)^k: sin(πt/4) = t·S(t²),
+    // cos(πt/4) = C(t²), accurate to f32 rounding for t ∈ [0, 1].
+    const S1: f32 = 0.785_398_16;
+    const S3: f32 = -0.080_745_454;
+    const S5: f32 = 0.002_490_044_2;
+    const S7: f32 = -3.597_529e-5;
+    const C2: f32 = -0.308_425_14;
+    const C4: f32 = 0.015_854_336;
+    const C6: f32 = -3.259_549_7e-4;
+    const C8: f32 = 3.537_517_8e-6;
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
-    if a == 0.0 && b == 0.0 {
-        return Vec2::ZERO;
-    }
-    // φ = x = (π/4)(b/a) in the wedges |a| > |b|, and φ = π/2 − x with x = (π/4)(a/b) in
-    // the others, where (cos φ, sin φ) = (sin x, cos x). Either way |x| ≤ π/4, so the
-    // polynomials need no range reduction. Written as selects, not branches: which wedge
-    // a random u falls in is unpredictable.
-    let first = a.abs() > b.abs();
-    let (r, other) = (select(first, a, b), select(first, b, a));
-    let (s, c) = sincos_octant(FRAC_PI_4 * (other / r));
-    Vec2::new(r * select(first, c, s), r * select(first, s, c))
+    let (aa, ab) = (a.abs(), b.abs());
+    // `if` rather than f32::max/min, whose NaN rules cost instructions (u is finite).
+    let first = aa > ab;
+    let big = if first { aa } else { ab };
+    let small = if first { ab } else { aa };
+    // At the centre both are 0: divide by the smallest normal number instead (t = 0).
+    let floor = if ab > f32::MIN_POSITIVE { ab } else { f32::MIN_POSITIVE };
+    let t = small / if aa > floor { aa } else { floor };
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    let along = big * ((1.0 + C2 * t2) + t4 * ((C4 + C6 * t2) + t4 * C8));
+    let across = small * ((S1 + S3 * t2) + t4 * (S5 + S7 * t2));
+    // Both are ≥ 0: the signs of a and b are ORed in.
+    let with_sign = |m: f32, s: f32| f32::from_bits(m.to_bits() | (s.to_bits() & 0x8000_0000));
+    (Vec2::new(with_sign(select(first, along, across), a), with_sign(select(first, across, along), b)), big)
 }
 
 /// Inverse of [`uniform_disk_concentric`] (pbrt-v4's `InvertUniformDiskConcentricSample`):

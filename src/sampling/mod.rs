@@ -227,8 +227,8 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
 
 /// `(sin x, cos x)` for `|x| ≤ π/4` (radians), no range reduction: the minimax
 /// polynomials of Moshier's Cephes `sinf`/`cosf` (degree 7 and 8), accurate to f32
-/// rounding there. [`sincos_turns`] reduces to this range; the concentric disk's angle
-/// is in it already.
+/// rounding there. [`sincos_turns`] reduces to this range (the concentric disk uses the
+/// same coefficients, scaled to its angle's range).
 #[inline]
 pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
     let x2 = x * x;

@@ -6,7 +6,8 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
-use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns, uniform_disk_concentric};
+use super::disk::concentric;
+use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns};
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]
@@ -99,8 +100,10 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    let d = uniform_disk_concentric(u);
-    Vec3::new(d.x, d.y, safe_sqrt(1.0 - d.length_squared()))
+    // The disk point's radius r comes with it, exact: z = √((1 − r)(1 + r)) is computed
+    // beside the point instead of after it, and without the cancellation of 1 − |d|².
+    let (d, r) = concentric(u);
+    Vec3::new(d.x, d.y, safe_sqrt((1.0 - r) * (1.0 + r)))
 }
 
 /// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.
