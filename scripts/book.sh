@@ -19,9 +19,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 tools=${BOOK_TOOLS:-$PWD/target/book-tools}
+# Unoptimised builds (`--debug`, without debug info): CI installs the tools on every run,
+# and the book builds in seconds either way. On a 2-core 2.0 GHz Xeon: 253 s to install
+# them and 5.8 s to build the book, against 353 s for this whole script with optimised
+# builds (mdbook-katex's release profile asks for LTO) and 1.7 s for the book.
 install() { # name version [cargo install options]
     if ! "$tools/bin/$1" --version 2>/dev/null | grep -q "$2"; then
-        cargo install --locked --quiet --version "$2" --root "$tools" "${@:3}" "$1"
+        CARGO_PROFILE_DEV_DEBUG=0 cargo install --debug --locked --quiet --version "$2" --root "$tools" "${@:3}" "$1"
     fi
 }
 # mdbook without `serve` and `watch` (a web server and a file watcher) builds in half
