@@ -161,6 +161,7 @@ fn independent_samples_and_streams_are_independent() {
             let p = s.next_2d();
             (p.x, p.y)
         });
+        println!("seed {seed}: χ² neighbouring samples {samples:.1}, streams {streams:.1}, x and y {within:.1}");
         for (what, x) in [("neighbouring samples", samples), ("neighbouring streams", streams), ("x and y of a draw", within)] {
             assert!(x.is_finite() && (low..high).contains(&x), "seed {seed}: {what}: χ² = {x:.1} outside [{low:.1}, {high:.1}]");
         }

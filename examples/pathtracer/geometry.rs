@@ -372,13 +372,15 @@ mod tests {
             Shape::sphere([0.45, 0.4, 0.35], 0.4),
         ];
         let mut rng = Independent::new(17);
-        rng.start(0, 0);
+        let mut ray_index = 0;
         // The box's origins: inside it, and half of them in a shell around it (outside
         // its walls, where a wall blocks rays into the box).
         for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99)), (&boxed[..], Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, 3.0, 2.0))] {
             let prepared = Shapes::new(shapes);
             let mut blocked = 0;
             for _ in 0..10_000 {
+                rng.start(0, ray_index);
+                ray_index += 1;
                 let o = lo + (hi - lo) * Vec3::new(rng.next_1d(), rng.next_1d(), rng.next_1d());
                 let d = pathmath::sampling::uniform_sphere(rng.next_2d());
                 let ray = Ray { origin: o, direction: d };

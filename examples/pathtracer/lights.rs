@@ -501,10 +501,10 @@ mod tests {
 
             let mut rng = pathmath::sequence::Independent::new(5);
             use pathmath::sequence::Sampler;
-            rng.start(0, 0);
             let n = 4_000_000;
             let (mut sum, mut sum2) = (0.0f64, 0.0f64);
-            for _ in 0..n {
+            for i in 0..n {
+                rng.start(0, i);
                 let Some(s) = light.sample(p, rng.next_2d()) else { continue };
                 assert!(s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(), "{what}: sample {s:?}");
                 assert_eq!(light.pdf(p, s.wi), s.pdf, "{what}: pdf(sample) is not the sample's pdf");

@@ -70,8 +70,10 @@ struct Args {
     #[arg(long, value_enum, default_value_t = Estimator::Mis)]
     strategy: Estimator,
     /// The most bounces (scattering events) of a path: 0 shows only the emission that
-    /// camera rays see, 1 is direct lighting.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..))]
+    /// camera rays see, 1 is direct lighting. At most 4096: a path's own generator has 2¹⁶
+    /// numbers (`Independent::DRAWS_PER_SAMPLE`), and smallpt's estimator, which splits
+    /// at the glass, draws up to 3 per vertex of 4 subpaths.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=4096))]
     max_depth: u32,
     /// The sampler's randomisation.
     #[arg(long, default_value_t = 0)]

@@ -8,41 +8,58 @@ use super::{Sampler, mix64, splitmix64};
 /// Independent uniform numbers from PCG32, one generator per `(seed, stream, index)`:
 /// reproducible sample by sample, whatever the scheduling. Error falls as N^−½.
 ///
-/// Seeding: `start` sets the generator's 64-bit state to SplitMix64's output number
-/// `index` in a sequence keyed by `(seed, stream)` — a hash of the stream, computed when
-/// the stream changes, plus `index·φ·2⁶⁴`, through SplitMix64's finaliser — and its
-/// increment (which selects one of PCG's 2⁶³ sequences) to `(stream, index)` itself, so
-/// two samples whose states happen to coincide still draw different sequences. Over
-/// consecutive indices the states are consecutive outputs of SplitMix64 (which passes
-/// BigCrush), not nearby numbers: with the state `key + index` neighbouring samples
-/// start almost alike, and without the finaliser (a Weyl sequence of states) their first
-/// numbers are spread too evenly — the test `independent_samples_and_streams_are_independent`
-/// shows both fail its χ². A `start` costs one
-/// finaliser (two multiplications) and each number one PCG step.
+/// Seeding, as pbrt-v4's `IndependentSampler` does it: each stream is one of PCG's 2⁶³
+/// sequences (its increment) from a starting state, both hashed from `(seed, stream)`
+/// when the stream changes, and sample `index` of the stream is the window of
+/// [`Independent::DRAWS_PER_SAMPLE`] = 2¹⁶ numbers that starts `index · 2¹⁶` numbers into it. The
+/// samples of a stream are then disjoint stretches of one PCG32 sequence — as independent
+/// as its numbers are of each other — not generators seeded from nearby states (with
+/// the state `key + index`, neighbouring samples start almost alike; the test
+/// `independent_samples_and_streams_are_independent` shows that seeding fail its χ²).
 ///
+/// Cost: reaching a window is a jump ahead, O(log n) in general (Brown's `advance`),
+/// but `start(stream, index + 1)` after `start(stream, index)` — the next sample of a
+/// pixel, as renderers ask for them — is one step of the jump's own affine map
+/// `s ↦ A s + C`: a multiplication and an addition, what `rand_pcg::Pcg32::new` costs.
+///
+/// Precondition: at most 2¹⁶ numbers per sample (a path of a thousand bounces draws a
+/// few thousand); more would run into the next sample's window (a `debug_assert!`).
 /// The numbers are those of `rand_pcg::Pcg32` (checked in the tests), whose constructor
 /// could not be used: it steps the generator once more, and the state cannot be set
 /// otherwise.
 #[derive(Clone, Debug)]
 pub struct Independent {
     seed: u64,
-    /// The stream whose key `key` is.
+    /// The stream whose sequence `stream_start` and `jump` belong to.
     stream: u32,
-    key: u64,
+    /// The stream's state at sample 0, and the affine map from the start of one sample's
+    /// window to the next one's.
+    stream_start: Pcg32State,
+    jump: (u64, u64),
+    /// The last sample started, and its starting state.
+    index: u32,
+    sample_start: u64,
     rng: Pcg32State,
     dimension: u32,
 }
 
-/// The key of stream `stream` under `seed`.
-fn stream_key(seed: u64, stream: u32) -> u64 {
-    mix64(seed, stream as u64, 0x494e_4445_5045_4e44)
+/// The sequence (increment) and starting state of stream `stream` under `seed`.
+fn stream_start(seed: u64, stream: u32) -> Pcg32State {
+    let key = mix64(seed, stream as u64, 0x494e_4445_5045_4e44);
+    Pcg32State { state: splitmix64(key), increment: (key << 1) | 1 }
 }
 
 impl Independent {
+    /// The numbers each sample may draw: the stride between the starts of neighbouring
+    /// samples in their stream's sequence (pbrt-v4's 65 536).
+    pub const DRAWS_PER_SAMPLE: u32 = 1 << 16;
+
     /// A sampler whose randomisation is `seed`.
     #[must_use]
     pub fn new(seed: u64) -> Independent {
-        let mut s = Independent { seed, stream: 0, key: stream_key(seed, 0), rng: Pcg32State { state: 0, increment: 1 }, dimension: 0 };
+        let first = stream_start(seed, 0);
+        let jump = first.jump(Self::DRAWS_PER_SAMPLE as u64);
+        let mut s = Independent { seed, stream: 0, stream_start: first.clone(), jump, index: 0, sample_start: first.state, rng: first, dimension: 0 };
         s.start(0, 0);
         s
     }
@@ -52,27 +69,41 @@ impl Sampler for Independent {
     #[inline]
     fn start(&mut self, stream: u32, index: u32) {
         if stream != self.stream {
-            (self.stream, self.key) = (stream, stream_key(self.seed, stream));
+            self.stream = stream;
+            self.stream_start = stream_start(self.seed, stream);
+            self.jump = self.stream_start.jump(Self::DRAWS_PER_SAMPLE as u64);
+            (self.index, self.sample_start) = (0, self.stream_start.state);
         }
-        let state = splitmix64(self.key.wrapping_add((index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)));
-        self.rng = Pcg32State { state, increment: ((((stream as u64) << 32) | index as u64) << 1) | 1 };
+        if self.index.checked_add(1) == Some(index) {
+            // The next window: one step of the jump.
+            self.sample_start = self.jump.0.wrapping_mul(self.sample_start).wrapping_add(self.jump.1);
+        } else if index != self.index {
+            let mut at = self.stream_start.clone();
+            at.advance(index as u64 * Self::DRAWS_PER_SAMPLE as u64);
+            self.sample_start = at.state;
+        }
+        self.index = index;
+        self.rng = Pcg32State { state: self.sample_start, increment: self.stream_start.increment };
         self.dimension = 0;
     }
     #[inline]
     fn next_1d(&mut self) -> f32 {
         self.dimension += 1;
+        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
         self.rng.next_f32()
     }
     #[inline]
     fn next_2d(&mut self) -> Vec2 {
         self.dimension += 2;
+        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
         let x = self.rng.next_f32();
         Vec2::new(x, self.rng.next_f32())
     }
     /// PCG32 jumps ahead in O(log n); each dimension is one 32-bit draw.
     fn skip(&mut self, dimensions: u32) {
         self.rng.advance(dimensions as u64);
-        self.dimension += dimensions;
+        self.dimension = self.dimension.saturating_add(dimensions);
+        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
     }
     fn dimension(&self) -> Option<u32> {
         Some(self.dimension)
@@ -106,7 +137,13 @@ impl Pcg32State {
 
     /// `delta` steps at once (Brown 1994, "Random number generation with arbitrary
     /// strides"): the LCG's `delta`-th power `s ↦ A s + C` by squaring.
-    pub(crate) fn advance(&mut self, mut delta: u64) {
+    pub(crate) fn advance(&mut self, delta: u64) {
+        let (a, c) = self.jump(delta);
+        self.state = a.wrapping_mul(self.state).wrapping_add(c);
+    }
+
+    /// The affine map `(A, C)` of `delta` steps of this generator's sequence.
+    pub(crate) fn jump(&self, mut delta: u64) -> (u64, u64) {
         let (mut a, mut c) = (1u64, 0u64);
         let (mut m, mut p) = (Self::MULTIPLIER, self.increment);
         while delta > 0 {
@@ -118,14 +155,65 @@ impl Pcg32State {
             m = m.wrapping_mul(m);
             delta >>= 1;
         }
-        self.state = a.wrapping_mul(self.state).wrapping_add(c);
+        (a, c)
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::Pcg32State;
+    use super::{Independent, Pcg32State, stream_start};
+    use crate::sequence::Sampler;
     use rand::{Rng, RngExt};
+
+    /// Sample `i` of a stream is the window of the stream's sequence that starts at
+    /// `i · 2¹⁶`, however it is reached: by the one-step jump from sample `i − 1`, by a
+    /// jump from another sample of the stream, or after other streams. A wrong jump
+    /// constant, a window off by one, or a stale cache after a stream change differs at
+    /// the first number.
+    #[test]
+    fn samples_are_windows_of_their_streams_sequence() {
+        let seed = 0x5eed;
+        let window = |stream: u32, index: u32| -> Vec<u32> {
+            let mut g = stream_start(seed, stream);
+            g.advance(index as u64 * Independent::DRAWS_PER_SAMPLE as u64);
+            (0..8).map(|_| g.next_u32() >> 8).collect()
+        };
+        let draws = |s: &mut Independent| -> Vec<u32> { (0..8).map(|_| (s.next_1d() * 16_777_216.0) as u32).collect() };
+        let mut sequential = Independent::new(seed);
+        for index in 0..300 {
+            sequential.start(7, index);
+            assert_eq!(draws(&mut sequential), window(7, index), "sample {index}, in order");
+        }
+        let mut jumping = Independent::new(seed);
+        for &(stream, index) in &[(7, 299), (7, 3), (7, 4), (2, 4), (7, 5), (7, 5), (0, 0), (0, 1), (9, u32::MAX), (9, 0)] {
+            jumping.start(stream, index);
+            assert_eq!(draws(&mut jumping), window(stream, index), "stream {stream}, sample {index}");
+        }
+        // A sample may draw its whole window (in a debug build the next number panics:
+        // `a_sample_that_draws_past_its_window_is_refused`).
+        let mut full = Independent::new(seed);
+        full.start(7, 1);
+        for _ in 0..Independent::DRAWS_PER_SAMPLE / 2 {
+            let _ = full.next_2d();
+        }
+        assert_eq!(full.dimension, Independent::DRAWS_PER_SAMPLE);
+        full.start(7, 2);
+        assert_eq!(draws(&mut full), window(7, 2));
+        // Two streams are different sequences from different states.
+        let (a, b) = (stream_start(seed, 7), stream_start(seed, 8));
+        assert!(a.increment != b.increment && a.state != b.state);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "numbers in one sample of Independent")]
+    fn a_sample_that_draws_past_its_window_is_refused() {
+        let mut s = Independent::new(1);
+        s.start(0, 0);
+        for _ in 0..=Independent::DRAWS_PER_SAMPLE {
+            let _ = s.next_1d();
+        }
+    }
 
     /// The generator is `rand_pcg::Pcg32`: `Pcg32::new(s, k)` adds the increment
     /// `2k + 1` to `s` and steps once, after which both give the same numbers, as
