@@ -495,9 +495,10 @@ fn veach_lights_have_equal_power() {
 #[test]
 fn bad_arguments_are_refused_and_outputs_encode() {
     let parse = |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
-    for bad in [&["--spp", "0"][..], &["--scene", "nowhere"], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"]] {
+    for bad in [&["--spp", "0"][..], &["--scene", "nowhere"], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"], &["--max-depth", "4097"]] {
         assert!(parse(bad).is_err(), "{bad:?} was accepted");
     }
+    assert!(parse(&["--max-depth", "4096"]).is_ok());
     let a = parse(&["--out", "/nonexistent-dir/x.png", "--spp", "1", "--width", "4", "--height", "4"]).unwrap();
     assert!(run(&a).is_err(), "an unwritable output must be refused");
     let a = parse(&["--out", "x.tiff"]).unwrap();
