@@ -373,8 +373,8 @@ mod tests {
         ];
         let mut rng = Independent::new(17);
         let mut ray_index = 0;
-        // The box's origins: inside it, and half of them in a shell around it (outside
-        // its walls, where a wall blocks rays into the box).
+        // The box's origins: 10 000 inside it, and 10 000 in a box twice its size around
+        // it (7/8 of them outside its walls, where a wall blocks rays into the box).
         for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99)), (&boxed[..], Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, 3.0, 2.0))] {
             let prepared = Shapes::new(shapes);
             let mut blocked = 0;

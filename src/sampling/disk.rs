@@ -72,10 +72,10 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 /// the signs of `a` and `b` are put back at the end (pbrt-v4's `SampleUniformDiskConcentric`
 /// computes the same point with branches and a general sine and cosine). The cosine and the
 /// sine are polynomials in `t` (Cephes' `cosf`/`sinf` on `|x| ≤ π/4`, with π/4 folded into
-/// the coefficients) evaluated by Estrin's scheme, and `big·sin(πt/4) = small·S(t²)` needs
-/// no multiplication after the division: a sampler calls this once per bounce, and the
-/// chain of dependent operations, not their number, is what it waits for (20 % faster
-/// than the wedge-by-wedge form, `cargo bench --bench sampling`).
+/// the coefficients) evaluated by Estrin's scheme, and `big·sin(πt/4) = small·S(t²)`, so
+/// `t` itself is never multiplied back: a sampler calls this once per bounce, and the
+/// chain of dependent operations, not their number, is what it waits for (22 % faster
+/// than the wedge-by-wedge form in one run, 6 % in another: `cargo bench --bench sampling`).
 #[inline]
 #[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {

@@ -88,7 +88,7 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 }
 
 /// Cosine-weighted direction on the upper hemisphere, by Malley's method: a uniform point
-/// on the unit disk ([`uniform_disk_concentric`]) lifted vertically onto the hemisphere.
+/// on the unit disk ([`uniform_disk_concentric`](super::uniform_disk_concentric)) lifted vertically onto the hemisphere.
 ///
 /// # Derivation
 ///
