@@ -373,11 +373,14 @@ mod tests {
         ];
         let mut rng = Independent::new(17);
         let mut ray_index = 0;
-        // The box's origins: 10 000 inside it, and 10 000 in a box twice its size around
-        // it (7/8 of them outside its walls, where a wall blocks rays into the box).
+        // The box's origins: 10 000 in it or below its floor (y from −0.99: a third of them
+        // under the floor), and 10 000 in a box twice its size around it (7/8 of them
+        // outside its walls). From outside, a wall blocks rays into the box.
         for (shapes, lo, hi) in [(&smallpt[..], Vec3::new(2.0, 1.0, 1.0), Vec3::new(98.0, 80.0, 169.0)), (&boxed[..], Vec3::splat(-0.99), Vec3::new(0.99, 1.99, 0.99)), (&boxed[..], Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, 3.0, 2.0))] {
             let prepared = Shapes::new(shapes);
-            let mut blocked = 0;
+            // Blocked segments checked, and among them those blocked by a wall of the room
+            // seen from outside it (the case the culling must not skip).
+            let (mut blocked, mut by_a_wall_from_outside) = (0, 0);
             for _ in 0..10_000 {
                 rng.start(0, ray_index);
                 ray_index += 1;
@@ -407,6 +410,8 @@ mod tests {
                         if let Some(t2) = next {
                             assert!(prepared.occluded(od, dd, t2 * (1.0 - 1e-6)), "ray {o} {d}, t = {t}, next {t2}");
                             blocked += 1;
+                            let wall = prepared.quads.iter().find(|q| q.shape == k).and_then(|q| q.bounds_scene.map(|side| side * (q.normal.dot(od) - q.plane) < 0.0));
+                            by_a_wall_from_outside += (wall == Some(true)) as usize;
                         }
                         // Without the shape that is hit first, only what lies beyond it.
                         assert!(!prepared.without(k).occluded(od, dd, t * 0.999), "ray {o} {d}, t = {t}");
@@ -414,8 +419,16 @@ mod tests {
                     (a, b) => panic!("ray {o} {d}: alone {a:?}, prepared {b:?}"),
                 }
             }
-            // Most rays have a next point (inside the box, the open front lets some out).
-            assert!(blocked > 1000, "only {blocked} blocked segments tested");
+            println!("blocked segments checked: {blocked}, by a wall seen from outside: {by_a_wall_from_outside}");
+            // Not tolerances: floors that keep the blocked branch, and in the box the
+            // culling's hard case, exercised (at this seed 10 000, 1700 and 1172 blocked
+            // segments, 731 and 979 of the box's by a wall seen from outside): an origin
+            // region that stopped reaching them would drop these to 0, and the checks above
+            // would pass vacuously.
+            assert!(blocked > 1000, "only {blocked} blocked segments checked");
+            if lo.x < 0.0 {
+                assert!(by_a_wall_from_outside > 100, "only {by_a_wall_from_outside} segments blocked by a wall seen from outside");
+            }
         }
         // The five walls of the box bound it. A quad poking through the floor does not,
         // and the floor then no longer does; the other four still do.

@@ -4,7 +4,7 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::Vec2;
 
-use super::{Domain, Warp, azimuth_to_unit, select, sincos_turns};
+use super::{COS_COEFFS, Domain, SIN_COEFFS, Warp, azimuth_to_unit, select, sincos_turns};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -86,16 +86,26 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
 /// cosine-weighted hemisphere lifts the point by `√(1 − r²)` without recomputing `r`).
 #[inline]
 pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
-    // Cephes' sinf and cosf coefficients times (π/4)^k: sin(πt/4) = t·S(t²),
-    // cos(πt/4) = C(t²), accurate to f32 rounding for t ∈ [0, 1].
-    const S1: f32 = 0.785_398_16;
-    const S3: f32 = -0.080_745_454;
-    const S5: f32 = 0.002_490_044_2;
-    const S7: f32 = -3.597_529e-5;
-    const C2: f32 = -0.308_425_14;
-    const C4: f32 = 0.015_854_336;
-    const C6: f32 = -3.259_549_7e-4;
-    const C8: f32 = 3.537_517_8e-6;
+    // sincos_octant's coefficients times (π/4)^k, so that sin(πt/4) = t·S(t²) and
+    // cos(πt/4) = C(t²) for t ∈ [0, 1], accurate to f32 rounding (scaled in f64).
+    const Q: f64 = std::f64::consts::FRAC_PI_4;
+    const fn scaled(c: f32, k: i32) -> f32 {
+        let mut q = 1.0f64;
+        let mut i = 0;
+        while i < k {
+            q *= Q;
+            i += 1;
+        }
+        (c as f64 * q) as f32
+    }
+    const S1: f32 = scaled(1.0, 1);
+    const S3: f32 = scaled(SIN_COEFFS[0], 3);
+    const S5: f32 = scaled(SIN_COEFFS[1], 5);
+    const S7: f32 = scaled(SIN_COEFFS[2], 7);
+    const C2: f32 = scaled(-0.5, 2);
+    const C4: f32 = scaled(COS_COEFFS[0], 4);
+    const C6: f32 = scaled(COS_COEFFS[1], 6);
+    const C8: f32 = scaled(COS_COEFFS[2], 8);
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
     let (aa, ab) = (a.abs(), b.abs());
@@ -104,8 +114,7 @@ pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
     let big = if first { aa } else { ab };
     let small = if first { ab } else { aa };
     // At the centre both are 0: divide by the smallest normal number instead (t = 0).
-    let floor = if ab > f32::MIN_POSITIVE { ab } else { f32::MIN_POSITIVE };
-    let t = small / if aa > floor { aa } else { floor };
+    let t = small / if big > f32::MIN_POSITIVE { big } else { f32::MIN_POSITIVE };
     let t2 = t * t;
     let t4 = t2 * t2;
     let along = big * ((1.0 + C2 * t2) + t4 * ((C4 + C6 * t2) + t4 * C8));

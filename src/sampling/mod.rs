@@ -231,11 +231,17 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
 /// same coefficients, scaled to its angle's range).
 #[inline]
 pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
+    let ([s3, s5, s7], [c4, c6, c8]) = (SIN_COEFFS, COS_COEFFS);
     let x2 = x * x;
-    let s = x + x * x2 * (-1.666_665_5e-1 + x2 * (8.332_161e-3 + x2 * -1.951_529_6e-4));
-    let c = 1.0 - 0.5 * x2 + x2 * x2 * (4.166_664_6e-2 + x2 * (-1.388_731_6e-3 + x2 * 2.443_315_7e-5));
+    let s = x + x * x2 * (s3 + x2 * (s5 + x2 * s7));
+    let c = 1.0 - 0.5 * x2 + x2 * x2 * (c4 + x2 * (c6 + x2 * c8));
     (s, c)
 }
+
+/// Cephes `sinf`'s coefficients of x³, x⁵, x⁷ (that of x is 1) and `cosf`'s of x⁴, x⁶, x⁸
+/// (1 − x²/2 before them), for [`sincos_octant`] and the concentric disk.
+pub(crate) const SIN_COEFFS: [f32; 3] = [-1.666_665_5e-1, 8.332_161e-3, -1.951_529_6e-4];
+pub(crate) const COS_COEFFS: [f32; 3] = [4.166_664_6e-2, -1.388_731_6e-3, 2.443_315_7e-5];
 
 /// `if cond { x } else { y }` on the bits, so that the compiler keeps it free of branches
 /// where the condition is unpredictable (which wedge or quadrant a random sample hits).

@@ -65,6 +65,14 @@ impl Independent {
     }
 }
 
+impl Independent {
+    /// The precondition: this sample has drawn no more than its window.
+    #[inline]
+    fn check_window(&self) {
+        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
+    }
+}
+
 impl Sampler for Independent {
     #[inline]
     fn start(&mut self, stream: u32, index: u32) {
@@ -89,13 +97,13 @@ impl Sampler for Independent {
     #[inline]
     fn next_1d(&mut self) -> f32 {
         self.dimension += 1;
-        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
+        self.check_window();
         self.rng.next_f32()
     }
     #[inline]
     fn next_2d(&mut self) -> Vec2 {
         self.dimension += 2;
-        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
+        self.check_window();
         let x = self.rng.next_f32();
         Vec2::new(x, self.rng.next_f32())
     }
@@ -103,7 +111,7 @@ impl Sampler for Independent {
     fn skip(&mut self, dimensions: u32) {
         self.rng.advance(dimensions as u64);
         self.dimension = self.dimension.saturating_add(dimensions);
-        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
+        self.check_window();
     }
     fn dimension(&self) -> Option<u32> {
         Some(self.dimension)
