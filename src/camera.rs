@@ -177,6 +177,15 @@ impl Camera {
         (self.right, self.up, self.forward)
     }
 
+    /// The image plane's half-extent at depth 1 along `forward`: `(aspect · tan(θv/2),
+    /// tan(θv/2))`. A film area `dA` at depth 1 subtends `dω = cos³θ dA` at the eye (θ
+    /// off `forward`), which is what a light path splatted onto the film needs (the
+    /// pinhole's importance, pbrt-v4's `PerspectiveCamera::We`).
+    #[must_use]
+    pub fn half_extent(&self) -> Vec2 {
+        Vec2::new(self.half_width, self.half_height)
+    }
+
     /// The film position of raster pixel `(x, y)` plus an offset within it (`0.5, 0.5`
     /// is the pixel centre), for an image of `width × height` pixels.
     #[must_use]

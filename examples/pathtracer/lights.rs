@@ -378,6 +378,110 @@ impl Lights {
     }
 }
 
+/// A light subpath's first vertex and direction (bidirectional path tracing): a point
+/// of a light's surface, the face it leaves by and a cosine-distributed direction on
+/// that face.
+#[derive(Clone, Copy, Debug)]
+pub struct Emission {
+    /// The light's shape.
+    pub shape: usize,
+    pub point: Vec3,
+    /// The unit outward normal of the shape at `point` (not the face's).
+    pub normal: Vec3,
+    pub dir: Vec3,
+    /// The density of `point` per unit area, the choice of the light included.
+    pub pdf_area: f32,
+    /// The density of `dir` per solid angle, the choice of the face included.
+    pub pdf_dir: f32,
+}
+
+impl Light {
+    /// A point of the light for `u ∈ [0, 1]²` and its outward normal: a quad uniformly by
+    /// area; a sphere uniformly by area, or only its [`Cap`] (by area) when it has one.
+    /// Unlike a light sample this needs no defensive part: a light subpath that cannot
+    /// start outside the cap gives the paths that do the density 0, and bidirectional
+    /// path tracing's weights, which use each strategy's true density, then leave it to
+    /// the strategies that can make them (the eye subpath hitting the light, and light
+    /// samples, whose densities are positive wherever the light is). smallpt's cap is
+    /// 0.05 % of its sphere: uniform points would almost all start outside the room.
+    fn sample_point(&self, u: Vec2) -> (DVec3, DVec3) {
+        match *self {
+            Light::Quad { corner, e0, e1, normal, .. } => (corner + u.x as f64 * e0 + u.y as f64 * e1, normal),
+            Light::Sphere { centre, radius, cap } => {
+                let n = match cap {
+                    Some(cap) => cap.normal(u),
+                    None => uniform_sphere(u).as_dvec3().normalize(),
+                };
+                (centre + radius * n, n)
+            }
+        }
+    }
+
+    /// The density per unit area of [`Light::sample_point`] at the point whose outward
+    /// normal is `normal`.
+    fn point_density(&self, normal: DVec3) -> f64 {
+        match *self {
+            Light::Quad { area, .. } => 1.0 / area,
+            Light::Sphere { radius, cap: None, .. } => 1.0 / (2.0 * std::f64::consts::TAU * radius * radius),
+            Light::Sphere { radius, cap: Some(cap), .. } => {
+                let on_cap = (normal - cap.axis).length_squared() / 2.0 <= cap.one_minus_cos;
+                if on_cap { 1.0 / (radius * radius * cap.solid_angle()) } else { 0.0 }
+            }
+        }
+    }
+
+    /// The probability that a light subpath leaves by the outer face (`outward`) or the
+    /// inner one: a quad's two faces ½ each; a sphere only the face the eye is on (light
+    /// leaving by the other can reach the eye only through the sphere, which is opaque).
+    fn face_probability(&self, outward: bool, eye: Vec3) -> f64 {
+        match *self {
+            Light::Quad { .. } => 0.5,
+            Light::Sphere { centre, radius, .. } => (outward == outside(eye.as_dvec3(), centre, radius)) as u8 as f64,
+        }
+    }
+}
+
+impl Lights {
+    /// A light subpath's start: a light chosen with `pick` (1/n each), a point on it from
+    /// `u_pos` ([`Light::sample_point`]), a face with `face` (see `face_probability`; the
+    /// eye decides a sphere's), and a cosine-distributed direction on that face from
+    /// `u_dir`. `None` when there is no light or the direction carries no density.
+    pub fn sample_emission(&self, pick: f32, face: f32, u_pos: Vec2, u_dir: Vec2, eye: Vec3) -> Option<Emission> {
+        let n = self.lights.len();
+        if n == 0 {
+            return None;
+        }
+        let i = ((pick * n as f32) as usize).min(n - 1);
+        let light = &self.lights[i];
+        let (point, normal) = light.sample_point(u_pos);
+        let outward = (face as f64) < light.face_probability(true, eye);
+        let side = if outward { normal } else { -normal }.as_vec3();
+        let dir = pathmath::frame::Frame::from_normal(side).to_world(pathmath::sampling::cosine_hemisphere(u_dir));
+        let (point, normal) = (point.as_vec3(), normal.as_vec3());
+        let pdf_area = self.emission_pdf_area(self.shapes[i], normal);
+        let pdf_dir = self.emission_pdf_dir(self.shapes[i], normal, dir, eye);
+        (pdf_area > 0.0 && pdf_dir > 0.0 && pdf_area.is_finite() && pdf_dir.is_finite()).then_some(Emission { shape: self.shapes[i], point, normal, dir, pdf_area, pdf_dir })
+    }
+
+    /// The area density with which [`Lights::sample_emission`] starts at the point of light
+    /// `shape` whose outward normal is `normal` (0 if the shape is no light).
+    pub fn emission_pdf_area(&self, shape: usize, normal: Vec3) -> f32 {
+        match self.of_shape.get(shape).copied().flatten() {
+            Some(i) => (self.lights[i].point_density(normal.as_dvec3()) / self.lights.len() as f64) as f32,
+            None => 0.0,
+        }
+    }
+
+    /// The solid-angle density with which [`Lights::sample_emission`] leaves a point of
+    /// light `shape` (outward normal `normal`) in direction `dir`: the face's probability
+    /// times `cos θ / π`.
+    pub fn emission_pdf_dir(&self, shape: usize, normal: Vec3, dir: Vec3, eye: Vec3) -> f32 {
+        let Some(i) = self.of_shape.get(shape).copied().flatten() else { return 0.0 };
+        let cos = normal.dot(dir);
+        (self.lights[i].face_probability(cos > 0.0, eye) as f32) * cos.abs() * std::f32::consts::FRAC_1_PI
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::cell::Cell;

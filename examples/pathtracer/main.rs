@@ -11,6 +11,7 @@
 #[path = "../common/mod.rs"]
 #[allow(unused_macros)]
 mod common;
+mod bdpt;
 mod geometry;
 mod image_io;
 mod integrator;
@@ -65,14 +66,16 @@ struct Args {
     /// Where the samples come from.
     #[arg(long, value_enum, default_value_t = SamplerName::Sobol)]
     sampler: SamplerName,
-    /// How light is found: BSDF sampling only, light sampling only, both with MIS, or
-    /// smallpt's own estimator.
+    /// How light is found: BSDF sampling only, light sampling only, both with MIS,
+    /// smallpt's own estimator, or bidirectional path tracing (a pinhole only; on smallpt's
+    /// scene with --no-clamp).
     #[arg(long, value_enum, default_value_t = Estimator::Mis)]
     strategy: Estimator,
     /// The most bounces (scattering events) of a path: 0 shows only the emission that
     /// camera rays see, 1 is direct lighting. At most 4096: a path's own generator has 2¹⁶
     /// numbers (`Independent::DRAWS_PER_SAMPLE`), and smallpt's estimator, which splits
-    /// at the glass, draws up to 3 per vertex of 4 subpaths.
+    /// at the glass, draws up to 3 per vertex of 4 subpaths. At most 256 for bdpt (its
+    /// joints of two subpaths draw about D²/2).
     #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=4096))]
     max_depth: u32,
     /// The sampler's randomisation.
@@ -188,6 +191,15 @@ fn run(a: &Args) -> Result<(), String> {
     };
     let mut scene = scenes::build(a.scene_name(), size, a.albedo)?;
     apply_lens(&mut scene, a)?;
+    if a.strategy == Estimator::Bdpt {
+        bdpt::Eye::new(&scene)?;
+        if a.max_depth > bdpt::MAX_DEPTH {
+            return Err(format!("--strategy bdpt supports --max-depth up to {} (a sample's own generator has 2¹⁶ numbers, and the joints of two subpaths of that length take about D²/2 of them)", bdpt::MAX_DEPTH));
+        }
+        if scene.film == Film::Smallpt && !a.no_clamp {
+            return Err("--strategy bdpt on smallpt's scene needs --no-clamp: light tracing adds to pixels after their subpixels' means, which smallpt's clamp would have to see first".into());
+        }
+    }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene_name())));
     // Refuse an unusable output before rendering: the extension, and a directory we can
     // write to (probed with a temporary file, removed at once).
@@ -246,6 +258,18 @@ fn run(a: &Args) -> Result<(), String> {
     // others. Its square is the mean per-pixel variance over the pixel count, so
     // 1/(se² · CPU-seconds) compares the efficiency of unbiased estimators.
     let n = summary.pixels.len() as f64;
+    if a.strategy == Estimator::Bdpt {
+        // Light tracing's splats are in the image, not in any pixel's path statistics: no
+        // standard error from them (render independent seeds and compare their means).
+        let mean = image.iter().map(|c| ((c.x + c.y + c.z) / 3.0) as f64).sum::<f64>() / n;
+        say!("image mean {mean:.5} (no standard error: light tracing's splats are not per-pixel paths)");
+        if let Some(expected) = reference::expected(a.scene_name(), &scene, a.albedo as f64) {
+            let truth = expected.iter().sum::<f64>() / n;
+            say!("closed form: image mean {truth:.5}, rendered {mean:.5} ({:+.3} %)", 100.0 * (mean / truth - 1.0));
+        }
+        say!("wrote {}", out.display());
+        return Ok(());
+    }
     let mean = summary.pixels.iter().map(|p| p.mean()).sum::<f64>() / n;
     let se = summary.pixels.iter().map(|p| p.standard_error().powi(2)).sum::<f64>().sqrt() / n;
     say!("image mean {mean:.5} ± {se:.1e} (paths' standard error); 1/(se² · CPU-s) = {:.4e}", 1.0 / (se * se * secs * threads as f64));

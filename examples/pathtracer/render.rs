@@ -12,6 +12,7 @@ use pathmath::estimate::RunningStats;
 use pathmath::sequence::{Halton, Independent, Sampler, Sobol, Stratified};
 use rayon::prelude::*;
 
+use crate::bdpt::Bidir;
 use crate::integrator::{Strategy, camera_ray, radiance, smallpt_radiance};
 use crate::scene::Scene;
 
@@ -37,6 +38,10 @@ pub enum Estimator {
     /// bounces, its roulette; independent random numbers after the camera sample): the
     /// baseline of the efficiency comparison.
     Smallpt,
+    /// Bidirectional path tracing, MIS (power heuristic) over every strategy of each path
+    /// length, light tracing splatted onto the film (`bdpt.rs`). Needs a pinhole and, on
+    /// smallpt's film, `--no-clamp`.
+    Bdpt,
 }
 
 /// How the scene's paths become pixels.
@@ -81,8 +86,22 @@ pub struct Summary {
 pub const TILE: u32 = 16;
 
 /// Renders the image (rows top to bottom) in tiles on `threads` threads.
+///
+/// For [`Estimator::Bdpt`] the per-pixel statistics hold the eye subpaths' part of each
+/// sample only (light tracing's splats land in other pixels' sums), so their standard
+/// errors are not the image's; the image is complete. Panics if the scene cannot be
+/// rendered bidirectionally (a thin lens; smallpt's film with its clamp on; both checked
+/// by the program first).
 pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBar) -> (Vec<Vec3>, Summary) {
     let (w, h) = (scene.width, scene.height);
+    assert!(!(s.estimator == Estimator::Bdpt && scene.film == Film::Smallpt && s.clamp), "bidirectional path tracing on smallpt's film needs the clamp off");
+    let bidir = (s.estimator == Estimator::Bdpt).then(|| crate::bdpt::Bidir {
+        eye: crate::bdpt::Eye::new(scene).expect("a scene bidirectional path tracing can render"),
+        splats: crate::bdpt::Splats::new((w * h) as usize),
+        light_paths: w as f64 * h as f64 * s.spp as f64,
+        threshold: crate::bdpt::roulette_threshold(scene),
+    });
+    let bidir = bidir.as_ref();
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty))).collect();
     let non_finite = AtomicU64::new(0);
     let rays = AtomicU64::new(0);
@@ -94,7 +113,7 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
                 // A tile runs on one thread from start to end: its rays are the
                 // difference of that thread's count.
                 let rays_before = crate::geometry::rays_traced();
-                let (colours, stats, bad) = render_tile_with(scene, s, (tx, ty));
+                let (colours, stats, bad) = render_tile_with(scene, s, (tx, ty), bidir);
                 non_finite.fetch_add(bad, Ordering::Relaxed);
                 rays.fetch_add(crate::geometry::rays_traced() - rays_before, Ordering::Relaxed);
                 progress.inc(stats.len() as u64 * s.spp as u64);
@@ -117,6 +136,11 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
             }
         }
     }
+    if let Some(b) = bidir {
+        for (k, c) in image.iter_mut().enumerate() {
+            *c += b.splats.get(k);
+        }
+    }
     // Merged in a fixed order, so the statistics do not depend on scheduling either.
     summary.paths = summary.pixels.iter().fold(RunningStats::new(), |acc, s| acc.merge(s));
     summary.non_finite = non_finite.into_inner();
@@ -125,37 +149,48 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
 }
 
 /// [`render_tile`] with the sampler the settings name.
-fn render_tile_with(scene: &Scene, s: &Settings, tile: (u32, u32)) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
+fn render_tile_with(scene: &Scene, s: &Settings, tile: (u32, u32), bidir: Option<&Bidir>) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
     match s.sampler {
-        SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), tile),
-        SamplerName::Stratified => render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile),
-        SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile),
-        SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile),
+        SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), tile, bidir),
+        SamplerName::Stratified => render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile, bidir),
+        SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile, bidir),
+        SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile, bidir),
     }
+}
+
+/// What a pixel's paths need besides the scene and settings: bidirectional path tracing's
+/// shared state and scratch space.
+struct Ctx<'a> {
+    bidir: Option<&'a Bidir>,
+    scratch: crate::bdpt::Scratch,
+    non_finite: u64,
 }
 
 /// Renders tile `(tx, ty)` with `sampler`: its pixels' colours and statistics (row by row)
 /// and the number of non-finite path contributions dropped. Generic over the sampler, so
 /// that each sampler's calls inline into the integrator (no virtual call per dimension).
-fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty): (u32, u32)) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
+fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty): (u32, u32), bidir: Option<&Bidir>) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
     let (x1, y1) = (((tx + 1) * TILE).min(scene.width), ((ty + 1) * TILE).min(scene.height));
-    let (mut colours, mut stats, mut bad) = (Vec::new(), Vec::new(), 0u64);
+    let (mut colours, mut stats) = (Vec::new(), Vec::new());
+    let mut ctx = Ctx { bidir, scratch: crate::bdpt::Scratch::default(), non_finite: 0 };
     for y in ty * TILE..y1 {
         for x in tx * TILE..x1 {
             let mut st = RunningStats::new();
             let c = match scene.film {
-                Film::Camera => camera_pixel(scene, s, &mut sampler, (x, y), &mut st, &mut bad),
-                Film::Smallpt => smallpt_pixel(scene, s, &mut sampler, (x, y), &mut st, &mut bad),
+                Film::Camera => camera_pixel(scene, s, &mut sampler, (x, y), &mut st, &mut ctx),
+                Film::Smallpt => smallpt_pixel(scene, s, &mut sampler, (x, y), &mut st, &mut ctx),
             };
             colours.push(c);
             stats.push(st);
         }
     }
-    (colours, stats, bad)
+    (colours, stats, ctx.non_finite)
 }
 
-/// Radiance of one path, with non-finite results dropped and counted.
-fn path<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, ray: Ray, (stream, index): (u32, u32), non_finite: &mut u64) -> Vec3 {
+/// Radiance of one path, with non-finite results dropped and counted; `filter` is the
+/// weight of the pixel's filter where the ray left the film (bidirectional weights need it).
+fn path<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, ray: Ray, filter: f32, (stream, index): (u32, u32), ctx: &mut Ctx) -> Vec3 {
+    let non_finite = &mut ctx.non_finite;
     let mut choices = Independent::new(s.seed ^ 0x6368_6f69_6365_7321);
     choices.start(stream, index);
     let strategy = match s.estimator {
@@ -166,6 +201,11 @@ fn path<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, ray: 
             let mut rays = 0;
             let l = smallpt_radiance(scene, ray, &mut choices, 0, s.max_depth, &mut rays);
             crate::geometry::count_rays(rays);
+            return finite_or_counted(l, non_finite);
+        }
+        Estimator::Bdpt => {
+            let bidir = ctx.bidir.expect("a bidirectional render has its shared state");
+            let l = crate::bdpt::radiance(scene, bidir, ray, filter, sampler, &mut choices, s.max_depth, s.roulette, &mut ctx.scratch, non_finite);
             return finite_or_counted(l, non_finite);
         }
     };
@@ -182,13 +222,13 @@ fn finite_or_counted(l: Vec3, non_finite: &mut u64) -> Vec3 {
 }
 
 /// One pixel through the scene's camera: the mean of `spp` paths (a box filter).
-fn camera_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, (x, y): (u32, u32), stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
+fn camera_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, (x, y): (u32, u32), stats: &mut RunningStats, ctx: &mut Ctx) -> Vec3 {
     let stream = y * scene.width + x;
     let mut sum = Vec3::ZERO;
     for i in 0..s.spp {
         sampler.start(stream, i);
         let ray = camera_ray(scene, (x, y), sampler);
-        let l = path(scene, s, sampler, ray, (stream, i), non_finite);
+        let l = path(scene, s, sampler, ray, 1.0, (stream, i), ctx);
         stats.push(((l.x + l.y + l.z) / 3.0) as f64);
         sum += l;
     }
@@ -199,7 +239,7 @@ fn camera_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut 
 /// filter of radius one subpixel, each subpixel's mean clamped to [0, 1] (unless
 /// `clamp` is off), rays from `scenes::smallpt_ray`. `spp` is a multiple of 4 (checked
 /// by the caller).
-fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, (x, y): (u32, u32), stats: &mut RunningStats, non_finite: &mut u64) -> Vec3 {
+fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, (x, y): (u32, u32), stats: &mut RunningStats, ctx: &mut Ctx) -> Vec3 {
     let (w, h) = (scene.width as f64, scene.height as f64);
     let stream = y * scene.width + x;
     let samps = s.spp / 4;
@@ -210,9 +250,12 @@ fn smallpt_pixel<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut
         for i in 0..samps {
             let index = sub * samps + i;
             sampler.start(stream, index);
-            let ray = crate::scenes::smallpt_ray((x, y), (sx, sy), sampler.next_2d(), (w, h));
+            let u = sampler.next_2d();
+            let ray = crate::scenes::smallpt_ray((x, y), (sx, sy), u, (w, h));
             let _lens = sampler.next_2d(); // keep the dimension layout of the camera film
-            let l = path(scene, s, sampler, ray, (stream, index), non_finite);
+            // The tent's weight (peak 1) where the ray left the subpixel.
+            let tent = |u: f32| 1.0 - crate::scenes::smallpt_tent(2.0 * u as f64).abs() as f32;
+            let l = path(scene, s, sampler, ray, tent(u.x) * tent(u.y), (stream, index), ctx);
             stats.push(((l.x + l.y + l.z) / 3.0) as f64);
             r += l / samps as f32;
         }

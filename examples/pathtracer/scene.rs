@@ -48,6 +48,14 @@ impl Scene {
         Scene { shapes: all, objects, lights, occluders, camera, film: Film::Camera, width, height }
     }
 
+    /// The unit outward normal of shape `shape` at its point `p`.
+    pub fn shape_normal(&self, shape: usize, p: DVec3) -> Vec3 {
+        match self.objects[shape].shape {
+            Shape::Quad { e0, e1, .. } => e0.cross(e1).normalize().as_vec3(),
+            Shape::Sphere { centre, .. } => (p - centre).normalize().as_vec3(),
+        }
+    }
+
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         self.shapes.nearest(ray, f64::INFINITY)
     }

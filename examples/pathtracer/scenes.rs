@@ -117,12 +117,29 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
 /// with tent-distributed `dx, dy` from `r1, r2 ∈ [0, 2)`.
 #[allow(clippy::too_many_arguments)]
 pub fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: f64, h: f64) -> DVec3 {
+    let (dir, cx, cy) = smallpt_axes(w, h);
+    let (dx, dy) = (smallpt_tent(r1), smallpt_tent(r2));
+    cx * (((sx + 0.5 + dx) / 2.0 + x) / w - 0.5) + cy * (((sy + 0.5 + dy) / 2.0 + y) / h - 0.5) + dir
+}
+
+/// smallpt's eye.
+pub const SMALLPT_EYE: DVec3 = DVec3::new(50.0, 52.0, 295.6);
+/// The distance from the eye at which smallpt's rays start (see [`smallpt_ray`]).
+pub const SMALLPT_NEAR: f64 = 140.0;
+
+/// smallpt's view direction `dir` (unit) and its film axes `cx`, `cy` for a `w × h` image:
+/// both perpendicular to `dir`, `|cx| = 0.5135 w/h`, `|cy| = 0.5135`, so a pixel is
+/// `0.5135/h` wide at depth 1 in both directions.
+pub fn smallpt_axes(w: f64, h: f64) -> (DVec3, DVec3, DVec3) {
     let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
     let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
     let cy = cx.cross(dir).normalize() * 0.5135;
-    let tent = |r: f64| if r < 1.0 { r.sqrt() - 1.0 } else { 1.0 - (2.0 - r).sqrt() };
-    let (dx, dy) = (tent(r1), tent(r2));
-    cx * (((sx + 0.5 + dx) / 2.0 + x) / w - 0.5) + cy * (((sy + 0.5 + dy) / 2.0 + y) / h - 0.5) + dir
+    (dir, cx, cy)
+}
+
+/// smallpt's tent: `r ∈ [0, 2)` to an offset in [−1, 1) of density `1 − |dx|`.
+pub fn smallpt_tent(r: f64) -> f64 {
+    if r < 1.0 { r.sqrt() - 1.0 } else { 1.0 - (2.0 - r).sqrt() }
 }
 
 /// smallpt's primary ray for subpixel `(sx, sy)` of pixel `(x, y)` (y up) of a `w × h`
@@ -138,7 +155,7 @@ pub fn smallpt_direction(x: f64, y: f64, sx: f64, sy: f64, r1: f64, r2: f64, w: 
 /// start above the ceiling and see the light from outside the room.)
 pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f64, f64)) -> Ray {
     let d = smallpt_direction(x as f64, y as f64, sx, sy, 2.0 * u.x as f64, 2.0 * u.y as f64, w, h).normalize();
-    Ray { origin: (DVec3::new(50.0, 52.0, 295.6) + d * 140.0).as_vec3(), direction: d.as_vec3() }
+    Ray { origin: (SMALLPT_EYE + d * SMALLPT_NEAR).as_vec3(), direction: d.as_vec3() }
 }
 
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits

@@ -410,6 +410,116 @@ fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
     agree_with_stored("smallpt", (32, 24), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005), ("bsdf", 24576, 0.01)]);
 }
 
+/// Renders `batches` independent images of `scene` by bidirectional path tracing (`extra`
+/// arguments appended) and returns each as a [`Summary`] whose pixels hold the image's
+/// values — light tracing's splats included, which the per-pixel path statistics of a
+/// bidirectional render leave out — for the batch-means comparisons.
+fn bdpt_batches(scene: &str, sampler: &str, (w, h): (u32, u32), spp: u32, batches: u32, stream: u64, extra: &[&str]) -> Vec<Summary> {
+    (0..batches)
+        .map(|b| {
+            let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", "bdpt", "--sampler", sampler, "--no-clamp"].iter().map(|s| s.to_string()).collect();
+            v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed(1000 * stream + b as u64).to_string()]);
+            v.extend(extra.iter().map(|s| s.to_string()));
+            let (_, image, summary) = render_quiet(&Args::parse_from(v), 2);
+            assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0) && summary.non_finite == 0, "{scene}: non-finite or negative pixels");
+            let pixels = image
+                .iter()
+                .map(|c| {
+                    let mut st = pathmath::estimate::RunningStats::new();
+                    st.push(((c.x + c.y + c.z) / 3.0) as f64);
+                    st
+                })
+                .collect();
+            Summary { pixels, ..Summary::default() }
+        })
+        .collect()
+}
+
+/// Bidirectional path tracing against the closed forms: the furnace (2 in every pixel,
+/// with roulette; and 1.875 = Σ_{k ≤ 3} ½ᵏ at `--max-depth 3` without: every strategy
+/// of a path counts its bounces alike), and direct light from a two-sided quad and from a
+/// sphere (`reference::expected`), with the independent sampler and with Sobol.
+/// Standard errors from the spread of 16 independent renders' means (Student t, 15 dof):
+/// the per-pixel path statistics leave light tracing's splats out.
+///
+/// Resolution (asserted): 5 standard errors ≤ 0.5 % for each image mean and ≤ 2 % of
+/// the image's mean for each of 4 × 4 regions of the direct scenes; all at a family-wise
+/// 1 % (Šidák over the comparisons). What it catches: splats divided by the wrong number
+/// of light paths or with the wrong importance — a wrong scale moves an image by light
+/// tracing's share of it: splats × 1.1 move direct-quad's mean by +0.31 % (21 standard
+/// errors; checked, it fails), the furnace's only by 0.003 % (light tracing carries almost
+/// none of its weight: 256 pixels see the whole sphere); a sphere light that emits from
+/// the wrong face (the furnace's is seen from inside); weights that do not sum to 1 for
+/// some path length; a lost `max_depth` bound.
+#[test]
+fn bdpt_matches_the_closed_forms() {
+    let mut all = Vec::new();
+    let cases: [(&str, (u32, u32), u32, &[&str], f64); 4] = [
+        ("furnace", (16, 16), 32, &[], 0.0),
+        ("furnace", (16, 16), 32, &["--no-roulette", "--max-depth", "3"], 1.875),
+        ("direct-quad", (32, 32), 64, &[], 0.0),
+        ("direct-sphere", (32, 32), 64, &[], 0.0),
+    ];
+    for (stream, &(scene_name, (w, h), spp, extra, partial)) in cases.iter().enumerate() {
+        for (j, sampler) in ["independent", "sobol"].into_iter().enumerate() {
+            let batches = bdpt_batches(scene_name, sampler, (w, h), spp, 16, 10 * stream as u64 + j as u64, extra);
+            let scene = scenes::build(scene_name, Some((w, h)), 0.5).unwrap();
+            let mut expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
+            if partial > 0.0 {
+                expected.iter_mut().for_each(|e| *e = partial);
+            }
+            let truth = expected.iter().sum::<f64>() / expected.len() as f64;
+            let k = if scene_name == "furnace" { 1 } else { 4 };
+            let regions = (0..k * k).map(|r| (r % k, r / k, k)).chain(std::iter::once((0, 0, 1)));
+            for (rx, ry, k) in regions {
+                let (xs, ys) = (rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+                let exact = ys.clone().flat_map(|y| xs.clone().map(move |x| (y * w + x) as usize)).map(|i| expected[i]).sum::<f64>() / (xs.len() * ys.len()) as f64;
+                let means: Vec<f64> = batches.iter().map(|b| region(b, w, xs.clone(), ys.clone()).0).collect();
+                let m = means.iter().sum::<f64>() / means.len() as f64;
+                let se = (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (means.len() - 1) as f64 / means.len() as f64).sqrt();
+                let c = Comparison {
+                    what: format!("bdpt, {scene_name} {extra:?}, {sampler}, {k}×{k} region ({rx}, {ry}): {m:.5} ± {se:.5} vs closed form {exact:.5}"),
+                    z: (m - exact) / se,
+                    relative_se: se / truth,
+                    difference: (m - exact) / truth,
+                    dof: Some(means.len() as f64 - 1.0),
+                };
+                all.push((c, if k == 1 { 0.005 } else { 0.02 }));
+            }
+        }
+    }
+    let family = all.len();
+    assert_agree(&all, family);
+}
+
+/// Bidirectional path tracing converges to the stored references of other estimators,
+/// region by region (as `cornell_box_agrees_with_bsdf_sampling_region_by_region` and
+/// `smallpt_scene_agrees_with_smallpts_estimator_region_by_region` hold MIS to them): the
+/// Cornell box against 10⁹ BSDF-sampled paths, smallpt's scene against 6·10⁸ paths of
+/// smallpt's own estimator. Resolution (asserted): 5 standard errors ≤ 1 % over the
+/// image, ≤ 2 % in each of 2 × 2 regions, ≤ 4 % of the image's mean (or the region's)
+/// in each of 4 × 4 (`compare_with_stored`); standard errors from 16 independent renders
+/// (t, 15 dof). What it catches that the closed forms cannot: a wrong density through a
+/// delta vertex (both scenes have a mirror and a glass sphere, whose caustics only the
+/// strategies `s = 0` and `t = 1` find), a shadow ray between subpaths that lets light
+/// through, smallpt's tent filter in the splats. Samples: 768 and 512 per pixel in
+/// each of the 16 renders; at 256 for smallpt's scene, the 4 × 4 region holding most of
+/// the mirror sphere came out at 0.82–1.03 of its allowed standard error over 7 seeds
+/// (16 batch means of a heavy-tailed region estimate their own spread loosely), and
+/// failed the resolution check once. Densities through a delta vertex left
+/// as the 0 they are stored as, instead of cancelling: +8.7 % over the Cornell box (89
+/// standard errors; checked).
+#[test]
+fn bdpt_agrees_with_other_estimators_region_by_region() {
+    let mut all = Vec::new();
+    let cornell = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
+    all.extend(compare_with_stored("cornell, bdpt vs the reference", &bdpt_batches("cornell", "independent", (32, 32), 768, 16, 100, &[]), (32, 32), &cornell, 0.01));
+    let smallpt = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
+    all.extend(compare_with_stored("smallpt, bdpt vs the reference", &bdpt_batches("smallpt", "independent", (32, 24), 512, 16, 101, &[]), (32, 24), &smallpt, 0.01));
+    let family = all.len();
+    assert_agree(&all, family);
+}
+
 #[test]
 fn the_image_does_not_depend_on_the_thread_count() {
     for sampler in ["independent", "sobol"] {
@@ -419,14 +529,25 @@ fn the_image_does_not_depend_on_the_thread_count() {
         assert!(one == three, "{sampler}: images differ between 1 and 3 threads");
         assert_eq!(s1.paths, s3.paths);
     }
+    // Light tracing adds to other tiles' pixels from every thread: the splats' exact sums
+    // keep the image the same.
+    for scene in ["cornell", "smallpt"] {
+        let mut a = args(scene, "bdpt", "sobol", 4, 20, true);
+        a.no_clamp = true;
+        let (_, one, _) = render_quiet(&a, 1);
+        let (_, three, _) = render_quiet(&a, 3);
+        assert!(one == three, "bdpt, {scene}: images differ between 1 and 3 threads");
+    }
 }
 
 #[test]
 fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
     for scene in ["cornell", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
-        for strategy in ["bsdf", "light", "mis", "smallpt"] {
+        for strategy in ["bsdf", "light", "mis", "smallpt", "bdpt"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
-                let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
+                let mut a = args(scene, strategy, sampler, 4, 8, true);
+                a.no_clamp = strategy == "bdpt";
+                let (_, image, summary) = render_quiet(&a, 2);
                 assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");
                 assert_eq!(summary.non_finite, 0, "{scene}, {strategy}, {sampler}");
             }
@@ -507,6 +628,14 @@ fn bad_arguments_are_refused_and_outputs_encode() {
     assert!(run(&a).is_err());
     let a = parse(&["--scene", "smallpt", "--spp", "6", "--width", "4", "--height", "4"]).unwrap();
     assert!(run(&a).unwrap_err().contains("multiple of 4"));
+    // Bidirectional path tracing joins light paths to a pinhole, and adds them to pixels
+    // after smallpt's clamp could see them.
+    let a = parse(&["--strategy", "bdpt", "--aperture", "0.1", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("pinhole"));
+    let a = parse(&["--scene", "smallpt", "--strategy", "bdpt", "--spp", "4", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("--no-clamp"));
+    let a = parse(&["--strategy", "bdpt", "--max-depth", "257", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("--max-depth up to 256"));
     let a = parse(&["--reference", "/nonexistent-dir/r.pfm", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
     assert!(run(&a).unwrap_err().contains("cannot read the reference"));
     // PFM: header and 3 floats per pixel.
