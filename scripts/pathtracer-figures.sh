@@ -29,6 +29,7 @@ render() {
         Light) strategy="light sampling" ;;
         Mis) strategy="MIS" ;;
         Smallpt) strategy="smallpt's estimator" ;;
+        Bdpt) strategy="BDPT" ;;
     esac
     echo "$strategy, ${sampler,,}, $spp, ${secs} s on 2 cores" > "$tmp/$name.label"
 }
@@ -37,6 +38,10 @@ for s in bsdf light mis; do render "cornell-$s" --scene cornell --width 256 --he
 for s in bsdf light mis; do render "veach-$s" --scene veach --width 384 --height 256 --spp 32 --strategy "$s"; done
 render smallpt-smallpt --scene smallpt --width 400 --height 300 --spp 64 --strategy smallpt --sampler independent
 render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy mis
+# Chapter 1.5's bidirectional path tracing against MIS on smallpt's scene at about equal
+# time (a BDPT sample costs about four times as much), both unclamped.
+render smallpt-mis-unclamped --scene smallpt --width 400 --height 300 --spp 64 --strategy mis --no-clamp
+render smallpt-bdpt --scene smallpt --width 400 --height 300 --spp 16 --strategy bdpt --no-clamp
 # Chapter 1.6's depth of field: the pinhole and a thin lens focused just in front of the
 # glass sphere, same samples per pixel.
 render cornell-pinhole --scene cornell --width 256 --height 256 --spp 256
@@ -54,4 +59,5 @@ m "$out/pathtracer_cornell.png" cornell-bsdf cornell-light cornell-mis
 m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
 m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
 m "$out/pathtracer_dof.png" cornell-pinhole cornell-lens
-echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png"
+m "$out/pathtracer_bdpt.png" smallpt-mis-unclamped smallpt-bdpt
+echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png"

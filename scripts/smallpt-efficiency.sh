@@ -14,10 +14,11 @@
 # estimator's at 256 spp (it has 64× the samples and a similar variance per sample).
 #
 # Usage: scripts/smallpt-efficiency.sh [DIR]   (default target/smallpt-efficiency;
-# REF_SPP=… sets the references' samples per pixel, 16384 by default). About 40 minutes
-# on 2 cores: the references use both, the measured renders one thread (so CPU-seconds
-# are seconds). Nothing else should run meanwhile: the timings are the measurement.
-# The references are kept in DIR and reused by later runs.
+# REF_SPP=… sets the references' samples per pixel, 16384 by default; SIZE=WxH the image
+# size, 256x192 by default). About 40 minutes on 2 cores at the defaults: the references
+# use both, the measured renders one thread (so CPU-seconds are seconds). Nothing else
+# should run meanwhile: the timings are the measurement. The references are kept in DIR
+# and reused by later runs (of the same size and REF_SPP: keep a DIR per size).
 set -euo pipefail
 dir=${1:-target/smallpt-efficiency}
 mkdir -p "$dir"
@@ -25,7 +26,8 @@ cargo build --release --example pathtracer
 # A copy, so that a rebuild during the run cannot change the program being measured.
 cp target/release/examples/pathtracer "$dir/pathtracer"
 pt="$dir/pathtracer"
-size=(--scene smallpt --width 256 --height 192 --no-clamp)
+geometry=${SIZE:-256x192}
+size=(--scene smallpt --width "${geometry%x*}" --height "${geometry#*x}" --no-clamp)
 ref_spp=${REF_SPP:-16384}
 [ -f "$dir/ref-smallpt-a.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
 [ -f "$dir/ref-smallpt-b.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-smallpt-b.pfm"
@@ -45,7 +47,7 @@ PY
 )
 echo "== each smallpt reference's own MSE: $ref_mse (half the MSE between the two); subtracted below"
 
-for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol"; do
+for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol" "bdpt independent" "bdpt sobol"; do
     set -- $config
     ref="$dir/ref-smallpt-a.pfm"
     sub=$ref_mse
