@@ -414,8 +414,8 @@ fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pd
 /// (deterministic; about a millisecond). 0 — every shadow ray traced — if the image is
 /// black. A shadow ray below it adds at most `threshold · size` to the variance of its
 /// sample, a tenth of `L · size`: small beside a path's own variance, typically ≳ L².
-/// Measured on smallpt's scene (128 × 96, 64 spp, Sobol): shadow and splat rays per
-/// sample 20.5 → 12.7, MSE against a reference +0.5 %.
+/// Measured on smallpt's scene (128 × 96, 64 spp, Sobol): rays per sample (all of them)
+/// 20.5 → 12.1, MSE against a reference +0.9 % (1.385·10⁻³ → 1.397·10⁻³).
 pub fn roulette_threshold(scene: &Scene) -> f32 {
     let (w, h) = (scene.width as f64, scene.height as f64);
     let (mut sampler, mut choices) = (Independent::new(0x7468_7265_7368), Independent::new(0x6f6c_6473));
