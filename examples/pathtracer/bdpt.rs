@@ -129,6 +129,11 @@ impl Eye {
         }
     }
 
+    /// The eye as the first vertex of a subpath (`shape` = `usize::MAX` marks it).
+    fn vertex(&self) -> Vertex {
+        Vertex { p: self.position, n: self.forward, shape: usize::MAX, beta: Vec3::ONE, back: Vec3::ZERO, delta: false, pdf_fwd: 1.0, pdf_rev: 0.0 }
+    }
+
     /// The raster position where the unit direction `w` from the eye meets the film.
     fn raster(&self, w: Vec3) -> Option<Vec2> {
         let z = w.dot(self.forward);
@@ -275,7 +280,9 @@ fn weight(x: &[Dens], s: usize, o1: f32, o2: f32) -> f32 {
     let (o1, o2) = (o1 as f64, o2 as f64);
     let mut sum = 1.0f64;
     let mut add = |k: usize, r: f64| {
-        if k != s && valid(k) && r.is_finite() {
+        // An infinite ratio (a strategy infinitely likelier) makes the weight 0; a NaN
+        // comes only from 0 · ∞, a strategy that cannot make the path.
+        if k != s && valid(k) && !r.is_nan() {
             sum += r * r;
         }
     };
@@ -475,7 +482,7 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, bidir: &Bidir, ray: Ray, fil
     let Scratch { eye: zs, light: ys, path } = scratch;
     zs.clear();
     ys.clear();
-    zs.push(Vertex { p: eye.position, n: eye.forward, shape: usize::MAX, beta: Vec3::ONE, back: Vec3::ZERO, delta: false, pdf_fwd: 1.0, pdf_rev: 0.0 });
+    zs.push(eye.vertex());
     walk(scene, ray, Vec3::ONE, eye.density(ray.direction, filter), sampler, choices, max_depth + 2, roulette, zs, &mut rays);
     let (pick, face, u_pos, u_dir) = (choices.next_1d(), choices.next_1d(), sampler.next_2d(), sampler.next_2d());
     if let Some(e) = scene.lights.sample_emission(pick, face, u_pos, u_dir, eye.position) {
@@ -611,7 +618,7 @@ fn light_tracing(scene: &Scene, bidir: &Bidir, ys: &[Vertex], s: usize, o1: f32,
     if !(c.max_element() > 0.0) {
         return 0;
     }
-    let zs = [Vertex { p: eye.position, n: eye.forward, shape: usize::MAX, beta: Vec3::ONE, back: Vec3::ZERO, delta: false, pdf_fwd: 1.0, pdf_rev: 0.0 }];
+    let zs = [eye.vertex()];
     assemble(path, ys, &zs, s, 1);
     let n = path.len();
     path[n - 3].pe = to_area(pdf_dir(scene, y, -w, y.back), y.p, &ys[s - 2]);
@@ -752,9 +759,9 @@ mod tests {
     }
 
     /// The eye: a camera ray through raster position p meets the film at p again
-    /// (`raster` inverts the camera to 10⁻³ pixel), `jacobian` is the raster area per
-    /// solid angle (against the solid angle of a pixel-sized square of film computed from
-    /// its corner directions, to 10⁻³), and the filters' weights at any position sum to 1
+    /// (`raster` inverts the camera to 10⁻⁵ pixel: about 3 ulps of a coordinate below 64,
+    /// whose ulp is 3.8·10⁻⁶; measured 4.7·10⁻⁶), `jacobian` is the raster area per solid
+    /// angle (against central differences of `raster`, to 2·10⁻³), and the filters' weights at any position sum to 1
     /// inside the film (a partition of unity: the box; smallpt's four tents) — so light
     /// tracing hands the image exactly the light that lands on it — and smallpt's tent
     /// weight of a camera sample equals the weight `targets` gives its pixel there.
@@ -780,7 +787,7 @@ mod tests {
                     }
                 };
                 let p = eye.raster(ray.direction).unwrap();
-                assert!((p - p_expected).abs().max_element() < 1e-3, "{name}: ray through {p_expected} meets the film at {p}");
+                assert!((p - p_expected).abs().max_element() < 1e-5, "{name}: ray through {p_expected} meets the film at {p}");
                 let (targets, count) = eye.targets(p);
                 let total: f32 = targets[..count].iter().map(|t| t.1).sum();
                 let inside = p.x >= 0.25 && p.y >= 0.25 && p.x <= 39.75 && p.y <= 29.75;
@@ -791,8 +798,10 @@ mod tests {
                     let tent = |u: f32| 1.0 - scenes::smallpt_tent(2.0 * u as f64).abs() as f32;
                     let own: f32 = targets[..count].iter().filter(|t| t.0 == index).map(|t| t.1).sum();
                     // The sample's own subpixel (0, 0) of pixel (px, py); its other
-                    // subpixels' tents may cover p too: at least the sample's weight.
-                    assert!(own >= tent(u.x) * tent(u.y) - 1e-4, "{name}: sample weight {} but its pixel gets {own}", tent(u.x) * tent(u.y));
+                    // subpixels' tents may cover p too: at least the sample's weight, less
+                    // what the raster's 10⁻⁵ px moves a product of two tents of slope 2:
+                    // 4·10⁻⁵ (measured 8.6·10⁻⁶), and 10⁻⁵ more for rounding.
+                    assert!(own >= tent(u.x) * tent(u.y) - 5e-5, "{name}: sample weight {} but its pixel gets {own}", tent(u.x) * tent(u.y));
                 }
                 // The Jacobian by central differences: directions turned by ±δ about two
                 // orthonormal tangents of the ray map to raster steps whose parallelogram
@@ -806,6 +815,37 @@ mod tests {
                 assert!((fd / j - 1.0).abs() < 2e-3, "{name}: J = {j}, by differences {fd}");
             }
         }
+    }
+
+    /// `pdf_dir` and `bsdf` — a shortcut for Lambertian surfaces that builds no frame —
+    /// agree with the material's own `pdf` and `eval` in the frame oriented by the
+    /// direction arrived from, for every material of the Cornell box and Veach's scene
+    /// (diffuse, mirror, glass, glossy), directions on both sides: to 10⁻⁶ relative (f32
+    /// rounding of a few products; a side test that differs, or a missing cos θ, is a
+    /// difference of order 1).
+    #[test]
+    fn the_lambertian_shortcut_is_the_materials_density_and_bsdf() {
+        let mut rng = Independent::new(21);
+        let mut diffuse = 0;
+        for name in ["cornell", "veach"] {
+            let scene = scenes::build(name, Some((8, 8)), 0.5).unwrap();
+            for shape in 0..scene.objects.len() {
+                let m = scene.objects[shape].material;
+                for i in 0..500u32 {
+                    rng.start(shape as u32, i);
+                    let n = pathmath::sampling::uniform_sphere(rng.next_2d());
+                    let (from, to) = (pathmath::sampling::uniform_sphere(rng.next_2d()), pathmath::sampling::uniform_sphere(rng.next_2d()));
+                    let v = Vertex { p: Vec3::ZERO, n, shape, beta: Vec3::ONE, back: from, delta: m.is_delta(), pdf_fwd: 0.0, pdf_rev: 0.0 };
+                    let frame = Frame::from_normal(if from.dot(n) > 0.0 { n } else { -n });
+                    let (want_pdf, want_f) = if m.is_delta() { (0.0, Vec3::ZERO) } else { (m.pdf(frame.to_local(from), frame.to_local(to)), m.eval(frame.to_local(from), frame.to_local(to))) };
+                    let (got_pdf, got_f) = (pdf_dir(&scene, &v, from, to), if m.is_delta() { Vec3::ZERO } else { bsdf(&scene, &v, from, to) });
+                    assert!(got_pdf.is_finite() && (got_pdf - want_pdf).abs() <= 1e-6 * want_pdf.max(1.0), "{name} shape {shape}: pdf {got_pdf} vs {want_pdf}");
+                    assert!(got_f.is_finite() && (got_f - want_f).abs().max_element() <= 1e-6 * want_f.max_element().max(1.0), "{name} shape {shape}: f {got_f} vs {want_f}");
+                    diffuse += (matches!(m, Material::Diffuse(_)) && want_pdf > 0.0) as u32;
+                }
+            }
+        }
+        assert!(diffuse > 1000, "{diffuse}");
     }
 
     /// Fixed-point splats are exact: the same numbers added in two orders give the same

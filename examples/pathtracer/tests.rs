@@ -133,16 +133,19 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
 /// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
 /// errors are honest), unclamped, with the render seed `render_seed` (see
 /// [`render_seed`]); returns the image's statistics.
-fn independent_render(scene: &str, estimator: &str, (w, h): (u32, u32), spp: u32, render_seed: u64) -> Summary {
-    let v: Vec<String> = ["--scene", scene, "--strategy", estimator, "--sampler", "independent", "--no-clamp"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()])
-        .collect();
-    let a = Args::parse_from(std::iter::once("pathtracer".to_string()).chain(v));
-    let (_, image, summary) = render_quiet(&a, 2);
+fn independent_render(scene: &str, estimator: &str, size: (u32, u32), spp: u32, render_seed: u64) -> Summary {
+    let (_, image, summary) = render_quiet(&unclamped_args(scene, estimator, "independent", size, spp, render_seed, &[]), 2);
     assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {estimator}: non-finite pixels");
     summary
+}
+
+/// The arguments of an unclamped render of `scene` by `estimator` with `sampler`, `extra`
+/// appended.
+fn unclamped_args(scene: &str, estimator: &str, sampler: &str, (w, h): (u32, u32), spp: u32, render_seed: u64, extra: &[&str]) -> Args {
+    let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", estimator, "--sampler", sampler, "--no-clamp"].iter().map(|s| s.to_string()).collect();
+    v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()]);
+    v.extend(extra.iter().map(|s| s.to_string()));
+    Args::parse_from(v)
 }
 
 /// The render seed of `stream` (< 10⁶) under the test seed: distinct for every stream and
@@ -314,6 +317,15 @@ fn stored_regions(text: &str) -> Vec<(u32, u32, u32, f64, f64)> {
 /// close to normal there, and their spread contains what the rare paths do.
 const BATCHES: u32 = 32;
 
+/// A region's mean over independent `batches` and its standard error from their spread
+/// (`batches.len() − 1` degrees of freedom).
+fn batch_mean(batches: &[Summary], w: u32, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> (f64, f64) {
+    let means: Vec<f64> = batches.iter().map(|s| region(s, w, xs.clone(), ys.clone()).0).collect();
+    let k = means.len() as f64;
+    let m = means.iter().sum::<f64>() / k;
+    (m, (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt())
+}
+
 /// Compares `batches` of a render with a stored reference: over the whole image at
 /// `resolution` (relative), over 2 × 2 regions at twice that (relative to each region's
 /// mean), and over 4 × 4 regions at four times that, relative to the region's mean or the
@@ -326,9 +338,7 @@ fn compare_with_stored(what: &str, batches: &[Summary], (w, h): (u32, u32), tabl
     table
         .iter()
         .map(|&(k, rx, ry, mb, sb)| {
-            let means: Vec<f64> = batches.iter().map(|s| region(s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k).0).collect();
-            let ma = means.iter().sum::<f64>() / k_b;
-            let sa = (means.iter().map(|m| (m - ma).powi(2)).sum::<f64>() / (k_b - 1.0) / k_b).sqrt();
+            let (ma, sa) = batch_mean(batches, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
             let se = (sa * sa + sb * sb).sqrt();
             let scale = if k == 4 { mb.max(image_mean) } else { mb };
             let c = Comparison {
@@ -417,10 +427,7 @@ fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
 fn bdpt_batches(scene: &str, sampler: &str, (w, h): (u32, u32), spp: u32, batches: u32, stream: u64, extra: &[&str]) -> Vec<Summary> {
     (0..batches)
         .map(|b| {
-            let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", "bdpt", "--sampler", sampler, "--no-clamp"].iter().map(|s| s.to_string()).collect();
-            v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed(1000 * stream + b as u64).to_string()]);
-            v.extend(extra.iter().map(|s| s.to_string()));
-            let (_, image, summary) = render_quiet(&Args::parse_from(v), 2);
+            let (_, image, summary) = render_quiet(&unclamped_args(scene, "bdpt", sampler, (w, h), spp, render_seed(1000 * stream + b as u64), extra), 2);
             assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0) && summary.non_finite == 0, "{scene}: non-finite or negative pixels");
             let pixels = image
                 .iter()
@@ -474,15 +481,13 @@ fn bdpt_matches_the_closed_forms() {
             for (rx, ry, k) in regions {
                 let (xs, ys) = (rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
                 let exact = ys.clone().flat_map(|y| xs.clone().map(move |x| (y * w + x) as usize)).map(|i| expected[i]).sum::<f64>() / (xs.len() * ys.len()) as f64;
-                let means: Vec<f64> = batches.iter().map(|b| region(b, w, xs.clone(), ys.clone()).0).collect();
-                let m = means.iter().sum::<f64>() / means.len() as f64;
-                let se = (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (means.len() - 1) as f64 / means.len() as f64).sqrt();
+                let (m, se) = batch_mean(&batches, w, xs, ys);
                 let c = Comparison {
                     what: format!("bdpt, {scene_name} {extra:?}, {sampler}, {k}×{k} region ({rx}, {ry}): {m:.5} ± {se:.5} vs closed form {exact:.5}"),
                     z: (m - exact) / se,
                     relative_se: se / truth,
                     difference: (m - exact) / truth,
-                    dof: Some(means.len() as f64 - 1.0),
+                    dof: Some(batches.len() as f64 - 1.0),
                 };
                 all.push((c, if k == 1 { 0.005 } else { 0.02 }));
             }
