@@ -2,9 +2,9 @@
 
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use glam::Vec2;
+use glam::{Vec2, Vec4, Vec4Swizzles};
 
-use super::{COS_COEFFS, Domain, SIN_COEFFS, Warp, azimuth_to_unit, select, sincos_turns};
+use super::{Domain, SIN_COEFFS, Warp, azimuth_to_unit, sincos_turns};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -66,16 +66,18 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 ///
 /// # Evaluation
 ///
-/// The map is symmetric under `a ↦ −a`, `b ↦ −b` and the swap of `a` and `b`, so it is
-/// computed on `|a|`, `|b|`: with `big = max`, `small = min` and `t = small/big ∈ [0, 1]`
-/// the point is `big·(cos(πt/4), sin(πt/4))` along the axis of the larger coordinate, and
-/// the signs of `a` and `b` are put back at the end (pbrt-v4's `SampleUniformDiskConcentric`
-/// computes the same point with branches and a general sine and cosine). The cosine and the
-/// sine are polynomials in `t` (Cephes' `cosf`/`sinf` on `|x| ≤ π/4`, with π/4 folded into
-/// the coefficients) evaluated by Estrin's scheme, and `big·sin(πt/4) = small·S(t²)`, so
-/// `t` itself is never multiplied back: a sampler calls this once per bounce, and the
-/// chain of dependent operations, not their number, is what it waits for (22 % faster
-/// than the wedge-by-wedge form in one run, 6 % in another: `cargo bench --bench sampling`).
+/// Write `C(t²) = cos(πt/4)` and `S(t²) = sin(πt/4)/t`, smooth on `t ∈ [0, 1]`. In the
+/// first wedge, with `t = b/a`, the point is `r(cos φ, sin φ) = (a·C(t²), b·S(t²))`, and in
+/// the second, with `t = a/b`, it is `(a·S(t²), b·C(t²))`: the signs of `a` and `b` come
+/// out right by themselves, and `t² = min(a², b²)/max(a², b²)` needs one division and no
+/// absolute values (pbrt-v4's `SampleUniformDiskConcentric` computes the same point with
+/// branches and a general sine and cosine). `S` is Cephes' `sinf` polynomial with π/4
+/// folded into it; `C` is a minimax cubic in `t²` (`DISK_COS`, error `4.7·10⁻⁸`), one
+/// degree below Cephes' `cosf`, so that both are cubics and are evaluated together in two
+/// SIMD lanes by Estrin's scheme. A sampler calls this once per bounce, and the chain of
+/// dependent operations, not their number, is what it waits for; which wedge a sample
+/// falls in is unpredictable, so nothing here branches. Within 1.2 ulps of the map
+/// computed in f64 (a test checks 4).
 #[inline]
 #[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
@@ -86,8 +88,8 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
 /// cosine-weighted hemisphere lifts the point by `√(1 − r²)` without recomputing `r`).
 #[inline]
 pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
-    // sincos_octant's coefficients times (π/4)^k, so that sin(πt/4) = t·S(t²) and
-    // cos(πt/4) = C(t²) for t ∈ [0, 1], accurate to f32 rounding (scaled in f64).
+    // Lane 0: cos(πt/4) = C(t²), the minimax cubic [`DISK_COS`]; lane 1:
+    // sin(πt/4) = t·S(t²), sincos_octant's coefficients times (π/4)^k (scaled in f64).
     const Q: f64 = std::f64::consts::FRAC_PI_4;
     const fn scaled(c: f32, k: i32) -> f32 {
         let mut q = 1.0f64;
@@ -98,31 +100,34 @@ pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
         }
         (c as f64 * q) as f32
     }
-    const S1: f32 = scaled(1.0, 1);
-    const S3: f32 = scaled(SIN_COEFFS[0], 3);
-    const S5: f32 = scaled(SIN_COEFFS[1], 5);
-    const S7: f32 = scaled(SIN_COEFFS[2], 7);
-    const C2: f32 = scaled(-0.5, 2);
-    const C4: f32 = scaled(COS_COEFFS[0], 4);
-    const C6: f32 = scaled(COS_COEFFS[1], 6);
-    const C8: f32 = scaled(COS_COEFFS[2], 8);
+    const P0: Vec4 = Vec4::new(1.0, scaled(1.0, 1), 0.0, 0.0);
+    const P1: Vec4 = Vec4::new(DISK_COS[0], scaled(SIN_COEFFS[0], 3), 0.0, 0.0);
+    const P2: Vec4 = Vec4::new(DISK_COS[1], scaled(SIN_COEFFS[1], 5), 0.0, 0.0);
+    const P3: Vec4 = Vec4::new(DISK_COS[2], scaled(SIN_COEFFS[2], 7), 0.0, 0.0);
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
-    let (aa, ab) = (a.abs(), b.abs());
-    // `if` rather than f32::max/min, whose NaN rules cost instructions (u is finite).
-    let first = aa > ab;
-    let big = if first { aa } else { ab };
-    let small = if first { ab } else { aa };
+    // The wedge and t² = (small/big)² from the squares: one division, and no signs to
+    // take off and put back (see the doc comment).
+    let (a2, b2) = (a * a, b * b);
+    // Free of branches (which wedge a random sample falls in is unpredictable): an
+    // `if x > y { x } else { y }` is one maxss, and the wedge's swap is a select of SIMD
+    // lanes (a select of two f32 by a `bool` is lowered to a branch on x86-64).
+    let big2 = if a2 > b2 { a2 } else { b2 };
+    let small2 = if a2 > b2 { b2 } else { a2 };
     // At the centre both are 0: divide by the smallest normal number instead (t = 0).
-    let t = small / if big > f32::MIN_POSITIVE { big } else { f32::MIN_POSITIVE };
-    let t2 = t * t;
-    let t4 = t2 * t2;
-    let along = big * ((1.0 + C2 * t2) + t4 * ((C4 + C6 * t2) + t4 * C8));
-    let across = small * ((S1 + S3 * t2) + t4 * (S5 + S7 * t2));
-    // Both are ≥ 0: the signs of a and b are ORed in.
-    let with_sign = |m: f32, s: f32| f32::from_bits(m.to_bits() | (s.to_bits() & 0x8000_0000));
-    (Vec2::new(with_sign(select(first, along, across), a), with_sign(select(first, across, along), b)), big)
+    let t2 = Vec4::splat(small2 / if big2 > f32::MIN_POSITIVE { big2 } else { f32::MIN_POSITIVE });
+    let poly = (P0 + P1 * t2) + (t2 * t2) * (P2 + P3 * t2); // (C(t²), S(t²), 0, 0) by Estrin
+    let first = Vec4::splat(a2).cmpgt(Vec4::splat(b2));
+    let factors = Vec4::select(first, poly, poly.yxzw());
+    let (aa, ab) = (a.abs(), b.abs());
+    let radius = if aa > ab { aa } else { ab };
+    (Vec2::new(a * factors.x, b * factors.y), radius)
 }
+
+/// `cos(πt/4) ≈ 1 + c₁t² + c₂t⁴ + c₃t⁶` for `t ∈ [0, 1]`: the minimax cubic in `t²` with
+/// constant term 1 (a Remez exchange in f64 equioscillates at `3.2·10⁻⁸`; rounded to f32,
+/// the coefficients are within `4.7·10⁻⁸`, 0.4 ulp of 1, which a test checks).
+pub(crate) const DISK_COS: [f32; 3] = [-0.308_424_5, 0.015_850_397, -3.191_601_7e-4];
 
 /// Inverse of [`uniform_disk_concentric`] (pbrt-v4's `InvertUniformDiskConcentricSample`):
 /// find the wedge from the angle, then undo that wedge's map.
@@ -206,6 +211,23 @@ mod tests {
     /// angles, on a 1025² grid that includes the diagonals and the axes: the f32 map,
     /// whichever way it evaluates the angle, must agree to a few roundings of O(1)
     /// values (r, the ratio, the polynomial, the product: 4 ulps of 1, 4.8e-7).
+    /// The cubic for cos(πt/4), in f64 with its f32 coefficients, on 10⁵ + 1 points of
+    /// [0, 1]: the Remez fit's 3.2·10⁻⁸ plus what rounding the coefficients to f32 can add
+    /// at t = 1 (half an ulp of each: 1.5·10⁻⁸, 4.7·10⁻¹⁰, 1.5·10⁻¹¹), 4.8·10⁻⁸. Cephes'
+    /// truncated to this degree is off by 3.5·10⁻⁶, and a coefficient one digit off fails.
+    #[test]
+    fn the_disk_cosine_is_its_minimax_cubic() {
+        let worst = (0..=100_000)
+            .map(|k| {
+                let y = k as f64 / 100_000.0;
+                let c = DISK_COS.map(f64::from);
+                let poly = 1.0 + y * (c[0] + y * (c[1] + y * c[2]));
+                (poly - (std::f64::consts::FRAC_PI_4 * y.sqrt()).cos()).abs()
+            })
+            .fold(0.0f64, f64::max);
+        assert!(worst.is_finite() && worst <= 4.8e-8, "max error {worst:e}");
+    }
+
     #[test]
     fn concentric_matches_shirley_chiu_in_f64() {
         let mut worst = 0.0f64;

@@ -239,17 +239,9 @@ pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
 }
 
 /// Cephes `sinf`'s coefficients of x³, x⁵, x⁷ (that of x is 1) and `cosf`'s of x⁴, x⁶, x⁸
-/// (1 − x²/2 before them), for [`sincos_octant`] and the concentric disk.
+/// (1 − x²/2 before them), for [`sincos_octant`]; the concentric disk uses the sine's.
 pub(crate) const SIN_COEFFS: [f32; 3] = [-1.666_665_5e-1, 8.332_161e-3, -1.951_529_6e-4];
 pub(crate) const COS_COEFFS: [f32; 3] = [4.166_664_6e-2, -1.388_731_6e-3, 2.443_315_7e-5];
-
-/// `if cond { x } else { y }` on the bits, so that the compiler keeps it free of branches
-/// where the condition is unpredictable (which wedge or quadrant a random sample hits).
-#[inline]
-pub(crate) fn select(cond: bool, x: f32, y: f32) -> f32 {
-    let mask = 0u32.wrapping_sub(cond as u32);
-    f32::from_bits((x.to_bits() & mask) | (y.to_bits() & !mask))
-}
 
 /// Maps an angle from `atan2` (in `[−π, π]`) to `[0, 1)`, the `u` of a uniform azimuth.
 #[inline]
