@@ -159,11 +159,16 @@ fn render_tile_with(scene: &Scene, s: &Settings, tile: (u32, u32), bidir: Option
 }
 
 /// What a pixel's paths need besides the scene and settings: bidirectional path tracing's
-/// shared state and scratch space.
+/// shared state and scratch space, and the paths' own generator.
 struct Ctx<'a> {
     bidir: Option<&'a Bidir>,
     scratch: crate::bdpt::Scratch,
     non_finite: u64,
+    /// The paths' own generator (discrete choices), started at each path's `(stream,
+    /// index)`: one per tile rather than one per path, so that a pixel's next path is
+    /// one step of its stream's jump instead of a new stream's hash and a Brown jump
+    /// (3.9 % of a Cornell render's time in a profile). The numbers are the same.
+    choices: Independent,
 }
 
 /// Renders tile `(tx, ty)` with `sampler`: its pixels' colours and statistics (row by row)
@@ -172,7 +177,7 @@ struct Ctx<'a> {
 fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty): (u32, u32), bidir: Option<&Bidir>) -> (Vec<Vec3>, Vec<RunningStats>, u64) {
     let (x1, y1) = (((tx + 1) * TILE).min(scene.width), ((ty + 1) * TILE).min(scene.height));
     let (mut colours, mut stats) = (Vec::new(), Vec::new());
-    let mut ctx = Ctx { bidir, scratch: crate::bdpt::Scratch::default(), non_finite: 0 };
+    let mut ctx = Ctx { bidir, scratch: crate::bdpt::Scratch::default(), non_finite: 0, choices: Independent::new(s.seed ^ CHOICES_SEED) };
     for y in ty * TILE..y1 {
         for x in tx * TILE..x1 {
             let mut st = RunningStats::new();
@@ -187,11 +192,13 @@ fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty)
     (colours, stats, ctx.non_finite)
 }
 
+/// The seed of the paths' own generators is the render's seed XOR this ("choices!").
+const CHOICES_SEED: u64 = 0x6368_6f69_6365_7321;
+
 /// Radiance of one path, with non-finite results dropped and counted; `filter` is the
 /// weight of the pixel's filter where the ray left the film (bidirectional weights need it).
 fn path<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, ray: Ray, filter: f32, (stream, index): (u32, u32), ctx: &mut Ctx) -> Vec3 {
-    let non_finite = &mut ctx.non_finite;
-    let mut choices = Independent::new(s.seed ^ 0x6368_6f69_6365_7321);
+    let (non_finite, choices) = (&mut ctx.non_finite, &mut ctx.choices);
     choices.start(stream, index);
     let strategy = match s.estimator {
         Estimator::Bsdf => Strategy::Bsdf,
@@ -199,17 +206,17 @@ fn path<S: Sampler + ?Sized>(scene: &Scene, s: &Settings, sampler: &mut S, ray: 
         Estimator::Mis => Strategy::Mis,
         Estimator::Smallpt => {
             let mut rays = 0;
-            let l = smallpt_radiance(scene, ray, &mut choices, 0, s.max_depth, &mut rays);
+            let l = smallpt_radiance(scene, ray, choices, 0, s.max_depth, &mut rays);
             crate::geometry::count_rays(rays);
             return finite_or_counted(l, non_finite);
         }
         Estimator::Bdpt => {
             let bidir = ctx.bidir.expect("a bidirectional render has its shared state");
-            let l = crate::bdpt::radiance(scene, bidir, ray, filter, sampler, &mut choices, s.max_depth, s.roulette, &mut ctx.scratch, non_finite);
+            let l = crate::bdpt::radiance(scene, bidir, ray, filter, sampler, choices, s.max_depth, s.roulette, &mut ctx.scratch, non_finite);
             return finite_or_counted(l, non_finite);
         }
     };
-    finite_or_counted(radiance(scene, ray, sampler, &mut choices, strategy, s.roulette, s.max_depth), non_finite)
+    finite_or_counted(radiance(scene, ray, sampler, choices, strategy, s.roulette, s.max_depth), non_finite)
 }
 
 fn finite_or_counted(l: Vec3, non_finite: &mut u64) -> Vec3 {
