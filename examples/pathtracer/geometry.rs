@@ -122,7 +122,7 @@ impl Shapes {
     /// The nearest hit along `ray` with `t < t_max`.
     pub fn nearest(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
         // Directions are unit length in f32; renormalised in f64 for the quadratic's b² − c.
-        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
+        let (o, d) = (ray.origin.as_dvec3(), unit_f64(ray.direction));
         // Ray origins are offset from their surface by `offset(p)` (see `spawn`); a tenth
         // of that keeps the surface they left out of reach.
         let t_min = 0.1 * offset(ray.origin);
@@ -173,6 +173,19 @@ impl Shapes {
                 !inside && q.hit(o, d, t_min) < t_max
             })
     }
+}
+
+/// A unit f32 direction in f64, normalised there (its length is 1 only to f32 rounding,
+/// and distances along it are measured in f64). The f32 directions the integrators pass
+/// are unit to a few ulps, `|w|² = 1 + ε` with `|ε| < 10⁻⁶`, where `1/√(1 + ε) =
+/// 1 − ε/2 + 3ε²/8` up to `5ε³/16 < 10⁻¹⁸`: a polynomial in place of the square root and
+/// the division that every intersection and `Light::first_point` waited for (a fifth of
+/// the latter's time in a profile). Any other vector is normalised the usual way.
+#[inline]
+pub fn unit_f64(w: Vec3) -> DVec3 {
+    let d = w.as_dvec3();
+    let e = d.length_squared() - 1.0;
+    if e.abs() < 1e-6 { d * (1.0 - e * (0.5 - 0.375 * e)) } else { d.normalize() }
 }
 
 impl SphereData {

@@ -65,8 +65,10 @@ pub struct Cap {
 /// One light's geometry and how it is sampled.
 #[derive(Clone, Copy, Debug)]
 pub enum Light {
-    /// The parallelogram `corner + s e0 + t e1`, emitting from both faces.
-    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, area: f64 },
+    /// The parallelogram `corner + s e0 + t e1`, emitting from both faces; `duals` are
+    /// the dual vectors of `(e0, e1)` in its plane (`q − corner = s e0 + t e1` gives
+    /// `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`).
+    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, area: f64, duals: (DVec3, DVec3) },
     /// A sphere, with the cap the scene sees when one was learned.
     Sphere { centre: DVec3, radius: f64, cap: Option<Cap> },
 }
@@ -97,8 +99,11 @@ impl Light {
     pub fn new(shape: Shape) -> Light {
         match shape {
             Shape::Quad { corner, e0, e1 } => {
+                // Cramer's rule: e1 × n and n × e0 over |n|² are orthogonal to e1 and e0
+                // and have unit dot products with e0 and e1.
                 let n = e0.cross(e1);
-                Light::Quad { corner, e0, e1, normal: n.normalize(), area: n.length() }
+                let duals = (e1.cross(n) / n.length_squared(), n.cross(e0) / n.length_squared());
+                Light::Quad { corner, e0, e1, normal: n.normalize(), area: n.length(), duals }
             }
             Shape::Sphere { centre, radius } => Light::Sphere { centre, radius, cap: None },
         }
@@ -206,18 +211,17 @@ impl Light {
 
     /// The first point of the light along the ray from `p` in direction `wi`.
     fn first_point(&self, p: Vec3, wi: Vec3) -> Option<LightPoint> {
-        let (o, d) = (p.as_dvec3(), wi.as_dvec3().normalize());
+        let (o, d) = (p.as_dvec3(), crate::geometry::unit_f64(wi));
         match *self {
-            Light::Quad { corner, e0, e1, normal, .. } => {
+            Light::Quad { corner, normal, duals, .. } => {
                 let t = normal.dot(corner - o) / normal.dot(d);
-                if !(t > 0.0 && t.is_finite()) {
+                // Also false for NaN (d in the plane, o on it).
+                if !(t > 0.0 && t < f64::INFINITY) {
                     return None;
                 }
                 let q = o + t * d;
-                // Coordinates in the (e0, e1) basis by the dual vectors (Cramer's rule).
-                let (n, r) = (e0.cross(e1), q - corner);
-                let nn = n.length_squared();
-                let (s, v) = (r.dot(e1.cross(n)) / nn, r.dot(n.cross(e0)) / nn);
+                let r = q - corner;
+                let (s, v) = (r.dot(duals.0), r.dot(duals.1));
                 ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(LightPoint { point: q, distance: t, normal })
             }
             Light::Sphere { centre, radius, .. } => {

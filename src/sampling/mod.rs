@@ -228,7 +228,7 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
 /// `(sin x, cos x)` for `|x| ≤ π/4` (radians), no range reduction: the minimax
 /// polynomials of Moshier's Cephes `sinf`/`cosf` (degree 7 and 8), accurate to f32
 /// rounding there. [`sincos_turns`] reduces to this range (the concentric disk uses the
-/// same coefficients, scaled to its angle's range).
+/// sine's coefficients, scaled to its angle's range).
 #[inline]
 pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
     let ([s3, s5, s7], [c4, c6, c8]) = (SIN_COEFFS, COS_COEFFS);
