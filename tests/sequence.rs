@@ -93,25 +93,29 @@ fn stratified_puts_one_point_per_stratum() {
 
 #[test]
 fn samplers_are_reproducible_and_in_range() {
-    let mut samplers: Vec<(&str, Box<dyn Sampler>)> = vec![
-        ("independent", Box::new(Independent::new(5))),
-        ("stratified", Box::new(Stratified::new(8, 5))),
-        ("halton", Box::new(Halton::new(5))),
-        ("sobol", Box::new(Sobol::new(5))),
+    let samplers: Vec<(&str, fn() -> Box<dyn Sampler>)> = vec![
+        ("independent", || Box::new(Independent::new(5))),
+        ("stratified", || Box::new(Stratified::new(8, 5))),
+        ("halton", || Box::new(Halton::new(5))),
+        ("sobol", || Box::new(Sobol::new(5))),
     ];
-    for (name, s) in samplers.iter_mut() {
+    for (name, make) in samplers {
         // Sample (3, 17), dimensions 0..600 (past Halton's 256 primes and Sobol's 256
-        // dimensions), twice, with other samples drawn in between.
-        let draw = |s: &mut Box<dyn Sampler>| -> Vec<f32> {
-            s.start(3, 17);
+        // dimensions), twice, with other samples drawn in between; and sample (4, 2) after
+        // it and from a fresh sampler. Samplers keep what depends on the stream alone
+        // while it stays the same: a cache not cleared when the stream changes gives the
+        // second stream the first one's numbers.
+        let draw = |s: &mut Box<dyn Sampler>, stream: u32, index: u32| -> Vec<f32> {
+            s.start(stream, index);
             (0..300).flat_map(|_| s.next_2d().to_array()).collect()
         };
-        let a = draw(s);
-        s.start(4, 2);
-        let _ = s.next_2d();
-        let b = draw(s);
+        let mut s = make();
+        let a = draw(&mut s, 3, 17);
+        let other = draw(&mut s, 4, 2);
+        let b = draw(&mut s, 3, 17);
         assert_eq!(a, b, "{name}: not reproducible");
-        assert!(a.iter().all(|x| (0.0..1.0).contains(x)), "{name}: a value outside [0, 1)");
+        assert_eq!(other, draw(&mut make(), 4, 2), "{name}: a stream's numbers depend on the stream drawn before");
+        assert!(a.iter().chain(&other).all(|x| (0.0..1.0).contains(x)), "{name}: a value outside [0, 1)");
     }
 }
 

@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use super::radical::{BASES, PRIMES, owen_base_2, owen_digits};
+use super::radical::{BASES, PRIMES, base_2_key, owen_base_2_keyed, owen_digits};
 use super::{Independent, Sampler, mix64};
 
 /// The Halton sequence, Owen-scrambled per stream: dimension `d` is the radical inverse
@@ -20,13 +20,22 @@ pub struct Halton {
     /// Dimensions past the last prime; started at the first of them that is drawn.
     fallback: Independent,
     fallback_started: bool,
+    /// The digit trees' root states of the first `ROOTS` dimensions under `stream` (for
+    /// dimension 0, the key of its base-2 scramble), kept while the stream stays the same
+    /// (a renderer draws a pixel's samples one after another): `roots[d]` is valid when
+    /// bit d of `rooted` is set.
+    roots: [u64; ROOTS],
+    rooted: u32,
 }
+
+/// How many dimensions' root states [`Halton`] keeps per stream.
+const ROOTS: usize = 32;
 
 impl Halton {
     /// A sampler whose randomisation is `seed`.
     #[must_use]
     pub fn new(seed: u64) -> Halton {
-        Halton { seed, stream: 0, index: 0, dimension: 0, fallback: Independent::new(seed ^ 0x4841_4c54), fallback_started: false }
+        Halton { seed, stream: 0, index: 0, dimension: 0, fallback: Independent::new(seed ^ 0x4841_4c54), fallback_started: false, roots: [0; ROOTS], rooted: 0 }
     }
 
     fn dim(&mut self) -> f32 {
@@ -40,14 +49,30 @@ impl Halton {
             }
             return self.fallback.next_1d();
         }
-        // The digit tree's root state: the seed, the stream and the dimension, hashed.
-        let root = mix64(self.seed, self.stream as u64, d as u64);
-        if d == 0 { owen_base_2(self.index, root as u32) } else { owen_digits(&BASES[d as usize], self.index, root) }
+        // The digit tree's root state: the seed, the stream and the dimension, hashed
+        // (for dimension 0 hashed once more into its scramble's key).
+        let root = |d: u32| {
+            let root = mix64(self.seed, self.stream as u64, d as u64);
+            if d == 0 { base_2_key(root as u32) as u64 } else { root }
+        };
+        let root = if (d as usize) < ROOTS {
+            if self.rooted & (1 << d) == 0 {
+                self.roots[d as usize] = root(d);
+                self.rooted |= 1 << d;
+            }
+            self.roots[d as usize]
+        } else {
+            root(d)
+        };
+        if d == 0 { owen_base_2_keyed(self.index, root as u32) } else { owen_digits(&BASES[d as usize], self.index, root) }
     }
 }
 
 impl Sampler for Halton {
     fn start(&mut self, stream: u32, index: u32) {
+        if stream != self.stream {
+            self.rooted = 0;
+        }
         self.stream = stream;
         self.index = index;
         self.dimension = 0;

@@ -131,8 +131,19 @@ pub fn owen_radical_inverse(base: u32, i: u64, seed: u32) -> f32 {
 /// the Laine–Karras hash scrambles from the low end (the point's leading digit) up.
 #[inline]
 pub(super) fn owen_base_2(i: u32, seed: u32) -> f32 {
-    use sobol_burley::parts::{hash, owen_scramble_rev};
-    (owen_scramble_rev(i, hash(seed)).reverse_bits() >> 8) as f32 * (1.0 / 16_777_216.0)
+    owen_base_2_keyed(i, base_2_key(seed))
+}
+
+/// The key of [`owen_base_2`]'s scramble under `seed` (a function of the seed alone).
+#[inline]
+pub(super) fn base_2_key(seed: u32) -> u32 {
+    sobol_burley::parts::hash(seed)
+}
+
+/// [`owen_base_2`] with its key computed.
+#[inline]
+pub(super) fn owen_base_2_keyed(i: u32, key: u32) -> f32 {
+    (sobol_burley::parts::owen_scramble_rev(i, key).reverse_bits() >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
 /// The hash state of the child of the node with state `state` along `digit`. One
@@ -182,32 +193,102 @@ pub(super) static BASES: [Base; 256] = {
     out
 };
 
+/// Division and remainder by a prime base, and its digit count: for base 3 as a constant
+/// ([`Three`]) the compiler turns `/`, `%` and `·3` into a multiply-shift and `lea`s; for
+/// a base from the table ([`Base`]), Lemire's division.
+trait Radix {
+    /// The base, `b`.
+    fn b(&self) -> u64;
+    /// `(i / b, i mod b)`.
+    fn div_rem(&self, i: u32) -> (u32, u64);
+    /// `x mod b`, for `x < 2³²`.
+    fn rem(&self, x: u64) -> u64;
+    /// The digits f32 needs (`b^digits ≥ 2²⁴`), and `b^−digits`.
+    fn digits(&self) -> u32;
+    fn scale(&self) -> f64;
+}
+
+impl Radix for Base {
+    #[inline]
+    fn b(&self) -> u64 {
+        self.base as u64
+    }
+    #[inline]
+    fn div_rem(&self, i: u32) -> (u32, u64) {
+        let full = self.magic as u128 * i as u128;
+        ((full >> 64) as u32, (((full as u64) as u128 * self.base as u128) >> 64) as u64)
+    }
+    #[inline]
+    fn rem(&self, x: u64) -> u64 {
+        ((self.magic.wrapping_mul(x) as u128 * self.base as u128) >> 64) as u64
+    }
+    #[inline]
+    fn digits(&self) -> u32 {
+        self.digits
+    }
+    #[inline]
+    fn scale(&self) -> f64 {
+        self.scale
+    }
+}
+
+/// Base 3 as a constant: Halton's dimension 1, which a renderer draws for every sample
+/// (the camera's second film coordinate).
+struct Three;
+
+impl Radix for Three {
+    #[inline]
+    fn b(&self) -> u64 {
+        3
+    }
+    #[inline]
+    fn div_rem(&self, i: u32) -> (u32, u64) {
+        (i / 3, (i % 3) as u64)
+    }
+    #[inline]
+    fn rem(&self, x: u64) -> u64 {
+        (x as u32 % 3) as u64
+    }
+    #[inline]
+    fn digits(&self) -> u32 {
+        const { base_constants(3).digits }
+    }
+    #[inline]
+    fn scale(&self) -> f64 {
+        const { base_constants(3).scale }
+    }
+}
+
 /// The Owen-scrambled radical inverse in a prime base `≥ 3` of a 32-bit index, from the
 /// root state `root`: what [`owen_digits_general`] computes, with Lemire's division
-/// (exact for 32-bit numerators: Lemire, Kaser and Kurz 2019) in place of `/` and `%`.
-/// Once the index's digits run out the rest are zeros, which an affine map sends to its
-/// shift `c`: those digits need neither the division nor `a` (at 1024 samples per pixel
-/// a base-3 index has at most 7 of its 16 digits, so this halves the work).
+/// (exact for 32-bit numerators: Lemire, Kaser and Kurz 2019) in place of `/` and `%`,
+/// or, in base 3, the base as a constant. Once the index's digits run out the rest are
+/// zeros, which an affine map sends to its shift `c`: those digits need neither the
+/// division nor `a` (at 1024 samples per pixel a base-3 index has at most 7 of its 16
+/// digits, so this halves the work).
 #[inline]
-pub(super) fn owen_digits(c: &Base, mut i: u32, root: u64) -> f32 {
-    let b = c.base as u64;
+pub(super) fn owen_digits(c: &Base, i: u32, root: u64) -> f32 {
+    if c.base == 3 { digits_in(&Three, i, root) } else { digits_in(c, i, root) }
+}
+
+#[inline]
+fn digits_in<R: Radix>(radix: &R, mut i: u32, root: u64) -> f32 {
+    let b = radix.b();
     let (mut state, mut reversed, mut k) = (root, 0u64, 0);
-    while i != 0 && k < c.digits {
-        let full = c.magic as u128 * i as u128;
-        let digit = (((full as u64) as u128 * b as u128) >> 64) as u64;
+    while i != 0 && k < radix.digits() {
+        let (rest, digit) = radix.div_rem(i);
         let (a, shift) = affine(state, b);
-        let x = a * digit + shift; // < b², far below 2³²
-        let permuted = ((c.magic.wrapping_mul(x) as u128 * b as u128) >> 64) as u64;
+        let permuted = radix.rem(a * digit + shift); // a·d + c < b², far below 2³²
         reversed = reversed * b + permuted;
         state = child(state, digit);
-        i = (full >> 64) as u32;
+        i = rest;
         k += 1;
     }
-    for _ in k..c.digits {
+    for _ in k..radix.digits() {
         reversed = reversed * b + affine(state, b).1; // (a·0 + c) mod b = c
         state = child(state, 0);
     }
-    ((reversed as f64 * c.scale) as f32).min(ONE_MINUS_EPS)
+    ((reversed as f64 * radix.scale()) as f32).min(ONE_MINUS_EPS)
 }
 
 /// The scramble digit by digit with `/` and `%`, for any base `≥ 3` and any index: the
@@ -236,17 +317,21 @@ pub(super) fn owen_digits_general(base: u32, mut i: u64, root: u64) -> f32 {
 mod tests {
     use super::*;
 
-    /// The fast path is the definition: every prime base of the table (fast) against the
-    /// general loop, on indices spread over the 32-bit range, for several roots; bit for
-    /// bit. A wrong magic constant, digit count or remainder differs somewhere here (each
-    /// base sees 4096 indices, including the largest).
+    /// The fast paths are the definition: every prime base of the table (by Lemire's
+    /// division, and base 3 also as a constant) against the general loop, on indices
+    /// spread over the 32-bit range, for several roots; bit for bit. A wrong magic
+    /// constant, digit count or remainder differs somewhere here (each base sees 4096
+    /// indices, including the largest).
     #[test]
     fn fast_digits_equal_the_general_loop() {
         for c in &BASES[1..] {
             for root in [0u64, 1, 0xdead_beef, u64::MAX] {
                 for k in 0..4096u64 {
                     let i = if k < 2048 { k as u32 } else { ((k * 0x9e37_79b9) as u32) | (k == 4095) as u32 * u32::MAX };
-                    assert_eq!(owen_digits(c, i, root), owen_digits_general(c.base, i as u64, root), "base {}, index {i}, root {root}", c.base);
+                    let want = owen_digits_general(c.base, i as u64, root);
+                    assert_eq!(owen_digits(c, i, root), want, "base {}, index {i}, root {root}", c.base);
+                    // Base 3 by the table's path too.
+                    assert_eq!(digits_in(c, i, root), want, "base {} (table), index {i}, root {root}", c.base);
                 }
             }
         }

@@ -20,8 +20,12 @@ use super::{Sampler, mix32};
 /// every dimension of a block) is computed once per `start`, not once per dimension; the
 /// Sobol matrices of the first 64 dimensions are tabulated a byte of the index at a time
 /// (128 KiB, built on first use); dimensions are computed four at a time (SIMD on
-/// x86-64) and handed out from a small cache. A `start` and one 2-D draw take 26 ns,
-/// two `sobol_burley::sample` calls 44 (`cargo bench --bench sequence`, one run).
+/// x86-64) and handed out from a small cache; what depends on the stream alone (its
+/// seed, the shuffle's key, the scramble seeds of those 64 dimensions) is kept while the
+/// stream stays the same, as when a renderer draws a pixel's samples in turn (−23 % for a
+/// `start` and one 2-D draw, −19 % with three). A `start` and one 2-D draw took 26 ns,
+/// two `sobol_burley::sample` calls 44, before that cache (`cargo bench --bench
+/// sequence`, one run).
 #[derive(Clone, Debug)]
 pub struct Sobol {
     seed: u32,
@@ -35,6 +39,14 @@ pub struct Sobol {
     /// The 4-D set holding `dimension`, valid when `cached == set + 1`.
     cache: [f32; 4],
     cached: u32,
+    /// What depends on the stream alone, kept while it stays the same (a renderer draws
+    /// a pixel's samples one after another): its stream, the key of its index shuffle,
+    /// and the scramble seeds of the tabulated sets of block 0 (`scrambles[k]` valid when
+    /// bit k of `scrambled` is set).
+    stream: Option<u32>,
+    shuffle_key: u32,
+    scrambles: [[u32; 4]; SOBOL_TABLE_SETS as usize],
+    scrambled: u32,
 }
 
 impl Sobol {
@@ -47,7 +59,20 @@ impl Sobol {
     #[must_use]
     pub fn new(seed: u64) -> Sobol {
         let seed = seed as u32 ^ mix32((seed >> 32) as u32);
-        let mut s = Sobol { seed, stream_seed: seed, index: 0, shuffled: 0, shuffled_block: 0, dimension: 0, cache: [0.0; 4], cached: 0 };
+        let mut s = Sobol {
+            seed,
+            stream_seed: seed,
+            index: 0,
+            shuffled: 0,
+            shuffled_block: 0,
+            dimension: 0,
+            cache: [0.0; 4],
+            cached: 0,
+            stream: None,
+            shuffle_key: 0,
+            scrambles: [[0; 4]; SOBOL_TABLE_SETS as usize],
+            scrambled: 0,
+        };
         s.start(0, 0);
         s
     }
@@ -61,12 +86,26 @@ impl Sobol {
     /// high digits of the point to low ones): the first 2^m samples stay the first 2^m
     /// points of the sequence, in a random order.
     fn shuffle(index: u32, seed: u32) -> u32 {
-        use sobol_burley::parts::{hash, owen_scramble_rev};
-        owen_scramble_rev(index.reverse_bits(), hash(mix32(seed ^ 0x5851_f42d)))
+        Sobol::shuffle_with(index, Sobol::shuffle_key(seed))
+    }
+
+    fn shuffle_key(seed: u32) -> u32 {
+        sobol_burley::parts::hash(mix32(seed ^ 0x5851_f42d))
+    }
+
+    fn shuffle_with(index: u32, key: u32) -> u32 {
+        sobol_burley::parts::owen_scramble_rev(index.reverse_bits(), key)
+    }
+
+    /// The scramble seeds of the four dimensions of `set_in_block` under `seed`.
+    fn scramble(seed: u32, set_in_block: u32) -> sobol_burley::parts::Int4 {
+        use sobol_burley::parts::{Int4, hash_int4};
+        let lane = |k: u32| seed ^ (4 * set_in_block + k).wrapping_mul(0x9e37_79b9);
+        hash_int4(Int4::from([lane(0), lane(1), lane(2), lane(3)]))
     }
 
     fn dim(&mut self) -> f32 {
-        use sobol_burley::parts::{Int4, hash_int4, owen_scramble_int4_rev, sobol_int4_rev};
+        use sobol_burley::parts::{Int4, owen_scramble_int4_rev, sobol_int4_rev};
         let d = self.dimension;
         self.dimension += 1;
         let set = d / 4;
@@ -83,9 +122,18 @@ impl Sobol {
                 Some(t) => Int4::from(t[0][(self.shuffled >> 24) as usize]) ^ Int4::from(t[1][((self.shuffled >> 16) & 0xff) as usize]),
                 None => sobol_int4_rev(self.shuffled, set_in_block),
             };
-            // One scramble per dimension: the seed and the dimension, hashed.
-            let lane = |k: u32| seed ^ (4 * set_in_block + k).wrapping_mul(0x9e37_79b9);
-            let scramble = hash_int4(Int4::from([lane(0), lane(1), lane(2), lane(3)]));
+            // One scramble per dimension: the seed and the dimension, hashed (block 0's
+            // tabulated sets once per stream).
+            let scramble = if block == 0 && set_in_block < SOBOL_TABLE_SETS {
+                let bit = 1 << set_in_block;
+                if self.scrambled & bit == 0 {
+                    self.scrambles[set_in_block as usize] = Sobol::scramble(seed, set_in_block).into();
+                    self.scrambled |= bit;
+                }
+                Int4::from(self.scrambles[set_in_block as usize])
+            } else {
+                Sobol::scramble(seed, set_in_block)
+            };
             self.cache = owen_scramble_int4_rev(sobol, scramble).reverse_bits().to_f32_norm();
             self.cached = set + 1;
         }
@@ -121,9 +169,14 @@ pub(super) fn sobol_tables() -> &'static [SobolTable] {
 impl Sampler for Sobol {
     fn start(&mut self, stream: u32, index: u32) {
         debug_assert!(index < Sobol::MAX_SAMPLES, "Sobol: at most 2^16 samples per stream (index {index})");
-        self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+        if self.stream != Some(stream) {
+            self.stream = Some(stream);
+            self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+            self.shuffle_key = Sobol::shuffle_key(self.stream_seed);
+            self.scrambled = 0;
+        }
         self.index = index % Sobol::MAX_SAMPLES;
-        (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, self.stream_seed), 0);
+        (self.shuffled, self.shuffled_block) = (Sobol::shuffle_with(self.index, self.shuffle_key), 0);
         self.dimension = 0;
         self.cached = 0;
     }
