@@ -207,10 +207,6 @@ mod tests {
         assert_eq!(invert_uniform_disk_polar(Vec2::ZERO).x, 0.0);
     }
 
-    /// Against Shirley and Chiu's map written out in f64, wedge by wedge with atan-free
-    /// angles, on a 1025² grid that includes the diagonals and the axes: the f32 map,
-    /// whichever way it evaluates the angle, must agree to a few roundings of O(1)
-    /// values (r, the ratio, the polynomial, the product: 4 ulps of 1, 4.8e-7).
     /// The cubic for cos(πt/4), in f64 with its f32 coefficients, on 10⁵ + 1 points of
     /// [0, 1]: the Remez fit's 3.2·10⁻⁸ plus what rounding the coefficients to f32 can add
     /// at t = 1 (half an ulp of each: 1.5·10⁻⁸, 4.7·10⁻¹⁰, 1.5·10⁻¹¹), 4.8·10⁻⁸. Cephes'
@@ -228,6 +224,10 @@ mod tests {
         assert!(worst.is_finite() && worst <= 4.8e-8, "max error {worst:e}");
     }
 
+    /// Against Shirley and Chiu's map written out in f64, wedge by wedge with atan-free
+    /// angles, on a 1025² grid that includes the diagonals and the axes: the f32 map,
+    /// whichever way it evaluates the angle, must agree to a few roundings of O(1)
+    /// values (r, the ratio, the polynomial, the product: 4 ulps of 1, 4.8e-7).
     #[test]
     fn concentric_matches_shirley_chiu_in_f64() {
         let mut worst = 0.0f64;
