@@ -23,7 +23,8 @@ use super::{Sampler, mix32};
 /// x86-64) and handed out from a small cache; what depends on the stream alone (its
 /// seed, the shuffle's key, the scramble seeds of those 64 dimensions) is kept while the
 /// stream stays the same, as when a renderer draws a pixel's samples in turn (−23 % for a
-/// `start` and one 2-D draw, −19 % with three). A `start` and one 2-D draw took 26 ns,
+/// `start` and one 2-D draw, −19 % with three: minima of 3000 alternating runs of the old
+/// and the new code). A `start` and one 2-D draw took 26 ns,
 /// two `sobol_burley::sample` calls 44, before that cache (`cargo bench --bench
 /// sequence`, one run).
 #[derive(Clone, Debug)]
