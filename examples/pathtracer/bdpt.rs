@@ -845,6 +845,9 @@ mod tests {
                 }
             }
         }
+        // Lambertian pairs compared with a nonzero density: 3007 at this seed (about half
+        // of each diffuse shape's 500 pairs are on one side); the floor, a third of that,
+        // guards that the shortcut's branch is what was tested.
         assert!(diffuse > 1000, "{diffuse}");
     }
 

@@ -175,6 +175,16 @@ impl Shapes {
     }
 }
 
+/// The dual vectors of a parallelogram's edges `e0`, `e1` in its plane: `q = s e0 + t e1`
+/// gives `s = q·dual0`, `t = q·dual1` (Cramer's rule: with `n = e0 × e1`, `e1 × n / |n|²`
+/// and `n × e0 / |n|²` are orthogonal to `e1` and `e0` and have unit dot products with
+/// `e0` and `e1`).
+pub fn edge_duals(e0: DVec3, e1: DVec3) -> (DVec3, DVec3) {
+    let n = e0.cross(e1);
+    let nn = n.length_squared();
+    (e1.cross(n) / nn, n.cross(e0) / nn)
+}
+
 /// A unit f32 direction in f64, normalised there (its length is 1 only to f32 rounding,
 /// and distances along it are measured in f64). The f32 directions the integrators pass
 /// are unit to a few ulps, `|w|² = 1 + ε` with `|ε| < 10⁻⁶`, where `1/√(1 + ε) =
@@ -219,9 +229,9 @@ impl SphereData {
 impl QuadData {
     fn new(corner: DVec3, e0: DVec3, e1: DVec3, shape: usize) -> QuadData {
         let n = e0.cross(e1);
-        let nn = n.length_squared();
-        let normal = n / nn.sqrt();
-        QuadData { corner, normal, plane: normal.dot(corner), dual0: e1.cross(n) / nn, dual1: n.cross(e0) / nn, shape, bounds_scene: None }
+        let normal = n / n.length_squared().sqrt();
+        let (dual0, dual1) = edge_duals(e0, e1);
+        QuadData { corner, normal, plane: normal.dot(corner), dual0, dual1, shape, bounds_scene: None }
     }
 
     /// The `t > t_min` where the ray meets the parallelogram, or ∞ (also for a ray

@@ -99,11 +99,8 @@ impl Light {
     pub fn new(shape: Shape) -> Light {
         match shape {
             Shape::Quad { corner, e0, e1 } => {
-                // Cramer's rule: e1 × n and n × e0 over |n|² are orthogonal to e1 and e0
-                // and have unit dot products with e0 and e1.
                 let n = e0.cross(e1);
-                let duals = (e1.cross(n) / n.length_squared(), n.cross(e0) / n.length_squared());
-                Light::Quad { corner, e0, e1, normal: n.normalize(), area: n.length(), duals }
+                Light::Quad { corner, e0, e1, normal: n.normalize(), area: n.length(), duals: crate::geometry::edge_duals(e0, e1) }
             }
             Shape::Sphere { centre, radius } => Light::Sphere { centre, radius, cap: None },
         }

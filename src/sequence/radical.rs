@@ -330,8 +330,10 @@ mod tests {
                     let i = if k < 2048 { k as u32 } else { ((k * 0x9e37_79b9) as u32) | (k == 4095) as u32 * u32::MAX };
                     let want = owen_digits_general(c.base, i as u64, root);
                     assert_eq!(owen_digits(c, i, root), want, "base {}, index {i}, root {root}", c.base);
-                    // Base 3 by the table's path too.
-                    assert_eq!(digits_in(c, i, root), want, "base {} (table), index {i}, root {root}", c.base);
+                    if c.base == 3 {
+                        // Base 3 by the table's path too (owen_digits takes the constant's).
+                        assert_eq!(digits_in(c, i, root), want, "base 3 (table), index {i}, root {root}");
+                    }
                 }
             }
         }
