@@ -318,6 +318,30 @@ pub fn spawn(p: Vec3, n: Vec3, d: Vec3) -> Ray {
 mod tests {
     use super::*;
 
+    /// `unit_f64` against f64 normalisation: f32 unit vectors (from `uniform_sphere`, and
+    /// normalised sums of them, unit to a few f32 ulps) within 4 f64 ulps of the
+    /// normalised vector (the series' error is below 10⁻¹⁸, the rest is the rounding of
+    /// a handful of f64 operations), and vectors far from unit normalised the usual way.
+    /// Without the ε² term it fails (checked: ε reaches a few 10⁻⁷ here, so the term is
+    /// up to ~10⁻¹³); a wrong ε term is off by ~10⁻⁷.
+    #[test]
+    fn unit_f64_is_the_normalised_vector() {
+        use pathmath::sequence::{Independent, Sampler};
+        let mut rng = Independent::new(29);
+        let mut worst = 0.0f64;
+        for i in 0..20_000u32 {
+            rng.start(0, i);
+            let (a, b) = (pathmath::sampling::uniform_sphere(rng.next_2d()), pathmath::sampling::uniform_sphere(rng.next_2d()));
+            for w in [a, (a + b).normalize_or(a), a * 3.0, a * 0.25] {
+                let (got, want) = (unit_f64(w), w.as_dvec3().normalize());
+                let err = (got - want).abs().max_element();
+                assert!(err.is_finite(), "{w}: {got}");
+                worst = worst.max(err);
+            }
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "worst {worst:e}");
+    }
+
     #[test]
     fn spheres_and_quads_are_hit_where_expected() {
         let s = Shape::sphere([0.0, 0.0, -5.0], 1.0);
