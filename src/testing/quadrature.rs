@@ -23,6 +23,17 @@ const EDGE_REFINE: usize = 16;
 /// cover a midpoint two cells on.
 const EDGE_REACH: usize = 2;
 
+/// `min(EDGE_REACH ⌈q⌉, m)` for a ratio `q ≥ 1` of sub-cell sides: the window's reach
+/// along an axis of `m` sub-cells. (Without `f32::ceil`, which x86-64's baseline has no
+/// instruction for: a library call per sub-cell was 3.5 % of a sliver's check.)
+#[inline]
+fn reach(q: f32, m: usize) -> usize {
+    let q = q.min(m as f32);
+    // Through u32, whose conversion is one instruction (`m` is far below 2³²).
+    let r = q as u32;
+    (EDGE_REACH * (r as usize + ((r as f32) < q) as usize)).min(m)
+}
+
 /// Midpoint-rule integral of `pdf · |J|` over chart cells `[i/n, (i+1)/n] × [j/n, (j+1)/n]`
 /// with an `sub × sub` grid per cell: one value per cell, row-major.
 ///
@@ -50,19 +61,20 @@ where
     }
     let (m0, m1) = (n.0 * sub, n.1 * sub);
     let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
-    let value = |s: (f64, f64)| -> f64 {
-        let (p, jac) = chart.point((lo.0 + s.0, lo.1 + s.1));
-        pdf_at(warp, p) * jac
-    };
+    // The chart's rows and columns are computed once each (`Chart::along0`/`along1`: the
+    // transcendental functions) and joined per point.
+    let rows: Vec<_> = (0..m0).map(|i| chart.along0(lo.0 + (i as f64 + 0.5) * h0)).collect();
+    let cols: Vec<_> = (0..m1).map(|j| chart.along1(lo.1 + (j as f64 + 0.5) * h1)).collect();
     let mut grid = vec![0.0f64; m0 * m1];
     let mut pos = vec![Vec3::ZERO; m0 * m1];
     for i in 0..m0 {
         for j in 0..m1 {
-            let (p, jac) = chart.point((lo.0 + (i as f64 + 0.5) * h0, lo.1 + (j as f64 + 0.5) * h1));
+            let (p, jac) = chart.join(rows[i], cols[j]);
             grid[i * m1 + j] = pdf_at(warp, p) * jac;
             pos[i * m1 + j] = p;
         }
     }
+    let (mut fine_rows, mut fine_cols) = (Vec::with_capacity(EDGE_REFINE), Vec::with_capacity(EDGE_REFINE));
     // Summed-area table of the non-zero indicator: the number of non-zero sub-cells in
     // any window in O(1).
     let mut sat = vec![0u32; (m0 + 1) * (m1 + 1)];
@@ -74,10 +86,16 @@ where
     let count = |i0: usize, i1: usize, j0: usize, j1: usize| -> u32 {
         sat[i1 * (m1 + 1) + j1] + sat[i0 * (m1 + 1) + j0] - sat[i0 * (m1 + 1) + j1] - sat[i1 * (m1 + 1) + j0]
     };
+    // A grid whose sub-cells are all non-zero, or all zero, has no edge to look for.
+    let mixed = (1..m0 * m1).contains(&(count(0, m0, 0, m1) as usize));
     let mut out = vec![0.0; n.0 * n.1];
     for i in 0..m0 {
         for j in 0..m1 {
             let v = grid[i * m1 + j];
+            if !mixed {
+                out[(i / sub) * n.1 + j / sub] += v * h0 * h1;
+                continue;
+            }
             // The sub-cell's extent along each chart axis (in the domain's own length):
             // cells can be long and thin (rows of 1 − cos θ near a cap's rim), so the
             // window reaches EDGE_REACH times the longer side in both directions.
@@ -85,17 +103,21 @@ where
             let l0 = if i + 1 < m0 { len((i + 1) * m1 + j, i * m1 + j) } else if i > 0 { len(i * m1 + j, (i - 1) * m1 + j) } else { 1.0 };
             let l1 = if j + 1 < m1 { len(i * m1 + j + 1, i * m1 + j) } else if j > 0 { len(i * m1 + j, i * m1 + j - 1) } else { 1.0 };
             let longest = l0.max(l1);
-            let r0 = (EDGE_REACH as f32 * (longest / l0).ceil()).min(m0 as f32) as usize;
-            let r1 = (EDGE_REACH as f32 * (longest / l1).ceil()).min(m1 as f32) as usize;
+            let (r0, r1) = (reach(longest / l0, m0), reach(longest / l1, m1));
             let (i0, i1, j0, j1) = (i.saturating_sub(r0), (i + r0 + 1).min(m0), j.saturating_sub(r1), (j + r1 + 1).min(m1));
             let nonzero = count(i0, i1, j0, j1);
             let on_edge = if v > 0.0 { (nonzero as usize) < (i1 - i0) * (j1 - j0) } else { nonzero > 0 };
             let integral = if on_edge {
                 let r = EDGE_REFINE as f64;
+                fine_rows.clear();
+                fine_rows.extend((0..EDGE_REFINE).map(|a| chart.along0(lo.0 + (i as f64 + (a as f64 + 0.5) / r) * h0)));
+                fine_cols.clear();
+                fine_cols.extend((0..EDGE_REFINE).map(|b| chart.along1(lo.1 + (j as f64 + (b as f64 + 0.5) / r) * h1)));
                 let mut sum = 0.0;
-                for a in 0..EDGE_REFINE {
-                    for b in 0..EDGE_REFINE {
-                        sum += value(((i as f64 + (a as f64 + 0.5) / r) * h0, (j as f64 + (b as f64 + 0.5) / r) * h1));
+                for &row in &fine_rows {
+                    for &col in &fine_cols {
+                        let (p, jac) = chart.join(row, col);
+                        sum += pdf_at(warp, p) * jac;
                     }
                 }
                 sum / (r * r)
