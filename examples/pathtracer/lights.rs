@@ -127,37 +127,14 @@ impl Light {
     /// edge-on; a cap point on the sphere's far side, which is not where its direction
     /// meets the sphere).
     pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
-        let pd = p.as_dvec3();
-        let view = self.view(p);
-        let towards = |q: DVec3| ((q - pd) / (q - pd).length()).as_vec3();
-        let wi = match (*self, view) {
-            (_, View::Rectangle(r)) => r.sample(u),
-            (Light::Quad { corner, e0, e1, .. }, _) => towards(corner + u.x as f64 * e0 + u.y as f64 * e1),
-            (_, View::Inside) => uniform_sphere(u),
-            (Light::Sphere { centre, radius, .. }, View::Cone { cap, .. }) => {
-                // u₀ chooses the mixture's component and is reused, rescaled, inside it.
-                let a = DEFENSIVE as f32;
-                match cap {
-                    Some(cap) if u.x >= a => {
-                        let normal = cap.normal(Vec2::new((u.x - a) / (1.0 - a), u.y));
-                        let q = centre + radius * normal;
-                        if normal.dot(q - pd) >= 0.0 {
-                            return None; // the far side: this direction meets the sphere elsewhere first
-                        }
-                        towards(q)
-                    }
-                    _ => cone_towards(p, centre, radius).0.sample(if cap.is_some() { Vec2::new(u.x / a, u.y) } else { u }.min(Vec2::ONE)),
-                }
-            }
-            (Light::Sphere { .. }, View::Area) => unreachable!("a sphere is not sampled by area"),
-        };
-        // The point and the density are those of the f32 direction returned, found where it
-        // meets the light (a cap point's own normal would put a sample at the cap's rim,
-        // seen at a grazing angle, on the other side of the rim from where `pdf` of the
-        // same direction — a BSDF hit's, for MIS — puts it).
-        let hit = self.first_point(p, wi)?;
-        let pdf = self.density(&view, wi, &hit);
-        (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: hit.point, pdf })
+        self.seen_from(p).sample(u)
+    }
+
+    /// The light as seen from `p`: its sampler there computed once ([`Light::view`]: a
+    /// spherical rectangle, a cone's solid angle), for many samples or densities from the
+    /// same point.
+    pub fn seen_from(&self, p: Vec3) -> SeenLight {
+        SeenLight { light: *self, p, view: self.view(p) }
     }
 
     /// The density per solid angle with which [`Light::sample`] from `p` returns the unit
@@ -258,6 +235,58 @@ impl Light {
                 }
             }
         }
+    }
+}
+
+/// A light as seen from one point ([`Light::seen_from`]): [`Light::sample`] and
+/// [`Light::pdf`] from that point without recomputing how the light is sampled there.
+#[derive(Clone, Copy, Debug)]
+pub struct SeenLight {
+    light: Light,
+    p: Vec3,
+    view: View,
+}
+
+impl SeenLight {
+    /// [`Light::sample`] from the point.
+    pub fn sample(&self, u: Vec2) -> Option<LightSample> {
+        let (light, p, view) = (&self.light, self.p, self.view);
+        let pd = p.as_dvec3();
+        let towards = |q: DVec3| ((q - pd) / (q - pd).length()).as_vec3();
+        let wi = match (*light, view) {
+            (_, View::Rectangle(r)) => r.sample(u),
+            (Light::Quad { corner, e0, e1, .. }, _) => towards(corner + u.x as f64 * e0 + u.y as f64 * e1),
+            (_, View::Inside) => uniform_sphere(u),
+            (Light::Sphere { centre, radius, .. }, View::Cone { cap, .. }) => {
+                // u₀ chooses the mixture's component and is reused, rescaled, inside it.
+                let a = DEFENSIVE as f32;
+                match cap {
+                    Some(cap) if u.x >= a => {
+                        let normal = cap.normal(Vec2::new((u.x - a) / (1.0 - a), u.y));
+                        let q = centre + radius * normal;
+                        if normal.dot(q - pd) >= 0.0 {
+                            return None; // the far side: this direction meets the sphere elsewhere first
+                        }
+                        towards(q)
+                    }
+                    _ => cone_towards(p, centre, radius).0.sample(if cap.is_some() { Vec2::new(u.x / a, u.y) } else { u }.min(Vec2::ONE)),
+                }
+            }
+            (Light::Sphere { .. }, View::Area) => unreachable!("a sphere is not sampled by area"),
+        };
+        // The point and the density are those of the f32 direction returned, found where it
+        // meets the light (a cap point's own normal would put a sample at the cap's rim,
+        // seen at a grazing angle, on the other side of the rim from where `pdf` of the
+        // same direction — a BSDF hit's, for MIS — puts it).
+        let hit = light.first_point(p, wi)?;
+        let pdf = light.density(&view, wi, &hit);
+        (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: hit.point, pdf })
+    }
+
+    /// [`Light::pdf`] from the point.
+    #[cfg(test)]
+    pub fn pdf(&self, wi: Vec3) -> f32 {
+        self.light.first_point(self.p, wi).map_or(0.0, |hit| self.light.density(&self.view, wi, &hit))
     }
 }
 
@@ -497,17 +526,20 @@ mod tests {
     /// A light seen from `p` as a warp of the unit square onto directions, so that the
     /// crate's harness can check that `pdf` is the density of `sample`'s directions. A
     /// sample that `Light::sample` refuses is counted and placed opposite the light,
-    /// where the pdf is 0: the χ² test then reports it as impossible.
+    /// where the pdf is 0: the χ² test then reports it as impossible. (Through
+    /// [`SeenLight`], which [`Light::sample`] is, and whose `pdf` is [`Light::pdf`] with
+    /// the light's view of `p` computed once: the test checks the two agree.)
     struct FromPoint {
         light: Light,
         p: Vec3,
+        seen: SeenLight,
         refused: Cell<usize>,
     }
 
     impl Warp for FromPoint {
         type Point = Vec3;
         fn sample(&self, u: Vec2) -> Vec3 {
-            self.light.sample(self.p, u).map_or_else(
+            self.seen.sample(u).map_or_else(
                 || {
                     self.refused.set(self.refused.get() + 1);
                     -self.light.bounding_cone(self.p).0
@@ -516,7 +548,7 @@ mod tests {
             )
         }
         fn pdf(&self, w: Vec3) -> f32 {
-            self.light.pdf(self.p, w)
+            self.seen.pdf(w)
         }
         fn invert(&self, _: Vec3) -> Option<Vec2> {
             None
@@ -592,7 +624,7 @@ mod tests {
         let tests = all.iter().filter(|c| c.3).count();
         for (what, light, p, whole) in all {
             if whole {
-                let warp = FromPoint { light, p, refused: Cell::new(0) };
+                let warp = FromPoint { light, p, seen: light.seen_from(p), refused: Cell::new(0) };
                 // A sphere light with a cap is a mixture, not one-to-one (see `Checks`).
                 let mixture = matches!(light, Light::Sphere { centre, radius, cap: Some(_) } if outside(p.as_dvec3(), centre, radius));
                 let checks = if mixture { Checks::default().not_injective() } else { Checks::default().not_invertible() }.tests(tests);
@@ -608,11 +640,19 @@ mod tests {
             use pathmath::sequence::Sampler;
             let n = 4_000_000;
             let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+            let seen = light.seen_from(p);
             for i in 0..n {
                 rng.start(0, i);
-                let Some(s) = light.sample(p, rng.next_2d()) else { continue };
+                let u = rng.next_2d();
+                let Some(s) = seen.sample(u) else { continue };
                 assert!(s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(), "{what}: sample {s:?}");
-                assert_eq!(light.pdf(p, s.wi), s.pdf, "{what}: pdf(sample) is not the sample's pdf");
+                assert_eq!(seen.pdf(s.wi), s.pdf, "{what}: pdf(sample) is not the sample's pdf");
+                // What the renderer calls, which computes the view anew each time: the
+                // same, on every 64th sample.
+                if i % 64 == 0 {
+                    let again = light.sample(p, u).expect("the same sample");
+                    assert!(again.wi == s.wi && again.pdf == s.pdf && light.pdf(p, s.wi) == s.pdf, "{what}: Light and SeenLight disagree at {u}");
+                }
                 let x = 1.0 / s.pdf as f64;
                 (sum, sum2) = (sum + x, sum2 + x * x);
             }
