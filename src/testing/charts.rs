@@ -82,9 +82,7 @@ impl Chart {
             Chart::LogBand { lo, hi, .. } => {
                 let ratio = (hi / lo).ln();
                 let omc = lo * (s0 * ratio).exp();
-                // As a point of the band (0, 2) at `omc / 2`, whose `1 − cos θ` is `omc`
-                // again (scaling by 2 is exact).
-                r.a = 0.0 + omc / 2.0 * (2.0 - 0.0);
+                r.a = omc;
                 r.sin = (r.a * (2.0 - r.a)).max(0.0).sqrt();
                 r.jac = std::f64::consts::TAU * omc * ratio;
             }
