@@ -44,8 +44,9 @@ pub(crate) struct Along0 {
     a: f64,
     /// `sin θ` on the bands.
     sin: f64,
-    /// The measure density, where it depends on `s.0` only (every chart but the lat-long
-    /// grid's).
+    /// The measure density on the disk, the triangle and the bands, where it depends on
+    /// `s.0` only (the square's, the lat-long grid's and the equal-area square's come from
+    /// [`Chart::join`]).
     jac: f64,
 }
 
