@@ -131,8 +131,8 @@ impl Light {
     }
 
     /// The light as seen from `p`: its sampler there computed once ([`Light::view`]: a
-    /// spherical rectangle, a cone's solid angle), for many samples or densities from the
-    /// same point.
+    /// spherical rectangle, a cone's solid angle), for many samples from the same point
+    /// (and, in the tests, their densities).
     pub fn seen_from(&self, p: Vec3) -> SeenLight {
         SeenLight { light: *self, p, view: self.view(p) }
     }
@@ -238,8 +238,9 @@ impl Light {
     }
 }
 
-/// A light as seen from one point ([`Light::seen_from`]): [`Light::sample`] and
-/// [`Light::pdf`] from that point without recomputing how the light is sampled there.
+/// A light as seen from one point ([`Light::seen_from`]): [`Light::sample`] from that
+/// point without recomputing how the light is sampled there (and, for the tests,
+/// [`Light::pdf`]).
 #[derive(Clone, Copy, Debug)]
 pub struct SeenLight {
     light: Light,
