@@ -89,7 +89,7 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
 #[inline]
 pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
     // Lane 0: cos(πt/4) = C(t²), the minimax cubic [`DISK_COS`]; lane 1:
-    // sin(πt/4) = t·S(t²), sincos_octant's coefficients times (π/4)^k (scaled in f64).
+    // sin(πt/4) = t·S(t²), Cephes' sine coefficients [`SIN_COEFFS`] times (π/4)^k (scaled in f64).
     const Q: f64 = std::f64::consts::FRAC_PI_4;
     const fn scaled(c: f32, k: i32) -> f32 {
         let mut q = 1.0f64;

@@ -193,55 +193,112 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
     }
 }
 
-/// `(sin 2πt, cos 2πt)` for an angle given in turns, by quadrant reduction and short
-/// polynomials: ~3× faster than `f32::sin_cos`, which every azimuth of every warp pays.
+/// `(sin 2πt, cos 2πt)` for an angle given in turns, by a table of 256 angles and a
+/// short correction. Every azimuth of every warp pays for it: the polar disk built on it
+/// takes 0.40× the time of the same disk built on `f32::sin_cos`, draws included.
 ///
-/// `4t` is split exactly into the nearest integer `q` (the quadrant) and `r ∈ [−½, ½]`;
-/// `x = r π/2 ∈ [−π/4, π/4]`, where minimax polynomials of degree 7 (sine) and 8
-/// (cosine; the coefficients of Cephes' `sinf`/`cosf`) are accurate to f32 rounding; the
-/// pair is then turned by `q` quarter turns, exactly. The absolute error is below 1.2e-7
-/// (2⁻²³) for `|t| < 2²⁰` (measured against f64 in the tests, over that whole range), like
-/// a correctly rounded `sin_cos` of the f32 angle `2πt` — which itself rounds — to within
-/// an ulp.
+/// # Derivation
+///
+/// Split `t = k/256 + r` exactly, with `k` the nearest multiple and `|r| ≤ 1/512`. With
+/// `a = 2πk/256` (a table row holds `sin a`, `cos a`, correctly rounded) and
+/// `b = 2πr`, `|b| ≤ π/256 ≈ 0.0123`, the angle-sum formulas give
+///
+/// `sin(a + b) = sin a + (cos a · sin b − sin a · (1 − cos b))`,
+/// `cos(a + b) = cos a − (sin a · sin b + cos a · (1 − cos b))`.
+///
+/// On so short an interval two Taylor terms suffice: `sin b ≈ b − b³/6` is off by at most
+/// `b⁵/120 ≤ 2.4·10⁻¹²` and `1 − cos b ≈ b²/2` by at most `b⁴/24 ≤ 9.5·10⁻¹⁰`. The
+/// correction in parentheses is at most ~0.0123, so its own rounding is ~10⁻⁹; what is
+/// left is the table's rounding and the final addition's, half an ulp each. The absolute
+/// error is therefore below 1.2e-7 (2⁻²³, one ulp of values near 1) for `|t| < 2²⁰` —
+/// measured against f64 in the tests, over that whole range — like a correctly rounded
+/// `sin_cos` of the f32 angle `2πt` (which itself rounds) to within an ulp.
+///
+/// Before this, the pair came from degree-7 and degree-8 polynomials on an octant and a
+/// quadrant turn; the table takes fewer operations and a shorter chain of dependent ones
+/// (the polar disk went from 14.5 to 9.0 µs per 1024 samples with their PCG32 draws:
+/// minima of 2000 alternating runs, old and new in one program). The table is 4 KiB,
+/// built at compile time from Taylor series in f64.
 #[inline]
 #[must_use]
 pub fn sincos_turns(t: f32) -> (f32, f32) {
-    // Round 4t to the nearest integer with the 1.5·2²³ trick (`f32::round` is a library
-    // call on baseline x86-64): adding it leaves no fraction bits, so the sum is rounded
-    // to an integer, and its low mantissa bits hold that integer mod 4 (for |4t| < 2²²).
-    const MAGIC: f32 = 12_582_912.0;
-    let y = 4.0 * t;
-    let m = y + MAGIC;
-    let r = y - (m - MAGIC); // exact: 4t is exact, and the integer is within ½ of it
-    let (s, c) = sincos_octant(r * std::f32::consts::FRAC_PI_2);
-    // Quadrant q (m's low bits): the pair turned by q quarter turns, sin(x + qπ/2) =
-    // s·cos(qπ/2) + c·sin(qπ/2) and cos(x + qπ/2) = c·cos(qπ/2) − s·sin(qπ/2), exact
-    // because the factors are 0 or ±1. A table row and two SIMD operations, without
-    // branches (the quadrant of a random azimuth is unpredictable) and without moving the
-    // values through integer registers to swap and negate their bits, as this did before
-    // (12 % faster for the polar disk: minima of 3000 alternating runs).
-    const QUARTER_TURNS: [[f32; 4]; 4] = [[1.0, 1.0, 0.0, -0.0], [0.0, 0.0, 1.0, -1.0], [-1.0, -1.0, 0.0, -0.0], [0.0, 0.0, -1.0, 1.0]];
-    let v = Vec4::new(s, c, c, s) * Vec4::from_array(QUARTER_TURNS[(m.to_bits() & 3) as usize]);
-    (v.x + v.z, v.y + v.w)
+    // Past 2¹⁴ turns the split below would lose k's bits: take the whole turns off first
+    // (exact). Out of line and cold, so that the common case pays a predicted branch and
+    // no select on its chain of dependent operations (a select cost 15 %).
+    #[cold]
+    #[inline(never)]
+    fn whole_turns_off(t: f32) -> f32 {
+        const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: t + MAGIC rounds t to an integer
+        t - ((t + MAGIC) - MAGIC)
+    }
+    let t = if t.abs() < 16_384.0 { t } else { whole_turns_off(t) };
+    // Round t to a multiple of 1/256 by adding 1.5·2¹⁵, where the f32 spacing is 2⁻⁸
+    // (`f32::round` is a library call on baseline x86-64): the sum's low 8 mantissa bits
+    // are then k mod 256, and `m − M` is k/256 exactly, so `r` is exact too.
+    const M: f32 = 49_152.0;
+    let m = t + M;
+    let r = t - (m - M);
+    let row = Vec4::from_array(SINCOS_TABLE.0[(m.to_bits() & 255) as usize]);
+    let b = r * std::f32::consts::TAU;
+    let b2 = b * b;
+    let one_minus_cos = 0.5 * b2;
+    let sin = b - b * b2 * (1.0 / 6.0);
+    // The row is (sin a, cos a, cos a, −sin a): one product of four lanes gives the four
+    // terms of the two corrections, with no branch and no shuffle of the table's values.
+    let v = row * Vec4::new(-one_minus_cos, -one_minus_cos, sin, sin);
+    (row.x + (v.x + v.z), row.y + (v.y + v.w))
 }
 
-/// `(sin x, cos x)` for `|x| ≤ π/4` (radians), no range reduction: the minimax
-/// polynomials of Moshier's Cephes `sinf`/`cosf` (degree 7 and 8), accurate to f32
-/// rounding there. [`sincos_turns`] reduces to this range (the concentric disk uses the
-/// sine's coefficients, scaled to its angle's range).
-#[inline]
-pub(crate) fn sincos_octant(x: f32) -> (f32, f32) {
-    let ([s3, s5, s7], [c4, c6, c8]) = (SIN_COEFFS, COS_COEFFS);
-    let x2 = x * x;
-    let s = x + x * x2 * (s3 + x2 * (s5 + x2 * s7));
-    let c = 1.0 - 0.5 * x2 + x2 * x2 * (c4 + x2 * (c6 + x2 * c8));
-    (s, c)
+/// `(sin a, cos a, cos a, −sin a)` for `a = 2πk/256`, `k = 0..256`, correctly rounded to
+/// f32 (checked against `f64::sin_cos` in the tests); aligned for one 16-byte load.
+#[repr(C, align(16))]
+struct SincosTable([[f32; 4]; 256]);
+
+static SINCOS_TABLE: SincosTable = SincosTable::new();
+
+impl SincosTable {
+    /// Taylor series in f64 on the first octant (|x| ≤ π/4, where 15 terms leave
+    /// less than 10⁻²⁰), and the exact symmetries of sine and cosine for the rest.
+    const fn new() -> SincosTable {
+        const fn series(x: f64, first: f64, n0: u32) -> f64 {
+            let (mut term, mut sum, mut n) = (first, first, n0);
+            while n < n0 + 30 {
+                term = -term * x * x / ((n + 1) * (n + 2)) as f64;
+                sum += term;
+                n += 2;
+            }
+            sum
+        }
+        let step = std::f64::consts::TAU / 256.0;
+        let mut rows = [[0.0f32; 4]; 256];
+        let mut k = 0;
+        while k < 256 {
+            // Within the quadrant k/64, the angle j·step from its start, or from its end.
+            let j = k % 64;
+            let (s, c) = if j <= 32 {
+                let x = j as f64 * step;
+                (series(x, x, 1), series(x, 1.0, 0))
+            } else {
+                let x = (64 - j) as f64 * step;
+                (series(x, 1.0, 0), series(x, x, 1))
+            };
+            let (s, c) = match k / 64 {
+                0 => (s, c),
+                1 => (c, 0.0 - s),
+                2 => (0.0 - s, 0.0 - c),
+                _ => (0.0 - c, s),
+            };
+            // `0.0 − x`, not `−x`: a zero stays +0.
+            rows[k] = [s as f32, c as f32, c as f32, 0.0 - s as f32];
+            k += 1;
+        }
+        SincosTable(rows)
+    }
 }
 
-/// Cephes `sinf`'s coefficients of x³, x⁵, x⁷ (that of x is 1) and `cosf`'s of x⁴, x⁶, x⁸
-/// (1 − x²/2 before them), for [`sincos_octant`]; the concentric disk uses the sine's.
+/// Cephes `sinf`'s coefficients of x³, x⁵, x⁷ (that of x is 1), accurate to f32 rounding
+/// on `|x| ≤ π/4`; the concentric disk evaluates this polynomial, scaled to its angle.
 pub(crate) const SIN_COEFFS: [f32; 3] = [-1.666_665_5e-1, 8.332_161e-3, -1.951_529_6e-4];
-pub(crate) const COS_COEFFS: [f32; 3] = [4.166_664_6e-2, -1.388_731_6e-3, 2.443_315_7e-5];
 
 /// Maps an angle from `atan2` (in `[−π, π]`) to `[0, 1)`, the `u` of a uniform azimuth.
 #[inline]
@@ -262,6 +319,20 @@ pub(crate) fn safe_sqrt(x: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sincos_table_is_correctly_rounded() {
+        // Each row against std's f64 sine and cosine (within an f64 ulp), rounded to f32:
+        // the compile-time series and symmetries must give the same f32 (a wrong sign,
+        // quadrant or series term changes it by far more than an f32 ulp). Where the exact
+        // value is 0 (quarter turns), f64 gives ~6·10⁻¹⁷ and the table must hold +0.
+        let rounded = |x: f64| if x.abs() < 1e-15 { 0.0 } else { x as f32 };
+        for (k, row) in SINCOS_TABLE.0.iter().enumerate() {
+            let (s, c) = (std::f64::consts::TAU * k as f64 / 256.0).sin_cos();
+            let want = [rounded(s), rounded(c), rounded(c), rounded(-s)];
+            assert_eq!(row.map(f32::to_bits), want.map(f32::to_bits), "row {k}: {row:?}, want {want:?}");
+        }
+    }
 
     #[test]
     fn sincos_turns_is_accurate() {
@@ -290,6 +361,8 @@ mod tests {
         assert_eq!(sincos_turns(0.0), (0.0, 1.0));
         assert_eq!(sincos_turns(0.25), (1.0, 0.0));
         assert_eq!(sincos_turns(1.0), (0.0, 1.0));
+        assert_eq!(sincos_turns(-0.25), (-1.0, 0.0));
+        assert!(sincos_turns(f32::NAN).0.is_nan() && sincos_turns(f32::INFINITY).1.is_nan());
         // Unit length within 2 ulps, so directions built from it stay on the sphere.
         for k in 0..10_000 {
             let (s, c) = sincos_turns(k as f32 / 10_000.0);
