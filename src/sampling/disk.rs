@@ -73,56 +73,59 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 /// absolute values (pbrt-v4's `SampleUniformDiskConcentric` computes the same point with
 /// branches and a general sine and cosine). `S` is Cephes' `sinf` polynomial with π/4
 /// folded into it; `C` is a minimax cubic in `t²` (`DISK_COS`, error `4.7·10⁻⁸`), one
-/// degree below Cephes' `cosf`, so that both are cubics and are evaluated together in two
-/// SIMD lanes by Estrin's scheme. A sampler calls this once per bounce, and the chain of
-/// dependent operations, not their number, is what it waits for; which wedge a sample
-/// falls in is unpredictable, so nothing here branches. Within 1.2 ulps of the map
-/// computed in f64 (a test checks 4).
+/// degree below Cephes' `cosf`, so that both are cubics, evaluated together in SIMD
+/// lanes by Estrin's scheme: lane 0 is `a`'s factor and lane 1 `b`'s, so the wedge only
+/// decides which cubic's coefficients each lane starts with (a row of a small table),
+/// looked up while the division runs instead of sorted out after it. A sampler calls
+/// this once per bounce, and the chain of dependent operations, not their number, is what
+/// it waits for; which wedge a sample falls in is unpredictable, so nothing here
+/// branches. Within 1.2 ulps of the map computed in f64 (a test checks 4).
 #[inline]
 #[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
-    concentric(u).0
-}
-
-/// [`uniform_disk_concentric`] and the point's radius `max(|a|, |b|)`, exact (the
-/// cosine-weighted hemisphere lifts the point by `√(1 − r²)` without recomputing `r`).
-#[inline]
-pub(crate) fn concentric(u: Vec2) -> (Vec2, f32) {
-    // Lane 0: cos(πt/4) = C(t²), the minimax cubic [`DISK_COS`]; lane 1:
-    // sin(πt/4) = t·S(t²), Cephes' sine coefficients [`SIN_COEFFS`] times (π/4)^k (scaled in f64).
-    const Q: f64 = std::f64::consts::FRAC_PI_4;
-    const fn scaled(c: f32, k: i32) -> f32 {
-        let mut q = 1.0f64;
-        let mut i = 0;
-        while i < k {
-            q *= Q;
-            i += 1;
-        }
-        (c as f64 * q) as f32
-    }
-    const P0: Vec4 = Vec4::new(1.0, scaled(1.0, 1), 0.0, 0.0);
-    const P1: Vec4 = Vec4::new(DISK_COS[0], scaled(SIN_COEFFS[0], 3), 0.0, 0.0);
-    const P2: Vec4 = Vec4::new(DISK_COS[1], scaled(SIN_COEFFS[1], 5), 0.0, 0.0);
-    const P3: Vec4 = Vec4::new(DISK_COS[2], scaled(SIN_COEFFS[2], 7), 0.0, 0.0);
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
     // The wedge and t² = (small/big)² from the squares: one division, and no signs to
     // take off and put back (see the doc comment).
     let (a2, b2) = (a * a, b * b);
-    // Free of branches (which wedge a random sample falls in is unpredictable): an
-    // `if x > y { x } else { y }` is one maxss, and the wedge's swap is a select of SIMD
-    // lanes (a select of two f32 by a `bool` is lowered to a branch on x86-64).
+    // Free of branches: an `if x > y { x } else { y }` is one maxss, and a table row
+    // indexed by a comparison is a setcc and a load (a select of two f32 by a `bool` is
+    // lowered to a branch on x86-64).
     let big2 = if a2 > b2 { a2 } else { b2 };
     let small2 = if a2 > b2 { b2 } else { a2 };
     // At the centre both are 0: divide by the smallest normal number instead (t = 0).
-    let t2 = Vec4::splat(small2 / if big2 > f32::MIN_POSITIVE { big2 } else { f32::MIN_POSITIVE });
-    let poly = (P0 + P1 * t2) + (t2 * t2) * (P2 + P3 * t2); // (C(t²), S(t²), 0, 0) by Estrin
-    let first = Vec4::splat(a2).cmpgt(Vec4::splat(b2));
-    let factors = Vec4::select(first, poly, poly.yxzw());
-    let (aa, ab) = (a.abs(), b.abs());
-    let radius = if aa > ab { aa } else { ab };
-    (Vec2::new(a * factors.x, b * factors.y), radius)
+    let t2 = small2 / if big2 > f32::MIN_POSITIVE { big2 } else { f32::MIN_POSITIVE };
+    let [even, odd] = WEDGE_CUBICS.0[usize::from(a2 > b2)];
+    // (k₀ + k₁t², k₂ + k₃t²) for both lanes at once, then (k₀ + k₁t²) + t⁴(k₂ + k₃t²).
+    let halves = even + odd * t2;
+    Vec2::new(a, b) * (halves.xy() + halves.zw() * (t2 * t2))
 }
+
+/// Coefficients of the concentric map's two cubics in `t²`, `C` for `cos(πt/4)`
+/// ([`DISK_COS`]) and `S` for `sin(πt/4)/t` (Cephes' sine, [`SIN_COEFFS`], times
+/// `(π/4)^k`, scaled in f64). Row `w` is the wedge `w = [|a| > |b|]`; in each row the first
+/// vector holds `(k₀, k₂)` and the second `(k₁, k₃)` of `a`'s cubic in lanes 0 and 2 and
+/// of `b`'s in lanes 1 and 3: `a` takes `C` in the first wedge and `S` in the second.
+#[repr(C, align(16))]
+struct WedgeCubics([[Vec4; 2]; 2]);
+
+static WEDGE_CUBICS: WedgeCubics = {
+    const fn scaled(c: f32, k: i32) -> f32 {
+        let mut q = 1.0f64;
+        let mut i = 0;
+        while i < k {
+            q *= std::f64::consts::FRAC_PI_4;
+            i += 1;
+        }
+        (c as f64 * q) as f32
+    }
+    let c = [1.0, DISK_COS[0], DISK_COS[1], DISK_COS[2]];
+    let s = [scaled(1.0, 1), scaled(SIN_COEFFS[0], 3), scaled(SIN_COEFFS[1], 5), scaled(SIN_COEFFS[2], 7)];
+    WedgeCubics([
+        [Vec4::new(s[0], c[0], s[2], c[2]), Vec4::new(s[1], c[1], s[3], c[3])],
+        [Vec4::new(c[0], s[0], c[2], s[2]), Vec4::new(c[1], s[1], c[3], s[3])],
+    ])
+};
 
 /// `cos(πt/4) ≈ 1 + c₁t² + c₂t⁴ + c₃t⁶` for `t ∈ [0, 1]`: the minimax cubic in `t²` with
 /// constant term 1 (a Remez exchange in f64 equioscillates at `3.2·10⁻⁸`; rounded to f32,

@@ -6,8 +6,7 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
-use super::disk::concentric;
-use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns};
+use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns, uniform_disk_concentric};
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]
@@ -97,13 +96,19 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 /// plane). A uniform density `1/π` on the disk therefore becomes `cos θ / π` per unit
 /// solid angle on the hemisphere: exactly the density that cancels the cosine of the
 /// rendering equation. `z = √(1 − x² − y²)`.
+///
+/// The concentric map sends `u` to the circle of radius `r = max(|a|, |b|)` with
+/// `(a, b) = 2u − 1`, so `1 − r² = min(1 − a², 1 − b²)`, and `1 − a² = (1 + a)(1 − a) =
+/// 2u₀ · (2 − 2u₀)`: the first factor is exact and the second within half an ulp, so
+/// `z²` is within about an ulp *relative* to itself, near the rim too, where `1 − |d|²`
+/// or even `1 − |a|` (the rounded `a` near ±1) would cancel. It is computed from `u`,
+/// beside the disk point rather than after it.
 #[inline]
 #[must_use]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    // The disk point's radius r comes with it, exact: z = √((1 − r)(1 + r)) is computed
-    // beside the point instead of after it, and without the cancellation of 1 − |d|².
-    let (d, r) = concentric(u);
-    Vec3::new(d.x, d.y, safe_sqrt((1.0 - r) * (1.0 + r)))
+    let d = uniform_disk_concentric(u);
+    let one_minus_r2 = (2.0 * u) * (2.0 - 2.0 * u);
+    Vec3::new(d.x, d.y, safe_sqrt(one_minus_r2.min_element()))
 }
 
 /// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.
@@ -407,5 +412,29 @@ mod tests {
         assert!((c.one_minus_cos_max() / 5e-7 - 1.0).abs() < 1e-6);
         assert_eq!(UniformHemisphere.pdf(Vec3::new(0.0, 0.6, -0.8)), 0.0);
         assert_eq!(UniformCone::from_one_minus_cos(0.5), UniformCone::from_cos(0.5));
+    }
+
+    /// Near the rim, z of `cosine_hemisphere` against `√(1 − r²)` in f64 from the same
+    /// f32 `u`, relative to z: `2u₀` is exact, `2 − 2u₀` and the product round by half an
+    /// ulp each, and the square root halves that and rounds once more, so z is within
+    /// 1 ulp (2⁻²³) relative; the bound allows 2. `u₀` runs over f32s that are not
+    /// multiples of 2⁻²⁴ (as a Sobol point's can be). Computing `(1 − r)(1 + r)` from the
+    /// rounded `a = 2u₀ − 1` instead, as this did before, fails it: at `u₀ = 2.5·10⁻¹¹`,
+    /// `a` rounds to −1 and z to 0 (relative error 1).
+    #[test]
+    fn cosine_hemisphere_keeps_grazing_z_accurate() {
+        let mut worst = 0.0f64;
+        for k in 1..=4096 {
+            for u0 in [k as f32 * 2.5e-11, 1.0 - k as f32 * 6e-8] {
+                for u1 in [0.5f32, 0.37, 0.62] {
+                    let w = cosine_hemisphere(Vec2::new(u0, u1));
+                    let (a, b) = (2.0 * u0 as f64 - 1.0, 2.0 * u1 as f64 - 1.0);
+                    let want = (1.0 - a.abs().max(b.abs()).powi(2)).sqrt();
+                    assert!(w.is_finite() && want > 0.0, "u = ({u0}, {u1}) -> {w}");
+                    worst = worst.max((w.z as f64 - want).abs() / want);
+                }
+            }
+        }
+        assert!(worst <= 2.0 * f32::EPSILON as f64, "relative error of z {worst:e}");
     }
 }
