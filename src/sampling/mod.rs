@@ -216,9 +216,10 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
 ///
 /// Before this, the pair came from degree-7 and degree-8 polynomials on an octant and a
 /// quadrant turn; the table takes fewer operations and a shorter chain of dependent ones
-/// (the polar disk went from 14.5 to 9.0 µs per 1024 samples with their PCG32 draws:
-/// minima of 2000 alternating runs, old and new in one program). The table is 4 KiB,
-/// built at compile time from Taylor series in f64.
+/// (the polar disk, per 1024 samples with their PCG32 draws: 14.5 µs before, 9.0 µs
+/// with the table, minima of 2000 alternating runs of both in one program; 9.5 µs for
+/// this function as it stands, with its out-of-line branch for large t, in a later run).
+/// The table is 4 KiB, built at compile time from Taylor series in f64.
 #[inline]
 #[must_use]
 pub fn sincos_turns(t: f32) -> (f32, f32) {
