@@ -199,9 +199,9 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
 ///
 /// # Derivation
 ///
-/// Split `t = k/256 + r` exactly, with `k` the nearest multiple and `|r| ≤ 1/512`. With
-/// `a = 2πk/256` (a table row holds `sin a`, `cos a`, correctly rounded) and
-/// `b = 2πr`, `|b| ≤ π/256 ≈ 0.0123`, the angle-sum formulas give
+/// Split `t = k/256 + r` exactly, with `k/256` the multiple of 1/256 nearest to `t` and
+/// `|r| ≤ 1/512`. With `a = 2πk/256` (a table row holds `sin a`, `cos a`, correctly
+/// rounded) and `b = 2πr`, `|b| ≤ π/256 ≈ 0.0123`, the angle-sum formulas give
 ///
 /// `sin(a + b) = sin a + (cos a · sin b − sin a · (1 − cos b))`,
 /// `cos(a + b) = cos a − (sin a · sin b + cos a · (1 − cos b))`.
