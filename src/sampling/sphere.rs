@@ -417,10 +417,18 @@ mod tests {
     /// Near the rim, z of `cosine_hemisphere` against `√(1 − r²)` in f64 from the same
     /// f32 `u`, relative to z: `2u₀` is exact, `2 − 2u₀` and the product round by half an
     /// ulp each, and the square root halves that and rounds once more, so z is within
-    /// 1 ulp (2⁻²³) relative; the bound allows 2. `u₀` runs over f32s that are not
-    /// multiples of 2⁻²⁴ (as a Sobol point's can be). Computing `(1 − r)(1 + r)` from the
-    /// rounded `a = 2u₀ − 1` instead, as this did before, fails it: at `u₀ = 2.5·10⁻¹¹`,
-    /// `a` rounds to −1 and z to 0 (relative error 1).
+    /// 1 ulp (2⁻²³) relative; the bound allows 2 (measured: 8.6·10⁻⁸, 0.72 ulp).
+    ///
+    /// The reference takes `1 − r` as `g = 2 min(u, 1 − u)`, the distance of `2u − 1`
+    /// from ±1, the smaller of the two coordinates', and `1 − r² = g (2 − g)`: each f64
+    /// step rounds by 2⁻⁵³ relative, so it is good to ~10⁻¹⁶ relative at the rim too.
+    /// (`1 − a²` from the f64 `a = 2u₀ − 1` is not: at `u₀ = 2.5·10⁻¹¹`, `a` needs 58
+    /// bits, and the rounding is up to 10⁻⁶ of `1 − a²`, more than the bound.)
+    ///
+    /// `u₀` runs over f32s that are not multiples of 2⁻²⁴ (as a Sobol point's can be).
+    /// Computing `(1 − r)(1 + r)` from the rounded `a = 2u₀ − 1` instead, as this did
+    /// before, fails it: at `u₀ = 2.5·10⁻¹¹`, `a` rounds to −1 and z to 0 (relative
+    /// error 1).
     #[test]
     fn cosine_hemisphere_keeps_grazing_z_accurate() {
         let mut worst = 0.0f64;
@@ -428,13 +436,15 @@ mod tests {
             for u0 in [k as f32 * 2.5e-11, 1.0 - k as f32 * 6e-8] {
                 for u1 in [0.5f32, 0.37, 0.62] {
                     let w = cosine_hemisphere(Vec2::new(u0, u1));
-                    let (a, b) = (2.0 * u0 as f64 - 1.0, 2.0 * u1 as f64 - 1.0);
-                    let want = (1.0 - a.abs().max(b.abs()).powi(2)).sqrt();
+                    let gap = |x: f32| 2.0 * (x as f64).min(1.0 - x as f64);
+                    let g = gap(u0).min(gap(u1));
+                    let want = (g * (2.0 - g)).sqrt();
                     assert!(w.is_finite() && want > 0.0, "u = ({u0}, {u1}) -> {w}");
                     worst = worst.max((w.z as f64 - want).abs() / want);
                 }
             }
         }
+        println!("cosine_hemisphere: worst relative error of z near the rim {worst:e}");
         assert!(worst <= 2.0 * f32::EPSILON as f64, "relative error of z {worst:e}");
     }
 }
