@@ -54,10 +54,18 @@ impl Shape {
 /// acceleration structure: a bounding-volume hierarchy would test about as many boxes as
 /// there are shapes (smallpt's walls are spheres of radius 10⁵, whose boxes hold the
 /// whole room). Not measured: argued.
+///
+/// Quads in a coordinate plane with edges along the other two axes — every quad of the
+/// Cornell box — take a shorter test ([`AlignedQuad`]) in `nearest`, with the same result.
 #[derive(Clone, Debug, Default)]
 pub struct Shapes {
     spheres: Vec<SphereData>,
+    /// The quads: first the aligned ones, those whose normal is ±x (`..ends[0]`), ±y
+    /// (`ends[0]..ends[1]`) and ±z (`ends[1]..ends[2]`), then the others.
     quads: Vec<QuadData>,
+    /// The aligned quads' short forms, `aligned[k]` for `quads[k]`.
+    aligned: Vec<AlignedQuad>,
+    ends: [usize; 3],
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -105,18 +113,33 @@ pub fn count_rays(n: u64) {
 
 impl Shapes {
     pub fn new(shapes: &[Shape]) -> Shapes {
-        let mut out = Shapes::default();
+        let (mut spheres, mut quads) = (Vec::new(), Vec::new());
         for (k, s) in shapes.iter().enumerate() {
             match *s {
-                Shape::Sphere { centre, radius } => out.spheres.push(SphereData::new(centre, radius, k)),
+                Shape::Sphere { centre, radius } => spheres.push(SphereData::new(centre, radius, k)),
                 Shape::Quad { corner, e0, e1 } => {
                     let mut q = QuadData::new(corner, e0, e1, k);
                     q.bounds_scene = scene_side(q.normal, q.plane, shapes);
-                    out.quads.push(q);
+                    quads.push(q);
                 }
             }
         }
-        out
+        Shapes::sorted(spheres, quads)
+    }
+
+    /// The quads ordered as `Shapes::quads` says, with their aligned forms.
+    fn sorted(spheres: Vec<SphereData>, quads: Vec<QuadData>) -> Shapes {
+        let mut keyed: Vec<(usize, QuadData, Option<AlignedQuad>)> = quads
+            .into_iter()
+            .map(|q| match AlignedQuad::new(&q) {
+                Some((axis, a)) => (axis, q, Some(a)),
+                None => (3, q, None),
+            })
+            .collect();
+        keyed.sort_by_key(|&(axis, ..)| axis); // stable: the scene's order within a group
+        let ends = [0, 1, 2].map(|axis| keyed.iter().filter(|&&(a, ..)| a <= axis).count());
+        let aligned = keyed.iter().filter_map(|&(.., a)| a).collect();
+        Shapes { spheres, quads: keyed.into_iter().map(|(_, q, _)| q).collect(), aligned, ends }
     }
 
     /// The nearest hit along `ray` with `t < t_max`.
@@ -135,11 +158,24 @@ impl Shapes {
                 (t_best, best) = (t, Some((true, k)));
             }
         }
-        for (k, q) in self.quads.iter().enumerate() {
-            let t = q.hit(o, d, t_min);
+        let (oa, da) = (o.to_array(), d.to_array());
+        let mut nearer = |k: usize, t: f64| {
             if t < t_best {
                 (t_best, best) = (t, Some((false, k)));
             }
+        };
+        let [x, y, z] = self.ends;
+        for (k, q) in self.aligned[..x].iter().enumerate() {
+            nearer(k, q.hit::<0>(oa, da, t_min));
+        }
+        for (k, q) in self.aligned[x..y].iter().enumerate() {
+            nearer(x + k, q.hit::<1>(oa, da, t_min));
+        }
+        for (k, q) in self.aligned[y..z].iter().enumerate() {
+            nearer(y + k, q.hit::<2>(oa, da, t_min));
+        }
+        for (k, q) in self.quads[z..].iter().enumerate() {
+            nearer(z + k, q.hit(o, d, t_min));
         }
         let (is_sphere, k) = best?;
         let p = o + t_best * d;
@@ -154,7 +190,7 @@ impl Shapes {
 
     /// The same shapes without `shape`: what may block a shadow ray aimed at that light.
     pub fn without(&self, shape: usize) -> Shapes {
-        Shapes { spheres: self.spheres.iter().copied().filter(|s| s.shape != shape).collect(), quads: self.quads.iter().copied().filter(|q| q.shape != shape).collect() }
+        Shapes::sorted(self.spheres.iter().copied().filter(|s| s.shape != shape).collect(), self.quads.iter().copied().filter(|q| q.shape != shape).collect())
     }
 
     /// Whether anything is hit on the segment from `o` along the unit `d` before `t_max`
@@ -246,6 +282,70 @@ impl QuadData {
         let p = o + t * d - self.corner;
         let (s, u) = (p.dot(self.dual0), p.dot(self.dual1));
         if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) { t } else { f64::INFINITY }
+    }
+}
+
+/// A quad in the plane `x_A = at` of a coordinate axis A whose edges run along the other
+/// two axes (a rectangle of the Cornell box), with its coordinates
+/// `s = (p_U − corner[0]) · scale[0]` and `t = (p_V − corner[1]) · scale[1]` along those
+/// axes `U, V = A + 1, A + 2 (mod 3)`.
+///
+/// Its `hit` gives the same `t` as `QuadData::hit`, bit for bit: that test's normal is
+/// `n̂ = ±e_A` (exactly: `AlignedQuad::new` checks), so `n̂·o = ±o_A`, `n̂·d = ±d_A` and
+/// `plane = n̂·corner` with the products by 0 exact, and `(plane − n̂·o)/(n̂·d)` is
+/// `(at − o_A)/d_A` with `at = ±plane`, rounding being symmetric under negation; each of
+/// `(p − corner)·dualᵢ` has one non-zero term, the same product. (Signed zeros and
+/// infinities may differ, where both tests return ∞.) It leaves out the two dot products
+/// of the plane's t, the point's component along the normal, and the terms by 0 of each
+/// coordinate: 10 of the general test's 31 floating-point operations remain. Only the order in which `nearest`
+/// visits quads changes, and with it which of two quads wins at exactly equal `t` (a ray
+/// through their common edge, where either answer is right).
+#[derive(Clone, Copy, Debug)]
+struct AlignedQuad {
+    at: f64,
+    corner: [f64; 2],
+    scale: [f64; 2],
+}
+
+impl AlignedQuad {
+    /// The aligned form of `q` and its axis A, if `q`'s normal is exactly ±e_A and each of
+    /// its duals lies along one of the other axes.
+    fn new(q: &QuadData) -> Option<(usize, AlignedQuad)> {
+        let n = q.normal.to_array();
+        let axis = (0..3).find(|&a| n[a].abs() == 1.0)?;
+        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+        let (k0, k1) = (q.dual0.to_array(), q.dual1.to_array());
+        // The axis a dual lies along: its one non-zero component, if it has one.
+        let along = |k: [f64; 3]| {
+            let mut nonzero = (0..3).filter(|&i| k[i] != 0.0);
+            nonzero.next().filter(|_| nonzero.next().is_none())
+        };
+        let scale = match (along(k0)?, along(k1)?) {
+            (i, j) if (i, j) == (u, v) => [k0[u], k1[v]],
+            (i, j) if (i, j) == (v, u) => [k1[u], k0[v]],
+            _ => return None,
+        };
+        let c = q.corner.to_array();
+        Some((axis, AlignedQuad { at: n[axis] * q.plane, corner: [c[u], c[v]], scale }))
+    }
+
+    /// `hit` for a run-time axis (for tests).
+    #[cfg(test)]
+    fn hit_on(&self, axis: usize, o: [f64; 3], d: [f64; 3], t_min: f64) -> f64 {
+        [Self::hit::<0>, Self::hit::<1>, Self::hit::<2>][axis](self, o, d, t_min)
+    }
+
+    /// `QuadData::hit` of the quad this was made from, for a quad of axis `A`.
+    #[inline(always)]
+    fn hit<const A: usize>(&self, o: [f64; 3], d: [f64; 3], t_min: f64) -> f64 {
+        let (u, v) = ((A + 1) % 3, (A + 2) % 3);
+        let t = (self.at - o[A]) / d[A];
+        if !(t > t_min) {
+            return f64::INFINITY;
+        }
+        let s = (o[u] + t * d[u] - self.corner[0]) * self.scale[0];
+        let w = (o[v] + t * d[v] - self.corner[1]) * self.scale[1];
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&w) { t } else { f64::INFINITY }
     }
 }
 
@@ -482,7 +582,81 @@ mod tests {
         assert!(Shapes::new(&boxed).quads.iter().all(|q| q.bounds_scene.is_some()));
         let mut poked = boxed.to_vec();
         poked.push(Shape::quad([0.0, -0.5, -0.5], [0.0, 1.5, 0.0], [0.0, 0.0, 1.0]));
-        let bounding: Vec<usize> = Shapes::new(&poked).quads.iter().filter(|q| q.bounds_scene.is_some()).map(|q| q.shape).collect();
+        let mut bounding: Vec<usize> = Shapes::new(&poked).quads.iter().filter(|q| q.bounds_scene.is_some()).map(|q| q.shape).collect();
+        bounding.sort_unstable();
         assert_eq!(bounding, [1, 2, 3, 4], "ceiling, back, left and right");
+    }
+
+    /// `AlignedQuad::hit` must return what `QuadData::hit` returns, bit for bit (the
+    /// module's argument: same operations on the non-zero terms), for quads of every axis,
+    /// both orientations of the normal and both orders of the edges, random sizes and
+    /// corners; from random origins in random directions, a quarter of them with one or
+    /// two components exactly 0 (parallel to the plane, or along an edge: the cases of
+    /// ±0 and ∞), half of them aimed at the quad or just beside it. No tolerance: any other operation order shows as a different last bit
+    /// somewhere in 200 000 tests, or at the edges as a different verdict (mutants that
+    /// swap the two scales, take `(at − o)·(1/d)` or add `o − corner` before `t d` fail;
+    /// checked. `(o − at)/(−d)` passes: it is the same number). Also: `new` refuses what is not aligned,
+    /// and every quad of the Cornell box is aligned, so this is the test its renders use.
+    #[test]
+    fn aligned_quads_hit_exactly_where_the_general_test_does() {
+        use pathmath::sequence::{Independent, Sampler};
+        let mut rng = Independent::new(43);
+        let (mut hits, mut index) = (0, 0);
+        for trial in 0..2000u32 {
+            rng.start(1, trial);
+            let axis = (trial % 3) as usize;
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            let unit = |i: usize| DVec3::from_array(std::array::from_fn(|j| f64::from(u8::from(i == j))));
+            let (a, b) = (0.1 + 3.0 * rng.next_1d() as f64, 0.1 + 3.0 * rng.next_1d() as f64);
+            let (mut e0, mut e1) = (unit(u) * a, unit(v) * b);
+            if trial % 2 == 1 {
+                (e0, e1) = (e1, e0); // the normal flips
+            }
+            if trial % 4 >= 2 {
+                e0 = -e0; // flips again, and the corner is at the other end of that edge
+            }
+            let corner = (DVec3::new(rng.next_1d() as f64, rng.next_1d() as f64, rng.next_1d() as f64) - 0.5) * 4.0;
+            let q = QuadData::new(corner, e0, e1, 0);
+            let (got_axis, aligned) = AlignedQuad::new(&q).expect("an axis-aligned rectangle");
+            assert_eq!(got_axis, axis);
+            for _ in 0..100 {
+                rng.start(2, index);
+                index += 1;
+                let o = (DVec3::new(rng.next_1d() as f64, rng.next_1d() as f64, rng.next_1d() as f64) - 0.5) * 8.0;
+                let mut d = pathmath::sampling::uniform_sphere(rng.next_2d()).as_dvec3().to_array();
+                match index % 8 {
+                    0 => d[axis] = 0.0,
+                    1 => (d[axis], d[u]) = (0.0, 0.0),
+                    2 => d[u] = 0.0,
+                    3 => (d[u], d[v]) = (0.0, 0.0),
+                    // Aimed at the quad's plane, at a point of the quad grown by a fifth
+                    // of each edge on every side (hits and misses), or at one of its
+                    // edges, where a coordinate is 0 or 1 up to rounding and a rounding
+                    // that differs shows as a different verdict.
+                    k => {
+                        let (mut s, w) = (rng.next_1d() as f64 * 1.4 - 0.2, rng.next_1d() as f64 * 1.4 - 0.2);
+                        if k == 4 {
+                            s = (s > 0.5) as u8 as f64;
+                        }
+                        d = (corner + s * e0 + w * e1 - o).to_array();
+                    }
+                }
+                let d = DVec3::from_array(d).normalize();
+                let t_min = 0.1 * offset(o.as_vec3());
+                let (general, short) = (q.hit(o, d, t_min), aligned.hit_on(axis, o.to_array(), d.to_array(), t_min));
+                assert_eq!(general.to_bits(), short.to_bits(), "axis {axis}, e0 {e0}, e1 {e1}, corner {corner}: ray {o} {d}");
+                hits += general.is_finite() as usize;
+            }
+        }
+        // A floor, not a tolerance: about a quarter of the rays hit (half are aimed, and
+        // (1/1.4)² of those at the quad); a ray set that stopped reaching the quads would
+        // leave only ∞ = ∞ to compare.
+        assert!(hits > 20_000, "only {hits} hits");
+        // Not aligned: tilted (Veach's plates), or in a coordinate plane but rotated in it.
+        let tilted = QuadData::new(DVec3::ZERO, DVec3::X, DVec3::new(0.0, 0.6, 0.8), 0);
+        let rotated = QuadData::new(DVec3::ZERO, DVec3::new(0.6, 0.8, 0.0), DVec3::new(-0.8, 0.6, 0.0), 0);
+        assert!(AlignedQuad::new(&tilted).is_none() && AlignedQuad::new(&rotated).is_none());
+        let cornell = crate::scenes::cornell((8, 8));
+        assert_eq!(cornell.shapes.aligned.len(), cornell.shapes.quads.len(), "every Cornell quad is aligned");
     }
 }
