@@ -274,7 +274,10 @@ fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
 /// (affine digit maps, Lemire division): the slopes before it, at the default seed, were
 /// −0.746, −0.762 (edges), −1.04 (step), −0.997, −0.996 (smooth); after, −0.777, −0.729,
 /// −1.02, −1.005, −1.002, and the RMSEs at N = 2¹⁴ within 27 % of each other (two
-/// samples of 64 randomisations each differ by ~13 % rms). With R = 64 the RMSE at each N has ~9 %
+/// samples of 64 randomisations each differ by ~13 % rms). And of the next one (the
+/// shifts of a run of zero digits from one hash): −0.748, −0.765, −1.016, −1.005, −0.999
+/// before, −0.741, −0.732, −1.016, −0.997, −0.993 after, the RMSEs at N = 2¹⁴ within
+/// 16 % (1.05, 1.13, 1.00, 1.04 and 0.86 times those before). With R = 64 the RMSE at each N has ~9 %
 /// relative spread (1/√(2R)), which over 11 sizes (a decade and a half of log₂ N) moves a
 /// fitted slope by ~0.02; the bands are ±0.1 (or one-sided at a margin of ≥ 0.1 from the
 /// asymptote): 5× that, and each fit's own standard error is printed (and asserted

@@ -93,14 +93,22 @@ pub fn sobol_2d(i: u32) -> Vec2 {
 /// Karras's hash (as Burley 2020 improved it, the one the Sobol sampler uses) decides all
 /// 32 flips of a number at once, each from the digits before it. In a prime base `b ≥ 3`
 /// the permutation at each node of the digit tree is the affine map `d ↦ (a·d + c) mod b`
-/// with `a ∈ 1..b` and `c ∈ 0..b` drawn from a hash of the node: it sends two distinct
+/// with `a ∈ 1..b` and `c ∈ 0..b` uniform and independent: it sends two distinct
 /// digits to a uniformly random pair of distinct digits — for prime `b` exactly one
 /// affine map sends a given pair to a given pair — and Owen's variance analysis of
 /// scrambled nets uses the permutations through those pairs alone, so the estimator's
 /// variance is that of uniformly random permutations (in base 3 the six affine maps are
-/// all the permutations). A composite base, which Halton never uses, takes Kensler's
-/// hashed permutation instead (the affine maps with `a` sharing a factor with `b` are
-/// not bijections).
+/// all the permutations). `a` is hashed from the node. The shifts `c` are drawn a *run*
+/// at a time: the nodes reached from a node by zero digits only (its run) take as their
+/// `c`s the successive base-`b` digits of one 64-bit hash of the run's first node (a
+/// uniform fraction's digits are independent and uniform; the few dozen bits a run needs
+/// are off uniform by at most `b^digits/2⁶⁴ < 2⁻²⁹`), and a non-zero digit starts a new
+/// run. Every node's permutation is still a function of the node alone, as Owen's
+/// scrambling needs, and an index's trailing zero digits — most of the digits f32 needs,
+/// at the sample counts of a renderer — are the next digits of their run's hash, read
+/// in two multiplications instead of one hash per digit. A composite base, which Halton
+/// never uses, takes Kensler's hashed permutation instead, per node (the affine maps
+/// with `a` sharing a factor with `b` are not bijections).
 ///
 /// ```
 /// use pathmath::sequence::owen_radical_inverse;
@@ -147,20 +155,40 @@ pub(super) fn owen_base_2_keyed(i: u32, key: u32) -> f32 {
 }
 
 /// The hash state of the child of the node with state `state` along `digit`. One
-/// multiplication: the node's permutation comes from SplitMix64's finaliser of the state,
-/// off this chain.
+/// multiplication: the node's slope (and, at the first node of a run, the run's
+/// fraction) comes from SplitMix64's finaliser of the state, off this chain.
 #[inline]
 fn child(state: u64, digit: u64) -> u64 {
     (state ^ (digit + 1)).wrapping_mul(0x9e37_79b9_7f4a_7c15)
 }
 
-/// The node's affine permutation `(a, c)` of the digits `0..b`: `a` uniform in `1..b`,
-/// `c` in `0..b`, by Lemire's multiply-shift from the two halves of the hash (each off
-/// uniform by at most `b/2³²`).
+/// The slope `a` of the node's affine permutation `d ↦ (a·d + c) mod b`: uniform in
+/// `1..b`, by Lemire's multiply-shift from 32 bits of the node's hash (off uniform by at
+/// most `b/2³²`).
 #[inline]
-fn affine(state: u64, b: u64) -> (u64, u64) {
-    let h = splitmix64(state);
-    (1 + (((h & 0xffff_ffff) * (b - 1)) >> 32), ((h >> 32) * b) >> 32)
+fn slope(state: u64, b: u64) -> u64 {
+    1 + (((splitmix64(state) & 0xffff_ffff) * (b - 1)) >> 32)
+}
+
+/// The run of zero digits that starts at the node of state `state` (the root, or a node
+/// reached by a non-zero digit): a 64-bit fraction whose base-`b` digits are the shifts
+/// `c` of the run's nodes in turn ([`shift`]). SplitMix64's finaliser of the state
+/// xored with a constant (√2's first bits), independent of the node's slope hash. Not
+/// the generator's next output, `state + φ`: siblings' states are `(s ⊕ (d + 1)) φ`,
+/// and where `s` ends in zero bits `(s ⊕ (d + 2)) φ = (s ⊕ (d + 1)) φ + φ`, so a node's
+/// run would have been its sibling's slope hash.
+#[inline]
+fn run(state: u64) -> u64 {
+    splitmix64(state ^ 0x6a09_e667_f3bc_c908)
+}
+
+/// The shift `c` of the node whose run fraction is `fraction` — its leading base-`b`
+/// digit, `⌊fraction · b / 2⁶⁴⌋` — and the fraction of the node below it along a zero
+/// digit, `fraction · b mod 2⁶⁴` (the remaining digits).
+#[inline]
+fn shift(fraction: u64, b: u64) -> (u64, u64) {
+    let full = fraction as u128 * b as u128;
+    ((full >> 64) as u64, full as u64)
 }
 
 /// For a prime base: the digits f32 needs, Lemire's `⌈2⁶⁴/b⌉` for division and
@@ -171,15 +199,25 @@ pub(super) struct Base {
     digits: u32,
     magic: u64,
     scale: f64,
+    /// `b^m` for `m ≤ digits`, for the odd primes (at most 16 digits: base 3's; base 2,
+    /// whose 24 do not fit, takes its own path and leaves these 0).
+    powers: [u64; 17],
 }
 
 const fn base_constants(base: u32) -> Base {
     let (mut digits, mut power) = (0u32, 1u64);
+    let mut powers = [0u64; 17];
     while power < 1 << 24 {
+        if base > 2 {
+            powers[digits as usize] = power;
+        }
         power *= base as u64;
         digits += 1;
     }
-    Base { base, digits, magic: u64::MAX / base as u64 + 1, scale: 1.0 / power as f64 }
+    if base > 2 {
+        powers[digits as usize] = power;
+    }
+    Base { base, digits, magic: u64::MAX / base as u64 + 1, scale: 1.0 / power as f64, powers }
 }
 
 /// [`Base`] of each of the 256 primes.
@@ -206,6 +244,8 @@ trait Radix {
     /// The digits f32 needs (`b^digits ≥ 2²⁴`), and `b^−digits`.
     fn digits(&self) -> u32;
     fn scale(&self) -> f64;
+    /// `b^m`, for `m ≤ digits`.
+    fn power(&self, m: u32) -> u64;
 }
 
 impl Radix for Base {
@@ -229,6 +269,10 @@ impl Radix for Base {
     #[inline]
     fn scale(&self) -> f64 {
         self.scale
+    }
+    #[inline]
+    fn power(&self, m: u32) -> u64 {
+        self.powers[m as usize]
     }
 }
 
@@ -257,15 +301,21 @@ impl Radix for Three {
     fn scale(&self) -> f64 {
         const { base_constants(3).scale }
     }
+    #[inline]
+    fn power(&self, m: u32) -> u64 {
+        let powers = const { base_constants(3).powers };
+        powers[m as usize]
+    }
 }
 
 /// The Owen-scrambled radical inverse in a prime base `≥ 3` of a 32-bit index, from the
 /// root state `root`: what [`owen_digits_general`] computes, with Lemire's division
 /// (exact for 32-bit numerators: Lemire, Kaser and Kurz 2019) in place of `/` and `%`,
 /// or, in base 3, the base as a constant. Once the index's digits run out the rest are
-/// zeros, which an affine map sends to its shift `c`: those digits need neither the
-/// division nor `a` (at 1024 samples per pixel a base-3 index has at most 7 of its 16
-/// digits, so this halves the work).
+/// zeros, which an affine map sends to its shift `c`: those `m` digits are the next `m`
+/// digits of the current run's fraction `f`, `⌊f b^m / 2⁶⁴⌋` — one multiplication in
+/// place of a hash per digit (at 1024 samples per pixel a base-3 index has at most 7 of
+/// its 16 digits).
 #[inline]
 pub(super) fn owen_digits(c: &Base, i: u32, root: u64) -> f32 {
     if c.base == 3 { digits_in(&Three, i, root) } else { digits_in(c, i, root) }
@@ -274,20 +324,20 @@ pub(super) fn owen_digits(c: &Base, i: u32, root: u64) -> f32 {
 #[inline]
 fn digits_in<R: Radix>(radix: &R, mut i: u32, root: u64) -> f32 {
     let b = radix.b();
-    let (mut state, mut reversed, mut k) = (root, 0u64, 0);
+    let (mut state, mut fraction, mut reversed, mut k) = (root, run(root), 0u64, 0);
     while i != 0 && k < radix.digits() {
         let (rest, digit) = radix.div_rem(i);
-        let (a, shift) = affine(state, b);
-        let permuted = radix.rem(a * digit + shift); // a·d + c < b², far below 2³²
+        let (c, below) = shift(fraction, b);
+        let permuted = radix.rem(slope(state, b) * digit + c); // a·d + c < b², far below 2³²
         reversed = reversed * b + permuted;
         state = child(state, digit);
+        fraction = if digit == 0 { below } else { run(state) };
         i = rest;
         k += 1;
     }
-    for _ in k..radix.digits() {
-        reversed = reversed * b + affine(state, b).1; // (a·0 + c) mod b = c
-        state = child(state, 0);
-    }
+    let m = radix.digits() - k;
+    let power = radix.power(m);
+    reversed = reversed * power + ((fraction as u128 * power as u128) >> 64) as u64;
     ((reversed as f64 * radix.scale()) as f32).min(ONE_MINUS_EPS)
 }
 
@@ -296,17 +346,14 @@ fn digits_in<R: Radix>(radix: &R, mut i: u32, root: u64) -> f32 {
 pub(super) fn owen_digits_general(base: u32, mut i: u64, root: u64) -> f32 {
     let b = base as u64;
     let prime = (2..).take_while(|d| d * d <= b).all(|d| b % d != 0);
-    let (mut state, mut reversed, mut power) = (root, 0u64, 1u64);
+    let (mut state, mut fraction, mut reversed, mut power) = (root, run(root), 0u64, 1u64);
     while power < 1 << 24 {
         let digit = i % b;
-        let permuted = if prime {
-            let (a, shift) = affine(state, b);
-            (a * digit + shift) % b
-        } else {
-            permute(digit as u32, base, splitmix64(state)) as u64
-        };
+        let (c, below) = shift(fraction, b);
+        let permuted = if prime { (slope(state, b) * digit + c) % b } else { permute(digit as u32, base, splitmix64(state)) as u64 };
         reversed = reversed * b + permuted;
         state = child(state, digit);
+        fraction = if digit == 0 { below } else { run(state) };
         i /= b;
         power *= b;
     }
@@ -361,28 +408,50 @@ mod tests {
         }
     }
 
-    /// The permutations are uniform in base 3 (each of the six equally often over many
-    /// nodes) and pairwise uniform in base 7 (each ordered pair of distinct digits is the
-    /// image of (0, 1) equally often): 42 000 and 2.1 million nodes, counts within 5
-    /// standard deviations of the multinomial's (a map that never swapped, or an `a`
-    /// that could be 0, fails by hundreds).
+    /// The permutations are uniform in base 3 (each of the six equally often) and pairwise
+    /// uniform in base 7 (each ordered pair of distinct digits is the image of (0, 1)
+    /// equally often) at every position of a run — the nodes are walked as the scramble
+    /// walks them, a run's slopes from its nodes' states and its shifts from the digits of
+    /// its fraction, so deep positions read low bits of the fraction — and consecutive
+    /// shifts of a run are independent (each of the b² pairs equally often). 6 000 runs of
+    /// 16 nodes in base 3, 50 000 of 9 in base 7 (their digit counts); each count within 5
+    /// standard deviations of the multinomial's: a false alarm among the 96 + 9 and 378 + 49
+    /// cells has probability below 3·10⁻⁴ (5σ: 5.7·10⁻⁷ each), and the counts are fixed
+    /// (no seed). An `a` that could be 0, or a map that never swapped, fails by hundreds;
+    /// a fraction that did not move on along the run repeats its shift (every consecutive
+    /// pair equal; checked).
     #[test]
     fn node_permutations_are_uniform_and_pairwise_uniform() {
-        for (b, nodes) in [(3u64, 42_000u64), (7, 2_100_000)] {
-            let mut counts = std::collections::HashMap::new();
-            for n in 0..nodes {
-                let (a, c) = affine(splitmix64(n), b);
-                assert!((1..b).contains(&a) && c < b);
-                let image: Vec<u64> = if b == 3 { (0..3).map(|d| (a * d + c) % b).collect() } else { vec![c, (a + c) % b] };
-                *counts.entry(image).or_insert(0u64) += 1;
+        use std::collections::HashMap;
+        let within = |counts: &HashMap<Vec<u64>, u64>, cells: usize, total: u64, what: &str| {
+            assert_eq!(counts.len(), cells, "{what}: {} cells seen", counts.len());
+            let p = 1.0 / cells as f64;
+            let (mean, sd) = (total as f64 * p, (total as f64 * p * (1.0 - p)).sqrt());
+            for (cell, &n) in counts {
+                assert!((n as f64 - mean).abs() < 5.0 * sd, "{what}: {cell:?} {n} times, {mean} expected");
+            }
+        };
+        for (b, runs, length) in [(3u64, 6_000u64, 16usize), (7, 50_000, 9)] {
+            let (mut images, mut pairs) = (HashMap::new(), HashMap::new());
+            for r in 0..runs {
+                let mut state = splitmix64(r);
+                let mut fraction = run(state);
+                let mut previous = None;
+                for j in 0..length {
+                    let (a, c) = (slope(state, b), shift(fraction, b).0);
+                    assert!((1..b).contains(&a) && c < b);
+                    let image: Vec<u64> = if b == 3 { (0..3).map(|d| (a * d + c) % b).collect() } else { vec![c, (a + c) % b] };
+                    *images.entry([vec![j as u64], image].concat()).or_insert(0u64) += 1;
+                    if let Some(p) = previous {
+                        *pairs.entry(vec![p, c]).or_insert(0u64) += 1;
+                    }
+                    previous = Some(c);
+                    (state, fraction) = (child(state, 0), shift(fraction, b).1);
+                }
             }
             let cells = if b == 3 { 6 } else { 42 };
-            assert_eq!(counts.len(), cells, "base {b}: {} images", counts.len());
-            let p = 1.0 / cells as f64;
-            let (mean, sd) = (nodes as f64 * p, (nodes as f64 * p * (1.0 - p)).sqrt());
-            for (image, &n) in &counts {
-                assert!((n as f64 - mean).abs() < 5.0 * sd, "base {b}: {image:?} {n} times, {mean} expected");
-            }
+            within(&images, cells * length, runs * length as u64, &format!("base {b}, (position, image)"));
+            within(&pairs, (b * b) as usize, runs * (length as u64 - 1), &format!("base {b}, consecutive shifts"));
         }
     }
 }
