@@ -297,9 +297,9 @@ impl QuadData {
 /// `(p − corner)·dualᵢ` has one non-zero term, the same product. (Signed zeros and
 /// infinities may differ, where both tests return ∞.) It leaves out the two dot products
 /// of the plane's t, the point's component along the normal, and the terms by 0 of each
-/// coordinate: 10 of the general test's 31 floating-point operations remain. Only the order in which `nearest`
-/// visits quads changes, and with it which of two quads wins at exactly equal `t` (a ray
-/// through their common edge, where either answer is right).
+/// coordinate: 10 of the general test's 31 floating-point operations remain. Only the
+/// order in which `nearest` visits quads changes, and with it which of two quads wins at
+/// exactly equal `t` (a ray through their common edge, where either answer is right).
 #[derive(Clone, Copy, Debug)]
 struct AlignedQuad {
     at: f64,
@@ -313,6 +313,11 @@ impl AlignedQuad {
     fn new(q: &QuadData) -> Option<(usize, AlignedQuad)> {
         let n = q.normal.to_array();
         let axis = (0..3).find(|&a| n[a].abs() == 1.0)?;
+        // |n̂_A| = 1 after rounding does not make the others 0 (a tilt of 10⁻⁹ leaves them
+        // ~10⁻⁹); the argument needs them exactly 0.
+        if (0..3).any(|i| i != axis && n[i] != 0.0) {
+            return None;
+        }
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
         let (k0, k1) = (q.dual0.to_array(), q.dual1.to_array());
         // The axis a dual lies along: its one non-zero component, if it has one.
@@ -590,13 +595,15 @@ mod tests {
     /// `AlignedQuad::hit` must return what `QuadData::hit` returns, bit for bit (the
     /// module's argument: same operations on the non-zero terms), for quads of every axis,
     /// both orientations of the normal and both orders of the edges, random sizes and
-    /// corners; from random origins in random directions, a quarter of them with one or
-    /// two components exactly 0 (parallel to the plane, or along an edge: the cases of
-    /// ±0 and ∞), half of them aimed at the quad or just beside it. No tolerance: any other operation order shows as a different last bit
+    /// corners; from random origins, half of the rays in random directions with one or
+    /// two components set to exactly 0 (parallel to the plane, or along an edge: the
+    /// cases of ±0 and ∞), half aimed at the quad or just beside it (a quarter of those at
+    /// an edge). No tolerance: any other operation order shows as a different last bit
     /// somewhere in 200 000 tests, or at the edges as a different verdict (mutants that
     /// swap the two scales, take `(at − o)·(1/d)` or add `o − corner` before `t d` fail;
-    /// checked. `(o − at)/(−d)` passes: it is the same number). Also: `new` refuses what is not aligned,
-    /// and every quad of the Cornell box is aligned, so this is the test its renders use.
+    /// checked. `(o − at)/(−d)` passes: it is the same number). Also: `new` refuses what
+    /// is not aligned, and every quad of the Cornell box is aligned, so this is the test
+    /// its renders use.
     #[test]
     fn aligned_quads_hit_exactly_where_the_general_test_does() {
         use pathmath::sequence::{Independent, Sampler};
@@ -652,10 +659,14 @@ mod tests {
         // (1/1.4)² of those at the quad); a ray set that stopped reaching the quads would
         // leave only ∞ = ∞ to compare.
         assert!(hits > 20_000, "only {hits} hits");
-        // Not aligned: tilted (Veach's plates), or in a coordinate plane but rotated in it.
+        // Not aligned: tilted (Veach's plates), tilted by 10⁻⁹ (its normal's y is −1
+        // exactly and its z is not 0; its second dual is off the axes too), or in a
+        // coordinate plane but rotated in it.
         let tilted = QuadData::new(DVec3::ZERO, DVec3::X, DVec3::new(0.0, 0.6, 0.8), 0);
+        let barely = QuadData::new(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 1e-9, 2.0), 0);
+        assert!(barely.normal.y == -1.0 && barely.normal.z != 0.0, "{}", barely.normal);
         let rotated = QuadData::new(DVec3::ZERO, DVec3::new(0.6, 0.8, 0.0), DVec3::new(-0.8, 0.6, 0.0), 0);
-        assert!(AlignedQuad::new(&tilted).is_none() && AlignedQuad::new(&rotated).is_none());
+        assert!([tilted, barely, rotated].iter().all(|q| AlignedQuad::new(q).is_none()));
         let cornell = crate::scenes::cornell((8, 8));
         assert_eq!(cornell.shapes.aligned.len(), cornell.shapes.quads.len(), "every Cornell quad is aligned");
     }
