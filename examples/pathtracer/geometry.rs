@@ -301,7 +301,7 @@ impl QuadData {
 /// order in which `nearest` visits quads changes, and with it which of two quads wins at
 /// exactly equal `t` (a ray through their common edge, where either answer is right).
 #[derive(Clone, Copy, Debug)]
-struct AlignedQuad {
+pub struct AlignedQuad {
     at: f64,
     corner: [f64; 2],
     scale: [f64; 2],
@@ -311,7 +311,13 @@ impl AlignedQuad {
     /// The aligned form of `q` and its axis A, if `q`'s normal is exactly ±e_A and each of
     /// its duals lies along one of the other axes.
     fn new(q: &QuadData) -> Option<(usize, AlignedQuad)> {
-        let n = q.normal.to_array();
+        AlignedQuad::from_parts(q.corner, q.normal, (q.dual0, q.dual1))
+    }
+
+    /// The same from a quad's corner, unit normal and edge duals (a quad light's, whose
+    /// first point along a direction is the same test, `Light::first_point`).
+    pub fn from_parts(corner: DVec3, normal: DVec3, (dual0, dual1): (DVec3, DVec3)) -> Option<(usize, AlignedQuad)> {
+        let n = normal.to_array();
         let axis = (0..3).find(|&a| n[a].abs() == 1.0)?;
         // |n̂_A| = 1 after rounding does not make the others 0 (a tilt of 10⁻⁹ leaves them
         // ~10⁻⁹); the argument needs them exactly 0.
@@ -319,7 +325,7 @@ impl AlignedQuad {
             return None;
         }
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        let (k0, k1) = (q.dual0.to_array(), q.dual1.to_array());
+        let (k0, k1) = (dual0.to_array(), dual1.to_array());
         // The axis a dual lies along: its one non-zero component, if it has one.
         let along = |k: [f64; 3]| {
             let mut nonzero = (0..3).filter(|&i| k[i] != 0.0);
@@ -330,14 +336,18 @@ impl AlignedQuad {
             (i, j) if (i, j) == (v, u) => [k1[u], k0[v]],
             _ => return None,
         };
-        let c = q.corner.to_array();
-        Some((axis, AlignedQuad { at: n[axis] * q.plane, corner: [c[u], c[v]], scale }))
+        let c = corner.to_array();
+        Some((axis, AlignedQuad { at: n[axis] * normal.dot(corner), corner: [c[u], c[v]], scale }))
     }
 
-    /// `hit` for a run-time axis (for tests).
-    #[cfg(test)]
-    fn hit_on(&self, axis: usize, o: [f64; 3], d: [f64; 3], t_min: f64) -> f64 {
-        [Self::hit::<0>, Self::hit::<1>, Self::hit::<2>][axis](self, o, d, t_min)
+    /// `hit` for a run-time axis.
+    #[inline]
+    pub fn hit_on(&self, axis: usize, o: [f64; 3], d: [f64; 3], t_min: f64) -> f64 {
+        match axis {
+            0 => self.hit::<0>(o, d, t_min),
+            1 => self.hit::<1>(o, d, t_min),
+            _ => self.hit::<2>(o, d, t_min),
+        }
     }
 
     /// `QuadData::hit` of the quad this was made from, for a quad of axis `A`.

@@ -38,7 +38,7 @@ use glam::{DVec3, Vec2, Vec3};
 use pathmath::sampling::{Oriented, SphericalRectangle, UniformCone, Warp, uniform_sphere, uniform_sphere_pdf};
 use pathmath::solid_angle::{cap_from_sin2, pdf_area_to_solid_angle};
 
-use crate::geometry::Shape;
+use crate::geometry::{AlignedQuad, Shape};
 
 /// The probability of drawing from the whole cone when a sphere light has a [`Cap`].
 pub const DEFENSIVE: f64 = 0.1;
@@ -67,8 +67,10 @@ pub struct Cap {
 pub enum Light {
     /// The parallelogram `corner + s e0 + t e1`, emitting from both faces; `duals` are
     /// the dual vectors of `(e0, e1)` in its plane (`q − corner = s e0 + t e1` gives
-    /// `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`).
-    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, area: f64, duals: (DVec3, DVec3) },
+    /// `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`); `aligned`, its short
+    /// intersection test and axis when it lies in a coordinate plane with its edges along
+    /// the axes (the Cornell light; `geometry::AlignedQuad`: the same t bit for bit).
+    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, area: f64, duals: (DVec3, DVec3), aligned: Option<(usize, AlignedQuad)> },
     /// A sphere, with the cap the scene sees when one was learned.
     Sphere { centre: DVec3, radius: f64, cap: Option<Cap> },
 }
@@ -100,7 +102,8 @@ impl Light {
         match shape {
             Shape::Quad { corner, e0, e1 } => {
                 let n = e0.cross(e1);
-                Light::Quad { corner, e0, e1, normal: n.normalize(), area: n.length(), duals: crate::geometry::edge_duals(e0, e1) }
+                let (normal, duals) = (n.normalize(), crate::geometry::edge_duals(e0, e1));
+                Light::Quad { corner, e0, e1, normal, area: n.length(), duals, aligned: AlignedQuad::from_parts(corner, normal, duals) }
             }
             Shape::Sphere { centre, radius } => Light::Sphere { centre, radius, cap: None },
         }
@@ -187,6 +190,12 @@ impl Light {
     fn first_point(&self, p: Vec3, wi: Vec3) -> Option<LightPoint> {
         let (o, d) = (p.as_dvec3(), crate::geometry::unit_f64(wi));
         match *self {
+            Light::Quad { aligned: Some((axis, aligned)), normal, .. } => {
+                // `AlignedQuad::hit` from t > 0 is this arm's general test below, bit for bit:
+                // a t, or ∞ for a miss (and for the NaN and ±∞ the general test refuses).
+                let t = aligned.hit_on(axis, o.to_array(), d.to_array(), 0.0);
+                (t < f64::INFINITY).then(|| LightPoint { point: o + t * d, distance: t, normal })
+            }
             Light::Quad { corner, normal, duals, .. } => {
                 let t = normal.dot(corner - o) / normal.dot(d);
                 // Also false for NaN (d in the plane, o on it).
@@ -664,5 +673,48 @@ mod tests {
             assert!(5.0 * se <= 0.01 * omega, "{what}: E[1/pdf] = {mean} ± {se}: too noisy to check");
             assert!(mean.is_finite() && (mean - omega).abs() <= 5.0 * se + 2e-4 * omega, "{what}: E[1/pdf] = {mean} ± {se}, subtended {omega}");
         }
+    }
+
+    /// The Cornell light is aligned, and its short first-point test finds what the general
+    /// one finds, bit for bit (point and distance; `None` alike): 100 000 directions from
+    /// points around and under it, half aimed at the light grown by a fifth of each edge
+    /// on every side, a quarter at its edges (where a differently rounded coordinate flips
+    /// the verdict). The general test is the same light with its aligned form dropped.
+    #[test]
+    fn the_aligned_light_finds_the_general_tests_first_point() {
+        use pathmath::sequence::{Independent, Sampler};
+        let (corner, e0, e1) = (DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5));
+        let light = Light::new(Shape::Quad { corner, e0, e1 });
+        let Light::Quad { aligned: Some((1, _)), .. } = light else { panic!("the Cornell light is aligned with y: {light:?}") };
+        let general = match light {
+            Light::Quad { corner, e0, e1, normal, area, duals, .. } => Light::Quad { corner, e0, e1, normal, area, duals, aligned: None },
+            Light::Sphere { .. } => unreachable!(),
+        };
+        let mut rng = Independent::new(61);
+        let mut found = 0;
+        for i in 0..100_000u32 {
+            rng.start(3, i);
+            let p = Vec3::new(2.0 * rng.next_1d() - 1.0, 2.0 * rng.next_1d(), 2.0 * rng.next_1d() - 1.0);
+            let wi = if i % 2 == 0 {
+                pathmath::sampling::uniform_sphere(rng.next_2d())
+            } else {
+                let (mut s, t) = (rng.next_1d() as f64 * 1.4 - 0.2, rng.next_1d() as f64 * 1.4 - 0.2);
+                if i % 4 == 1 {
+                    s = (s > 0.5) as u8 as f64;
+                }
+                (corner + s * e0 + t * e1 - p.as_dvec3()).normalize().as_vec3()
+            };
+            let (a, b) = (light.first_point(p, wi), general.first_point(p, wi));
+            match (a, b) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    assert!(a.point == b.point && a.distance.to_bits() == b.distance.to_bits() && a.normal == b.normal, "{p} {wi}: {a:?} vs {b:?}");
+                    found += 1;
+                }
+                _ => panic!("{p} {wi}: aligned {a:?}, general {b:?}"),
+            }
+        }
+        // Not a tolerance: about a third of the rays are aimed at the light itself.
+        assert!(found > 20_000, "only {found} rays met the light");
     }
 }
