@@ -714,7 +714,10 @@ mod tests {
                 _ => panic!("{p} {wi}: aligned {a:?}, general {b:?}"),
             }
         }
-        // Not a tolerance: about a third of the rays are aimed at the light itself.
+        // A floor, not a tolerance: 22 327 of the rays meet the light at this seed (of the
+        // aimed quarter, (1/1.4)² land on it; of the edge quarter, about half, the edge
+        // splitting them by rounding); a ray set that stopped reaching the light would
+        // leave only `None` = `None` to compare.
         assert!(found > 20_000, "only {found} rays met the light");
     }
 }

@@ -441,7 +441,9 @@ mod tests {
     /// 16 nodes in base 3, 50 000 of 9 in base 7 (their digit counts); each count within 5
     /// standard deviations of the multinomial's: a false alarm among the 96 + 9 and 378 + 49
     /// cells has probability below 3·10⁻⁴ (5σ: 5.7·10⁻⁷ each), and the counts are fixed
-    /// (no seed). An `a` that could be 0, or a map that never swapped, fails by hundreds;
+    /// (no seed). Power: a base-3 (position, image) cell expects 1000 counts (σ ≈ 29), so a
+    /// cell whose probability is off by 15 % relative fails; a consecutive pair, 10 000 (σ ≈
+    /// 94): off by 5 %. An `a` that could be 0, or a map that never swapped, fails by hundreds;
     /// a fraction that did not move on along the run repeats its shift (every consecutive
     /// pair equal; checked).
     #[test]
