@@ -61,6 +61,7 @@
 /// that every function here takes (another glam version's `Vec3` is another type).
 pub use glam;
 
+pub mod bsdf;
 pub mod camera;
 pub mod estimate;
 pub mod frame;

@@ -201,6 +201,67 @@ pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     f0 + (1.0 - f0) * m2 * m2 * m
 }
 
+/// Unpolarised Fresnel reflectance of a conductor (a metal) of complex index of
+/// refraction `eta + i k` relative to the medium the light arrives from, for an angle
+/// of incidence with cosine `cos_theta_i`.
+///
+/// # Derivation
+///
+/// The dielectric formulas of [`fresnel_dielectric`] hold unchanged for a complex
+/// index `η̃ = eta + i k` (the metal absorbs: `k` is its extinction coefficient). With
+/// the index on the incident side over the metal's written as `1/η̃`, Snell's law gives a
+/// complex `cos θt = √(1 − sin²θi / η̃²)`, and
+///
+/// ```text
+/// r_s = (cos θi − η̃ cos θt) / (cos θi + η̃ cos θt),
+/// r_p = (η̃ cos θi − cos θt) / (η̃ cos θi + cos θt),     R = (|r_s|² + |r_p|²) / 2.
+/// ```
+///
+/// At grazing incidence both are −1 and `R = 1`; at normal incidence
+/// `R = ((eta − 1)² + k²) / ((eta + 1)² + k²)`. With `k = 0` and `eta > 1` it is the
+/// dielectric reflectance entering the denser side. Evaluated in f64 complex arithmetic
+/// (pbrt-v4's `FrComplex`, §9.3.6), where the real-valued "a², b²" form of the textbooks
+/// divides by `cos θi` and loses digits at grazing incidence.
+///
+/// `cos_theta_i` is clamped to `[0, 1]` (a conductor is entered from one side only).
+///
+/// ```
+/// use pathmath::vector::{fresnel_conductor, fresnel_dielectric};
+/// // Gold at 650 nm (eta ≈ 0.166, k ≈ 3.15) reflects ~95 % at normal incidence.
+/// let r0 = fresnel_conductor(1.0, 0.166, 3.15);
+/// assert!((r0 - ((0.834f32.powi(2) + 3.15f32.powi(2)) / (1.166f32.powi(2) + 3.15f32.powi(2)))).abs() < 1e-6);
+/// assert_eq!(fresnel_conductor(0.0, 0.166, 3.15), 1.0);
+/// // k = 0 is a dielectric seen from the rarer side.
+/// assert!((fresnel_conductor(0.6, 1.5, 0.0) - fresnel_dielectric(0.6, 1.0 / 1.5)).abs() < 1e-6);
+/// ```
+///
+/// # Preconditions
+///
+/// `eta > 0`, `k ≥ 0`, both finite (`debug_assert!`ed).
+#[must_use]
+pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
+    debug_assert!(eta > 0.0 && eta.is_finite() && k >= 0.0 && k.is_finite(), "fresnel_conductor: needs eta > 0 and k >= 0 finite, got ({eta}, {k})");
+    let c = f64::from(cos_theta_i.clamp(0.0, 1.0));
+    let n = (f64::from(eta), f64::from(k));
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let div = |a: (f64, f64), b: (f64, f64)| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    // cos θt = √(1 − sin²θi / η̃²), the principal square root of a complex number.
+    let n2 = mul(n, n);
+    let s = div((1.0 - c * c, 0.0), n2);
+    let z = (1.0 - s.0, -s.1);
+    let r = z.0.hypot(z.1);
+    let cos_t = (((r + z.0) * 0.5).max(0.0).sqrt(), (((r - z.0) * 0.5).max(0.0).sqrt()).copysign(z.1));
+    let n_ct = mul(n, cos_t);
+    let n_ci = (n.0 * c, n.1 * c);
+    let norm2 = |a: (f64, f64)| a.0 * a.0 + a.1 * a.1;
+    let r_s = div((c - n_ct.0, -n_ct.1), (c + n_ct.0, n_ct.1));
+    let r_p = div((n_ci.0 - cos_t.0, n_ci.1 - cos_t.1), (n_ci.0 + cos_t.0, n_ci.1 + cos_t.1));
+    (0.5 * (norm2(r_s) + norm2(r_p))) as f32
+}
+
 /// Reflectance at normal incidence, `((n1 − n2) / (n1 + n2))² = ((eta − 1) / (eta + 1))²`,
 /// for `eta = n1 / n2` (symmetric under `eta → 1 / eta`).
 #[inline]
