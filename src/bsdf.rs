@@ -78,7 +78,7 @@ use std::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 
 use crate::sampling::{TrowbridgeReitz, cosine_hemisphere};
-use crate::vector::{fresnel_conductor, fresnel_dielectric, fresnel_f0, fresnel_schlick, refract};
+use crate::vector::{fresnel_conductor_rgb, fresnel_dielectric, fresnel_f0, fresnel_schlick, refract};
 
 /// A direction sampled by [`Bsdf::sample`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -295,7 +295,7 @@ impl Dielectric {
             FresnelModel::Exact => fresnel_dielectric(up.z, 1.0 / etap),
             FresnelModel::Schlick => fresnel_schlick(if etap >= 1.0 { up.z } else { -t.z }, fresnel_f0(self.eta)),
         };
-        (r, Some(t * Vec3::new(1.0, 1.0, sign)), 1.0 / (etap * etap))
+        (r, Some(t * sign), 1.0 / (etap * etap))
     }
 }
 
@@ -393,7 +393,7 @@ impl RoughConductor {
     }
 
     fn fresnel(&self, cos: f32) -> Vec3 {
-        Vec3::new(fresnel_conductor(cos, self.eta.x, self.k.x), fresnel_conductor(cos, self.eta.y, self.k.y), fresnel_conductor(cos, self.eta.z, self.k.z))
+        fresnel_conductor_rgb(cos, self.eta, self.k)
     }
 }
 
@@ -512,6 +512,16 @@ impl RoughDielectric {
         fresnel_dielectric(wo.dot(h), 1.0 / self.eta)
     }
 
+    /// The facet's Fresnel reflectance for a refraction pair `wo`, `wi` (`etap` = η_i/η_o),
+    /// computed from the side of the smaller index. The exact reflectance is the same
+    /// from both sides of a Snell pair, but from the denser side near the critical angle
+    /// `1 − sin²θt` cancels in f32: with the reflectance computed from `wo` on either
+    /// side, `f(wo, wi)` and `f(wi, wo)` disagreed by 1.9× at a facet 0.03° from grazing
+    /// on the air side (a pair `verify_bsdf` found). From the rarer side nothing cancels.
+    fn fresnel_pair(&self, wo: Vec3, wi: Vec3, h: Vec3, etap: f32) -> f32 {
+        if etap >= 1.0 { fresnel_dielectric(wo.dot(h).abs(), 1.0 / etap) } else { fresnel_dielectric(wi.dot(h).abs(), etap) }
+    }
+
     /// `D_wo(h)`, the visible-normal density from `wo`'s side.
     fn visible(&self, wo: Vec3, h: Vec3) -> f32 {
         self.distribution.visible_normal_pdf(upper(wo).0, h)
@@ -522,7 +532,7 @@ impl Bsdf for RoughDielectric {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
         let Some((h, etap, reflect)) = self.facet(wo, wi) else { return Vec3::ZERO };
         let d = &self.distribution;
-        let f = self.fresnel(wo, h);
+        let f = if reflect { self.fresnel(wo, h) } else { self.fresnel_pair(wo, wi, h, etap) };
         let dg = d.d(h) * d.g2(wo, wi);
         Vec3::splat(if reflect {
             f * dg / (4.0 * (wo.z * wi.z).abs())
@@ -533,7 +543,7 @@ impl Bsdf for RoughDielectric {
     }
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let Some((h, etap, reflect)) = self.facet(wo, wi) else { return 0.0 };
-        let f = self.fresnel(wo, h);
+        let f = if reflect { self.fresnel(wo, h) } else { self.fresnel_pair(wo, wi, h, etap) };
         if reflect {
             f * self.visible(wo, h) / (4.0 * wo.dot(h).abs())
         } else {

@@ -262,6 +262,44 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
     (0.5 * (norm2(r_s) + norm2(r_p))) as f32
 }
 
+/// [`fresnel_conductor`] for three channels at once, in f32: what a renderer's
+/// conductor evaluates per shading point. It uses the real form of the same reflectance
+/// (pbrt-v3's `FrConductor`; Born & Wolf): with `t₀ = η² − k² − sin²θ`,
+/// `a² + b² = √(t₀² + 4η²k²)` and `a = √((a² + b² + t₀)/2)`,
+///
+/// ```text
+/// R_s = (a² + b² + cos²θ − 2a cos θ) / (a² + b² + cos²θ + 2a cos θ),
+/// R_p = R_s (cos²θ (a² + b²) + sin⁴θ − 2a cos θ sin²θ) / (cos²θ (a² + b²) + sin⁴θ + 2a cos θ sin²θ),
+/// ```
+///
+/// two square roots and two divisions per channel, and no `tan θ` (whose textbook form
+/// divides by `cos θ`). Within 10⁻⁵ of the complex f64 form for metals (tested over
+/// angles and the indices of gold, silver, copper and aluminium).
+///
+/// ```
+/// use pathmath::glam::Vec3;
+/// use pathmath::vector::{fresnel_conductor, fresnel_conductor_rgb};
+/// let (eta, k) = (Vec3::new(0.166, 0.433, 1.400), Vec3::new(3.15, 2.36, 1.87));
+/// let r = fresnel_conductor_rgb(0.4, eta, k);
+/// assert!((r.x - fresnel_conductor(0.4, eta.x, k.x)).abs() < 1e-5);
+/// ```
+#[must_use]
+pub fn fresnel_conductor_rgb(cos_theta_i: f32, eta: Vec3, k: Vec3) -> Vec3 {
+    let c = cos_theta_i.clamp(0.0, 1.0);
+    let (c2, s2) = (c * c, (1.0 - c * c).max(0.0));
+    let t0 = eta * eta - k * k - Vec3::splat(s2);
+    let ab = (t0 * t0 + 4.0 * eta * eta * k * k).max(Vec3::ZERO).powf(0.5);
+    let a = (0.5 * (ab + t0)).max(Vec3::ZERO).powf(0.5);
+    let (t1, t2) = (ab + Vec3::splat(c2), 2.0 * c * a);
+    let rs = (t1 - t2) / (t1 + t2);
+    let (t3, t4) = (c2 * ab + Vec3::splat(s2 * s2), t2 * s2);
+    let rp = rs * (t3 - t4) / (t3 + t4);
+    // At grazing incidence both are 1 in the limit; 0/0 where a = b = 0 is excluded by
+    // k > 0 or η ≠ sin θ (a metal), and mapped to 1 otherwise.
+    let r = 0.5 * (rs + rp);
+    Vec3::select(r.is_nan_mask(), Vec3::ONE, r)
+}
+
 /// Reflectance at normal incidence, `((n1 − n2) / (n1 + n2))² = ((eta − 1) / (eta + 1))²`,
 /// for `eta = n1 / n2` (symmetric under `eta → 1 / eta`).
 #[inline]
@@ -290,6 +328,34 @@ pub fn brewster_angle(eta: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The f32 real form against the f64 complex form over 1001 angles (grazing and
+    /// normal included) for gold, silver, copper and aluminium at three wavelengths each
+    /// (Johnson & Christy; Rakić). 10⁻⁵: the real form's f32 rounding (a few ulps of
+    /// values ≤ 1 through ~20 operations, two square roots) is ~2·10⁻⁶; a lost factor (the
+    /// 4η²k² term, R_p's sin⁴) is off by > 10⁻² somewhere on the range.
+    #[test]
+    fn fresnel_conductor_rgb_matches_the_complex_form() {
+        let metals = [
+            (Vec3::new(0.166, 0.433, 1.400), Vec3::new(3.15, 2.36, 1.87)),
+            (Vec3::new(0.155, 0.117, 0.138), Vec3::new(4.83, 3.12, 2.15)),
+            (Vec3::new(0.214, 0.955, 1.120), Vec3::new(3.67, 2.58, 2.40)),
+            (Vec3::new(1.503, 0.960, 0.486), Vec3::new(7.64, 6.34, 4.71)),
+        ];
+        let mut worst = 0.0f32;
+        for (eta, k) in metals {
+            for i in 0..=1000 {
+                let c = i as f32 / 1000.0;
+                let r = fresnel_conductor_rgb(c, eta, k);
+                for ch in 0..3 {
+                    let want = fresnel_conductor(c, eta[ch], k[ch]);
+                    assert!(r[ch].is_finite(), "{c}: {r}");
+                    worst = worst.max((r[ch] - want).abs());
+                }
+            }
+        }
+        assert!(worst <= 1e-5, "worst difference {worst}");
+    }
 
     #[test]
     fn fresnel_small_identities() {

@@ -9,7 +9,7 @@ use rand_pcg::Pcg64;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
 use super::DomainPoint;
-use super::charts::{charts, in_domain};
+use super::charts::{Chart, charts, in_domain};
 use super::quadrature::{cell_integrals, rect_integrals};
 use crate::sampling::Warp;
 
@@ -148,26 +148,9 @@ where
     let initial = expected.clone();
     // A budget of cells, so that a grossly wrong warp (every cell off) costs seconds, not
     // hours: a correct one needs a few dozen.
-    let (mut budget, mut budget_fine) = (REFINE_BUDGET, REFINE_BUDGET_FINE);
-    for ((c, &(n0, n1)), &off) in charts.iter().zip(&dims).zip(&offsets) {
-        for i in 0..n0 {
-            for j in 0..n1 {
-                let k = off + i * n1 + j;
-                let off = (observed[k] - expected[k]).abs() > 3.0 * expected[k].max(1.0).sqrt();
-                if (off || (observed[k] > 0.0 && expected[k] < 5.0)) && budget > 0 {
-                    budget -= 1;
-                    let lo = (i as f64 / n0 as f64, j as f64 / n1 as f64);
-                    let hi = ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64);
-                    expected[k] = rect_integrals(warp, c, lo, hi, (1, 1), config.sub.max(1) * REFINE_SPARSE)[0] * config.samples as f64;
-                    if observed[k] > 0.0 && expected[k] == 0.0 && budget_fine > 0 {
-                        budget_fine -= 1;
-                        // Still nothing where samples landed: a needle's tip. Once more,
-                        // REFINE_SPARSE times finer again.
-                        expected[k] = rect_integrals(warp, c, lo, hi, (1, 1), config.sub.max(1) * REFINE_SPARSE * REFINE_SPARSE)[0] * config.samples as f64;
-                    }
-                }
-            }
-        }
+    let mut budget = (REFINE_BUDGET, REFINE_BUDGET_FINE);
+    for ((c, &d), &off) in charts.iter().zip(&dims).zip(&offsets) {
+        refine_cells(warp, c, d, &observed[off..], &mut expected[off..], config.samples as f64, config.sub, &mut budget);
     }
     // A sample where the warp's own density is 0, in a cell where the density integrates
     // to 0, cannot come from that density. (At the boundary of the support — the rim of a
@@ -190,6 +173,40 @@ where
     }
 }
 
+/// Re-integrates, on a grid `REFINE_SPARSE` times finer per axis, the cells of one chart
+/// (`n` cells, row-major, from the start of `observed` and `expected`) whose count is
+/// more than 3σ off the expectation, and cells with samples but fewer than 5 expected;
+/// `scale` turns a cell's integral into its expected count. A density can have support
+/// thinner than the sub-grid (the tips of a sliver triangle), which the quadrature then
+/// misses in part or entirely. The samples only choose where to look harder; the
+/// expected count still comes from the pdf alone (more accurately), so a wrong warp
+/// cannot pass by it: its deviations survive an exact integral. `budget` counts the
+/// cells that may still be refined, and refined a second time.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn refine_cells<W: Warp>(warp: &W, chart: &Chart, (n0, n1): (usize, usize), observed: &[f64], expected: &mut [f64], scale: f64, sub: usize, budget: &mut (usize, usize))
+where
+    W::Point: DomainPoint,
+{
+    for i in 0..n0 {
+        for j in 0..n1 {
+            let k = i * n1 + j;
+            let off = (observed[k] - expected[k]).abs() > 3.0 * expected[k].max(1.0).sqrt();
+            if (off || (observed[k] > 0.0 && expected[k] < 5.0)) && budget.0 > 0 {
+                budget.0 -= 1;
+                let lo = (i as f64 / n0 as f64, j as f64 / n1 as f64);
+                let hi = ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64);
+                expected[k] = rect_integrals(warp, chart, lo, hi, (1, 1), sub.max(1) * REFINE_SPARSE)[0] * scale;
+                if observed[k] > 0.0 && expected[k] == 0.0 && budget.1 > 0 {
+                    budget.1 -= 1;
+                    // Still nothing where samples landed: a needle's tip. Once more,
+                    // REFINE_SPARSE times finer again.
+                    expected[k] = rect_integrals(warp, chart, lo, hi, (1, 1), sub.max(1) * REFINE_SPARSE * REFINE_SPARSE)[0] * scale;
+                }
+            }
+        }
+    }
+}
+
 /// The Šidák-corrected level `1 − (1 − α)^(1/tests)`.
 pub(crate) fn sidak(config: &ChiSquareConfig) -> f64 {
     1.0 - (1.0 - config.alpha).powf(1.0 / config.tests.max(1) as f64)
@@ -208,7 +225,7 @@ pub(crate) fn sidak(config: &ChiSquareConfig) -> f64 {
 /// expected less than 5 together: a group expecting 0.88 that received 5 samples, a
 /// Poisson event of probability 0.2 %, added 19 to the statistic, which χ² reads as
 /// 10⁻⁵; a table with a 10⁶⁰ range failed twice in 20 seeds at α = 7.7·10⁻⁴.)
-fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) -> (f64, usize, f64) {
+pub(crate) fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) -> (f64, usize, f64) {
     let mut order: Vec<usize> = (0..expected.len()).collect();
     order.sort_by(|&a, &b| key[a].total_cmp(&key[b]));
     // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a

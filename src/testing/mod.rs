@@ -55,14 +55,17 @@
 
 use glam::{Vec2, Vec3};
 
+mod bsdf;
 mod charts;
 mod chi_square;
+mod cubature;
 mod jacobian;
 mod pointwise;
 mod quadrature;
 mod verify;
 pub mod wrong;
 
+pub use bsdf::{Agreement, BsdfChecks, BsdfVerification, DirectionReport, ReciprocityReport, verify_bsdf};
 pub use chi_square::{ChiSquareConfig, ChiSquareReport, chi_square, chi_square_discrete};
 pub use jacobian::{JacobianReport, jacobian, jacobian_adaptive};
 pub use pointwise::{FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip, round_trip_derived};

@@ -1,0 +1,52 @@
+//! `verify_bsdf` on every BSDF of `pathmath::bsdf`, at the default checks: sampling
+//! against pdf (χ²), normalisation, weights, reciprocity, energy, finiteness.
+
+mod common;
+
+use std::time::Instant;
+
+use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, RoughDielectric};
+use pathmath::glam::Vec3;
+use pathmath::testing::{BsdfChecks, verify_bsdf};
+
+/// Gold's complex index at roughly 650, 550 and 450 nm (Johnson & Christy 1972).
+fn gold() -> (Vec3, Vec3) {
+    (Vec3::new(0.166, 0.433, 1.400), Vec3::new(3.15, 2.36, 1.87))
+}
+
+/// The BSDFs verified, with names; the Šidák correction spans all of them.
+fn cases() -> Vec<(&'static str, Box<dyn Bsdf>)> {
+    let (eta, k) = gold();
+    vec![
+        ("lambertian", Box::new(Lambertian::new(Vec3::new(0.9, 0.5, 0.1)))),
+        ("lambertian white", Box::new(Lambertian::new(Vec3::ONE))),
+        ("mirror", Box::new(Mirror::new(Vec3::new(0.95, 0.9, 0.8)))),
+        ("glass", Box::new(Dielectric::new(1.5))),
+        ("glass schlick", Box::new(Dielectric::schlick(1.5))),
+        ("bubble", Box::new(Dielectric::new(1.0 / 1.33))),
+        ("gold alpha 0.3", Box::new(RoughConductor::new(0.3, eta, k))),
+        ("gold alpha 0.05", Box::new(RoughConductor::new(0.05, eta, k))),
+        ("gold anisotropic", Box::new(RoughConductor::anisotropic(0.4, 0.08, eta, k))),
+        ("gold alpha 1", Box::new(RoughConductor::new(1.0, eta, k))),
+        ("frosted glass 0.3", Box::new(RoughDielectric::new(0.3, 1.5))),
+        ("frosted glass 0.1", Box::new(RoughDielectric::new(0.1, 1.5))),
+        ("frosted anisotropic", Box::new(RoughDielectric::anisotropic(0.5, 0.1, 1.33))),
+        ("frosted bubble", Box::new(RoughDielectric::new(0.2, 1.0 / 1.5))),
+    ]
+}
+
+#[test]
+fn every_bsdf_of_the_crate_is_verified() {
+    let all = cases();
+    let checks = BsdfChecks::default().tests(all.len()).seed(common::stream_seed(280));
+    let mut failed = Vec::new();
+    for (name, b) in &all {
+        let start = Instant::now();
+        let report = verify_bsdf(b.as_ref(), &checks);
+        println!("{name}: {:.2} s\n{report}\n", start.elapsed().as_secs_f64());
+        if !report.passed() {
+            failed.push(*name);
+        }
+    }
+    assert!(failed.is_empty(), "not verified: {failed:?}");
+}
