@@ -392,7 +392,7 @@ impl RoughConductor {
         self.distribution
     }
 
-    fn fresnel(&self, cos: f32) -> Vec3 {
+    pub(crate) fn fresnel(&self, cos: f32) -> Vec3 {
         fresnel_conductor_rgb(cos, self.eta, self.k)
     }
 }

@@ -50,3 +50,29 @@ fn every_bsdf_of_the_crate_is_verified() {
     }
     assert!(failed.is_empty(), "not verified: {failed:?}");
 }
+
+/// The detection table (book, chapter 1.5): each wrong BSDF of `testing::wrong::bsdf` is
+/// rejected, and among the checks that fail is the one its bug must break. The rows
+/// print the whole list of failed checks.
+#[test]
+fn each_wrong_bsdf_fails_for_its_reason() {
+    use pathmath::testing::wrong::bsdf::*;
+    let (eta, k) = gold();
+    let gold = RoughConductor::new(0.3, eta, k);
+    let cases: Vec<(&str, Box<dyn Bsdf>, &str)> = vec![
+        ("half-vector Jacobian 1/(4|wo·h|) missing", Box::new(NoHalfVectorJacobian(gold)), "χ²"),
+        ("G1 used twice at wo", Box::new(G1TwiceAtWo(gold)), "reciprocity"),
+        ("Lambertian with reflectance 1.2", Box::new(bright_lambertian()), "energy"),
+        ("a non-reciprocal lobe", Box::new(NonReciprocal(Lambertian::new(Vec3::splat(0.8)))), "reciprocity"),
+        ("a weight that forgets the cosine", Box::new(WeightWithoutCosine(gold)), "weights"),
+        ("a refraction without η²", Box::new(RefractionWithoutEta2(Dielectric::new(1.5))), "delta reciprocity"),
+        ("Schlick with the wrong-side cosine inside glass", Box::new(SchlickWrongSide { eta: 1.5 }), "delta reciprocity"),
+    ];
+    let checks = BsdfChecks::default().tests(cases.len()).seed(common::stream_seed(281));
+    for (name, b, reason) in &cases {
+        let report = verify_bsdf(b.as_ref(), &checks);
+        let failed = report.failures();
+        println!("| {name} | {} |", failed.join(", "));
+        assert!(failed.contains(reason), "{name}: expected {reason} to fail, failed: {failed:?}\n{report}");
+    }
+}

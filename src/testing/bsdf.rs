@@ -210,6 +210,32 @@ impl BsdfVerification {
     pub fn passed(&self) -> bool {
         self.directions.iter().all(DirectionReport::passed) && self.reciprocity.passed()
     }
+
+    /// The names of the checks that failed, in a fixed order: `"χ²"`, `"normalisation"`,
+    /// `"albedo"` (quadrature against the weights), `"energy"`, `"weights"`,
+    /// `"finiteness"`, `"reciprocity"`, `"delta reciprocity"`. Empty when it passed.
+    #[must_use]
+    pub fn failures(&self) -> Vec<&'static str> {
+        let d = &self.directions;
+        let any = |f: &dyn Fn(&DirectionReport) -> bool| d.iter().any(f);
+        let mut out = Vec::new();
+        let checks: [(&'static str, bool); 8] = [
+            ("χ²", any(&|r| r.chi_square.as_ref().is_some_and(|c| !c.passed()))),
+            ("normalisation", any(&|r| !r.normalisation.passed())),
+            ("albedo", any(&|r| !r.albedo.iter().all(Agreement::passed))),
+            ("energy", any(&|r| !r.energy.iter().all(|&(a, t)| a <= 1.0 + t))),
+            ("weights", any(&|r| r.weight_mismatches > 0)),
+            ("finiteness", any(&|r| r.invalid > 0)),
+            ("reciprocity", self.reciprocity.failures > 0),
+            ("delta reciprocity", self.reciprocity.delta_failures > 0),
+        ];
+        for (name, failed) in checks {
+            if failed {
+                out.push(name);
+            }
+        }
+        out
+    }
 }
 
 impl fmt::Display for BsdfVerification {
