@@ -216,6 +216,12 @@ impl Mirror {
         assert!(reflectance.is_finite() && reflectance.min_element() >= 0.0, "Mirror: reflectance must be finite and >= 0, got {reflectance}");
         Mirror { reflectance }
     }
+
+    /// ρ.
+    #[must_use]
+    pub fn reflectance(&self) -> Vec3 {
+        self.reflectance
+    }
 }
 
 impl Bsdf for Mirror {
@@ -280,6 +286,12 @@ impl Dielectric {
     #[must_use]
     pub fn schlick(eta: f32) -> Dielectric {
         Dielectric { fresnel: FresnelModel::Schlick, ..Dielectric::new(eta) }
+    }
+
+    /// The reflectance model.
+    #[must_use]
+    pub fn fresnel_model(&self) -> FresnelModel {
+        self.fresnel
     }
 
     /// The reflectance for `wo` and the refracted direction (`None` under total internal

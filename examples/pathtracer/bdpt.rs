@@ -335,7 +335,8 @@ fn pdf_dir(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3) -> f32 {
 
 /// The BSDF at `v` between the unit directions `from` and `to` (0 at a delta vertex).
 fn bsdf(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3) -> Vec3 {
-    if let Material::Diffuse(rho) = scene.objects[v.shape].material {
+    if let Material::Diffuse(l) = scene.objects[v.shape].material {
+        let rho = l.reflectance();
         return if from.dot(v.n) * to.dot(v.n) > 0.0 { rho * std::f32::consts::FRAC_1_PI } else { Vec3::ZERO };
     }
     let frame = Frame::from_normal(if from.dot(v.n) > 0.0 { v.n } else { -v.n });
@@ -372,9 +373,10 @@ fn visible(scene: &Scene, a: &Vertex, b: &Vertex) -> bool {
 
 /// Extends a subpath whose last vertex is where `ray` starts: up to `max` vertices in all,
 /// a BSDF sample at each (two sampler dimensions; lobe choices and roulette from
-/// `choices`), storing each vertex's forward density and its predecessor's reverse one.
+/// `choices`), storing each vertex's forward density and its predecessor's reverse one;
+/// `importance` for a light subpath (the BSDFs' importance form: see `pathmath::bsdf`).
 #[allow(clippy::too_many_arguments)]
-fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pdf_w: f32, sampler: &mut S, choices: &mut Independent, max: usize, roulette: bool, path: &mut Vec<Vertex>, rays: &mut u64) {
+fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pdf_w: f32, sampler: &mut S, choices: &mut Independent, max: usize, roulette: bool, importance: bool, path: &mut Vec<Vertex>, rays: &mut u64) {
     let start = beta.max_element();
     let mut bounces = 0;
     while path.len() < max {
@@ -393,7 +395,7 @@ fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pd
         let wo = frame.to_local(back);
         let u = sampler.next_2d();
         let lobe = if m.is_delta() { u.x } else { choices.next_1d() };
-        let Some(s) = m.sample(wo, u, lobe, entering) else { break };
+        let Some(s) = m.sample(wo, u, lobe, entering, importance) else { break };
         // The density of the previous vertex seen from here, arriving along the sample.
         let rev = if s.delta { 0.0 } else { m.pdf(s.wi, wo) };
         if path[prev].shape != usize::MAX {
@@ -483,13 +485,13 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, bidir: &Bidir, ray: Ray, fil
     zs.clear();
     ys.clear();
     zs.push(eye.vertex());
-    walk(scene, ray, Vec3::ONE, eye.density(ray.direction, filter), sampler, choices, max_depth + 2, roulette, zs, &mut rays);
+    walk(scene, ray, Vec3::ONE, eye.density(ray.direction, filter), sampler, choices, max_depth + 2, roulette, false, zs, &mut rays);
     let (pick, face, u_pos, u_dir) = (choices.next_1d(), choices.next_1d(), sampler.next_2d(), sampler.next_2d());
     if let Some(e) = scene.lights.sample_emission(pick, face, u_pos, u_dir, eye.position) {
         let le = scene.objects[e.shape].emission;
         ys.push(Vertex { p: e.point, n: e.normal, shape: e.shape, beta: le / e.pdf_area, back: Vec3::ZERO, delta: false, pdf_fwd: e.pdf_area, pdf_rev: 0.0 });
         let beta = le * (e.normal.dot(e.dir).abs() / (e.pdf_area * e.pdf_dir));
-        walk(scene, spawn(e.point, e.normal, e.dir), beta, e.pdf_dir, sampler, choices, max_depth + 1, roulette, ys, &mut rays);
+        walk(scene, spawn(e.point, e.normal, e.dir), beta, e.pdf_dir, sampler, choices, max_depth + 1, roulette, true, ys, &mut rays);
     }
     let (zs, ys) = (&zs[..], &ys[..]);
     // x₀'s light-sampling density from x₁ for every path through the light subpath's

@@ -117,7 +117,7 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
         // A delta vertex draws no light sample: its light dimensions choose the lobe
         // (reflection or refraction), so that choice is stratified too.
         let u_lobe = if m.is_delta() { u_light.x } else { choices.next_1d() };
-        let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering) else { break };
+        let Some(s) = m.sample(wo, u_bsdf, u_lobe, entering, false) else { break };
         beta *= s.weight;
         delta = s.delta;
         prev_pdf = s.pdf;
@@ -162,10 +162,7 @@ pub fn smallpt_radiance(scene: &Scene, ray: Ray, rng: &mut Independent, depth: u
     let e = obj.emission;
     let entering = ray.direction.dot(hit.normal) < 0.0;
     let nl = if entering { hit.normal } else { -hit.normal };
-    let (mut f, m) = match obj.material {
-        Material::Diffuse(rho) | Material::Mirror(rho) | Material::Glossy { reflectance: rho, .. } => (rho, obj.material),
-        Material::Glass { tint, .. } => (tint, obj.material),
-    };
+    let (mut f, m) = (obj.material.reflectance(), obj.material);
     let depth = depth + 1;
     if depth > max_depth {
         return e;
@@ -203,9 +200,9 @@ pub fn smallpt_radiance(scene: &Scene, ray: Ray, rng: &mut Independent, depth: u
                 e + f * (trace(refl, rng) * re + trace(tdir, rng) * tr)
             }
         }
-        Material::Glossy { .. } => {
+        Material::Glossy(_) => {
             let frame = Frame::from_normal(nl);
-            match m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering) {
+            match m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering, false) {
                 Some(s) => e + s.weight * trace(frame.to_world(s.wi), rng),
                 None => e,
             }

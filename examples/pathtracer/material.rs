@@ -1,123 +1,99 @@
-//! Materials, each with the three things an integrator needs: evaluate f, sample a
-//! direction with its pdf, and the pdf of a given direction. Directions are in the local
-//! shading frame (z = the normal on the side of `wo`); radiance is RGB in a `Vec3`.
+//! Materials: the library's BSDFs (`pathmath::bsdf`), each verified there by
+//! `testing::verify_bsdf`, in the tracer's shading frame. The tracer's frame has z on the
+//! side of `wo` (the side the ray arrived from), and `entering` says whether that is the
+//! outside; the library's dielectric wants z outwards, so its directions are mirrored
+//! in the tangent plane when `wo` is inside (the interface is isotropic and symmetric
+//! under that mirror). The reflectors are two-sided and take the tracer's frame as it is.
 
 use glam::{Vec2, Vec3};
-use pathmath::sampling::{TrowbridgeReitz, cosine_hemisphere, cosine_hemisphere_pdf};
-use pathmath::vector::{fresnel_dielectric, fresnel_f0, fresnel_schlick, reflect, refract};
+use pathmath::bsdf::{Bsdf, BsdfSample, Dielectric, Lambertian, Mirror, RoughConductor};
 
 #[derive(Clone, Copy, Debug)]
 pub enum Material {
     /// Lambertian, `f = ρ/π`.
-    Diffuse(Vec3),
+    Diffuse(Lambertian),
     /// A perfect mirror (a delta BSDF) with reflectance ρ.
-    Mirror(Vec3),
-    /// A smooth dielectric of index `ior` (outside 1): Fresnel reflection, refraction by
-    /// Snell's law, total internal reflection; `tint` scales both. `schlick` replaces the
-    /// exact Fresnel reflectance by Schlick's approximation with the cosine on the air side,
-    /// as smallpt computes it: its scene is that material, and every estimator must render
-    /// the same one (exact Fresnel made our glass sphere 0.57 % brighter than smallpt's in
-    /// the region test, more than 6 standard errors over 11 renders: the material, not an
-    /// estimator).
-    Glass { ior: f32, tint: Vec3, schlick: bool },
-    /// A rough conductor with GGX roughness `alpha` and constant reflectance ρ:
-    /// `f = ρ D G₂ / (4 cos θo cos θi)`.
-    Glossy { reflectance: Vec3, alpha: f32 },
+    Mirror(Mirror),
+    /// A smooth dielectric; `tint` scales both lobes' weights (smallpt's glass is 0.999).
+    /// smallpt's scene uses Schlick's reflectance on the air-side cosine, as smallpt
+    /// computes it: every estimator must render the same material (exact Fresnel made our
+    /// glass sphere 0.57 % brighter than smallpt's in the region test, more than 6
+    /// standard errors over 11 renders: the material, not an estimator).
+    Glass { bsdf: Dielectric, tint: Vec3 },
+    /// A rough conductor: GGX, visible-normal sampling, Smith's height-correlated G2 and
+    /// the Fresnel reflectance of a complex index.
+    Glossy(RoughConductor),
 }
 
-/// A sampled direction: `wi`, the weight `f cos θi / pdf`, the pdf (solid angle; 0 for a
-/// delta), and whether it was a delta lobe.
-#[derive(Clone, Copy, Debug)]
-pub struct Sample {
-    pub wi: Vec3,
-    pub weight: Vec3,
-    pub pdf: f32,
-    pub delta: bool,
+/// The mirror image of `w` in the tangent plane, where the library's frame (z outwards)
+/// is the tracer's frame flipped.
+fn outward(w: Vec3, entering: bool) -> Vec3 {
+    if entering { w } else { Vec3::new(w.x, w.y, -w.z) }
 }
 
 impl Material {
+    /// A Lambertian of reflectance ρ.
+    pub fn diffuse(rho: Vec3) -> Material {
+        Material::Diffuse(Lambertian::new(rho))
+    }
+
     /// Whether every lobe is a delta (no light sampling possible).
     pub fn is_delta(&self) -> bool {
         matches!(self, Material::Mirror(_) | Material::Glass { .. })
     }
 
-    /// `f(wo, wi)` (0 for delta lobes and across the surface for reflective ones).
+    /// What smallpt's estimator multiplies a bounce by (and rolls its roulette with): the
+    /// reflectance of a diffuse surface or mirror, the glass's tint.
+    pub fn reflectance(&self) -> Vec3 {
+        match self {
+            Material::Diffuse(b) => b.reflectance(),
+            Material::Mirror(b) => b.reflectance(),
+            Material::Glass { tint, .. } => *tint,
+            Material::Glossy(_) => Vec3::ONE,
+        }
+    }
+
+    fn reflector(&self) -> Option<&dyn Bsdf> {
+        match self {
+            Material::Diffuse(b) => Some(b),
+            Material::Mirror(b) => Some(b),
+            Material::Glossy(b) => Some(b),
+            Material::Glass { .. } => None,
+        }
+    }
+
+    /// `f(wo, wi)` (0 for delta lobes).
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        if wi.z <= 0.0 || wo.z <= 0.0 {
-            return Vec3::ZERO;
-        }
-        match *self {
-            Material::Diffuse(rho) => rho * std::f32::consts::FRAC_1_PI,
-            Material::Glossy { reflectance, alpha } => {
-                let d = TrowbridgeReitz::new(alpha);
-                let h = (wo + wi).normalize();
-                reflectance * (d.d(h) * d.g2(wo, wi) / (4.0 * wo.z * wi.z))
-            }
-            _ => Vec3::ZERO,
-        }
+        self.reflector().map_or(Vec3::ZERO, |b| b.eval(wo, wi))
     }
 
     /// The pdf of sampling `wi` given `wo` (solid angle; 0 for delta lobes).
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z <= 0.0 {
-            return 0.0;
-        }
-        match *self {
-            Material::Diffuse(_) => cosine_hemisphere_pdf(wi.z),
-            Material::Glossy { alpha, .. } => TrowbridgeReitz::new(alpha).reflection_pdf(wo, wi),
-            _ => 0.0,
-        }
+        self.reflector().map_or(0.0, |b| b.pdf(wo, wi))
     }
 
-    /// A dielectric's reflectance for `cos_o = wo.z` (> 0, on `wo`'s side) — 1 under total
-    /// internal reflection — and the refracted direction (`None` under TIR); `entering` as
-    /// in [`Material::sample`]. 0 and `None` for other materials.
+    /// A dielectric's reflectance for `wo` (on the frame's +z side) — 1 under total
+    /// internal reflection — and the refracted direction (`None` under TIR); `entering`
+    /// as in [`Material::sample`]. 0 and `None` for other materials.
     pub fn dielectric(&self, wo: Vec3, entering: bool) -> (f32, Option<Vec3>) {
-        let Material::Glass { ior, schlick, .. } = *self else { return (0.0, None) };
-        // eta = n_incident / n_transmitted for the side wo is on. pathmath's refract
-        // follows GLSL: the incident direction −wo points toward the surface and the
-        // normal (+z, on wo's side) against it.
-        let eta = if entering { 1.0 / ior } else { ior };
-        let Some(wt) = refract(-wo, Vec3::Z, eta) else { return (1.0, None) };
-        let re = if schlick {
-            // The cosine on the air side: wo's entering, the transmitted one's leaving.
-            let c = if entering { wo.z } else { -wt.z };
-            fresnel_schlick(c, fresnel_f0(ior))
-        } else {
-            fresnel_dielectric(wo.z, eta)
-        };
-        (re, Some(wt))
+        let Material::Glass { bsdf, .. } = self else { return (0.0, None) };
+        let (r, t, _) = bsdf.reflectance(outward(wo, entering));
+        (r, t.map(|t| outward(t, entering)))
     }
 
-    /// Samples `wi` from `wo` with two uniforms (`u`) and one more for choosing a lobe.
+    /// Samples `wi` from `wo` with two uniforms (`u`) and one more for choosing a lobe;
     /// `entering` is whether `wo` is on the outside of a dielectric (the geometric
-    /// normal's side). `None` when the sample carries no energy.
-    pub fn sample(&self, wo: Vec3, u: Vec2, choose: f32, entering: bool) -> Option<Sample> {
-        match *self {
-            Material::Diffuse(rho) => {
-                let wi = cosine_hemisphere(u);
-                // f cos/pdf = (ρ/π) cos / (cos/π) = ρ.
-                (wi.z > 0.0).then_some(Sample { wi, weight: rho, pdf: cosine_hemisphere_pdf(wi.z), delta: false })
+    /// normal's side), and `importance` whether the path carries importance (a light
+    /// subpath) rather than radiance (see `pathmath::bsdf`: they differ by η² through a
+    /// refraction). `None` when the sample carries no energy.
+    pub fn sample(&self, wo: Vec3, u: Vec2, choose: f32, entering: bool, importance: bool) -> Option<BsdfSample> {
+        let pick = |b: &dyn Bsdf, wo: Vec3| if importance { b.sample_importance(wo, u, choose) } else { b.sample(wo, u, choose) };
+        match self {
+            Material::Glass { bsdf, tint } => {
+                let s = pick(bsdf, outward(wo, entering))?;
+                Some(BsdfSample { wi: outward(s.wi, entering), weight: s.weight * *tint, ..s })
             }
-            Material::Mirror(rho) => Some(Sample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: rho, pdf: 0.0, delta: true }),
-            Material::Glass { tint, .. } => {
-                let (re, wt) = self.dielectric(wo, entering);
-                let wi = match wt {
-                    Some(wt) if choose >= re => wt,
-                    _ => reflect(-wo, Vec3::Z),
-                };
-                Some(Sample { wi, weight: tint, pdf: 0.0, delta: true })
-            }
-            Material::Glossy { reflectance, alpha } => {
-                let d = TrowbridgeReitz::new(alpha);
-                let wi = d.sample_reflection(wo, u);
-                if wi.z <= 0.0 {
-                    return None;
-                }
-                let pdf = d.reflection_pdf(wo, wi);
-                // f cos θi / p = ρ G₂/G₁ (see the book, 1.4): bounded by ρ.
-                (pdf > 0.0).then(|| Sample { wi, weight: reflectance * (d.g2(wo, wi) / d.g1(wo)), pdf, delta: false })
-            }
+            _ => pick(self.reflector()?, wo),
         }
     }
 }
@@ -126,33 +102,32 @@ impl Material {
 mod tests {
     use super::*;
 
+    /// Through the tracer's flipped frame, the glass refracts to the side opposite `wo`
+    /// with Snell's law, reflects with the reflectance's probability (stratified lobe
+    /// choices: within one sample of R·n), and carries (η_o/η_i)² for radiance and 1 for
+    /// importance, from both sides.
     #[test]
-    fn glass_conserves_energy_and_sampling_matches_eval() {
-        // Smooth glass: every sample has weight = tint (reflection or refraction).
-        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: false };
-        let wo = Vec3::new(0.6, 0.0, 0.8);
-        for k in 0..100 {
-            let s = g.sample(wo, Vec2::ZERO, k as f32 / 100.0, true).unwrap();
-            assert_eq!(s.weight, Vec3::ONE);
-            assert!((s.wi.length() - 1.0).abs() < 1e-5);
-        }
-        // The fraction of reflected samples is the reflectance, for both Fresnel models.
-        for schlick in [false, true] {
-            let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick };
-            let (re, _) = g.dielectric(wo, true);
+    fn glass_in_the_tracers_frame() {
+        let g = Material::Glass { bsdf: Dielectric::new(1.5), tint: Vec3::ONE };
+        let wo = Vec3::new(0.3, 0.0, 0.954_0).normalize();
+        for (entering, eta_o, eta_i) in [(true, 1.0f32, 1.5f32), (false, 1.5, 1.0)] {
+            let (re, wt) = g.dielectric(wo, entering);
+            let wt = wt.expect("no TIR at this angle");
+            assert!(wt.z < 0.0 && (eta_o * wo.truncate().length() - eta_i * wt.truncate().length()).abs() < 1e-5);
             let n = 10_000;
-            let reflected = (0..n).filter(|&k| g.sample(wo, Vec2::ZERO, (k as f32 + 0.5) / n as f32, true).unwrap().wi.z > 0.0).count();
-            // Stratified choices: the count is within 1 of re · n.
-            assert!((reflected as f32 - re * n as f32).abs() <= 1.0, "schlick {schlick}: {reflected} of {n} vs {re}");
-        }
-        // Glossy: the sampling weight is f cos / pdf computed from eval and pdf.
-        let m = Material::Glossy { reflectance: Vec3::splat(0.9), alpha: 0.2 };
-        for k in 0..200 {
-            let u = Vec2::new((k as f32 + 0.5) / 200.0, (k as f32 * 0.618).fract());
-            if let Some(s) = m.sample(wo, u, 0.0, true) {
-                let direct = m.eval(wo, s.wi) * s.wi.z / m.pdf(wo, s.wi);
-                assert!((direct - s.weight).abs().max_element() < 1e-3 * s.weight.max_element().max(1e-3), "{direct} vs {}", s.weight);
+            let mut reflected = 0;
+            for k in 0..n {
+                let s = g.sample(wo, Vec2::ZERO, (k as f32 + 0.5) / n as f32, entering, false).unwrap();
+                if s.wi.z > 0.0 {
+                    reflected += 1;
+                    assert_eq!(s.weight, Vec3::ONE);
+                } else {
+                    assert!((s.weight - Vec3::splat((eta_o / eta_i).powi(2))).abs().max_element() < 1e-6, "{}", s.weight);
+                    let imp = g.sample(wo, Vec2::ZERO, (k as f32 + 0.5) / n as f32, entering, true).unwrap();
+                    assert!((imp.weight - Vec3::ONE).abs().max_element() < 1e-6);
+                }
             }
+            assert!((reflected as f32 - re * n as f32).abs() <= 1.0, "{reflected} of {n} vs {re}");
         }
     }
 
@@ -164,17 +139,14 @@ mod tests {
     /// structurally, against the formula, for both sides and at grazing.
     #[test]
     fn smallpts_glass_is_schlicks_with_the_air_side_cosine() {
-        let g = Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: true };
+        let g = Material::Glass { bsdf: Dielectric::schlick(1.5), tint: Vec3::ONE };
         let f0 = ((1.5f32 - 1.0) / 2.5).powi(2);
         let schlick = |c: f32| f0 + (1.0 - f0) * (1.0 - c).powi(5);
         for cos_i in [1.0f32, 0.8, 0.3, 0.05] {
             let wo = Vec3::new((1.0 - cos_i * cos_i).sqrt(), 0.0, cos_i);
-            // Entering: the incident cosine is on the air side.
             let (re, wt) = g.dielectric(wo, true);
             assert!((re - schlick(cos_i)).abs() < 1e-6 && wt.is_some(), "entering at {cos_i}: {re}");
-            // Leaving along the reversed refracted ray: the same air-side cosine, the same
-            // reflectance (Schlick's is symmetric by construction), unless beyond the
-            // critical angle.
+            // Leaving along the reversed refracted ray: the same air-side cosine.
             let inside = -wt.unwrap();
             let (re_out, wt_out) = g.dielectric(inside, false);
             let out = wt_out.expect("the reversed refracted ray leaves");
@@ -184,6 +156,7 @@ mod tests {
         let (re, wt) = g.dielectric(Vec3::new(0.9, 0.0, 0.19f32.sqrt()), false);
         assert!(re == 1.0 && wt.is_none());
         let scene = crate::scenes::build("smallpt", Some((8, 6)), 0.5).unwrap();
-        assert!(scene.objects.iter().any(|o| matches!(o.material, Material::Glass { schlick: true, .. })), "smallpt's scene has smallpt's glass");
+        let schlicks = |o: &crate::scene::Object| matches!(o.material, Material::Glass { bsdf, .. } if bsdf.fresnel_model() == pathmath::bsdf::FresnelModel::Schlick);
+        assert!(scene.objects.iter().any(schlicks), "smallpt's scene has smallpt's glass");
     }
 }

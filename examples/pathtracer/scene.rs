@@ -119,7 +119,7 @@ impl Scene {
                     }
                 }
                 let frame = pathmath::frame::Frame::from_normal(n);
-                let Some(s) = m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering) else { break };
+                let Some(s) = m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering, false) else { break };
                 ray = crate::geometry::spawn(hit.point, hit.normal, frame.to_world(s.wi));
             }
         }

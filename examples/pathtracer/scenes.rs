@@ -4,6 +4,7 @@
 //! `direct-quad` and `direct-sphere`, a diffuse floor under one light and nothing else.
 
 use glam::{DVec3, Vec2, Vec3};
+use pathmath::bsdf::{Dielectric, Mirror, RoughConductor};
 use pathmath::camera::{Camera, Ray};
 
 use crate::geometry::Shape;
@@ -16,7 +17,7 @@ fn obj(shape: Shape, material: Material, emission: Vec3) -> Object {
 }
 
 fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
-    obj(shape, Material::Diffuse(Vec3::from_array(rho)), Vec3::ZERO)
+    obj(shape, Material::diffuse(Vec3::from_array(rho)), Vec3::ZERO)
 }
 
 /// Image size: `(w, h)` or the scene's default.
@@ -50,9 +51,9 @@ pub fn cornell(size: (u32, u32)) -> Scene {
         diffuse(Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]), white), // back
         diffuse(Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.63, 0.065, 0.05]), // left
         diffuse(Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.14, 0.45, 0.091]), // right
-        obj(Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]), Material::Diffuse(Vec3::ZERO), Vec3::splat(17.0)),
-        obj(Shape::sphere([-0.45, 0.4, -0.35], 0.4), Material::Mirror(Vec3::splat(0.95)), Vec3::ZERO),
-        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { ior: 1.5, tint: Vec3::ONE, schlick: false }, Vec3::ZERO),
+        obj(Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]), Material::diffuse(Vec3::ZERO), Vec3::splat(17.0)),
+        obj(Shape::sphere([-0.45, 0.4, -0.35], 0.4), Material::Mirror(Mirror::new(Vec3::splat(0.95))), Vec3::ZERO),
+        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { bsdf: Dielectric::new(1.5), tint: Vec3::ONE }, Vec3::ZERO),
     ];
     focused(Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1))
 }
@@ -63,6 +64,11 @@ fn focused(mut scene: Scene) -> Scene {
     scene.focus_lights(|s| camera.ray(s, Vec2::splat(0.5)));
     scene
 }
+
+/// The grey metal of Veach's plates: complex index `0.25 + 2.35 i`, which reflects 86 %
+/// at normal incidence (the plates were a constant 0.85 before they took the library's
+/// conductor Fresnel).
+const GREY_METAL: (f32, f32) = (0.25, 2.35);
 
 /// Veach's MIS scene: four glossy plates of roughness 0.005 … 0.1 and four spherical
 /// lights of equal power (radius × √L constant), camera and geometry as in Nori.
@@ -76,11 +82,11 @@ pub fn veach(size: (u32, u32)) -> Scene {
     let mut objects: Vec<Object> = plates
         .iter()
         .map(|&((y1, z1), (y2, z2), alpha)| {
-            obj(Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]), Material::Glossy { reflectance: Vec3::splat(0.85), alpha }, Vec3::ZERO)
+            obj(Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]), Material::Glossy(RoughConductor::new(alpha, Vec3::splat(GREY_METAL.0), Vec3::splat(GREY_METAL.1))), Vec3::ZERO)
         })
         .collect();
     for (x, r, l) in [(-3.75, 0.0333, 901.8), (-1.25, 0.1, 100.0), (1.25, 0.3, 11.11), (3.75, 0.9, 1.235)] {
-        objects.push(obj(Shape::sphere([x, 0.0, 0.0], r), Material::Diffuse(Vec3::ZERO), Vec3::splat(l)));
+        objects.push(obj(Shape::sphere([x, 0.0, 0.0], r), Material::diffuse(Vec3::ZERO), Vec3::splat(l)));
     }
     objects.push(diffuse(Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]), [0.1, 0.1, 0.1]));
     objects.push(diffuse(Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]), [0.1, 0.1, 0.1]));
@@ -97,9 +103,9 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         d([50.0, 40.8, -1e5 + 170.0], 1e5, [0.0, 0.0, 0.0]),
         d([50.0, 1e5, 81.6], 1e5, [0.75, 0.75, 0.75]),
         d([50.0, -1e5 + 81.6, 81.6], 1e5, [0.75, 0.75, 0.75]),
-        obj(Shape::sphere([27.0, 16.5, 47.0], 16.5), Material::Mirror(Vec3::splat(0.999)), Vec3::ZERO),
-        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { ior: 1.5, tint: Vec3::splat(0.999), schlick: true }, Vec3::ZERO),
-        obj(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), Material::Diffuse(Vec3::ZERO), Vec3::splat(12.0)),
+        obj(Shape::sphere([27.0, 16.5, 47.0], 16.5), Material::Mirror(Mirror::new(Vec3::splat(0.999))), Vec3::ZERO),
+        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Material::Glass { bsdf: Dielectric::schlick(1.5), tint: Vec3::splat(0.999) }, Vec3::ZERO),
+        obj(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), Material::diffuse(Vec3::ZERO), Vec3::splat(12.0)),
     ];
     // smallpt's rays come from `smallpt_ray` (they start 140 units in front of the eye,
     // inside the box); this pinhole looks the same way for completeness.
@@ -161,7 +167,7 @@ pub fn smallpt_ray((x, y): (u32, u32), (sx, sy): (f64, f64), u: Vec2, (w, h): (f
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits
 /// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
-    let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Material::Diffuse(Vec3::splat(albedo)), Vec3::ONE)];
+    let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Material::diffuse(Vec3::splat(albedo)), Vec3::ONE)];
     focused(Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size.0, size.1))
 }
 
@@ -196,11 +202,11 @@ pub fn direct(size: (u32, u32), light: DirectLight) -> Scene {
     let emitter = match light {
         DirectLight::Quad => {
             let (corner, e0, e1, l) = DIRECT_QUAD;
-            obj(Shape::quad(corner, e0, e1), Material::Diffuse(Vec3::ZERO), Vec3::splat(l))
+            obj(Shape::quad(corner, e0, e1), Material::diffuse(Vec3::ZERO), Vec3::splat(l))
         }
         DirectLight::Sphere => {
             let (centre, radius, l) = DIRECT_SPHERE;
-            obj(Shape::sphere(centre, radius), Material::Diffuse(Vec3::ZERO), Vec3::splat(l))
+            obj(Shape::sphere(centre, radius), Material::diffuse(Vec3::ZERO), Vec3::splat(l))
         }
     };
     let (eye, target, vfov) = DIRECT_CAMERA;

@@ -30,11 +30,13 @@ use crate::sampling::Domain;
 ///   critical value: a missing half-vector Jacobian, which is off by a factor `4 wo·h`
 ///   that runs over `(0, 4]`, or a doubled `G1`, which at `cos θo = 0.05` is off by
 ///   several times, fail by hundreds of σ.
-/// * **Normalisation and energy**: the midpoint rule on 32², 64² and 128² cells per chart;
-///   twice the last change bounds its error (as in [`super::normalisation`]), plus the
-///   samples' own standard error at the corrected level: `∫ pdf` must equal the fraction
-///   of samples that were neither refused nor delta, `∫ f |cos| dω` the mean weight of those
-///   samples, and the importance albedo must be ≤ 1.
+/// * **Normalisation and energy**: the integrals of `pdf` and of `f |cos θi|` per channel
+///   (radiance and importance) by a global adaptive cubature on the same charts, to a
+///   summed error estimate of 10⁻⁴ per side (within 2¹⁹ evaluations), refined further in
+///   the cells where the samples disagree with it; its estimate plus the samples' own
+///   standard error at the corrected level is the tolerance: `∫ pdf` must equal the
+///   fraction of samples that were neither refused nor delta, `∫ f |cos| dω` the mean
+///   weight of those samples, and the importance albedo must be ≤ 1.
 /// * **Weights**: each non-delta sample's `weight` against `eval · |cos θi| / pdf` and its
 ///   `pdf` against `pdf(wo, wi)`, both to 10⁻³ relative. The two sides see the same
 ///   direction through different f32 arithmetic (the sampled and the recomputed half
@@ -42,8 +44,10 @@ use crate::sampling::Domain;
 ///   4·10⁻⁶ at α = 0.05); a weight that forgets the cosine is off by `1 − |cos θi|`.
 /// * **Reciprocity**: `f(wo, wi)/η_o² = f(wi, wo)/η_i²` at every pair of a test direction
 ///   and 256 of its own samples plus 256 uniform directions, to 10⁻⁴ relative plus four
-///   times the change of both sides under a 3·10⁻⁷ rad turn of `wi` (the size of the f32
-///   rounding of a half vector: what the two orders of evaluation can differ by).
+///   times the summed change of both sides under 3·10⁻⁷ rad turns of `wi` and of `wo`
+///   about two axes each (the size of the f32 rounding of a half vector: what the two
+///   orders of evaluation can differ by, which near grazing `wo` the `1/cos θo` and the
+///   facets' `wo·h` magnify past 10⁻⁴; a non-reciprocal lobe is off by percents).
 /// * **Delta lobes**: 2¹⁶ samples with `u_lobe` stratified find each delta direction and
 ///   the lobe's importance-transport mass; the reverse direction's mass back to `wo`
 ///   must be the same (reciprocity), to the corrected level of their standard errors
@@ -489,7 +493,13 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                     let e = cub.values[i][0] * scale;
                     (o[i] - e).abs() > 3.0 * e.max(1.0).sqrt() || (o[i] > 0.0 && e < 5.0)
                 }).collect();
-                cub.refine_cells(&side_charts[side], &suspect, &integrand(if side == 0 { 1.0 } else { -1.0 }), 1e-3 * CUBATURE_TARGET * suspect.len() as f64, CUBATURE_BUDGET, 3);
+                let f = integrand(if side == 0 { 1.0 } else { -1.0 });
+                cub.refine_cells(&side_charts[side], &suspect, &f, 1e-3 * CUBATURE_TARGET * suspect.len() as f64, CUBATURE_BUDGET, 3);
+                // Still nothing where samples landed: a sliver of the support thinner than
+                // the 64 × 64 points per cell (a lobe at the horizon, cut by it). Once
+                // more, to 256 × 256.
+                let needles: Vec<usize> = suspect.into_iter().filter(|&i| o[i] > 0.0 && cub.values[i][0] * scale < 1e-3 * o[i]).collect();
+                cub.refine_cells(&side_charts[side], &needles, &f, 1e-3 * CUBATURE_TARGET * needles.len() as f64, CUBATURE_BUDGET, 5);
             }
             let mut e: Vec<f64> = cubatures.iter().flat_map(|c| c.values.iter().map(|v| v[0])).collect();
             let sum: f64 = e.iter().sum();
@@ -553,11 +563,17 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         for &wi in &pair_wi {
             let side = |a: Vec3, b: Vec3| bsdf.eval(a, b).as_dvec3() / (index(a) as f64).powi(2);
             let (x, y) = (side(wo, wi), side(wi, wo));
-            // The change under a turn of wi by 3·10⁻⁷ rad about an axis across it.
-            let t = wi.any_orthonormal_vector();
-            let wt = (wi + 3e-7 * t).normalize();
-            let (xt, yt) = (side(wo, wt), side(wt, wo));
-            let tol = 1e-4 * x.max(y) + 4.0 * ((xt - x).abs() + (yt - y).abs());
+            // The change under turns of wi and of wo by 3·10⁻⁷ rad, each about two axes
+            // across it: what the rounding of the two evaluation orders can move f by.
+            let mut change = DVec3::ZERO;
+            for (a, b) in [(wo, wi), (wi, wo)] {
+                let (t, u) = b.any_orthonormal_pair();
+                for d in [t, u] {
+                    let bt = (b + 3e-7 * d).normalize();
+                    change += (side(a, bt) - side(a, b)).abs() + (side(bt, a) - side(b, a)).abs();
+                }
+            }
+            let tol = 1e-4 * x.max(y) + 4.0 * change;
             let excess = ((x - y).abs() - tol).max_element();
             rec.pairs += 1;
             if !(excess <= 0.0) {
