@@ -20,6 +20,8 @@
 //! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | multiple importance sampling | [`mis`] | `mis` | `tests/mis.rs` |
 //! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `rendering_equation`, `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
+//! | 1.5 | BSDFs: Lambertian, mirror, smooth and rough dielectric, rough conductor (GGX); radiance and importance | [`bsdf`] | `bsdfs`, `pathtracer` | `tests/bsdf.rs` |
+//! | 1.5 | verifying any BSDF in one call ([`testing::verify_bsdf`]): χ², normalisation, weights, energy, reciprocity, finiteness | [`testing`] | `bsdfs` | `tests/bsdf.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its
@@ -89,6 +91,8 @@ pub mod book {
     pub struct Ch1_4Probability;
     #[doc = include_str!("../docs/src/ch1-5-rendering-equation.md")]
     pub struct Ch1_5RenderingEquation;
+    #[doc = include_str!("../docs/src/ch1-5-bsdfs.md")]
+    pub struct Ch1_5Bsdfs;
     #[doc = include_str!("../docs/src/ch1-6-camera.md")]
     pub struct Ch1_6Camera;
     #[doc = include_str!("../README.md")]
