@@ -335,3 +335,33 @@ fn convergence_rates_are_the_claimed_slopes() {
         }
     }
 }
+
+/// Past 2¹⁶ samples a Sobol stream continues in independent Owen-scrambled blocks of 2¹⁶
+/// (see `Sobol`'s docs): the estimate over 4 whole blocks is the mean of 4 independent
+/// randomised-QMC estimates, so its RMSE is half the first block's (the rate −½ from
+/// 2¹⁶ to 2¹⁸), where the old wrap-around (`index % 2¹⁶`) repeated the first block's
+/// points and kept its error (ratio 1). Integrand: the disk, whose per-block error
+/// (~10⁻⁴ at 2¹⁶, rate −¾) is far above the f32 rounding of the points. With R = 256
+/// randomisations each RMSE has a relative spread of ~1/√(2R) = 4.4 %, a ratio of two
+/// ~6.3 %; the band 0.5 ± 0.125 is 4 of those. A continuation that repeats or merely
+/// reorders the first block fails it (ratio 1), and so would one whose blocks shared
+/// half their randomness (ratio ≈ 0.79).
+#[test]
+fn sobol_keeps_converging_past_2_to_the_16() {
+    let (name, f, truth, _) = integrands()[0];
+    let rmse = |n: u32| -> f64 {
+        let mse: f64 = (0..256u64)
+            .map(|r| {
+                let mut s = Sobol::new(common::stream_seed(300 + r));
+                let mean = (0..n).map(|i| { s.start(7, i); f(s.next_2d()) }).sum::<f64>() / n as f64;
+                (mean - truth).powi(2)
+            })
+            .sum::<f64>()
+            / 256.0;
+        mse.sqrt()
+    };
+    let (e16, e17, e18) = (rmse(1 << 16), rmse(1 << 17), rmse(1 << 18));
+    println!("{name}: RMSE at 2¹⁶, 2¹⁷, 2¹⁸: {e16:.3e}, {e17:.3e}, {e18:.3e}; ratios {:.3}, {:.3}", e17 / e16, e18 / e16);
+    assert!(e16.is_finite() && e18.is_finite() && e16 > 0.0);
+    assert!((0.375..=0.625).contains(&(e18 / e16)), "RMSE 2¹⁸ / 2¹⁶ = {:.3}, not the ½ of independent blocks", e18 / e16);
+}

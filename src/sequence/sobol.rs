@@ -10,11 +10,20 @@ use super::{Sampler, mix32};
 /// hash). The seed (mixed with the stream) selects an independent randomisation; the
 /// first point is not dropped (scrambling moves it off the origin).
 ///
-/// Limits, from `sobol_burley`: indices below 2¹⁶ (a larger index is a caller's error:
-/// `debug_assert!`ed; in release it is wrapped, which repeats points) and 256 dimensions,
-/// beyond which dimensions are **padded** by changing the seed: dimension `d` is
-/// dimension `d mod 256` under a seed derived from `d / 256`, so each block of 256
-/// dimensions is stratified within itself and randomly decorrelated from the others.
+/// Limits, from `sobol_burley`: 2¹⁶ samples and 256 dimensions in one randomisation. Both
+/// are **continued**, not refused or repeated:
+///
+/// * past 2¹⁶ samples ([`Sobol::BLOCK`]), sample `i` of a stream is sample `i mod 2¹⁶`
+///   of an independent randomisation chosen by the block `i / 2¹⁶`, so that a stream of
+///   any `u32` length is a sequence of independent Owen-scrambled Sobol sets of 2¹⁶
+///   points (in each, the first 2ᵐ points of dimensions 0 and 1 are a (0, m, 2)-net). The estimate
+///   over `B` whole blocks is the mean of `B` independent randomised-QMC estimates: it
+///   stays unbiased, and its error falls from the one block's error as `B^(−1/2)` — the
+///   Monte Carlo rate from the level QMC reached at 2¹⁶, not QMC's `N^(−3/2)` any more
+///   (`tests/sequence.rs` measures the −½ slope from 2¹⁶ to 2¹⁸);
+/// * past 256 dimensions they are **padded** by changing the seed: dimension `d` is
+///   dimension `d mod 256` under a seed derived from `d / 256`, so each block of 256
+///   dimensions is stratified within itself and randomly decorrelated from the others.
 ///
 /// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
 /// every dimension of a block) is computed once per `start`, not once per dimension; the
@@ -40,19 +49,25 @@ pub struct Sobol {
     /// The 4-D set holding `dimension`, valid when `cached == set + 1`.
     cache: [f32; 4],
     cached: u32,
-    /// What depends on the stream alone, kept while it stays the same (a renderer draws
-    /// a pixel's samples one after another): its stream, the key of its index shuffle,
-    /// and the scramble seeds of the tabulated sets of block 0 (`scrambles[k]` valid when
-    /// bit k of `scrambled` is set).
-    stream: Option<u32>,
+    /// What depends on the stream (and the block of 2¹⁶ samples) alone, kept while it
+    /// stays the same (a renderer draws a pixel's samples one after another): its stream
+    /// and block, the key of its index shuffle, and the scramble seeds of the tabulated
+    /// sets of block 0 (`scrambles[k]` valid when bit k of `scrambled` is set).
+    stream: Option<(u32, u32)>,
     shuffle_key: u32,
     scrambles: [[u32; 4]; SOBOL_TABLE_SETS as usize],
     scrambled: u32,
 }
 
 impl Sobol {
-    /// The most samples per stream.
-    pub const MAX_SAMPLES: u32 = 1 << 16;
+    /// The samples of one randomisation: a stream's samples come in independent blocks
+    /// of this many (see the type's docs).
+    pub const BLOCK: u32 = 1 << 16;
+
+    /// The samples of one randomisation (the old name of [`Sobol::BLOCK`]: a stream is
+    /// no longer limited to it).
+    #[deprecated(since = "0.2.0", note = "use Sobol::BLOCK: indices past it continue in independent blocks")]
+    pub const MAX_SAMPLES: u32 = Sobol::BLOCK;
 
     /// A sampler whose randomisation is `seed` (a `u64`, like every sampler's seed; the
     /// scrambles take 32 bits: a seed below 2³² is used as it is, higher bits are mixed
@@ -169,14 +184,17 @@ pub(super) fn sobol_tables() -> &'static [SobolTable] {
 
 impl Sampler for Sobol {
     fn start(&mut self, stream: u32, index: u32) {
-        debug_assert!(index < Sobol::MAX_SAMPLES, "Sobol: at most 2^16 samples per stream (index {index})");
-        if self.stream != Some(stream) {
-            self.stream = Some(stream);
-            self.stream_seed = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+        let block = index / Sobol::BLOCK;
+        if self.stream != Some((stream, block)) {
+            self.stream = Some((stream, block));
+            let first = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
+            // Block 0 keeps the seed it always had, so that the first 2¹⁶ samples are
+            // what they were; every later block is an independent randomisation.
+            self.stream_seed = if block == 0 { first } else { mix32(first ^ mix32(block ^ 0x632b_e5ab)) };
             self.shuffle_key = Sobol::shuffle_key(self.stream_seed);
             self.scrambled = 0;
         }
-        self.index = index % Sobol::MAX_SAMPLES;
+        self.index = index % Sobol::BLOCK;
         (self.shuffled, self.shuffled_block) = (Sobol::shuffle_with(self.index, self.shuffle_key), 0);
         self.dimension = 0;
         self.cached = 0;
