@@ -30,7 +30,6 @@ use std::time::Instant;
 use clap::{Parser, ValueEnum};
 use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
-use pathmath::sequence::Sobol;
 
 use image_io::{encode, read_pfm};
 use render::{Estimator, Film, SamplerName, Settings, render};
@@ -38,6 +37,8 @@ use render::{Estimator, Film, SamplerName, Settings, render};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum SceneName {
     Cornell,
+    /// The Cornell box with a rough gold sphere in place of the mirror.
+    CornellGold,
     Veach,
     Smallpt,
     Furnace,
@@ -128,6 +129,7 @@ impl Args {
     fn scene_name(&self) -> &'static str {
         match self.scene {
             SceneName::Cornell => "cornell",
+            SceneName::CornellGold => "cornell-gold",
             SceneName::Veach => "veach",
             SceneName::Smallpt => "smallpt",
             SceneName::Furnace => "furnace",
@@ -176,9 +178,6 @@ macro_rules! say {
 fn run(a: &Args) -> Result<(), String> {
     if !(0.0..1.0).contains(&a.albedo) {
         return Err(format!("--albedo must be in [0, 1), got {}", a.albedo));
-    }
-    if a.sampler == SamplerName::Sobol && a.spp > Sobol::MAX_SAMPLES {
-        return Err(format!("the Sobol sampler supports at most {} samples per pixel", Sobol::MAX_SAMPLES));
     }
     if a.scene == SceneName::Smallpt && a.spp % 4 != 0 {
         return Err(format!("smallpt's pixels are 2 × 2 subpixels: --spp must be a multiple of 4, got {}", a.spp));

@@ -24,6 +24,7 @@ fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
 pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene, String> {
     match name {
         "cornell" => Ok(cornell(size.unwrap_or((512, 512)))),
+        "cornell-gold" => Ok(cornell_gold(size.unwrap_or((512, 512)))),
         "veach" => Ok(veach(size.unwrap_or((768, 512)))),
         "smallpt" => Ok(smallpt(size.unwrap_or((1024, 768)))),
         "direct-quad" => Ok(direct(size.unwrap_or((256, 256)), DirectLight::Quad)),
@@ -34,7 +35,7 @@ pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene,
             }
             Ok(furnace(size.unwrap_or((64, 64)), albedo))
         }
-        other => Err(format!("unknown scene {other:?} (cornell, veach, smallpt, furnace, direct-quad, direct-sphere)")),
+        other => Err(format!("unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, furnace, direct-quad, direct-sphere)")),
     }
 }
 
@@ -56,6 +57,21 @@ pub fn cornell(size: (u32, u32)) -> Scene {
         obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Material::Glass { bsdf: Dielectric::new(1.5), tint: Vec3::ONE }, Vec3::ZERO),
     ];
     focused(Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size.0, size.1))
+}
+
+/// The Cornell box with the mirror sphere made of rough gold (GGX α = 0.2; gold's complex
+/// index at about 650, 550 and 450 nm): the scene on which the tracer exercises the
+/// library's rough conductor, light sampling and MIS included, against a reference by
+/// BSDF sampling (`references/cornell-gold-32x32-bsdf.txt`).
+pub fn cornell_gold(size: (u32, u32)) -> Scene {
+    let mut scene = cornell(size);
+    let gold = RoughConductor::new(0.2, Vec3::new(0.166, 0.433, 1.400), Vec3::new(3.15, 2.36, 1.87));
+    for o in &mut scene.objects {
+        if matches!(o.material, Material::Mirror(_)) {
+            o.material = Material::Glossy(gold);
+        }
+    }
+    scene
 }
 
 /// The scene with its sphere lights' foci learned from its own camera's rays.

@@ -382,6 +382,23 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
     agree_with_stored("cornell", (32, 32), &table, &[("mis", 61440, 0.005), ("light", 61440, 0.005)]);
 }
 
+/// The Cornell box with a rough gold sphere (the library's `RoughConductor`, GGX α = 0.2):
+/// MIS and light sampling against BSDF sampling (`references/cornell-gold-32x32-bsdf.txt`:
+/// 2.7·10⁸ BSDF-sampled paths), region by region, so that the rough conductor's `eval`
+/// (which light sampling uses), its `sample` weights (which BSDF sampling uses) and its
+/// `pdf` (in the MIS weights) are checked against each other through whole paths.
+/// Resolution (asserted by `compare_with_stored`): at 5 standard errors 1 % over the
+/// image, 2 % in each 2 × 2 region, 4 % in each 4 × 4 one, with 24 576 paths per pixel.
+/// The gold's sample weight with the cosine dropped (`f/p`, put back by hand in
+/// `Material::sample`) fails it: MIS +4.8 % over the image (74 standard errors), light
+/// sampling +27 % in the lower-left quarter, which the gold lights through its
+/// bounces.
+#[test]
+fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
+    let table = stored_regions(include_str!("references/cornell-gold-32x32-bsdf.txt"));
+    agree_with_stored("cornell-gold", (32, 32), &table, &[("mis", 24576, 0.01), ("light", 24576, 0.01)]);
+}
+
 /// Renders `scene` with each `(estimator, spp, resolution)` and checks every one against
 /// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
 fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
@@ -547,7 +564,7 @@ fn the_image_does_not_depend_on_the_thread_count() {
 
 #[test]
 fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
-    for scene in ["cornell", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
+    for scene in ["cornell", "cornell-gold", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
         for strategy in ["bsdf", "light", "mis", "smallpt", "bdpt"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
                 let mut a = args(scene, strategy, sampler, 4, 8, true);
