@@ -310,6 +310,25 @@ pub(crate) fn azimuth_to_unit(phi: f32) -> f32 {
     if t >= 1.0 { 0.0 } else { t }
 }
 
+/// `w` (unit, f64) rounded to f32, pulled towards `inside` (a unit direction well
+/// inside the support) until `contains` accepts it. Rounding a direction to f32 moves it
+/// by up to ~6·10⁻⁸ rad, which can put a sample drawn on a support's edge (the image of
+/// `u` on the square's boundary, or next to it) a hair outside, where its own pdf is 0: a
+/// renderer dividing by that pdf gets ∞, one that guards against 0 drops the sample.
+/// Only such samples move, by a fraction 10⁻⁷, 4·10⁻⁷, … of the way towards `inside`
+/// (at most 12 tries; the first that rounds inside is kept), so the density changes
+/// only on a band of that width along the edge, far below f32's resolution of the
+/// directions themselves.
+pub(crate) fn pull_inside(w: glam::DVec3, inside: glam::DVec3, contains: impl Fn(Vec3) -> bool) -> Vec3 {
+    let mut v = w.as_vec3().normalize();
+    let mut t = 1e-7;
+    while !contains(v) && t < 1.0 {
+        v = (w + (inside - w) * t).normalize().as_vec3();
+        t *= 4.0;
+    }
+    v
+}
+
 /// `√max(0, x)`: the square root of a quantity that is ≥ 0 in exact arithmetic but may
 /// round slightly negative (pbrt's `SafeSqrt`).
 #[inline]

@@ -172,7 +172,9 @@ impl SphericalRectangle {
         let (h0, h1) = (Self::h(self.y0, d), Self::h(self.y1, d));
         let h = h0 + u1 * (h1 - h0);
         let yv = if h * h < 1.0 { (h * d / (1.0 - h * h).sqrt()).clamp(self.y0, self.y1) } else { self.y1 };
-        (self.x * xu + self.y * yv + self.z * self.z0).normalize().as_vec3()
+        let point = |x: f64, y: f64| (self.x * x + self.y * y + self.z * self.z0).normalize();
+        // A sample on an edge can round to a direction a hair outside: pull it back in.
+        super::pull_inside(point(xu, yv), point(0.5 * (self.x0 + self.x1), 0.5 * (self.y0 + self.y1)), |w| self.contains(w))
     }
 
     /// The `u` that [`SphericalRectangle::sample`] maps to `w`; `None` for directions

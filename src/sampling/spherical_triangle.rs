@@ -137,7 +137,8 @@ impl SphericalTriangle {
         let omc = u1 * 0.5 * (cp - self.b).length_squared();
         let sin_theta = (omc * (2.0 - omc)).max(0.0).sqrt();
         let w = (1.0 - omc) * self.b + sin_theta * orthogonal_part(cp, self.b);
-        w.normalize().as_vec3()
+        // A sample on an edge can round to a direction a hair outside: pull it back in.
+        super::pull_inside(w.normalize(), (self.a + self.b + self.c).normalize(), |v| self.contains(v))
     }
 
     /// The `u` that [`SphericalTriangle::sample`] maps to `w`; `None` outside the
