@@ -213,11 +213,11 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
     }
     assert!(testing::finiteness(&FastPath(1.0), 64).passed());
     let r = testing::finiteness(&FastPath(1.01), 64);
-    // Caught at every point but where the pdf is 0, which a factor cannot change: the
-    // square's boundary goes to the rim (z = 0 exactly): 4 · 64 of the 65² grid points,
-    // and the 16 of the 25 edge combinations with a coordinate 0 or 1.
+    // Caught at every point: the square's boundary goes to z = 2⁻²⁴ (not the rim's
+    // z = 0, where the pdf was 0 and a factor could not change it), so the 1 % drift
+    // shows at all 65² grid points and the 25 edge combinations.
     assert_eq!(r.checked, 65 * 65 + 25);
-    assert!(!r.passed() && r.count == r.checked - 4 * 64 - 16, "{} of {}", r.count, r.checked);
+    assert!(!r.passed() && r.count == r.checked, "{} of {}", r.count, r.checked);
 }
 
 /// The false verdict a 20-seed sweep found (`PATHMATH_TEST_SEED=117`, the GGX property):

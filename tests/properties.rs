@@ -41,10 +41,13 @@ proptest! {
     }
 
     /// Power-cosine lobes of exponent 0 … 10⁴ about any axis. Their density is truly 0 on
-    /// the horizon, but no cell centre of the positivity grid maps exactly there.
+    /// the horizon, where the square's boundary goes (u₀ = 1), and below f32's range a
+    /// little above it for large exponents (`cos^n θ` at cos θ = 2⁻²⁴ underflows for
+    /// n ≥ 7): the positivity check is off for them, the one warp of the crate that needs
+    /// it (`tests/boundary.rs` checks every other).
     #[test]
     fn power_cosine_lobes(n in prop_oneof![Just(0.0f32), log_uniform(1e-2, 1e4)], axis in common::unit_vector(), seed in any::<u64>()) {
-        let v = testing::verify(&Oriented::new(PowerCosine::new(n), axis), &checks(seed));
+        let v = testing::verify(&Oriented::new(PowerCosine::new(n), axis), &checks(seed).zero_density_allowed());
         prop_assert!(v.passed(), "n = {n}, axis {axis}: {v}");
     }
 

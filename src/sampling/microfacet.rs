@@ -159,13 +159,24 @@ impl TrowbridgeReitz {
     #[must_use]
     pub fn sample_visible_normal(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let (wh, t1v, t2v) = self.visible_frame(wo);
-        let r = u.x.sqrt();
+        // The disk's rim (u₀ = 1) lifts to the silhouette, where wo·h = 0 and the density
+        // is 0: r < 1 keeps the sample off it (only u₀ within 2⁻²⁴ of 1 moves).
+        let r = u.x.min(1.0 - f32::EPSILON / 2.0).sqrt();
         let (sp, cp) = sincos_turns(u.y);
         let t1 = r * cp;
         let s = 0.5 * (1.0 + wh.z);
         let t2 = (1.0 - s) * safe_sqrt(1.0 - t1 * t1) + s * (r * sp);
         let nh = t1 * t1v + t2 * t2v + safe_sqrt(1.0 - t1 * t1 - t2 * t2) * wh;
-        Vec3::new(self.alpha_x * nh.x, self.alpha_y * nh.y, nh.z.max(0.0)).normalize()
+        let h = Vec3::new(self.alpha_x * nh.x, self.alpha_y * nh.y, nh.z.max(0.0)).normalize();
+        // Un-stretching rounds: at grazing `wo` and small α a normal next to the
+        // silhouette can come out with wo·h ≤ 0 or h.z = 0, where the density is 0. Pull
+        // such a normal towards (wo + z)/|wo + z|, which is visible (two comparisons for
+        // every sample; only these move).
+        if wo.dot(h) > 0.0 && h.z > 0.0 {
+            return h;
+        }
+        let inside = (wo + Vec3::Z).normalize().as_dvec3();
+        super::pull_inside(h.as_dvec3(), inside, |v| self.visible_normal_pdf(wo, v) > 0.0)
     }
 
     /// The stretched view direction `ωh` and the orthonormal pair `(T1, T2)` spanning the
@@ -217,7 +228,15 @@ impl TrowbridgeReitz {
     #[must_use]
     pub fn sample_reflection(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let h = self.sample_visible_normal(wo, u);
-        reflect(-wo, h).normalize()
+        let wi = reflect(-wo, h).normalize();
+        // At grazing `wo` a facet on the edge of visibility can reflect to a direction
+        // whose recomputed half vector rounds to invisible (density 0): pull it towards
+        // the mirror direction until its density is positive (only such samples move).
+        if self.reflection_pdf(wo, wi) > 0.0 {
+            return wi;
+        }
+        let mirror = Vec3::new(-wo.x, -wo.y, wo.z).as_dvec3();
+        super::pull_inside(wi.as_dvec3(), mirror, |v| self.reflection_pdf(wo, v) > 0.0)
     }
 
     /// `p(ωi) = D_ωo(h) / (4 ωo·h)` with `h = (ωo + ωi)/|ωo + ωi|`.

@@ -175,7 +175,14 @@ impl<W: Warp<Point = Vec3>> Oriented<W> {
 impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        self.frame.to_world(self.warp.sample(u))
+        let local = self.warp.sample(u);
+        let w = self.frame.to_world(local);
+        // The turn rounds: a sample on the support's rim can land a hair outside, where
+        // its own pdf is 0. Pull it back towards the axis (only such samples move).
+        if self.pdf(w) > 0.0 || !(self.warp.pdf(local) > 0.0) {
+            return w;
+        }
+        pull_inside(w.as_dvec3().normalize(), self.frame.n.as_dvec3(), |v| self.pdf(v) > 0.0)
     }
     fn pdf(&self, w: Vec3) -> f32 {
         self.warp.pdf(self.frame.to_local(w))

@@ -103,12 +103,17 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 /// `z²` is within about an ulp *relative* to itself, near the rim too, where `1 − |d|²`
 /// or even `1 − |a|` (the rounded `a` near ±1) would cancel. It is computed from `u`,
 /// beside the disk point rather than after it.
+///
+/// On the square's boundary the disk's rim would lift to `z = 0`, where the density
+/// `cos θ/π` is 0 and a renderer's `f cos θ / pdf` is 0/0; `z` is kept ≥ 2⁻²⁴ instead
+/// (`|w|` then differs from 1 by 2⁻⁴⁹), so that every sample has a positive density. Only
+/// `u` within ~2⁻⁴⁹ of the boundary is affected.
 #[inline]
 #[must_use]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
     let d = uniform_disk_concentric(u);
     let one_minus_r2 = (2.0 * u) * (2.0 - 2.0 * u);
-    Vec3::new(d.x, d.y, safe_sqrt(one_minus_r2.min_element()))
+    Vec3::new(d.x, d.y, safe_sqrt(one_minus_r2.min_element()).max(f32::EPSILON / 2.0))
 }
 
 /// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.

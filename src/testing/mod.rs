@@ -11,7 +11,8 @@
 //!    differences whose step and error bound are chosen per point;
 //! 5. [`finiteness`] — no NaN, no point outside the domain, for `u` on a grid that
 //!    includes 0, 1 and 1 − 2⁻²⁴;
-//! 6. [`positivity`] — `pdf(sample(u)) > 0`: no sample whose own density is 0.
+//! 6. [`positivity`] — `pdf(sample(u)) > 0`: no sample whose own density is 0, the
+//!    square's edges and corners included.
 //!
 //! Each check is also a function of its own returning a report with a `passed` method
 //! (and the fixed-step forms [`round_trip`] and [`jacobian`] for those who want them);

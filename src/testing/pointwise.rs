@@ -192,7 +192,8 @@ where
 pub struct PositivityReport {
     /// Points checked.
     pub checked: usize,
-    /// `u` values whose sample has a pdf of 0 (at most 16 are kept).
+    /// `u` values whose sample has a pdf of 0, not finite, or not the one
+    /// `sample_with_pdf` gives (at most 16 are kept).
     pub zeros: Vec<Vec2>,
     /// Total number of them.
     pub count: usize,
@@ -208,7 +209,7 @@ impl PositivityReport {
 
 impl fmt::Display for PositivityReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} of {} samples have pdf 0", self.count, self.checked)?;
+        write!(f, "{} of {} samples (the boundary of the square included) have a pdf that is 0, not finite, or not sample_with_pdf's", self.count, self.checked)?;
         if let Some(u) = self.zeros.first() {
             write!(f, " (first at u = {u})")?;
         }
@@ -216,20 +217,31 @@ impl fmt::Display for PositivityReport {
     }
 }
 
-/// Check 6: `pdf(sample(u)) > 0` at the centres of an `n × n` grid. A renderer divides by
+/// Check 6: `pdf(sample(u)) > 0`, finite, and equal to the density
+/// [`Warp::sample_with_pdf`] returns, at the centres of an `n × n` grid **and on the
+/// square's boundary**: along each edge (`u₀` or `u₁` equal to 0, 2⁻²⁴, 1 − 2⁻²⁴ and 1,
+/// the other coordinate on the grid's centres and at the corners). A renderer divides by
 /// the pdf of the sample it drew — an MIS weight, a throughput — so a sample whose own
-/// density is 0 is a NaN or a dropped path; rounding at a support's rim (a cone turned
-/// to an arbitrary axis) is the usual cause. (At the rim of a density that is truly 0
-/// there, such as a power-cosine lobe at the horizon, a cell centre never lands exactly
-/// on it.)
+/// density is 0 is a NaN or a dropped path; rounding at a support's rim (a cone turned to
+/// an arbitrary axis, a spherical rectangle's edge) is the usual cause, and it happens
+/// where `u` is on or next to an edge of the square, which cell centres never are. The two
+/// densities must agree to 10⁻⁴ relative (a few dozen f32 roundings apart, where a warp
+/// computes them by different formulas). (Densities that are truly 0 on part of the
+/// square's image, such as a cosine lobe at the horizon, are exempt through
+/// [`super::Checks::zero_density_allowed`].)
 pub fn positivity<W: Warp>(warp: &W, n: usize) -> PositivityReport
 where
     W::Point: DomainPoint,
 {
     let mut report = PositivityReport { checked: 0, zeros: Vec::new(), count: 0 };
-    for u in grid(n) {
+    let edge = [0.0f32, f32::EPSILON / 2.0, 1.0 - f32::EPSILON / 2.0, 1.0];
+    let along: Vec<f32> = (0..n).map(|i| (i as f32 + 0.5) / n as f32).chain(edge).collect();
+    let boundary = edge.iter().flat_map(|&a| along.iter().flat_map(move |&b| [Vec2::new(a, b), Vec2::new(b, a)]));
+    for u in grid(n).chain(boundary) {
         report.checked += 1;
-        if !(warp.pdf(warp.sample(u)) > 0.0) {
+        let q = warp.sample_with_pdf(u).1;
+        let own = warp.pdf(warp.sample(u));
+        if !(own > 0.0 && own.is_finite() && (q - own).abs() <= 1e-4 * own) {
             report.count += 1;
             if report.zeros.len() < 16 {
                 report.zeros.push(u);

@@ -41,8 +41,10 @@ use crate::sampling::Warp;
 ///   tolerance is what f32 densities and samples allow where the finite difference is
 ///   exact, and the report's `noise` says how small an error the check could see.
 /// * **Finiteness** on a 256 × 256 grid of the closed square plus its edge values.
-/// * **Positivity**: `pdf(sample(u)) > 0` on a 256 × 256 grid of cell centres — a
-///   sample whose own density is 0 poisons every MIS weight that divides by it.
+/// * **Positivity**: `pdf(sample(u)) > 0`, finite and equal to `sample_with_pdf`'s, on a
+///   256 × 256 grid of cell centres and along the square's four edges at u = 0, 2⁻²⁴,
+///   1 − 2⁻²⁴ and 1 — a sample whose own density is 0 poisons every MIS weight that
+///   divides by it, and rounding makes them where `u` is on or next to an edge.
 #[derive(Clone, Copy, Debug)]
 pub struct Checks {
     /// Grid per chart axis of the coarsest normalisation quadrature.
