@@ -13,7 +13,7 @@ use statrs::distribution::{ContinuousCDF, Normal};
 use super::charts::{Chart, charts};
 use super::chi_square::{ChiSquareConfig, ChiSquareReport, open_unit, pooled_statistic, sidak};
 use super::cubature::Cubature;
-use crate::bsdf::Bsdf;
+use crate::bsdf::{Bsdf, importance_factor};
 use crate::sampling::Domain;
 
 /// What [`verify_bsdf`] runs, and how hard. The defaults, derived:
@@ -31,14 +31,16 @@ use crate::sampling::Domain;
 ///   that runs over `(0, 4]`, or a doubled `G1`, which at `cos θo = 0.05` is off by
 ///   several times, fail by hundreds of σ.
 /// * **Normalisation and energy**: the integrals of `pdf` and of `f |cos θi|` per channel
-///   (radiance and importance) by a global adaptive cubature on the same charts, to a
+///   (in importance transport, the form whose albedo is bounded) by a global adaptive cubature on the same charts, to a
 ///   summed error estimate of 10⁻⁴ per side (within 2¹⁹ evaluations), refined further in
 ///   the cells where the samples disagree with it; its estimate plus the samples' own
 ///   standard error at the corrected level is the tolerance: `∫ pdf` must equal the
 ///   fraction of samples that were neither refused nor delta, `∫ f |cos| dω` the mean
 ///   weight of those samples, and the importance albedo must be ≤ 1.
 /// * **Weights**: each non-delta sample's `weight` against `eval · |cos θi| / pdf` and its
-///   `pdf` against `pdf(wo, wi)`, both to 10⁻³ relative. The two sides see the same
+///   `pdf` against `pdf(wo, wi)`, both to 10⁻³ relative, and on every 16th sample
+///   `sample_importance` against `sample` times [`importance_factor`](crate::bsdf::importance_factor) (the same direction,
+///   the weight to 10⁻³). The two sides see the same
 ///   direction through different f32 arithmetic (the sampled and the recomputed half
 ///   vector differ by ~10⁻⁷ rad, which moves GGX's `D` by at most `2·10⁻⁷/α` relative,
 ///   4·10⁻⁶ at α = 0.05); a weight that forgets the cosine is off by `1 − |cos θi|`.
@@ -143,7 +145,9 @@ pub struct DirectionReport {
     /// The fraction of delta samples.
     pub delta: f64,
     /// Per channel: `∫ f |cos θi| dω` of the non-delta part against the mean weight of
-    /// the non-delta samples (radiance transport).
+    /// the non-delta samples, both in importance transport (for a BSDF that does not
+    /// refract, the same as radiance; the radiance weights are checked sample by sample
+    /// against `eval`).
     pub albedo: [Agreement; 3],
     /// Per channel: the importance-transport albedo (quadrature of the non-delta part plus
     /// the delta samples' mean weight) and its tolerance; must be ≤ 1 + tolerance.
@@ -434,12 +438,19 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 continue;
             }
             continuous += 1;
-            let w = s.weight.as_dvec3();
+            // The albedo is compared in importance transport (the form bounded by 1): the
+            // radiance weight times the crate's factor, which every 16th sample checks
+            // against the BSDF's own `sample_importance`.
+            let imp = s.weight * importance_factor(eta, wo, s.wi);
+            let w = imp.as_dvec3();
             sum_w += w;
             sum_w2 += w * w;
             let (f, p) = (bsdf.eval(wo, s.wi), bsdf.pdf(wo, s.wi));
             let want = f * s.wi.z.abs() / p;
-            let rel = ((want - s.weight).abs().max_element() / want.max_element().max(s.weight.max_element()).max(f32::MIN_POSITIVE)).max((p - s.pdf).abs() / p.max(s.pdf));
+            let mut rel = ((want - s.weight).abs().max_element() / want.max_element().max(s.weight.max_element()).max(f32::MIN_POSITIVE)).max((p - s.pdf).abs() / p.max(s.pdf));
+            if continuous % 16 == 0 {
+                rel = rel.max(bsdf.sample_importance(wo, u, u_lobe).map_or(f32::INFINITY, |t| if t.wi == s.wi { (t.weight - imp).abs().max_element() / imp.max_element().max(f32::MIN_POSITIVE) } else { f32::INFINITY }));
+            }
             if !(rel <= 1e-3) {
                 mismatches += 1;
                 if !(rel <= worst_rel) {
@@ -463,21 +474,20 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         }
         let nf = n as f64;
         // The integrals per cell of both sides' charts: the pdf, and f |cos θi| per
-        // channel for radiance and for importance.
+        // channel in importance transport.
         let integrand = |sign: f32| {
             move |w: Vec3| {
                 if !(w.z * sign > 0.0) {
-                    return [0.0; 7];
+                    return [0.0; 4];
                 }
                 // (The importance form is the radiance form where nothing refracts.)
-                let f = bsdf.eval(wo, w).as_dvec3();
-                let g = if eta == 1.0 { f } else { bsdf.eval_importance(wo, w).as_dvec3() };
+                let g = if eta == 1.0 { bsdf.eval(wo, w) } else { bsdf.eval_importance(wo, w) }.as_dvec3();
                 let c = f64::from(w.z.abs());
-                [f64::from(bsdf.pdf(wo, w)), f.x * c, f.y * c, f.z * c, g.x * c, g.y * c, g.z * c]
+                [f64::from(bsdf.pdf(wo, w)), g.x * c, g.y * c, g.z * c]
             }
         };
         let side_dims: Vec<Vec<(usize, usize)>> = side_charts.iter().map(|cs| (0..cs.len()).map(dims).collect()).collect();
-        let mut cubatures: Vec<Cubature<7>> = [1.0f32, -1.0].iter().enumerate().map(|(k, &sign)| Cubature::new(&side_charts[k], &side_dims[k], &integrand(sign), CUBATURE_TARGET, CUBATURE_BUDGET)).collect();
+        let mut cubatures: Vec<Cubature<4>> = [1.0f32, -1.0].iter().enumerate().map(|(k, &sign)| Cubature::new(&side_charts[k], &side_dims[k], &integrand(sign), CUBATURE_TARGET, CUBATURE_BUDGET)).collect();
         // χ², conditional on the number of continuous samples: the expected counts are
         // the pdf's cell integrals scaled to that number (their total is the
         // normalisation check's business). Cells whose counts are more than 3σ off, or
@@ -514,7 +524,7 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         let (int_pdf, err_pdf) = total(0);
         let frac = continuous as f64 / nf;
         let normalisation = Agreement { quadrature: int_pdf, samples: frac, tolerance: z * (frac * (1.0 - frac) / nf).sqrt() + err_pdf + 1e-5 };
-        // Albedo per channel, radiance (against the weights) and importance (≤ 1).
+        // Albedo per channel in importance transport: against the weights, and ≤ 1.
         let mean = sum_w / nf;
         let var = (sum_w2 / nf - mean * mean).max(DVec3::ZERO);
         let d_mean = sum_delta / nf;
@@ -524,8 +534,7 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         for c in 0..3 {
             let (q, qe) = total(1 + c);
             albedo[c] = Agreement { quadrature: q, samples: mean[c], tolerance: z * (var[c] / nf).sqrt() + qe + 1e-5 };
-            let (qi, qie) = total(4 + c);
-            energy[c] = (qi + d_mean[c], z * (d_var[c] / nf).sqrt() + qie + 1e-5);
+            energy[c] = (q + d_mean[c], z * (d_var[c] / nf).sqrt() + qe + 1e-5);
         }
         // eval and pdf on a grid of directions: finite and not negative.
         for i in 0..32 {
