@@ -22,6 +22,7 @@
 //! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `rendering_equation`, `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
 //! | 1.5 | BSDFs: Lambertian, mirror, smooth and rough dielectric, rough conductor (GGX); radiance and importance | [`bsdf`] | `bsdfs`, `pathtracer` | `tests/bsdf.rs` |
 //! | 1.5 | verifying any BSDF in one call ([`testing::verify_bsdf`]): χ², normalisation, weights, energy, reciprocity, finiteness | [`testing`] | `bsdfs` | `tests/bsdf.rs` |
+//! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | (none yet) | `tests/spawn.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its
@@ -72,6 +73,7 @@ pub mod radiometry;
 pub mod sampling;
 pub mod sequence;
 pub mod solid_angle;
+pub mod spawn;
 pub mod testing;
 pub mod transform;
 pub mod vector;

@@ -1,0 +1,137 @@
+//! §1.2 / §1.5 — Rays leaving surfaces: where a new ray starts so that it does not hit the
+//! surface it leaves, and the shadow segment between two surface points (pbrt-v4's
+//! `OffsetRayOrigin`, `SpawnRay` and `SpawnRayTo`, §6.8.6).
+//!
+//! # The problem
+//!
+//! A hit point is computed in floating point, so it is not on the surface: it is the true
+//! point `p*` plus an error. A ray started at the computed point can find the surface
+//! again at a tiny `t` ("shadow acne", "self-intersection"), and an epsilon on `t` fixes it
+//! only for scenes of one scale. The error itself can be bounded instead, and the origin
+//! moved just far enough.
+//!
+//! # Derivation of the offset
+//!
+//! Let the computed point `p` be within `e = (e_x, e_y, e_z)` of the true point in each
+//! component: `p* ∈ [p − e, p + e]`. Seen along the unit normal `n`, that box reaches
+//! `d = |n_x| e_x + |n_y| e_y + |n_z| e_z` from its centre (the largest `|(q − p)·n|` over
+//! the box: a linear function is largest at a corner, and the corner with the signs of
+//! `n` gives the sum). So the point `p + d n` is on the outer side of the plane through
+//! the true point with normal `n`, whichever point of the box that is, and `p − d n` on the
+//! inner side: `(p + d n − p*)·n = d + (p − p*)·n ≥ d − d = 0`.
+//!
+//! Adding `d n` to `p` in f32 rounds each component to nearest, which can take back part
+//! of the offset. Rounding each component **away from `p`** instead (the next float up
+//! where the offset is positive, down where negative) can only lengthen it: the origin
+//! is then strictly on the side the ray leaves by. The new ray goes towards the side of
+//! `w`: the offset is `+d n` if `w·n > 0`, `−d n` otherwise.
+//!
+//! What it assumes: `n` is the true surface's normal at `p*` (its own f32 rounding, ~10⁻⁷
+//! rad, tilts the plane by that much, which over a distance `d` is `10⁻⁷ d`: far inside
+//! the margin that rounding away adds), and the surface is flat on the scale of `d`
+//! (curvature `1/r` adds `d²/(2r)`, ~10⁻¹⁴ of the scene for a sphere of radius r at
+//! `d ≈ 10⁻⁷ r`). The error bound `e` is the caller's: [`rounding_error`] gives it for a
+//! point computed exactly (in f64, say) and rounded to f32, the usual case when a
+//! renderer intersects in f64; an f32 intersector has its own, larger bounds (pbrt-v4
+//! derives them per shape).
+//!
+//! ```
+//! use pathmath::spawn::{offset_ray_origin, rounding_error};
+//! use pathmath::glam::{DVec3, Vec3};
+//! // A point of the plane z = 0.3 far from the origin, computed exactly and rounded.
+//! let exact = DVec3::new(1234.5678, -987.654321, 0.3);
+//! let p = exact.as_vec3();
+//! let o = offset_ray_origin(p, rounding_error(p), Vec3::Z, Vec3::new(0.0, 0.6, 0.8));
+//! // The new origin is strictly above the true plane (checked in f64), by a hair.
+//! let above = o.as_dvec3().z - 0.3;
+//! assert!(above > 0.0 && above < 1e-4, "{above}");
+//! // Going down, strictly below.
+//! let o = offset_ray_origin(p, rounding_error(p), Vec3::Z, Vec3::new(0.0, 0.6, -0.8));
+//! assert!(o.as_dvec3().z < 0.3);
+//! ```
+
+use glam::Vec3;
+
+use crate::camera::Ray;
+
+/// The largest error of a point computed exactly and rounded to f32: half an ulp of each
+/// component, `|p_i| · 2⁻²⁴` (and the smallest subnormal step near 0).
+#[inline]
+#[must_use]
+pub fn rounding_error(p: Vec3) -> Vec3 {
+    (p.abs() * (f32::EPSILON / 2.0)).max(Vec3::splat(f32::MIN_POSITIVE))
+}
+
+/// The next f32 above `x` (`x` finite).
+#[inline]
+fn next_up(x: f32) -> f32 {
+    if x == 0.0 {
+        return f32::from_bits(1);
+    }
+    let b = x.to_bits();
+    f32::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
+/// The next f32 below `x` (`x` finite).
+#[inline]
+fn next_down(x: f32) -> f32 {
+    -next_up(-x)
+}
+
+/// The origin of a ray leaving the surface point `p` (within `error` of the true point in
+/// each component) with unit normal `n` towards `w`: `p` moved along `±n` by
+/// `|n|·error` to the side of `w`, each component rounded away from `p` (see the
+/// [module](self) docs for the derivation). The origin is strictly on `w`'s side of the
+/// plane through the true point with normal `n`.
+///
+/// # Preconditions
+///
+/// `n` unit length (`debug_assert!`ed); `error` finite and ≥ 0.
+#[inline]
+#[must_use]
+pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    debug_assert!(crate::vector::is_unit(n), "offset_ray_origin: n must be unit length, |n| = {}", n.length());
+    let d = n.abs().dot(error);
+    let offset = if w.dot(n) < 0.0 { -d * n } else { d * n };
+    let q = p + offset;
+    let away = |q: f32, o: f32| if o > 0.0 { next_up(q) } else if o < 0.0 { next_down(q) } else { q };
+    Vec3::new(away(q.x, offset.x), away(q.y, offset.y), away(q.z, offset.z))
+}
+
+/// A ray leaving the surface point `p` (within `error`, normal `n`) in the unit direction
+/// `w`, from [`offset_ray_origin`].
+#[inline]
+#[must_use]
+pub fn spawn_ray(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Ray {
+    Ray { origin: offset_ray_origin(p, error, n, w), direction: w }
+}
+
+/// The fraction of a shadow segment's length that a visibility test should stop short
+/// of: the far end is itself pushed off its surface towards the near one, so an
+/// intersector only has to tell hits at the segment's end from hits before it, and 10⁻⁴
+/// of the length covers the relative rounding of its `t` (pbrt-v4's `ShadowEpsilon`).
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+/// The shadow segment between two surface points, each pushed off its own surface
+/// towards the other: a ray from the first with a unit direction, and the distance
+/// `t_max` to test for occluders up to (the segment's length less [`SHADOW_EPSILON`] of
+/// it). Neither end's surface can then occlude the segment. `None` when the two pushed-off
+/// points coincide.
+///
+/// ```
+/// use pathmath::spawn::{rounding_error, spawn_segment};
+/// use pathmath::glam::Vec3;
+/// // From the floor to a point of a ceiling light.
+/// let (floor, light) = (Vec3::new(0.3, 0.0, 0.2), Vec3::new(0.1, 2.0, -0.1));
+/// let (ray, t_max) = spawn_segment(floor, rounding_error(floor), Vec3::Y, light, rounding_error(light), Vec3::NEG_Y).unwrap();
+/// assert!(ray.origin.y > 0.0 && ray.at(t_max).y < 2.0 && t_max < (light - floor).length());
+/// ```
+#[must_use]
+pub fn spawn_segment(p0: Vec3, error0: Vec3, n0: Vec3, p1: Vec3, error1: Vec3, n1: Vec3) -> Option<(Ray, f32)> {
+    let d = p1 - p0;
+    let from = offset_ray_origin(p0, error0, n0, d);
+    let to = offset_ray_origin(p1, error1, n1, -d);
+    let seg = to - from;
+    let len = seg.length();
+    (len > 0.0 && len.is_finite()).then(|| (Ray { origin: from, direction: seg / len }, len * (1.0 - SHADOW_EPSILON)))
+}
