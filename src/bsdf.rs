@@ -309,6 +309,19 @@ impl Dielectric {
         };
         (r, Some(t * sign), 1.0 / (etap * etap))
     }
+
+    /// Reflection with probability `r`, else the refraction `t` with the radiance weight
+    /// `radiance` (what [`Dielectric::reflectance`] returns); `None` for `wo` in the
+    /// tangent plane.
+    pub(crate) fn choose(wo: Vec3, u_lobe: f32, (r, t, radiance): (f32, Option<Vec3>, f32)) -> Option<BsdfSample> {
+        if wo.z == 0.0 {
+            return None;
+        }
+        Some(match t {
+            Some(wt) if u_lobe >= r => BsdfSample { wi: wt, weight: Vec3::splat(radiance), pdf: 1.0 - r, delta: true },
+            _ => BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Vec3::ONE, pdf: r, delta: true },
+        })
+    }
 }
 
 impl Bsdf for Dielectric {
@@ -319,14 +332,7 @@ impl Bsdf for Dielectric {
         0.0
     }
     fn sample(&self, wo: Vec3, _u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-        if wo.z == 0.0 {
-            return None;
-        }
-        let (r, t, radiance) = self.reflectance(wo);
-        Some(match t {
-            Some(wt) if u_lobe >= r => BsdfSample { wi: wt, weight: Vec3::splat(radiance), pdf: 1.0 - r, delta: true },
-            _ => BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Vec3::ONE, pdf: r, delta: true },
-        })
+        Dielectric::choose(wo, u_lobe, self.reflectance(wo))
     }
     fn eta(&self) -> f32 {
         self.eta

@@ -63,7 +63,7 @@ pub mod bsdf {
     use glam::{Vec2, Vec3};
 
     use crate::bsdf::{Bsdf, BsdfSample, Dielectric, Lambertian, RoughConductor};
-    use crate::vector::{fresnel_f0, fresnel_schlick, refract};
+    use crate::vector::{fresnel_f0, fresnel_schlick};
 
     /// The rough conductor with its `pdf` the visible-normal density `D_wo(h)` itself: the
     /// half-vector Jacobian `1/(4 |wo·h|)` forgotten. The weight is computed from that pdf.
@@ -191,17 +191,9 @@ pub mod bsdf {
             0.0
         }
         fn sample(&self, wo: Vec3, _u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-            if wo.z == 0.0 {
-                return None;
-            }
-            let s = wo.z.signum();
-            let etap = if s > 0.0 { self.eta } else { 1.0 / self.eta };
-            let t = refract(-wo * s, Vec3::Z, 1.0 / etap);
+            let (_, t, radiance) = Dielectric::new(self.eta).reflectance(wo);
             let r = if t.is_some() { fresnel_schlick(wo.z.abs(), fresnel_f0(self.eta)) } else { 1.0 };
-            Some(match t {
-                Some(t) if u_lobe >= r => BsdfSample { wi: t * s, weight: Vec3::splat(1.0 / (etap * etap)), pdf: 1.0 - r, delta: true },
-                _ => BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Vec3::ONE, pdf: r, delta: true },
-            })
+            Dielectric::choose(wo, u_lobe, (r, t, radiance))
         }
         fn eta(&self) -> f32 {
             self.eta
