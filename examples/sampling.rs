@@ -91,7 +91,15 @@ fn check<W: Warp>(name: &str, warp: &W, seed: u64, tests: usize) -> bool
 where
     W::Point: DomainPoint,
 {
-    let v = testing::verify(warp, &Checks::default().seed(seed).tests(tests));
+    check_with(name, warp, Checks::default().seed(seed).tests(tests))
+}
+
+/// [`check`] with the given checks.
+fn check_with<W: Warp>(name: &str, warp: &W, checks: Checks) -> bool
+where
+    W::Point: DomainPoint,
+{
+    let v = testing::verify(warp, &checks);
     println!(
         "{name:<28} ∫pdf {:.5}  χ² p = {:<9.3e} round trip {:.1e}  |J|·pdf−1 {:.1e}  {}",
         v.normalisation.integral,
@@ -137,7 +145,8 @@ fn main() -> common::Result {
     all &= check("hemisphere", &UniformHemisphere, 6, t);
     all &= check("cosine hemisphere", &CosineHemisphere, 7, t);
     all &= check("cone θmax = 0.5", &UniformCone::from_angle(0.5), 8, t);
-    all &= check("power cosine n = 20", &PowerCosine::new(20.0), 9, t);
+    // A power-cosine lobe is truly 0 at its rim, where the square's edge goes: no positivity check.
+    all &= check_with("power cosine n = 20", &PowerCosine::new(20.0), Checks::default().seed(9).tests(t).zero_density_allowed());
     all &= check("GGX visible normals", &VisibleNormals { distribution: ggx, wo }, 10, t);
     all &= check("GGX reflection", &VisibleReflection { distribution: ggx, wo }, 11, t);
     all &= check("spherical triangle (Arvo)", &tri, 12, t);

@@ -60,10 +60,13 @@ fn cones_from_tiny_to_the_whole_sphere() {
     }
 }
 
+/// Without the positivity check: a power-cosine lobe's density is truly 0 at the horizon,
+/// where the square's edge u₀ = 1 goes, and below f32's range just above it for n ≥ 7
+/// (the one warp of the crate exempt; `tests/boundary.rs` checks every other).
 #[test]
 fn power_cosine_lobes() {
     for (k, n) in [1.0f32, 10.0, 100.0, 1e3, 1e4].into_iter().enumerate() {
-        verify(&format!("power cosine n = {n}"), &PowerCosine::new(n), 20 + k as u64);
+        common::verify::verify(&format!("power cosine n = {n}"), &PowerCosine::new(n), 20 + k as u64, &checks().zero_density_allowed());
     }
 }
 

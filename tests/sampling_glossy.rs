@@ -204,7 +204,8 @@ fn oriented_warps() {
     // A lobe about a mirror direction and a cone towards a light: rotation preserves
     // solid angle, so every check must still pass.
     let axis = Vec3::new(-0.5, 0.3, 0.81).normalize();
-    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &checks());
+    // (A power-cosine lobe's density is truly 0 at its rim: no positivity check.)
+    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &checks().zero_density_allowed());
     // Turned away from +z, a direction's components are all O(1) and round to ~6e-8: the
     // derived checks allow for the finite differences' larger rounding there.
     let theta = 1.0f32;

@@ -639,11 +639,21 @@ mod tests {
                 let mixture = matches!(light, Light::Sphere { centre, radius, cap: Some(_) } if outside(p.as_dvec3(), centre, radius));
                 let checks = if mixture { Checks::default().not_injective() } else { Checks::default().not_invertible() }.tests(tests);
                 // A refused sample lands opposite the light, where the pdf is 0: the χ²
-                // test counts it as impossible, the positivity check as a zero. (On the
-                // square's edges, which only the finiteness check visits, the corner of an
-                // area-sampled quad may round off the quad and be refused: measure 0.)
-                let v = verify(&warp, &checks);
+                // test counts it as impossible, the positivity check as a zero. On the
+                // square's edges, which the library's positivity check now visits too, this
+                // example's quad lights can refuse a sample whose direction its own hit
+                // test sees a hair off the light (520 of the 2080 edge points from the
+                // Cornell room's centre; measure 0, the renderer drops them, no bias):
+                // positivity is asserted here on the 256² cell centres only, as it was,
+                // until the lights move into the library, whose warps pass it at the
+                // edges too (`tests/boundary.rs`).
+                let v = verify(&warp, &checks.zero_density_allowed());
                 assert!(v.passed(), "{what}: {v}\n{} refused samples in all", warp.refused.get());
+                let zeros = (0..256 * 256).filter(|k| {
+                    let u = Vec2::new((k / 256) as f32 + 0.5, (k % 256) as f32 + 0.5) / 256.0;
+                    !(warp.pdf(warp.sample(u)) > 0.0)
+                });
+                assert_eq!(zeros.count(), 0, "{what}: samples with pdf 0 inside the square");
             }
 
             let mut rng = pathmath::sequence::Independent::new(5);

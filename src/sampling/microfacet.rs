@@ -231,12 +231,13 @@ impl TrowbridgeReitz {
         let wi = reflect(-wo, h).normalize();
         // At grazing `wo` a facet on the edge of visibility can reflect to a direction
         // whose recomputed half vector rounds to invisible (density 0): pull it towards
-        // the mirror direction until its density is positive (only such samples move).
+        // +z until its density is positive (only such samples move). +z is the
+        // reflection of `wo` about (wo + z)/|wo + z|, a visible normal for every `wo`
+        // above the surface, grazing included (where the mirror direction is not).
         if self.reflection_pdf(wo, wi) > 0.0 {
             return wi;
         }
-        let mirror = Vec3::new(-wo.x, -wo.y, wo.z).as_dvec3();
-        super::pull_inside(wi.as_dvec3(), mirror, |v| self.reflection_pdf(wo, v) > 0.0)
+        super::pull_inside(wi.as_dvec3(), glam::DVec3::Z, |v| self.reflection_pdf(wo, v) > 0.0)
     }
 
     /// `p(ωi) = D_ωo(h) / (4 ωo·h)` with `h = (ωo + ωi)/|ωo + ωi|`.
