@@ -56,10 +56,13 @@ fn offset_origins_are_on_the_rays_side_of_the_true_plane() {
 /// Spheres of radius 10⁻² … 10³ centred up to 10³ away: true points on them in f64,
 /// rounded; rays leaving outwards start strictly outside the true sphere and rays going
 /// in strictly inside (distance from the centre in f64). Curvature moves the surface by
-/// `d²/(2r)` over the offset `d ≈ 10⁻⁷ |p|`, far below the margin.
+/// `d²/(2r)` over the offset `d ≈ 10⁻⁷ |p|`, far below the margin. The rounded hit point
+/// itself is on the wrong side for about half of the rays (asserted above 10⁴ of 2·10⁵,
+/// so that the check is shown able to fail).
 #[test]
 fn offset_origins_leave_true_spheres_on_the_right_side() {
     let mut rng = pathmath::sequence::Independent::new(common::stream_seed(401));
+    let mut naive_wrong = 0u32;
     for k in 0..100_000u32 {
         rng.start(1, k);
         let r = 10f64.powf(-2.0 + 5.0 * rng.next_1d() as f64);
@@ -71,8 +74,11 @@ fn offset_origins_leave_true_spheres_on_the_right_side() {
             let o = offset_ray_origin(p, rounding_error(p), n, n * side);
             let out = (o.as_dvec3() - c).length() - r;
             assert!(out * f64::from(side) > 0.0, "sphere r = {r} at {c}: origin {o} at {out} from the surface, side {side}");
+            naive_wrong += (((p.as_dvec3() - c).length() - r) * f64::from(side) <= 0.0) as u32;
         }
     }
+    println!("the hit point itself on the wrong side {naive_wrong} of 200000 times");
+    assert!(naive_wrong > 10_000, "the check must be able to fail: {naive_wrong}");
 }
 
 /// Shadow segments between a floor point and a point of a light above it, at scales
