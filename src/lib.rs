@@ -22,6 +22,7 @@
 //! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `rendering_equation`, `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
 //! | 1.5 | BSDFs: Lambertian, mirror, smooth and rough dielectric, rough conductor (GGX); radiance and importance | [`bsdf`] | `bsdfs`, `pathtracer` | `tests/bsdf.rs` |
 //! | 1.5 | verifying any BSDF in one call ([`testing::verify_bsdf`]): χ², normalisation, weights, energy, reciprocity, finiteness | [`testing`] | `bsdfs` | `tests/bsdf.rs` |
+//! | 1.4, 1.5 | area lights sampled from a shading point: quads (spherical rectangle or area), spheres (cone, visible cap) | [`light`] | `pathtracer` | `tests/light.rs` |
 //! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | (none yet) | `tests/spawn.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
@@ -68,6 +69,7 @@ pub mod bsdf;
 pub mod camera;
 pub mod estimate;
 pub mod frame;
+pub mod light;
 pub mod mis;
 pub mod radiometry;
 pub mod sampling;

@@ -1,0 +1,491 @@
+//! §1.4 / §1.5 — Area lights sampled from a shading point: a direction towards the
+//! light, the point of the light it aims at, and the density of that direction per solid
+//! angle.
+//!
+//! Next-event estimation integrates the light arriving at a point `p` over the directions
+//! that see a light, `∫ f(ωi) L(ωi) cos θi dωi`, and estimates it by `f L cos θi / p(ωi)`
+//! with `ωi` drawn from the light. Two things make that unbiased and MIS-ready:
+//! `pdf(p, ωi)` must be *exactly* the density with which `sample(p, u)` returns `ωi`
+//! (a BSDF-sampled ray that hits the light asks for it, for the MIS weight), and it must
+//! be positive wherever the light is. Each light here is therefore a warp of the unit
+//! square onto directions, `sample` and `pdf` side by side, and [`LightFromPoint`] is a
+//! [`Warp`] that [`crate::testing::verify`] checks (tests/light.rs does, from points a
+//! few millimetres away, edge-on, inside and far away).
+//!
+//! # The quad
+//!
+//! A parallelogram `corner + s e0 + t e1` (s, t ∈ [0, 1]) emitting from both faces.
+//!
+//! * **By solid angle** near a rectangle (within one diagonal of its centre):
+//!   [`SphericalRectangle`] (Ureña et al. 2013), `p(ω) = 1/Ω`. A light sample's weight
+//!   `f L cos θi Ω` is then bounded however close the point, or however edge-on the
+//!   light; area sampling's `f L cos θi cos θl A / d²` is not (on the Cornell box's
+//!   ceiling beside its light, area sampling's per-path σ was 20× the mean).
+//! * **By area** farther away, and for parallelograms that are not rectangles: a point
+//!   `q` uniform on the quad, `p_A = 1/A`, turned into a density per solid angle by
+//!   `dω = |cos θl| dA / d²` (chapter 1.3): `p(ω) = d² / (A |cos θl|)`. Far from the
+//!   light `d² / cos θl` hardly varies over it, and area sampling costs a tenth as much.
+//!
+//! Which one is used is a function of `p` alone, so `sample` and `pdf` always agree.
+//!
+//! # The sphere
+//!
+//! * **From outside**, uniform in the cone of directions it subtends:
+//!   `sin² θmax = r²/d²`, `1 − cos θmax = sin² θmax / (1 + √(1 − sin² θmax))` (no
+//!   cancellation for distant lights), `p(ω) = 1 / (2π (1 − cos θmax))`. Every direction
+//!   of the cone meets the sphere, and its first point is where the light sample aims.
+//! * **From inside** (a furnace), uniform over the sphere of directions, `1/(4π)`; the
+//!   point is where the direction leaves the sphere.
+//! * **With a visible cap** ([`SphereLight::with_visible_cap`]): a light mostly hidden
+//!   inside a wall, as smallpt's (a sphere of radius 600 of which a cap of radius 18
+//!   pokes through the ceiling), wastes most cone samples on the wall. A defensive
+//!   mixture (Hesterberg 1995) samples a point of the cap by area with probability
+//!   `1 − α` and the cone with probability `α = 0.1`:
+//!   `p(ω) = α/Ω_cone + (1 − α) d² / (r² Ω_cap |cos θl|)` where the direction first
+//!   meets the sphere on the cap, `α/Ω_cone` elsewhere in the cone. It is positive on
+//!   the whole cone, so a cap that is too small costs variance, never bias. A cap point
+//!   on the sphere's far side from `p` (its direction meets the sphere first elsewhere)
+//!   is refused, `None`: the density above is then that of the directions returned,
+//!   and integrates to the probability of not being refused, which next-event estimation
+//!   needs no more than (a refused sample contributes 0, and `E[f/p]` is still `∫ f`).
+//!
+//! # Precision and rounding
+//!
+//! Light geometry and the light point are f64 ([`DVec3`]), as a renderer's scene
+//! description often is (smallpt's walls are spheres of radius 10⁵); the shading point,
+//! directions and densities are f32, as every warp's. A direction rounded to f32 can land
+//! a hair outside the light: `sample` then pulls it back inside (only such samples move),
+//! so no sample has density 0, whatever `u` is, edges and corners of the square included.
+//!
+//! ```
+//! use pathmath::glam::{DVec3, Vec2, Vec3};
+//! use pathmath::light::{Light, QuadLight};
+//!
+//! // The Cornell box's light, 0.5 × 0.5, facing down from y = 1.98.
+//! let quad = QuadLight::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap();
+//! let light = Light::Quad(quad);
+//! let p = Vec3::new(0.1, 1.0, 0.0);
+//! let s = light.sample(p, Vec2::new(0.3, 0.8)).unwrap();
+//! // The density `pdf` gives is the sample's own, and the direction aims at the point.
+//! assert_eq!(light.pdf(p, s.wi), s.pdf);
+//! assert!((s.point - p.as_dvec3()).normalize().dot(s.wi.as_dvec3()) > 1.0 - 1e-6);
+//! // By solid angle here: the density is 1 / Ω, Ω the solid angle the light subtends.
+//! let omega = light.solid_angle(p);
+//! assert!((s.pdf as f64 * omega - 1.0).abs() < 1e-5);
+//! ```
+
+use glam::{DVec3, Vec2, Vec3};
+
+use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, pull_inside, uniform_sphere};
+
+/// The probability of drawing from the whole cone when a sphere light has a visible cap.
+pub const DEFENSIVE: f64 = 0.1;
+
+/// A light sample: the unit direction from the shading point, the point of the light it
+/// aims at (the first point of the light along `wi`), and the solid-angle density of
+/// `wi`, > 0 and finite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// The unit direction towards the light.
+    pub wi: Vec3,
+    /// The light's point that `wi` first meets (where a shadow ray ends).
+    pub point: DVec3,
+    /// The density of `wi` per solid angle.
+    pub pdf: f32,
+}
+
+/// Why a light could not be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightError {
+    /// A coordinate or size is NaN or infinite.
+    NotFinite,
+    /// The quad's edges are parallel or zero, or the sphere's radius is not positive.
+    Degenerate,
+}
+
+impl std::fmt::Display for LightError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LightError::NotFinite => write!(f, "a light's geometry must be finite"),
+            LightError::Degenerate => write!(f, "a light must have a positive area (non-parallel edges, a positive radius)"),
+        }
+    }
+}
+
+impl std::error::Error for LightError {}
+
+/// A parallelogram light emitting from both faces (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuadLight {
+    corner: DVec3,
+    e0: DVec3,
+    e1: DVec3,
+    normal: DVec3,
+    area: f64,
+    /// `q − corner = s e0 + t e1` gives `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`.
+    duals: (DVec3, DVec3),
+}
+
+/// A sphere light, optionally with the cap of it that the scene can see.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereLight {
+    centre: DVec3,
+    radius: f64,
+    /// The visible cap: outward normals within `acos(1 − one_minus_cos)` of `axis`.
+    cap: Option<(DVec3, f64)>,
+}
+
+/// A light of either shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// A parallelogram.
+    Quad(QuadLight),
+    /// A sphere.
+    Sphere(SphereLight),
+}
+
+impl QuadLight {
+    /// The parallelogram `corner + s e0 + t e1`, s, t ∈ [0, 1]; its normal is `e0 × e1`
+    /// normalised (it emits from both faces).
+    ///
+    /// # Errors
+    ///
+    /// [`LightError::NotFinite`] for a non-finite coordinate, [`LightError::Degenerate`]
+    /// when the edges are parallel or zero.
+    pub fn new(corner: DVec3, e0: DVec3, e1: DVec3) -> Result<QuadLight, LightError> {
+        if !(corner.is_finite() && e0.is_finite() && e1.is_finite()) {
+            return Err(LightError::NotFinite);
+        }
+        let n = e0.cross(e1);
+        let nn = n.length_squared();
+        if !(nn > 0.0 && nn.is_finite()) {
+            return Err(LightError::Degenerate);
+        }
+        let duals = (e1.cross(n) / nn, n.cross(e0) / nn);
+        Ok(QuadLight { corner, e0, e1, normal: n / nn.sqrt(), area: nn.sqrt(), duals })
+    }
+
+    /// The area `|e0 × e1|`.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// The unit normal `e0 × e1 / |e0 × e1|`.
+    #[must_use]
+    pub fn normal(&self) -> DVec3 {
+        self.normal
+    }
+
+    /// The point `corner + u.x e0 + u.y e1`: uniform by area, density `1/A`.
+    #[must_use]
+    pub fn point(&self, u: Vec2) -> DVec3 {
+        self.corner + u.x as f64 * self.e0 + u.y as f64 * self.e1
+    }
+
+    /// The distance `t > 0` along the unit direction `d` from `o` at which the ray meets
+    /// the quad (edges included), if it does.
+    #[must_use]
+    pub fn intersect(&self, o: DVec3, d: DVec3) -> Option<f64> {
+        let t = self.normal.dot(self.corner - o) / self.normal.dot(d);
+        // Also false for NaN (d in the plane and o on it) and ±∞ (d in the plane).
+        if !(t > 0.0 && t < f64::INFINITY) {
+            return None;
+        }
+        let r = o + t * d - self.corner;
+        let (s, v) = (r.dot(self.duals.0), r.dot(self.duals.1));
+        ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
+    }
+
+    /// The spherical rectangle the quad subtends from `p`, when it is sampled by solid
+    /// angle there: a rectangle within one diagonal of its centre.
+    fn rectangle(&self, p: Vec3) -> Option<SphericalRectangle> {
+        let to_centre = self.corner + 0.5 * (self.e0 + self.e1) - p.as_dvec3();
+        if to_centre.length_squared() > self.e0.length_squared() + self.e1.length_squared() {
+            return None;
+        }
+        SphericalRectangle::new(p, self.corner.as_vec3(), self.e0.as_vec3(), self.e1.as_vec3())
+    }
+
+    /// The area density at the first point `d` from `o` meets: `d² / (A |cos θl|)`.
+    fn area_density(&self, t: f64, d: DVec3) -> f64 {
+        t * t / (self.area * self.normal.dot(d).abs())
+    }
+}
+
+impl SphereLight {
+    /// A sphere of radius `radius` about `centre`.
+    ///
+    /// # Errors
+    ///
+    /// [`LightError::NotFinite`] for a non-finite coordinate or radius,
+    /// [`LightError::Degenerate`] for a radius ≤ 0.
+    pub fn new(centre: DVec3, radius: f64) -> Result<SphereLight, LightError> {
+        if !(centre.is_finite() && radius.is_finite()) {
+            return Err(LightError::NotFinite);
+        }
+        if !(radius > 0.0) {
+            return Err(LightError::Degenerate);
+        }
+        Ok(SphereLight { centre, radius, cap: None })
+    }
+
+    /// The same sphere sampled, from outside, by the defensive mixture of its cone and the
+    /// cap of outward normals within `acos(1 − one_minus_cos)` of the unit `axis` (module
+    /// docs): for a light of which only that cap can be seen.
+    ///
+    /// # Errors
+    ///
+    /// [`LightError::Degenerate`] unless `axis` is unit length (within 10⁻⁶) and
+    /// `one_minus_cos ∈ (0, 2]`.
+    pub fn with_visible_cap(self, axis: DVec3, one_minus_cos: f64) -> Result<SphereLight, LightError> {
+        if !((axis.length() - 1.0).abs() < 1e-6 && one_minus_cos > 0.0 && one_minus_cos <= 2.0) {
+            return Err(LightError::Degenerate);
+        }
+        Ok(SphereLight { cap: Some((axis, one_minus_cos)), ..self })
+    }
+
+    /// The centre.
+    #[must_use]
+    pub fn centre(&self) -> DVec3 {
+        self.centre
+    }
+
+    /// The radius.
+    #[must_use]
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Whether `p` is outside the sphere (by a relative 10⁻⁶ of r²: a point on the surface
+    /// counts as inside, where the cone would be a useless hemisphere).
+    fn outside(&self, p: DVec3) -> bool {
+        (self.centre - p).length_squared() > self.radius * self.radius * (1.0 + 1e-6)
+    }
+
+    /// The cone subtended from `p` (outside): `1 − cos θmax` in f64, at least the smallest
+    /// normal f32, so that a sphere too far to resolve is still a cone.
+    fn cone(&self, p: DVec3) -> Oriented<UniformCone> {
+        let to = self.centre - p;
+        let s2 = (self.radius * self.radius / to.length_squared()).min(1.0);
+        let omc = (s2 / (1.0 + (1.0 - s2).sqrt())).max(f32::MIN_POSITIVE as f64);
+        Oriented::new(UniformCone::from_one_minus_cos(omc as f32), to.normalize().as_vec3())
+    }
+
+    /// Where the unit direction `d` from `o` first meets the sphere: from outside the
+    /// near root (written `k / (b + √disc)` so that a distant light keeps its digits), or,
+    /// for a direction in the cone that misses by rounding, the point of closest approach
+    /// put on the sphere; from inside, the far root.
+    fn first_point(&self, o: DVec3, d: DVec3, outside: bool) -> DVec3 {
+        let to = self.centre - o;
+        let (b, k) = (d.dot(to), to.length_squared() - self.radius * self.radius);
+        let disc = (b * b - k).max(0.0);
+        let t = if outside { k / (b + disc.sqrt()) } else { b + disc.sqrt() };
+        let q = o + t * d;
+        self.centre + (q - self.centre) * (self.radius / (q - self.centre).length())
+    }
+
+    /// A point of the visible cap uniform by area (uniform in `1 − cos` and azimuth about
+    /// the axis, in f64 so that the cap's rim is where its membership test puts it).
+    fn cap_point(&self, (axis, omc_max): (DVec3, f64), u: Vec2) -> DVec3 {
+        let omc = u.x as f64 * omc_max;
+        let sin = (omc * (2.0 - omc)).max(0.0).sqrt();
+        let (s, c) = crate::sampling::sincos_turns(u.y);
+        let (t, b) = axis.any_orthonormal_pair();
+        let n = (t * (sin * c as f64) + b * (sin * s as f64) + axis * (1.0 - omc)).normalize();
+        self.centre + self.radius * n
+    }
+}
+
+/// How a light is sampled from one point: what [`Light::seen_from`] computes once.
+#[derive(Clone, Copy, Debug)]
+enum View {
+    Rectangle(SphericalRectangle),
+    Area,
+    Cone(Oriented<UniformCone>),
+    Inside,
+}
+
+/// A light as seen from a shading point `p`: [`Light::sample`] and [`Light::pdf`] from
+/// there, with the sampler for that point computed once (a spherical rectangle, a cone).
+/// It is a [`Warp`] onto directions, so that [`crate::testing::verify`] can check it; as a
+/// warp, a refused sample (a visible cap's far side) returns the direction away from the
+/// light, where the pdf is 0, for the χ² test to report.
+#[derive(Clone, Copy, Debug)]
+pub struct LightFromPoint {
+    light: Light,
+    p: Vec3,
+    view: View,
+}
+
+impl Light {
+    /// The light as seen from `p` (see [`LightFromPoint`]).
+    #[must_use]
+    pub fn seen_from(&self, p: Vec3) -> LightFromPoint {
+        let view = match self {
+            Light::Quad(q) => q.rectangle(p).map_or(View::Area, View::Rectangle),
+            Light::Sphere(s) if s.outside(p.as_dvec3()) => View::Cone(s.cone(p.as_dvec3())),
+            Light::Sphere(_) => View::Inside,
+        };
+        LightFromPoint { light: *self, p, view }
+    }
+
+    /// A direction from `p` towards the light for `u ∈ [0, 1]²`, the light point it aims at
+    /// and its density; `None` when `p` sees the quad edge-on, or for a visible cap's
+    /// point on the sphere's far side.
+    #[must_use]
+    pub fn sample(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        self.seen_from(p).sample_light(u)
+    }
+
+    /// The density per solid angle with which [`Light::sample`] from `p` returns the unit
+    /// direction `wi`; 0 where `wi` misses the light.
+    #[must_use]
+    pub fn pdf(&self, p: Vec3, wi: Vec3) -> f32 {
+        self.seen_from(p).pdf(wi)
+    }
+
+    /// The solid angle the light subtends from `p` (unoccluded), in f64: a quad's by the
+    /// spherical rectangle or, for other parallelograms, as two spherical triangles; a
+    /// sphere's cone, or 4π from inside.
+    #[must_use]
+    pub fn solid_angle(&self, p: Vec3) -> f64 {
+        match self {
+            Light::Quad(q) => {
+                let c = |v: DVec3| (v - p.as_dvec3()).normalize();
+                let [a, b, cc, d] = [q.corner, q.corner + q.e0, q.corner + q.e0 + q.e1, q.corner + q.e1].map(c);
+                triangle_f64(a, b, cc) + triangle_f64(a, cc, d)
+            }
+            Light::Sphere(s) if s.outside(p.as_dvec3()) => {
+                let s2 = (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
+                std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
+            }
+            Light::Sphere(_) => 4.0 * std::f64::consts::PI,
+        }
+    }
+}
+
+/// The solid angle of the spherical triangle of unit vectors `a, b, c` (Van Oosterom and
+/// Strackee 1983), in f64.
+fn triangle_f64(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let num = a.dot(b.cross(c)).abs();
+    let den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
+    2.0 * num.atan2(den)
+}
+
+impl LightFromPoint {
+    /// [`Light::sample`] from the point.
+    #[must_use]
+    pub fn sample_light(&self, u: Vec2) -> Option<LightSample> {
+        let u = u.clamp(Vec2::ZERO, Vec2::ONE);
+        let pd = self.p.as_dvec3();
+        let towards = |q: DVec3| (q - pd).normalize().as_vec3();
+        let wi = match (self.light, self.view) {
+            (_, View::Rectangle(r)) => r.sample(u),
+            (Light::Quad(q), _) => {
+                let wi = towards(q.point(u));
+                let centre = (q.point(Vec2::splat(0.5)) - pd).normalize();
+                // A rounded direction a hair outside the quad is pulled back in.
+                if q.intersect(pd, wi.as_dvec3().normalize()).is_some() { wi } else { pull_inside(wi.as_dvec3(), centre, |w| q.intersect(pd, w.as_dvec3().normalize()).is_some()) }
+            }
+            (_, View::Inside) => uniform_sphere(u),
+            (Light::Sphere(s), View::Cone(cone)) => match s.cap {
+                Some(cap) if u.x as f64 >= DEFENSIVE => {
+                    let a = DEFENSIVE as f32;
+                    let q = s.cap_point(cap, Vec2::new(((u.x - a) / (1.0 - a)).min(1.0), u.y));
+                    if (q - s.centre).dot(q - pd) >= 0.0 {
+                        return None; // the far side: this direction meets the sphere elsewhere first
+                    }
+                    let wi = towards(q);
+                    if cone.pdf(wi) > 0.0 { wi } else { pull_inside(wi.as_dvec3(), cone.frame.n.as_dvec3(), |w| cone.pdf(w) > 0.0) }
+                }
+                // u.x chooses the mixture's component and is reused, rescaled, inside it.
+                Some(_) => cone.sample(Vec2::new((u.x / DEFENSIVE as f32).min(1.0), u.y)),
+                None => cone.sample(u),
+            },
+            (Light::Sphere(_), View::Area) => unreachable!("a sphere is not sampled by area"),
+        };
+        let (point, pdf) = self.point_and_density(wi)?;
+        (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point, pdf })
+    }
+
+    /// The light point the unit direction `wi` first meets and the density of `wi`, or
+    /// `None` where `wi` misses the light (density 0).
+    fn point_and_density(&self, wi: Vec3) -> Option<(DVec3, f32)> {
+        let (o, d) = (self.p.as_dvec3(), wi.as_dvec3().normalize());
+        let (point, pdf) = match (self.light, self.view) {
+            (Light::Quad(q), View::Rectangle(r)) => {
+                if !r.contains(wi) {
+                    return None;
+                }
+                // The plane point, kept on the quad if rounding put it a hair outside.
+                let t = q.normal.dot(q.corner - o) / q.normal.dot(d);
+                let rel = o + t * d - q.corner;
+                let (s, v) = (rel.dot(q.duals.0).clamp(0.0, 1.0), rel.dot(q.duals.1).clamp(0.0, 1.0));
+                (q.corner + s * q.e0 + v * q.e1, 1.0 / r.solid_angle() as f64)
+            }
+            (Light::Quad(q), _) => {
+                let t = q.intersect(o, d)?;
+                (o + t * d, q.area_density(t, d))
+            }
+            (Light::Sphere(s), View::Inside) => (s.first_point(o, d, false), 1.0 / (4.0 * std::f64::consts::PI)),
+            (Light::Sphere(s), View::Cone(cone)) => {
+                let cone_pdf = cone.pdf(wi) as f64;
+                if !(cone_pdf > 0.0) {
+                    return None;
+                }
+                let q = s.first_point(o, d, true);
+                let pdf = match s.cap {
+                    None => cone_pdf,
+                    Some((axis, omc)) => {
+                        let n = (q - s.centre) / s.radius;
+                        let on_cap = (n - axis).length_squared() / 2.0 <= omc;
+                        let dist2 = (q - o).length_squared();
+                        let cap = if on_cap { dist2 / (s.radius * s.radius * std::f64::consts::TAU * omc * n.dot(d).abs()) } else { 0.0 };
+                        DEFENSIVE * cone_pdf + (1.0 - DEFENSIVE) * cap
+                    }
+                };
+                (q, pdf)
+            }
+            (Light::Sphere(_), _) => unreachable!("a sphere is sampled by its cone or from inside"),
+        };
+        Some((point, if pdf.is_finite() { pdf as f32 } else { 0.0 }))
+    }
+
+    /// The cone of directions that holds the light as seen from the point (for binning
+    /// its density): its axis and `1 − cos` of its half-angle.
+    fn bounding_cone(&self) -> (Vec3, f32) {
+        match (self.light, self.view) {
+            (Light::Quad(q), _) => {
+                let pd = self.p.as_dvec3();
+                let axis = (q.point(Vec2::splat(0.5)) - pd).normalize();
+                let corners = [Vec2::ZERO, Vec2::X, Vec2::Y, Vec2::ONE].map(|c| q.point(c));
+                let omc = corners.iter().map(|&c| 1.0 - (c - pd).normalize().dot(axis)).fold(0.0, f64::max);
+                (axis.as_vec3(), ((omc * 1.01 + 1e-6) as f32).min(2.0))
+            }
+            (_, View::Cone(cone)) => match cone.domain() {
+                Domain::Cap { axis, one_minus_cos } => (axis, one_minus_cos),
+                _ => unreachable!("a cone's domain is a cap"),
+            },
+            _ => (Vec3::Z, 2.0),
+        }
+    }
+}
+
+impl Warp for LightFromPoint {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        self.sample_light(u).map_or(-self.bounding_cone().0, |s| s.wi)
+    }
+    fn pdf(&self, wi: Vec3) -> f32 {
+        self.point_and_density(wi).map_or(0.0, |(_, pdf)| pdf)
+    }
+    /// Not inverted: `None`.
+    fn invert(&self, _: Vec3) -> Option<Vec2> {
+        None
+    }
+    fn domain(&self) -> Domain {
+        let (axis, one_minus_cos) = self.bounding_cone();
+        Domain::Cap { axis, one_minus_cos }
+    }
+}

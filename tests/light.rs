@@ -1,0 +1,166 @@
+//! Lights sampled from a shading point (`pathmath::light`): each light, seen from each
+//! of the points where sampling it is hardest, is a warp whose pdf is the density of its
+//! samples, which `testing::verify` checks; and its samples measure the light's solid
+//! angle, computed by another route.
+
+mod common;
+
+use pathmath::glam::{DVec3, Vec2, Vec3};
+use pathmath::light::{Light, LightFromPoint, QuadLight, SphereLight};
+use pathmath::sampling::{Domain, Warp};
+use pathmath::sequence::{Independent, Sampler};
+use pathmath::testing::{Checks, verify};
+
+/// The Cornell box's light (0.5 × 0.5, 2 cm below the ceiling at y = 2).
+fn cornell() -> Light {
+    Light::Quad(QuadLight::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap())
+}
+
+/// smallpt's light: a sphere of radius 600 whose cap below its ceiling (y = 81.6) is all
+/// the room sees: outward normals within acos(1 − 0.27/600) of −y.
+fn smallpt() -> Light {
+    let s = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0).unwrap();
+    Light::Sphere(s.with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0).unwrap())
+}
+
+/// The light, the point, and whether every sample is a direction (no refusals).
+fn cases() -> Vec<(&'static str, Light, Vec3, bool)> {
+    let sphere = Light::Sphere(SphereLight::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap());
+    let rhombus = Light::Quad(QuadLight::new(DVec3::new(-0.2, 1.0, 0.0), DVec3::new(0.6, 0.0, 0.0), DVec3::new(0.3, 0.0, 0.4)).unwrap());
+    let furnace = Light::Sphere(SphereLight::new(DVec3::ZERO, 1.0).unwrap());
+    vec![
+        ("cornell, room centre", cornell(), Vec3::new(0.0, 1.0, 0.0), true),
+        ("cornell, 5 mm below the light", cornell(), Vec3::new(0.1, 1.975, 0.05), true),
+        ("cornell, in the gap above the light", cornell(), Vec3::new(0.05, 1.995, -0.1), true),
+        ("cornell, ceiling beside the light (edge-on)", cornell(), Vec3::new(0.32, 1.999_999, 0.0), true),
+        ("cornell, floor (by area)", cornell(), Vec3::new(0.6, 0.0, 0.7), true),
+        ("a rhombus, near (by area: not a rectangle)", rhombus, Vec3::new(0.1, 0.9, 0.2), true),
+        ("a sphere, 2 mm from its surface", sphere, Vec3::new(0.0, 0.698, 0.0), true),
+        ("a sphere, 10⁴ radii away", sphere, Vec3::new(3000.0, 1.0, 0.0), true),
+        ("furnace, inside", furnace, Vec3::new(0.1, 0.2, 0.05), true),
+        ("smallpt, floor", smallpt(), Vec3::new(50.0, 1.0, 80.0), true),
+        ("smallpt, 6 below the light", smallpt(), Vec3::new(50.0, 75.0, 81.6), true),
+        ("smallpt, left wall", smallpt(), Vec3::new(2.0, 40.0, 60.0), true),
+        ("smallpt, mostly hidden", smallpt(), Vec3::new(95.0, 78.0, 10.0), true),
+        ("smallpt, 0.33 below the light (refusals)", smallpt(), Vec3::new(50.0, 81.0, 81.6), false),
+    ]
+}
+
+/// Each light from each point through `testing::verify` (all its checks but the round
+/// trip: a light sample is not inverted; a visible cap's mixture is not one-to-one, so
+/// not the Jacobian either): the pdf integrates to 1, 10⁶ samples pass χ² against it
+/// (α = 1 % for the run, Šidák over the cases), no sample is non-finite, and
+/// `pdf(sample(u)) > 0` on the square's interior grid *and its edges and corners*. Where a
+/// cap's far side refuses samples (0.33 below smallpt's light) the density integrates to
+/// less than 1 and only the next test applies.
+#[test]
+fn each_light_is_a_warp_whose_pdf_is_its_density() {
+    let all = cases();
+    let tests = all.iter().filter(|c| c.3).count();
+    for (what, light, p, whole) in all.into_iter().filter(|c| c.3) {
+        let _ = whole;
+        let seen = light.seen_from(p);
+        let mixture = matches!(light, Light::Sphere(_)) && what.starts_with("smallpt");
+        let checks = if mixture { Checks::default().not_injective() } else { Checks::default().not_invertible() };
+        let v = verify(&seen, &checks.tests(tests).seed(common::stream_seed(500)));
+        assert!(v.passed(), "{what}: {v}");
+    }
+}
+
+/// E[1/pdf] over light samples is the solid angle on which the pdf is positive, which
+/// must be the solid angle the light subtends, computed by `Light::solid_angle` by
+/// another route (a quad as two spherical triangles, Van Oosterom–Strackee; the sampler
+/// uses the spherical rectangle or area), to within 5 standard errors plus 2·10⁻⁴ of it
+/// (f32 directions: a direction rounds by ~6e-8, and the density's d² and cos θl inherit
+/// a few ulps each). 4·10⁶ samples make 5 standard errors ≤ 1 % of Ω at every point
+/// (asserted), so a density off by 1 % anywhere on the light is caught; a density
+/// without the cos θl of area sampling is off by far more (see the next test). Every
+/// sample's pdf is positive, finite, and `pdf` returns the same for its direction.
+#[test]
+fn light_samples_measure_the_solid_angle_the_light_subtends() {
+    for (what, light, p, _) in cases() {
+        let seen = light.seen_from(p);
+        let mut rng = Independent::new(common::stream_seed(501));
+        let n = 4_000_000u32;
+        let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+        for i in 0..n {
+            rng.start(0, i);
+            let u = rng.next_2d();
+            let Some(s) = seen.sample_light(u) else { continue };
+            assert!(s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(), "{what}: sample {s:?}");
+            assert_eq!(seen.pdf(s.wi), s.pdf, "{what}: pdf(sample) is not the sample's pdf");
+            if i % 64 == 0 {
+                assert_eq!(light.sample(p, u), Some(s), "{what}: Light::sample and LightFromPoint disagree");
+                assert_eq!(light.pdf(p, s.wi), s.pdf, "{what}: Light::pdf and LightFromPoint disagree");
+            }
+            let x = 1.0 / s.pdf as f64;
+            (sum, sum2) = (sum + x, sum2 + x * x);
+        }
+        let mean = sum / n as f64;
+        let se = ((sum2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
+        let omega = light.solid_angle(p);
+        assert!(5.0 * se <= 0.01 * omega, "{what}: E[1/pdf] = {mean} ± {se}: too noisy to check");
+        assert!(mean.is_finite() && (mean - omega).abs() <= 5.0 * se + 2e-4 * omega, "{what}: E[1/pdf] = {mean} ± {se}, subtended {omega}");
+    }
+}
+
+/// The light sample aims at its point: the direction to `point` is `wi` (to f32
+/// rounding, 10⁻⁶), and `point` is on the light (on the quad's plane within its edges; on
+/// the sphere), for samples on the square's edges and corners too.
+#[test]
+fn a_light_sample_aims_at_a_point_of_the_light() {
+    for (what, light, p, _) in cases() {
+        let edge = [0.0, 2f32.powi(-24), 0.5, 1.0 - 2f32.powi(-24), 1.0];
+        for &a in &edge {
+            for &b in &edge {
+                let Some(s) = light.sample(p, Vec2::new(a, b)) else { continue };
+                let to = s.point - p.as_dvec3();
+                assert!(to.normalize().dot(s.wi.as_dvec3()) > 1.0 - 1e-6, "{what}: u = ({a}, {b}): aims {:?}, wi {}", to.normalize(), s.wi);
+                let on = match light {
+                    Light::Quad(q) => (s.point - p.as_dvec3()).length() > 0.0 && q.normal().dot(s.point - q.point(Vec2::ZERO)).abs() < 1e-9 * (1.0 + s.point.length()),
+                    Light::Sphere(sp) => ((s.point - sp.centre()).length() - sp.radius()).abs() < 1e-9 * sp.radius(),
+                };
+                assert!(on, "{what}: u = ({a}, {b}): {:?} is not on the light", s.point);
+            }
+        }
+    }
+}
+
+/// The power to catch a wrong density: area sampling's pdf without the cos θl of
+/// `dω = cos θl dA / d²` (a classic slip), seen from the Cornell floor, where the light
+/// is sampled by area, fails `verify`'s χ² and normalisation (cos θl ranges 0.76–0.93
+/// over the light from there: the wrong density is off by 7–30 % everywhere).
+#[test]
+fn a_density_without_the_light_cosine_is_caught() {
+    struct NoCosine(LightFromPoint, DVec3);
+    impl Warp for NoCosine {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            self.0.sample(u)
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            self.0.pdf(w) * (self.1.dot(w.as_dvec3()).abs() as f32)
+        }
+        fn invert(&self, _: Vec3) -> Option<Vec2> {
+            None
+        }
+        fn domain(&self) -> Domain {
+            self.0.domain()
+        }
+    }
+    let light = cornell();
+    let p = Vec3::new(0.6, 0.0, 0.7);
+    let Light::Quad(q) = light else { unreachable!() };
+    let v = verify(&NoCosine(light.seen_from(p), q.normal()), &Checks::default().not_invertible().seed(common::stream_seed(502)));
+    assert!(!v.passed(), "a density without cos θl passed: {v}");
+}
+
+/// Bad geometry is refused with a clear error, not sampled into NaN.
+#[test]
+fn degenerate_lights_are_refused() {
+    use pathmath::light::LightError;
+    assert_eq!(QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0), Err(LightError::Degenerate));
+    assert_eq!(QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)), Err(LightError::NotFinite));
+    assert_eq!(SphereLight::new(DVec3::ZERO, 0.0), Err(LightError::Degenerate));
+    assert_eq!(SphereLight::new(DVec3::ZERO, 1.0).unwrap().with_visible_cap(DVec3::new(0.0, 2.0, 0.0), 0.1), Err(LightError::Degenerate));
+}
