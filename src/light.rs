@@ -64,7 +64,7 @@
 //! // The Cornell box's light, 0.5 × 0.5, facing down from y = 1.98.
 //! let quad = QuadLight::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap();
 //! let light = Light::Quad(quad);
-//! let p = Vec3::new(0.1, 1.0, 0.0);
+//! let p = Vec3::new(0.1, 1.5, 0.0); // within one diagonal of the light: by solid angle
 //! let s = light.sample(p, Vec2::new(0.3, 0.8)).unwrap();
 //! // The density `pdf` gives is the sample's own, and the direction aims at the point.
 //! assert_eq!(light.pdf(p, s.wi), s.pdf);
