@@ -114,6 +114,12 @@ pub trait Bsdf {
     fn eta(&self) -> f32 {
         1.0
     }
+    /// Whether every lobe is a delta (a mirror, smooth glass): `eval` and `pdf` are then 0
+    /// everywhere and light sampling cannot help, so a renderer skips it. `false` by
+    /// default.
+    fn is_delta(&self) -> bool {
+        false
+    }
     /// `f` for importance transport: [`Bsdf::eval`] times [`importance_factor`].
     fn eval_importance(&self, wo: Vec3, wi: Vec3) -> Vec3 {
         self.eval(wo, wi) * importance_factor(self.eta(), wo, wi)
@@ -225,6 +231,9 @@ impl Mirror {
 }
 
 impl Bsdf for Mirror {
+    fn is_delta(&self) -> bool {
+        true
+    }
     fn eval(&self, _wo: Vec3, _wi: Vec3) -> Vec3 {
         Vec3::ZERO
     }
@@ -325,6 +334,9 @@ impl Dielectric {
 }
 
 impl Bsdf for Dielectric {
+    fn is_delta(&self) -> bool {
+        true
+    }
     fn eval(&self, _wo: Vec3, _wi: Vec3) -> Vec3 {
         Vec3::ZERO
     }
@@ -650,6 +662,9 @@ impl<B: Bsdf> Bsdf for YUp<B> {
     fn eta(&self) -> f32 {
         self.0.eta()
     }
+    fn is_delta(&self) -> bool {
+        self.0.is_delta()
+    }
     fn eval_importance(&self, wo: Vec3, wi: Vec3) -> Vec3 {
         self.0.eval_importance(to_y_up(wo), to_y_up(wi))
     }
@@ -704,5 +719,50 @@ mod tests {
         let g = Dielectric::new(1.5);
         let s = g.sample_importance(up, Vec2::ZERO, 0.999).unwrap();
         assert!(s.wi.z < 0.0 && (s.weight - Vec3::ONE).abs().max_element() < 1e-6, "importance through glass carries 1: {}", s.weight);
+    }
+}
+
+/// A BSDF with every lobe scaled by a constant colour `scale` ∈ [0, 1]³: Mitsuba 3's
+/// `specular_reflectance` / `specular_transmittance` factors, both at once (smallpt's
+/// glass transmits and reflects 0.999 of the light). `eval` and every sample's weight are
+/// multiplied by `scale`; the directions and densities are the BSDF's own.
+///
+/// ```
+/// use pathmath::bsdf::{Bsdf, Dielectric, Scaled};
+/// use pathmath::glam::{Vec2, Vec3};
+/// let glass = Scaled { bsdf: Dielectric::new(1.5), scale: Vec3::splat(0.999) };
+/// let s = glass.sample(Vec3::Z, Vec2::splat(0.5), 0.01).unwrap(); // the reflection
+/// assert_eq!(s.weight, Vec3::splat(0.999));
+/// assert!(glass.is_delta());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scaled<B> {
+    /// The BSDF.
+    pub bsdf: B,
+    /// What every lobe is multiplied by.
+    pub scale: Vec3,
+}
+
+impl<B: Bsdf> Bsdf for Scaled<B> {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        self.bsdf.eval(wo, wi) * self.scale
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        self.bsdf.pdf(wo, wi)
+    }
+    fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+        self.bsdf.sample(wo, u, u_lobe).map(|s| BsdfSample { weight: s.weight * self.scale, ..s })
+    }
+    fn eta(&self) -> f32 {
+        self.bsdf.eta()
+    }
+    fn is_delta(&self) -> bool {
+        self.bsdf.is_delta()
+    }
+    fn eval_importance(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        self.bsdf.eval_importance(wo, wi) * self.scale
+    }
+    fn sample_importance(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+        self.bsdf.sample_importance(wo, u, u_lobe).map(|s| BsdfSample { weight: s.weight * self.scale, ..s })
     }
 }

@@ -60,6 +60,8 @@ pub enum CameraError {
     Aperture(f32),
     /// The focus distance is not finite and > 0.
     FocusDistance(f32),
+    /// The near clipping distance is negative or not finite.
+    NearClip(f32),
 }
 
 impl fmt::Display for CameraError {
@@ -71,6 +73,7 @@ impl fmt::Display for CameraError {
             CameraError::Aspect(a) => write!(f, "aspect ratio must be finite and > 0, got {a}"),
             CameraError::Aperture(r) => write!(f, "aperture radius must be finite and >= 0, got {r}"),
             CameraError::FocusDistance(d) => write!(f, "focus distance must be finite and > 0, got {d}"),
+            CameraError::NearClip(d) => write!(f, "near clipping distance must be finite and >= 0, got {d}"),
         }
     }
 }
@@ -89,6 +92,8 @@ pub struct Camera {
     half_width: f32,
     lens_radius: f32,
     focus_distance: f32,
+    /// Rays start this far along their direction (0: at the lens).
+    near: f32,
 }
 
 impl Camera {
@@ -130,6 +135,7 @@ impl Camera {
             half_width: aspect * half_height,
             lens_radius: aperture_radius,
             focus_distance,
+            near: 0.0,
         })
     }
 
@@ -145,6 +151,68 @@ impl Camera {
             return Err(CameraError::FocusDistance(focus_distance));
         }
         Ok(Camera { lens_radius: aperture_radius, focus_distance, ..*self })
+    }
+
+    /// The same camera with its rays starting `distance` along their direction from the
+    /// lens (a near clipping sphere about the lens point): what a camera standing outside
+    /// a room's wall needs to see into the room, as smallpt's does (its rays start 140
+    /// units in front of the eye). 0 is no clipping.
+    pub fn with_near_clip(&self, distance: f32) -> Result<Camera, CameraError> {
+        if !(distance >= 0.0 && distance.is_finite()) {
+            return Err(CameraError::NearClip(distance));
+        }
+        Ok(Camera { near: distance, ..*self })
+    }
+
+    /// The near clipping distance (see [`Camera::with_near_clip`]).
+    #[must_use]
+    pub fn near_clip(&self) -> f32 {
+        self.near
+    }
+
+    /// The solid-angle density of the pinhole's ray directions when the film position is
+    /// uniform on `[0, 1]²`, which is also the raster Jacobian `|ds/dω|`: the film at
+    /// depth 1 has area `A = 4 · half_width · half_height`, and a film area `dA` there is
+    /// seen under `dω = cos³θ dA` (θ off `forward`: the distance is `1/cos θ` and the
+    /// area is tilted by θ), so `p(ω) = 1 / (A cos³θ)` inside the film's frustum and 0
+    /// outside it (to within 2⁻²⁰ of the film's half-extent, so that a ray through the
+    /// film's edge, whose direction rounds, keeps its density). The pinhole's: for a thin
+    /// lens, the density of the rays through the lens centre.
+    ///
+    /// ```
+    /// # use pathmath::camera::Camera;
+    /// # use pathmath::glam::{Vec2, Vec3};
+    /// let cam = Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 90.0, 1.0).unwrap();
+    /// // The film at depth 1 is 2 × 2: at the centre the density is 1/4.
+    /// assert!((cam.pdf_direction(Vec3::Z) - 0.25).abs() < 1e-6);
+    /// ```
+    #[must_use]
+    pub fn pdf_direction(&self, direction: Vec3) -> f32 {
+        let cos = direction.dot(self.forward) / direction.length();
+        if !(cos > 0.0) {
+            return 0.0;
+        }
+        // The film position, with 2⁻²⁰ of slack: the direction of a ray through the film's
+        // edge rounds, and can land a few ulps outside it (its density must stay > 0).
+        let x = direction.dot(self.right) / (direction.dot(self.forward) * self.half_width);
+        let y = direction.dot(self.up) / (direction.dot(self.forward) * self.half_height);
+        if x.abs().max(y.abs()) > 1.0 + 2f32.powi(-20) {
+            return 0.0;
+        }
+        1.0 / (4.0 * self.half_width * self.half_height * cos * cos * cos)
+    }
+
+    /// The pinhole's importance `W(ω) = 1 / (A cos⁴θ)` towards `direction` (pbrt-v4's
+    /// `PerspectiveCamera::We` with a lens of unit area): the response per unit radiance
+    /// arriving along `−direction` that, integrated over the film's frustum with the
+    /// `cos θ` of the film, `∫ W cos θ dω = ∫ p(ω) dω = 1`, gives the image's mean. It is
+    /// [`Camera::pdf_direction`] over `cos θ`, 0 outside the frustum: a light path that
+    /// reaches the eye along `−direction` adds `W(ω) · cos θ`-weighted radiance to the
+    /// pixel at [`Camera::film_of`].
+    #[must_use]
+    pub fn importance(&self, direction: Vec3) -> f32 {
+        let cos = direction.dot(self.forward) / direction.length();
+        if cos > 0.0 { self.pdf_direction(direction) / cos } else { 0.0 }
     }
 
     /// The lens radius (0 for a pinhole).
@@ -206,14 +274,16 @@ impl Camera {
     #[must_use]
     pub fn ray(&self, s: Vec2, lens: Vec2) -> Ray {
         let d = self.through(s);
-        if self.lens_radius == 0.0 {
-            return Ray { origin: self.eye, direction: d.normalize() };
-        }
-        // d · forward = 1, so the focus point is eye + focus_distance · d.
-        let focus = self.eye + self.focus_distance * d;
-        let p = uniform_disk_concentric(lens) * self.lens_radius;
-        let origin = self.eye + p.x * self.right + p.y * self.up;
-        Ray { origin, direction: (focus - origin).normalize() }
+        let (origin, direction) = if self.lens_radius == 0.0 {
+            (self.eye, d.normalize())
+        } else {
+            // d · forward = 1, so the focus point is eye + focus_distance · d.
+            let focus = self.eye + self.focus_distance * d;
+            let p = uniform_disk_concentric(lens) * self.lens_radius;
+            let origin = self.eye + p.x * self.right + p.y * self.up;
+            (origin, (focus - origin).normalize())
+        };
+        Ray { origin: origin + self.near * direction, direction }
     }
 
     /// The film position whose pinhole ray points along `direction` (the inverse

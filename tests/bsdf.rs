@@ -5,8 +5,8 @@ mod common;
 
 use std::time::Instant;
 
-use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, RoughDielectric};
-use pathmath::glam::Vec3;
+use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, RoughDielectric, Scaled};
+use pathmath::glam::{Vec2, Vec3};
 use pathmath::testing::{BsdfChecks, verify_bsdf};
 
 /// Gold's complex index at roughly 650, 550 and 450 nm (Johnson & Christy 1972).
@@ -32,6 +32,8 @@ fn cases() -> Vec<(&'static str, Box<dyn Bsdf>)> {
         ("frosted glass 0.1", Box::new(RoughDielectric::new(0.1, 1.5))),
         ("frosted anisotropic", Box::new(RoughDielectric::anisotropic(0.5, 0.1, 1.33))),
         ("frosted bubble", Box::new(RoughDielectric::new(0.2, 1.0 / 1.5))),
+        ("smallpt's glass, scaled", Box::new(Scaled { bsdf: Dielectric::schlick(1.5), scale: Vec3::splat(0.999) })),
+        ("gold scaled", Box::new(Scaled { bsdf: RoughConductor::new(0.3, eta, k), scale: Vec3::new(0.9, 0.5, 0.2) })),
     ]
 }
 
@@ -42,6 +44,13 @@ fn every_bsdf_of_the_crate_is_verified() {
     let mut failed = Vec::new();
     for (name, b) in &all {
         let start = Instant::now();
+        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here mixes them).
+        for k in 0..64 {
+            let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
+            if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
+                assert_eq!(s.delta, b.is_delta(), "{name}: is_delta() is {} but a sample's delta is {}", b.is_delta(), s.delta);
+            }
+        }
         let report = verify_bsdf(b.as_ref(), &checks);
         println!("{name}: {:.2} s\n{report}\n", start.elapsed().as_secs_f64());
         if !report.passed() {
@@ -70,6 +79,13 @@ fn each_wrong_bsdf_fails_for_its_reason() {
     ];
     let checks = BsdfChecks::default().tests(cases.len()).seed(common::stream_seed(281));
     for (name, b, reason) in &cases {
+        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here mixes them).
+        for k in 0..64 {
+            let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
+            if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
+                assert_eq!(s.delta, b.is_delta(), "{name}: is_delta() is {} but a sample's delta is {}", b.is_delta(), s.delta);
+            }
+        }
         let report = verify_bsdf(b.as_ref(), &checks);
         let failed = report.failures();
         println!("| {name} | {} |", failed.join(", "));

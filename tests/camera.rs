@@ -124,3 +124,67 @@ fn with_lens_keeps_the_view_and_changes_only_the_lens() {
     assert_eq!(pin.with_lens(0.1, f32::INFINITY), Err(CameraError::FocusDistance(f32::INFINITY)));
     assert!(pin.with_lens(f32::NAN, 1.0).is_err());
 }
+
+/// The pinhole's ray directions, with the film position uniform on [0, 1]², are a warp
+/// whose density is `Camera::pdf_direction` (the raster Jacobian): `testing::verify`
+/// checks it — normalisation over the sphere, χ² of 10⁶ directions, the Jacobian of the
+/// map against 1/pdf by finite differences, the round trip through `film_of` — for a
+/// square and a wide, tilted camera. A density without one of its three cosines (the
+/// classic `1/(A cos²θ)` of a film seen at distance 1/cos θ but not tilted) fails it.
+/// The importance integrates with the film's cosine to 1 (the same check, as the
+/// density it is divided by cos θ from, at 64² film points).
+#[test]
+fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
+    use pathmath::sampling::{Domain, Warp};
+    use pathmath::testing::{Checks, verify};
+    struct Film(Camera, bool);
+    impl Warp for Film {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            self.0.ray(u, Vec2::splat(0.5)).direction
+        }
+        fn pdf(&self, w: Vec3) -> f32 {
+            let p = self.0.pdf_direction(w);
+            if self.1 { p * w.dot(self.0.forward()) } else { p }
+        }
+        fn invert(&self, w: Vec3) -> Option<Vec2> {
+            self.0.film_of(w)
+        }
+        fn domain(&self) -> Domain {
+            Domain::Sphere
+        }
+    }
+    let square = Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 60.0, 1.0).unwrap();
+    let wide = Camera::pinhole(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 1.5, 0.0), Vec3::Y, 100.0, 16.0 / 9.0).unwrap();
+    for (what, cam) in [("square", square), ("wide", wide)] {
+        let v = verify(&Film(cam, false), &Checks::default().tests(2).seed(common::stream_seed(600)));
+        assert!(v.passed(), "{what}: {v}");
+        let wrong = verify(&Film(cam, true), &Checks::default().seed(common::stream_seed(601)));
+        assert!(!wrong.passed(), "{what}: a density with a cosine too few passed");
+        let n = 64;
+        let mut sum = 0.0f64;
+        for i in 0..n * n {
+            let s = Vec2::new((i % n) as f32 + 0.5, (i / n) as f32 + 0.5) / n as f32;
+            let w = cam.ray(s, Vec2::splat(0.5)).direction;
+            // ∫ W cos θ dω = ∫ W cos θ / p(ω) ds over the film = mean of W cos θ / p.
+            sum += (cam.importance(w) * w.dot(cam.forward()) / cam.pdf_direction(w)) as f64;
+        }
+        assert!((sum / (n * n) as f64 - 1.0).abs() < 1e-5, "{what}: ∫ W cos θ dω = {}", sum / (n * n) as f64);
+    }
+}
+
+/// A near clip starts each ray that far along its own direction from where it would
+/// have started (the eye, or the lens point), and keeps the direction; a negative or
+/// non-finite distance is refused.
+#[test]
+fn a_near_clip_moves_the_origin_along_the_ray() {
+    let cam = Camera::pinhole(Vec3::new(50.0, 52.0, 295.6), Vec3::new(50.0, 50.0, 200.0), Vec3::Y, 40.0, 1.5).unwrap();
+    let clipped = cam.with_near_clip(140.0).unwrap();
+    for s in [Vec2::ZERO, Vec2::new(0.3, 0.9), Vec2::ONE] {
+        let (a, b) = (cam.ray(s, Vec2::splat(0.5)), clipped.ray(s, Vec2::splat(0.5)));
+        assert_eq!(a.direction, b.direction);
+        assert!(((b.origin - a.origin).length() - 140.0).abs() < 1e-3 && (b.origin - a.origin).normalize().dot(a.direction) > 1.0 - 1e-6);
+    }
+    assert!(cam.with_near_clip(-1.0).is_err() && cam.with_near_clip(f32::NAN).is_err());
+    assert_eq!(clipped.near_clip(), 140.0);
+}

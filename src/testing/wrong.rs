@@ -159,6 +159,9 @@ pub mod bsdf {
     pub struct RefractionWithoutEta2(pub Dielectric);
 
     impl Bsdf for RefractionWithoutEta2 {
+        fn is_delta(&self) -> bool {
+            true
+        }
         fn eval(&self, _wo: Vec3, _wi: Vec3) -> Vec3 {
             Vec3::ZERO
         }
@@ -184,6 +187,9 @@ pub mod bsdf {
     }
 
     impl Bsdf for SchlickWrongSide {
+        fn is_delta(&self) -> bool {
+            true
+        }
         fn eval(&self, _wo: Vec3, _wi: Vec3) -> Vec3 {
             Vec3::ZERO
         }
