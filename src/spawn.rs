@@ -56,6 +56,13 @@ use crate::camera::Ray;
 
 /// The largest error of a point computed exactly and rounded to f32: half an ulp of each
 /// component, `|p_i| · 2⁻²⁴` (and the smallest subnormal step near 0).
+///
+/// Only the rounding: a point computed in floating point first (an intersection in f64,
+/// then rounded) also carries that computation's error, which the caller adds. Near a
+/// coordinate plane it is all of it — a floor point at y = 0 rounds to f32 with no error
+/// in y, but the f64 `o + t d` that found it is off by ~10⁻¹⁶ · |o|, and an origin
+/// offset by this bound alone can stay below the floor (the path tracer's direct scenes
+/// lost 15 % of their light that way).
 #[inline]
 #[must_use]
 pub fn rounding_error(p: Vec3) -> Vec3 {

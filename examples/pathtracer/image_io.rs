@@ -1,21 +1,18 @@
-//! Image files: PNG (8-bit, tonemapped by the scene's film), PFM and EXR (linear
-//! radiance), and a PFM reader for reference images.
+//! Image files: PNG (8-bit sRGB), PFM and EXR (linear radiance), and a PFM reader for
+//! reference images.
 
 use std::path::Path;
 
 use glam::Vec3;
 use image::ImageEncoder;
 
-use crate::render::Film;
-
 /// Encodes the image for `path`'s extension.
-pub fn encode(path: &Path, image: &[Vec3], w: u32, h: u32, film: Film) -> Result<Vec<u8>, String> {
+pub fn encode(path: &Path, image: &[Vec3], w: u32, h: u32) -> Result<Vec<u8>, String> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let mut out = Vec::new();
     match ext.as_deref() {
         Some("png") => {
-            let byte = if film == Film::Smallpt { smallpt_byte } else { srgb_byte };
-            let rgb: Vec<u8> = image.iter().flat_map(|c| [byte(c.x), byte(c.y), byte(c.z)]).collect();
+            let rgb: Vec<u8> = image.iter().flat_map(|c| [srgb_byte(c.x), srgb_byte(c.y), srgb_byte(c.z)]).collect();
             image::codecs::png::PngEncoder::new(&mut out).write_image(&rgb, w, h, image::ExtendedColorType::Rgb8).map_err(|e| e.to_string())?;
         }
         Some("pfm") => {
@@ -80,11 +77,6 @@ pub fn read_pfm(path: &Path, w: u32, h: u32) -> Result<Vec<Vec3>, String> {
         return Err(bad("a non-finite pixel"));
     }
     Ok(image)
-}
-
-/// smallpt's 8-bit conversion: ⌊255 · clamp(x)^(1/2.2) + ½⌋.
-pub fn smallpt_byte(x: f32) -> u8 {
-    (255.0 * x.clamp(0.0, 1.0).powf(1.0 / 2.2) + 0.5) as u8
 }
 
 /// Linear radiance to an 8-bit sRGB value (the sRGB transfer curve, clamped).

@@ -1,144 +1,157 @@
-//! A scene: shapes with materials and emission, a camera, and its lights (every emissive
-//! shape; `lights.rs` samples them). Besides building the scene, two things live here
-//! because they need the whole scene: the shadow-ray test, and `focus_lights`, which
-//! learns the part of each sphere light that the scene can see.
+//! A scene: shapes, each with a BSDF from `pathmath::bsdf` and the radiance it emits, a
+//! camera, and its lights (every emissive shape, sampled by `pathmath::light`).
 //!
-//! A sphere light may be mostly hidden: smallpt's is a sphere of radius 600 of which only
-//! a cap of radius 18 pokes through the ceiling, so from the floor 96 % of the cone it
-//! subtends is blocked and cone sampling is no better than BSDF sampling. `focus_lights`
-//! finds the cap of the light that shadow rays from scene points reach, and the light
-//! then samples that cap by area in a defensive mixture with its cone (`lights.rs`).
+//! Intersections run in f64 — smallpt's walls are spheres of radius 10⁵, whose quadratic
+//! has no digits left in f32 — and hand f32 points and normals to the shading code. With
+//! ≤ 12 shapes, most of them walls around everything, a flat list is the acceleration
+//! structure: a bounding-volume hierarchy would test about as many boxes.
+
+use std::sync::Arc;
 
 use glam::{DVec3, Vec2, Vec3};
+use pathmath::bsdf::Bsdf;
 use pathmath::camera::{Camera, Ray};
+use pathmath::light::{Light, LightSample, QuadLight, SphereLight};
+use pathmath::spawn::rounding_error;
 
-use crate::geometry::{Hit, Shape, Shapes};
-use crate::lights::{Cap, Light, LightSample, Lights};
-use crate::material::Material;
-use crate::render::Film;
+/// A sphere, or the parallelogram `corner + s e0 + t e1` (s, t ∈ [0, 1]) with its unit
+/// normal `e0 × e1 / |e0 × e1|` and the dual vectors of its edges (`q − corner = s e0 +
+/// t e1` gives `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`).
+#[derive(Clone, Copy, Debug)]
+pub enum Shape {
+    Sphere { centre: DVec3, radius: f64 },
+    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, duals: (DVec3, DVec3) },
+}
+
+impl Shape {
+    pub fn sphere(centre: [f64; 3], radius: f64) -> Shape {
+        Shape::Sphere { centre: DVec3::from_array(centre), radius }
+    }
+
+    pub fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
+        let (e0, e1) = (DVec3::from_array(e0), DVec3::from_array(e1));
+        let n = e0.cross(e1);
+        let nn = n.length_squared();
+        Shape::Quad { corner: DVec3::from_array(corner), e0, e1, normal: n / nn.sqrt(), duals: (e1.cross(n) / nn, n.cross(e0) / nn) }
+    }
+
+    /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets the
+    /// shape. Rays start off their surface (`pathmath::spawn`), so `t > 0` is enough.
+    pub fn hit(&self, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
+        match *self {
+            Shape::Sphere { centre, radius } => {
+                // |o + t d − c|² = r²: t = b ∓ √(b² − k), b = d·(c − o), k = |c − o|² − r².
+                let oc = centre - o;
+                let b = d.dot(oc);
+                let disc = b * b - (oc.length_squared() - radius * radius);
+                if disc < 0.0 {
+                    return None;
+                }
+                let s = disc.sqrt();
+                [b - s, b + s].into_iter().find(|&t| t > 0.0 && t < t_max)
+            }
+            Shape::Quad { corner, normal, duals, .. } => {
+                // Also false for a ray parallel to the plane (t = ±∞ or NaN).
+                let t = normal.dot(corner - o) / normal.dot(d);
+                if !(t > 0.0 && t < t_max) {
+                    return None;
+                }
+                let q = o + t * d - corner;
+                let (s, v) = (q.dot(duals.0), q.dot(duals.1));
+                ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
+            }
+        }
+    }
+
+    /// The light that this shape is when it emits.
+    fn light(&self) -> Light {
+        match *self {
+            Shape::Sphere { centre, radius } => Light::Sphere(SphereLight::new(centre, radius).expect("a sphere light has a positive radius")),
+            Shape::Quad { corner, e0, e1, .. } => Light::Quad(QuadLight::new(corner, e0, e1).expect("a quad light has non-parallel edges")),
+        }
+    }
+}
+
+/// A hit: the point, a bound on its error per coordinate, the unit outward normal of the
+/// shape there, and which object.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub point: Vec3,
+    pub error: Vec3,
+    pub normal: Vec3,
+    pub object: usize,
+}
 
 pub struct Object {
     pub shape: Shape,
-    pub material: Material,
-    /// Emitted radiance (both sides of the surface).
+    pub bsdf: Arc<dyn Bsdf + Send + Sync>,
+    /// Emitted radiance, from both faces.
     pub emission: Vec3,
 }
 
 pub struct Scene {
     pub objects: Vec<Object>,
-    pub shapes: Shapes,
-    pub lights: Lights,
-    /// For each shape, the shapes that may block a shadow ray aimed at it (all the
-    /// others), for the shapes that are lights.
-    pub occluders: Vec<Option<Shapes>>,
+    /// The lights, chosen uniformly, and the object each one is.
+    pub lights: Vec<(usize, Light)>,
     pub camera: Camera,
-    /// How paths become pixels (the camera's box filter, or smallpt's image formation).
-    pub film: Film,
-    /// Image size.
     pub width: u32,
     pub height: u32,
 }
 
 impl Scene {
-    pub fn new(objects: Vec<Object>, camera: Camera, width: u32, height: u32) -> Scene {
-        let shapes: Vec<Shape> = objects.iter().map(|o| o.shape).collect();
-        let lights = Lights::new(&shapes, |k| objects[k].emission.max_element() > 0.0);
-        let all = Shapes::new(&shapes);
-        let occluders = (0..shapes.len()).map(|k| lights.shapes.contains(&k).then(|| all.without(k))).collect();
-        Scene { shapes: all, objects, lights, occluders, camera, film: Film::Camera, width, height }
-    }
-
-    /// The unit outward normal of shape `shape` at its point `p`.
-    pub fn shape_normal(&self, shape: usize, p: DVec3) -> Vec3 {
-        match self.objects[shape].shape {
-            Shape::Quad { e0, e1, .. } => e0.cross(e1).normalize().as_vec3(),
-            Shape::Sphere { centre, .. } => (p - centre).normalize().as_vec3(),
-        }
+    /// The scene of `objects`: every object that emits is a light.
+    pub fn new(objects: Vec<Object>, camera: Camera, (width, height): (u32, u32)) -> Scene {
+        let lights = objects.iter().enumerate().filter(|(_, o)| o.emission.max_element() > 0.0).map(|(k, o)| (k, o.shape.light())).collect();
+        Scene { objects, lights, camera, width, height }
     }
 
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.shapes.nearest(ray, f64::INFINITY)
+        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
+        let (mut t_best, mut best) = (f64::INFINITY, None);
+        for (k, obj) in self.objects.iter().enumerate() {
+            if let Some(t) = obj.shape.hit(o, d, t_best) {
+                (t_best, best) = (t, Some(k));
+            }
+        }
+        let object = best?;
+        let p = o + t_best * d;
+        let (normal, size) = match self.objects[object].shape {
+            Shape::Sphere { centre, radius } => ((p - centre) / radius, centre.abs().max_element() + radius),
+            Shape::Quad { corner, e0, e1, normal, .. } => (normal, corner.abs().max_element() + e0.abs().max_element() + e1.abs().max_element()),
+        };
+        // The f64 point is good to a few f64 ulps of the magnitudes it was computed from
+        // (the origin, the distance, the shape's coordinates; the sphere's b − √disc
+        // cancels them): 2⁻⁴⁴ of their sum leaves a factor of ~100. Rounding it to f32
+        // adds `rounding_error`. A point on y = 0 shows why the first term is needed: its
+        // f32 rounding error is ~0, its f64 one is not, and a ray spawned on the wrong side
+        // of the floor finds the floor again (−15 % on the direct scenes, tried).
+        let computed = ((o.abs().max_element() + t_best + size) * 2f64.powi(-44)) as f32;
+        let point = p.as_vec3();
+        Some(Hit { point, error: rounding_error(point) + computed, normal: normal.as_vec3().normalize(), object })
     }
 
-    /// Whether nothing blocks the segment from `from` — a shading point already pushed off
-    /// its surface, where the light sample was drawn — to the point of light `shape` that
-    /// the sample `ls` aims at. The ray is aimed at the light point itself, in f64, and the
-    /// light is not tested against (its point is its first along the ray, by construction
-    /// of the sample; its occluder list leaves it out): every other shape is tested up to
-    /// the light point, less 10⁻⁶ of the distance for rounding. Stopping short by a fixed
-    /// offset instead lets rays through a blocker that lies just before the light (the
-    /// part of smallpt's light above its ceiling: +3.3 % on its image); a ray parallel to
-    /// the sample's direction instead of aimed at its point can meet the light before its
-    /// end (grazing rays from the Cornell ceiling: −2 %). Both measured, chapter 1.5.
-    pub fn unoccluded(&self, from: Vec3, shape: usize, ls: &LightSample) -> bool {
-        let o = from.as_dvec3();
-        let d = ls.point - o;
+    /// Whether nothing blocks the segment from `from` (a point already pushed off its
+    /// surface) to the light point `to`. The segment stops 10⁻⁶ of its length short of
+    /// the light, for rounding: a blocker just before the light still blocks it.
+    pub fn unoccluded(&self, from: Vec3, to: DVec3) -> bool {
+        let d = to - from.as_dvec3();
         let length = d.length();
-        let blockers = self.occluders[shape].as_ref().expect("a light sample aims at a light");
-        !blockers.occluded(o, d / length, length * (1.0 - 1e-6))
+        !self.objects.iter().any(|o| o.shape.hit(from.as_dvec3(), d / length, length * (1.0 - 1e-6)).is_some())
     }
 
-    /// Learns each sphere light's [`Cap`] (module docs) from the scene points that paths
-    /// from `primary` (a film position in [0, 1]² → a camera ray) reach: 32 × 32 camera
-    /// rays, up to 4 bounces each by BSDF sampling, 8 cone samples per light at every
-    /// non-delta vertex. The cap is around the mean normal of the light points that were
-    /// visible, out to their widest angle and a little more (finite sampling misses the
-    /// cap's edge; the defensive mixture covers what it still misses). No cap when
-    /// fewer than 16 shadow rays arrived or the cap would exceed 60° (a hemisphere's
-    /// worth of light is seen: the cone serves). Deterministic.
-    pub fn focus_lights(&mut self, primary: impl Fn(Vec2) -> Ray) {
-        use pathmath::sequence::{Independent, Sampler};
-        let mut rng = Independent::new(0x0066_6f63_7573);
-        let mut seen: Vec<Vec<DVec3>> = vec![Vec::new(); self.lights.lights.len()];
-        for i in 0..32 * 32u32 {
-            rng.start(0, i);
-            let mut ray = primary(Vec2::new(((i % 32) as f32 + 0.5) / 32.0, ((i / 32) as f32 + 0.5) / 32.0));
-            for _ in 0..4 {
-                let Some(hit) = self.intersect(&ray) else { break };
-                if self.objects[hit.shape].emission.max_element() > 0.0 {
-                    break;
-                }
-                let m = self.objects[hit.shape].material;
-                let entering = ray.direction.dot(hit.normal) < 0.0;
-                let n = if entering { hit.normal } else { -hit.normal };
-                if !m.is_delta() {
-                    for (li, light) in self.lights.lights.iter().enumerate() {
-                        let Light::Sphere { centre, radius, .. } = *light else { continue };
-                        if (centre - hit.point.as_dvec3()).length_squared() <= radius * radius * (1.0 + 1e-6) {
-                            continue; // inside the light: uniform directions, no cone
-                        }
-                        // The plain cone (no cap yet), from where light samples are drawn.
-                        let plain = Light::Sphere { centre, radius, cap: None };
-                        let from = crate::geometry::lift(hit.point, n);
-                        for _ in 0..8 {
-                            let Some(ls) = plain.sample(from, rng.next_2d()) else { continue };
-                            if ls.wi.dot(n) > 0.0 && self.unoccluded(from, self.lights.shapes[li], &ls) {
-                                seen[li].push((ls.point - centre) / radius);
-                            }
-                        }
-                    }
-                }
-                let frame = pathmath::frame::Frame::from_normal(n);
-                let Some(s) = m.sample(frame.to_local(-ray.direction), rng.next_2d(), rng.next_1d(), entering, false) else { break };
-                ray = crate::geometry::spawn(hit.point, hit.normal, frame.to_world(s.wi));
-            }
-        }
-        for (li, normals) in seen.iter().enumerate() {
-            if normals.len() < 16 {
-                continue;
-            }
-            let axis = normals.iter().sum::<DVec3>().normalize();
-            let widest = normals.iter().map(|n| n.dot(axis).clamp(-1.0, 1.0).acos()).fold(0.0, f64::max);
-            // The widest of n angles falls short of the cap's edge by about β/(2n) for
-            // points uniform over the cap's area; widening by 4/n (and 0.01°) leaves
-            // very little of the seen cap out — and whatever is left out the defensive
-            // mixture still covers.
-            let beta = widest * (1.0 + 4.0 / normals.len() as f64) + 0.01f64.to_radians();
-            if beta < 60f64.to_radians() {
-                if let Light::Sphere { cap, .. } = &mut self.lights.lights[li] {
-                    *cap = Some(Cap::new(axis, 2.0 * (0.5 * beta).sin().powi(2)));
-                }
-            }
-        }
+    /// A light chosen with `pick ∈ [0, 1)` (1/n each) and sampled from `p`: its object
+    /// and the sample, whose pdf includes the choice.
+    pub fn sample_light(&self, p: Vec3, pick: f32, u: Vec2) -> Option<(usize, LightSample)> {
+        let n = self.lights.len();
+        let (object, light) = self.lights.get(((pick * n as f32) as usize).min(n.max(1) - 1))?;
+        let s = light.sample(p, u)?;
+        Some((*object, LightSample { pdf: s.pdf / n as f32, ..s }))
+    }
+
+    /// The density with which [`Scene::sample_light`] from `p` returns the direction `wi`
+    /// towards `object`'s light (0 if it is no light).
+    pub fn light_pdf(&self, object: usize, p: Vec3, wi: Vec3) -> f32 {
+        let light = self.lights.iter().find(|(k, _)| *k == object);
+        light.map_or(0.0, |(_, l)| l.pdf(p, wi) / self.lights.len() as f32)
     }
 }

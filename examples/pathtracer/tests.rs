@@ -1,16 +1,17 @@
 //! The path tracer's tests: estimators against closed forms (the furnace, direct light
-//! from a quad and a sphere) and against each other region by region (the Cornell box;
-//! smallpt's scene against smallpt's own estimator), and the program's plumbing.
+//! from a quad and a sphere) and against other estimators region by region (the Cornell
+//! box and its gold sphere against BSDF sampling; smallpt's scene against smallpt's own
+//! estimator), and the program's plumbing.
 
 use clap::Parser;
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 use indicatif::ProgressBar;
 
 use crate::Args;
-use crate::image_io::{encode, read_pfm, smallpt_byte, srgb_byte};
-use crate::render::{Film, Summary, render};
+use crate::image_io::{encode, read_pfm, srgb_byte};
+use crate::render::{Summary, render};
 use crate::scene::Scene;
-use crate::{geometry, run, scenes};
+use crate::{run, scenes};
 
 /// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
 /// statistical tests, 11 otherwise.
@@ -18,43 +19,59 @@ fn seed() -> u64 {
     std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
 }
 
-/// Without roulette, paths stop at 20 bounces: in the furnace that truncates
-/// `Σ ρᵏ = 2` at `2 (1 − 2⁻²⁰)`, 2e-6 low, inside the f32 slack of its test, and saves
-/// two thirds of the time of running all 64.
+/// The arguments of a `size × size` render; without roulette, paths stop at 20 bounces:
+/// in the furnace that truncates `Σ ρᵏ = 2` at `2 (1 − 2⁻²⁰)`, 2e-6 low, inside the f32
+/// slack of its test, and saves two thirds of the time of running all 64.
 fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulette: bool) -> Args {
-    let mut v = vec!["pathtracer".to_string(), "--scene".into(), scene.into(), "--strategy".into(), strategy.into(), "--sampler".into(), sampler.into()];
-    v.extend(["--spp".into(), spp.to_string(), "--width".into(), size.to_string(), "--height".into(), size.to_string(), "--seed".into(), seed().to_string()]);
+    let mut a = sized_args(scene, strategy, sampler, (size, size), spp, seed(), &[]);
     if !roulette {
-        v.extend(["--no-roulette".into(), "--max-depth".into(), "20".into()]);
+        (a.no_roulette, a.max_depth) = (true, 20);
     }
+    a
+}
+
+/// The arguments of a `w × h` render of `scene` by `strategy` with `sampler`, `extra`
+/// appended.
+fn sized_args(scene: &str, strategy: &str, sampler: &str, (w, h): (u32, u32), spp: u32, render_seed: u64, extra: &[&str]) -> Args {
+    let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", strategy, "--sampler", sampler].iter().map(|s| s.to_string()).collect();
+    v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()]);
+    v.extend(extra.iter().map(|s| s.to_string()));
     Args::parse_from(v)
 }
 
 fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
-    let mut scene = scenes::build(a.scene_name(), Some((a.width.unwrap(), a.height.unwrap())), a.albedo).unwrap();
-    crate::apply_lens(&mut scene, a).unwrap();
+    let scene = a.scene().unwrap();
     let (image, summary) = render(&scene, &a.settings(), threads, &ProgressBar::hidden());
     (scene, image, summary)
 }
 
-/// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy
-/// (smallpt's baseline estimator included) and sampler, with and without roulette.
+/// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
+/// errors are honest) and the render seed `render_seed`; returns the image's statistics.
+fn independent_render(scene: &str, strategy: &str, size: (u32, u32), spp: u32, render_seed: u64) -> Summary {
+    let (_, image, summary) = render_quiet(&sized_args(scene, strategy, "independent", size, spp, render_seed, &[]), 2);
+    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {strategy}: non-finite pixels");
+    summary
+}
+
+/// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy and
+/// sampler, with and without roulette.
 ///
 /// The whole image's mean (24² pixels × 512 paths) is compared at 5 standard errors
 /// ≤ 0.5 % (asserted; the per-path standard errors overstate the QMC samplers' error, so
 /// for them the check is conservative). Each pixel of a 4 × 4 render at 1024 spp is
-/// compared with its own standard error. All 32 + 512 comparisons at a family-wise 1 %
+/// compared with its own standard error. All 24 + 384 comparisons at a family-wise 1 %
 /// (Šidák, |z| ≤ 4.4), plus the f32 rounding that zero-variance estimators show (BSDF
 /// sampling without roulette returns 2 up to a few ulps of each of ~20 terms: ≲ 1e-5 of
-/// 2; `args` says why it stops at 20). Why 1024 per pixel: with roulette a path's value is nearly two-valued (it
-/// survives with q ≈ 1/8 or not), and at 64 samples a pixel with one or no survivor has a
-/// small mean *and* a small sample variance — a 0.2 % event per pixel that no z-test
-/// survives; at 1024 the survivor count is ~128 ± 11 and the mean is close to normal.
+/// 2; `args` says why it stops at 20). Why 1024 per pixel: with roulette a path's value
+/// is nearly two-valued (it survives with q ≈ 1/8 or not), and at 64 samples a pixel
+/// with one or no survivor has a small mean *and* a small sample variance — a 0.2 %
+/// event per pixel that no z-test survives; at 1024 the survivor count is ~128 ± 11 and
+/// the mean is close to normal.
 #[test]
 fn furnace_is_two_for_every_strategy_and_sampler() {
-    let z_max = z_critical(32 + 32 * 16);
+    let z_max = z_critical(24 + 24 * 16);
     let truth = crate::reference::furnace(0.5);
-    for strategy in ["bsdf", "light", "mis", "smallpt"] {
+    for strategy in ["bsdf", "light", "mis"] {
         for sampler in ["independent", "stratified", "halton", "sobol"] {
             for roulette in [true, false] {
                 let what = format!("{strategy}, {sampler}, roulette {roulette}");
@@ -78,18 +95,17 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
 
 /// `--max-depth D` means at most D bounces for every estimator (pbrt's `maxDepth`): in the
 /// furnace without roulette the image is then exactly the partial sum Σ_{k ≤ D} ρ^k —
-/// 1 (emission only), 1.5 (direct light), 1.875 — whichever strategy found the light.
-/// Before, `radiance` stopped BSDF paths one bounce short of light sampling's (1.75
-/// against 1.875 at D = 3, a 6.7 % difference), and smallpt's estimator counted as this
-/// test does. Whole-image means of 16² pixels × 1024 paths, each against its partial sum at
-/// 5 standard errors ≤ 0.5 % of it (asserted), within a family-wise 1 % over the 4 × 3
-/// comparisons (Šidák, |z| ≤ 3.8; BSDF sampling is zero-variance here, so its tolerance
-/// is the f32 rounding of a few terms, 1e-5).
+/// 1 (emission only), 1.5 (direct light), 1.875 — whichever strategy found the light
+/// (stopping BSDF paths one bounce short of light sampling's gives 1.75 against 1.875 at
+/// D = 3, a 6.7 % difference). Whole-image means of 16² pixels × 1024 paths, each against
+/// its partial sum at 5 standard errors ≤ 0.5 % of it (asserted), within a family-wise
+/// 1 % over the 3 × 3 comparisons (Šidák, |z| ≤ 3.7; BSDF sampling is zero-variance
+/// here, so its tolerance is the f32 rounding of a few terms, 1e-5).
 #[test]
 fn max_depth_bounds_the_bounces_of_every_estimator() {
-    let z_max = z_critical(4 * 3);
+    let z_max = z_critical(3 * 3);
     for (depth, truth) in [(0u32, 1.0f64), (1, 1.5), (3, 1.875)] {
-        for strategy in ["bsdf", "light", "mis", "smallpt"] {
+        for strategy in ["bsdf", "light", "mis"] {
             let mut a = args("furnace", strategy, "independent", 1024, 16, false);
             a.max_depth = depth;
             let (_, image, summary) = render_quiet(&a, 2);
@@ -107,7 +123,7 @@ fn max_depth_bounds_the_bounces_of_every_estimator() {
 /// the lens, sees radiance 2 — BSDF sampling without roulette still returns 2 in every
 /// pixel up to rounding (the 1e-5 of the furnace test above): lens rays start inside the
 /// sphere and leave the eye's neighbourhood as they should. A lens that put rays outside
-/// the furnace, or a NaN from the disk warp, fails it. The smallpt scene refuses a lens.
+/// the furnace, or a NaN from the disk warp, fails it.
 #[test]
 fn a_thin_lens_autofocuses_and_sees_the_furnace() {
     let parse = |extra: &[&str]| {
@@ -115,9 +131,7 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
         v.extend_from_slice(extra);
         Args::parse_from(v)
     };
-    let a = parse(&["--scene", "cornell", "--aperture", "0.1"]);
-    let mut scene = scenes::build(a.scene_name(), Some((8, 8)), a.albedo).unwrap();
-    crate::apply_lens(&mut scene, &a).unwrap();
+    let scene = parse(&["--scene", "cornell", "--aperture", "0.1"]).scene().unwrap();
     let d = scene.camera.focus_distance();
     assert!(d.is_finite() && (d - 4.9).abs() < 1e-5 && scene.camera.aperture_radius() == 0.1, "autofocus at {d}");
     let a = parse(&["--scene", "furnace", "--strategy", "bsdf", "--no-roulette", "--max-depth", "20", "--aperture", "0.3", "--focus-distance", "0.5"]);
@@ -125,27 +139,6 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
     assert_eq!(scene.camera.aperture_radius(), 0.3);
     let truth = crate::reference::furnace(0.5) as f32;
     assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite() && (c.max_element() - truth).abs() <= 1e-5 && (c.min_element() - truth).abs() <= 1e-5));
-    let a = parse(&["--scene", "smallpt", "--aperture", "0.1"]);
-    let mut scene = scenes::build(a.scene_name(), Some((8, 8)), a.albedo).unwrap();
-    assert!(crate::apply_lens(&mut scene, &a).is_err());
-}
-
-/// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
-/// errors are honest), unclamped, with the render seed `render_seed` (see
-/// [`render_seed`]); returns the image's statistics.
-fn independent_render(scene: &str, estimator: &str, size: (u32, u32), spp: u32, render_seed: u64) -> Summary {
-    let (_, image, summary) = render_quiet(&unclamped_args(scene, estimator, "independent", size, spp, render_seed, &[]), 2);
-    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {estimator}: non-finite pixels");
-    summary
-}
-
-/// The arguments of an unclamped render of `scene` by `estimator` with `sampler`, `extra`
-/// appended.
-fn unclamped_args(scene: &str, estimator: &str, sampler: &str, (w, h): (u32, u32), spp: u32, render_seed: u64, extra: &[&str]) -> Args {
-    let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", estimator, "--sampler", sampler, "--no-clamp"].iter().map(|s| s.to_string()).collect();
-    v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()]);
-    v.extend(extra.iter().map(|s| s.to_string()));
-    Args::parse_from(v)
 }
 
 /// The render seed of `stream` (< 10⁶) under the test seed: distinct for every stream and
@@ -359,23 +352,22 @@ fn compare_with_stored(what: &str, batches: &[Summary], (w, h): (u32, u32), tabl
 /// independent unbiased estimator: it never samples a light, so no light-sampling error
 /// can reach it; on this scene it agrees with a production renderer's path tracer),
 /// region by region. The reference is stored (`references/cornell-32x32-bsdf.txt`: 10⁹
-/// BSDF-sampled paths, 0.015 % standard error over the image and ≤ 0.14 % in any of the
-/// 4 × 4 regions), so only the estimators under test are rendered here.
+/// BSDF-sampled paths of the tracer's previous form, now the `bdpt` example, 0.015 %
+/// standard error over the image and ≤ 0.14 % in any of the 4 × 4 regions), so only the
+/// estimators under test are rendered here.
 ///
 /// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's,
 /// if brighter) in each of 4 × 4 (`compare_with_stored`), standard errors from 32 batch
 /// means ([`BATCHES`]). 61 440 paths per pixel: the bottom-right quarter (the caustic of
-/// the glass sphere) has a batch standard error of 0.14 % there, 0.71 of the 0.2 % allowed
-/// — at 24 576 it was 0.23 %, which the per-path standard errors (below 0.2 %) had hidden, so
-/// the old test did not have the 1 % resolution it claimed. Light sampling alone can be held
-/// to that only because the light is sampled by solid angle near it: by area, the ceiling
-/// beside the light gave it a per-path σ of 20× the mean, and this test 20× less
-/// resolution at the same cost. What it catches: the shadow rays that let the light hide
-/// itself from the ceiling around it (−1.9 % over the image for MIS when put back, 30
-/// standard errors; before the fix −1.5 % over the image and −12 % next to the light for
-/// MIS, −2 % and −20 % for light sampling); any lost part of the two-sided light's upper
-/// face (a tenth of the image's light comes through the 2 cm gap).
+/// the glass sphere) has a batch standard error of 0.14 % there, 0.71 of the 0.2 %
+/// allowed. Light sampling alone can be held to that only because the light is sampled
+/// by solid angle near it: by area, the ceiling beside the light gave it a per-path σ of
+/// 20× the mean. What it catches: shadow rays that let the light hide itself from the
+/// ceiling around it (−1.9 % over the image for MIS, 30 standard errors, when a shadow
+/// ray that ignores the light's own surface was put back); any lost part of the
+/// two-sided light's upper face (a tenth of the image's light comes through the 2 cm
+/// gap).
 #[test]
 fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
@@ -389,157 +381,47 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
 /// `pdf` (in the MIS weights) are checked against each other through whole paths.
 /// Resolution (asserted by `compare_with_stored`): at 5 standard errors 1 % over the
 /// image, 2 % in each 2 × 2 region, 4 % in each 4 × 4 one, with 24 576 paths per pixel.
-/// The gold's sample weight with the cosine dropped (`f/p`, put back by hand in
-/// `Material::sample`) fails it: MIS +4.8 % over the image (74 standard errors), light
-/// sampling +27 % in the lower-left quarter, which the gold lights through its
-/// bounces.
+/// The gold's sample weight with the cosine dropped (`f/p`) fails it: MIS +4.8 % over
+/// the image (74 standard errors), light sampling +27 % in the lower-left quarter.
 #[test]
 fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("references/cornell-gold-32x32-bsdf.txt"));
     agree_with_stored("cornell-gold", (32, 32), &table, &[("mis", 24576, 0.01), ("light", 24576, 0.01)]);
 }
 
-/// Renders `scene` with each `(estimator, spp, resolution)` and checks every one against
+/// Renders `scene` with each `(strategy, spp, resolution)` and checks every one against
 /// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
 fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
     let mut all = Vec::new();
-    for (stream, &(estimator, spp, resolution)) in configs.iter().enumerate() {
-        assert_eq!(spp % BATCHES, 0, "{estimator}: {spp} spp do not split into {BATCHES} batches");
-        let batches: Vec<Summary> = (0..BATCHES).map(|b| independent_render(scene, estimator, size, spp / BATCHES, render_seed(1000 * (stream as u64 + 1) + b as u64))).collect();
-        all.extend(compare_with_stored(&format!("{scene}, {estimator} vs the reference"), &batches, size, table, resolution));
+    for (stream, &(strategy, spp, resolution)) in configs.iter().enumerate() {
+        assert_eq!(spp % BATCHES, 0, "{strategy}: {spp} spp do not split into {BATCHES} batches");
+        let batches: Vec<Summary> = (0..BATCHES).map(|b| independent_render(scene, strategy, size, spp / BATCHES, render_seed(1000 * (stream as u64 + 1) + b as u64))).collect();
+        all.extend(compare_with_stored(&format!("{scene}, {strategy} vs the reference"), &batches, size, table, resolution));
     }
     let family = all.len();
     assert_agree(&all, family);
 }
 
-/// smallpt's scene: our MIS, light sampling and BSDF sampling converge to the image of
-/// smallpt's own estimator (`--strategy smallpt`, which reproduces what g++'s smallpt
-/// computes; the unclamped mean, which smallpt's clamp would bias), region by region.
-/// This is what makes "reproduces smallpt" a test rather than a claim. The reference is
-/// stored (`references/smallpt-32x24-smallpt.txt`: 6·10⁸ paths of smallpt's estimator).
+/// smallpt's scene, seen through smallpt's view (a pinhole with its field of view and
+/// near clip): our MIS, light sampling and BSDF sampling converge to the image of
+/// smallpt's own estimator — no light sampling, Schlick's glass split at the first two
+/// bounces, its roulette — run by the `bdpt` example (`--strategy smallpt --film camera`),
+/// region by region (`references/smallpt-32x24-smallpt.txt`). This is what makes
+/// "renders smallpt's scene" a test rather than a claim.
 ///
 /// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the
-/// region's, if brighter) in each of 4 × 4 (the caustic under the glass sphere, found only
-/// by BSDF sampling, sets the cost); BSDF sampling (a second check of the reference) at
-/// ≤ 1 %, 2 % and 4 %; standard errors from 32 batch means ([`BATCHES`]). What it
-/// catches: the shadow rays that stopped short and let light through the ceiling next to
-/// the light's seam (+2.8 % over the image, +5–8 % along the floor, before the fix); a
-/// focus cap whose density is not the mixture's. What it cannot see: a glass whose
-/// Fresnel reflectance is not smallpt's — the exact one made our three estimators 0.57 %
-/// brighter than smallpt's over the glass sphere (0.5 % of the image mean: 2–3 standard
-/// errors of this region, where 4.30 are allowed: t with 31 dof, Šidák over 63), so it failed this test only under 2 of 14
-/// seeds of a sweep and looked like chance until 11 renders were put side by side;
-/// `material::tests::smallpts_glass_is_schlicks_with_the_air_side_cosine` guards it.
+/// region's, if brighter) in each of 4 × 4; BSDF sampling at ≤ 1 %, 2 % and 4 %;
+/// standard errors from 32 batch means ([`BATCHES`]). What it catches: shadow rays that
+/// stop short and let light through the ceiling next to the light's seam (+2.8 % over
+/// the image, +5–8 % along the floor); a visible cap whose density is not the mixture's;
+/// a glass that is not smallpt's (the exact Fresnel reflectance makes the glass sphere
+/// 0.57 % brighter, 0.5 % of the image mean: below this test, which is why the scene's
+/// glass is built as smallpt's and the library verifies `Dielectric::schlick`).
 #[test]
 fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
     let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
     agree_with_stored("smallpt", (32, 24), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005), ("bsdf", 24576, 0.01)]);
-}
-
-/// Renders `batches` independent images of `scene` by bidirectional path tracing (`extra`
-/// arguments appended) and returns each as a [`Summary`] whose pixels hold the image's
-/// values — light tracing's splats included, which the per-pixel path statistics of a
-/// bidirectional render leave out — for the batch-means comparisons.
-fn bdpt_batches(scene: &str, sampler: &str, (w, h): (u32, u32), spp: u32, batches: u32, stream: u64, extra: &[&str]) -> Vec<Summary> {
-    (0..batches)
-        .map(|b| {
-            let (_, image, summary) = render_quiet(&unclamped_args(scene, "bdpt", sampler, (w, h), spp, render_seed(1000 * stream + b as u64), extra), 2);
-            assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0) && summary.non_finite == 0, "{scene}: non-finite or negative pixels");
-            let pixels = image
-                .iter()
-                .map(|c| {
-                    let mut st = pathmath::estimate::RunningStats::new();
-                    st.push(((c.x + c.y + c.z) / 3.0) as f64);
-                    st
-                })
-                .collect();
-            Summary { pixels, ..Summary::default() }
-        })
-        .collect()
-}
-
-/// Bidirectional path tracing against the closed forms: the furnace (2 in every pixel,
-/// with roulette; and 1.875 = Σ_{k ≤ 3} ½ᵏ at `--max-depth 3` without: every strategy
-/// of a path counts its bounces alike), and direct light from a two-sided quad and from a
-/// sphere (`reference::expected`), with the independent sampler and with Sobol.
-/// Standard errors from the spread of 16 independent renders' means (Student t, 15 dof):
-/// the per-pixel path statistics leave light tracing's splats out.
-///
-/// Resolution (asserted): 5 standard errors ≤ 0.5 % for each image mean and ≤ 2 % of
-/// the image's mean for each of 4 × 4 regions of the direct scenes; all at a family-wise
-/// 1 % (Šidák over the comparisons). What it catches: splats divided by the wrong number
-/// of light paths or with the wrong importance — a wrong scale moves an image by light
-/// tracing's share of it: splats × 1.1 move direct-quad's mean by +0.31 % (21 standard
-/// errors; checked, it fails), the furnace's only by 0.003 % (light tracing carries almost
-/// none of its weight: 256 pixels see the whole sphere); a sphere light that emits from
-/// the wrong face (the furnace's is seen from inside); weights that do not sum to 1 for
-/// some path length; a lost `max_depth` bound.
-#[test]
-fn bdpt_matches_the_closed_forms() {
-    let mut all = Vec::new();
-    let cases: [(&str, (u32, u32), u32, &[&str], f64); 4] = [
-        ("furnace", (16, 16), 32, &[], 0.0),
-        ("furnace", (16, 16), 32, &["--no-roulette", "--max-depth", "3"], 1.875),
-        ("direct-quad", (32, 32), 64, &[], 0.0),
-        ("direct-sphere", (32, 32), 64, &[], 0.0),
-    ];
-    for (stream, &(scene_name, (w, h), spp, extra, partial)) in cases.iter().enumerate() {
-        for (j, sampler) in ["independent", "sobol"].into_iter().enumerate() {
-            let batches = bdpt_batches(scene_name, sampler, (w, h), spp, 16, 10 * stream as u64 + j as u64, extra);
-            let scene = scenes::build(scene_name, Some((w, h)), 0.5).unwrap();
-            let mut expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
-            if partial > 0.0 {
-                expected.iter_mut().for_each(|e| *e = partial);
-            }
-            let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-            let k = if scene_name == "furnace" { 1 } else { 4 };
-            let regions = (0..k * k).map(|r| (r % k, r / k, k)).chain(std::iter::once((0, 0, 1)));
-            for (rx, ry, k) in regions {
-                let (xs, ys) = (rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
-                let exact = ys.clone().flat_map(|y| xs.clone().map(move |x| (y * w + x) as usize)).map(|i| expected[i]).sum::<f64>() / (xs.len() * ys.len()) as f64;
-                let (m, se) = batch_mean(&batches, w, xs, ys);
-                let c = Comparison {
-                    what: format!("bdpt, {scene_name} {extra:?}, {sampler}, {k}×{k} region ({rx}, {ry}): {m:.5} ± {se:.5} vs closed form {exact:.5}"),
-                    z: (m - exact) / se,
-                    relative_se: se / truth,
-                    difference: (m - exact) / truth,
-                    dof: Some(batches.len() as f64 - 1.0),
-                };
-                all.push((c, if k == 1 { 0.005 } else { 0.02 }));
-            }
-        }
-    }
-    let family = all.len();
-    assert_agree(&all, family);
-}
-
-/// Bidirectional path tracing converges to the stored references of other estimators,
-/// region by region (as `cornell_box_agrees_with_bsdf_sampling_region_by_region` and
-/// `smallpt_scene_agrees_with_smallpts_estimator_region_by_region` hold MIS to them): the
-/// Cornell box against 10⁹ BSDF-sampled paths, smallpt's scene against 6·10⁸ paths of
-/// smallpt's own estimator. Resolution (asserted): 5 standard errors ≤ 1 % over the
-/// image, ≤ 2 % in each of 2 × 2 regions, ≤ 4 % of the image's mean (or the region's)
-/// in each of 4 × 4 (`compare_with_stored`); standard errors from 16 independent renders
-/// (t, 15 dof). What it catches that the closed forms cannot: a wrong density through a
-/// delta vertex (both scenes have a mirror and a glass sphere, whose caustics only the
-/// strategies `s = 0` and `t = 1` find), a shadow ray between subpaths that lets light
-/// through, smallpt's tent filter in the splats. Samples: 768 and 512 per pixel in
-/// each of the 16 renders; at 256 for smallpt's scene, the 4 × 4 region holding most of
-/// the mirror sphere came out at 0.82–1.03 of its allowed standard error over 7 seeds
-/// (16 batch means of a heavy-tailed region estimate their own spread loosely), and
-/// failed the resolution check once. Densities through a delta vertex left
-/// as the 0 they are stored as, instead of cancelling: +8.7 % over the Cornell box (89
-/// standard errors; checked).
-#[test]
-fn bdpt_agrees_with_other_estimators_region_by_region() {
-    let mut all = Vec::new();
-    let cornell = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
-    all.extend(compare_with_stored("cornell, bdpt vs the reference", &bdpt_batches("cornell", "independent", (32, 32), 768, 16, 100, &[]), (32, 32), &cornell, 0.01));
-    let smallpt = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
-    all.extend(compare_with_stored("smallpt, bdpt vs the reference", &bdpt_batches("smallpt", "independent", (32, 24), 512, 16, 101, &[]), (32, 24), &smallpt, 0.01));
-    let family = all.len();
-    assert_agree(&all, family);
 }
 
 #[test]
@@ -549,27 +431,16 @@ fn the_image_does_not_depend_on_the_thread_count() {
         let (_, one, s1) = render_quiet(&a, 1);
         let (_, three, s3) = render_quiet(&a, 3);
         assert!(one == three, "{sampler}: images differ between 1 and 3 threads");
-        assert_eq!(s1.paths, s3.paths);
-    }
-    // Light tracing adds to other tiles' pixels from every thread: the splats' exact sums
-    // keep the image the same.
-    for scene in ["cornell", "smallpt"] {
-        let mut a = args(scene, "bdpt", "sobol", 4, 20, true);
-        a.no_clamp = true;
-        let (_, one, _) = render_quiet(&a, 1);
-        let (_, three, _) = render_quiet(&a, 3);
-        assert!(one == three, "bdpt, {scene}: images differ between 1 and 3 threads");
+        assert!(s1.pixels.iter().zip(&s3.pixels).all(|(a, b)| a == b));
     }
 }
 
 #[test]
 fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
     for scene in ["cornell", "cornell-gold", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
-        for strategy in ["bsdf", "light", "mis", "smallpt", "bdpt"] {
+        for strategy in ["bsdf", "light", "mis"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
-                let mut a = args(scene, strategy, sampler, 4, 8, true);
-                a.no_clamp = strategy == "bdpt";
-                let (_, image, summary) = render_quiet(&a, 2);
+                let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
                 assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");
                 assert_eq!(summary.non_finite, 0, "{scene}, {strategy}, {sampler}");
             }
@@ -577,43 +448,26 @@ fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
     }
 }
 
+/// smallpt's view: the ray through each pixel's centre has smallpt's direction
+/// `cx ((x + ½)/w − ½) + cy ((y + ½)/h − ½) + dir` (y up; `cx = (0.5135 w/h, 0, 0)`,
+/// `cy = 0.5135 normalize(cx × dir)`), within 10⁻⁶, and starts 140 units along it from
+/// the eye (what g++'s smallpt computes: `d.norm()` normalises d before `cam.o + d*140`).
 #[test]
-fn pfm_round_trips_and_a_wrong_reference_is_refused() {
-    let (w, h) = (5u32, 3u32);
-    let image: Vec<Vec3> = (0..w * h).map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3)).collect();
-    let dir = std::env::temp_dir().join(format!("pathtracer-pfm-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("a.pfm");
-    std::fs::write(&path, encode(&path, &image, w, h, Film::Camera).unwrap()).unwrap();
-    assert_eq!(read_pfm(&path, w, h).unwrap(), image);
-    assert!(read_pfm(&path, h, w).unwrap_err().contains("not a colour PFM"));
-    std::fs::write(&path, b"PF\n5 3\n-1.0\n\0\0").unwrap();
-    assert!(read_pfm(&path, w, h).unwrap_err().contains("bytes of pixels"));
-    assert!(read_pfm(&dir.join("missing.pfm"), w, h).is_err());
-    std::fs::remove_dir_all(&dir).unwrap();
-}
-
-#[test]
-fn smallpt_camera_is_smallpts() {
-    // The centre of the image plane is smallpt's view direction.
-    let (w, h) = (1024.0, 768.0);
-    let d = scenes::smallpt_direction(w / 2.0 - 0.5, h / 2.0 - 0.5, 0.5, 0.5, 1.0, 1.0, w, h);
+fn smallpts_view_is_smallpts() {
+    let (w, h) = (256u32, 192u32);
+    let scene = scenes::build("smallpt", Some((w, h)), 0.5).unwrap();
     let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
-    assert!((d - dir).length() < 1e-12, "{d}");
-    // The tent filter spans one subpixel each side: r = 0 → −1, r → 2 → +1.
-    let a = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w, h);
-    let b = scenes::smallpt_direction(0.0, 0.0, 0.0, 0.0, 2.0, 2.0, w, h);
-    let cx = DVec3::new(w * 0.5135 / h, 0.0, 0.0);
-    assert!(((b - a).x - cx.x / w).abs() < 1e-12);
-    // What g++'s smallpt computes: the ray starts 140 along the *normalised* direction
-    // (`d.norm()` is evaluated first and normalises d in place; see `smallpt_ray`).
-    let ray = scenes::smallpt_ray((3, 100), (1.0, 0.0), glam::Vec2::new(0.2, 0.9), (256.0, 192.0));
+    let cx = DVec3::new(w as f64 * 0.5135 / h as f64, 0.0, 0.0);
+    let cy = cx.cross(dir).normalize() * 0.5135;
     let eye = Vec3::new(50.0, 52.0, 295.6);
-    assert!(((ray.origin - eye).length() - 140.0).abs() < 1e-3, "{}", (ray.origin - eye).length());
-    assert!((ray.origin - eye).normalize().dot(ray.direction) > 1.0 - 1e-6);
-    assert_eq!(smallpt_byte(1.0), 255);
-    assert_eq!(smallpt_byte(0.0), 0);
-    assert_eq!(smallpt_byte(0.5), (255.0 * 0.5f32.powf(1.0 / 2.2) + 0.5) as u8);
+    for (x, y) in [(0u32, 0u32), (3, 100), (128, 96), (255, 191)] {
+        let d = (cx * ((x as f64 + 0.5) / w as f64 - 0.5) + cy * ((y as f64 + 0.5) / h as f64 - 0.5) + dir).normalize();
+        // Our rows run top to bottom, smallpt's y up.
+        let film = pathmath::camera::Camera::film((x, h - 1 - y), Vec2::splat(0.5), w, h);
+        let ray = scene.camera.ray(film, Vec2::splat(0.5));
+        assert!((ray.direction.as_dvec3() - d).length() < 1e-6, "({x}, {y}): {} vs {d}", ray.direction);
+        assert!(((ray.origin - eye).length() - 140.0).abs() < 1e-3 && (ray.origin - eye).normalize().dot(ray.direction) > 1.0 - 1e-6);
+    }
 }
 
 #[test]
@@ -622,10 +476,9 @@ fn veach_lights_have_equal_power() {
     let scene = scenes::veach((96, 64));
     let powers: Vec<f64> = scene
         .lights
-        .shapes
         .iter()
-        .map(|&k| match scene.objects[k].shape {
-            geometry::Shape::Sphere { radius, .. } => scene.objects[k].emission.x as f64 * radius * radius,
+        .map(|&(k, _)| match scene.objects[k].shape {
+            crate::scene::Shape::Sphere { radius, .. } => scene.objects[k].emission.x as f64 * radius * radius,
             _ => 0.0,
         })
         .collect();
@@ -638,35 +491,43 @@ fn veach_lights_have_equal_power() {
 #[test]
 fn bad_arguments_are_refused_and_outputs_encode() {
     let parse = |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
-    for bad in [&["--spp", "0"][..], &["--scene", "nowhere"], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"], &["--max-depth", "4097"]] {
+    for bad in [&["--spp", "0"][..], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"], &["--max-depth", "4097"]] {
         assert!(parse(bad).is_err(), "{bad:?} was accepted");
     }
     assert!(parse(&["--max-depth", "4096"]).is_ok());
+    let a = parse(&["--scene", "nowhere"]).unwrap();
+    assert!(run(&a).unwrap_err().contains("unknown scene"));
     let a = parse(&["--out", "/nonexistent-dir/x.png", "--spp", "1", "--width", "4", "--height", "4"]).unwrap();
     assert!(run(&a).is_err(), "an unwritable output must be refused");
     let a = parse(&["--out", "x.tiff"]).unwrap();
     assert!(run(&a).is_err(), "an unknown extension must be refused");
     let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
     assert!(run(&a).is_err());
-    let a = parse(&["--scene", "smallpt", "--spp", "6", "--width", "4", "--height", "4"]).unwrap();
-    assert!(run(&a).unwrap_err().contains("multiple of 4"));
-    // Bidirectional path tracing joins light paths to a pinhole, and adds them to pixels
-    // after smallpt's clamp could see them.
-    let a = parse(&["--strategy", "bdpt", "--aperture", "0.1", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
-    assert!(run(&a).unwrap_err().contains("pinhole"));
-    let a = parse(&["--scene", "smallpt", "--strategy", "bdpt", "--spp", "4", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
-    assert!(run(&a).unwrap_err().contains("--no-clamp"));
-    let a = parse(&["--strategy", "bdpt", "--max-depth", "257", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
-    assert!(run(&a).unwrap_err().contains("--max-depth up to 256"));
     let a = parse(&["--reference", "/nonexistent-dir/r.pfm", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
     assert!(run(&a).unwrap_err().contains("cannot read the reference"));
     // PFM: header and 3 floats per pixel.
     let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
-    let pfm = encode(std::path::Path::new("a.pfm"), &img, 3, 2, Film::Camera).unwrap();
+    let pfm = encode(std::path::Path::new("a.pfm"), &img, 3, 2).unwrap();
     assert!(pfm.starts_with(b"PF\n3 2\n-1.0\n") && pfm.len() == 12 + 6 * 12);
-    assert!(encode(std::path::Path::new("a.exr"), &img, 3, 2, Film::Camera).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+    assert!(encode(std::path::Path::new("a.exr"), &img, 3, 2).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
     assert_eq!(srgb_byte(1.0), 255);
     assert_eq!(srgb_byte(0.0), 0);
+}
+
+#[test]
+fn pfm_round_trips_and_a_wrong_reference_is_refused() {
+    let (w, h) = (5u32, 3u32);
+    let image: Vec<Vec3> = (0..w * h).map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3)).collect();
+    let dir = std::env::temp_dir().join(format!("pathtracer-pfm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("a.pfm");
+    std::fs::write(&path, encode(&path, &image, w, h).unwrap()).unwrap();
+    assert_eq!(read_pfm(&path, w, h).unwrap(), image);
+    assert!(read_pfm(&path, h, w).unwrap_err().contains("not a colour PFM"));
+    std::fs::write(&path, b"PF\n5 3\n-1.0\n\0\0").unwrap();
+    assert!(read_pfm(&path, w, h).unwrap_err().contains("bytes of pixels"));
+    assert!(read_pfm(&dir.join("missing.pfm"), w, h).is_err());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// Writes the region table of a long render: `k rx ry mean se` for the whole image
@@ -681,7 +542,7 @@ fn write_region_reference() {
     let (w, h, spp): (u32, u32, u32) = (f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap());
     // The stored tables' headers give the render seed: seed() · 1000 + 999.
     let s = independent_render(f[0], f[1], (w, h), spp, seed() * 1000 + 999);
-    println!("# {} {w}x{h}, --strategy {} --sampler independent --no-clamp, {spp} spp, seed {}: k rx ry mean se", f[0], f[1], seed() * 1000 + 999);
+    println!("# {} {w}x{h}, --strategy {} --sampler independent, {spp} spp, seed {}: k rx ry mean se", f[0], f[1], seed() * 1000 + 999);
     for k in [1u32, 2, 4] {
         for ry in 0..k {
             for rx in 0..k {
