@@ -9,10 +9,11 @@ out=${1:-docs/src/figures}
 mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-cargo build --release --example pathtracer
+cargo build --release --example pathtracer --example bdpt --example smallpt
 pt=target/release/examples/pathtracer
 
-# render NAME ARGS...: renders to $tmp/NAME.png and records "label|seconds" for it.
+# render NAME ARGS...: renders to $tmp/NAME.png with $pt (the path tracer unless set
+# otherwise) and records "label|seconds" for it.
 render() {
     local name=$1
     shift
@@ -36,12 +37,14 @@ render() {
 
 for s in bsdf light mis; do render "cornell-$s" --scene cornell --width 256 --height 256 --spp 32 --strategy "$s"; done
 for s in bsdf light mis; do render "veach-$s" --scene veach --width 384 --height 256 --spp 32 --strategy "$s"; done
-render smallpt-smallpt --scene smallpt --width 400 --height 300 --spp 64 --strategy smallpt --sampler independent
+# smallpt itself (the port: its own camera, tent filter and clamp) beside our MIS.
+line=$(target/release/examples/smallpt --width 400 --height 300 --spp 64 --out "$tmp/smallpt-smallpt.png")
+echo "smallpt, 64 spp, $(grep -oE ': [0-9.]+ s' <<<"$line" | grep -oE '[0-9.]+') s on 2 cores" > "$tmp/smallpt-smallpt.label"
 render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy mis
-# Chapter 1.5's bidirectional path tracing against MIS on smallpt's scene at about equal
-# time (a BDPT sample costs about four times as much), both unclamped.
-render smallpt-mis-unclamped --scene smallpt --width 400 --height 300 --spp 64 --strategy mis --no-clamp
-render smallpt-bdpt --scene smallpt --width 400 --height 300 --spp 16 --strategy bdpt --no-clamp
+# Chapter 1.5's bidirectional path tracing (the bdpt example, through the pathtracer's
+# view of smallpt's scene) against MIS at about equal time (a BDPT sample costs about
+# four times as much).
+pt=target/release/examples/bdpt render smallpt-bdpt --scene smallpt-view --width 400 --height 300 --spp 16 --strategy bdpt
 # Chapter 1.6's depth of field: the pinhole and a thin lens focused just in front of the
 # glass sphere, same samples per pixel.
 render cornell-pinhole --scene cornell --width 256 --height 256 --spp 256
@@ -59,5 +62,5 @@ m "$out/pathtracer_cornell.png" cornell-bsdf cornell-light cornell-mis
 m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
 m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
 m "$out/pathtracer_dof.png" cornell-pinhole cornell-lens
-m "$out/pathtracer_bdpt.png" smallpt-mis-unclamped smallpt-bdpt
+m "$out/pathtracer_bdpt.png" smallpt-mis smallpt-bdpt
 echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png"

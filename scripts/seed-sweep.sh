@@ -14,18 +14,19 @@ last=${2:-120}
 dir=target/seed-sweep
 mkdir -p "$dir"
 cargo build --release --tests --examples >/dev/null 2>&1 || { echo "build failed"; exit 1; }
-# SWEEP_BINARIES="a b …" limits the sweep to those binaries ("pathtracer" for the example).
-read -r -a binaries <<<"${SWEEP_BINARIES:-sampling sampling_glossy distributions environment octahedral harness properties sequence mis radiometry solid_angle pathtracer}"
+# SWEEP_BINARIES="a b …" limits the sweep to those binaries ("pathtracer" and "bdpt" for the
+# examples); SWEEP_FILTER=… passes a test-name filter to each.
+read -r -a binaries <<<"${SWEEP_BINARIES:-sampling sampling_glossy distributions environment octahedral harness properties sequence mis radiometry solid_angle light bsdf camera pathtracer bdpt}"
 declare -A failed
 for seed in $(seq "$first" "$last"); do
     for b in "${binaries[@]}"; do
-        if [ "$b" = pathtracer ]; then
-            args=(--example pathtracer)
+        if [ "$b" = pathtracer ] || [ "$b" = bdpt ]; then
+            args=(--example "$b")
         else
             args=(--test "$b")
         fi
         log="$dir/$b-$seed.log"
-        if PATHMATH_TEST_SEED=$seed cargo test --release "${args[@]}" >"$log" 2>&1; then
+        if PATHMATH_TEST_SEED=$seed cargo test --release "${args[@]}" -- ${SWEEP_FILTER:-} >"$log" 2>&1; then
             echo "seed $seed $b: ok"
             rm -f "$log"
         else

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Efficiency 1/(MSE · CPU-seconds) on smallpt's scene, 256 × 192, linear radiance
-# (--no-clamp), of smallpt's own estimator (`--strategy smallpt`) and of the path
-# tracer's, each against a reference that a *different* estimator rendered: BSDF
-# sampling, light sampling and MIS against a long render of smallpt's estimator, and
+# Efficiency 1/(MSE · CPU-seconds) on smallpt's scene through the path tracer's view of it
+# (a pinhole with smallpt's field of view and near clip), 256 × 192, linear radiance, of
+# smallpt's own estimator (the bdpt example's `--strategy smallpt`, on the same view) and
+# of the path tracer's, each against a reference that a *different* estimator rendered:
+# BSDF sampling, light sampling and MIS against a long render of smallpt's estimator, and
 # smallpt's estimator against a long render of BSDF sampling. (A reference made by the
 # estimator under test shares its bias, and the MSE then leaves the bias out.) The
 # measurement behind chapter 1.5's comparison with smallpt.
@@ -22,16 +23,17 @@
 set -euo pipefail
 dir=${1:-target/smallpt-efficiency}
 mkdir -p "$dir"
-cargo build --release --example pathtracer
-# A copy, so that a rebuild during the run cannot change the program being measured.
+cargo build --release --example pathtracer --example bdpt
+# Copies, so that a rebuild during the run cannot change the programs being measured.
 cp target/release/examples/pathtracer "$dir/pathtracer"
+cp target/release/examples/bdpt "$dir/bdpt"
 pt="$dir/pathtracer"
 geometry=${SIZE:-256x192}
-size=(--scene smallpt --width "${geometry%x*}" --height "${geometry#*x}" --no-clamp)
+size=(--width "${geometry%x*}" --height "${geometry#*x}")
 ref_spp=${REF_SPP:-16384}
-[ -f "$dir/ref-smallpt-a.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
-[ -f "$dir/ref-smallpt-b.pfm" ] || "$pt" "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-smallpt-b.pfm"
-[ -f "$dir/ref-bsdf.pfm" ] || "$pt" "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
+[ -f "$dir/ref-smallpt-a.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
+[ -f "$dir/ref-smallpt-b.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-smallpt-b.pfm"
+[ -f "$dir/ref-bsdf.pfm" ] || "$pt" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
 # Each smallpt reference's own MSE: half the MSE between the two.
 ref_mse=$(python3 - "$dir/ref-smallpt-a.pfm" "$dir/ref-smallpt-b.pfm" <<'PY'
@@ -52,8 +54,11 @@ for config in "smallpt independent" "bsdf independent" "mis independent" "light 
     ref="$dir/ref-smallpt-a.pfm"
     sub=$ref_mse
     if [ "$1" = smallpt ]; then ref="$dir/ref-bsdf.pfm"; sub=0; fi
+    # smallpt's estimator and bidirectional path tracing are the bdpt example's.
+    prog=("$pt" --scene smallpt)
+    case $1 in smallpt | bdpt) prog=("$dir/bdpt" --scene smallpt-view) ;; esac
     for spp in 16 64 256; do
-        out=$("$pt" "${size[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
+        out=$("${prog[@]}" "${size[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
             --out "$dir/$1-$2-$spp.pfm" --reference "$ref")
         rate=$(grep -oE "[0-9.]+ M samples/s" <<<"$out" | head -1)
         mse=$(grep -oE "MSE against the reference: [0-9.e+-]+" <<<"$out" | grep -oE "[0-9.e+-]+$")

@@ -19,11 +19,11 @@
 //! | 1.4 | Monte Carlo estimators, Welford, intervals, convergence studies | [`estimate`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | multiple importance sampling | [`mis`] | `mis` | `tests/mis.rs` |
-//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette | (example) | `rendering_equation`, `pathtracer` | `examples/pathtracer` (closed forms, region tests) |
+//! | 1.5 | the rendering equation, path tracing, NEE + MIS, Russian roulette; smallpt ported; bidirectional path tracing | (examples) | `rendering_equation`, `pathtracer`, `smallpt`, `bdpt` | their own (closed forms, region tests, g++ smallpt's image) |
 //! | 1.5 | BSDFs: Lambertian, mirror, smooth and rough dielectric, rough conductor (GGX); radiance and importance | [`bsdf`] | `bsdfs`, `pathtracer` | `tests/bsdf.rs` |
 //! | 1.5 | verifying any BSDF in one call ([`testing::verify_bsdf`]): χ², normalisation, weights, energy, reciprocity, finiteness | [`testing`] | `bsdfs` | `tests/bsdf.rs` |
 //! | 1.4, 1.5 | area lights sampled from a shading point: quads (spherical rectangle or area), spheres (cone, visible cap) | [`light`] | `pathtracer` | `tests/light.rs` |
-//! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | (none yet) | `tests/spawn.rs` |
+//! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | `pathtracer` | `tests/spawn.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
 //! Run an example with `cargo run --release --example <name>`; each writes its

@@ -207,6 +207,15 @@ impl QuadLight {
         SphericalRectangle::new(p, self.corner.as_vec3(), self.e0.as_vec3(), self.e1.as_vec3())
     }
 
+    /// The point of the quad that the direction `w` from `o` meets, kept on the quad if
+    /// rounding puts it a hair outside (for a `w` known to meet it).
+    fn plane_point(&self, o: DVec3, w: Vec3) -> DVec3 {
+        let d = w.as_dvec3();
+        let rel = o + d * (self.normal.dot(self.corner - o) / self.normal.dot(d)) - self.corner;
+        let (s, v) = (rel.dot(self.duals.0).clamp(0.0, 1.0), rel.dot(self.duals.1).clamp(0.0, 1.0));
+        self.corner + s * self.e0 + v * self.e1
+    }
+
     /// The area density at the first point `d` from `o` meets: `d² / (A |cos θl|)`.
     fn area_density(&self, t: f64, d: DVec3) -> f64 {
         t * t / (self.area * self.normal.dot(d).abs())
@@ -312,8 +321,8 @@ enum View {
 /// warp, a refused sample (a visible cap's far side) returns the direction away from the
 /// light, where the pdf is 0, for the χ² test to report.
 #[derive(Clone, Copy, Debug)]
-pub struct LightFromPoint {
-    light: Light,
+pub struct LightFromPoint<'a> {
+    light: &'a Light,
     p: Vec3,
     view: View,
 }
@@ -321,13 +330,13 @@ pub struct LightFromPoint {
 impl Light {
     /// The light as seen from `p` (see [`LightFromPoint`]).
     #[must_use]
-    pub fn seen_from(&self, p: Vec3) -> LightFromPoint {
+    pub fn seen_from(&self, p: Vec3) -> LightFromPoint<'_> {
         let view = match self {
             Light::Quad(q) => q.rectangle(p).map_or(View::Area, View::Rectangle),
             Light::Sphere(s) if s.outside(p.as_dvec3()) => View::Cone(s.cone(p.as_dvec3())),
             Light::Sphere(_) => View::Inside,
         };
-        LightFromPoint { light: *self, p, view }
+        LightFromPoint { light: self, p, view }
     }
 
     /// A direction from `p` towards the light for `u ∈ [0, 1]²`, the light point it aims at
@@ -373,7 +382,7 @@ fn triangle_f64(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     2.0 * num.atan2(den)
 }
 
-impl LightFromPoint {
+impl LightFromPoint<'_> {
     /// [`Light::sample`] from the point.
     #[must_use]
     pub fn sample_light(&self, u: Vec2) -> Option<LightSample> {
@@ -381,12 +390,19 @@ impl LightFromPoint {
         let pd = self.p.as_dvec3();
         let towards = |q: DVec3| (q - pd).normalize().as_vec3();
         let wi = match (self.light, self.view) {
-            (_, View::Rectangle(r)) => r.sample(u),
+            // Inside by construction: the point and density need no membership test.
+            (Light::Quad(q), View::Rectangle(r)) => {
+                let wi = r.sample(u);
+                return Some(LightSample { wi, point: q.plane_point(pd, wi), pdf: (1.0 / r.solid_angle() as f64) as f32 });
+            }
             (Light::Quad(q), _) => {
                 let wi = towards(q.point(u));
-                let centre = (q.point(Vec2::splat(0.5)) - pd).normalize();
+                let on = |w: Vec3| q.intersect(pd, w.as_dvec3().normalize());
                 // A rounded direction a hair outside the quad is pulled back in.
-                if q.intersect(pd, wi.as_dvec3().normalize()).is_some() { wi } else { pull_inside(wi.as_dvec3(), centre, |w| q.intersect(pd, w.as_dvec3().normalize()).is_some()) }
+                let wi = if on(wi).is_some() { wi } else { pull_inside(wi.as_dvec3(), (q.point(Vec2::splat(0.5)) - pd).normalize(), |w| on(w).is_some()) };
+                let (t, d) = (on(wi)?, wi.as_dvec3().normalize());
+                let pdf = q.area_density(t, d) as f32;
+                return (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: pd + t * d, pdf });
             }
             (_, View::Inside) => uniform_sphere(u),
             (Light::Sphere(s), View::Cone(cone)) => match s.cap {
@@ -403,7 +419,7 @@ impl LightFromPoint {
                 Some(_) => cone.sample(Vec2::new((u.x / DEFENSIVE as f32).min(1.0), u.y)),
                 None => cone.sample(u),
             },
-            (Light::Sphere(_), View::Area) => unreachable!("a sphere is not sampled by area"),
+            (Light::Sphere(_), View::Area | View::Rectangle(_)) => unreachable!("a sphere is not sampled as a quad"),
         };
         let (point, pdf) = self.point_and_density(wi)?;
         (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point, pdf })
@@ -418,11 +434,7 @@ impl LightFromPoint {
                 if !r.contains(wi) {
                     return None;
                 }
-                // The plane point, kept on the quad if rounding put it a hair outside.
-                let t = q.normal.dot(q.corner - o) / q.normal.dot(d);
-                let rel = o + t * d - q.corner;
-                let (s, v) = (rel.dot(q.duals.0).clamp(0.0, 1.0), rel.dot(q.duals.1).clamp(0.0, 1.0));
-                (q.corner + s * q.e0 + v * q.e1, 1.0 / r.solid_angle() as f64)
+                (q.plane_point(o, wi), 1.0 / r.solid_angle() as f64)
             }
             (Light::Quad(q), _) => {
                 let t = q.intersect(o, d)?;
@@ -472,7 +484,7 @@ impl LightFromPoint {
     }
 }
 
-impl Warp for LightFromPoint {
+impl Warp for LightFromPoint<'_> {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
         self.sample_light(u).map_or(-self.bounding_cone().0, |s| s.wi)

@@ -132,8 +132,8 @@ fn a_light_sample_aims_at_a_point_of_the_light() {
 /// over the light from there: the wrong density is off by 7–30 % everywhere).
 #[test]
 fn a_density_without_the_light_cosine_is_caught() {
-    struct NoCosine(LightFromPoint, DVec3);
-    impl Warp for NoCosine {
+    struct NoCosine<'a>(LightFromPoint<'a>, DVec3);
+    impl Warp for NoCosine<'_> {
         type Point = Vec3;
         fn sample(&self, u: Vec2) -> Vec3 {
             self.0.sample(u)

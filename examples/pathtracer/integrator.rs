@@ -72,7 +72,7 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
         // either side, and its dielectrics take z outwards).
         let frame = Frame::from_normal(hit.normal);
         let wo = frame.to_local(-ray.direction);
-        let bsdf = &*obj.bsdf;
+        let (bsdf, delta_bsdf) = (&*obj.bsdf, obj.bsdf.is_delta());
         // The point pushed off the surface on `wo`'s side by its error bound: the light is
         // sampled from where a reflected BSDF ray will start too, so both strategies
         // integrate over the directions of the same point and their MIS weights sum to 1.
@@ -83,11 +83,11 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
         // Next-event estimation.
         let u_light = sampler.next_2d();
         let u_pick = choices.next_1d();
-        if !bsdf.is_delta() && strategy != Strategy::Bsdf {
+        if !delta_bsdf && strategy != Strategy::Bsdf {
             if let Some((light, ls)) = scene.sample_light(from, u_pick, u_light) {
                 let wi = frame.to_local(ls.wi);
                 let f = bsdf.eval(wo, wi);
-                if f.max_element() > 0.0 && scene.unoccluded(from, ls.point) {
+                if f.max_element() > 0.0 && scene.unoccluded(from, light, ls.point) {
                     let w = if strategy == Strategy::Mis { power_heuristic(1, ls.pdf, 1, bsdf.pdf(wo, wi)) } else { 1.0 };
                     l += beta * f * scene.objects[light].emission * (wi.z.abs() * w / ls.pdf);
                 }
@@ -96,7 +96,7 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe = if bsdf.is_delta() { u_light.x } else { choices.next_1d() };
+        let u_lobe = if delta_bsdf { u_light.x } else { choices.next_1d() };
         let Some(s) = bsdf.sample(wo, u_bsdf, u_lobe) else { break };
         beta *= s.weight;
         (delta, prev_pdf) = (s.delta, s.pdf);

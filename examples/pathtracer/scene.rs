@@ -37,6 +37,7 @@ impl Shape {
 
     /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets the
     /// shape. Rays start off their surface (`pathmath::spawn`), so `t > 0` is enough.
+    #[inline(always)]
     pub fn hit(&self, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
         match *self {
             Shape::Sphere { centre, radius } => {
@@ -48,7 +49,8 @@ impl Shape {
                     return None;
                 }
                 let s = disc.sqrt();
-                [b - s, b + s].into_iter().find(|&t| t > 0.0 && t < t_max)
+                let t = if b - s > 0.0 { b - s } else { b + s };
+                (t > 0.0 && t < t_max).then_some(t)
             }
             Shape::Quad { corner, normal, duals, .. } => {
                 // Also false for a ray parallel to the plane (t = ±∞ or NaN).
@@ -131,12 +133,15 @@ impl Scene {
     }
 
     /// Whether nothing blocks the segment from `from` (a point already pushed off its
-    /// surface) to the light point `to`. The segment stops 10⁻⁶ of its length short of
-    /// the light, for rounding: a blocker just before the light still blocks it.
-    pub fn unoccluded(&self, from: Vec3, to: DVec3) -> bool {
-        let d = to - from.as_dvec3();
+    /// surface) to the point `to` of the light that is object `light`. The light itself is
+    /// not tested: `to` is the first point of it along the segment. The segment stops 10⁻⁶
+    /// of its length short of the light, for rounding: a blocker just before the light
+    /// still blocks it.
+    pub fn unoccluded(&self, from: Vec3, light: usize, to: DVec3) -> bool {
+        let (o, d) = (from.as_dvec3(), to - from.as_dvec3());
         let length = d.length();
-        !self.objects.iter().any(|o| o.shape.hit(from.as_dvec3(), d / length, length * (1.0 - 1e-6)).is_some())
+        let blocks = |(k, obj): (usize, &Object)| k != light && obj.shape.hit(o, d / length, length * (1.0 - 1e-6)).is_some();
+        !self.objects.iter().enumerate().any(blocks)
     }
 
     /// A light chosen with `pick ∈ [0, 1)` (1/n each) and sampled from `p`: its object
