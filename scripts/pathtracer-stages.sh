@@ -34,13 +34,14 @@ stage() {
     # Three runs of the same (deterministic) render: the MSE is the same each time, and
     # the median time tames the noise of sub-second runs on a shared machine.
     local log times=()
-    for run in 1 2 3; do
-        log=$("$pt" "${common[@]}" --spp 64 --seed 1 --reference "$tmp/$ref.pfm" --out "$tmp/$name.png" "$@")
+    # The first two write the picture, the third the linear image the MSE is taken of.
+    for ext in png png pfm; do
+        log=$("$pt" "${common[@]}" --spp 64 --seed 1 --out "$tmp/$name.$ext" "$@")
         times+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$log" | grep -oE '[0-9.]+ s' | cut -d' ' -f1)")
     done
     local secs mse
     secs=$(printf '%s\n' "${times[@]}" | sort -g | sed -n 2p)
-    mse=$(grep -oE 'reference: [0-9.e+-]+' <<<"$log" | cut -d' ' -f2)
+    mse=$(python3 scripts/mse.py "$tmp/$name.pfm" "$tmp/$ref.pfm")
     # Efficiency 1/(MSE · CPU-seconds), CPU-seconds = wall seconds × 2 threads.
     printf '| %s | `%s` | %s | %.3g | %.3g |\n' "$label" "$*" "$secs" "$mse" "$(awk -v m="$mse" -v s="$secs" 'BEGIN { print 1 / (m * s * 2) }')" | tee -a "$tmp/table"
     echo "$label" > "$tmp/$name.label"

@@ -36,17 +36,7 @@ ref_spp=${REF_SPP:-16384}
 [ -f "$dir/ref-bsdf.pfm" ] || "$pt" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
 # Each smallpt reference's own MSE: half the MSE between the two.
-ref_mse=$(python3 - "$dir/ref-smallpt-a.pfm" "$dir/ref-smallpt-b.pfm" <<'PY'
-import struct, sys
-def read(path):
-    parts = open(path, 'rb').read().split(b'\n', 3)
-    w, h = map(int, parts[1].split())
-    n = 3 * w * h
-    return struct.unpack(('<' if float(parts[2]) < 0 else '>') + 'f' * n, parts[3][:4 * n])
-a, b = read(sys.argv[1]), read(sys.argv[2])
-print(sum((x - y) ** 2 for x, y in zip(a, b)) / len(a) / 2)
-PY
-)
+ref_mse=$(python3 -c "print($(python3 scripts/mse.py "$dir/ref-smallpt-a.pfm" "$dir/ref-smallpt-b.pfm") / 2)")
 echo "== each smallpt reference's own MSE: $ref_mse (half the MSE between the two); subtracted below"
 
 for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol" "bdpt independent" "bdpt sobol"; do
@@ -59,10 +49,11 @@ for config in "smallpt independent" "bsdf independent" "mis independent" "light 
     case $1 in smallpt | bdpt) prog=("$dir/bdpt" --scene smallpt-view) ;; esac
     for spp in 16 64 256; do
         out=$("${prog[@]}" "${size[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
-            --out "$dir/$1-$2-$spp.pfm" --reference "$ref")
+            --out "$dir/$1-$2-$spp.pfm")
         rate=$(grep -oE "[0-9.]+ M samples/s" <<<"$out" | head -1)
-        mse=$(grep -oE "MSE against the reference: [0-9.e+-]+" <<<"$out" | grep -oE "[0-9.e+-]+$")
-        cpu=$(grep -oE "[0-9.]+ CPU-seconds" <<<"$out" | grep -oE "^[0-9.]+")
+        mse=$(python3 scripts/mse.py "$dir/$1-$2-$spp.pfm" "$ref")
+        # One thread: CPU-seconds are the render's seconds.
+        cpu=$(grep -oE "threads: [0-9.]+ s" <<<"$out" | grep -oE "[0-9.]+")
         python3 -c "
 m, r, c = $mse, $sub, $cpu
 print(f'$1 ($2) {$spp:>3} spp: $rate, MSE {m:.4e}, less the reference\'s {m - r:.4e}, {c:.2f} CPU-s: efficiency {1 / ((m - r) * c):.4g}')"

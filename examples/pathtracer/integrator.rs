@@ -45,12 +45,22 @@ pub const RR_DEPTH: u32 = 3;
 /// Sobol). The discrete choices — which light, which lobe, whether roulette ends the
 /// path — come from `choices`, the path's own generator; a delta vertex, which takes no
 /// light sample, chooses its lobe with its light sample's first dimension instead.
-pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut S, choices: &mut Independent, strategy: Strategy, roulette: bool, max_depth: u32) -> Vec3 {
+pub fn radiance<S: Sampler + ?Sized>(
+    scene: &Scene,
+    mut ray: Ray,
+    sampler: &mut S,
+    choices: &mut Independent,
+    strategy: Strategy,
+    roulette: bool,
+    max_depth: u32,
+) -> Vec3 {
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf) = (true, 0.0f32);
     for depth in 0..=max_depth {
-        let Some(hit) = scene.intersect(&ray) else { break };
+        let Some(hit) = scene.intersect(&ray) else {
+            break;
+        };
         let obj = &scene.objects[hit.object];
         if obj.emission.max_element() > 0.0 {
             let w = match strategy {
@@ -59,7 +69,12 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
                 Strategy::Light => 0.0,
                 // The light's density from where this ray started, which is where the
                 // previous vertex drew its light sample (below).
-                Strategy::Mis => power_heuristic(1, prev_pdf, 1, scene.light_pdf(hit.object, ray.origin, ray.direction)),
+                Strategy::Mis => power_heuristic(
+                    1,
+                    prev_pdf,
+                    1,
+                    scene.light_pdf(hit.object, ray.origin, ray.direction),
+                ),
             };
             l += beta * obj.emission * w;
         }
@@ -88,7 +103,11 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
                 let wi = frame.to_local(ls.wi);
                 let f = bsdf.eval(wo, wi);
                 if f.max_element() > 0.0 && scene.unoccluded(from, light, ls.point) {
-                    let w = if strategy == Strategy::Mis { power_heuristic(1, ls.pdf, 1, bsdf.pdf(wo, wi)) } else { 1.0 };
+                    let w = if strategy == Strategy::Mis {
+                        power_heuristic(1, ls.pdf, 1, bsdf.pdf(wo, wi))
+                    } else {
+                        1.0
+                    };
                     l += beta * f * scene.objects[light].emission * (wi.z.abs() * w / ls.pdf);
                 }
             }
@@ -96,8 +115,14 @@ pub fn radiance<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, sampler: &mut 
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe = if delta_bsdf { u_light.x } else { choices.next_1d() };
-        let Some(s) = bsdf.sample(wo, u_bsdf, u_lobe) else { break };
+        let u_lobe = if delta_bsdf {
+            u_light.x
+        } else {
+            choices.next_1d()
+        };
+        let Some(s) = bsdf.sample(wo, u_bsdf, u_lobe) else {
+            break;
+        };
         beta *= s.weight;
         (delta, prev_pdf) = (s.delta, s.pdf);
         ray = spawn_ray(hit.point, error, hit.normal, frame.to_world(s.wi));

@@ -31,7 +31,7 @@ use clap::Parser;
 use glam::{Vec2, Vec3};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use image_io::{encode, read_pfm};
+use image_io::encode;
 use integrator::Strategy;
 use render::{SamplerName, Settings, render};
 
@@ -84,28 +84,40 @@ struct Args {
     /// surface at the centre of the image, as an autofocus would find it).
     #[arg(long)]
     focus_distance: Option<f32>,
-    /// A .pfm image of the same size to compare with (a long render of the same scene):
-    /// prints the mean squared error and the efficiency 1/(MSE · CPU-seconds).
-    #[arg(long)]
-    reference: Option<PathBuf>,
 }
 
 impl Args {
     fn settings(&self) -> Settings {
-        let (spp, sampler, strategy, seed, max_depth) = (self.spp, self.sampler, self.strategy, self.seed, self.max_depth);
-        Settings { spp, sampler, strategy, seed, max_depth, roulette: !self.no_roulette }
+        let (spp, sampler, strategy, seed) = (self.spp, self.sampler, self.strategy, self.seed);
+        let (max_depth, roulette) = (self.max_depth, !self.no_roulette);
+        Settings {
+            spp,
+            sampler,
+            strategy,
+            seed,
+            max_depth,
+            roulette,
+        }
     }
 
     /// The scene, at the size asked for, with the lens asked for.
     fn scene(&self) -> Result<scene::Scene, String> {
-        let size = self.width.or(self.height).map(|w| (w, self.height.unwrap_or(w)));
+        let size = self
+            .width
+            .or(self.height)
+            .map(|w| (w, self.height.unwrap_or(w)));
         let mut scene = scenes::build(&self.scene, size, self.albedo)?;
         if self.aperture.is_some() || self.focus_distance.is_some() {
             let focus = match self.focus_distance {
                 Some(d) => d,
-                None => autofocus(&scene).ok_or("autofocus: the centre of the image sees no surface; give --focus-distance")?,
+                None => autofocus(&scene).ok_or(
+                    "autofocus: the centre of the image sees no surface; give --focus-distance",
+                )?,
             };
-            scene.camera = scene.camera.with_lens(self.aperture.unwrap_or(0.0), focus).map_err(|e| format!("--aperture/--focus-distance: {e}"))?;
+            scene.camera = scene
+                .camera
+                .with_lens(self.aperture.unwrap_or(0.0), focus)
+                .map_err(|e| format!("--aperture/--focus-distance: {e}"))?;
         }
         Ok(scene)
     }
@@ -129,45 +141,59 @@ macro_rules! say {
 
 fn run(a: &Args) -> Result<(), String> {
     let scene = a.scene()?;
-    let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene)));
+    let (w, h) = (scene.width, scene.height);
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene)));
     // Refuse an unusable output before rendering: the extension, and a directory we can
     // write to (probed with a temporary file, removed at once).
     encode(&out, &[Vec3::ZERO], 1, 1)?;
-    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let probe = dir.join(format!(".pathtracer-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
-    let _ = std::fs::remove_file(&probe);
-    let reference = a.reference.as_deref().map(|p| read_pfm(p, scene.width, scene.height)).transpose()?;
+    let written = std::fs::write(&probe, b"").and_then(|()| std::fs::remove_file(&probe));
+    written.map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
 
-    let threads = a.threads.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize);
-    let total = scene.width as u64 * scene.height as u64 * a.spp as u64;
-    let progress = ProgressBar::new(total);
-    progress.set_style(ProgressStyle::with_template("{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}").map_err(|e| e.to_string())?);
+    let threads = match a.threads {
+        Some(t) => t as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let progress = ProgressBar::new(w as u64 * h as u64 * a.spp as u64);
+    let style = "{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}";
+    progress.set_style(ProgressStyle::with_template(style).map_err(|e| e.to_string())?);
     let start = Instant::now();
     let (image, summary) = render(&scene, &a.settings(), threads, &progress);
     progress.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    common::write_atomic(&out, &encode(&out, &image, scene.width, scene.height)?).map_err(|e| e.to_string())?;
-    let (w, h) = (scene.width, scene.height);
-    say!("{} {w}×{h}, {} spp, {:?} strategy, {:?} sampler, {threads} threads: {secs:.2} s, {:.3} M samples/s", a.scene, a.spp, a.strategy, a.sampler, total as f64 / secs / 1e6);
-    if let Some(reference) = reference {
-        let mse = image.iter().zip(&reference).map(|(c, r)| (*c - *r).as_dvec3().length_squared()).sum::<f64>() / (3 * image.len()) as f64;
-        let cpu = secs * threads as f64;
-        say!("MSE against the reference: {mse:.4e}; efficiency 1/(MSE · {cpu:.2} CPU-seconds) = {:.4e}", 1.0 / (mse * cpu));
-    }
+    common::write_atomic(&out, &encode(&out, &image, w, h)?).map_err(|e| e.to_string())?;
+    let rate = (w * h) as f64 * a.spp as f64 / secs / 1e6;
+    let what = format!("{:?} strategy, {:?} sampler", a.strategy, a.sampler);
+    say!(
+        "{} {w}×{h}, {} spp, {what}, {threads} threads: {secs:.2} s, {rate:.3} M samples/s",
+        a.scene,
+        a.spp
+    );
     if summary.non_finite > 0 {
-        say!("warning: {} path contributions were NaN or infinite and were dropped", summary.non_finite);
+        say!(
+            "warning: {} path contributions were NaN or infinite, dropped",
+            summary.non_finite
+        );
     }
     // The image's mean and its standard error from each pixel's paths (honest for the
     // independent sampler, an upper bound for the others): 1/(se² · CPU-seconds)
     // compares the efficiency of unbiased estimators.
-    let n = summary.pixels.len() as f64;
-    let mean = summary.pixels.iter().map(|p| p.mean()).sum::<f64>() / n;
-    let se = summary.pixels.iter().map(|p| p.standard_error().powi(2)).sum::<f64>().sqrt() / n;
-    say!("image mean {mean:.5} ± {se:.1e} (paths' standard error); 1/(se² · CPU-s) = {:.4e}", 1.0 / (se * se * secs * threads as f64));
+    let (mean, se) = summary.mean();
+    let efficiency = 1.0 / (se * se * secs * threads as f64);
+    say!(
+        "image mean {mean:.5} ± {se:.1e} (paths' standard error); 1/(se² · CPU-s) = {efficiency:.4e}"
+    );
     if let Some(expected) = reference::expected(&a.scene, &scene, a.albedo as f64) {
-        let truth = expected.iter().sum::<f64>() / n;
-        say!("closed form: image mean {truth:.5}, rendered {mean:.5} ± {se:.1e} ({:+.2}σ, {:+.3} %)", (mean - truth) / se, 100.0 * (mean / truth - 1.0));
+        let truth = expected.iter().sum::<f64>() / expected.len() as f64;
+        let (z, percent) = ((mean - truth) / se, 100.0 * (mean / truth - 1.0));
+        say!("closed form: image mean {truth:.5}, rendered {mean:.5} ({z:+.2}σ, {percent:+.3} %)");
     }
     say!("wrote {}", out.display());
     Ok(())

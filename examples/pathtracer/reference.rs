@@ -46,7 +46,10 @@ pub fn direct(light: DirectLight, camera: &Camera, w: u32, h: u32) -> Vec<f64> {
             let mut sum = 0.0;
             for i in 0..QUADRATURE {
                 for j in 0..QUADRATURE {
-                    let offset = Vec2::new((i as f32 + 0.5) / QUADRATURE as f32, (j as f32 + 0.5) / QUADRATURE as f32);
+                    let offset = Vec2::new(
+                        (i as f32 + 0.5) / QUADRATURE as f32,
+                        (j as f32 + 0.5) / QUADRATURE as f32,
+                    );
                     let ray = camera.ray(Camera::film((x, y), offset, w, h), Vec2::splat(0.5));
                     sum += floor_radiance(light, ray.origin.as_dvec3(), ray.direction.as_dvec3());
                 }
@@ -70,7 +73,11 @@ fn floor_radiance(light: DirectLight, o: DVec3, d: DVec3) -> f64 {
     let e = match light {
         DirectLight::Quad => {
             let (c, e0, e1, l) = DIRECT_QUAD;
-            let (c, e0, e1) = (DVec3::from_array(c), DVec3::from_array(e0), DVec3::from_array(e1));
+            let (c, e0, e1) = (
+                DVec3::from_array(c),
+                DVec3::from_array(e0),
+                DVec3::from_array(e1),
+            );
             let verts = [c, c + e0, c + e0 + e1, c + e1].map(DVec3::as_vec3);
             irradiance_polygon(l, p, Vec3::Y, &verts)
         }

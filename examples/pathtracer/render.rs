@@ -44,23 +44,53 @@ pub struct Summary {
     pub non_finite: u64,
 }
 
+impl Summary {
+    /// The image's mean (over pixels and channels) and its standard error.
+    pub fn mean(&self) -> (f64, f64) {
+        let n = self.pixels.len() as f64;
+        let var = self
+            .pixels
+            .iter()
+            .map(|p| p.standard_error().powi(2))
+            .sum::<f64>();
+        (
+            self.pixels.iter().map(|p| p.mean()).sum::<f64>() / n,
+            var.sqrt() / n,
+        )
+    }
+}
+
 pub const TILE: u32 = 16;
 
 /// The seed of the paths' own generators is the render's seed XOR this ("choices!").
 const CHOICES_SEED: u64 = 0x6368_6f69_6365_7321;
 
 /// Renders the image (rows top to bottom) in tiles on `threads` threads.
-pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBar) -> (Vec<Vec3>, Summary) {
+pub fn render(
+    scene: &Scene,
+    s: &Settings,
+    threads: usize,
+    progress: &ProgressBar,
+) -> (Vec<Vec3>, Summary) {
     let (w, h) = (scene.width, scene.height);
-    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE)).flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty))).collect();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool of the requested size");
+    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE))
+        .flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty)))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool of the requested size");
     let done: Vec<Vec<(u32, Vec3, RunningStats, u64)>> = pool.install(|| {
         tiles
             .par_iter()
             .map(|&tile| {
                 let pixels = match s.sampler {
-                    SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), tile),
-                    SamplerName::Stratified => render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile),
+                    SamplerName::Independent => {
+                        render_tile(scene, s, Independent::new(s.seed), tile)
+                    }
+                    SamplerName::Stratified => {
+                        render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile)
+                    }
                     SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile),
                     SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile),
                 };
@@ -70,7 +100,10 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
             .collect()
     });
     let mut image = vec![Vec3::ZERO; (w * h) as usize];
-    let mut summary = Summary { pixels: vec![RunningStats::new(); (w * h) as usize], non_finite: 0 };
+    let mut summary = Summary {
+        pixels: vec![RunningStats::new(); (w * h) as usize],
+        non_finite: 0,
+    };
     for (k, c, stats, bad) in done.into_iter().flatten() {
         (image[k as usize], summary.pixels[k as usize]) = (c, stats);
         summary.non_finite += bad;
@@ -80,7 +113,12 @@ pub fn render(scene: &Scene, s: &Settings, threads: usize, progress: &ProgressBa
 
 /// The pixels of tile `(tx, ty)`: index, colour, statistics and non-finite paths dropped.
 /// Generic over the sampler, so that its calls inline into the integrator.
-fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty): (u32, u32)) -> Vec<(u32, Vec3, RunningStats, u64)> {
+fn render_tile<S: Sampler>(
+    scene: &Scene,
+    s: &Settings,
+    mut sampler: S,
+    (tx, ty): (u32, u32),
+) -> Vec<(u32, Vec3, RunningStats, u64)> {
     let (w, h) = (scene.width, scene.height);
     let mut choices = Independent::new(s.seed ^ CHOICES_SEED);
     let mut out = Vec::new();
@@ -94,7 +132,15 @@ fn render_tile<S: Sampler>(scene: &Scene, s: &Settings, mut sampler: S, (tx, ty)
                 choices.start(stream, i);
                 let (offset, lens): (Vec2, Vec2) = (sampler.next_2d(), sampler.next_2d());
                 let ray = scene.camera.ray(Camera::film((x, y), offset, w, h), lens);
-                let mut l = radiance(scene, ray, &mut sampler, &mut choices, s.strategy, s.roulette, s.max_depth);
+                let mut l = radiance(
+                    scene,
+                    ray,
+                    &mut sampler,
+                    &mut choices,
+                    s.strategy,
+                    s.roulette,
+                    s.max_depth,
+                );
                 if !l.is_finite() {
                     (l, bad) = (Vec3::ZERO, bad + 1);
                 }

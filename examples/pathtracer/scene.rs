@@ -19,20 +19,38 @@ use pathmath::spawn::rounding_error;
 /// t e1` gives `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`).
 #[derive(Clone, Copy, Debug)]
 pub enum Shape {
-    Sphere { centre: DVec3, radius: f64 },
-    Quad { corner: DVec3, e0: DVec3, e1: DVec3, normal: DVec3, duals: (DVec3, DVec3) },
+    Sphere {
+        centre: DVec3,
+        radius: f64,
+    },
+    Quad {
+        corner: DVec3,
+        e0: DVec3,
+        e1: DVec3,
+        normal: DVec3,
+        duals: (DVec3, DVec3),
+    },
 }
 
 impl Shape {
     pub fn sphere(centre: [f64; 3], radius: f64) -> Shape {
-        Shape::Sphere { centre: DVec3::from_array(centre), radius }
+        Shape::Sphere {
+            centre: DVec3::from_array(centre),
+            radius,
+        }
     }
 
     pub fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
         let (e0, e1) = (DVec3::from_array(e0), DVec3::from_array(e1));
         let n = e0.cross(e1);
         let nn = n.length_squared();
-        Shape::Quad { corner: DVec3::from_array(corner), e0, e1, normal: n / nn.sqrt(), duals: (e1.cross(n) / nn, n.cross(e0) / nn) }
+        Shape::Quad {
+            corner: DVec3::from_array(corner),
+            e0,
+            e1,
+            normal: n / nn.sqrt(),
+            duals: (e1.cross(n) / nn, n.cross(e0) / nn),
+        }
     }
 
     /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets the
@@ -52,7 +70,12 @@ impl Shape {
                 let t = if b - s > 0.0 { b - s } else { b + s };
                 (t > 0.0 && t < t_max).then_some(t)
             }
-            Shape::Quad { corner, normal, duals, .. } => {
+            Shape::Quad {
+                corner,
+                normal,
+                duals,
+                ..
+            } => {
                 // Also false for a ray parallel to the plane (t = ±∞ or NaN).
                 let t = normal.dot(corner - o) / normal.dot(d);
                 if !(t > 0.0 && t < t_max) {
@@ -68,8 +91,12 @@ impl Shape {
     /// The light that this shape is when it emits.
     fn light(&self) -> Light {
         match *self {
-            Shape::Sphere { centre, radius } => Light::Sphere(SphereLight::new(centre, radius).expect("a sphere light has a positive radius")),
-            Shape::Quad { corner, e0, e1, .. } => Light::Quad(QuadLight::new(corner, e0, e1).expect("a quad light has non-parallel edges")),
+            Shape::Sphere { centre, radius } => Light::Sphere(
+                SphereLight::new(centre, radius).expect("a sphere light has a positive radius"),
+            ),
+            Shape::Quad { corner, e0, e1, .. } => Light::Quad(
+                QuadLight::new(corner, e0, e1).expect("a quad light has non-parallel edges"),
+            ),
         }
     }
 }
@@ -103,8 +130,19 @@ pub struct Scene {
 impl Scene {
     /// The scene of `objects`: every object that emits is a light.
     pub fn new(objects: Vec<Object>, camera: Camera, (width, height): (u32, u32)) -> Scene {
-        let lights = objects.iter().enumerate().filter(|(_, o)| o.emission.max_element() > 0.0).map(|(k, o)| (k, o.shape.light())).collect();
-        Scene { objects, lights, camera, width, height }
+        let lights = objects
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.emission.max_element() > 0.0)
+            .map(|(k, o)| (k, o.shape.light()))
+            .collect();
+        Scene {
+            objects,
+            lights,
+            camera,
+            width,
+            height,
+        }
     }
 
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
@@ -118,8 +156,19 @@ impl Scene {
         let object = best?;
         let p = o + t_best * d;
         let (normal, size) = match self.objects[object].shape {
-            Shape::Sphere { centre, radius } => ((p - centre) / radius, centre.abs().max_element() + radius),
-            Shape::Quad { corner, e0, e1, normal, .. } => (normal, corner.abs().max_element() + e0.abs().max_element() + e1.abs().max_element()),
+            Shape::Sphere { centre, radius } => {
+                ((p - centre) / radius, centre.abs().max_element() + radius)
+            }
+            Shape::Quad {
+                corner,
+                e0,
+                e1,
+                normal,
+                ..
+            } => (
+                normal,
+                corner.abs().max_element() + e0.abs().max_element() + e1.abs().max_element(),
+            ),
         };
         // The f64 point is good to a few f64 ulps of the magnitudes it was computed from
         // (the origin, the distance, the shape's coordinates; the sphere's b − √disc
@@ -129,7 +178,12 @@ impl Scene {
         // of the floor finds the floor again (−15 % on the direct scenes, tried).
         let computed = ((o.abs().max_element() + t_best + size) * 2f64.powi(-44)) as f32;
         let point = p.as_vec3();
-        Some(Hit { point, error: rounding_error(point) + computed, normal: normal.as_vec3().normalize(), object })
+        Some(Hit {
+            point,
+            error: rounding_error(point) + computed,
+            normal: normal.as_vec3().normalize(),
+            object,
+        })
     }
 
     /// Whether nothing blocks the segment from `from` (a point already pushed off its
@@ -140,7 +194,13 @@ impl Scene {
     pub fn unoccluded(&self, from: Vec3, light: usize, to: DVec3) -> bool {
         let (o, d) = (from.as_dvec3(), to - from.as_dvec3());
         let length = d.length();
-        let blocks = |(k, obj): (usize, &Object)| k != light && obj.shape.hit(o, d / length, length * (1.0 - 1e-6)).is_some();
+        let blocks = |(k, obj): (usize, &Object)| {
+            k != light
+                && obj
+                    .shape
+                    .hit(o, d / length, length * (1.0 - 1e-6))
+                    .is_some()
+        };
         !self.objects.iter().enumerate().any(blocks)
     }
 
@@ -148,9 +208,17 @@ impl Scene {
     /// and the sample, whose pdf includes the choice.
     pub fn sample_light(&self, p: Vec3, pick: f32, u: Vec2) -> Option<(usize, LightSample)> {
         let n = self.lights.len();
-        let (object, light) = self.lights.get(((pick * n as f32) as usize).min(n.max(1) - 1))?;
+        let (object, light) = self
+            .lights
+            .get(((pick * n as f32) as usize).min(n.max(1) - 1))?;
         let s = light.sample(p, u)?;
-        Some((*object, LightSample { pdf: s.pdf / n as f32, ..s }))
+        Some((
+            *object,
+            LightSample {
+                pdf: s.pdf / n as f32,
+                ..s
+            },
+        ))
     }
 
     /// The density with which [`Scene::sample_light`] from `p` returns the direction `wi`

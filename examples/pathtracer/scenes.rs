@@ -14,7 +14,11 @@ use pathmath::light::{Light, SphereLight};
 use crate::scene::{Object, Scene, Shape};
 
 fn obj(shape: Shape, bsdf: impl Bsdf + Send + Sync + 'static, emission: f32) -> Object {
-    Object { shape, bsdf: Arc::new(bsdf), emission: Vec3::splat(emission) }
+    Object {
+        shape,
+        bsdf: Arc::new(bsdf),
+        emission: Vec3::splat(emission),
+    }
 }
 
 fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
@@ -36,13 +40,18 @@ pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene,
         "direct-quad" => Ok(direct(s((256, 256)), DirectLight::Quad)),
         "direct-sphere" => Ok(direct(s((256, 256)), DirectLight::Sphere)),
         "furnace" if (0.0..1.0).contains(&albedo) => Ok(furnace(s((64, 64)), albedo)),
-        "furnace" => Err(format!("--albedo must be in [0, 1) for the furnace, got {albedo}")),
-        other => Err(format!("unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, furnace, direct-quad, direct-sphere)")),
+        "furnace" => Err(format!(
+            "--albedo must be in [0, 1) for the furnace, got {albedo}"
+        )),
+        other => Err(format!(
+            "unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, furnace, direct-quad, direct-sphere)"
+        )),
     }
 }
 
 fn camera(eye: Vec3, target: Vec3, vfov: f32, (w, h): (u32, u32)) -> Camera {
-    Camera::pinhole(eye, target, Vec3::Y, vfov, w as f32 / h as f32).expect("scene cameras are valid")
+    Camera::pinhole(eye, target, Vec3::Y, vfov, w as f32 / h as f32)
+        .expect("scene cameras are valid")
 }
 
 /// A box 2 × 2 × 2 with a square light in the ceiling, a mirror and a glass sphere; with
@@ -51,21 +60,60 @@ fn camera(eye: Vec3, target: Vec3, vfov: f32, (w, h): (u32, u32)) -> Camera {
 pub fn cornell(size: (u32, u32), gold: bool) -> Scene {
     let white = [0.725, 0.71, 0.68];
     let sphere: Arc<dyn Bsdf + Send + Sync> = if gold {
-        Arc::new(RoughConductor::new(0.2, Vec3::new(0.166, 0.433, 1.400), Vec3::new(3.15, 2.36, 1.87)))
+        Arc::new(RoughConductor::new(
+            0.2,
+            Vec3::new(0.166, 0.433, 1.400),
+            Vec3::new(3.15, 2.36, 1.87),
+        ))
     } else {
         Arc::new(Mirror::new(Vec3::splat(0.95)))
     };
     let objects = vec![
-        diffuse(Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]), white), // floor
-        diffuse(Shape::quad([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]), white), // ceiling
-        diffuse(Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]), white), // back
-        diffuse(Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.63, 0.065, 0.05]), // left
-        diffuse(Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]), [0.14, 0.45, 0.091]), // right
-        light(Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]), 17.0),
-        Object { shape: Shape::sphere([-0.45, 0.4, -0.35], 0.4), bsdf: sphere, emission: Vec3::ZERO },
-        obj(Shape::sphere([0.45, 0.4, 0.35], 0.4), Dielectric::new(1.5), 0.0),
+        diffuse(
+            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+            white,
+        ), // floor
+        diffuse(
+            Shape::quad([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+            white,
+        ), // ceiling
+        diffuse(
+            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
+            white,
+        ), // back
+        diffuse(
+            Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+            [0.63, 0.065, 0.05],
+        ), // left
+        diffuse(
+            Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+            [0.14, 0.45, 0.091],
+        ), // right
+        light(
+            Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
+            17.0,
+        ),
+        Object {
+            shape: Shape::sphere([-0.45, 0.4, -0.35], 0.4),
+            bsdf: sphere,
+            emission: Vec3::ZERO,
+        },
+        obj(
+            Shape::sphere([0.45, 0.4, 0.35], 0.4),
+            Dielectric::new(1.5),
+            0.0,
+        ),
     ];
-    Scene::new(objects, camera(Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0), 40.0, size), size)
+    Scene::new(
+        objects,
+        camera(
+            Vec3::new(0.0, 1.0, 3.9),
+            Vec3::new(0.0, 1.0, 0.0),
+            40.0,
+            size,
+        ),
+        size,
+    )
 }
 
 /// Veach's MIS scene: four plates of grey metal (complex index 0.25 + 2.35i) of GGX
@@ -79,13 +127,42 @@ pub fn veach(size: (u32, u32)) -> Scene {
         ((-3.99615, 4.0667), (-3.82069, 3.08221), 0.1),
     ];
     let metal = |alpha| RoughConductor::new(alpha, Vec3::splat(0.25), Vec3::splat(2.35));
-    let mut objects: Vec<Object> = plates.iter().map(|&((y1, z1), (y2, z2), a)| obj(Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]), metal(a), 0.0)).collect();
-    for (x, r, l) in [(-3.75, 0.0333, 901.8), (-1.25, 0.1, 100.0), (1.25, 0.3, 11.11), (3.75, 0.9, 1.235)] {
+    let mut objects: Vec<Object> = plates
+        .iter()
+        .map(|&((y1, z1), (y2, z2), a)| {
+            obj(
+                Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]),
+                metal(a),
+                0.0,
+            )
+        })
+        .collect();
+    for (x, r, l) in [
+        (-3.75, 0.0333, 901.8),
+        (-1.25, 0.1, 100.0),
+        (1.25, 0.3, 11.11),
+        (3.75, 0.9, 1.235),
+    ] {
         objects.push(light(Shape::sphere([x, 0.0, 0.0], r), l));
     }
-    objects.push(diffuse(Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]), [0.1; 3]));
-    objects.push(diffuse(Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]), [0.1; 3]));
-    Scene::new(objects, camera(Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), 25.0, size), size)
+    objects.push(diffuse(
+        Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]),
+        [0.1; 3],
+    ));
+    objects.push(diffuse(
+        Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]),
+        [0.1; 3],
+    ));
+    Scene::new(
+        objects,
+        camera(
+            Vec3::new(0.0, 6.0, 27.5),
+            Vec3::new(0.0, -1.5, 2.5),
+            25.0,
+            size,
+        ),
+        size,
+    )
 }
 
 /// smallpt's nine spheres, seen as smallpt sees them: from (50, 52, 295.6) along
@@ -103,8 +180,19 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         d([50.0, 40.8, -1e5 + 170.0], 1e5, [0.0, 0.0, 0.0]),
         d([50.0, 1e5, 81.6], 1e5, [0.75, 0.75, 0.75]),
         d([50.0, -1e5 + 81.6, 81.6], 1e5, [0.75, 0.75, 0.75]),
-        obj(Shape::sphere([27.0, 16.5, 47.0], 16.5), Mirror::new(Vec3::splat(0.999)), 0.0),
-        obj(Shape::sphere([73.0, 16.5, 78.0], 16.5), Scaled { bsdf: Dielectric::schlick(1.5), scale: Vec3::splat(0.999) }, 0.0),
+        obj(
+            Shape::sphere([27.0, 16.5, 47.0], 16.5),
+            Mirror::new(Vec3::splat(0.999)),
+            0.0,
+        ),
+        obj(
+            Shape::sphere([73.0, 16.5, 78.0], 16.5),
+            Scaled {
+                bsdf: Dielectric::schlick(1.5),
+                scale: Vec3::splat(0.999),
+            },
+            0.0,
+        ),
         light(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
     ];
     let eye = Vec3::new(50.0, 52.0, 295.6);
@@ -112,7 +200,8 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
     let cam = // The target far along the view: near the eye, f32's 3·10⁻⁵ at 295 would tilt it.
     camera(eye, eye + 1000.0 * Vec3::new(0.0, -0.042612, -1.0), vfov, size).with_near_clip(140.0).expect("a valid clip");
     let mut scene = Scene::new(objects, cam, size);
-    let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0).and_then(|s| s.with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0));
+    let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0)
+        .and_then(|s| s.with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0));
     scene.lights[0].1 = Light::Sphere(sphere.expect("a valid cap"));
     scene
 }
@@ -120,8 +209,21 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits
 /// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
-    let objects = vec![obj(Shape::sphere([0.0, 0.0, 0.0], 1.0), Lambertian::new(Vec3::splat(albedo)), 1.0)];
-    Scene::new(objects, camera(Vec3::new(0.1, 0.2, 0.05), Vec3::new(0.3, 0.1, -1.0), 70.0, size), size)
+    let objects = vec![obj(
+        Shape::sphere([0.0, 0.0, 0.0], 1.0),
+        Lambertian::new(Vec3::splat(albedo)),
+        1.0,
+    )];
+    Scene::new(
+        objects,
+        camera(
+            Vec3::new(0.1, 0.2, 0.05),
+            Vec3::new(0.3, 0.1, -1.0),
+            70.0,
+            size,
+        ),
+        size,
+    )
 }
 
 /// The light of a direct-lighting scene.
@@ -137,7 +239,8 @@ pub enum DirectLight {
 pub const DIRECT_ALBEDO: f32 = 0.5;
 /// A 1 × 0.6 rectangle at height 1 of radiance 10, its normal (e0 × e1) facing *up*, away
 /// from the floor: only a two-sided light lights the floor. `(corner, e0, e1, radiance)`.
-pub const DIRECT_QUAD: ([f64; 3], [f64; 3], [f64; 3], f32) = ([-0.5, 1.0, -0.3], [0.0, 0.0, 0.6], [1.0, 0.0, 0.0], 10.0);
+pub const DIRECT_QUAD: ([f64; 3], [f64; 3], [f64; 3], f32) =
+    ([-0.5, 1.0, -0.3], [0.0, 0.0, 0.6], [1.0, 0.0, 0.0], 10.0);
 /// A sphere of radius 0.3 whose bottom is at height 1, radiance 20. `(centre, radius, radiance)`.
 pub const DIRECT_SPHERE: ([f64; 3], f64, f32) = ([0.0, 1.3, 0.0], 0.3, 20.0);
 /// The camera of the direct scenes: below the light (at height 0.95) and looking down
@@ -151,11 +254,24 @@ pub const DIRECT_CAMERA: ([f32; 3], [f32; 3], f32) = ([0.0, 0.95, 0.6], [0.0, 0.
 /// direct light alone and each pixel's expectation is the floor's `ρ E / π`, averaged
 /// over the pixel, with E in closed form (`reference::direct`).
 pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
-    let floor = diffuse(Shape::quad([-12.0, 0.0, -12.0], [0.0, 0.0, 24.0], [24.0, 0.0, 0.0]), [DIRECT_ALBEDO; 3]);
+    let floor = diffuse(
+        Shape::quad([-12.0, 0.0, -12.0], [0.0, 0.0, 24.0], [24.0, 0.0, 0.0]),
+        [DIRECT_ALBEDO; 3],
+    );
     let emitter = match which {
-        DirectLight::Quad => light(Shape::quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2), DIRECT_QUAD.3),
-        DirectLight::Sphere => light(Shape::sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1), DIRECT_SPHERE.2),
+        DirectLight::Quad => light(
+            Shape::quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2),
+            DIRECT_QUAD.3,
+        ),
+        DirectLight::Sphere => light(
+            Shape::sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1),
+            DIRECT_SPHERE.2,
+        ),
     };
     let (eye, target, vfov) = DIRECT_CAMERA;
-    Scene::new(vec![floor, emitter], camera(Vec3::from_array(eye), Vec3::from_array(target), vfov, size), size)
+    Scene::new(
+        vec![floor, emitter],
+        camera(Vec3::from_array(eye), Vec3::from_array(target), vfov, size),
+        size,
+    )
 }

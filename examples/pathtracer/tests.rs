@@ -8,7 +8,7 @@ use glam::{DVec3, Vec2, Vec3};
 use indicatif::ProgressBar;
 
 use crate::Args;
-use crate::image_io::{encode, read_pfm, srgb_byte};
+use crate::image_io::{encode, srgb_byte};
 use crate::render::{Summary, render};
 use crate::scene::Scene;
 use crate::{run, scenes};
@@ -16,7 +16,10 @@ use crate::{run, scenes};
 /// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
 /// statistical tests, 11 otherwise.
 fn seed() -> u64 {
-    std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
+    std::env::var("PATHMATH_TEST_SEED")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(11)
 }
 
 /// The arguments of a `size × size` render; without roulette, paths stop at 20 bounces:
@@ -32,9 +35,37 @@ fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulett
 
 /// The arguments of a `w × h` render of `scene` by `strategy` with `sampler`, `extra`
 /// appended.
-fn sized_args(scene: &str, strategy: &str, sampler: &str, (w, h): (u32, u32), spp: u32, render_seed: u64, extra: &[&str]) -> Args {
-    let mut v: Vec<String> = ["pathtracer", "--scene", scene, "--strategy", strategy, "--sampler", sampler].iter().map(|s| s.to_string()).collect();
-    v.extend(["--spp".into(), spp.to_string(), "--width".into(), w.to_string(), "--height".into(), h.to_string(), "--seed".into(), render_seed.to_string()]);
+fn sized_args(
+    scene: &str,
+    strategy: &str,
+    sampler: &str,
+    (w, h): (u32, u32),
+    spp: u32,
+    render_seed: u64,
+    extra: &[&str],
+) -> Args {
+    let mut v: Vec<String> = [
+        "pathtracer",
+        "--scene",
+        scene,
+        "--strategy",
+        strategy,
+        "--sampler",
+        sampler,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.extend([
+        "--spp".into(),
+        spp.to_string(),
+        "--width".into(),
+        w.to_string(),
+        "--height".into(),
+        h.to_string(),
+        "--seed".into(),
+        render_seed.to_string(),
+    ]);
     v.extend(extra.iter().map(|s| s.to_string()));
     Args::parse_from(v)
 }
@@ -47,9 +78,21 @@ fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
 
 /// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
 /// errors are honest) and the render seed `render_seed`; returns the image's statistics.
-fn independent_render(scene: &str, strategy: &str, size: (u32, u32), spp: u32, render_seed: u64) -> Summary {
-    let (_, image, summary) = render_quiet(&sized_args(scene, strategy, "independent", size, spp, render_seed, &[]), 2);
-    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0, "{scene}, {strategy}: non-finite pixels");
+fn independent_render(
+    scene: &str,
+    strategy: &str,
+    size: (u32, u32),
+    spp: u32,
+    render_seed: u64,
+) -> Summary {
+    let (_, image, summary) = render_quiet(
+        &sized_args(scene, strategy, "independent", size, spp, render_seed, &[]),
+        2,
+    );
+    assert!(
+        image.iter().all(|c| c.is_finite()) && summary.non_finite == 0,
+        "{scene}, {strategy}: non-finite pixels"
+    );
     summary
 }
 
@@ -80,13 +123,24 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
                 assert_eq!(summary.non_finite, 0);
                 assert!(image.iter().all(|c| c.is_finite()));
                 let (mean, se) = region(&summary, 24, 0..24, 0..24);
-                assert!(5.0 * se <= 0.005 * truth, "{what}: standard error {se} is too large to see a 0.5 % bias");
-                assert!(mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5, "{what}: mean {mean} ± {se}");
+                assert!(
+                    5.0 * se <= 0.005 * truth,
+                    "{what}: standard error {se} is too large to see a 0.5 % bias"
+                );
+                assert!(
+                    mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5,
+                    "{what}: mean {mean} ± {se}"
+                );
                 let a = args("furnace", strategy, sampler, 1024, 4, roulette);
                 let (_, image, summary) = render_quiet(&a, 2);
                 for (k, p) in summary.pixels.iter().enumerate() {
                     let err = (p.mean() - truth).abs();
-                    assert!(image[k].is_finite() && err <= z_max * p.standard_error() + 1e-5, "{what}, pixel {k}: {} ± {}", p.mean(), p.standard_error());
+                    assert!(
+                        image[k].is_finite() && err <= z_max * p.standard_error() + 1e-5,
+                        "{what}, pixel {k}: {} ± {}",
+                        p.mean(),
+                        p.standard_error()
+                    );
                 }
             }
         }
@@ -111,8 +165,14 @@ fn max_depth_bounds_the_bounces_of_every_estimator() {
             let (_, image, summary) = render_quiet(&a, 2);
             assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite()));
             let (mean, se) = region(&summary, 16, 0..16, 0..16);
-            assert!(5.0 * se <= 0.005 * truth, "{strategy}, depth {depth}: standard error {se} cannot see a 0.5 % error");
-            assert!(mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5, "{strategy}, max depth {depth}: mean {mean} ± {se}, expected {truth}");
+            assert!(
+                5.0 * se <= 0.005 * truth,
+                "{strategy}, depth {depth}: standard error {se} cannot see a 0.5 % error"
+            );
+            assert!(
+                mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5,
+                "{strategy}, max depth {depth}: mean {mean} ± {se}, expected {truth}"
+            );
         }
     }
 }
@@ -131,14 +191,36 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
         v.extend_from_slice(extra);
         Args::parse_from(v)
     };
-    let scene = parse(&["--scene", "cornell", "--aperture", "0.1"]).scene().unwrap();
+    let scene = parse(&["--scene", "cornell", "--aperture", "0.1"])
+        .scene()
+        .unwrap();
     let d = scene.camera.focus_distance();
-    assert!(d.is_finite() && (d - 4.9).abs() < 1e-5 && scene.camera.aperture_radius() == 0.1, "autofocus at {d}");
-    let a = parse(&["--scene", "furnace", "--strategy", "bsdf", "--no-roulette", "--max-depth", "20", "--aperture", "0.3", "--focus-distance", "0.5"]);
+    assert!(
+        d.is_finite() && (d - 4.9).abs() < 1e-5 && scene.camera.aperture_radius() == 0.1,
+        "autofocus at {d}"
+    );
+    let a = parse(&[
+        "--scene",
+        "furnace",
+        "--strategy",
+        "bsdf",
+        "--no-roulette",
+        "--max-depth",
+        "20",
+        "--aperture",
+        "0.3",
+        "--focus-distance",
+        "0.5",
+    ]);
     let (scene, image, summary) = render_quiet(&a, 2);
     assert_eq!(scene.camera.aperture_radius(), 0.3);
     let truth = crate::reference::furnace(0.5) as f32;
-    assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite() && (c.max_element() - truth).abs() <= 1e-5 && (c.min_element() - truth).abs() <= 1e-5));
+    assert!(
+        summary.non_finite == 0
+            && image.iter().all(|c| c.is_finite()
+                && (c.max_element() - truth).abs() <= 1e-5
+                && (c.min_element() - truth).abs() <= 1e-5)
+    );
 }
 
 /// The render seed of `stream` (< 10⁶) under the test seed: distinct for every stream and
@@ -150,7 +232,12 @@ fn render_seed(stream: u64) -> u64 {
 
 /// A region's mean over its pixels and the standard error of that mean (from each pixel's
 /// paths: the pixels are independent).
-fn region(summary: &Summary, w: u32, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> (f64, f64) {
+fn region(
+    summary: &Summary,
+    w: u32,
+    xs: std::ops::Range<u32>,
+    ys: std::ops::Range<u32>,
+) -> (f64, f64) {
     let (mut sum, mut var, mut n) = (0.0, 0.0, 0.0);
     for y in ys {
         for x in xs.clone() {
@@ -180,14 +267,18 @@ struct Comparison {
 fn z_critical(tests: usize) -> f64 {
     use statrs::distribution::{ContinuousCDF, Normal};
     let alpha = 1.0 - 0.99f64.powf(1.0 / tests as f64);
-    Normal::new(0.0, 1.0).unwrap().inverse_cdf(1.0 - alpha / 2.0)
+    Normal::new(0.0, 1.0)
+        .unwrap()
+        .inverse_cdf(1.0 - alpha / 2.0)
 }
 
 /// The same from Student's t with `dof` degrees of freedom.
 fn t_critical(tests: usize, dof: f64) -> f64 {
     use statrs::distribution::{ContinuousCDF, StudentsT};
     let alpha = 1.0 - 0.99f64.powf(1.0 / tests as f64);
-    StudentsT::new(0.0, 1.0, dof).unwrap().inverse_cdf(1.0 - alpha / 2.0)
+    StudentsT::new(0.0, 1.0, dof)
+        .unwrap()
+        .inverse_cdf(1.0 - alpha / 2.0)
 }
 
 /// Checks comparisons at a family-wise level of 1 %, after checking that each has the
@@ -195,9 +286,17 @@ fn t_critical(tests: usize, dof: f64) -> f64 {
 /// of the reference (a difference of `resolution` is then 5 standard errors). A test
 /// whose noise hides the bias it is for fails here instead of passing.
 fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
-    let critical = |c: &Comparison| c.dof.map_or_else(|| z_critical(family), |dof| t_critical(family, dof));
+    let critical = |c: &Comparison| {
+        c.dof
+            .map_or_else(|| z_critical(family), |dof| t_critical(family, dof))
+    };
     // For the log: how close the worst comparison came to each limit.
-    let worst = |f: &dyn Fn(&(Comparison, f64)) -> f64| comparisons.iter().max_by(|a, b| f(a).total_cmp(&f(b))).map(|c| (f(c), c.0.what.clone()));
+    let worst = |f: &dyn Fn(&(Comparison, f64)) -> f64| {
+        comparisons
+            .iter()
+            .max_by(|a, b| f(a).total_cmp(&f(b)))
+            .map(|c| (f(c), c.0.what.clone()))
+    };
     if let Some((r, what)) = worst(&|(c, res)| c.relative_se / (res / 5.0)) {
         println!("largest standard error: {:.2} of the allowed, {what}", r);
     }
@@ -206,9 +305,26 @@ fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
     }
     for (c, resolution) in comparisons {
         let z_max = critical(c);
-        assert!(c.z.is_finite() && c.relative_se.is_finite(), "{}: not finite", c.what);
-        assert!(c.relative_se <= resolution / 5.0, "{}: the standard error {:.3} % is above {:.3} %: this comparison could not see a {:.1} % bias", c.what, 100.0 * c.relative_se, 100.0 * resolution / 5.0, 100.0 * resolution);
-        assert!(c.z.abs() <= z_max, "{}: {:+.3} % = {:+.2} standard errors (family-wise 1 % allows {z_max:.2})", c.what, 100.0 * c.difference, c.z);
+        assert!(
+            c.z.is_finite() && c.relative_se.is_finite(),
+            "{}: not finite",
+            c.what
+        );
+        assert!(
+            c.relative_se <= resolution / 5.0,
+            "{}: the standard error {:.3} % is above {:.3} %: this comparison could not see a {:.1} % bias",
+            c.what,
+            100.0 * c.relative_se,
+            100.0 * resolution / 5.0,
+            100.0 * resolution
+        );
+        assert!(
+            c.z.abs() <= z_max,
+            "{}: {:+.3} % = {:+.2} standard errors (family-wise 1 % allows {z_max:.2})",
+            c.what,
+            100.0 * c.difference,
+            c.z
+        );
     }
 }
 
@@ -234,15 +350,39 @@ fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
 #[test]
 fn direct_light_matches_the_closed_form() {
     let (w, h) = (32u32, 32u32);
-    let configs = [("bsdf", "independent", 40960u32), ("light", "independent", 2048), ("mis", "independent", 2048), ("mis", "sobol", 2048)];
+    let configs = [
+        ("bsdf", "independent", 40960u32),
+        ("light", "independent", 2048),
+        ("mis", "independent", 2048),
+        ("mis", "sobol", 2048),
+    ];
     let mut all = Vec::new();
     for scene_name in ["direct-quad", "direct-sphere"] {
         let scene = scenes::build(scene_name, Some((w, h)), 0.5).unwrap();
         let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
         let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-        assert!(truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0), "every pixel sees the lit floor");
+        assert!(
+            truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0),
+            "every pixel sees the lit floor"
+        );
         for (stream, &(estimator, sampler, spp)) in configs.iter().enumerate() {
-            let a = Args::parse_from(["pathtracer", "--scene", scene_name, "--strategy", estimator, "--sampler", sampler, "--spp", &spp.to_string(), "--width", "32", "--height", "32", "--seed", &(seed() * 1000 + stream as u64).to_string()]);
+            let a = Args::parse_from([
+                "pathtracer",
+                "--scene",
+                scene_name,
+                "--strategy",
+                estimator,
+                "--sampler",
+                sampler,
+                "--spp",
+                &spp.to_string(),
+                "--width",
+                "32",
+                "--height",
+                "32",
+                "--seed",
+                &(seed() * 1000 + stream as u64).to_string(),
+            ]);
             let (_, image, summary) = render_quiet(&a, 2);
             assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0);
             let what = format!("{scene_name}, {estimator}, {sampler}");
@@ -261,24 +401,48 @@ fn direct_light_matches_the_closed_form() {
             // light is ten times darker than under it, and a relative 1 % there would cost
             // BSDF sampling a hundred times the paths.
             let cmp = |label: String, got: (f64, f64), want: (f64, f64)| Comparison {
-                what: format!("{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}", got.0, got.1, want.0),
+                what: format!(
+                    "{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}",
+                    got.0, got.1, want.0
+                ),
                 z: (got.0 - want.0) / got.1,
                 relative_se: got.1 / truth,
                 difference: (got.0 - want.0) / truth,
                 dof: None,
             };
-            all.push((cmp("whole image".into(), region(&summary, w, 0..w, 0..h), exact(0..w, 0..h)), 0.005));
+            all.push((
+                cmp(
+                    "whole image".into(),
+                    region(&summary, w, 0..w, 0..h),
+                    exact(0..w, 0..h),
+                ),
+                0.005,
+            ));
             let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
             for ry in 0..4 {
                 for rx in 0..4 {
                     let (xs, ys) = (rx * w / 4..(rx + 1) * w / 4, ry * h / 4..(ry + 1) * h / 4);
-                    all.push((cmp(format!("region ({rx}, {ry})"), region(&summary, w, xs.clone(), ys.clone()), exact(xs, ys)), regional));
+                    all.push((
+                        cmp(
+                            format!("region ({rx}, {ry})"),
+                            region(&summary, w, xs.clone(), ys.clone()),
+                            exact(xs, ys),
+                        ),
+                        regional,
+                    ));
                 }
             }
             if estimator != "bsdf" {
                 for y in 0..h {
                     for x in 0..w {
-                        all.push((cmp(format!("pixel ({x}, {y})"), region(&summary, w, x..x + 1, y..y + 1), exact(x..x + 1, y..y + 1)), 0.08));
+                        all.push((
+                            cmp(
+                                format!("pixel ({x}, {y})"),
+                                region(&summary, w, x..x + 1, y..y + 1),
+                                exact(x..x + 1, y..y + 1),
+                            ),
+                            0.08,
+                        ));
                     }
                 }
             }
@@ -295,7 +459,13 @@ fn stored_regions(text: &str) -> Vec<(u32, u32, u32, f64, f64)> {
         .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         .map(|l| {
             let f: Vec<&str> = l.split_whitespace().collect();
-            (f[0].parse().unwrap(), f[1].parse().unwrap(), f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap())
+            (
+                f[0].parse().unwrap(),
+                f[1].parse().unwrap(),
+                f[2].parse().unwrap(),
+                f[3].parse().unwrap(),
+                f[4].parse().unwrap(),
+            )
         })
         .collect()
 }
@@ -312,11 +482,22 @@ const BATCHES: u32 = 32;
 
 /// A region's mean over independent `batches` and its standard error from their spread
 /// (`batches.len() − 1` degrees of freedom).
-fn batch_mean(batches: &[Summary], w: u32, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>) -> (f64, f64) {
-    let means: Vec<f64> = batches.iter().map(|s| region(s, w, xs.clone(), ys.clone()).0).collect();
+fn batch_mean(
+    batches: &[Summary],
+    w: u32,
+    xs: std::ops::Range<u32>,
+    ys: std::ops::Range<u32>,
+) -> (f64, f64) {
+    let means: Vec<f64> = batches
+        .iter()
+        .map(|s| region(s, w, xs.clone(), ys.clone()).0)
+        .collect();
     let k = means.len() as f64;
     let m = means.iter().sum::<f64>() / k;
-    (m, (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt())
+    (
+        m,
+        (means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt(),
+    )
 }
 
 /// Compares `batches` of a render with a stored reference: over the whole image at
@@ -324,18 +505,35 @@ fn batch_mean(batches: &[Summary], w: u32, xs: std::ops::Range<u32>, ys: std::op
 /// mean), and over 4 × 4 regions at four times that, relative to the region's mean or the
 /// image's, whichever is larger (a dark corner would otherwise need several times the
 /// paths of the rest; a bias there of that size relative to the image is still caught).
-fn compare_with_stored(what: &str, batches: &[Summary], (w, h): (u32, u32), table: &[(u32, u32, u32, f64, f64)], resolution: f64) -> Vec<(Comparison, f64)> {
-    assert_eq!(table.len(), 1 + 4 + 16, "{what}: the stored reference has the wrong number of regions");
+fn compare_with_stored(
+    what: &str,
+    batches: &[Summary],
+    (w, h): (u32, u32),
+    table: &[(u32, u32, u32, f64, f64)],
+    resolution: f64,
+) -> Vec<(Comparison, f64)> {
+    assert_eq!(
+        table.len(),
+        1 + 4 + 16,
+        "{what}: the stored reference has the wrong number of regions"
+    );
     let image_mean = table[0].3;
     let k_b = batches.len() as f64;
     table
         .iter()
         .map(|&(k, rx, ry, mb, sb)| {
-            let (ma, sa) = batch_mean(batches, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+            let (ma, sa) = batch_mean(
+                batches,
+                w,
+                rx * w / k..(rx + 1) * w / k,
+                ry * h / k..(ry + 1) * h / k,
+            );
             let se = (sa * sa + sb * sb).sqrt();
             let scale = if k == 4 { mb.max(image_mean) } else { mb };
             let c = Comparison {
-                what: format!("{what}, {k}×{k} region ({rx}, {ry}): {ma:.5} ± {sa:.5} vs {mb:.5} ± {sb:.5}"),
+                what: format!(
+                    "{what}, {k}×{k} region ({rx}, {ry}): {ma:.5} ± {sa:.5} vs {mb:.5} ± {sb:.5}"
+                ),
                 z: (ma - mb) / se,
                 relative_se: se / scale,
                 difference: (ma - mb) / scale,
@@ -371,7 +569,12 @@ fn compare_with_stored(what: &str, batches: &[Summary], (w, h): (u32, u32), tabl
 #[test]
 fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
-    agree_with_stored("cornell", (32, 32), &table, &[("mis", 61440, 0.005), ("light", 61440, 0.005)]);
+    agree_with_stored(
+        "cornell",
+        (32, 32),
+        &table,
+        &[("mis", 61440, 0.005), ("light", 61440, 0.005)],
+    );
 }
 
 /// The Cornell box with a rough gold sphere (the library's `RoughConductor`, GGX α = 0.2):
@@ -386,17 +589,47 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
 #[test]
 fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("references/cornell-gold-32x32-bsdf.txt"));
-    agree_with_stored("cornell-gold", (32, 32), &table, &[("mis", 24576, 0.01), ("light", 24576, 0.01)]);
+    agree_with_stored(
+        "cornell-gold",
+        (32, 32),
+        &table,
+        &[("mis", 24576, 0.01), ("light", 24576, 0.01)],
+    );
 }
 
 /// Renders `scene` with each `(strategy, spp, resolution)` and checks every one against
 /// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
-fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64, f64)], configs: &[(&str, u32, f64)]) {
+fn agree_with_stored(
+    scene: &str,
+    size: (u32, u32),
+    table: &[(u32, u32, u32, f64, f64)],
+    configs: &[(&str, u32, f64)],
+) {
     let mut all = Vec::new();
     for (stream, &(strategy, spp, resolution)) in configs.iter().enumerate() {
-        assert_eq!(spp % BATCHES, 0, "{strategy}: {spp} spp do not split into {BATCHES} batches");
-        let batches: Vec<Summary> = (0..BATCHES).map(|b| independent_render(scene, strategy, size, spp / BATCHES, render_seed(1000 * (stream as u64 + 1) + b as u64))).collect();
-        all.extend(compare_with_stored(&format!("{scene}, {strategy} vs the reference"), &batches, size, table, resolution));
+        assert_eq!(
+            spp % BATCHES,
+            0,
+            "{strategy}: {spp} spp do not split into {BATCHES} batches"
+        );
+        let batches: Vec<Summary> = (0..BATCHES)
+            .map(|b| {
+                independent_render(
+                    scene,
+                    strategy,
+                    size,
+                    spp / BATCHES,
+                    render_seed(1000 * (stream as u64 + 1) + b as u64),
+                )
+            })
+            .collect();
+        all.extend(compare_with_stored(
+            &format!("{scene}, {strategy} vs the reference"),
+            &batches,
+            size,
+            table,
+            resolution,
+        ));
     }
     let family = all.len();
     assert_agree(&all, family);
@@ -421,7 +654,16 @@ fn agree_with_stored(scene: &str, size: (u32, u32), table: &[(u32, u32, u32, f64
 #[test]
 fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
     let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
-    agree_with_stored("smallpt", (32, 24), &table, &[("mis", 24576, 0.005), ("light", 24576, 0.005), ("bsdf", 24576, 0.01)]);
+    agree_with_stored(
+        "smallpt",
+        (32, 24),
+        &table,
+        &[
+            ("mis", 24576, 0.005),
+            ("light", 24576, 0.005),
+            ("bsdf", 24576, 0.01),
+        ],
+    );
 }
 
 #[test]
@@ -430,18 +672,35 @@ fn the_image_does_not_depend_on_the_thread_count() {
         let a = args("cornell", "mis", sampler, 4, 20, true);
         let (_, one, s1) = render_quiet(&a, 1);
         let (_, three, s3) = render_quiet(&a, 3);
-        assert!(one == three, "{sampler}: images differ between 1 and 3 threads");
+        assert!(
+            one == three,
+            "{sampler}: images differ between 1 and 3 threads"
+        );
         assert!(s1.pixels.iter().zip(&s3.pixels).all(|(a, b)| a == b));
     }
 }
 
 #[test]
 fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
-    for scene in ["cornell", "cornell-gold", "veach", "smallpt", "furnace", "direct-quad", "direct-sphere"] {
+    for scene in [
+        "cornell",
+        "cornell-gold",
+        "veach",
+        "smallpt",
+        "furnace",
+        "direct-quad",
+        "direct-sphere",
+    ] {
         for strategy in ["bsdf", "light", "mis"] {
             for sampler in ["independent", "stratified", "halton", "sobol"] {
-                let (_, image, summary) = render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
-                assert!(image.iter().all(|c| c.is_finite() && c.min_element() >= 0.0), "{scene}, {strategy}, {sampler}");
+                let (_, image, summary) =
+                    render_quiet(&args(scene, strategy, sampler, 4, 8, true), 2);
+                assert!(
+                    image
+                        .iter()
+                        .all(|c| c.is_finite() && c.min_element() >= 0.0),
+                    "{scene}, {strategy}, {sampler}"
+                );
                 assert_eq!(summary.non_finite, 0, "{scene}, {strategy}, {sampler}");
             }
         }
@@ -461,12 +720,22 @@ fn smallpts_view_is_smallpts() {
     let cy = cx.cross(dir).normalize() * 0.5135;
     let eye = Vec3::new(50.0, 52.0, 295.6);
     for (x, y) in [(0u32, 0u32), (3, 100), (128, 96), (255, 191)] {
-        let d = (cx * ((x as f64 + 0.5) / w as f64 - 0.5) + cy * ((y as f64 + 0.5) / h as f64 - 0.5) + dir).normalize();
+        let d = (cx * ((x as f64 + 0.5) / w as f64 - 0.5)
+            + cy * ((y as f64 + 0.5) / h as f64 - 0.5)
+            + dir)
+            .normalize();
         // Our rows run top to bottom, smallpt's y up.
         let film = pathmath::camera::Camera::film((x, h - 1 - y), Vec2::splat(0.5), w, h);
         let ray = scene.camera.ray(film, Vec2::splat(0.5));
-        assert!((ray.direction.as_dvec3() - d).length() < 1e-6, "({x}, {y}): {} vs {d}", ray.direction);
-        assert!(((ray.origin - eye).length() - 140.0).abs() < 1e-3 && (ray.origin - eye).normalize().dot(ray.direction) > 1.0 - 1e-6);
+        assert!(
+            (ray.direction.as_dvec3() - d).length() < 1e-6,
+            "({x}, {y}): {} vs {d}",
+            ray.direction
+        );
+        assert!(
+            ((ray.origin - eye).length() - 140.0).abs() < 1e-3
+                && (ray.origin - eye).normalize().dot(ray.direction) > 1.0 - 1e-6
+        );
     }
 }
 
@@ -478,7 +747,9 @@ fn veach_lights_have_equal_power() {
         .lights
         .iter()
         .map(|&(k, _)| match scene.objects[k].shape {
-            crate::scene::Shape::Sphere { radius, .. } => scene.objects[k].emission.x as f64 * radius * radius,
+            crate::scene::Shape::Sphere { radius, .. } => {
+                scene.objects[k].emission.x as f64 * radius * radius
+            }
             _ => 0.0,
         })
         .collect();
@@ -490,44 +761,71 @@ fn veach_lights_have_equal_power() {
 
 #[test]
 fn bad_arguments_are_refused_and_outputs_encode() {
-    let parse = |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
-    for bad in [&["--spp", "0"][..], &["--width", "0"], &["--spp", "many"], &["--strategy", "magic"], &["--bogus"], &["--max-depth", "4097"]] {
+    let parse =
+        |v: &[&str]| Args::try_parse_from(std::iter::once("pathtracer").chain(v.iter().copied()));
+    for bad in [
+        &["--spp", "0"][..],
+        &["--width", "0"],
+        &["--spp", "many"],
+        &["--strategy", "magic"],
+        &["--bogus"],
+        &["--max-depth", "4097"],
+    ] {
         assert!(parse(bad).is_err(), "{bad:?} was accepted");
     }
     assert!(parse(&["--max-depth", "4096"]).is_ok());
     let a = parse(&["--scene", "nowhere"]).unwrap();
     assert!(run(&a).unwrap_err().contains("unknown scene"));
-    let a = parse(&["--out", "/nonexistent-dir/x.png", "--spp", "1", "--width", "4", "--height", "4"]).unwrap();
+    let a = parse(&[
+        "--out",
+        "/nonexistent-dir/x.png",
+        "--spp",
+        "1",
+        "--width",
+        "4",
+        "--height",
+        "4",
+    ])
+    .unwrap();
     assert!(run(&a).is_err(), "an unwritable output must be refused");
     let a = parse(&["--out", "x.tiff"]).unwrap();
     assert!(run(&a).is_err(), "an unknown extension must be refused");
     let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
     assert!(run(&a).is_err());
-    let a = parse(&["--reference", "/nonexistent-dir/r.pfm", "--spp", "1", "--width", "4", "--height", "4", "--out", "/tmp/pathtracer-unused.pfm"]).unwrap();
-    assert!(run(&a).unwrap_err().contains("cannot read the reference"));
     // PFM: header and 3 floats per pixel.
     let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
     let pfm = encode(std::path::Path::new("a.pfm"), &img, 3, 2).unwrap();
     assert!(pfm.starts_with(b"PF\n3 2\n-1.0\n") && pfm.len() == 12 + 6 * 12);
-    assert!(encode(std::path::Path::new("a.exr"), &img, 3, 2).unwrap().starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+    assert!(
+        encode(std::path::Path::new("a.exr"), &img, 3, 2)
+            .unwrap()
+            .starts_with(&[0x76, 0x2f, 0x31, 0x01])
+    );
     assert_eq!(srgb_byte(1.0), 255);
     assert_eq!(srgb_byte(0.0), 0);
 }
 
+/// A PFM holds the image as a reader expects it (`scripts/mse.py` reads them): the
+/// header, then little-endian f32 RGB, the bottom row first.
 #[test]
-fn pfm_round_trips_and_a_wrong_reference_is_refused() {
+fn pfm_rows_run_bottom_to_top() {
     let (w, h) = (5u32, 3u32);
-    let image: Vec<Vec3> = (0..w * h).map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3)).collect();
-    let dir = std::env::temp_dir().join(format!("pathtracer-pfm-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("a.pfm");
-    std::fs::write(&path, encode(&path, &image, w, h).unwrap()).unwrap();
-    assert_eq!(read_pfm(&path, w, h).unwrap(), image);
-    assert!(read_pfm(&path, h, w).unwrap_err().contains("not a colour PFM"));
-    std::fs::write(&path, b"PF\n5 3\n-1.0\n\0\0").unwrap();
-    assert!(read_pfm(&path, w, h).unwrap_err().contains("bytes of pixels"));
-    assert!(read_pfm(&dir.join("missing.pfm"), w, h).is_err());
-    std::fs::remove_dir_all(&dir).unwrap();
+    let image: Vec<Vec3> = (0..w * h)
+        .map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3))
+        .collect();
+    let pfm = encode(std::path::Path::new("a.pfm"), &image, w, h).unwrap();
+    let header = b"PF\n5 3\n-1.0\n";
+    assert!(pfm.starts_with(header) && pfm.len() == header.len() + (12 * w * h) as usize);
+    let value = |k: usize| f32::from_le_bytes(pfm[header.len() + 4 * k..][..4].try_into().unwrap());
+    for (k, c) in image.iter().enumerate() {
+        let (x, y) = (k % w as usize, k / w as usize);
+        let at = 3 * ((h as usize - 1 - y) * w as usize + x);
+        assert_eq!(
+            Vec3::new(value(at), value(at + 1), value(at + 2)),
+            *c,
+            "pixel ({x}, {y})"
+        );
+    }
 }
 
 /// Writes the region table of a long render: `k rx ry mean se` for the whole image
@@ -537,16 +835,31 @@ fn pfm_round_trips_and_a_wrong_reference_is_refused() {
 #[test]
 #[ignore]
 fn write_region_reference() {
-    let spec = std::env::var("PATHTRACER_REFERENCE").expect("PATHTRACER_REFERENCE=scene,estimator,w,h,spp");
+    let spec = std::env::var("PATHTRACER_REFERENCE")
+        .expect("PATHTRACER_REFERENCE=scene,estimator,w,h,spp");
     let f: Vec<&str> = spec.split(',').collect();
-    let (w, h, spp): (u32, u32, u32) = (f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap());
+    let (w, h, spp): (u32, u32, u32) = (
+        f[2].parse().unwrap(),
+        f[3].parse().unwrap(),
+        f[4].parse().unwrap(),
+    );
     // The stored tables' headers give the render seed: seed() · 1000 + 999.
     let s = independent_render(f[0], f[1], (w, h), spp, seed() * 1000 + 999);
-    println!("# {} {w}x{h}, --strategy {} --sampler independent, {spp} spp, seed {}: k rx ry mean se", f[0], f[1], seed() * 1000 + 999);
+    println!(
+        "# {} {w}x{h}, --strategy {} --sampler independent, {spp} spp, seed {}: k rx ry mean se",
+        f[0],
+        f[1],
+        seed() * 1000 + 999
+    );
     for k in [1u32, 2, 4] {
         for ry in 0..k {
             for rx in 0..k {
-                let (m, se) = region(&s, w, rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+                let (m, se) = region(
+                    &s,
+                    w,
+                    rx * w / k..(rx + 1) * w / k,
+                    ry * h / k..(ry + 1) * h / k,
+                );
                 println!("{k} {rx} {ry} {m:.9} {se:.9}");
             }
         }
