@@ -18,6 +18,8 @@ mod image_io;
 mod integrator;
 mod lights;
 mod material;
+// The closed forms are the pathtracer's: the same scenes, cameras and films.
+#[path = "../pathtracer/reference.rs"]
 mod reference;
 mod render;
 mod scene;
