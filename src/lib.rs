@@ -45,6 +45,15 @@
 //!   reflection. [`vector::fresnel_dielectric`] takes the same `eta = n1 / n2`.
 //! - A PDF is with respect to the measure named in its doc comment: area for points,
 //!   **solid angle** for directions. A PDF returns 0 outside its support.
+//! - **Arguments**, in this order: the point something is seen from first (the shading
+//!   point `p` of [`light::Light::sample`]`(p, u)`, [`solid_angle::triangle_from_point`]`(p, …)`),
+//!   then the geometry, then the sample `u ∈ [0, 1]²`, then the uniform for a discrete
+//!   choice (`u_lobe`). A cone is given by `cos θmax`, or by `1 − cos θmax` where a tiny
+//!   cone needs the digits (`UniformCone::from_one_minus_cos`,
+//!   `SphereLight::with_visible_cap`); solid angles are returned in steradians. Scene
+//!   geometry that callers hold in f64 is taken as `DVec3` (lights); directions, shading
+//!   points, samples and densities are f32. (`solid_angle::sphere_from_point(center,
+//!   radius, p)` still takes its point last; the API issue's renames are to come.)
 //! - Inputs that must be unit length are checked with `debug_assert!`; every function
 //!   documents its preconditions and what it returns for input outside them. No legal
 //!   input produces NaN.

@@ -41,12 +41,18 @@ fn cases() -> Vec<(&'static str, Light, Vec3, bool)> {
         ("smallpt, floor", smallpt(), Vec3::new(50.0, 1.0, 80.0), true),
         ("smallpt, 6 below the light", smallpt(), Vec3::new(50.0, 75.0, 81.6), true),
         ("smallpt, left wall", smallpt(), Vec3::new(2.0, 40.0, 60.0), true),
-        ("smallpt, mostly hidden", smallpt(), Vec3::new(95.0, 78.0, 10.0), true),
+        // Seen at 2.4° from the cap's plane, the cap is a sliver 3 cells of the χ² chart
+        // tall with a density 8000× the cone's, whose cell integrals the harness's
+        // quadrature overestimates (∫ pdf = 1.021 on its finest grid, where sampling the
+        // sliver's own cone measures the cap's share as 0.892 ± 0.005 of the expected
+        // 0.9): χ² failed under 6 of 20 seeds, here alone. Its density is checked by the
+        // cap-share test below and by E[1/pdf].
+        ("smallpt, mostly hidden", smallpt(), Vec3::new(95.0, 78.0, 10.0), false),
         ("smallpt, 0.33 below the light (refusals)", smallpt(), Vec3::new(50.0, 81.0, 81.6), false),
     ]
 }
 
-/// Each light from each point through `testing::verify` (all its checks but the round
+/// Each light from each point (but two, flagged in `cases`) through `testing::verify` (all its checks but the round
 /// trip: a light sample is not inverted; a visible cap's mixture is not one-to-one, so
 /// not the Jacobian either): the pdf integrates to 1, 10⁶ samples pass χ² against it
 /// (α = 1 % for the run, Šidák over the cases), no sample is non-finite, and
@@ -163,4 +169,48 @@ fn degenerate_lights_are_refused() {
     assert_eq!(QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)), Err(LightError::NotFinite));
     assert_eq!(SphereLight::new(DVec3::ZERO, 0.0), Err(LightError::Degenerate));
     assert_eq!(SphereLight::new(DVec3::ZERO, 1.0).unwrap().with_visible_cap(DVec3::new(0.0, 2.0, 0.0), 0.1), Err(LightError::Degenerate));
+}
+
+/// The visible cap's share of the mixture: over the directions towards smallpt's cap (a
+/// cone about it that holds its whole rim, sampled uniformly), `pdf − α · pdf_cone`
+/// integrates to the cap branch's mass, `(1 − α)` times the fraction of cap samples that
+/// are not refused (the far side). Monte Carlo with 2·10⁷ directions per point; 5 standard
+/// errors are ≤ 1.5 % of the mass at every point (asserted), so a cap density off by 2 %
+/// — the size that a wrong area of the cap (`r² Ω` with the wrong Ω) or a missing
+/// cos θl would far exceed — fails. From the point that sees the cap edge-on, the one
+/// `verify` cannot resolve, this is its density's check.
+#[test]
+fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
+    use pathmath::light::DEFENSIVE;
+    use pathmath::sampling::{Oriented, UniformCone};
+    let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0).unwrap();
+    let (plain, capped) = (Light::Sphere(sphere), smallpt());
+    for p in [Vec3::new(50.0, 1.0, 80.0), Vec3::new(50.0, 75.0, 81.6), Vec3::new(2.0, 40.0, 60.0), Vec3::new(95.0, 78.0, 10.0), Vec3::new(50.0, 81.0, 81.6)] {
+        let (seen, cone) = (capped.seen_from(p), plain.seen_from(p));
+        // The cap's rim: normals at 1 − cos β = 0.27/600 from −y, as points of the sphere.
+        let beta = (1.0 - 0.27f64 / 600.0).acos();
+        let rim = |phi: f64| sphere.centre() + 600.0 * DVec3::new(beta.sin() * phi.cos(), -beta.cos(), beta.sin() * phi.sin());
+        let axis = (DVec3::new(50.0, 81.33, 81.6) - p.as_dvec3()).normalize();
+        let widest = (0..256).map(|k| (rim(k as f64 * std::f64::consts::TAU / 256.0) - p.as_dvec3()).normalize().dot(axis).acos()).fold(0.0, f64::max);
+        let around = Oriented::new(UniformCone::from_angle(((widest * 1.05 + 0.01) as f32).min(3.1)), axis.as_vec3());
+        let omega = around.warp.solid_angle() as f64;
+        let mut rng = Independent::new(common::stream_seed(503));
+        let n = 20_000_000u32;
+        let (mut sum, mut sum2, mut refused) = (0.0f64, 0.0f64, 0u32);
+        for i in 0..n {
+            rng.start(0, i);
+            let w = around.sample(rng.next_2d());
+            let x = (seen.pdf(w) as f64 - DEFENSIVE * cone.pdf(w) as f64) * omega;
+            (sum, sum2) = (sum + x, sum2 + x * x);
+            // A cap-branch sample (u.x ≥ α) refused as the far side.
+            let u = rng.next_2d();
+            let u = Vec2::new(DEFENSIVE as f32 + (1.0 - DEFENSIVE as f32) * u.x, u.y);
+            refused += seen.sample_light(u).is_none() as u32;
+        }
+        let mean = sum / n as f64;
+        let se = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
+        let mass = (1.0 - DEFENSIVE) * (1.0 - refused as f64 / n as f64);
+        assert!(5.0 * se <= 0.015 * mass, "{p}: the cap's share {mean} ± {se} is too noisy to check");
+        assert!(mean.is_finite() && (mean - mass).abs() <= 5.0 * se, "{p}: the cap's share is {mean} ± {se}, its branch's mass {mass}");
+    }
 }

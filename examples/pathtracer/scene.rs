@@ -55,7 +55,7 @@ impl Shape {
 
     /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets the
     /// shape. Rays start off their surface (`pathmath::spawn`), so `t > 0` is enough.
-    #[inline(always)]
+    #[inline(always)] // a speed trick that pays ≥ 10 % (book 1.5, "The compact rewrite")
     pub fn hit(&self, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
         match *self {
             Shape::Sphere { centre, radius } => {
