@@ -51,7 +51,7 @@
 //!
 //! # Precision and rounding
 //!
-//! Light geometry and the light point are f64 ([`DVec3`]), as a renderer's scene
+//! Light geometry and the light point are f64 (`DVec3`), as a renderer's scene
 //! description often is (smallpt's walls are spheres of radius 10⁵); the shading point,
 //! directions and densities are f32, as every warp's. A direction rounded to f32 can land
 //! a hair outside the light: `sample` then pulls it back inside (only such samples move),
