@@ -354,9 +354,9 @@ impl Light {
         self.seen_from(p).pdf(wi)
     }
 
-    /// The solid angle the light subtends from `p` (unoccluded), in f64: a quad's by the
-    /// spherical rectangle or, for other parallelograms, as two spherical triangles; a
-    /// sphere's cone, or 4π from inside.
+    /// The solid angle the light subtends from `p` (unoccluded), in f64: a quad's as two
+    /// spherical triangles (Van Oosterom–Strackee, not the sampler's spherical rectangle);
+    /// a sphere's cone, or 4π from inside.
     #[must_use]
     pub fn solid_angle(&self, p: Vec3) -> f64 {
         match self {

@@ -74,9 +74,11 @@ fn each_light_is_a_warp_whose_pdf_is_its_density() {
 }
 
 /// E[1/pdf] over light samples is the solid angle on which the pdf is positive, which
-/// must be the solid angle the light subtends, computed by `Light::solid_angle` by
-/// another route (a quad as two spherical triangles, Van Oosterom–Strackee; the sampler
-/// uses the spherical rectangle or area), to within 5 standard errors plus 2·10⁻⁴ of it
+/// must be the solid angle the light subtends, computed by `Light::solid_angle` — by
+/// another route for a quad (two spherical triangles, Van Oosterom–Strackee; the sampler
+/// uses the spherical rectangle or area), by the same closed form for a sphere's cone
+/// (there `verify` above carries the check; here the capped mixture's 1/pdf is not
+/// constant and the test is not circular) — to within 5 standard errors plus 2·10⁻⁴ of it
 /// (f32 directions: a direction rounds by ~6e-8, and the density's d² and cos θl inherit
 /// a few ulps each). 4·10⁶ samples make 5 standard errors ≤ 1 % of Ω at every point
 /// (asserted), so a density off by 1 % anywhere on the light is caught; a density
