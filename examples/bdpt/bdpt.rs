@@ -378,7 +378,7 @@ fn visible(scene: &Scene, a: &Vertex, b: &Vertex) -> bool {
 #[allow(clippy::too_many_arguments)]
 fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pdf_w: f32, sampler: &mut S, choices: &mut Independent, max: usize, roulette: bool, importance: bool, path: &mut Vec<Vertex>, rays: &mut u64) {
     let start = beta.max_element();
-    let mut bounces = 0;
+    let (mut bounces, mut eta_scale) = (0, 1.0f32);
     while path.len() < max {
         *rays += 1;
         let Some(hit) = scene.intersect(&ray) else { break };
@@ -402,11 +402,15 @@ fn walk<S: Sampler + ?Sized>(scene: &Scene, mut ray: Ray, mut beta: Vec3, mut pd
             path[prev].pdf_rev = rev * path[prev].n.dot(back).abs() / d2;
         }
         beta *= s.weight;
+        if !importance {
+            eta_scale *= m.eta_scale(wo, s.wi, entering);
+        }
         pdf_w = if s.delta { 0.0 } else { s.pdf };
         ray = spawn(hit.point, hit.normal, frame.to_world(s.wi));
         bounces += 1;
         if roulette && bounces >= RR_DEPTH {
-            let q = (beta.max_element() / start).min(0.95);
+            // Roulette leaves out the η² radiance carries through glass (see pathtracer).
+            let q = ((beta * eta_scale).max_element() / start).min(0.95);
             if !(choices.next_1d() < q) {
                 break;
             }

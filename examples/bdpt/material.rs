@@ -6,7 +6,7 @@
 //! under that mirror). The reflectors are two-sided and take the tracer's frame as it is.
 
 use glam::{Vec2, Vec3};
-use pathmath::bsdf::{Bsdf, BsdfSample, Dielectric, Lambertian, Mirror, RoughConductor};
+use pathmath::bsdf::{importance_factor, Bsdf, BsdfSample, Dielectric, Lambertian, Mirror, RoughConductor};
 
 #[derive(Clone, Copy, Debug)]
 pub enum Material {
@@ -79,6 +79,14 @@ impl Material {
         let Material::Glass { bsdf, .. } = self else { return (0.0, None) };
         let (r, t, _) = bsdf.reflectance(outward(wo, entering));
         (r, t.map(|t| outward(t, entering)))
+    }
+
+    /// What a radiance sample `wi` (in the frame of [`Material::sample`]) takes out of the
+    /// path's throughput and Russian roulette must leave out: `importance_factor`, η² into
+    /// glass and 1/η² out of it (pbrt-v4's `etaScale`); 1 for reflections.
+    pub fn eta_scale(&self, wo: Vec3, wi: Vec3, entering: bool) -> f32 {
+        let Material::Glass { bsdf, .. } = self else { return 1.0 };
+        importance_factor(bsdf.eta(), outward(wo, entering), outward(wi, entering))
     }
 
     /// Samples `wi` from `wo` with two uniforms (`u`) and one more for choosing a lobe;

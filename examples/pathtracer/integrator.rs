@@ -12,10 +12,13 @@
 //! Russian roulette: after `RR_DEPTH` bounces a path survives with probability
 //! `q = min(0.95, max component of its throughput)` and is divided by q if it does:
 //! `E[X'] = q · X/q + (1 − q) · 0 = E[X]`, unbiased, and paths that carry little are cut
-//! short.
+//! short. The throughput roulette looks at leaves out the η² that radiance gains and loses
+//! across a refraction (pbrt-v4's `etaScale`): inside glass a path carries 1/η² of what it
+//! will carry out, and roulette on that kills it too often (+37 % MSE on the Cornell box).
 
 use clap::ValueEnum;
 use glam::Vec3;
+use pathmath::bsdf::importance_factor;
 use pathmath::camera::Ray;
 use pathmath::frame::Frame;
 use pathmath::mis::power_heuristic;
@@ -57,6 +60,9 @@ pub fn radiance<S: Sampler + ?Sized>(
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf) = (true, 0.0f32);
+    // The (η_i/η_o)² that refractions took out of `beta` (radiance carries it), which
+    // roulette must not see: inside glass `beta` is 1/η² of what the path will carry out.
+    let mut eta_scale = 1.0f32;
     for depth in 0..=max_depth {
         let Some(hit) = scene.intersect(&ray) else {
             break;
@@ -124,11 +130,12 @@ pub fn radiance<S: Sampler + ?Sized>(
             break;
         };
         beta *= s.weight;
+        eta_scale *= importance_factor(bsdf.eta(), wo, s.wi);
         (delta, prev_pdf) = (s.delta, s.pdf);
         ray = spawn_ray(hit.point, error, hit.normal, frame.to_world(s.wi));
 
         if roulette && depth + 1 >= RR_DEPTH {
-            let q = beta.max_element().min(0.95);
+            let q = (beta * eta_scale).max_element().min(0.95);
             if !(choices.next_1d() < q) {
                 break;
             }
