@@ -10,7 +10,7 @@ mod common;
 use std::f32::consts::PI;
 
 use glam::{DVec3, Vec3};
-use pathmath::solid_angle::{cap, parallelogram_from_point, sphere_from_point, spherical_triangle};
+use pathmath::solid_angle::{cap, cap_from_sin2, parallelogram_seen_from, sphere_seen_from, spherical_triangle};
 use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
@@ -28,8 +28,8 @@ fn main() -> common::Result {
     println!("sphere cap(−1) = {:.6} sr = 4π, hemisphere cap(0) = {:.6} sr = 2π", cap(-1.0), cap(0.0));
     println!("octant (x, y, z) = {:.6}, (x, z, y) = {:.6}, π/2 = {:.6}",
         spherical_triangle(Vec3::X, Vec3::Y, Vec3::Z), spherical_triangle(Vec3::X, Vec3::Z, Vec3::Y), PI / 2.0);
-    let face = parallelogram_from_point(Vec3::ZERO, Vec3::new(1.0, -1.0, -1.0), 2.0 * Vec3::Y, 2.0 * Vec3::Z);
-    println!("one face of a cube from its centre = {face:.6} sr, 4π/6 = {:.6}", 4.0 * PI / 6.0);
+    let face = parallelogram_seen_from(DVec3::ZERO, DVec3::new(1.0, -1.0, -1.0), 2.0 * DVec3::Y, 2.0 * DVec3::Z);
+    println!("one face of a cube from its centre = {face:.6} sr, 4π/6 = {:.6}", 4.0 * std::f64::consts::PI / 6.0);
 
     // A spherical triangle against the fraction of uniform directions that fall in it.
     let (a, b, c) = (Vec3::new(1.0, 0.2, 0.1).normalize(), Vec3::new(-0.3, 1.0, 0.2).normalize(), Vec3::new(0.1, 0.3, 1.0).normalize());
@@ -49,7 +49,8 @@ fn main() -> common::Result {
     let (est, sigma) = (4.0 * std::f64::consts::PI * p, 4.0 * std::f64::consts::PI * (p * (1.0 - p) / samples as f64).sqrt());
     println!("triangle: Van Oosterom–Strackee {omega:.5} sr; Monte Carlo 10⁶ directions {est:.5} ± {sigma:.5} ({:.2}σ)", (omega as f64 - est) / sigma);
 
-    // Far spheres: naive 2π(1 − √(1 − s²)) vs the stable form, against an f64 series.
+    // Far spheres, in f32: naive 2π(1 − √(1 − s²)) vs the stable form (`cap_from_sin2`,
+    // which `sphere_seen_from` evaluates in f64), against an f64 series.
     let mut naive = Vec::new();
     let mut stable = Vec::new();
     for i in 0..=120 {
@@ -58,7 +59,7 @@ fn main() -> common::Result {
         let s2 = (s32 as f64).powi(2);
         let reference = if s < 1e-3 { std::f64::consts::PI * s2 * (1.0 + s2 / 4.0 + s2 * s2 / 8.0) } else { 2.0 * std::f64::consts::PI * (1.0 - (1.0 - s2).sqrt()) };
         let nv = 2.0 * PI * (1.0 - (1.0 - s32 * s32).sqrt());
-        let st = sphere_from_point(Vec3::ZERO, s32, Vec3::X);
+        let st = cap_from_sin2(s32 * s32);
         naive.push((s, (((nv as f64) - reference).abs() / reference).clamp(1e-9, 1.0)));
         stable.push((s, (((st as f64) - reference).abs() / reference).clamp(1e-9, 1.0)));
     }
@@ -77,7 +78,7 @@ fn main() -> common::Result {
     let theta0 = last_zero(&|t| 1.0 - t.cos());
     println!("sphere of radius r at distance 1, r from 1e-6 to 1: stable form worst relative error {worst:.1e}; naive form is exactly 0 (100 % error) for r ≤ {r0:.3e}");
     println!("cap of half-angle θ: 1 − cos θ is exactly 0 in f32 for θ ≤ {theta0:.3e} rad (cos θ rounds to 1)");
-    let sun = sphere_from_point(Vec3::ZERO, 6.96e8, Vec3::new(1.496e11, 0.0, 0.0));
+    let sun = sphere_seen_from(DVec3::ZERO, DVec3::new(1.496e11, 0.0, 0.0), 6.96e8);
     println!("the Sun from the Earth: {sun:.4e} sr (naive f32: {:.4e})", 2.0 * PI * (1.0 - (1.0 - (6.96e8f32 / 1.496e11).powi(2)).sqrt()));
 
     figure!(dir, "solid_angle", (900, 520), |root| {

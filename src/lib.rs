@@ -45,15 +45,25 @@
 //!   reflection. [`vector::fresnel_dielectric`] takes the same `eta = n1 / n2`.
 //! - A PDF is with respect to the measure named in its doc comment: area for points,
 //!   **solid angle** for directions. A PDF returns 0 outside its support.
-//! - **Arguments**, in this order: the point something is seen from first (the shading
-//!   point `p` of [`light::Light::sample`]`(p, u)`, [`solid_angle::triangle_from_point`]`(p, …)`),
-//!   then the geometry, then the sample `u ∈ [0, 1]²`, then the uniform for a discrete
-//!   choice (`u_lobe`). A cone is given by `cos θmax`, or by `1 − cos θmax` where a tiny
-//!   cone needs the digits (`UniformCone::from_one_minus_cos`,
-//!   `SphereLight::with_visible_cap`); solid angles are returned in steradians. Scene
-//!   geometry that callers hold in f64 is taken as `DVec3` (lights); directions, shading
-//!   points, samples and densities are f32. (`solid_angle::sphere_from_point(center,
-//!   radius, p)` still takes its point last; the API issue's renames are to come.)
+//! - **Arguments** follow one rule per kind, in every public function:
+//!
+//!   | kind | rule | for example |
+//!   |---|---|---|
+//!   | order | the point something is seen from first, then the geometry, then the sample `u ∈ [0, 1]²`, then the uniform for a discrete choice (`u_lobe`) | `Light::sample(p, u)`, `solid_angle::sphere_seen_from(p, center, radius)`, `SphericalRectangle::new(p, corner, e0, e1)`, `Bsdf::sample(wo, u, u_lobe)` |
+//!   | a cone | `cos θmax`, or `1 − cos θmax` where a tiny cone needs the digits (the constructor says which) | `UniformCone::from_cos`, `UniformCone::from_one_minus_cos`, `SphereLight::with_visible_cap(axis, 1 − cos)` |
+//!   | a solid angle | returned in steradians, never as a cone's cosine | `solid_angle::cap(cos)`, `Light::solid_angle(p)` |
+//!   | a density | named by its measure (area, solid angle, the square); 0 outside the support; a pdf function takes what it depends on and nothing else | `cosine_hemisphere_pdf(cos θ)`, `uniform_sphere_pdf()`, `Warp::pdf(point)` |
+//!   | precision | directions, shading points, samples, densities and colours are f32; geometry a caller holds in f64 (scene points, lights, solid angles seen from a point) is `DVec3`/f64; functions that compute in f64 inside take either (`impl Into<DVec3>`) | `QuadLight::new(corner, e0, e1)` (f64), `SphericalTriangle::from_point(p, …)` (either) |
+//!   | bad input | a constructor of what comes from data (a scene, a table) returns `Result` or `Option` and says why; one whose bad input is a programming error panics with the reason; a hot-loop function `debug_assert!`s its preconditions and documents what release builds return | `QuadLight::new` (`LightError`), `UniformCone::from_cos` (panics), `cap(cos)` |
+//!
+//!   Each warp has one free function for the hot loop (`cosine_hemisphere(u)` with
+//!   `cosine_hemisphere_pdf(cos θ)`, the names of the 0.1 contract) and a type that
+//!   implements [`sampling::Warp`] for code that takes any warp (the harness, MIS
+//!   estimators); the two are the same code. The names this rule changed in 0.2 stay one
+//!   release as deprecated aliases: `solid_angle::sphere_from_point(center, radius, p)`
+//!   (the point last, f32), `triangle_from_point` and `parallelogram_from_point` (f32)
+//!   became `*_seen_from` in f64; `mis::power_heuristic_beta`, `maximum_heuristic` and
+//!   `cutoff_heuristic` became `mis::Heuristic` (see [`mis`] for which spelling to use).
 //! - Inputs that must be unit length are checked with `debug_assert!`; every function
 //!   documents its preconditions and what it returns for input outside them. No legal
 //!   input produces NaN.
@@ -85,6 +95,7 @@ pub mod sampling;
 pub mod sequence;
 pub mod solid_angle;
 pub mod spawn;
+#[cfg(feature = "testing")]
 pub mod testing;
 pub mod transform;
 pub mod vector;

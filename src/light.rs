@@ -204,7 +204,7 @@ impl QuadLight {
         if to_centre.length_squared() > self.e0.length_squared() + self.e1.length_squared() {
             return None;
         }
-        SphericalRectangle::new(p, self.corner.as_vec3(), self.e0.as_vec3(), self.e1.as_vec3())
+        SphericalRectangle::new(p, self.corner, self.e0, self.e1)
     }
 
     /// The point of the quad that the direction `w` from `o` meets, kept on the quad if
@@ -360,11 +360,7 @@ impl Light {
     #[must_use]
     pub fn solid_angle(&self, p: Vec3) -> f64 {
         match self {
-            Light::Quad(q) => {
-                let c = |v: DVec3| (v - p.as_dvec3()).normalize();
-                let [a, b, cc, d] = [q.corner, q.corner + q.e0, q.corner + q.e0 + q.e1, q.corner + q.e1].map(c);
-                triangle_f64(a, b, cc) + triangle_f64(a, cc, d)
-            }
+            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.corner, q.e0, q.e1),
             Light::Sphere(s) if s.outside(p.as_dvec3()) => {
                 let s2 = (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
                 std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
@@ -372,14 +368,6 @@ impl Light {
             Light::Sphere(_) => 4.0 * std::f64::consts::PI,
         }
     }
-}
-
-/// The solid angle of the spherical triangle of unit vectors `a, b, c` (Van Oosterom and
-/// Strackee 1983), in f64.
-fn triangle_f64(a: DVec3, b: DVec3, c: DVec3) -> f64 {
-    let num = a.dot(b.cross(c)).abs();
-    let den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
-    2.0 * num.atan2(den)
 }
 
 impl LightFromPoint<'_> {

@@ -2,6 +2,18 @@
 //! weighting heuristics for any number of strategies, and the one- and multi-sample MIS
 //! estimators.
 //!
+//! # Which spelling
+//!
+//! | weights of … | call | |
+//! |---|---|---|
+//! | two strategies, balance or power (β = 2), in a renderer's hot loop | [`balance_heuristic`], [`power_heuristic`] | f32 pdfs |
+//! | any strategies, any heuristic | [`Heuristic::weight`]`(i, &[(n, pdf), …])` | f32 pdfs |
+//! | the same, two strategies | [`Heuristic::weight2`] | f32 pdfs |
+//! | an estimator that keeps its densities in f64 | [`Heuristic::weight64`] | f64 pdfs |
+//!
+//! All compute in f64 and agree to rounding (`tests/mis.rs`); `power_heuristic` is the
+//! one written out for speed.
+//!
 //! With strategies `pᵢ` taking `nᵢ` samples each, the **multi-sample estimator**
 //!
 //! ```text
@@ -147,6 +159,7 @@ pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 
 /// Power heuristic with exponent `beta > 0` (β = 1 is the balance heuristic, β → ∞ the
 /// maximum heuristic).
+#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Power(beta).weight2(nf, f_pdf, ng, g_pdf)")]
 #[inline]
 #[must_use]
 pub fn power_heuristic_beta(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, beta: f32) -> f32 {
@@ -154,6 +167,7 @@ pub fn power_heuristic_beta(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, beta: f32)
 }
 
 /// Maximum heuristic for two strategies: 1 if `nf f > ng g`, 0 if less, ½ on a tie.
+#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Maximum.weight2(nf, f_pdf, ng, g_pdf)")]
 #[inline]
 #[must_use]
 pub fn maximum_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
@@ -161,6 +175,7 @@ pub fn maximum_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 }
 
 /// Cutoff heuristic for two strategies with threshold `alpha ∈ [0, 1]`.
+#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Cutoff(alpha).weight2(nf, f_pdf, ng, g_pdf)")]
 #[inline]
 #[must_use]
 pub fn cutoff_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, alpha: f32) -> f32 {
@@ -272,9 +287,13 @@ mod tests {
         assert_eq!(power_heuristic(1, 1e-30, 1, 1e-30), 0.5);
         assert_eq!(balance_heuristic(3, 1.0, 1, 1.0), 0.75);
         assert_eq!(power_heuristic(3, 1.0, 1, 1.0), 0.9);
-        assert_eq!(maximum_heuristic(1, 2.0, 1, 2.0), 0.5);
-        assert_eq!(cutoff_heuristic(1, 1.0, 1, 0.05, 0.1), 1.0);
-        assert_eq!(power_heuristic_beta(1, 2.0, 1, 1.0, 1.0), balance_heuristic(1, 2.0, 1, 1.0));
+        assert_eq!(Heuristic::Maximum.weight2(1, 2.0, 1, 2.0), 0.5);
+        assert_eq!(Heuristic::Cutoff(0.1).weight2(1, 1.0, 1, 0.05), 1.0);
+        assert_eq!(Heuristic::Power(1.0).weight2(1, 2.0, 1, 1.0), balance_heuristic(1, 2.0, 1, 1.0));
+        // The deprecated spellings are the same functions.
+        #[allow(deprecated)]
+        let old = (maximum_heuristic(1, 2.0, 1, 2.0), cutoff_heuristic(1, 1.0, 1, 0.05, 0.1), power_heuristic_beta(1, 2.0, 1, 1.0, 1.0));
+        assert_eq!(old, (0.5, 1.0, balance_heuristic(1, 2.0, 1, 1.0)));
         // Zero samples from a strategy: it has no weight.
         assert_eq!(balance_heuristic(0, 1.0, 1, 1.0), 0.0);
     }

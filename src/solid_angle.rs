@@ -27,7 +27,7 @@
 
 use std::f32::consts::PI;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use crate::vector::is_unit;
 
@@ -69,30 +69,99 @@ pub fn cap_from_sin2(sin2_theta_max: f32) -> f32 {
     2.0 * PI * s2 / (1.0 + (1.0 - s2).sqrt())
 }
 
-/// Solid angle subtended by the sphere (`center`, `radius`) seen from `p`.
+/// Solid angle subtended at `p` by the sphere (`center`, `radius`), in f64 (the crate's
+/// rule: the point first; geometry a caller holds in f64 is taken in f64).
 ///
 /// Outside the sphere the silhouette is a cap with `sin θmax = r / d` (d the distance
-/// to the centre), so `Ω = 2π (1 − √(1 − r²/d²))`, evaluated as [`cap_from_sin2`] so
-/// that small or far spheres keep their digits: `Ω → π r² / d²` as `r/d → 0`, with no
-/// `1 − √(1 − x)` cancellation. On the surface (`d = r`) the sphere fills the
-/// hemisphere above the tangent plane, `2π`; inside it surrounds `p`, `4π`.
+/// to the centre), so `Ω = 2π (1 − √(1 − r²/d²))`, evaluated as
+/// `2π s² / (1 + √(1 − s²))` with `s = r/d`, so that small or far spheres keep their
+/// digits: `Ω → π r² / d²` as `r/d → 0`, with no `1 − √(1 − x)` cancellation. On the
+/// surface (`d = r`) the sphere fills the hemisphere above the tangent plane, `2π`;
+/// inside it surrounds `p`, `4π`.
+///
+/// ```
+/// use glam::DVec3;
+/// use pathmath::solid_angle::sphere_seen_from;
+///
+/// // The Sun: 6.96·10⁸ m at 1.496·10¹¹ m, 6.8·10⁻⁵ sr (π (r/d)² to 6 digits).
+/// let omega = sphere_seen_from(DVec3::ZERO, DVec3::new(1.496e11, 0.0, 0.0), 6.96e8);
+/// let small_angle = std::f64::consts::PI * (6.96e8f64 / 1.496e11).powi(2);
+/// assert!((omega / small_angle - 1.0).abs() < 1e-5);
+/// ```
 ///
 /// # Preconditions
 ///
 /// `radius ≥ 0` and everything finite (`debug_assert!`ed). A zero radius gives 0.
 #[must_use]
-pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
+pub fn sphere_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
     debug_assert!(
         radius >= 0.0 && radius.is_finite() && center.is_finite() && p.is_finite(),
-        "sphere_from_point: needs finite inputs and radius >= 0, got center {center}, radius {radius}, p {p}"
+        "sphere_seen_from: needs finite inputs and radius >= 0, got p {p}, center {center}, radius {radius}"
     );
     let d = (p - center).length();
     if d <= radius {
-        return if d == radius { 2.0 * PI } else { 4.0 * PI };
+        return if d == radius { 2.0 * std::f64::consts::PI } else { 4.0 * std::f64::consts::PI };
     }
     // r/d first, then square: r² or d² alone could overflow or underflow.
     let s = radius / d;
-    cap_from_sin2(s * s)
+    std::f64::consts::TAU * s * s / (1.0 + (1.0 - s * s).sqrt())
+}
+
+/// Solid angle subtended at `p` by the planar triangle `v0 v1 v2`, in f64, by the general
+/// form of Van Oosterom and Strackee's formula for unnormalised `a = v0 − p`, etc.:
+///
+/// `tan(Ω / 2) = |a · (b × c)| / (|a||b||c| + (a·b)|c| + (b·c)|a| + (c·a)|b|)`
+///
+/// (divide numerator and denominator by `|a||b||c|` to get [`spherical_triangle`]),
+/// which saves normalising the three directions. The triple product is evaluated as
+/// `a · ((v1 − v0) × (v2 − v0))`, equal to `a · (b × c)` (the terms `a · (a × …)`
+/// vanish): for a small far triangle `b × c` of two almost parallel long vectors would
+/// cancel to 10⁻⁵ relative at 10⁶ sizes away, the edges' cross product does not. A
+/// triangle whose plane passes through `p` (seen edge-on) gives 0; so does a vertex at
+/// `p`.
+///
+/// ```
+/// use glam::DVec3;
+/// use pathmath::solid_angle::triangle_seen_from;
+///
+/// // The octant's triangle seen from the origin: an eighth of the sphere.
+/// let omega = triangle_seen_from(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+/// assert!((omega - std::f64::consts::PI / 2.0).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn triangle_seen_from(p: DVec3, v0: DVec3, v1: DVec3, v2: DVec3) -> f64 {
+    let (a, b, c) = (v0 - p, v1 - p, v2 - p);
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let det = a.dot((v1 - v0).cross(v2 - v0)).abs();
+    let denom = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    2.0 * det.atan2(denom)
+}
+
+/// Solid angle subtended at `p` by the planar parallelogram with corner `corner` and
+/// edges `e0`, `e1` (a rectangle when `e0 ⟂ e1`, as a quad light), in f64: the sum of
+/// the two triangles `(corner, corner + e0, corner + e0 + e1)` and
+/// `(corner, corner + e0 + e1, corner + e1)`, each by [`triangle_seen_from`]. Both
+/// triangles lie in one plane, so their solid angles add without overlap.
+///
+/// ```
+/// use glam::DVec3;
+/// use pathmath::solid_angle::parallelogram_seen_from;
+///
+/// // A unit square 10⁴ away, face on: Ω ≈ A / d² = 10⁻⁸ sr, with every digit f64 has.
+/// let omega = parallelogram_seen_from(DVec3::new(0.5, 0.5, 1e4), DVec3::ZERO, DVec3::X, DVec3::Y);
+/// assert!((omega / 1e-8 - 1.0).abs() < 1e-7);
+/// ```
+#[must_use]
+pub fn parallelogram_seen_from(p: DVec3, corner: DVec3, e0: DVec3, e1: DVec3) -> f64 {
+    let c2 = corner + e0 + e1;
+    triangle_seen_from(p, corner, corner + e0, c2) + triangle_seen_from(p, corner, c2, corner + e1)
+}
+
+/// [`sphere_seen_from`] in f32, with the point last (the 0.1 spelling).
+#[deprecated(since = "0.2.0", note = "use solid_angle::sphere_seen_from(p, center, radius): the point first, in f64")]
+#[must_use]
+pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
+    sphere_seen_from(p.as_dvec3(), center.as_dvec3(), radius as f64) as f32
 }
 
 /// Solid angle of the spherical triangle with unit-vector vertices `a`, `b`, `c`, by
@@ -111,7 +180,7 @@ pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
 /// # Preconditions
 ///
 /// `a`, `b`, `c` unit length (`debug_assert!`ed). For vertices seen from a point,
-/// unnormalised, use [`triangle_from_point`].
+/// unnormalised, use [`triangle_seen_from`].
 #[must_use]
 pub fn spherical_triangle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
     debug_assert!(is_unit(a) && is_unit(b) && is_unit(c), "spherical_triangle: vertices must be unit vectors");
@@ -120,32 +189,18 @@ pub fn spherical_triangle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
     2.0 * det.atan2(denom)
 }
 
-/// Solid angle subtended at `p` by the planar triangle `v0 v1 v2`, by the general
-/// form of Van Oosterom and Strackee's formula for unnormalised `a = v0 − p`, etc.:
-///
-/// `tan(Ω / 2) = |a · (b × c)| / (|a||b||c| + (a·b)|c| + (b·c)|a| + (c·a)|b|)`
-///
-/// (divide numerator and denominator by `|a||b||c|` to get [`spherical_triangle`]),
-/// which saves normalising the three directions. A triangle whose plane passes through
-/// `p` (seen edge-on) gives 0; so does a vertex at `p`.
+/// [`triangle_seen_from`] in f32 (the 0.1 spelling).
+#[deprecated(since = "0.2.0", note = "use solid_angle::triangle_seen_from, in f64")]
 #[must_use]
 pub fn triangle_from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> f32 {
-    let (a, b, c) = (v0 - p, v1 - p, v2 - p);
-    let (la, lb, lc) = (a.length(), b.length(), c.length());
-    let det = a.dot(b.cross(c)).abs();
-    let denom = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-    2.0 * det.atan2(denom)
+    triangle_seen_from(p.as_dvec3(), v0.as_dvec3(), v1.as_dvec3(), v2.as_dvec3()) as f32
 }
 
-/// Solid angle subtended at `p` by the planar parallelogram with corner `corner` and
-/// edges `e0`, `e1` (a rectangle when `e0 ⟂ e1`, as a quad light): the sum of the two
-/// triangles `(corner, corner + e0, corner + e0 + e1)` and
-/// `(corner, corner + e0 + e1, corner + e1)`, each by [`triangle_from_point`].
-/// Both triangles lie in one plane, so their solid angles add without overlap.
+/// [`parallelogram_seen_from`] in f32 (the 0.1 spelling).
+#[deprecated(since = "0.2.0", note = "use solid_angle::parallelogram_seen_from, in f64")]
 #[must_use]
 pub fn parallelogram_from_point(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> f32 {
-    let c2 = corner + e0 + e1;
-    triangle_from_point(p, corner, corner + e0, c2) + triangle_from_point(p, corner, c2, corner + e1)
+    parallelogram_seen_from(p.as_dvec3(), corner.as_dvec3(), e0.as_dvec3(), e1.as_dvec3()) as f32
 }
 
 /// Converts a density over **area** on a surface into a density over **solid angle**
@@ -203,8 +258,13 @@ mod tests {
 
     #[test]
     fn sphere_inside_and_on_surface() {
-        assert_eq!(sphere_from_point(Vec3::ZERO, 1.0, Vec3::ZERO), 4.0 * PI);
-        assert_eq!(sphere_from_point(Vec3::ZERO, 2.0, Vec3::new(0.0, 2.0, 0.0)), 2.0 * PI);
-        assert_eq!(sphere_from_point(Vec3::ZERO, 0.0, Vec3::X), 0.0);
+        let tau = std::f64::consts::TAU;
+        assert_eq!(sphere_seen_from(DVec3::ZERO, DVec3::ZERO, 1.0), 2.0 * tau);
+        assert_eq!(sphere_seen_from(DVec3::new(0.0, 2.0, 0.0), DVec3::ZERO, 2.0), tau);
+        assert_eq!(sphere_seen_from(DVec3::X, DVec3::ZERO, 0.0), 0.0);
+        // The deprecated f32 spelling is the same function, the point last.
+        #[allow(deprecated)]
+        let old = sphere_from_point(Vec3::ZERO, 2.0, Vec3::new(0.0, 2.0, 0.0));
+        assert_eq!(old, 2.0 * PI);
     }
 }

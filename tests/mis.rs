@@ -51,7 +51,7 @@ proptest! {
         let s = [(nf, f), (ng, g)];
         prop_assert_eq!(balance_heuristic(nf, f, ng, g), Heuristic::Balance.weight(0, &s));
         prop_assert_eq!(power_heuristic(nf, f, ng, g), Heuristic::Power(2.0).weight(0, &s));
-        prop_assert_eq!(maximum_heuristic(nf, f, ng, g), Heuristic::Maximum.weight(0, &s));
+        prop_assert_eq!(Heuristic::Maximum.weight2(nf, f, ng, g), Heuristic::Maximum.weight(0, &s));
         // Symmetry: swapping the strategies swaps the weights.
         let (a, b) = (power_heuristic(nf, f, ng, g), power_heuristic(ng, g, nf, f));
         if f > 0.0 || g > 0.0 {

@@ -235,8 +235,9 @@ fn sharp_lobes_integrate_the_same_about_any_axis() {
 /// off to the side, 2 cm from a 0.5 m light as the Cornell ceiling sees it edge-on, and
 /// far away (Ω ~ 10⁻³), with the crate's default tolerances: a rectangle's map is smooth
 /// and, in f64, its directions carry only their final f32 rounding. Its solid angle
-/// agrees with `solid_angle::parallelogram_from_point` (two triangles, f32) to 1e-6
-/// relative (a few f32 roundings of the triangles' atan2 forms).
+/// agrees with `solid_angle::parallelogram_seen_from` (two triangles, in f64) to two f32
+/// roundings, 2.4·10⁻⁷ relative: both are f64 (the rectangle's corner angles good to
+/// 10⁻¹² rad) and the rectangle's is rounded to f32 once, the comparison once more.
 #[test]
 fn spherical_rectangles() {
     let cases = [
@@ -247,8 +248,9 @@ fn spherical_rectangles() {
     ];
     for (k, (what, p, corner, e0, e1)) in cases.into_iter().enumerate() {
         let r = SphericalRectangle::new(p, corner, e0, e1).unwrap();
-        let omega = pathmath::solid_angle::parallelogram_from_point(p, corner, e0, e1);
-        assert!(((r.solid_angle() - omega) / omega).abs() < 1e-6, "{what}: Ω = {} vs {omega}", r.solid_angle());
+        let omega = pathmath::solid_angle::parallelogram_seen_from(p.as_dvec3(), corner.as_dvec3(), e0.as_dvec3(), e1.as_dvec3());
+        let rel = (r.solid_angle() as f64 - omega) / omega;
+        assert!(rel.abs() < 2.4e-7, "{what}: Ω = {} vs {omega}", r.solid_angle());
         verify(&format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()), &r, 260 + k as u64, &checks());
     }
 }

@@ -223,6 +223,41 @@ fn the_95_percent_interval_covers_the_mean_95_percent_of_the_time() {
     assert!((covered - 1900.0).abs() <= 3.0 * sigma, "covered {covered} of 2000");
 }
 
+#[test]
+fn the_intervals_t_quantile_is_students() {
+    // The crate computes the Student-t quantile itself (estimate/student_t.rs, so that a
+    // renderer without the `testing` feature needs no statrs). References: statrs for
+    // ν ≤ 100; from ν = 1000 on the Cornish–Fisher series in 1/ν (Abramowitz & Stegun
+    // 26.7.5, four terms: the next is ~z¹¹/ν⁵ < 10⁻¹⁰ relative), because statrs's inverse
+    // CDF loses its digits there (0.67238 at ν = 10⁶, level 0.5, where the quantile is
+    // 0.67449). The half width of the interval over the standard error is the quantile.
+    // Ours bisects to the last bit (its unit test: 10⁻¹¹ against the closed forms at
+    // ν = 1, 2); statrs's iteration stops near 10⁻¹⁰: 10⁻⁸ leaves both a margin. A
+    // normal quantile instead (the large-n limit) is 12.7 vs 1.96 at ν = 1, 0.5 % off at
+    // ν = 100 and 2·10⁻⁶ at 10⁶: far outside.
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    // The standard normal's quantiles at 0.75, 0.95, 0.975, 0.995, 0.9995.
+    let levels: [(f64, f64); 5] = [(0.5, 0.674_489_750_196_081_7), (0.9, 1.644_853_626_951_472_2), (0.95, 1.959_963_984_540_054), (0.99, 2.575_829_303_548_900_4), (0.999, 3.290_526_731_491_894_5)];
+    for n in [2u64, 3, 4, 6, 11, 31, 101, 1001, 10_001, 1_000_001] {
+        let s: RunningStats = (0..n).map(|k| (k % 2) as f64).collect();
+        let nu = (n - 1) as f64;
+        for (level, z) in levels {
+            let (lo, hi) = s.confidence_interval(level);
+            let t = (hi - lo) / 2.0 / s.standard_error();
+            let reference = if nu <= 100.0 {
+                StudentsT::new(0.0, 1.0, nu).unwrap().inverse_cdf(0.5 + 0.5 * level)
+            } else {
+                let g1 = (z.powi(3) + z) / 4.0;
+                let g2 = (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / 96.0;
+                let g3 = (3.0 * z.powi(7) + 19.0 * z.powi(5) + 17.0 * z.powi(3) - 15.0 * z) / 384.0;
+                let g4 = (79.0 * z.powi(9) + 776.0 * z.powi(7) + 1482.0 * z.powi(5) - 1920.0 * z.powi(3) - 945.0 * z) / 92160.0;
+                z + g1 / nu + g2 / nu.powi(2) + g3 / nu.powi(3) + g4 / nu.powi(4)
+            };
+            assert!(t.is_finite() && ((t - reference) / reference).abs() < 1e-8, "n = {n}, level {level}: t = {t}, reference {reference}");
+        }
+    }
+}
+
 // ---- rates ----------------------------------------------------------------------------
 
 /// The five standard 2-D test integrands and their integrals.

@@ -528,7 +528,7 @@ mod tests {
 
     use glam::{Vec2, Vec3};
     use pathmath::sampling::{Domain, Warp};
-    use pathmath::solid_angle::parallelogram_from_point;
+    use pathmath::solid_angle::parallelogram_seen_from;
     use pathmath::testing::{Checks, verify};
 
     use super::*;
@@ -572,7 +572,7 @@ mod tests {
     /// The solid angle the light subtends from `p` (unoccluded), in closed form.
     fn subtended(light: &Light, p: Vec3) -> f64 {
         match *light {
-            Light::Quad { corner, e0, e1, .. } => parallelogram_from_point(p, corner.as_vec3(), e0.as_vec3(), e1.as_vec3()) as f64,
+            Light::Quad { corner, e0, e1, .. } => parallelogram_seen_from(p.as_dvec3(), corner, e0, e1),
             Light::Sphere { centre, radius, .. } => {
                 if outside(p.as_dvec3(), centre, radius) { cone_towards(p, centre, radius).1 as f64 } else { 4.0 * std::f64::consts::PI }
             }

@@ -6,12 +6,11 @@
 //! is `Var Y / N`, and its standard error `σ/√N` is what every reported figure carries.
 
 mod convergence;
+mod student_t;
 
 pub use convergence::*;
 
 use std::fmt;
-
-use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// Welford's online mean and variance, in f64, mergeable (Chan et al.'s parallel update),
 /// so that per-thread or per-tile statistics combine exactly as if accumulated in one
@@ -102,7 +101,7 @@ impl RunningStats {
         if self.n < 2 {
             return (f64::NEG_INFINITY, f64::INFINITY);
         }
-        let t = StudentsT::new(0.0, 1.0, (self.n - 1) as f64).map(|d| d.inverse_cdf(0.5 + 0.5 * level)).unwrap_or(f64::INFINITY);
+        let t = student_t::quantile(0.5 + 0.5 * level, (self.n - 1) as f64);
         let half = t * self.standard_error();
         (self.mean - half, self.mean + half)
     }

@@ -30,15 +30,23 @@ mod spherical_rectangle;
 mod spherical_triangle;
 mod triangle;
 
-pub use disk::*;
-pub use distribution::*;
-pub use environment::*;
-pub use microfacet::*;
-pub use octahedral::*;
-pub use sphere::*;
-pub use spherical_rectangle::*;
-pub use spherical_triangle::*;
-pub use triangle::*;
+// Every public item by name: a new item in a submodule is exported only when listed here.
+pub use disk::{
+    UniformDiskConcentric, UniformDiskPolar, invert_uniform_disk_concentric, invert_uniform_disk_polar,
+    uniform_disk_concentric, uniform_disk_pdf, uniform_disk_polar,
+};
+pub use distribution::{AliasTable, ContinuousSample, DiscreteSample, Distribution1D, Distribution2D, DistributionError, RemappedSample};
+pub use environment::EnvironmentMap;
+pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
+pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
+pub use sphere::{
+    CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,
+    invert_cosine_hemisphere, invert_uniform_cone, invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone,
+    uniform_cone_pdf, uniform_hemisphere, uniform_hemisphere_pdf, uniform_sphere, uniform_sphere_pdf,
+};
+pub use spherical_rectangle::SphericalRectangle;
+pub use spherical_triangle::SphericalTriangle;
+pub use triangle::{UniformTriangle, invert_uniform_triangle, uniform_triangle};
 
 use glam::{Vec2, Vec3, Vec4};
 

@@ -81,20 +81,22 @@ fn corner(n: DVec3, m: DVec3) -> f64 {
 }
 
 impl SphericalRectangle {
-    /// The rectangle with corner `corner` and edges `e0`, `e1` seen from `p`. `None` when
-    /// it is not a rectangle (`|ê₀ · ê₁| > 10⁻⁴`), is degenerate (a zero or non-finite
-    /// edge), when `p` lies in its plane, or when its solid angle is not a positive finite
-    /// number (too small to represent): callers then sample it by area.
+    /// The rectangle with corner `corner` and edges `e0`, `e1` seen from `p`, each a `Vec3`
+    /// or a `DVec3` (the computation is f64 either way: a caller that holds its geometry
+    /// in f64 loses nothing). `None` when it is not a rectangle (`|ê₀ · ê₁| > 10⁻⁴`), is
+    /// degenerate (a zero or non-finite edge), when `p` lies in its plane, or when its
+    /// solid angle is not a positive finite number (too small to represent): callers then
+    /// sample it by area.
     #[must_use]
-    pub fn new(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> Option<SphericalRectangle> {
-        let (e0, e1) = (e0.as_dvec3(), e1.as_dvec3());
+    pub fn new(p: impl Into<DVec3>, corner: impl Into<DVec3>, e0: impl Into<DVec3>, e1: impl Into<DVec3>) -> Option<SphericalRectangle> {
+        let (p, corner, e0, e1) = (p.into(), corner.into(), e0.into(), e1.into());
         let (l0, l1) = (e0.length(), e1.length());
         if !(l0 > 0.0 && l1 > 0.0 && l0.is_finite() && l1.is_finite()) || (e0.dot(e1) / (l0 * l1)).abs() > 1e-4 {
             return None;
         }
         let (x, y) = (e0 / l0, e1 / l1);
         let mut z = x.cross(y);
-        let d = corner.as_dvec3() - p.as_dvec3();
+        let d = corner - p;
         let mut z0 = d.dot(z);
         if z0 > 0.0 {
             z = -z;

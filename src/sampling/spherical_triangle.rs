@@ -64,12 +64,12 @@ fn orthogonal_part(v: DVec3, n: DVec3) -> DVec3 {
 }
 
 impl SphericalTriangle {
-    /// The triangle with vertices in the directions `a`, `b`, `c` (normalised here, in
-    /// f64). `None` when the triangle is degenerate: a zero or non-finite vertex, two
+    /// The triangle with vertices in the directions `a`, `b`, `c`, each a `Vec3` or a
+    /// `DVec3` (normalised here, in f64). `None` when the triangle is degenerate: a zero or non-finite vertex, two
     /// equal or antipodal vertices, or zero solid angle (the three on one great circle).
     #[must_use]
-    pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Option<SphericalTriangle> {
-        let (a, b, c) = (a.as_dvec3().try_normalize()?, b.as_dvec3().try_normalize()?, c.as_dvec3().try_normalize()?);
+    pub fn new(a: impl Into<DVec3>, b: impl Into<DVec3>, c: impl Into<DVec3>) -> Option<SphericalTriangle> {
+        let (a, b, c) = (a.into().try_normalize()?, b.into().try_normalize()?, c.into().try_normalize()?);
         let det = a.dot(b.cross(c));
         let sign = if det < 0.0 { -1.0 } else { 1.0 };
         let (n_ab, n_bc, n_ca) = ((a.cross(b) * sign).try_normalize()?, (b.cross(c) * sign).try_normalize()?, (c.cross(a) * sign).try_normalize()?);
@@ -87,10 +87,12 @@ impl SphericalTriangle {
         Some(SphericalTriangle { a, b, c, n_ab, n_bc, n_ca, alpha, cos_c: a.dot(b), c_perp, area })
     }
 
-    /// The triangle `v0 v1 v2` as seen from the point `p` (the directions `vᵢ − p`).
+    /// The triangle `v0 v1 v2` as seen from the point `p` (the directions `vᵢ − p`,
+    /// formed in f64), each a `Vec3` or a `DVec3`.
     #[must_use]
-    pub fn from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> Option<SphericalTriangle> {
-        SphericalTriangle::new(v0 - p, v1 - p, v2 - p)
+    pub fn from_point(p: impl Into<DVec3>, v0: impl Into<DVec3>, v1: impl Into<DVec3>, v2: impl Into<DVec3>) -> Option<SphericalTriangle> {
+        let p = p.into();
+        SphericalTriangle::new(v0.into() - p, v1.into() - p, v2.into() - p)
     }
 
     /// The solid angle Ω (sr).
