@@ -65,7 +65,7 @@ if grep -E 'WARN|ERROR' "$log"; then
 fi
 rm -f "$log"
 
-pages=(docs/book/introduction.html docs/book/ch1-*.html)
+pages=(docs/book/introduction.html docs/book/ch1-*.html docs/book/appendix-*.html)
 if grep -l 'katex-error' "${pages[@]}"; then
     complain "KaTeX could not parse some math in the pages above"
 fi
@@ -80,6 +80,11 @@ fi
 for p in "${pages[@]}"; do
     grep -q 'class="katex"' "$p" || complain "no rendered math in $p"
 done
+
+# Each chapter's main line (before its "Going deeper") within what a learner reads in a
+# sitting: ~8 screens of 1000 px at 1200 px wide, measured in headless Chromium when it
+# is installed, else estimated from the word count.
+python3 scripts/book_screens.py 8.6 || complain "a chapter's main line is over its screen budget (above)"
 
 [ "$fail" = 0 ] || exit 1
 echo "book: built docs/book/ ($(ls docs/book/*.html | wc -l) pages), math rendered, no CDN"

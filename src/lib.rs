@@ -113,10 +113,16 @@ pub mod book {
     pub struct Ch1_3Radiometry;
     #[doc = include_str!("../docs/src/ch1-4-probability.md")]
     pub struct Ch1_4Probability;
+    #[doc = include_str!("../docs/src/ch1-4-qmc-mis.md")]
+    pub struct Ch1_4QmcMis;
     #[doc = include_str!("../docs/src/ch1-5-rendering-equation.md")]
     pub struct Ch1_5RenderingEquation;
     #[doc = include_str!("../docs/src/ch1-5-bsdfs.md")]
     pub struct Ch1_5Bsdfs;
+    #[doc = include_str!("../docs/src/ch1-5-bdpt.md")]
+    pub struct Ch1_5Bdpt;
+    #[doc = include_str!("../docs/src/appendix-measurements.md")]
+    pub struct AppendixMeasurements;
     #[doc = include_str!("../docs/src/ch1-6-camera.md")]
     pub struct Ch1_6Camera;
     #[doc = include_str!("../README.md")]
