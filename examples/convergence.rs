@@ -106,7 +106,7 @@ fn main() -> common::Result {
          x < 1/π is one-dimensional, where the nets are 1-D nets again (≈ −1)."
     );
 
-    figure!(dir, "convergence", (1500, 560), |root| { plot_rates(&root, &results) });
+    figure!(dir, "convergence", (1200, 1000), |root| { plot_rates(&root, &results) });
     figure!(dir, "point_sets", (1200, 330), |root| { plot_points(&root) });
     Ok(())
 }
@@ -115,16 +115,23 @@ fn plot_rates<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, results: &[Vec<
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("RMSE against N (log–log), 64 randomisations; fitted slopes in the legend, reference slopes in grey", common::caption_font())?;
-    for (area, ((name, _, _), row)) in root.split_evenly((1, 5)).iter().zip(integrands().iter().zip(results)) {
+    let root = root.titled("RMSE against N (log–log), 64 randomisations", common::caption_font())?;
+    let areas = root.split_evenly((2, 3));
+    // The sixth cell says how to read the other five (the page shows this figure 750 px wide:
+    // every text is at least 18 px here, 11 px there).
+    let key = ["Each panel: one integrand,", "four samplers, RMSE over", "64 randomisations against N.", "The legend gives each fitted", "slope; grey lines: N^−½,", "N^−1 and N^−3/2 through the", "independent sampler's first point."];
+    for (k, line) in key.iter().enumerate() {
+        areas[5].draw(&Text::new(*line, (20, 60 + 34 * k as i32), ("sans-serif", 22).into_font()))?;
+    }
+    for (area, ((name, _, _), row)) in areas.iter().zip(integrands().iter().zip(results)) {
         let (lo, hi) = row.iter().flat_map(|r| r.0.iter().map(|p| p.1)).fold((f64::INFINITY, 0.0f64), |(a, b), e| (a.min(e), b.max(e)));
         let mut chart = ChartBuilder::on(area)
-            .caption(*name, ("sans-serif", 16))
-            .margin(6)
-            .x_label_area_size(30)
-            .y_label_area_size(48)
+            .caption(*name, ("sans-serif", 22))
+            .margin(8)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
             .build_cartesian_2d((10f64..1e5f64).log_scale(), ((lo * 0.5).max(1e-12)..hi * 2.0).log_scale())?;
-        chart.configure_mesh().x_desc("N").y_desc("RMSE").light_line_style(WHITE).label_style(("sans-serif", 11)).y_label_formatter(&|v| format!("{v:.0e}")).x_label_formatter(&|v| format!("{v:.0e}")).draw()?;
+        chart.configure_mesh().x_desc("N").y_desc("RMSE").light_line_style(WHITE).label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).y_label_formatter(&|v| format!("{v:.0e}")).x_label_formatter(&|v| format!("{v:.0e}")).draw()?;
         for (k, (pts, fit)) in row.iter().enumerate() {
             let style = common::palette(k).stroke_width(2);
             chart.draw_series(PointSeries::of_element(pts.clone(), 3, style, &|c, s, st| Circle::new(c, s, st.filled())))?;
@@ -137,7 +144,7 @@ where
             chart.draw_series(LineSeries::new(pts, ShapeStyle::from(&BLACK.mix(0.25 + 0.15 * k as f64)).stroke_width(1)))?;
             // The label sits on its line, a decade and a half to the right of its start.
             let x = n0 * 10f64.powf(1.5);
-            chart.draw_series(std::iter::once(Text::new(label, (x, e0 * (x / n0).powf(slope)), ("sans-serif", 12).into_font().color(&BLACK.mix(0.8)))))?;
+            chart.draw_series(std::iter::once(Text::new(label, (x, e0 * (x / n0).powf(slope)), ("sans-serif", 18).into_font().color(&BLACK.mix(0.8)))))?;
         }
         common::legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     }

@@ -173,7 +173,7 @@ fn main() -> common::Result {
     let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
     let bad = testing::chi_square(&CosineWithUniformPdf, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
     println!("heatmap: cosine hemisphere {good}\n         cosine samples, uniform pdf {bad}");
-    figure!(dir, "sampling_heatmap", (1200, 820), |root| { heatmaps(&root, &[("cosine hemisphere", &good), ("cosine samples, uniform pdf", &bad)]) });
+    figure!(dir, "sampling_heatmap", (1200, 900), |root| { heatmaps(&root, &[("cosine hemisphere", &good), ("cosine samples, uniform pdf", &bad)]) });
 
     // The notes' lesson: E = ∫ L cos θ dω with L = 1 (E = π), and with a sky L(ω) = 1 + 2 z²
     // (E = π + 2·2π∫z³dz = π + π = 2π).
@@ -237,29 +237,32 @@ fn heatmaps<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, reports: &[(&str,
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("Chi-square cells (rows: 1 − cos θ, columns: φ): samples per cell observed and expected; residual (obs − exp)/√exp", common::caption_font())?;
-    let rows = root.split_evenly((reports.len(), 3));
+    // Shown 750 px wide in the book: every text is at least 18 px here, 11 px there.
+    let root = root.titled("χ² cells: samples per cell, observed and expected, and (obs − exp)/√exp", common::caption_font())?;
+    let bands = root.split_evenly((reports.len(), 1));
     for (r, (name, rep)) in reports.iter().enumerate() {
+        let band = bands[r].titled(name, ("sans-serif", 22))?;
+        let cells = band.split_evenly((1, 3));
         let n = rep.resolution;
         let max = rep.observed.iter().chain(&rep.expected).cloned().fold(0.0, f64::max).max(1.0);
         for (c, kind) in ["observed", "expected", "residual"].iter().enumerate() {
-            let title = format!("{name}: {kind}{}", if c == 2 { format!(" (p = {:.1e})", rep.p_value) } else { String::new() });
+            let title = format!("{kind}{}", if c == 2 { format!(", p = {:.0e}", rep.p_value) } else { String::new() });
             // The panel, and at its right a colour bar: counts per cell, or the residual
             // in standard deviations (±5 saturates).
-            let (w, _) = rows[r * 3 + c].dim_in_pixel();
-            let (panel, bar) = rows[r * 3 + c].split_horizontally(w as i32 - 84);
+            let (w, _) = cells[c].dim_in_pixel();
+            let (panel, bar) = cells[c].split_horizontally(w as i32 - 96);
             if c < 2 {
                 colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
             } else {
                 colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
             }
             let mut chart = ChartBuilder::on(&panel)
-                .caption(title, ("sans-serif", 15))
+                .caption(title, ("sans-serif", 20))
                 .margin(8)
-                .x_label_area_size(34)
-                .y_label_area_size(34)
+                .x_label_area_size(44)
+                .y_label_area_size(52)
                 .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
-            chart.configure_mesh().disable_mesh().x_desc("φ / 2π").y_desc("1 − cos θ").label_style(("sans-serif", 12)).draw()?;
+            chart.configure_mesh().disable_mesh().x_desc("φ / 2π").y_desc("1 − cos θ").label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).x_labels(3).y_labels(3).draw()?;
             chart.draw_series((0..n * n).map(|k| {
                 let (i, j) = (k / n, k % n);
                 let (o, e) = (rep.observed[k], rep.expected[k]);
@@ -284,10 +287,10 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .margin_top(30)
-        .margin_bottom(42)
+        .margin_top(34)
+        .margin_bottom(52)
         .margin_left(6)
-        .right_y_label_area_size(50)
+        .right_y_label_area_size(62)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
     chart
         .configure_mesh()
@@ -295,7 +298,7 @@ where
         .disable_x_axis()
         .y_labels(6)
         .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(("sans-serif", 11))
+        .label_style(("sans-serif", 18))
         .draw()?;
     let steps = 64;
     chart.draw_series((0..steps).map(|k| {

@@ -39,9 +39,11 @@
 //! Every strategy's estimate, `f(path) / p_s`, is divided by the density with which the
 //! path was actually made — Russian roulette's survival probabilities included — while the
 //! weights leave roulette out: the weights are any partition of unity over the strategies,
-//! and each term is unbiased, so the sum is. Glass's radiance scaling by η² on refraction
-//! is left out on both sides, as the unidirectional estimators do: it cancels on a path
-//! that enters and leaves the same object, and a connection inside glass is impossible.
+//! and each term is unbiased, so the sum is. Across a refraction the eye subpaths carry
+//! radiance (the BSDFs' `sample`, with its η²) and the light subpaths importance
+//! (`sample_importance`, without it); roulette on the eye side looks at the throughput
+//! with the η² left out (`Material::eta_scale`, pbrt-v4's `etaScale`), and a connection
+//! inside glass is impossible (a delta vertex).
 //!
 //! **The eye's importance.** Pixel j measures `I_j = ∫ K_j(p) L(p) dp` over raster
 //! positions p, with the filter `K_j` the camera samples (a box of one pixel; smallpt's
@@ -56,10 +58,17 @@
 //! in the same units (`Eye::density`).
 //!
 //! **Cost.** Sphere lights with a learned cap emit from the cap only (`Light::sample_point`
-//! says why that is unbiased); splats are summed exactly in fixed point ([`Splats`]);
-//! shadow rays that would carry little are traced by Russian roulette
-//! ([`shadow_roulette`], [`roulette_threshold`]). A sample still costs about four times a
-//! unidirectional one (chapter 1.5 of the book has the measurements).
+//! says why that is unbiased: paths from outside the cap get emission density 0, and the
+//! weights give them to `s = 0` and `s = 1`); splats from both threads are summed exactly
+//! in fixed point, 2⁻³² units in 128 bits per channel ([`Splats`]), so that the image is
+//! the same for any thread count; shadow rays whose weighted contribution c is below a
+//! threshold τ (a tenth of the image's mean, from 1024 unidirectional paths) are traced
+//! with probability c/τ and count τ if unblocked ([`shadow_roulette`],
+//! [`roulette_threshold`]: on smallpt's scene 20.5 → 12.1 rays per sample for 0.9 % more
+//! MSE). A sample still costs about four times a unidirectional one (the book's appendix
+//! has the measurements). What the tests caught while this was written: splats scaled
+//! by 1.1 fail the direct-quad scene by 21 standard errors; densities through a delta
+//! vertex left at 0 instead of cancelling make the Cornell box 8.7 % too bright.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
