@@ -183,11 +183,21 @@ where
         "Samples per unit of image area, L/Φ · 2π² sin θ: why the dots thin out towards the poles".to_string(),
     ];
     for (p, panel) in panels.iter().enumerate() {
-        let mut chart = ChartBuilder::on(panel)
+        let values = if p == 2 { &per_area } else { &lum };
+        // A linear scale up to the brightest sky pixel: the sun saturates, the sky's
+        // gradient (and in the last panel the sin θ) stays visible.
+        let cap = (0..W * H).filter(|&k| l[k] <= SUN_GAIN).map(|k| values[k]).fold(0.0, f64::max).max(1e-30);
+        // The page shows this figure 750 px wide: text ≥ 15 px here is ≥ 11 px there.
+        let (w, _) = panel.dim_in_pixel();
+        let (panel, bar) = panel.split_horizontally(w as i32 - 90);
+        if p != 1 {
+            common::colour_bar(&bar, 0.0, cap, &|t| common::sequential(t))?;
+        }
+        let mut chart = ChartBuilder::on(&panel)
             .caption(&titles[p], ("sans-serif", 17))
             .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(48)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
             .build_cartesian_2d(0.0..360.0, -90.0..90.0)?;
         chart
             .configure_mesh()
@@ -196,12 +206,9 @@ where
             .y_desc("elevation (°)")
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| format!("{v:.0}"))
-            .label_style(("sans-serif", 13))
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 16))
             .draw()?;
-        let values = if p == 2 { &per_area } else { &lum };
-        // A linear scale up to the brightest sky pixel: the sun saturates, the sky's
-        // gradient (and in the last panel the sin θ) stays visible.
-        let cap = (0..W * H).filter(|&k| l[k] <= SUN_GAIN).map(|k| values[k]).fold(0.0, f64::max).max(1e-30);
         chart.draw_series((0..W * H).map(|k| {
             let (x, y) = (k % W, k / W);
             let t = (values[k] / cap).min(1.0);

@@ -252,9 +252,9 @@ where
             let (w, _) = cells[c].dim_in_pixel();
             let (panel, bar) = cells[c].split_horizontally(w as i32 - 96);
             if c < 2 {
-                colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
+                common::colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
             } else {
-                colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
+                common::colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
             }
             let mut chart = ChartBuilder::on(&panel)
                 .caption(title, ("sans-serif", 20))
@@ -277,34 +277,6 @@ where
             }))?;
         }
     }
-    Ok(())
-}
-
-/// A vertical colour bar from `lo` to `hi` (labelled on its right), coloured by
-/// `colour(t)` for t ∈ [0, 1].
-fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi: f64, colour: &dyn Fn(f64) -> RGBColor) -> common::Result
-where
-    DB::ErrorType: 'static,
-{
-    let mut chart = ChartBuilder::on(area)
-        .margin_top(34)
-        .margin_bottom(52)
-        .margin_left(6)
-        .right_y_label_area_size(62)
-        .build_cartesian_2d(0.0..1.0, lo..hi)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels(6)
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(("sans-serif", 18))
-        .draw()?;
-    let steps = 64;
-    chart.draw_series((0..steps).map(|k| {
-        let (t0, t1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-        Rectangle::new([(0.0, lo + (hi - lo) * t0), (1.0, lo + (hi - lo) * t1)], colour(0.5 * (t0 + t1)).filled())
-    }))?;
     Ok(())
 }
 

@@ -155,3 +155,32 @@ where
         .draw()?;
     Ok(())
 }
+
+/// A vertical colour bar from `lo` to `hi` (labelled on its right), coloured by
+/// `colour(t)` for t ∈ [0, 1].
+pub fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi: f64, colour: &dyn Fn(f64) -> RGBColor) -> Result
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(34)
+        .margin_bottom(52)
+        .margin_left(6)
+        .right_y_label_area_size(62)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        // Enough decimals for about three significant digits of the range.
+        .y_label_formatter(&|v| format!("{v:.*}", (2.0 - (hi - lo).log10().floor()).clamp(0.0, 6.0) as usize))
+        .label_style(("sans-serif", 18))
+        .draw()?;
+    let steps = 64;
+    chart.draw_series((0..steps).map(|k| {
+        let (t0, t1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
+        Rectangle::new([(0.0, lo + (hi - lo) * t0), (1.0, lo + (hi - lo) * t1)], colour(0.5 * (t0 + t1)).filled())
+    }))?;
+    Ok(())
+}
