@@ -99,6 +99,19 @@ pub struct BsdfSample {
 /// [module](self) docs for the conventions). Implement the three required methods; the
 /// others have default bodies that are right for every BSDF that does not refract, and
 /// for one that does once it reports its [`Bsdf::eta`].
+///
+/// ```
+/// use pathmath::bsdf::{Bsdf, Lambertian};
+/// use pathmath::glam::{Vec2, Vec3};
+///
+/// let white = Lambertian::new(Vec3::splat(0.8));
+/// let wo = Vec3::new(0.0, 0.6, 0.8);
+/// let s = white.sample(wo, Vec2::new(0.3, 0.7), 0.5).unwrap();
+/// // Cosine sampling: the weight f cos θ / pdf is the albedo; pdf agrees with sample's.
+/// assert!((s.weight - Vec3::splat(0.8)).length() < 1e-6);
+/// assert!((white.pdf(wo, s.wi) - s.pdf).abs() < 1e-6);
+/// assert!((white.eval(wo, s.wi) * s.wi.z / s.pdf - s.weight).length() < 1e-5);
+/// ```
 pub trait Bsdf {
     /// `f(wo, wi)` (radiance transport), without the cosine; 0 for delta lobes.
     fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3;
@@ -271,6 +284,19 @@ pub enum FresnelModel {
 /// [module](self) docs, and its importance weight is 1. Reciprocity holds because the
 /// exact Fresnel transmittance is the same from both sides of a refraction pair
 /// (`T(θ) = T(θ')` with `η_o sin θ = η_i sin θ'`).
+///
+/// ```
+/// use pathmath::bsdf::{Bsdf, Dielectric};
+/// use pathmath::glam::{Vec2, Vec3};
+///
+/// let glass = Dielectric::new(1.5);
+/// let (r, refracted, _) = glass.reflectance(Vec3::Z); // normal incidence from outside
+/// assert!((r - 0.04).abs() < 1e-6 && refracted.is_some());
+/// // Both lobes are deltas; u_lobe chooses between them with the reflectance's probability.
+/// let a = glass.sample(Vec3::Z, Vec2::ZERO, 0.01).unwrap();
+/// let b = glass.sample(Vec3::Z, Vec2::ZERO, 0.5).unwrap();
+/// assert!(a.delta && b.delta && a.wi.z * b.wi.z < 0.0);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dielectric {
     eta: f32,

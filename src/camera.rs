@@ -81,6 +81,18 @@ impl fmt::Display for CameraError {
 impl std::error::Error for CameraError {}
 
 /// A pinhole or thin-lens camera (a pinhole is a thin lens of radius 0).
+///
+/// ```
+/// use pathmath::camera::Camera;
+/// use pathmath::glam::{Vec2, Vec3};
+///
+/// let cam = Camera::pinhole(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y, 40.0, 1.0).unwrap();
+/// // The film's centre looks at the target; a ray through a film point maps back to it.
+/// let centre = cam.ray(Vec2::splat(0.5), Vec2::ZERO);
+/// assert!((centre.direction - -Vec3::Z).length() < 1e-6);
+/// let d = cam.ray(Vec2::new(0.1, 0.9), Vec2::ZERO).direction;
+/// assert!((cam.film_of(d).unwrap() - Vec2::new(0.1, 0.9)).length() < 1e-5);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     eye: Vec3,

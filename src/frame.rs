@@ -122,6 +122,18 @@ pub fn basis_error(t: Vec3, b: Vec3, n: Vec3) -> f64 {
 /// [`to_local`](Frame::to_local) is multiplication by the matrix whose rows are
 /// `t, b, n`; [`to_world`](Frame::to_world) by its transpose, which is its inverse
 /// because the frame is orthonormal. Both keep lengths and angles.
+///
+/// ```
+/// use pathmath::frame::Frame;
+/// use pathmath::glam::Vec3;
+///
+/// let n = Vec3::new(0.0, 0.6, 0.8);
+/// let f = Frame::from_normal(n);
+/// assert!((f.to_world(Vec3::Z) - n).length() < 1e-6); // local z is the normal
+/// let v = Vec3::new(0.3, -0.2, 0.9).normalize();
+/// assert!((f.to_local(v).z - v.dot(n)).abs() < 1e-6); // cos θ = w.z
+/// assert!((f.to_world(f.to_local(v)) - v).length() < 1e-6);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
     /// Tangent: local +x.

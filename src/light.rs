@@ -136,6 +136,19 @@ pub struct SphereLight {
 }
 
 /// A light of either shape.
+///
+/// ```
+/// use pathmath::glam::{DVec3, Vec2, Vec3};
+/// use pathmath::light::{Light, QuadLight};
+///
+/// // A 1 × 1 ceiling light 1 above a floor point, which samples it by solid angle.
+/// let light = Light::Quad(QuadLight::new(DVec3::new(-0.5, 1.0, -0.5), DVec3::X, DVec3::Z).unwrap());
+/// let p = Vec3::ZERO;
+/// let s = light.sample(p, Vec2::new(0.3, 0.8)).unwrap();
+/// assert!((s.point.y - 1.0).abs() < 1e-9); // the point the direction aims at
+/// assert!((light.pdf(p, s.wi) / s.pdf - 1.0).abs() < 1e-4);
+/// assert!((s.pdf as f64 * light.solid_angle(p) - 1.0).abs() < 1e-5); // pdf = 1/Ω
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// A parallelogram.

@@ -41,6 +41,15 @@ use crate::estimate::{Estimate, RunningStats};
 use crate::sampling::Warp;
 
 /// A weighting rule for MIS (Veach 1997, §9.2).
+///
+/// ```
+/// use pathmath::mis::Heuristic;
+///
+/// // Three strategies, one sample each, with densities 1, 2 and 0 at a point.
+/// let s = [(1, 1.0), (1, 2.0), (1, 0.0)];
+/// let w: Vec<f32> = (0..3).map(|i| Heuristic::Power(2.0).weight(i, &s)).collect();
+/// assert!((w[0] - 0.2).abs() < 1e-6 && (w[1] - 0.8).abs() < 1e-6 && w[2] == 0.0);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Heuristic {
     /// `wᵢ = qᵢ / Σ qⱼ`: within `(1/minᵢ nᵢ − 1/Σ nᵢ) μ²` of the best possible variance

@@ -32,6 +32,19 @@ use std::ops::Mul;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 /// An invertible affine or projective transform: the matrix `M` and its inverse.
+///
+/// ```
+/// use pathmath::glam::Vec3;
+/// use pathmath::transform::Transform;
+///
+/// // Under a non-uniform scale a tangent stays perpendicular to the normal only if the
+/// // normal takes the inverse transpose.
+/// let t = Transform::scale(Vec3::new(2.0, 1.0, 1.0));
+/// let (tangent, normal) = (Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0));
+/// assert!(t.vector(tangent).dot(t.normal(normal)).abs() < 1e-6);
+/// assert!(t.vector(tangent).dot(t.vector(normal)).abs() > 1.0); // the wrong rule
+/// assert_eq!(t.point(Vec3::ONE), Vec3::new(2.0, 1.0, 1.0));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
     m: Mat4,

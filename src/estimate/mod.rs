@@ -23,6 +23,16 @@ use std::fmt;
 /// `Σx² − (Σx)²/n`, which loses every digit when the mean is large against the spread.
 /// Two sets `(n_a, x̄_a, M₂a)`, `(n_b, x̄_b, M₂b)` merge into
 /// `M₂ = M₂a + M₂b + δ² n_a n_b / n` with `δ = x̄_b − x̄_a`.
+///
+/// ```
+/// use pathmath::estimate::RunningStats;
+///
+/// let s: RunningStats = [1.0, 2.0, 3.0, 4.0].into_iter().collect();
+/// assert_eq!((s.count(), s.mean()), (4, 2.5));
+/// assert!((s.variance() - 5.0 / 3.0).abs() < 1e-12); // the unbiased sample variance
+/// let (lo, hi) = s.confidence_interval(0.95);
+/// assert!(lo < 2.5 && 2.5 < hi);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RunningStats {
     n: u64,

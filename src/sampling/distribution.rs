@@ -141,6 +141,18 @@ pub struct ContinuousSample {
 /// below the CDF's 10⁻¹⁶ resolution next to a huge one is simply never drawn). A table of zeros
 /// has integral 0 and samples uniformly (pbrt-v4's convention, so that a black
 /// environment map can still be drawn from): its pdf is 1.
+///
+/// ```
+/// use pathmath::sampling::Distribution1D;
+///
+/// // Bin 1 weighs three times bin 0: drawn with probability ¾, density 1.5 on [½, 1].
+/// let d = Distribution1D::new(&[1.0, 3.0]).unwrap();
+/// let s = d.sample_discrete(0.5);
+/// assert_eq!((s.index, s.pmf), (1, 0.75));
+/// let c = d.sample_continuous(0.625);
+/// assert!((c.x - 0.75).abs() < 1e-6 && (c.pdf - 1.5).abs() < 1e-6);
+/// assert!((d.invert(c.x).unwrap() - 0.625).abs() < 1e-6);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Distribution1D {
     func: Vec<f32>,
@@ -312,6 +324,18 @@ impl Distribution1D {
 /// `p(u | v) = p(u, v)/p(v)`, the row itself. Sampling `v` from the marginal with `u₁`
 /// and then `u` from that row with `u₀` inverts both CDFs; the Jacobian is the product
 /// of the two one-dimensional ones.
+///
+/// ```
+/// use pathmath::glam::Vec2;
+/// use pathmath::sampling::{Distribution2D, Warp};
+///
+/// // A 2 × 1 table whose right half weighs 3: density ½ on the left, 3/2 on the right.
+/// let d = Distribution2D::new(&[1.0, 3.0], 2, 1).unwrap();
+/// assert!((d.pdf(Vec2::new(0.25, 0.5)) - 0.5).abs() < 1e-6);
+/// assert!((d.pdf(Vec2::new(0.75, 0.5)) - 1.5).abs() < 1e-6);
+/// let p = Warp::sample(&d, Vec2::new(0.9, 0.5));
+/// assert!(p.x > 0.5 && (d.invert(p).unwrap() - Vec2::new(0.9, 0.5)).length() < 1e-5);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Distribution2D {
     rows: Vec<Distribution1D>,
@@ -419,6 +443,17 @@ impl Warp for Distribution2D {
 ///
 /// Source: Walker 1977; Vose 1991, "A Linear Algorithm for Generating Random Numbers with
 /// a Given Distribution"; pbrt-v4 `AliasTable`.
+///
+/// ```
+/// use pathmath::sampling::AliasTable;
+///
+/// let t = AliasTable::new(&[1.0, 2.0, 1.0]).unwrap();
+/// assert_eq!(t.pmf(1), 0.5);
+/// // The probabilities its columns and aliases imply are the weights'.
+/// let implied = t.implied_pmf();
+/// assert!((implied[0] - 0.25).abs() < 1e-7 && (implied[1] - 0.5).abs() < 1e-7);
+/// assert!(t.sample(0.3).index < 3);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct AliasTable {
     /// Probability of keeping bucket i.

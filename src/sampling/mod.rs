@@ -106,6 +106,16 @@ pub enum Domain {
 /// A warp from the unit square to a domain, with its density and inverse.
 ///
 /// Implement it for your own sampler and run the checks of [`crate::testing`] on it.
+///
+/// ```
+/// use pathmath::glam::Vec2;
+/// use pathmath::sampling::{UniformDiskConcentric, Warp};
+///
+/// let disk = UniformDiskConcentric;
+/// let p = disk.sample(Vec2::new(0.25, 0.75));
+/// assert!(p.length() <= 1.0 && (disk.pdf(p) - std::f32::consts::FRAC_1_PI).abs() < 1e-6);
+/// assert!((disk.invert(p).unwrap() - Vec2::new(0.25, 0.75)).length() < 1e-5);
+/// ```
 pub trait Warp {
     /// `Vec2` for planar domains, `Vec3` for directions and barycentrics.
     type Point: Copy;

@@ -157,6 +157,17 @@ pub fn invert_uniform_cone(w: Vec3, cos_theta_max: f32) -> Vec2 {
 
 /// The uniform cone as a [`Warp`], stored by `1 − cos θmax` so that tiny cones keep
 /// their digits.
+///
+/// ```
+/// use pathmath::glam::Vec2;
+/// use pathmath::sampling::{UniformCone, Warp};
+///
+/// // A cone of half-angle 10° about +z: samples inside it, with density 1/Ω.
+/// let cone = UniformCone::from_angle(10f32.to_radians());
+/// let w = cone.sample(Vec2::new(0.4, 0.6));
+/// assert!(w.z >= 10f32.to_radians().cos() - 1e-6);
+/// assert!((cone.pdf(w) * cone.solid_angle() - 1.0).abs() < 1e-5);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UniformCone {
     one_minus_cos_max: f32,

@@ -45,6 +45,17 @@ use super::{Domain, Warp};
 /// away from where `acos` loses digits except for points almost in the rectangle's plane
 /// (see `corner`); Ω is good to ~10⁻¹⁵ sr absolute: for a rectangle subtending 10⁻⁸ sr
 /// that is still 7 digits.
+///
+/// ```
+/// use pathmath::glam::{Vec2, Vec3};
+/// use pathmath::sampling::SphericalRectangle;
+///
+/// // A unit square 1 above the origin, facing it.
+/// let r = SphericalRectangle::new(Vec3::ZERO, Vec3::new(-0.5, -0.5, 1.0), Vec3::X, Vec3::Y).unwrap();
+/// let w = r.sample(Vec2::new(0.2, 0.9));
+/// assert!(r.contains(w) && (r.pdf(w) * r.solid_angle() - 1.0).abs() < 1e-5);
+/// assert!((r.invert(w).unwrap() - Vec2::new(0.2, 0.9)).length() < 1e-4);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphericalRectangle {
     /// The frame at p: `x` along e0, `y` along e1, `z` away from the rectangle.

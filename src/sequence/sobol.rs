@@ -36,6 +36,20 @@ use super::{Sampler, mix32};
 /// and the new code). A `start` and one 2-D draw took 26 ns,
 /// two `sobol_burley::sample` calls 44, before that cache (`cargo bench --bench
 /// sequence`, one run).
+///
+/// ```
+/// use pathmath::sequence::{Sampler, Sobol};
+///
+/// // 16 samples of one pixel (stream 3): one in each of the 4 × 4 strata of the square.
+/// let mut sobol = Sobol::new(7);
+/// let mut strata = [0u32; 16];
+/// for i in 0..16 {
+///     sobol.start(3, i);
+///     let u = sobol.next_2d();
+///     strata[(u.x * 4.0) as usize * 4 + (u.y * 4.0) as usize] += 1;
+/// }
+/// assert!(strata.iter().all(|&c| c == 1));
+/// ```
 #[derive(Clone, Debug)]
 pub struct Sobol {
     seed: u32,
