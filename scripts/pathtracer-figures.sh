@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The path tracer's figures for the README and chapter 1.5: each scene under several
-# estimators, side by side, each panel labelled with its estimator, samples per pixel
-# and render time. Needs Python 3 with Pillow ≥ 10.1 (`pip install pillow`) for the montage
+# estimators, side by side, each panel labelled with its estimator, sampler and samples
+# per pixel. No times: they are the machine's (the book's appendix "Measurements" has
+# them), and the pictures are the same on any machine. Needs Python 3 with Pillow ≥ 10.1 (`pip install pillow`) for the montage
 # (scripts/montage.py).
 # Usage: scripts/pathtracer-figures.sh [OUT_DIR]   (default docs/src/figures)
 set -euo pipefail
@@ -13,18 +14,17 @@ cargo build --release --example pathtracer --example bdpt --example smallpt
 pt=target/release/examples/pathtracer
 
 # render NAME ARGS...: renders to $tmp/NAME.png with $pt (the path tracer unless set
-# otherwise) and records "label|seconds" for it.
+# otherwise) and records its label.
 render() {
     local name=$1
     shift
     local line
     line=$("$pt" "$@" --out "$tmp/$name.png" | grep -m1 ' spp, ')
     # "<scene> W×H, N spp, <Strategy> strategy, <Sampler> sampler, T threads: S s, …"
-    local spp strategy sampler secs
+    local spp strategy sampler
     spp=$(grep -oE "[0-9]+ spp" <<<"$line")
     strategy=$(grep -oE "[A-Za-z]+ strategy" <<<"$line" | cut -d' ' -f1)
     sampler=$(grep -oE "[A-Za-z]+ sampler" <<<"$line" | cut -d' ' -f1)
-    secs=$(grep -oE ": [0-9.]+ s" <<<"$line" | grep -oE "[0-9.]+")
     case $strategy in
         Bsdf) strategy="BSDF sampling" ;;
         Light) strategy="light sampling" ;;
@@ -32,14 +32,14 @@ render() {
         Smallpt) strategy="smallpt's estimator" ;;
         Bdpt) strategy="BDPT" ;;
     esac
-    echo "$strategy, ${sampler,,}, $spp, ${secs} s on 2 cores" > "$tmp/$name.label"
+    echo "$strategy, ${sampler,,}, $spp" > "$tmp/$name.label"
 }
 
 for s in bsdf light mis; do render "cornell-$s" --scene cornell --width 256 --height 256 --spp 32 --strategy "$s"; done
 for s in bsdf light mis; do render "veach-$s" --scene veach --width 384 --height 256 --spp 32 --strategy "$s"; done
 # smallpt itself (the port: its own camera, tent filter and clamp) beside our MIS.
-line=$(target/release/examples/smallpt --width 400 --height 300 --spp 64 --out "$tmp/smallpt-smallpt.png")
-echo "smallpt, 64 spp, $(grep -oE ': [0-9.]+ s' <<<"$line" | grep -oE '[0-9.]+') s on 2 cores" > "$tmp/smallpt-smallpt.label"
+target/release/examples/smallpt --width 400 --height 300 --spp 64 --out "$tmp/smallpt-smallpt.png" >/dev/null
+echo "smallpt (its port), 64 spp" > "$tmp/smallpt-smallpt.label"
 render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy mis
 # Chapter 1.5's bidirectional path tracing (the bdpt example, through the pathtracer's
 # view of smallpt's scene) against MIS at about equal time (a BDPT sample costs about

@@ -57,7 +57,8 @@ stage s6 "6 + Sobol" full-light --strategy mis --sampler sobol
 
 args=()
 for n in s1 s2 s3 s4 s5 s6; do args+=("$tmp/$n.png" "$(cat "$tmp/$n.label")"); done
-python3 scripts/montage.py "$out/pathtracer_stages.png" "${args[@]}"
+# Three by two, each 128² render doubled: 776 px wide, shown at 750.
+python3 scripts/montage.py --columns 3 --scale 2 "$out/pathtracer_stages.png" "${args[@]}"
 echo
 cat "$tmp/table"
 echo "wrote $out/pathtracer_stages.png"
