@@ -82,7 +82,7 @@ fn main() -> common::Result {
         assert!((spread - expected).abs() <= 1e-4 * expected + 1e-5, "depth {z}: {spread} vs {expected}");
     }
 
-    figure!(dir, "camera_model", (1200, 520), |root| {
+    figure!(dir, "camera_model", (1200, 600), |root| {
         let root = root.titled("The camera model: raster → NDC → camera → world, and the thin lens from the side", common::caption_font())?;
         let (left, rest) = root.split_horizontally(360);
         let (middle, right_area) = rest.split_horizontally(400);
@@ -100,12 +100,12 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("1. film: {W}×{H} pixels, s ∈ [0,1]², NDC"), ("sans-serif", 16))
+        .caption(format!("1. film: {W}×{H} pixels, NDC"), ("sans-serif", 21))
         .margin(14)
-        .x_label_area_size(30)
-        .y_label_area_size(48)
+        .x_label_area_size(56)
+        .y_label_area_size(64)
         .build_cartesian_2d(-0.15f32..(W as f32 + 0.15), (H as f32 + 0.15)..-0.15f32)?;
-    chart.configure_mesh().disable_mesh().x_desc("i (columns)").y_desc("j (rows, down)").label_style(("sans-serif", 12)).draw()?;
+    chart.configure_mesh().disable_mesh().x_desc("i (columns)").y_desc("j (rows, down)").label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).x_labels(6).draw()?;
     for i in 0..=W {
         chart.draw_series(LineSeries::new([(i as f32, 0.0), (i as f32, H as f32)], BLACK.mix(0.35)))?;
     }
@@ -115,15 +115,15 @@ where
     // Pixel (4, 1) with offset ξ = (0.3, 0.7).
     chart.draw_series(std::iter::once(Rectangle::new([(4.0, 1.0), (5.0, 2.0)], common::palette(0).mix(0.25).filled())))?;
     chart.draw_series(std::iter::once(Circle::new((4.3, 1.7), 4, common::palette(1).filled())))?;
-    chart.draw_series(std::iter::once(Text::new("pixel (4, 1) + ξ", (3.55, 0.7), ("sans-serif", 13))))?;
+    chart.draw_series(std::iter::once(Text::new("pixel (4, 1) + ξ", (3.55, 0.7), ("sans-serif", 19))))?;
     // NDC axes through the centre, y up.
     let (cx, cy) = (W as f32 / 2.0, H as f32 / 2.0);
     let axis = common::palette(2).stroke_width(2);
     chart.draw_series(LineSeries::new([(0.0, cy), (W as f32, cy)], axis))?;
     chart.draw_series(LineSeries::new([(cx, H as f32), (cx, 0.0)], axis))?;
-    chart.draw_series(std::iter::once(Text::new("x_ndc = 2s₀ − 1", (W as f32 - 2.1, cy + 0.3), ("sans-serif", 13).into_font().color(&common::palette(2)))))?;
-    chart.draw_series(std::iter::once(Text::new("y_ndc = 1 − 2s₁", (cx + 0.1, 0.25), ("sans-serif", 13).into_font().color(&common::palette(2)))))?;
-    chart.draw_series(std::iter::once(Text::new("(0, 0)", (0.05, 0.3), ("sans-serif", 12))))?;
+    chart.draw_series(std::iter::once(Text::new("x_ndc = 2s₀ − 1", (W as f32 - 2.9, cy + 0.35), ("sans-serif", 19).into_font().color(&common::palette(2)))))?;
+    chart.draw_series(std::iter::once(Text::new("y_ndc = 1 − 2s₁", (cx + 0.1, 0.25), ("sans-serif", 19).into_font().color(&common::palette(2)))))?;
+    chart.draw_series(std::iter::once(Text::new("(0, 0)", (0.05, 0.3), ("sans-serif", 18))))?;
     Ok(())
 }
 
@@ -134,22 +134,22 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .caption("2. camera space (side): image plane at depth 1", ("sans-serif", 16))
+        .caption("2. camera space, image plane at depth 1", ("sans-serif", 21))
         .margin(14)
-        .x_label_area_size(30)
-        .y_label_area_size(48)
+        .x_label_area_size(56)
+        .y_label_area_size(64)
         .build_cartesian_2d(-0.2f32..2.2, -0.9f32..0.9)?;
-    chart.configure_mesh().disable_mesh().x_desc("forward").y_desc("up").label_style(("sans-serif", 12)).draw()?;
+    chart.configure_mesh().disable_mesh().x_desc("forward").y_desc("up").label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).x_labels(6).draw()?;
     chart.draw_series(LineSeries::new([(1.0, -half_h), (1.0, half_h)], BLACK.stroke_width(3)))?;
     for j in 0..=H {
         let y = half_h * (1.0 - 2.0 * j as f32 / H as f32);
         chart.draw_series(LineSeries::new([(0.0, 0.0), (2.1, 2.1 * y)], common::palette(0).mix(if j == 0 || j == H { 0.9 } else { 0.4 })))?;
     }
     chart.draw_series(std::iter::once(Circle::new((0.0, 0.0), 5, BLACK.filled())))?;
-    chart.draw_series(std::iter::once(Text::new("eye e", (0.02, -0.12), ("sans-serif", 13))))?;
-    chart.draw_series(std::iter::once(Text::new(format!("tan(θv/2) = {half_h:.3}"), (1.04, half_h + 0.05), ("sans-serif", 13))))?;
-    chart.draw_series(std::iter::once(Text::new(format!("θv = {VFOV}°"), (0.25, 0.05), ("sans-serif", 13))))?;
-    chart.draw_series(std::iter::once(Text::new("world: d = x r + y u′ + z f", (0.35, -0.75), ("sans-serif", 13))))?;
+    chart.draw_series(std::iter::once(Text::new("eye e", (0.02, -0.12), ("sans-serif", 19))))?;
+    chart.draw_series(std::iter::once(Text::new(format!("tan(θv/2) = {half_h:.3}"), (1.04, half_h + 0.05), ("sans-serif", 19))))?;
+    chart.draw_series(std::iter::once(Text::new(format!("θv = {VFOV}°"), (0.25, 0.05), ("sans-serif", 19))))?;
+    chart.draw_series(std::iter::once(Text::new("world: d = x r + y u′ + z f", (0.35, -0.75), ("sans-serif", 19))))?;
     Ok(())
 }
 
@@ -160,12 +160,12 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("3. thin lens (side): R = {RADIUS}, focus d = {FOCUS}"), ("sans-serif", 16))
+        .caption(format!("3. thin lens (side): R = {RADIUS}, focus d = {FOCUS}"), ("sans-serif", 21))
         .margin(14)
-        .x_label_area_size(30)
-        .y_label_area_size(48)
+        .x_label_area_size(56)
+        .y_label_area_size(64)
         .build_cartesian_2d(-0.2f32..5.2, -0.45f32..0.45)?;
-    chart.configure_mesh().disable_mesh().x_desc("depth along forward").y_desc("up").label_style(("sans-serif", 12)).draw()?;
+    chart.configure_mesh().disable_mesh().x_desc("depth along forward").y_desc("up").label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).x_labels(6).draw()?;
     // The pinhole direction of one film point, slope 0.05 in the side view.
     let slope = 0.05f32;
     let p = (FOCUS, FOCUS * slope);
@@ -177,14 +177,14 @@ where
     chart.draw_series(LineSeries::new([(0.0, -RADIUS), (0.0, RADIUS)], BLACK.stroke_width(4)))?;
     chart.draw_series(LineSeries::new([(FOCUS, -0.4), (FOCUS, 0.4)], common::palette(2).stroke_width(2)))?;
     chart.draw_series(std::iter::once(Circle::new(p, 4, common::palette(1).filled())))?;
-    chart.draw_series(std::iter::once(Text::new("plane of focus", (FOCUS + 0.05, -0.38), ("sans-serif", 13).into_font().color(&common::palette(2)))))?;
-    chart.draw_series(std::iter::once(Text::new("P = e + d v", (FOCUS - 0.9, p.1 + 0.06), ("sans-serif", 13))))?;
-    chart.draw_series(std::iter::once(Text::new("lens, radius R", (0.05, RADIUS + 0.05), ("sans-serif", 13))))?;
+    chart.draw_series(std::iter::once(Text::new("plane of focus", (FOCUS + 0.05, -0.38), ("sans-serif", 19).into_font().color(&common::palette(2)))))?;
+    chart.draw_series(std::iter::once(Text::new("P = e + d v", (FOCUS - 0.9, p.1 + 0.06), ("sans-serif", 19))))?;
+    chart.draw_series(std::iter::once(Text::new("lens, radius R", (0.05, RADIUS + 0.05), ("sans-serif", 19))))?;
     // The blur at depth 4.9 (the back wall): the disk the rays fill there.
     let z = 4.9f32;
     let half = RADIUS * (z - FOCUS) / FOCUS;
     let cy = z * slope;
     chart.draw_series(LineSeries::new([(z, cy - half), (z, cy + half)], common::palette(1).stroke_width(3)))?;
-    chart.draw_series(std::iter::once(Text::new("2R|z − d|/d", (z - 0.75, cy + half + 0.04), ("sans-serif", 13).into_font().color(&common::palette(1)))))?;
+    chart.draw_series(std::iter::once(Text::new("2R|z − d|/d", (z - 1.3, cy + half + 0.06), ("sans-serif", 19).into_font().color(&common::palette(1)))))?;
     Ok(())
 }

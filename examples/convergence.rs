@@ -158,7 +158,7 @@ where
     let root = root.titled("256 points of each sampler", common::caption_font())?;
     let mut samplers: Vec<Box<dyn Sampler>> = vec![Box::new(Independent::new(1)), Box::new(Stratified::new(16, 1)), Box::new(Halton::new(1)), Box::new(Sobol::new(1))];
     for (k, (area, s)) in root.split_evenly((1, 4)).iter().zip(samplers.iter_mut()).enumerate() {
-        let mut chart = ChartBuilder::on(area).caption(SAMPLERS[k], ("sans-serif", 16)).margin(8).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+        let mut chart = ChartBuilder::on(area).caption(SAMPLERS[k], ("sans-serif", 20)).margin(8).build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
         chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)], BLACK.mix(0.4)))?;
         let pts: Vec<(f64, f64)> = (0..256)
             .map(|i| {

@@ -217,7 +217,7 @@ where
 {
     let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
     for (area, p) in root.split_evenly((3, 4)).iter().zip(panels) {
-        let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 17)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
+        let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;
         }
