@@ -2,11 +2,11 @@
 """Panels side by side (or in a grid), each labelled inside its lower-left corner (white
 on black).
 
-Usage: montage.py [--columns N] [--scale S] OUT.png PANEL.png LABEL [PANEL.png LABEL ...]
+Usage: montage.py [--columns N] [--scale S] [--font PX] OUT.png PANEL.png LABEL [PANEL.png LABEL ...]
 --columns N puts N panels per row (default: all in one row); --scale S enlarges each
 panel S times, pixel for pixel, so that small renders and their labels read at the
 page's width (the book shows figures 750 px wide: a label of 13 px on a sheet of at
-most ~780 px stays ≥ 12 px there). Needs Pillow >= 10.1 (`pip install pillow`), for
+most ~780 px stays ≥ 12 px there; --font sets the labels' size for wider sheets). Needs Pillow >= 10.1 (`pip install pillow`), for
 ImageFont.load_default(size=...).
 """
 import sys
@@ -42,10 +42,10 @@ def montage(out, panels_and_labels, gap=4, size=13, columns=None, scale=1):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    options = {"--columns": None, "--scale": 1}
+    options = {"--columns": None, "--scale": 1, "--font": 13}
     while args and args[0] in options:
         options[args[0]] = int(args[1])
         args = args[2:]
     if len(args) < 3 or len(args) % 2 != 1:
         sys.exit(__doc__)
-    montage(args[0], list(zip(args[1::2], args[2::2])), columns=options["--columns"], scale=options["--scale"])
+    montage(args[0], list(zip(args[1::2], args[2::2])), columns=options["--columns"], scale=options["--scale"], size=options["--font"])

@@ -56,7 +56,12 @@ m() { # OUT NAME...: the montage of the named renders with their labels
     local out=$1; shift
     local args=()
     for n in "$@"; do args+=("$tmp/$n.png" "$(cat "$tmp/$n.label")"); done
-    python3 scripts/montage.py "$out" "${args[@]}"
+    # Labels of 13 px on a sheet ≤ 804 px wide, 20 px on Veach's 1160: ≥ 12 px at the
+    # page's 750.
+    local font=13 pngs=()
+    for n in "$@"; do pngs+=("$tmp/$n.png"); done
+    if python3 -c "import sys; from PIL import Image; sys.exit(sum(Image.open(a).width for a in sys.argv[1:]) <= 900)" "${pngs[@]}"; then font=20; fi
+    python3 scripts/montage.py --font "$font" "$out" "${args[@]}"
 }
 m "$out/pathtracer_cornell.png" cornell-bsdf cornell-light cornell-mis
 m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
