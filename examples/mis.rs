@@ -113,7 +113,7 @@ fn main() -> common::Result {
 
     let slice_scene = Scene::new(1000.0, 0.03);
     figure!(dir, "mis_slice", (1000, 760), |root| { slice(&root, &slice_scene) });
-    figure!(dir, "mis_variance", (1000, 560), |root| { variance_plot(&root, &rows, &lights) });
+    figure!(dir, "mis_variance", (1000, 900), |root| { variance_plot(&root, &rows, &lights) });
     Ok(())
 }
 
@@ -181,14 +181,15 @@ fn variance_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[(f32
 where
     DB::ErrorType: 'static,
 {
-    let areas = root.titled("Variance per estimate vs light radius, for four lobes (log scale)", common::caption_font())?.split_evenly((1, 4));
+    // Two by two: at the page's 750 px every text is ≥ 12 px.
+    let areas = root.titled("Variance per estimate vs light radius, for four lobes (log scale)", common::caption_font())?.split_evenly((2, 2));
     for (area, chunk) in areas.iter().zip(rows.chunks(lights.len())) {
         let (vmin, vmax) = chunk.iter().flat_map(|r| r.2.iter().map(|e| e.variance)).filter(|v| *v > 0.0).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("lobe n = {}", chunk[0].0), ("sans-serif", 17))
-            .margin(8)
-            .x_label_area_size(35)
-            .y_label_area_size(70)
+            .caption(format!("lobe n = {}", chunk[0].0), ("sans-serif", 20))
+            .margin(10)
+            .x_label_area_size(48)
+            .y_label_area_size(84)
             .build_cartesian_2d((0.008f64..0.4f64).log_scale(), ((vmin * 0.5).max(1e-12)..vmax * 2.0).log_scale())?;
         chart
             .configure_mesh()
@@ -198,7 +199,8 @@ where
             .x_label_formatter(&|v| format!("{v:.2}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .light_line_style(WHITE)
-            .label_style(("sans-serif", 12))
+            .label_style(("sans-serif", 17))
+            .axis_desc_style(("sans-serif", 17))
             .draw()?;
         for (k, (name, _, _)) in STRATEGIES.iter().enumerate() {
             let pts: Vec<(f64, f64)> = chunk.iter().map(|r| (r.1 as f64, r.2[k].variance.max(1e-12))).collect();
