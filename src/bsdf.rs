@@ -107,7 +107,8 @@ pub struct BsdfSample {
 /// let white = Lambertian::new(Vec3::splat(0.8));
 /// let wo = Vec3::new(0.0, 0.6, 0.8);
 /// let s = white.sample(wo, Vec2::new(0.3, 0.7), 0.5).unwrap();
-/// // Cosine sampling: the weight f cos θ / pdf is the albedo; pdf agrees with sample's.
+/// // Cosine sampling: the weight f cos θ / pdf is the albedo; pdf agrees with sample's
+/// // (f32 rounding of a unit direction and a division: ≤ 10⁻⁶).
 /// assert!((s.weight - Vec3::splat(0.8)).length() < 1e-6);
 /// assert!((white.pdf(wo, s.wi) - s.pdf).abs() < 1e-6);
 /// assert!((white.eval(wo, s.wi) * s.wi.z / s.pdf - s.weight).length() < 1e-5);

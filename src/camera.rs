@@ -87,7 +87,8 @@ impl std::error::Error for CameraError {}
 /// use pathmath::glam::{Vec2, Vec3};
 ///
 /// let cam = Camera::pinhole(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y, 40.0, 1.0).unwrap();
-/// // The film's centre looks at the target; a ray through a film point maps back to it.
+/// // The film's centre looks at the target; a ray through a film point maps back to it
+/// // (f32 rounding of a unit direction and its projection: a few 10⁻⁷; 10⁻⁶ and 10⁻⁵ leave room).
 /// let centre = cam.ray(Vec2::splat(0.5), Vec2::ZERO);
 /// assert!((centre.direction - -Vec3::Z).length() < 1e-6);
 /// let d = cam.ray(Vec2::new(0.1, 0.9), Vec2::ZERO).direction;

@@ -127,6 +127,7 @@ pub fn basis_error(t: Vec3, b: Vec3, n: Vec3) -> f64 {
 /// use pathmath::frame::Frame;
 /// use pathmath::glam::Vec3;
 ///
+/// // Tolerances: a handful of f32 roundings of unit vectors, ~10⁻⁷ each.
 /// let n = Vec3::new(0.0, 0.6, 0.8);
 /// let f = Frame::from_normal(n);
 /// assert!((f.to_world(Vec3::Z) - n).length() < 1e-6); // local z is the normal

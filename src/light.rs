@@ -145,6 +145,9 @@ pub struct SphereLight {
 /// let light = Light::Quad(QuadLight::new(DVec3::new(-0.5, 1.0, -0.5), DVec3::X, DVec3::Z).unwrap());
 /// let p = Vec3::ZERO;
 /// let s = light.sample(p, Vec2::new(0.3, 0.8)).unwrap();
+/// // The point is on the light's plane to f64 rounding; pdf and the sample's pdf are the same
+/// // f32 value up to the direction's rounding (10⁻⁴ is generous); 1/Ω to the f32 rounding
+/// // of the pdf (10⁻⁷) against an f64 solid angle by another route.
 /// assert!((s.point.y - 1.0).abs() < 1e-9); // the point the direction aims at
 /// assert!((light.pdf(p, s.wi) / s.pdf - 1.0).abs() < 1e-4);
 /// assert!((s.pdf as f64 * light.solid_angle(p) - 1.0).abs() < 1e-5); // pdf = 1/Ω

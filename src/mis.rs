@@ -48,6 +48,7 @@ use crate::sampling::Warp;
 /// // Three strategies, one sample each, with densities 1, 2 and 0 at a point.
 /// let s = [(1, 1.0), (1, 2.0), (1, 0.0)];
 /// let w: Vec<f32> = (0..3).map(|i| Heuristic::Power(2.0).weight(i, &s)).collect();
+/// // 1/5 and 4/5, computed in f64 and rounded to f32 (6·10⁻⁸).
 /// assert!((w[0] - 0.2).abs() < 1e-6 && (w[1] - 0.8).abs() < 1e-6 && w[2] == 0.0);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -41,6 +41,7 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 /// // normal takes the inverse transpose.
 /// let t = Transform::scale(Vec3::new(2.0, 1.0, 1.0));
 /// let (tangent, normal) = (Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0));
+/// // Exactly 0 in exact arithmetic; f32 rounding of the inverse transpose is ~10⁻⁷.
 /// assert!(t.vector(tangent).dot(t.normal(normal)).abs() < 1e-6);
 /// assert!(t.vector(tangent).dot(t.vector(normal)).abs() > 1.0); // the wrong rule
 /// assert_eq!(t.point(Vec3::ONE), Vec3::new(2.0, 1.0, 1.0));

@@ -150,6 +150,7 @@ pub struct ContinuousSample {
 /// let s = d.sample_discrete(0.5);
 /// assert_eq!((s.index, s.pmf), (1, 0.75));
 /// let c = d.sample_continuous(0.625);
+/// // Each a couple of f32 operations on values ≤ 1.5: ≤ 3·10⁻⁷.
 /// assert!((c.x - 0.75).abs() < 1e-6 && (c.pdf - 1.5).abs() < 1e-6);
 /// assert!((d.invert(c.x).unwrap() - 0.625).abs() < 1e-6);
 /// ```
@@ -331,6 +332,7 @@ impl Distribution1D {
 ///
 /// // A 2 × 1 table whose right half weighs 3: density ½ on the left, 3/2 on the right.
 /// let d = Distribution2D::new(&[1.0, 3.0], 2, 1).unwrap();
+/// // Densities of a few f32 operations (≤ 10⁻⁶); the round trip through the inverse ≤ 10⁻⁵.
 /// assert!((d.pdf(Vec2::new(0.25, 0.5)) - 0.5).abs() < 1e-6);
 /// assert!((d.pdf(Vec2::new(0.75, 0.5)) - 1.5).abs() < 1e-6);
 /// let p = Warp::sample(&d, Vec2::new(0.9, 0.5));
@@ -449,7 +451,8 @@ impl Warp for Distribution2D {
 ///
 /// let t = AliasTable::new(&[1.0, 2.0, 1.0]).unwrap();
 /// assert_eq!(t.pmf(1), 0.5);
-/// // The probabilities its columns and aliases imply are the weights'.
+/// // The probabilities its columns and aliases imply are the weights' (f64 sums of f32
+/// // thresholds: ~10⁻⁸).
 /// let implied = t.implied_pmf();
 /// assert!((implied[0] - 0.25).abs() < 1e-7 && (implied[1] - 0.5).abs() < 1e-7);
 /// assert!(t.sample(0.3).index < 3);

@@ -113,6 +113,7 @@ pub enum Domain {
 ///
 /// let disk = UniformDiskConcentric;
 /// let p = disk.sample(Vec2::new(0.25, 0.75));
+/// // The density 1/π exactly; the inverse recovers u to f32 rounding through atan2 (10⁻⁶).
 /// assert!(p.length() <= 1.0 && (disk.pdf(p) - std::f32::consts::FRAC_1_PI).abs() < 1e-6);
 /// assert!((disk.invert(p).unwrap() - Vec2::new(0.25, 0.75)).length() < 1e-5);
 /// ```

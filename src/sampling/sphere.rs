@@ -165,6 +165,7 @@ pub fn invert_uniform_cone(w: Vec3, cos_theta_max: f32) -> Vec2 {
 /// // A cone of half-angle 10° about +z: samples inside it, with density 1/Ω.
 /// let cone = UniformCone::from_angle(10f32.to_radians());
 /// let w = cone.sample(Vec2::new(0.4, 0.6));
+/// // Inside the cone up to an f32 ulp of cos θmax; pdf · Ω = 1 to f32 rounding (10⁻⁷).
 /// assert!(w.z >= 10f32.to_radians().cos() - 1e-6);
 /// assert!((cone.pdf(w) * cone.solid_angle() - 1.0).abs() < 1e-5);
 /// ```

@@ -53,6 +53,8 @@ use super::{Domain, Warp};
 /// // A unit square 1 above the origin, facing it.
 /// let r = SphericalRectangle::new(Vec3::ZERO, Vec3::new(-0.5, -0.5, 1.0), Vec3::X, Vec3::Y).unwrap();
 /// let w = r.sample(Vec2::new(0.2, 0.9));
+/// // pdf · Ω is 1 up to the f32 rounding of both (10⁻⁷); the inverse recovers u to the
+/// // f32 direction's resolution through the map's Jacobian (10⁻⁴ leaves a margin).
 /// assert!(r.contains(w) && (r.pdf(w) * r.solid_angle() - 1.0).abs() < 1e-5);
 /// assert!((r.invert(w).unwrap() - Vec2::new(0.2, 0.9)).length() < 1e-4);
 /// ```
