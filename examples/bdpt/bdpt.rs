@@ -64,11 +64,8 @@
 //! the same for any thread count; shadow rays whose weighted contribution c is below a
 //! threshold τ (a tenth of the image's mean, from 1024 unidirectional paths) are traced
 //! with probability c/τ and count τ if unblocked ([`shadow_roulette`],
-//! [`roulette_threshold`]: on smallpt's scene 20.5 → 12.1 rays per sample for 0.9 % more
-//! MSE). A sample still costs about four times a unidirectional one (the book's appendix
-//! has the measurements). What the tests caught while this was written: splats scaled
-//! by 1.1 fail the direct-quad scene by 21 standard errors; densities through a delta
-//! vertex left at 0 instead of cancelling make the Cornell box 8.7 % too bright.
+//! [`roulette_threshold`]). A sample still costs about four times a unidirectional one
+//! (the book's appendix has the measurements).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -14,7 +14,7 @@
 //! `E[X'] = q · X/q + (1 − q) · 0 = E[X]`, unbiased, and paths that carry little are cut
 //! short. The throughput roulette looks at leaves out the η² that radiance gains and loses
 //! across a refraction (pbrt-v4's `etaScale`): inside glass a path carries 1/η² of what it
-//! will carry out, and roulette on that kills it too often (+37 % MSE on the Cornell box).
+//! will carry out, and roulette on that kills it too often (book, chapter 1.5).
 
 use clap::ValueEnum;
 use glam::Vec3;

@@ -50,8 +50,8 @@ fn ln_gamma(x: f64) -> f64 {
     0.5 * (2.0 * PI).ln() + (x + 0.5) * t.ln() - t + sum.ln()
 }
 
-/// The continued fraction of `I_x(a, b)` (Numerical Recipes §6.4, modified Lentz),
-/// `x` and `y = 1 − x` given separately.
+/// The continued fraction of `I_x(a, b)` (Numerical Recipes §6.4, modified Lentz), for
+/// `x < (a + 1)/(a + b + 2)` where it converges fast.
 fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
     const TINY: f64 = 1e-300;
     let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
