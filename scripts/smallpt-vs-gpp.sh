@@ -12,18 +12,21 @@
 #   DIR      where the references are (scripts/smallpt-efficiency.sh makes them;
 #            default target/smallpt-efficiency); rendered here if missing (~20 minutes)
 #   RUNS     alternating timed runs of each program (default 5; medians)
+#   REF_SPP  (environment) the references' samples per pixel (default 16384; their noise
+#            adds the same to both programs' MSE, so a smaller one understates the ratio)
 # Nothing else should run meanwhile: the times are the measurement.
 set -euo pipefail
 smallpt=$(realpath "$1")
 dir=${2:-target/smallpt-efficiency}
 runs=${3:-5}
+ref_spp=${REF_SPP:-16384}
 mkdir -p "$dir"
 cargo build --release --example pathtracer --example bdpt
 cp target/release/examples/pathtracer "$dir/pathtracer"
 cp target/release/examples/bdpt "$dir/bdpt"
 size=(--width 256 --height 192)
-[ -f "$dir/ref-smallpt-a.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp 16384 --seed 201 --out "$dir/ref-smallpt-a.pfm"
-[ -f "$dir/ref-bsdf.pfm" ] || "$dir/pathtracer" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp 16384 --seed 203 --out "$dir/ref-bsdf.pfm"
+[ -f "$dir/ref-smallpt-a.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
+[ -f "$dir/ref-bsdf.pfm" ] || "$dir/pathtracer" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
 now() { date +%s.%N; }
 gpp=()

@@ -865,3 +865,52 @@ fn write_region_reference() {
         }
     }
 }
+
+/// Are the per-pixel z-scores of `direct_light_matches_the_closed_form` standard normal,
+/// so that its critical value (|z| ≲ 4.9 over ~8000 comparisons) means the level it
+/// claims? Light sampling's paths are bounded but not normal, and a pixel's z divides by
+/// an estimated standard error, so this is a question to measure, not to assume.
+///
+/// 40 renders of `direct-quad` (32² pixels × 2048 light-sampled paths, render seeds
+/// distinct from the test's) give 40,960 z-scores against the closed form. Under a
+/// normal z, the count beyond ±3 is Poisson with mean 0.0027 · 40,960 = 110.6 (55.3 a
+/// side); each count must lie within 4 of its standard deviations of that mean (a side:
+/// 55.3 ± 30; together, 110.6 ± 42: all three at a joint level ≲ 2·10⁻⁴).
+///
+/// What it detects: standard errors 10 % too small (the count beyond ±3 becomes 262, 3.6
+/// of the bounds' widths out) or 10 % too large (40), and a skew that moves a side's
+/// count by 55 %. Slow (~1 minute); run it with
+/// `cargo test --release --example pathtracer pixel_z -- --ignored`.
+#[test]
+#[ignore]
+fn pixel_z_scores_are_standard_normal() {
+    let (w, h) = (32u32, 32u32);
+    let scene = scenes::build("direct-quad", Some((w, h)), 0.5).unwrap();
+    let expected = crate::reference::expected("direct-quad", &scene, 0.5).unwrap();
+    let (mut above, mut below, mut n) = (0u32, 0u32, 0u32);
+    for s in 0..40 {
+        let summary = independent_render("direct-quad", "light", (w, h), 2048, 777_000 + s);
+        for (p, e) in summary.pixels.iter().zip(&expected) {
+            let z = (p.mean() - e) / p.standard_error();
+            assert!(z.is_finite(), "a pixel's z is not finite");
+            above += u32::from(z > 3.0);
+            below += u32::from(z < -3.0);
+            n += 1;
+        }
+    }
+    // P(z > 3) for a standard normal.
+    let tail = 0.5 * statrs::function::erf::erfc(3.0 / 2f64.sqrt());
+    let side = tail * n as f64;
+    println!("beyond +3: {above}, beyond -3: {below}; a normal z gives {side:.1} a side");
+    for (what, count, mean) in [
+        ("above +3", above, side),
+        ("below -3", below, side),
+        ("beyond ±3", above + below, 2.0 * side),
+    ] {
+        let bound = 4.0 * mean.sqrt();
+        assert!(
+            (count as f64 - mean).abs() <= bound,
+            "{count} z-scores {what}, where a normal z gives {mean:.1} ± {bound:.1}"
+        );
+    }
+}
