@@ -10,9 +10,10 @@ use pathmath::sampling::*;
 use pathmath::testing::{self, ChiSquareConfig, Checks};
 use rand::RngExt;
 
-/// Chi-square tests in this file (Šidák): 3 tables × 2 (2-D, 1-D continuous),
-/// 3 × 2 discrete (Distribution1D, AliasTable), 1 wrong table.
-const CHI2_TESTS: usize = 13;
+/// Chi-square tests in this file (Šidák): 3 tables × 4 (Distribution2D, Hierarchical2D,
+/// CompactDistribution2D, 1-D continuous), 3 × 2 discrete (Distribution1D, AliasTable), 1
+/// wrong table.
+const CHI2_TESTS: usize = 19;
 fn checks() -> Checks {
     common::verify::checks(CHI2_TESTS)
 }
@@ -35,17 +36,67 @@ fn tables() -> Vec<(&'static str, Vec<f32>, usize, usize)> {
 #[test]
 fn distribution_2d_passes_every_check() {
     for (k, (name, f, w, h)) in tables().into_iter().enumerate() {
-        let d = Distribution2D::new(&f, w, h).unwrap();
-        verify(name, &d, 310 + k as u64, &checks());
-        // The pdf is the table over its mean, cell by cell.
-        let mean = f.iter().map(|&x| x as f64).sum::<f64>() / f.len() as f64;
+        check_table(name, &Distribution2D::new(&f, w, h).unwrap(), &f, w, h, 310 + k as u64);
+    }
+}
+
+/// The pyramid's walk is another map from the square with the same density: the same
+/// tables, the same checks.
+#[test]
+fn hierarchical_2d_passes_every_check() {
+    for (k, (name, f, w, h)) in tables().into_iter().enumerate() {
+        check_table(name, &Hierarchical2D::new(&f, w, h).unwrap(), &f, w, h, 320 + k as u64);
+    }
+}
+
+/// The fixed-point table: the same tables through `verify`, and its pdf is the table over
+/// its mean up to what the fixed point allows (`CompactDistribution2D`): for a row, and
+/// for a cell in its row, of share s, one unit of rounding in U = 2³² − 1 and what the m
+/// bins lifted to the floor of 257 units took, `1/(U s) + 257 m/U`; m is at most the k
+/// positive bins. A bin that was lifted itself only needs a positive density.
+#[test]
+fn compact_2d_passes_every_check() {
+    for (k, (name, f, w, h)) in tables().into_iter().enumerate() {
+        let d = CompactDistribution2D::new(&f, w, h).unwrap();
+        verify(name, &d, 330 + k as u64, &checks());
+        let total: f64 = f.iter().map(|&x| x as f64).sum();
+        let row_sum = |y: usize| f[y * w..(y + 1) * w].iter().map(|&x| x as f64).sum::<f64>();
+        let positive = |v: &[f64]| v.iter().filter(|&&x| x > 0.0).count() as f64;
+        let rows: Vec<f64> = (0..h).map(row_sum).collect();
         for (i, &v) in f.iter().enumerate() {
-            let p = Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32);
-            // f32 rounding of a value computed in f64 (1e-5 relative leaves a wide
-            // margin over 2⁻²⁴), except below f32's normal range, where it may flush to 0.
-            let expect = v as f64 / mean;
-            assert!(((d.pdf(p) as f64) - expect).abs() <= 1e-5 * expect + f32::MIN_POSITIVE as f64, "{name}: cell {i}: {} vs {expect}", d.pdf(p));
+            let (x, y) = (i % w, i / w);
+            let p = Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+            let got = d.pdf(p) as f64;
+            if v == 0.0 {
+                assert_eq!(got, 0.0, "{name}: cell {i} has weight 0");
+                continue;
+            }
+            let row: Vec<f64> = f[y * w..(y + 1) * w].iter().map(|&x| x as f64).collect();
+            let slack = |share: f64, k: f64| 1.0 / (u32::MAX as f64 * share) + 257.0 * k / u32::MAX as f64;
+            let (s_row, s_cell) = (rows[y] / total, v as f64 / rows[y]);
+            // Plus the f32 rounding of the density, 6e-8 of it: 1e-7.
+            let allowed = slack(s_row, positive(&rows)) + slack(s_cell, positive(&row)) + 1e-7;
+            let expect = v as f64 / (total / f.len() as f64);
+            assert!(got > 0.0, "{name}: cell {i} has weight {v} but density 0");
+            // A lifted bin (a weight 10⁻³⁰ beside 10³⁰: share below 257/U) has a density
+            // of its own, and only its positivity is asserted.
+            if s_row * (u32::MAX as f64) > 257.0 && s_cell * (u32::MAX as f64) > 257.0 {
+                assert!(((got - expect) / expect).abs() <= allowed, "{name}: cell {i}: {got} vs {expect}, allowed {allowed:.2e}");
+            }
         }
+    }
+}
+
+/// `verify`, and the pdf is the table over its mean, cell by cell.
+fn check_table(name: &str, d: &impl Warp<Point = Vec2>, f: &[f32], w: usize, h: usize, seed: u64) {
+    verify(name, d, seed, &checks());
+    let mean = f.iter().map(|&x| x as f64).sum::<f64>() / f.len() as f64;
+    for (i, &v) in f.iter().enumerate() {
+        let p = Vec2::new(((i % w) as f32 + 0.5) / w as f32, ((i / w) as f32 + 0.5) / h as f32);
+        // f32 rounding of a value computed in f64 (1e-5 relative leaves a wide margin
+        // over 2⁻²⁴), except below f32's normal range, where it may flush to 0.
+        let expect = v as f64 / mean;
+        assert!(((d.pdf(p) as f64) - expect).abs() <= 1e-5 * expect + f32::MIN_POSITIVE as f64, "{name}: cell {i}: {} vs {expect}", d.pdf(p));
     }
 }
 

@@ -108,7 +108,10 @@ fn density_pixels_and_samples_agree() {
         let (w, pdf) = map.sample_with_pdf(u);
         let (x, y) = map.pixel(w);
         let expected = l[y * n + x] as f64 / map.integral();
-        // f32 density of an f64 ratio: 1e-6 relative.
+        // The table's fixed point (`CompactDistribution2D`): with no bin near its floor
+        // of 257 units, a row or a pixel of share s is off by one unit of U = 2³² − 1, 1/(U s):
+        // here s ≥ 1/13 (weights 1 to 5), 3e-9 each; and the f32 rounding of the density,
+        // 6e-8: 1e-6 leaves a wide margin.
         assert!(pdf.is_finite() && ((pdf as f64) - expected).abs() <= 1e-6 * expected, "{u}: {pdf} vs {expected}");
         assert_eq!(map.pdf(w), pdf, "{u}");
     }

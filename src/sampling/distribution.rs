@@ -28,8 +28,10 @@ pub enum DistributionError {
     /// Every weight is 0, where the table has no uniform fallback (an [`AliasTable`]
     /// chooses lights by power: with none, there is nothing to choose).
     AllZero,
-    /// More entries than one f32 sample can address: 2²⁴ (the resolution of a uniform
-    /// f32 in [0, 1)), since every bin or bucket must be reachable.
+    /// More entries along one dimension than one f32 sample can address: 2²⁴ (the
+    /// values a uniform f32 takes in [½, 1)), since every bin or bucket must be
+    /// reachable. A 1-D table or alias table has one dimension; a 2-D table has two, each
+    /// sampled with its own coordinate, so its total is limited by memory only.
     TooLarge(usize),
 }
 
@@ -42,19 +44,21 @@ impl fmt::Display for DistributionError {
                 write!(f, "a {width} × {height} table needs {} weights, got {len}", width * height)
             }
             DistributionError::AllZero => write!(f, "every weight is 0: there is nothing to choose"),
-            DistributionError::TooLarge(n) => write!(f, "{n} weights are too many (at most 2^24)"),
+            DistributionError::TooLarge(n) => write!(f, "{n} entries along one dimension are too many (at most 2^24)"),
         }
     }
 }
 
 impl std::error::Error for DistributionError {}
 
+/// The entries one f32 coordinate can address along a dimension (see
+/// [`DistributionError::TooLarge`]).
+const MAX_ENTRIES: usize = 1 << 24;
+
+/// Every weight finite and ≥ 0, and at least one.
 pub(crate) fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
     if f.is_empty() {
         return Err(DistributionError::Empty);
-    }
-    if f.len() > 1 << 24 {
-        return Err(DistributionError::TooLarge(f.len()));
     }
     match f.iter().position(|&w| !(w >= 0.0 && w.is_finite())) {
         Some(i) => Err(DistributionError::InvalidWeight(i)),
@@ -75,7 +79,7 @@ fn drawable(f: &[f32]) -> (Vec<f32>, f64) {
 }
 
 /// The largest f32 `x` with `⌊x n⌋ = i` (computed exactly in f64), and the smallest.
-fn bin_bounds(i: usize, n: usize) -> (f32, f32) {
+pub(crate) fn bin_bounds(i: usize, n: usize) -> (f32, f32) {
     let bin = |x: f32| (x as f64 * n as f64).floor() as i64;
     let mut lo = (i as f64 / n as f64) as f32;
     while bin(lo) < i as i64 {
@@ -167,6 +171,9 @@ impl Distribution1D {
     /// The distribution with bin weights `f` (each finite and ≥ 0).
     pub fn new(f: &[f32]) -> Result<Distribution1D, DistributionError> {
         check_weights(f)?;
+        if f.len() > MAX_ENTRIES {
+            return Err(DistributionError::TooLarge(f.len()));
+        }
         let n = f.len();
         let (f, total) = drawable(f);
         let f = &f[..];
@@ -285,16 +292,6 @@ impl Distribution1D {
         ContinuousSample { x: x.clamp(bl, bh), pdf: (self.pmf64(i) * n as f64) as f32, index: i }
     }
 
-    /// The `u` that [`Distribution1D::sample_discrete_remapped`] maps to bin `i` and the
-    /// remapped `t ∈ [0, 1]`; `None` for a bin of zero weight (which no `u` reaches).
-    pub(crate) fn invert_in_bin(&self, i: usize, t: f64) -> Option<f32> {
-        let (lo, hi) = (*self.cdf.get(i)?, *self.cdf.get(i + 1)?);
-        if hi <= lo {
-            return None;
-        }
-        Some((lo + t.clamp(0.0, 1.0) * (hi - lo)) as f32)
-    }
-
     /// The `u` that [`Distribution1D::sample_continuous`] maps to `x`; `None` outside
     /// [0, 1] or in a bin of zero weight (which no `u` reaches).
     #[must_use]
@@ -389,11 +386,6 @@ impl Distribution2D {
         }
     }
 
-    /// The marginal over rows and the conditional of `row`.
-    pub(crate) fn parts(&self, row: usize) -> (&Distribution1D, &Distribution1D) {
-        (&self.marginal, &self.rows[row])
-    }
-
     /// The `u` that [`Warp::sample`] maps to `p`; `None` where the density is 0.
     #[must_use]
     pub fn invert(&self, p: Vec2) -> Option<Vec2> {
@@ -475,6 +467,9 @@ impl AliasTable {
     /// [`Distribution1D::new`] otherwise.
     pub fn new(w: &[f32]) -> Result<AliasTable, DistributionError> {
         check_weights(w)?;
+        if w.len() > MAX_ENTRIES {
+            return Err(DistributionError::TooLarge(w.len()));
+        }
         let n = w.len();
         let (w, total) = drawable(w);
         if total <= 0.0 {

@@ -2,7 +2,9 @@
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
-use super::distribution::{Distribution2D, DistributionError, RemappedSample, check_weights};
+use super::distribution::DistributionError;
+use super::cells::{Cell, CellTable};
+use super::compact::CompactDistribution2D;
 use super::{Domain, Warp};
 
 /// An equirectangular (lat-long) environment map as a warp: directions drawn with a
@@ -24,10 +26,10 @@ use super::{Domain, Warp};
 /// `ΔΩ_y = (2π/w) Δz_y`, `Δz_y = cos θ_y − cos θ_{y+1}`, the same for every column.
 ///
 /// We want `p(ω) = L_xy / Φ` on the pixel, with `Φ = Σ L_xy ΔΩ_y = ∫ L dω`. Choose the
-/// pixel with probability `L_xy ΔΩ_y / Φ` — a [`Distribution2D`] over the weights
+/// pixel with probability `L_xy ΔΩ_y / Φ` — a [`CompactDistribution2D`] over the weights
 /// `L_xy Δz_y` (the constant `2π/w` cancels) — and then a point **uniform in solid
 /// angle** inside it: `φ` uniform over the column and `z` uniform over the row's band
-/// (the remapped fractions `t₀, t₁ ∈ [0, 1)` left over from choosing column and row):
+/// (the fractions `t₀, t₁ ∈ [0, 1)` inside the pixel that the table's walk leaves):
 ///
 /// `φ = 2π (x + t₀)/w`, `z = cos θ_y − t₁ Δz_y`.
 ///
@@ -38,7 +40,12 @@ use super::{Domain, Warp};
 /// poles (pbrt-v3's `InfiniteAreaLight`); the hat-box form costs the same.
 ///
 /// The inverse runs the same steps backwards: the pixel and the fractions `t₀, t₁` of
-/// the direction, then each table's CDF at its bin plus `t` of the bin's width.
+/// the direction, then the table's walk backwards from them.
+///
+/// **Size.** Each side may be up to 2²³ pixels ([`MAX_SIDE`](super::MAX_SIDE)); the
+/// total is limited by memory only: a 16384 × 8192 sky (134 M pixels) takes its table's
+/// 4 bytes per pixel ([`CompactDistribution2D`]) and no copy of the luminance. The book's
+/// appendix has the measured build and sample times at each size.
 ///
 /// ```
 /// use glam::{Vec2, Vec3};
@@ -62,7 +69,7 @@ use super::{Domain, Warp};
 /// *Physically Based Rendering* (4th ed.), §12.5 (image infinite lights).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvironmentMap {
-    table: Distribution2D,
+    table: CompactDistribution2D,
     width: usize,
     height: usize,
     /// `cos θ` at the row edges, `z[0] = 1` … `z[h] = −1`.
@@ -149,20 +156,32 @@ impl EnvironmentMap {
     ///
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
     /// `width × height`, [`DistributionError::InvalidWeight`] for a negative, NaN or
-    /// infinite value (its index), [`DistributionError::TooLarge`] beyond 2²⁴ pixels.
+    /// infinite value (its index), [`DistributionError::TooLarge`] for a side above
+    /// 2²³ pixels ([`MAX_SIDE`](super::MAX_SIDE)).
     pub fn new(luminance: &[f32], width: usize, height: usize) -> Result<EnvironmentMap, DistributionError> {
-        if width == 0 || height == 0 || luminance.len() != width.saturating_mul(height) {
-            return Err(if luminance.is_empty() { DistributionError::Empty } else { DistributionError::Shape { len: luminance.len(), width, height } });
+        if luminance.is_empty() {
+            return Err(DistributionError::Empty);
         }
-        check_weights(luminance)?;
+        if width == 0 || height == 0 || luminance.len() != width.saturating_mul(height) {
+            return Err(DistributionError::Shape { len: luminance.len(), width, height });
+        }
         let z: Vec<f64> = (0..=height).map(|j| latlong_z(j, height)).collect();
         let dz: Vec<f64> = (0..height).map(|j| latlong_dz(j, height)).collect();
         let black = luminance.iter().all(|&l| l == 0.0);
-        let weights: Vec<f32> = luminance.iter().enumerate().map(|(k, &l)| (if black { 1.0 } else { l as f64 } * dz[k / width]) as f32).collect();
-        let table = Distribution2D::new(&weights, width, height)?;
-        let pixel = std::f64::consts::TAU / width as f64;
-        let integral = luminance.iter().enumerate().map(|(k, &l)| l as f64 * dz[k / width] * pixel).sum();
+        // Weights L Δz / 2 (≤ L, so finite for every finite L): the constant cancels.
+        let table = CompactDistribution2D::from_fn(width, height, |x, y| {
+            let l = luminance[y * width + x];
+            if black { (0.5 * dz[y]) as f32 } else if l >= 0.0 && l.is_finite() { (l as f64 * 0.5 * dz[y]) as f32 } else { f32::NAN }
+        })?;
+        // Φ = Σ L Δz 2π/w = (mean weight) · w h · 2 · 2π/w.
+        let integral = if black { 0.0 } else { table.integral() * height as f64 * 4.0 * std::f64::consts::PI };
         Ok(EnvironmentMap { table, width, height, z, dz, integral })
+    }
+
+    /// Bytes held by the map (its table, [`CompactDistribution2D::bytes`], and the rows' heights).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.table.bytes() + (self.z.capacity() + self.dz.capacity()) * 8
     }
 
     /// `(width, height)`.
@@ -193,6 +212,13 @@ impl EnvironmentMap {
         self.dz.get(y).map_or(0.0, |dz| std::f64::consts::TAU / self.width as f64 * dz)
     }
 
+    /// The density per solid angle on pixel `(x, y)` (0 outside the map): what
+    /// [`Warp::pdf`] gives every direction in it, without finding the pixel first.
+    #[must_use]
+    pub fn pixel_pdf(&self, x: usize, y: usize) -> f32 {
+        if x < self.width && y < self.height { self.density(x, y) as f32 } else { 0.0 }
+    }
+
     /// The density per solid angle on pixel `(x, y)`, in f64.
     fn density(&self, x: usize, y: usize) -> f64 {
         // The table's density on [0, 1]² over the chart's measure 2π h Δz_y.
@@ -208,13 +234,19 @@ impl Warp for EnvironmentMap {
     /// A direction and its density per solid angle (the value [`Warp::pdf`] gives it),
     /// from one table walk.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
-        let (marginal, _) = self.table.parts(0);
-        let RemappedSample { index: y, remapped: t1, .. } = marginal.sample_discrete_remapped(u.y);
-        let (_, row) = self.table.parts(y);
-        let RemappedSample { index: x, remapped: t0, .. } = row.sample_discrete_remapped(u.x);
-        let (t0, t1) = (t0 as f64, t1 as f64);
+        let Cell { x, y, t: (t0, t1) } = self.table.walk(u);
         let at = |t: DVec2| latlong_direction(x, (t.x, t.y), self.width, self.z[y], self.dz[y]).as_vec3();
-        let w = pulled_into_pixel(DVec2::new(t0, t1), DVec2::splat(0.5), at, |w| self.pixel(w) == (x, y));
+        // Rounding the unit f64 direction to f32 moves it by at most 2⁻²⁴ (each component
+        // by 2⁻²⁴ of itself), so z by as much and φ by 2⁻²⁴/sin θ. A point farther than
+        // four times that from its pixel's edges stays inside: no need to look up its
+        // pixel again, which costs more than the rest of the sample.
+        let margin = 4.0 * (f32::EPSILON as f64 / 2.0);
+        let dz = self.dz[y];
+        let z = self.z[y] - t1 * dz;
+        let sin = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
+        let column = std::f64::consts::TAU / self.width as f64 * sin;
+        let clear = t1.min(1.0 - t1) * dz > margin && t0.min(1.0 - t0) * column > margin;
+        let w = if clear { at(DVec2::new(t0, t1)) } else { pulled_into_pixel(DVec2::new(t0, t1), DVec2::splat(0.5), at, |w| self.pixel(w) == (x, y)) };
         (w, self.density(x, y) as f32)
     }
     /// `L_xy / Φ` on the pixel of `w` (any non-zero length); 0 on black pixels.
@@ -231,8 +263,7 @@ impl Warp for EnvironmentMap {
             return None;
         }
         let (x, y, t0, t1) = latlong_pixel(w, self.width, self.height);
-        let (marginal, row) = self.table.parts(y);
-        Some(Vec2::new(row.invert_in_bin(x, t0)?, marginal.invert_in_bin(y, t1)?))
+        self.table.unwalk(x, y, (t0, t1))
     }
     fn domain(&self) -> Domain {
         Domain::LatLong { width: self.width as u32, height: self.height as u32 }

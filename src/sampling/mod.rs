@@ -20,9 +20,12 @@
 //! Every warp also exists as a small value implementing [`Warp`], so generic code (the
 //! verification harness, a user's own tests) can loop over all of them.
 
+mod cells;
+mod compact;
 mod disk;
 mod distribution;
 pub(crate) mod environment;
+mod hierarchical;
 mod microfacet;
 mod octahedral;
 mod sphere;
@@ -36,7 +39,9 @@ pub use disk::{
     uniform_disk_concentric, uniform_disk_pdf, uniform_disk_polar,
 };
 pub use distribution::{AliasTable, ContinuousSample, DiscreteSample, Distribution1D, Distribution2D, DistributionError, RemappedSample};
+pub use compact::CompactDistribution2D;
 pub use environment::EnvironmentMap;
+pub use hierarchical::{Hierarchical2D, MAX_SIDE};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
 pub use sphere::{

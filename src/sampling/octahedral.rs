@@ -4,7 +4,8 @@
 
 use glam::{DVec2, Vec2, Vec3};
 
-use super::distribution::{Distribution2D, DistributionError, check_weights};
+use super::distribution::DistributionError;
+use super::compact::CompactDistribution2D;
 use super::environment::pulled_into_pixel;
 use super::{Domain, Warp, sincos_turns};
 
@@ -119,7 +120,7 @@ impl Warp for EqualAreaSphere {
 /// # Derivation
 ///
 /// The map is equal-area, so every pixel covers the same solid angle, `4π/n²`, and
-/// inside a pixel uniform in the square is uniform in solid angle. A [`Distribution2D`]
+/// inside a pixel uniform in the square is uniform in solid angle. A [`CompactDistribution2D`]
 /// over the pixel values therefore draws square points with density
 /// `p_□ = L_xy / L̄` (`L̄` their mean), and the direction's density is
 /// `p_ω = p_□ / 4π = L_xy / Φ` with `Φ = ∫ L dω = 4π L̄`: no `sin θ`, no correction per
@@ -137,7 +138,7 @@ impl Warp for EqualAreaSphere {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct EqualAreaEnvironmentMap {
-    table: Distribution2D,
+    table: CompactDistribution2D,
     size: usize,
     integral: f64,
 }
@@ -150,16 +151,18 @@ impl EqualAreaEnvironmentMap {
     ///
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
     /// `size²`, [`DistributionError::InvalidWeight`] for a negative, NaN or infinite
-    /// value, [`DistributionError::TooLarge`] beyond 2²⁴ pixels.
+    /// value, [`DistributionError::TooLarge`] for a side above 2²³ pixels.
     pub fn new(luminance: &[f32], size: usize) -> Result<EqualAreaEnvironmentMap, DistributionError> {
-        if size == 0 || luminance.len() != size.saturating_mul(size) {
-            return Err(if luminance.is_empty() { DistributionError::Empty } else { DistributionError::Shape { len: luminance.len(), width: size, height: size } });
-        }
-        check_weights(luminance)?;
-        let black = luminance.iter().all(|&l| l == 0.0);
-        let table = if black { Distribution2D::new(&vec![1.0; luminance.len()], size, size)? } else { Distribution2D::new(luminance, size, size)? };
-        let integral = 4.0 * std::f64::consts::PI * luminance.iter().map(|&l| l as f64).sum::<f64>() / luminance.len() as f64;
+        // A table of zeros samples its square uniformly: here, the sphere.
+        let table = CompactDistribution2D::new(luminance, size, size)?;
+        let integral = 4.0 * std::f64::consts::PI * table.integral();
         Ok(EqualAreaEnvironmentMap { table, size, integral })
+    }
+
+    /// Bytes held by the map ([`CompactDistribution2D::bytes`]).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.table.bytes()
     }
 
     /// The side of the square image, in pixels.
