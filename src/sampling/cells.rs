@@ -77,3 +77,45 @@ pub(crate) fn check_shape(f: &[f32], width: usize, height: usize) -> Result<(), 
     }
     Ok(())
 }
+
+/// The `Warp` of a [`CellTable`] on the unit square, and its inherent `pdf` and `invert`.
+macro_rules! cell_table_warp {
+    ($t:ty) => {
+        impl $t {
+            /// The density at `p` (0 outside the unit square).
+            #[must_use]
+            pub fn pdf(&self, p: Vec2) -> f32 {
+                cells::pdf(self, p)
+            }
+
+            /// The `u` that [`Warp::sample`] maps to `p`; `None` where the density is 0.
+            #[must_use]
+            pub fn invert(&self, p: Vec2) -> Option<Vec2> {
+                cells::invert(self, p)
+            }
+        }
+
+        impl Warp for $t {
+            type Point = Vec2;
+            fn sample(&self, u: Vec2) -> Vec2 {
+                cells::sample(self, u).0
+            }
+            /// The point and the density of its cell, from one walk. The point is kept
+            /// inside the cell it was drawn in (rounding to f32 is moved back), so `pdf`
+            /// of it agrees.
+            fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
+                cells::sample(self, u)
+            }
+            fn pdf(&self, p: Vec2) -> f32 {
+                cells::pdf(self, p)
+            }
+            fn invert(&self, p: Vec2) -> Option<Vec2> {
+                cells::invert(self, p)
+            }
+            fn domain(&self) -> Domain {
+                Domain::Square
+            }
+        }
+    };
+}
+pub(crate) use cell_table_warp;

@@ -248,18 +248,6 @@ impl CompactDistribution2D {
     fn row(&self, y: usize) -> &[u32] {
         &self.rows[y * self.width..(y + 1) * self.width]
     }
-
-    /// The density at `p` (0 outside the unit square).
-    #[must_use]
-    pub fn pdf(&self, p: Vec2) -> f32 {
-        cells::pdf(self, p)
-    }
-
-    /// The `u` that [`Warp::sample`] maps to `p`; `None` where the density is 0.
-    #[must_use]
-    pub fn invert(&self, p: Vec2) -> Option<Vec2> {
-        cells::invert(self, p)
-    }
 }
 
 impl CellTable for CompactDistribution2D {
@@ -296,25 +284,7 @@ impl CellTable for CompactDistribution2D {
     }
 }
 
-impl Warp for CompactDistribution2D {
-    type Point = Vec2;
-    fn sample(&self, u: Vec2) -> Vec2 {
-        self.sample_with_pdf(u).0
-    }
-    /// The point and the density of its cell, from one walk.
-    fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
-        cells::sample(self, u)
-    }
-    fn pdf(&self, p: Vec2) -> f32 {
-        CompactDistribution2D::pdf(self, p)
-    }
-    fn invert(&self, p: Vec2) -> Option<Vec2> {
-        CompactDistribution2D::invert(self, p)
-    }
-    fn domain(&self) -> Domain {
-        Domain::Square
-    }
-}
+cells::cell_table_warp!(CompactDistribution2D);
 
 #[cfg(test)]
 mod tests {

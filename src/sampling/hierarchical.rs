@@ -291,18 +291,6 @@ impl Hierarchical2D {
         let levels: usize = self.levels.iter().map(|l| l.capacity() * 4).sum();
         levels + (self.column.capacity() + self.row.capacity()) * 8 + std::mem::size_of::<Self>()
     }
-
-    /// The density at `p` (0 outside the unit square).
-    #[must_use]
-    pub fn pdf(&self, p: Vec2) -> f32 {
-        cells::pdf(self, p)
-    }
-
-    /// The `u` that [`Warp::sample`] maps to `p`; `None` where the density is 0.
-    #[must_use]
-    pub fn invert(&self, p: Vec2) -> Option<Vec2> {
-        cells::invert(self, p)
-    }
 }
 
 /// Row `jy` of the group `cells`, `fx` wide, padded with zeros to four.
@@ -384,26 +372,7 @@ impl CellTable for Hierarchical2D {
     }
 }
 
-impl Warp for Hierarchical2D {
-    type Point = Vec2;
-    fn sample(&self, u: Vec2) -> Vec2 {
-        self.sample_with_pdf(u).0
-    }
-    /// The point and the density of its cell, from one walk. The point is kept inside the
-    /// cell it was drawn in (rounding to f32 is moved back), so `pdf` of it agrees.
-    fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
-        cells::sample(self, u)
-    }
-    fn pdf(&self, p: Vec2) -> f32 {
-        Hierarchical2D::pdf(self, p)
-    }
-    fn invert(&self, p: Vec2) -> Option<Vec2> {
-        Hierarchical2D::invert(self, p)
-    }
-    fn domain(&self) -> Domain {
-        Domain::Square
-    }
-}
+cells::cell_table_warp!(Hierarchical2D);
 
 #[cfg(test)]
 mod tests {
