@@ -8,7 +8,8 @@
 //!   stores it (threshold, alias and pmf: 12 bytes per pixel) — O(1) per sample, but no
 //!   inverse and no continuity (a stratified `u` is scattered);
 //! - **compact**: pathmath's [`CompactDistribution2D`], the same two searches over
-//!   32-bit fixed-point CDFs and no copy of the weights, 4 bytes per pixel;
+//!   32-bit fixed-point CDFs searched through two small indexes per row and no copy of
+//!   the weights, 4.27 bytes per pixel;
 //! - **pyramid**: pathmath's [`Hierarchical2D`], a pyramid of 4 × 4 sums walked from the
 //!   root (hierarchical sample warping), 4.27 bytes per pixel;
 //! - **map**: [`EnvironmentMap`] itself — the compact table and the direction.

@@ -66,7 +66,8 @@ fn sky(w: usize, h: usize) -> Vec<f32> {
 }
 
 /// Builds the map of a `w × h` sky and checks: the peak allocation of the build is at
-/// most 4.05 bytes per pixel (the table's 4, and its rows' heights and marginal: 4 + 20
+/// most 4.30 bytes per pixel (the table's 4, its rows' indexes 4/16 + 4/256, and its
+/// rows' heights and marginal: 4 + 20
 /// bytes per row, 0.002 per pixel at h = w/2 ≥ 4096); ∫ p dω = Σ p ΔΩ over every pixel is
 /// 1 (the densities are exactly the table's fixed-point probabilities, each an f64
 /// product rounded to f32: 6·10⁻⁸ relative, which over 10⁸ pixels of one sign sums to
@@ -77,7 +78,7 @@ fn check_map(w: usize, h: usize) -> EnvironmentMap {
     let (peak, map) = peak_during(|| EnvironmentMap::new(&l, w, h).expect("a production-size sky builds"));
     let per_pixel = peak as f64 / (w * h) as f64;
     println!("{w} × {h}: peak {:.3} bytes per pixel during the build; the map holds {:.3}", per_pixel, map.bytes() as f64 / (w * h) as f64);
-    assert!(per_pixel <= 4.05, "{w} × {h}: the build allocated {per_pixel:.3} bytes per pixel");
+    assert!(per_pixel <= 4.30, "{w} × {h}: the build allocated {per_pixel:.3} bytes per pixel");
 
     let mut integral = 0.0f64;
     for y in 0..h {

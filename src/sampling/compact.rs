@@ -1,4 +1,4 @@
-//! A piecewise-constant density on the unit square in 4 bytes per cell: row CDFs in
+//! A piecewise-constant density on the unit square in 4.27 bytes per cell: row CDFs in
 //! 32-bit fixed point, for tables of the size renderers load (16384 × 8192 skies).
 
 use glam::Vec2;
@@ -67,18 +67,52 @@ fn uniform_cdf(out: &mut [u32]) {
     }
 }
 
+/// `u U` and the integer the bins' starts are compared with, `⌊u U⌋ < U`: the last bin
+/// whose start is ≤ it is never a trailing empty bin (those start at U), and an empty bin
+/// in the middle shares its start with the next, which is then the last.
+#[inline]
+fn target(u: f32) -> (f64, u32) {
+    let t = u.clamp(0.0, 1.0) as f64 * UNIT;
+    (t, (t as u32).min(u32::MAX - 1))
+}
+
+/// The last index in `lo..hi` of `c` whose value is ≤ `floor` (`c[lo]` is).
+#[inline]
+fn last_at_most(c: &[u32], lo: usize, hi: usize, floor: u32) -> usize {
+    lo + c[lo..hi].partition_point(|&s| s <= floor) - 1
+}
+
+/// `u`'s fraction within bin i of `c`.
+#[inline]
+fn fraction(c: &[u32], i: usize, t: f64) -> f64 {
+    let (lo, hi) = (c[i] as f64, upper(c, i));
+    ((t - lo) / (hi - lo)).clamp(0.0, 1.0 - f64::EPSILON / 2.0)
+}
+
 /// The bin of `u` in the CDF `c` (`C_n = UNIT` implied), and `u`'s fraction within it.
 #[inline]
 fn find(c: &[u32], u: f32) -> (usize, f64) {
-    let t = u.clamp(0.0, 1.0) as f64 * UNIT;
-    // The last bin whose start is ≤ t (for integer starts, ≤ ⌊t⌋: compared as integers),
-    // and ⌊t⌋ < UNIT, so never a trailing empty bin. An empty bin in the middle shares
-    // its start with the next, which is then the last.
-    let floor = (t as u32).min(u32::MAX - 1);
-    let i = c.partition_point(|&s| s <= floor) - 1;
-    let (lo, hi) = (c[i] as f64, upper(c, i));
-    (i, ((t - lo) / (hi - lo)).clamp(0.0, 1.0 - f64::EPSILON / 2.0))
+    let (t, floor) = target(u);
+    let i = last_at_most(c, 0, c.len(), floor);
+    (i, fraction(c, i, t))
 }
+
+/// [`find`] through a row's two indexes, `coarse` (every 16th start of `c`) and
+/// `coarser` (every 16th of those): three searches of at most 16 starts each, one or two
+/// cache lines apiece, where one search over a long row touches a new line at most of
+/// its steps. The same bin: the last start ≤ the target among every 256th, then among
+/// the 16 after it, then among the 16 after that.
+#[inline]
+fn find_indexed(c: &[u32], coarse: &[u32], coarser: &[u32], u: f32) -> (usize, f64) {
+    let (t, floor) = target(u);
+    let k = last_at_most(coarser, 0, coarser.len(), floor);
+    let j = last_at_most(coarse, GROUP * k, (GROUP * (k + 1)).min(coarse.len()), floor);
+    let i = last_at_most(c, GROUP * j, (GROUP * (j + 1)).min(c.len()), floor);
+    (i, fraction(c, i, t))
+}
+
+/// The fan-out of a row's indexes.
+const GROUP: usize = 16;
 
 /// `C_{i+1}`.
 #[inline]
@@ -90,7 +124,7 @@ fn upper(c: &[u32], i: usize) -> f64 {
 /// sampled like [`Distribution2D`](super::Distribution2D) — a row from the marginal CDF
 /// with `u₁`, then a column from that row's CDF with `u₀`, each by binary search and
 /// inverse-CDF interpolation — with every CDF in 32-bit fixed point and no copy of the
-/// weights: 4 bytes per cell, for tables of 10⁸ cells. The environment maps use it.
+/// weights: 4.27 bytes per cell, for tables of 10⁸ cells. The environment maps use it.
 ///
 /// # Derivation
 ///
@@ -120,8 +154,14 @@ fn upper(c: &[u32], i: usize) -> f64 {
 /// (`u = (C_i + t (C_{i+1} − C_i))/U`).
 ///
 /// **Limits.** Each side at most [`MAX_SIDE`] = 2²³ cells (257 units for each of them fill
-/// half of U); the total is limited by memory only. **Memory:** 4 bytes per cell,
-/// plus 4 per row.
+/// half of U); the total is limited by memory only. **Memory:** 4 bytes per cell for the CDFs, and 1/16 + 1/256 of that for each
+/// row's two indexes: 4.27 bytes per cell, plus 4 per row.
+///
+/// **Speed.** A long row's binary search touches a new cache line at most of its steps,
+/// and on a large sky the rows are not in cache. Each row therefore keeps every 16th
+/// start, and every 16th of those: a sample searches at most 16 of every 256th start,
+/// then 16 of every 16th, then 16 starts, one or two cache lines each, and finds the
+/// same bin (the book's appendix measures it against one plain search).
 ///
 /// A table of zeros has integral 0 and samples uniformly.
 ///
@@ -147,6 +187,9 @@ pub struct CompactDistribution2D {
     height: usize,
     /// Row y's CDF is `rows[y w .. (y + 1) w]`.
     rows: Vec<u32>,
+    /// Every 16th start of each row (`⌈w/16⌉` a row), and every 16th of those.
+    coarse: Vec<u32>,
+    coarser: Vec<u32>,
     marginal: Vec<u32>,
     integral: f64,
 }
@@ -224,7 +267,15 @@ impl CompactDistribution2D {
         } else {
             uniform_cdf(&mut marginal);
         }
-        Ok(CompactDistribution2D { width, height, rows, marginal, integral: total / (width * height) as f64 })
+        // Every 16th start of each row of n (allocated at its size: no growth to peak).
+        let every = |c: &[u32], n: usize| -> Vec<u32> {
+            let mut out = Vec::with_capacity(c.len() / n * n.div_ceil(GROUP));
+            out.extend(c.chunks(n).flat_map(|row| row.iter().step_by(GROUP).copied()));
+            out
+        };
+        let coarse = every(&rows, width);
+        let coarser = every(&coarse, width.div_ceil(GROUP));
+        Ok(CompactDistribution2D { width, height, rows, coarse, coarser, marginal, integral: total / (width * height) as f64 })
     }
 
     /// `(width, height)`.
@@ -242,7 +293,7 @@ impl CompactDistribution2D {
     /// Bytes held, for the memory budget a renderer plans with.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        (self.rows.capacity() + self.marginal.capacity()) * 4 + std::mem::size_of::<Self>()
+        (self.rows.capacity() + self.coarse.capacity() + self.coarser.capacity() + self.marginal.capacity()) * 4 + std::mem::size_of::<Self>()
     }
 
     fn row(&self, y: usize) -> &[u32] {
@@ -269,7 +320,9 @@ impl CellTable for CompactDistribution2D {
     /// The cell `u` falls in and its fractions there.
     fn walk(&self, u: Vec2) -> Cell {
         let (y, t1) = find(&self.marginal, u.y);
-        let (x, t0) = find(self.row(y), u.x);
+        let (cw, cww) = (self.width.div_ceil(GROUP), self.width.div_ceil(GROUP * GROUP));
+        let (coarse, coarser) = (&self.coarse[y * cw..(y + 1) * cw], &self.coarser[y * cww..(y + 1) * cww]);
+        let (x, t0) = find_indexed(self.row(y), coarse, coarser, u.x);
         Cell { x, y, t: (t0, t1) }
     }
 
@@ -315,6 +368,32 @@ mod tests {
             let u = (c[i] as f64 / UNIT) as f32;
             let hits = (0..512).map(|k| f32::from_bits(u.to_bits() + k)).filter(|&v| find(&c, v).0 == i).count();
             assert!(hits > 0, "bin {i} is reached by no f32 near its start");
+        }
+    }
+
+    /// The indexed search finds the bin the plain one does: rows of lengths around the
+    /// indexes' groups (15 to 4097 cells), with runs of zero weights (also at either end,
+    /// and across a group's boundary), at every f32 `u` near each bin's start and on a
+    /// grid.
+    #[test]
+    fn the_indexed_search_finds_the_plain_searchs_bin() {
+        for n in [1usize, 15, 16, 17, 255, 256, 257, 1000, 4097] {
+            let w: Vec<f64> = (0..n).map(|i| if (i / 7) % 3 == 1 || i < 3 || i + 20 > n && n > 40 { 0.0 } else { 1.0 + (i % 11) as f64 }).collect();
+            let w = if w.iter().all(|&v| v == 0.0) { vec![1.0; n] } else { w };
+            let mut c = vec![0u32; n];
+            write_cdf(&w, w.iter().sum(), &mut c);
+            let coarse: Vec<u32> = c.iter().step_by(GROUP).copied().collect();
+            let coarser: Vec<u32> = coarse.iter().step_by(GROUP).copied().collect();
+            let mut us: Vec<f32> = (0..=4096).map(|k| k as f32 / 4096.0).collect();
+            for &s in &c {
+                let u = (s as f64 / UNIT) as f32;
+                us.extend([u.next_down().max(0.0), u, u.next_up().min(1.0)]);
+            }
+            for u in us {
+                let (i, t) = find_indexed(&c, &coarse, &coarser, u);
+                assert_eq!((i, t), find(&c, u), "n = {n}, u = {u}");
+                assert!(w[i] > 0.0, "n = {n}, u = {u}: bin {i} has weight 0");
+            }
         }
     }
 

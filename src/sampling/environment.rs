@@ -44,7 +44,7 @@ use super::{Domain, Warp};
 ///
 /// **Size.** Each side may be up to 2²³ pixels ([`MAX_SIDE`](super::MAX_SIDE)); the
 /// total is limited by memory only: a 16384 × 8192 sky (134 M pixels) takes its table's
-/// 4 bytes per pixel ([`CompactDistribution2D`]) and no copy of the luminance. The book's
+/// 4.27 bytes per pixel ([`CompactDistribution2D`]) and no copy of the luminance. The book's
 /// appendix has the measured build and sample times at each size.
 ///
 /// ```
@@ -239,7 +239,7 @@ impl Warp for EnvironmentMap {
         // Rounding the unit f64 direction to f32 moves it by at most 2⁻²⁴ (each component
         // by 2⁻²⁴ of itself), so z by as much and φ by 2⁻²⁴/sin θ. A point farther than
         // four times that from its pixel's edges stays inside: no need to look up its
-        // pixel again, which costs more than the rest of the sample.
+        // pixel again (two f64 atan2) to pull it back.
         let margin = 4.0 * (f32::EPSILON as f64 / 2.0);
         let dz = self.dz[y];
         let z = self.z[y] - t1 * dz;
