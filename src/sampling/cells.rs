@@ -78,10 +78,23 @@ pub(crate) fn check_shape(f: &[f32], width: usize, height: usize) -> Result<(), 
     Ok(())
 }
 
-/// The `Warp` of a [`CellTable`] on the unit square, and its inherent `pdf` and `invert`.
+/// The `Warp` of a [`CellTable`] on the unit square, and its inherent `size`,
+/// `integral`, `pdf` and `invert` (the type has `width`, `height` and `integral` fields).
 macro_rules! cell_table_warp {
     ($t:ty) => {
         impl $t {
+            /// `(width, height)`.
+            #[must_use]
+            pub fn size(&self) -> (usize, usize) {
+                (self.width, self.height)
+            }
+
+            /// The table's mean, `∫∫ f` (0 for a table of zeros).
+            #[must_use]
+            pub fn integral(&self) -> f64 {
+                self.integral
+            }
+
             /// The density at `p` (0 outside the unit square).
             #[must_use]
             pub fn pdf(&self, p: Vec2) -> f32 {

@@ -278,18 +278,6 @@ impl CompactDistribution2D {
         Ok(CompactDistribution2D { width, height, rows, coarse, coarser, marginal, integral: total / (width * height) as f64 })
     }
 
-    /// `(width, height)`.
-    #[must_use]
-    pub fn size(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
-
-    /// The table's mean, `∫∫ f` (0 for a table of zeros).
-    #[must_use]
-    pub fn integral(&self) -> f64 {
-        self.integral
-    }
-
     /// Bytes held, for the memory budget a renderer plans with.
     #[must_use]
     pub fn bytes(&self) -> usize {

@@ -273,18 +273,6 @@ impl Hierarchical2D {
         Ok(Hierarchical2D { width, height, levels, groups, column, row, total, integral })
     }
 
-    /// `(width, height)`.
-    #[must_use]
-    pub fn size(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
-
-    /// The table's mean, `∫∫ f` (0 for a table of zeros).
-    #[must_use]
-    pub fn integral(&self) -> f64 {
-        self.integral
-    }
-
     /// Bytes held, for the memory budget a renderer plans with.
     #[must_use]
     pub fn bytes(&self) -> usize {
