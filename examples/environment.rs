@@ -47,12 +47,10 @@ fn sky() -> Vec<f32> {
 }
 
 /// The luminance of a lat-long image file (`.hdr`, `.exr`, or anything `image` reads),
-/// `0.2126 R + 0.7152 G + 0.0722 B` per pixel, and its size.
+/// `0.2126 R + 0.7152 G + 0.0722 B` per pixel (`light::luminance`), and its size.
 fn load_map(path: &std::path::Path) -> Result<(Vec<f32>, usize, usize), String> {
-    let img = image::open(path).map_err(|e| format!("cannot read the sky {}: {e}", path.display()))?.into_rgb32f();
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    let l = img.pixels().map(|p| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]).collect();
-    Ok((l, w, h))
+    let (rgb, w, h) = common::load_sky(path)?;
+    Ok((rgb.into_iter().map(pathmath::light::luminance).collect(), w, h))
 }
 
 /// `--map FILE` from the command line, if given; the output directory is the first other

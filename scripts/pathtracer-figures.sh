@@ -52,6 +52,9 @@ echo "pinhole, 256 spp" > "$tmp/cornell-pinhole.label"
 render cornell-lens --scene cornell --width 256 --height 256 --spp 256 --aperture 0.1 --focus-distance 3.3
 echo "thin lens R = 0.1, focus 3.3, 256 spp" > "$tmp/cornell-lens.label"
 
+# Chapter 1.5's sky: BSDF sampling alone and MIS with the environment light, same samples.
+for s in bsdf mis; do render "sky-$s" --scene sky --width 384 --height 216 --spp 64 --strategy "$s"; done
+
 m() { # OUT NAME...: the montage of the named renders with their labels
     local out=$1; shift
     local args=()
@@ -68,4 +71,5 @@ m "$out/pathtracer_veach.png" veach-bsdf veach-light veach-mis
 m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
 m "$out/pathtracer_dof.png" cornell-pinhole cornell-lens
 m "$out/pathtracer_bdpt.png" smallpt-mis smallpt-bdpt
-echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png"
+m "$out/pathtracer_sky.png" sky-bsdf sky-mis
+echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png, pathtracer_sky.png"

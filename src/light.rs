@@ -49,6 +49,14 @@
 //!   and integrates to the probability of not being refused, which next-event estimation
 //!   needs no more than (a refused sample contributes 0, and `E[f/p]` is still `∫ f`).
 //!
+//! # The environment
+//!
+//! [`EnvironmentLight`]: radiance from infinitely far away, an RGB lat-long image
+//! sampled by its luminance through [`crate::sampling::EnvironmentMap`] and placed in the
+//! world by a [`crate::frame::Frame`]. Its sample has no point (a shadow ray towards it
+//! runs to infinity), and its radiance depends on the direction, so it is a type of its
+//! own beside [`Light`], whose lights are shapes of constant radiance.
+//!
 //! # Precision and rounding
 //!
 //! Light geometry and the light point are f64 (`DVec3`), as a renderer's scene
@@ -73,6 +81,10 @@
 //! let omega = light.solid_angle(p);
 //! assert!((s.pdf as f64 * omega - 1.0).abs() < 1e-5);
 //! ```
+
+mod environment;
+
+pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
 
 use glam::{DVec3, Vec2, Vec3};
 

@@ -216,3 +216,93 @@ fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
         assert!(mean.is_finite() && (mean - mass).abs() <= 5.0 * se, "{p}: the cap's share is {mean} ± {se}, its branch's mass {mass}");
     }
 }
+
+/// A coloured sky, 64 × 32: a blue gradient above, a brown ground, a yellowish sun of
+/// 0.1 rad at 300× the sky; placed in the world by a frame that is no axis permutation
+/// (zenith (0.3, 0.8, 0.5)), so that a rotation applied the wrong way round fails.
+fn coloured_sky() -> (Vec<Vec3>, usize, usize, pathmath::frame::Frame) {
+    let (w, h) = (64, 32);
+    let sun = Vec3::new(0.5, 0.3, 0.81).normalize();
+    let sky = (0..w * h)
+        .map(|k| {
+            let (x, y) = (k % w, k / w);
+            let (phi, theta) = (std::f32::consts::TAU * (x as f32 + 0.5) / w as f32, std::f32::consts::PI * (y as f32 + 0.5) / h as f32);
+            let d = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+            let base = if d.z > 0.0 { Vec3::new(0.2, 0.4, 0.9) * (0.3 + 0.7 * d.z) } else { Vec3::new(0.12, 0.08, 0.05) };
+            if d.dot(sun) > 0.1f32.cos() { base + Vec3::new(300.0, 280.0, 200.0) } else { base }
+        })
+        .collect();
+    let frame = pathmath::frame::Frame::from_normal_tangent(Vec3::new(0.3, 0.8, 0.5).normalize(), Vec3::X);
+    (sky, w, h, frame)
+}
+
+/// The environment light as a warp in the world: `verify`'s normalisation, χ² (10⁶
+/// samples binned on the sphere, where the pixel edges of the rotated map fall across its
+/// cells: its quadrature is then first-order, which its tolerances allow for),
+/// positivity and round trip. And the light and its map agree exactly: a sample is the
+/// map's direction turned into the world, its radiance is its pixel's and its pdf the
+/// map's pdf of the direction turned back, `radiance_and_pdf` gives both for an escaped ray.
+#[test]
+fn an_environment_light_is_its_map_turned_into_the_world() {
+    use pathmath::light::EnvironmentLight;
+    let (sky, w, h, frame) = coloured_sky();
+    let light = EnvironmentLight::new(sky.clone(), w, h, frame).unwrap();
+    let v = verify(&light, &Checks::default().seed(common::stream_seed(503)));
+    assert!(v.passed(), "environment light: {v}");
+    let map = light.map();
+    for i in 0..=64 {
+        for j in 0..=64 {
+            let u = Vec2::new(i as f32 / 64.0, j as f32 / 64.0);
+            let s = light.sample(u).expect("a sky without black pixels always samples");
+            assert!((s.wi - frame.to_world(map.sample(u))).length() < 1e-6, "{u}: {s:?}");
+            let (x, y) = map.pixel(frame.to_local(s.wi));
+            assert_eq!(s.radiance, sky[y * w + x], "{u}");
+            assert_eq!(s.pdf, map.pdf(frame.to_local(s.wi)), "{u}");
+            assert_eq!(light.radiance_and_pdf(s.wi), (s.radiance, s.pdf), "{u}");
+        }
+    }
+}
+
+/// Light sampling the sky measures what it must, against closed forms by Archimedes'
+/// `dω = dφ dz` in the map's frame: `E[L/pdf] = ∫ L dω = Σ L_xy ΔΩ_y` per channel, and the
+/// irradiance on a plane facing the zenith, `E[L cos⁺/pdf] = Σ L_xy (2π/w)(z_top⁺² −
+/// z_bottom⁺²)/2`. 4·10⁵ samples; each channel's estimate must be within 5 standard
+/// errors of its closed form, and 5 standard errors must be ≤ 1 % of it (asserted), so a
+/// 1 % bias is caught (a sampler turned by the transpose of its frame is off by tens of
+/// per cent; a pdf that forgot the luminance weighting, by more).
+#[test]
+fn environment_samples_measure_the_skys_power_and_irradiance() {
+    use pathmath::light::EnvironmentLight;
+    let (sky, w, h, frame) = coloured_sky();
+    let light = EnvironmentLight::new(sky.clone(), w, h, frame).unwrap();
+    let pi = std::f64::consts::PI;
+    let (mut power, mut irradiance) = (pathmath::glam::DVec3::ZERO, pathmath::glam::DVec3::ZERO);
+    for (k, c) in sky.iter().enumerate() {
+        let y = k / w;
+        let (top, bottom) = ((pi * y as f64 / h as f64).cos(), (pi * (y + 1) as f64 / h as f64).cos());
+        let c = c.as_dvec3() * (2.0 * pi / w as f64);
+        power += c * (top - bottom);
+        irradiance += c * (top.max(0.0).powi(2) - bottom.max(0.0).powi(2)) / 2.0;
+    }
+    let mut rng = Independent::new(common::stream_seed(504));
+    let n = 400_000u32;
+    let mut sums = [[pathmath::glam::DVec3::ZERO; 2]; 2];
+    for i in 0..n {
+        rng.start(0, i);
+        let s = light.sample(rng.next_2d()).expect("no black pixels");
+        let x = s.radiance.as_dvec3() / s.pdf as f64;
+        let e = x * s.wi.dot(frame.n).max(0.0) as f64;
+        for (sum, v) in sums.iter_mut().zip([x, e]) {
+            sum[0] += v;
+            sum[1] += v * v;
+        }
+    }
+    for ((what, exact), [sum, sum2]) in [("power", power), ("irradiance", irradiance)].into_iter().zip(sums) {
+        let mean = sum / n as f64;
+        let se = ((sum2 / n as f64 - mean * mean).max(pathmath::glam::DVec3::ZERO) / (n - 1) as f64).powf(0.5);
+        for c in 0..3 {
+            assert!(5.0 * se[c] <= 0.01 * exact[c], "{what}[{c}]: {} ± {}: too noisy to check", mean[c], se[c]);
+            assert!(mean[c].is_finite() && (mean[c] - exact[c]).abs() <= 5.0 * se[c], "{what}[{c}]: {} ± {}, closed form {}", mean[c], se[c], exact[c]);
+        }
+    }
+}

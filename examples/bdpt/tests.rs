@@ -9,7 +9,8 @@ use glam::{DVec3, Vec3};
 use indicatif::ProgressBar;
 
 use crate::Args;
-use crate::image_io::{encode, smallpt_byte, srgb_byte};
+use crate::common::srgb_byte;
+use crate::image_io::{encode, smallpt_byte};
 use crate::render::{Film, Summary, render};
 use crate::scene::Scene;
 use crate::{run, scenes};

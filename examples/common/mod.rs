@@ -184,3 +184,52 @@ where
     }))?;
     Ok(())
 }
+
+/// A lat-long sky from an image file (Radiance `.hdr`, OpenEXR, or anything `image`
+/// reads), as linear RGB rows top to bottom, and its size.
+pub fn load_sky(path: &Path) -> std::result::Result<(Vec<glam::Vec3>, usize, usize), String> {
+    let img = image::open(path).map_err(|e| format!("cannot read the sky {}: {e}", path.display()))?.into_rgb32f();
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    Ok((img.pixels().map(|p| glam::Vec3::from_array(p.0)).collect(), w, h))
+}
+
+/// Encodes a linear RGB image (rows top to bottom) for `path`'s extension: `.png` through
+/// `to_byte` (a tone map to 8 bits, [`srgb_byte`] or a renderer's own), `.pfm` and `.exr`
+/// as linear f32 radiance; an unknown extension is an error, so that a program can refuse
+/// it before it renders.
+pub fn encode_image(path: &Path, image: &[glam::Vec3], w: u32, h: u32, to_byte: fn(f32) -> u8) -> std::result::Result<Vec<u8>, String> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let mut out = Vec::new();
+    match ext.as_deref() {
+        Some("png") => {
+            let rgb: Vec<u8> = image.iter().flat_map(|c| [to_byte(c.x), to_byte(c.y), to_byte(c.z)]).collect();
+            image::codecs::png::PngEncoder::new(&mut out).write_image(&rgb, w, h, image::ExtendedColorType::Rgb8).map_err(|e| e.to_string())?;
+        }
+        Some("pfm") => {
+            // Portable float map: header, then little-endian f32 RGB rows, bottom row first.
+            out.extend_from_slice(format!("PF\n{w} {h}\n-1.0\n").as_bytes());
+            for y in (0..h).rev() {
+                for c in &image[(y * w) as usize..((y + 1) * w) as usize] {
+                    for v in c.to_array() {
+                        out.extend_from_slice(&v.to_le_bytes());
+                    }
+                }
+            }
+        }
+        Some("exr") => {
+            // Rgb32F data as bytes in native order, as `image` expects.
+            let data: Vec<u8> = image.iter().flat_map(|c| c.to_array()).flat_map(f32::to_ne_bytes).collect();
+            let mut cursor = std::io::Cursor::new(&mut out);
+            image::codecs::openexr::OpenExrEncoder::new(&mut cursor).write_image(&data, w, h, image::ExtendedColorType::Rgb32F).map_err(|e| e.to_string())?;
+        }
+        _ => return Err(format!("{}: the output must end in .png, .pfm or .exr", path.display())),
+    }
+    Ok(out)
+}
+
+/// Linear radiance to an 8-bit sRGB value (the sRGB transfer curve, clamped).
+pub fn srgb_byte(x: f32) -> u8 {
+    let x = x.clamp(0.0, 1.0);
+    let v = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    (255.0 * v + 0.5) as u8
+}

@@ -25,6 +25,7 @@ use pathmath::mis::power_heuristic;
 use pathmath::sequence::{Independent, Sampler};
 use pathmath::spawn::{offset_ray_origin, spawn_ray};
 
+use crate::render::Settings;
 use crate::scene::Scene;
 
 /// How a path finds light.
@@ -41,8 +42,8 @@ pub enum Strategy {
 /// Bounces after which Russian roulette starts.
 pub const RR_DEPTH: u32 = 3;
 
-/// The radiance arriving along `ray`, one path of at most `max_depth` bounces (0 sees
-/// only emission, 1 is direct light, for every strategy). Each bounce takes four
+/// The radiance arriving along `ray`, one path of at most `settings.max_depth` bounces (0 sees
+/// only emission, 1 is direct light, for every strategy), found by `settings.strategy`. Each bounce takes four
 /// dimensions from `sampler`, already positioned at this pixel sample after the camera's
 /// four: the light sample's and the BSDF sample's 2-D points (one `sample_4d` block of
 /// Sobol). The discrete choices — which light, which lobe, whether roulette ends the
@@ -53,10 +54,9 @@ pub fn radiance<S: Sampler + ?Sized>(
     mut ray: Ray,
     sampler: &mut S,
     choices: &mut Independent,
-    strategy: Strategy,
-    roulette: bool,
-    max_depth: u32,
+    settings: &Settings,
 ) -> Vec3 {
+    let (strategy, max_depth) = (settings.strategy, settings.max_depth);
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
     // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
     let (mut delta, mut prev_pdf) = (true, 0.0f32);
@@ -64,11 +64,9 @@ pub fn radiance<S: Sampler + ?Sized>(
     // roulette must not see: inside glass `beta` is 1/η² of what the path will carry out.
     let mut eta_scale = 1.0f32;
     for depth in 0..=max_depth {
-        let Some(hit) = scene.intersect(&ray) else {
-            break;
-        };
-        let obj = &scene.objects[hit.object];
-        if obj.emission.max_element() > 0.0 {
+        let hit = scene.intersect(&ray);
+        let emitted = scene.emitted(hit.as_ref(), ray.direction);
+        if emitted.max_element() > 0.0 {
             let w = match strategy {
                 _ if delta => 1.0,
                 Strategy::Bsdf => 1.0,
@@ -79,11 +77,15 @@ pub fn radiance<S: Sampler + ?Sized>(
                     1,
                     prev_pdf,
                     1,
-                    scene.light_pdf(hit.object, ray.origin, ray.direction),
+                    scene.light_pdf(hit.map(|h| h.object), ray.origin, ray.direction),
                 ),
             };
-            l += beta * obj.emission * w;
+            l += beta * emitted * w;
         }
+        let Some(hit) = hit else {
+            break;
+        };
+        let obj = &scene.objects[hit.object];
         // The last vertex only adds what it emits: a path has at most `max_depth` bounces
         // whichever strategy found its light.
         if depth == max_depth {
@@ -105,16 +107,16 @@ pub fn radiance<S: Sampler + ?Sized>(
         let u_light = sampler.next_2d();
         let u_pick = choices.next_1d();
         if !delta_bsdf && strategy != Strategy::Bsdf {
-            if let Some((light, ls)) = scene.sample_light(from, u_pick, u_light) {
-                let wi = frame.to_local(ls.wi);
+            if let Some(e) = scene.sample_light(from, u_pick, u_light) {
+                let wi = frame.to_local(e.wi);
                 let f = bsdf.eval(wo, wi);
-                if f.max_element() > 0.0 && scene.unoccluded(from, light, ls.point) {
+                if f.max_element() > 0.0 && scene.unoccluded(from, &e) {
                     let w = if strategy == Strategy::Mis {
-                        power_heuristic(1, ls.pdf, 1, bsdf.pdf(wo, wi))
+                        power_heuristic(1, e.pdf, 1, bsdf.pdf(wo, wi))
                     } else {
                         1.0
                     };
-                    l += beta * f * scene.objects[light].emission * (wi.z.abs() * w / ls.pdf);
+                    l += beta * f * e.radiance * (wi.z.abs() * w / e.pdf);
                 }
             }
         }
@@ -134,7 +136,7 @@ pub fn radiance<S: Sampler + ?Sized>(
         (delta, prev_pdf) = (s.delta, s.pdf);
         ray = spawn_ray(hit.point, error, hit.normal, frame.to_world(s.wi));
 
-        if roulette && depth + 1 >= RR_DEPTH {
+        if settings.roulette && depth + 1 >= RR_DEPTH {
             let q = (beta * eta_scale).max_element().min(0.95);
             if !(choices.next_1d() < q) {
                 break;

@@ -1,6 +1,6 @@
 //! §1.5 — a compact path tracer built on pathmath: a pinhole or thin-lens camera (§1.6),
 //! spheres and quads with the library's BSDFs, its quad and sphere lights sampled by
-//! solid angle, next-event estimation with MIS (power heuristic) and Russian roulette,
+//! solid angle and its environment light, next-event estimation with MIS (power heuristic) and Russian roulette,
 //! driven by any of the crate's samplers.
 //!
 //! `cargo run --release --example pathtracer -- --help` lists the options. The output is
@@ -15,7 +15,6 @@
 #[path = "../common/mod.rs"]
 #[allow(unused_macros)]
 mod common;
-mod image_io;
 mod integrator;
 mod reference;
 mod render;
@@ -31,52 +30,37 @@ use clap::Parser;
 use glam::{Vec2, Vec3};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use image_io::encode;
-use integrator::Strategy;
-use render::{SamplerName, Settings, render};
+use render::{Settings, render};
 
 /// A compact path tracer built on pathmath.
 #[derive(Clone, Debug, Parser)]
 #[command(version, about)]
 struct Args {
-    /// The scene: cornell, cornell-gold, veach, smallpt, furnace, direct-quad or
-    /// direct-sphere (the last three have closed forms).
+    /// The scene: cornell, cornell-gold, veach, smallpt, sky, furnace, sky-furnace,
+    /// direct-quad or direct-sphere (the last four have closed forms).
     #[arg(long, default_value = "cornell")]
     scene: String,
-    /// Samples per pixel.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
-    spp: u32,
+    #[command(flatten)]
+    settings: Settings,
     /// Image width (default: the scene's).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     width: Option<u32>,
     /// Image height (default: the scene's, or the width).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: Option<u32>,
-    /// Where the samples come from.
-    #[arg(long, value_enum, default_value_t = SamplerName::Sobol)]
-    sampler: SamplerName,
-    /// How light is found: BSDF sampling only, light sampling only, or both with MIS.
-    #[arg(long, value_enum, default_value_t = Strategy::Mis)]
-    strategy: Strategy,
-    /// The most bounces of a path: 0 shows only the emission camera rays see, 1 is direct
-    /// light. At most 4096: a path's own generator has 2¹⁶ numbers.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=4096))]
-    max_depth: u32,
-    /// The sampler's randomisation.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
     /// Output file: .png (tonemapped sRGB), .pfm or .exr (linear). Default `<scene>.png`.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// The sky scene's environment: a lat-long image (.hdr, .exr), z up (default: a
+    /// procedural sky).
+    #[arg(long)]
+    env: Option<PathBuf>,
     /// The furnace's albedo ρ ∈ [0, 1).
     #[arg(long, default_value_t = 0.5)]
     albedo: f32,
-    /// Disable Russian roulette (paths then end only at --max-depth or on a miss).
-    #[arg(long)]
-    no_roulette: bool,
     /// Depth of field: the radius of a thin lens (world units; the Cornell box is 2 wide).
     #[arg(long)]
     aperture: Option<f32>,
@@ -87,26 +71,13 @@ struct Args {
 }
 
 impl Args {
-    fn settings(&self) -> Settings {
-        let (spp, sampler, strategy, seed) = (self.spp, self.sampler, self.strategy, self.seed);
-        let (max_depth, roulette) = (self.max_depth, !self.no_roulette);
-        Settings {
-            spp,
-            sampler,
-            strategy,
-            seed,
-            max_depth,
-            roulette,
-        }
-    }
-
     /// The scene, at the size asked for, with the lens asked for.
     fn scene(&self) -> Result<scene::Scene, String> {
         let size = self
             .width
             .or(self.height)
             .map(|w| (w, self.height.unwrap_or(w)));
-        let mut scene = scenes::build(&self.scene, size, self.albedo)?;
+        let mut scene = scenes::build(&self.scene, size, self.albedo, self.env.as_deref())?;
         if self.aperture.is_some() || self.focus_distance.is_some() {
             let focus = match self.focus_distance {
                 Some(d) => d,
@@ -148,7 +119,7 @@ fn run(a: &Args) -> Result<(), String> {
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene)));
     // Refuse an unusable output before rendering: the extension, and a directory we can
     // write to (probed with a temporary file, removed at once).
-    encode(&out, &[Vec3::ZERO], 1, 1)?;
+    common::encode_image(&out, &[Vec3::ZERO], 1, 1, common::srgb_byte)?;
     let dir = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -161,20 +132,21 @@ fn run(a: &Args) -> Result<(), String> {
         Some(t) => t as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let progress = ProgressBar::new(w as u64 * h as u64 * a.spp as u64);
+    let progress = ProgressBar::new(w as u64 * h as u64 * a.settings.spp as u64);
     let style = "{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}";
     progress.set_style(ProgressStyle::with_template(style).map_err(|e| e.to_string())?);
     let start = Instant::now();
-    let (image, summary) = render(&scene, &a.settings(), threads, &progress);
+    let (image, summary) = render(&scene, &a.settings, threads, &progress);
     progress.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    common::write_atomic(&out, &encode(&out, &image, w, h)?).map_err(|e| e.to_string())?;
-    let rate = (w * h) as f64 * a.spp as f64 / secs / 1e6;
-    let what = format!("{:?} strategy, {:?} sampler", a.strategy, a.sampler);
+    let bytes = common::encode_image(&out, &image, w, h, common::srgb_byte)?;
+    common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
+    let rate = (w * h) as f64 * a.settings.spp as f64 / secs / 1e6;
+    let what = format!("{:?} strategy, {:?} sampler", a.settings.strategy, a.settings.sampler);
     say!(
         "{} {w}×{h}, {} spp, {what}, {threads} threads: {secs:.2} s, {rate:.3} M samples/s",
         a.scene,
-        a.spp
+        a.settings.spp
     );
     if summary.non_finite > 0 {
         say!(

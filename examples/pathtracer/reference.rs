@@ -1,8 +1,8 @@
 //! Images known without rendering them: the closed-form expectations that the tests and
 //! the summary compare renders with. A reference must not come from the estimator under
-//! test, and these come from no estimator at all: the furnace's `1/(1 − ρ)`, and the
-//! direct scenes' `ρ E / π` with E from Lambert's polygon formula or the sphere's
-//! irradiance (`pathmath::radiometry`), averaged over each pixel by quadrature.
+//! test, and these come from no estimator at all: the furnace's `1/(1 − ρ)`, the white
+//! furnace's 1, and the direct scenes' `ρ E / π` with E from Lambert's polygon formula or
+//! the sphere's irradiance (`pathmath::radiometry`), averaged over each pixel by quadrature.
 
 use glam::{DVec3, Vec2, Vec3};
 use pathmath::camera::Camera;
@@ -17,6 +17,7 @@ pub fn expected(name: &str, scene: &Scene, albedo: f64) -> Option<Vec<f64>> {
     let (w, h) = (scene.width, scene.height);
     match name {
         "furnace" => Some(vec![furnace(albedo); (w * h) as usize]),
+        "sky-furnace" => Some(vec![1.0; (w * h) as usize]),
         "direct-quad" => Some(direct(DirectLight::Quad, &scene.camera, w, h)),
         "direct-sphere" => Some(direct(DirectLight::Sphere, &scene.camera, w, h)),
         _ => None,

@@ -22,15 +22,28 @@ pub enum SamplerName {
     Sobol,
 }
 
-/// What to render with.
-#[derive(Clone, Copy, Debug)]
+/// What to render with: the options that shape the estimate.
+#[derive(Clone, Copy, Debug, clap::Args)]
 pub struct Settings {
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
     pub spp: u32,
+    /// Where the samples come from.
+    #[arg(long, value_enum, default_value_t = SamplerName::Sobol)]
     pub sampler: SamplerName,
+    /// How light is found: BSDF sampling only, light sampling only, or both with MIS.
+    #[arg(long, value_enum, default_value_t = Strategy::Mis)]
     pub strategy: Strategy,
+    /// The sampler's randomisation.
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// The most bounces of a path.
+    /// The most bounces of a path: 0 shows only the emission camera rays see, 1 is direct
+    /// light. At most 4096: a path's own generator has 2¹⁶ numbers.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=4096))]
     pub max_depth: u32,
+    /// Disable Russian roulette (`roulette` is then false, and paths end only at
+    /// --max-depth or on a miss).
+    #[arg(long = "no-roulette", action = clap::ArgAction::SetFalse)]
     pub roulette: bool,
 }
 
@@ -132,15 +145,7 @@ fn render_tile<S: Sampler>(
                 choices.start(stream, i);
                 let (offset, lens): (Vec2, Vec2) = (sampler.next_2d(), sampler.next_2d());
                 let ray = scene.camera.ray(Camera::film((x, y), offset, w, h), lens);
-                let mut l = radiance(
-                    scene,
-                    ray,
-                    &mut sampler,
-                    &mut choices,
-                    s.strategy,
-                    s.roulette,
-                    s.max_depth,
-                );
+                let mut l = radiance(scene, ray, &mut sampler, &mut choices, s);
                 if !l.is_finite() {
                     (l, bad) = (Vec3::ZERO, bad + 1);
                 }

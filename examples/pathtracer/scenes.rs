@@ -1,15 +1,19 @@
 //! The scenes, as data: `cornell` (default), `cornell-gold`, `veach` (Veach's MIS
 //! plates, as in Nori's `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's
-//! smallpt), and three whose every pixel has a closed form (`reference.rs`): `furnace`
-//! (1/(1 − ρ) everywhere), and `direct-quad` and `direct-sphere`, a diffuse floor under
-//! one light and nothing else.
+//! smallpt), `sky` (three spheres on a floor under an environment map), and four whose
+//! every pixel has a closed form (`reference.rs`): `furnace` (1/(1 − ρ) everywhere),
+//! `sky-furnace` (1 everywhere), and `direct-quad` and `direct-sphere`, a diffuse floor
+//! under one light and nothing else.
 
+use std::f32::consts::{PI, TAU};
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
 use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, Scaled};
 use pathmath::camera::Camera;
-use pathmath::light::{Light, SphereLight};
+use pathmath::frame::Frame;
+use pathmath::light::{EnvironmentLight, Light, SphereLight};
 
 use crate::scene::{Object, Scene, Shape};
 
@@ -25,18 +29,31 @@ fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
     obj(shape, Lambertian::new(Vec3::from_array(rho)), 0.0)
 }
 
+/// A diffuse parallelogram `corner + s e0 + t e1`.
+fn wall(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3], rho: [f32; 3]) -> Object {
+    diffuse(Shape::quad(corner, e0, e1), rho)
+}
+
 fn light(shape: Shape, radiance: f32) -> Object {
     obj(shape, Lambertian::new(Vec3::ZERO), radiance)
 }
 
-/// The scene called `name` at `size` (or its default size).
-pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene, String> {
+/// The scene called `name` at `size` (or its default size); the `sky` scene's map is the
+/// lat-long image `env` if given.
+pub fn build(
+    name: &str,
+    size: Option<(u32, u32)>,
+    albedo: f32,
+    env: Option<&Path>,
+) -> Result<Scene, String> {
     let s = |default| size.unwrap_or(default);
     match name {
         "cornell" => Ok(cornell(s((512, 512)), false)),
         "cornell-gold" => Ok(cornell(s((512, 512)), true)),
         "veach" => Ok(veach(s((768, 512)))),
         "smallpt" => Ok(smallpt(s((1024, 768)))),
+        "sky" => sky(s((640, 360)), env),
+        "sky-furnace" => Ok(sky_furnace(s((64, 64)))),
         "direct-quad" => Ok(direct(s((256, 256)), DirectLight::Quad)),
         "direct-sphere" => Ok(direct(s((256, 256)), DirectLight::Sphere)),
         "furnace" if (0.0..1.0).contains(&albedo) => Ok(furnace(s((64, 64)), albedo)),
@@ -44,12 +61,15 @@ pub fn build(name: &str, size: Option<(u32, u32)>, albedo: f32) -> Result<Scene,
             "--albedo must be in [0, 1) for the furnace, got {albedo}"
         )),
         other => Err(format!(
-            "unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, furnace, direct-quad, direct-sphere)"
+            "unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, sky, furnace, sky-furnace, direct-quad, direct-sphere)"
         )),
     }
 }
 
-fn camera(eye: Vec3, target: Vec3, vfov: f32, (w, h): (u32, u32)) -> Camera {
+/// A pinhole at `eye` looking at `target`, y up, with the vertical field of view `vfov`
+/// in degrees, for a film of `(w, h)` pixels.
+fn camera((eye, target, vfov): ([f32; 3], [f32; 3], f32), (w, h): (u32, u32)) -> Camera {
+    let (eye, target) = (Vec3::from_array(eye), Vec3::from_array(target));
     Camera::pinhole(eye, target, Vec3::Y, vfov, w as f32 / h as f32)
         .expect("scene cameras are valid")
 }
@@ -68,27 +88,13 @@ pub fn cornell(size: (u32, u32), gold: bool) -> Scene {
     } else {
         Arc::new(Mirror::new(Vec3::splat(0.95)))
     };
+    let (red, green) = ([0.63, 0.065, 0.05], [0.14, 0.45, 0.091]);
     let objects = vec![
-        diffuse(
-            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
-            white,
-        ), // floor
-        diffuse(
-            Shape::quad([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
-            white,
-        ), // ceiling
-        diffuse(
-            Shape::quad([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
-            white,
-        ), // back
-        diffuse(
-            Shape::quad([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
-            [0.63, 0.065, 0.05],
-        ), // left
-        diffuse(
-            Shape::quad([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
-            [0.14, 0.45, 0.091],
-        ), // right
+        wall([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0], white), // floor
+        wall([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0], white), // ceiling
+        wall([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0], white), // back
+        wall([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0], red),   // left
+        wall([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0], green),  // right
         light(
             Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
             17.0,
@@ -104,16 +110,8 @@ pub fn cornell(size: (u32, u32), gold: bool) -> Scene {
             0.0,
         ),
     ];
-    Scene::new(
-        objects,
-        camera(
-            Vec3::new(0.0, 1.0, 3.9),
-            Vec3::new(0.0, 1.0, 0.0),
-            40.0,
-            size,
-        ),
-        size,
-    )
+    let view = ([0.0, 1.0, 3.9], [0.0, 1.0, 0.0], 40.0);
+    Scene::new(objects, None, camera(view, size), size)
 }
 
 /// Veach's MIS scene: four plates of grey metal (complex index 0.25 + 2.35i) of GGX
@@ -145,24 +143,20 @@ pub fn veach(size: (u32, u32)) -> Scene {
     ] {
         objects.push(light(Shape::sphere([x, 0.0, 0.0], r), l));
     }
-    objects.push(diffuse(
-        Shape::quad([-20.0, -4.14615, -20.0], [40.0, 0.0, 0.0], [0.0, 0.0, 40.0]),
+    objects.push(wall(
+        [-20.0, -4.14615, -20.0],
+        [40.0, 0.0, 0.0],
+        [0.0, 0.0, 40.0],
         [0.1; 3],
     ));
-    objects.push(diffuse(
-        Shape::quad([-20.0, -4.14615, -2.0], [40.0, 0.0, 0.0], [0.0, 30.0, 0.0]),
+    objects.push(wall(
+        [-20.0, -4.14615, -2.0],
+        [40.0, 0.0, 0.0],
+        [0.0, 30.0, 0.0],
         [0.1; 3],
     ));
-    Scene::new(
-        objects,
-        camera(
-            Vec3::new(0.0, 6.0, 27.5),
-            Vec3::new(0.0, -1.5, 2.5),
-            25.0,
-            size,
-        ),
-        size,
-    )
+    let view = ([0.0, 6.0, 27.5], [0.0, -1.5, 2.5], 25.0);
+    Scene::new(objects, None, camera(view, size), size)
 }
 
 /// smallpt's nine spheres, seen as smallpt sees them: from (50, 52, 295.6) along
@@ -196,10 +190,12 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         light(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
     ];
     let eye = Vec3::new(50.0, 52.0, 295.6);
+    // The target far along the view: near the eye, f32's 3·10⁻⁵ at 295 would tilt it.
+    let target = eye + 1000.0 * Vec3::new(0.0, -0.042612, -1.0);
     let vfov = 2.0 * (0.5f32 * 0.5135).atan().to_degrees();
-    let cam = // The target far along the view: near the eye, f32's 3·10⁻⁵ at 295 would tilt it.
-    camera(eye, eye + 1000.0 * Vec3::new(0.0, -0.042612, -1.0), vfov, size).with_near_clip(140.0).expect("a valid clip");
-    let mut scene = Scene::new(objects, cam, size);
+    let cam = camera((eye.to_array(), target.to_array(), vfov), size);
+    let cam = cam.with_near_clip(140.0).expect("a valid clip");
+    let mut scene = Scene::new(objects, None, cam, size);
     let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0)
         .and_then(|s| s.with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0));
     scene.lights[0].1 = Light::Sphere(sphere.expect("a valid cap"));
@@ -214,16 +210,64 @@ pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
         Lambertian::new(Vec3::splat(albedo)),
         1.0,
     )];
-    Scene::new(
-        objects,
-        camera(
-            Vec3::new(0.1, 0.2, 0.05),
-            Vec3::new(0.3, 0.1, -1.0),
-            70.0,
-            size,
-        ),
-        size,
-    )
+    let view = ([0.1, 0.2, 0.05], [0.3, 0.1, -1.0], 70.0);
+    Scene::new(objects, None, camera(view, size), size)
+}
+
+/// The sky's 256 × 128 lat-long map (z up, as the library's): blue brightening towards
+/// the zenith, a brown ground, and a sun of radius 0.1 rad, 37° up, at 60× the sky's
+/// zenith: a third of the light on the floor, so that BSDF sampling alone still converges.
+fn procedural_sky() -> (Vec<Vec3>, usize, usize) {
+    let (w, h) = (256, 128);
+    let sun = Vec3::new(0.6, 0.3, 0.5).normalize();
+    let pixel = |k: usize| {
+        let phi = TAU * ((k % w) as f32 + 0.5) / w as f32;
+        let theta = PI * ((k / w) as f32 + 0.5) / h as f32;
+        let d = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let sky = if d.z > 0.0 {
+            Vec3::new(0.3, 0.5, 1.0) * (0.4 + 0.6 * d.z)
+        } else {
+            Vec3::new(0.2, 0.15, 0.1)
+        };
+        let in_sun = d.dot(sun) > 0.1f32.cos();
+        sky + Vec3::new(60.0, 55.0, 45.0) * in_sun as u8 as f32
+    };
+    ((0..w * h).map(pixel).collect(), w, h)
+}
+
+/// Three spheres — glass, rough gold, white — on a grey floor under the procedural sky,
+/// or under the lat-long image `env`; the map's zenith is the scene's +y.
+fn sky(size: (u32, u32), env: Option<&Path>) -> Result<Scene, String> {
+    let (pixels, w, h) = match env {
+        Some(path) => crate::common::load_sky(path)?,
+        None => procedural_sky(),
+    };
+    let frame = Frame::from_normal_tangent(Vec3::Y, Vec3::X);
+    let sky = EnvironmentLight::new(pixels, w, h, frame).map_err(|e| format!("--env: {e}"))?;
+    let gold = RoughConductor::new(0.2, Vec3::new(0.166, 0.433, 1.4), Vec3::new(3.15, 2.36, 1.87));
+    let objects = vec![
+        wall([-20.0, 0.0, -20.0], [0.0, 0.0, 40.0], [40.0, 0.0, 0.0], [0.5; 3]),
+        obj(Shape::sphere([-2.2, 1.0, 0.0], 1.0), Dielectric::new(1.5), 0.0),
+        obj(Shape::sphere([0.0, 1.0, -0.5], 1.0), gold, 0.0),
+        diffuse(Shape::sphere([2.2, 1.0, 0.0], 1.0), [0.8; 3]),
+    ];
+    let view = ([0.0, 2.5, 8.0], [0.0, 0.8, 0.0], 40.0);
+    Ok(Scene::new(objects, Some(sky), camera(view, size), size))
+}
+
+/// The white furnace: a constant sky of radiance 1 over a white diffuse sphere and quad,
+/// a perfect mirror and a glass sphere, none of which absorbs: every path ends in the sky
+/// with its throughput's expectation 1, so every pixel is 1.
+fn sky_furnace(size: (u32, u32)) -> Scene {
+    let sky = EnvironmentLight::constant(Vec3::ONE).expect("a valid constant sky");
+    let objects = vec![
+        wall([-1.5, -0.8, -1.5], [0.0, 0.0, 3.0], [3.0, 0.0, 0.0], [1.0; 3]),
+        diffuse(Shape::sphere([-0.6, 0.0, 0.0], 0.5), [1.0; 3]),
+        obj(Shape::sphere([0.5, 0.0, -0.3], 0.5), Dielectric::new(1.5), 0.0),
+        obj(Shape::sphere([0.2, 0.8, -0.8], 0.4), Mirror::new(Vec3::ONE), 0.0),
+    ];
+    let view = ([0.0, 0.8, 3.0], [0.0, 0.1, 0.0], 50.0);
+    Scene::new(objects, Some(sky), camera(view, size), size)
 }
 
 /// The light of a direct-lighting scene.
@@ -271,7 +315,8 @@ pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
     let (eye, target, vfov) = DIRECT_CAMERA;
     Scene::new(
         vec![floor, emitter],
-        camera(Vec3::from_array(eye), Vec3::from_array(target), vfov, size),
+        None,
+        camera((eye, target, vfov), size),
         size,
     )
 }

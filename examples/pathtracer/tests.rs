@@ -8,7 +8,7 @@ use glam::{DVec3, Vec2, Vec3};
 use indicatif::ProgressBar;
 
 use crate::Args;
-use crate::image_io::{encode, srgb_byte};
+use crate::common::{encode_image, srgb_byte};
 use crate::render::{Summary, render};
 use crate::scene::Scene;
 use crate::{run, scenes};
@@ -28,7 +28,7 @@ fn seed() -> u64 {
 fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulette: bool) -> Args {
     let mut a = sized_args(scene, strategy, sampler, (size, size), spp, seed(), &[]);
     if !roulette {
-        (a.no_roulette, a.max_depth) = (true, 20);
+        (a.settings.roulette, a.settings.max_depth) = (false, 20);
     }
     a
 }
@@ -72,7 +72,7 @@ fn sized_args(
 
 fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
     let scene = a.scene().unwrap();
-    let (image, summary) = render(&scene, &a.settings(), threads, &ProgressBar::hidden());
+    let (image, summary) = render(&scene, &a.settings, threads, &ProgressBar::hidden());
     (scene, image, summary)
 }
 
@@ -112,13 +112,42 @@ fn independent_render(
 /// the mean is close to normal.
 #[test]
 fn furnace_is_two_for_every_strategy_and_sampler() {
-    let z_max = z_critical(24 + 24 * 16);
-    let truth = crate::reference::furnace(0.5);
+    let samplers = ["independent", "stratified", "halton", "sobol"];
+    every_pixel_is("furnace", crate::reference::furnace(0.5), &samplers, 20, (512, 1024));
+}
+
+/// The white furnace (`sky-furnace`): a constant sky of radiance 1 over a white diffuse
+/// sphere and floor, a perfect mirror and a glass sphere, which absorb nothing, so every
+/// pixel's expectation is 1 — through the library's environment light, sampled and hit
+/// (its MIS weights must sum to 1 at every vertex), its shadow rays to infinity, and
+/// paths through the glass, whose η² in and out must cancel. The same comparisons as
+/// the furnace's above. Without roulette BSDF sampling returns exactly 1 unless a path
+/// is still among the objects when it is cut: at 20 bounces that lost 1·10⁻⁵ of the
+/// image (measured with 24² × 4096 paths), at the 64 used here it loses < 10⁻⁹. The
+/// 4 × 4 pixels get 16 384 paths: with roulette a path is 1, 0 or 1/0.95ᵏ, and at 1024
+/// a pixel's rare zeros left its sample variance too small to trust. What it catches
+/// (put back by hand): an escaped ray's MIS weight without the sky's density (1 on top of
+/// light sampling's: MIS +7.5 % over the image, 470 standard errors); shadow rays towards
+/// the sky that nothing blocks (light sampling +14 %, 147 standard errors).
+#[test]
+fn the_white_furnace_is_one_for_every_strategy() {
+    every_pixel_is("sky-furnace", 1.0, &["independent", "sobol"], 64, (2048, 16384));
+}
+
+/// Every pixel of `scene` has the expectation `truth`, for every strategy and each of
+/// `samplers`, with roulette and without (then with at most `depth` bounces), with
+/// `spp.0` paths per pixel over the 24 × 24 image and `spp.1` in the 4 × 4 one.
+fn every_pixel_is(scene: &str, truth: f64, samplers: &[&str], depth: u32, spp: (u32, u32)) {
+    // Each configuration compares the image and 16 pixels.
+    let z_max = z_critical(3 * samplers.len() * 2 * (1 + 16));
     for strategy in ["bsdf", "light", "mis"] {
-        for sampler in ["independent", "stratified", "halton", "sobol"] {
+        for &sampler in samplers {
             for roulette in [true, false] {
-                let what = format!("{strategy}, {sampler}, roulette {roulette}");
-                let a = args("furnace", strategy, sampler, 512, 24, roulette);
+                let what = format!("{scene}: {strategy}, {sampler}, roulette {roulette}");
+                let mut a = args(scene, strategy, sampler, spp.0, 24, roulette);
+                if !roulette {
+                    a.settings.max_depth = depth;
+                }
                 let (_, image, summary) = render_quiet(&a, 2);
                 assert_eq!(summary.non_finite, 0);
                 assert!(image.iter().all(|c| c.is_finite()));
@@ -131,7 +160,8 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
                     mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5,
                     "{what}: mean {mean} ± {se}"
                 );
-                let a = args("furnace", strategy, sampler, 1024, 4, roulette);
+                a.settings.spp = spp.1;
+                (a.width, a.height) = (Some(4), Some(4));
                 let (_, image, summary) = render_quiet(&a, 2);
                 for (k, p) in summary.pixels.iter().enumerate() {
                     let err = (p.mean() - truth).abs();
@@ -161,7 +191,7 @@ fn max_depth_bounds_the_bounces_of_every_estimator() {
     for (depth, truth) in [(0u32, 1.0f64), (1, 1.5), (3, 1.875)] {
         for strategy in ["bsdf", "light", "mis"] {
             let mut a = args("furnace", strategy, "independent", 1024, 16, false);
-            a.max_depth = depth;
+            a.settings.max_depth = depth;
             let (_, image, summary) = render_quiet(&a, 2);
             assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite()));
             let (mean, se) = region(&summary, 16, 0..16, 0..16);
@@ -358,7 +388,7 @@ fn direct_light_matches_the_closed_form() {
     ];
     let mut all = Vec::new();
     for scene_name in ["direct-quad", "direct-sphere"] {
-        let scene = scenes::build(scene_name, Some((w, h)), 0.5).unwrap();
+        let scene = scenes::build(scene_name, Some((w, h)), 0.5, None).unwrap();
         let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
         let truth = expected.iter().sum::<f64>() / expected.len() as f64;
         assert!(
@@ -597,6 +627,28 @@ fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
     );
 }
 
+/// The sky scene (glass, rough gold and white spheres on a floor under the procedural
+/// sky, `scenes::sky`): MIS and light sampling against BSDF sampling, which never samples
+/// the sky (`references/sky-32x32-bsdf.txt`: 10⁹ BSDF-sampled paths, 0.016 % standard
+/// error over the image, ≤ 0.09 % in any 4 × 4 region), region by region. So the
+/// environment light's sample, its density in the MIS weights, its frame and its
+/// radiance lookup are checked against what BSDF-sampled rays see when they escape.
+/// Resolution (asserted by `compare_with_stored`): at 5 standard errors 0.5 % over the
+/// image, 1 % in each 2 × 2 region, 2 % in each 4 × 4, with 12 288 paths per pixel (the
+/// largest batch standard error, light sampling's under the glass sphere, is 0.74 of the
+/// allowed). What it catches: the sky sampled in a frame turned the wrong way (MIS −29 %
+/// over the image, 860 standard errors); its density 5 % high (light sampling −3.3 %).
+#[test]
+fn a_sky_lit_scene_agrees_with_bsdf_sampling_region_by_region() {
+    let table = stored_regions(include_str!("references/sky-32x32-bsdf.txt"));
+    agree_with_stored(
+        "sky",
+        (32, 32),
+        &table,
+        &[("mis", 12288, 0.005), ("light", 12288, 0.005)],
+    );
+}
+
 /// Renders `scene` with each `(strategy, spp, resolution)` and checks every one against
 /// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
 fn agree_with_stored(
@@ -714,7 +766,7 @@ fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
 #[test]
 fn smallpts_view_is_smallpts() {
     let (w, h) = (256u32, 192u32);
-    let scene = scenes::build("smallpt", Some((w, h)), 0.5).unwrap();
+    let scene = scenes::build("smallpt", Some((w, h)), 0.5, None).unwrap();
     let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
     let cx = DVec3::new(w as f64 * 0.5135 / h as f64, 0.0, 0.0);
     let cy = cx.cross(dir).normalize() * 0.5135;
@@ -794,15 +846,37 @@ fn bad_arguments_are_refused_and_outputs_encode() {
     assert!(run(&a).is_err());
     // PFM: header and 3 floats per pixel.
     let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
-    let pfm = encode(std::path::Path::new("a.pfm"), &img, 3, 2).unwrap();
+    let pfm = encode_image(std::path::Path::new("a.pfm"), &img, 3, 2, srgb_byte).unwrap();
     assert!(pfm.starts_with(b"PF\n3 2\n-1.0\n") && pfm.len() == 12 + 6 * 12);
     assert!(
-        encode(std::path::Path::new("a.exr"), &img, 3, 2)
+        encode_image(std::path::Path::new("a.exr"), &img, 3, 2, srgb_byte)
             .unwrap()
             .starts_with(&[0x76, 0x2f, 0x31, 0x01])
     );
     assert_eq!(srgb_byte(1.0), 255);
     assert_eq!(srgb_byte(0.0), 0);
+}
+
+/// `--env FILE` lights the sky scene with the file: a 4 × 2 Radiance `.hdr` of
+/// radiance (1, 0.5, 0.25) (exact in RGBE) written with the `image` crate; the camera's
+/// top row looks above the horizon, where the floor ends, so its rays see the sky itself,
+/// with weight 1 under every strategy: exactly the file's radiance (the procedural sky
+/// there is blue). A missing file is a clear error.
+#[test]
+fn an_env_file_lights_the_sky_scene() {
+    let c = [1.0f32, 0.5, 0.25];
+    let img = image::Rgb32FImage::from_fn(4, 2, |_, _| image::Rgb(c));
+    let path = std::env::temp_dir().join(format!("pathtracer-env-{}.hdr", std::process::id()));
+    image::DynamicImage::ImageRgb32F(img).save(&path).unwrap();
+    let env = ["--env", path.to_str().unwrap()];
+    let a = sized_args("sky", "mis", "independent", (8, 8), 1, 1, &env);
+    let (_, image, _) = render_quiet(&a, 1);
+    std::fs::remove_file(&path).ok();
+    for (x, px) in image[..8].iter().enumerate() {
+        assert_eq!(*px, Vec3::from_array(c), "top row, pixel {x}");
+    }
+    let a = sized_args("sky", "mis", "independent", (8, 8), 1, 1, &["--env", "/nonexistent.hdr"]);
+    assert!(a.scene().err().expect("a missing sky is refused").contains("cannot read the sky"));
 }
 
 /// A PFM holds the image as a reader expects it (`scripts/mse.py` reads them): the
@@ -813,7 +887,7 @@ fn pfm_rows_run_bottom_to_top() {
     let image: Vec<Vec3> = (0..w * h)
         .map(|k| Vec3::new(k as f32, 0.5 / (k + 1) as f32, -(k as f32) * 1e-3))
         .collect();
-    let pfm = encode(std::path::Path::new("a.pfm"), &image, w, h).unwrap();
+    let pfm = encode_image(std::path::Path::new("a.pfm"), &image, w, h, srgb_byte).unwrap();
     let header = b"PF\n5 3\n-1.0\n";
     assert!(pfm.starts_with(header) && pfm.len() == header.len() + (12 * w * h) as usize);
     let value = |k: usize| f32::from_le_bytes(pfm[header.len() + 4 * k..][..4].try_into().unwrap());
@@ -885,7 +959,7 @@ fn write_region_reference() {
 #[ignore]
 fn pixel_z_scores_are_standard_normal() {
     let (w, h) = (32u32, 32u32);
-    let scene = scenes::build("direct-quad", Some((w, h)), 0.5).unwrap();
+    let scene = scenes::build("direct-quad", Some((w, h)), 0.5, None).unwrap();
     let expected = crate::reference::expected("direct-quad", &scene, 0.5).unwrap();
     let (mut above, mut below, mut n) = (0u32, 0u32, 0u32);
     for s in 0..40 {

@@ -165,12 +165,27 @@ impl EnvironmentMap {
         if width == 0 || height == 0 || luminance.len() != width.saturating_mul(height) {
             return Err(DistributionError::Shape { len: luminance.len(), width, height });
         }
+        EnvironmentMap::from_fn(width, height, |x, y| luminance[y * width + x])
+    }
+
+    /// The map of the `width × height` luminance values `luminance(x, y)`, computed where
+    /// they are needed (a renderer's RGB sky needs no luminance copy); the errors of
+    /// [`EnvironmentMap::new`], the index of an invalid value being `y * width + x`.
+    /// `luminance` is called twice per pixel, from several threads with the `parallel`
+    /// feature.
+    pub fn from_fn(width: usize, height: usize, luminance: impl Fn(usize, usize) -> f32 + Sync) -> Result<EnvironmentMap, DistributionError> {
+        if width == 0 || height == 0 {
+            return Err(DistributionError::Empty);
+        }
+        if width > super::MAX_SIDE || height > super::MAX_SIDE {
+            return Err(DistributionError::TooLarge(width.max(height)));
+        }
         let z: Vec<f64> = (0..=height).map(|j| latlong_z(j, height)).collect();
         let dz: Vec<f64> = (0..height).map(|j| latlong_dz(j, height)).collect();
-        let black = luminance.iter().all(|&l| l == 0.0);
+        let black = (0..height).all(|y| (0..width).all(|x| luminance(x, y) == 0.0));
         // Weights L Δz / 2 (≤ L, so finite for every finite L): the constant cancels.
         let table = CompactDistribution2D::from_fn(width, height, |x, y| {
-            let l = luminance[y * width + x];
+            let l = luminance(x, y);
             if black { (0.5 * dz[y]) as f32 } else if l >= 0.0 && l.is_finite() { (l as f64 * 0.5 * dz[y]) as f32 } else { f32::NAN }
         })?;
         // Φ = Σ L Δz 2π/w = (mean weight) · w h · 2 · 2π/w.
