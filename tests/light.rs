@@ -267,9 +267,9 @@ fn an_environment_light_is_its_map_turned_into_the_world() {
 /// `dω = dφ dz` in the map's frame: `E[L/pdf] = ∫ L dω = Σ L_xy ΔΩ_y` per channel, and the
 /// irradiance on a plane facing the zenith, `E[L cos⁺/pdf] = Σ L_xy (2π/w)(z_top⁺² −
 /// z_bottom⁺²)/2`. 4·10⁵ samples; each channel's estimate must be within 5 standard
-/// errors of its closed form, and 5 standard errors must be ≤ 1 % of it (asserted), so a
-/// 1 % bias is caught (a sampler turned by the transpose of its frame is off by tens of
-/// per cent; a pdf that forgot the luminance weighting, by more).
+/// errors of its closed form, and 5 standard errors must be ≤ 1 % of it (asserted; they
+/// are ~0.35 %), so a 1 % bias is caught. Put back by hand: a sampler turned by the
+/// transpose of its frame (the red power −17 %) and a pdf 2 % high both fail.
 #[test]
 fn environment_samples_measure_the_skys_power_and_irradiance() {
     use pathmath::light::EnvironmentLight;
