@@ -282,6 +282,7 @@ fn region(
 
 /// One comparison of two estimates: the z-score of their difference, and the standard
 /// error of the difference relative to the reference (the test's resolution).
+#[derive(Clone, Debug)]
 struct Comparison {
     what: String,
     z: f64,
@@ -315,11 +316,53 @@ fn t_critical(tests: usize, dof: f64) -> f64 {
 /// resolution it is meant to have: its standard error must be at most `resolution` / 5
 /// of the reference (a difference of `resolution` is then 5 standard errors). A test
 /// whose noise hides the bias it is for fails here instead of passing.
+/// The critical value of a comparison's |z| in a family of `family` at a family-wise 1 %:
+/// Student t for batch means, the normal otherwise.
+fn critical(c: &Comparison, family: usize) -> f64 {
+    c.dof
+        .map_or_else(|| z_critical(family), |dof| t_critical(family, dof))
+}
+
+/// Each render's comparisons whose |z| is beyond the family's critical value are tried
+/// again on an independent render with more paths, whose result stands in their place:
+/// `runs` holds each render's range in `all` and how to make its independent retry.
+///
+/// Why this keeps the test's level and its power. A correct estimator now fails only if
+/// the independent retry fails too, which it does at the family's level or less. A bias
+/// at a comparison's resolution is 5 standard errors of the first render, flagged as
+/// often as the single-stage test would fail, and ≥ 7 of a retry with ≥ 2× the paths,
+/// which then fails for certain: the power is the single-stage test's. Why it is needed:
+/// light sampling's paths are bounded above with a tail towards small values, and at
+/// |z| ≈ 4.9 the right tail of their z is about twice the normal one (Edgeworth:
+/// `φ(z) γ (2z² + 1)/(6√n)` at skewness γ ≈ −1, n = 2048), which neither Student t nor
+/// batch means change: batches keep the mean's skewness `γ/√n`. Caustic paths through
+/// glass have heavy tails too. Under 20 seeds three comparisons failed so, each within
+/// its standard error of the truth in a longer render.
+fn retry_flagged(
+    all: &mut [(Comparison, f64)],
+    family: usize,
+    runs: Vec<(std::ops::Range<usize>, Box<dyn Fn() -> Vec<(Comparison, f64)> + '_>)>,
+) {
+    for (range, retry) in runs {
+        let start = range.start;
+        let flagged: Vec<usize> = range
+            .filter(|&k| !(all[k].0.z.abs() <= critical(&all[k].0, family)))
+            .collect();
+        if flagged.is_empty() {
+            continue;
+        }
+        let again = retry();
+        for k in flagged {
+            let (mut c, resolution) = again[k - start].clone();
+            println!("retried: {} → {}", all[k].0.what, c.what);
+            c.what = format!("{} (retried on an independent render)", c.what);
+            all[k] = (c, resolution);
+        }
+    }
+}
+
 fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
-    let critical = |c: &Comparison| {
-        c.dof
-            .map_or_else(|| z_critical(family), |dof| t_critical(family, dof))
-    };
+    let critical = |c: &Comparison| critical(c, family);
     // For the log: how close the worst comparison came to each limit.
     let worst = |f: &dyn Fn(&(Comparison, f64)) -> f64| {
         comparisons
@@ -371,7 +414,8 @@ fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
 /// mean) or ≤ 3 % (BSDF sampling, whose σ is 3–5× the mean: it finds a small light only
 /// by chance), and, for light sampling and MIS, ≤ 8 % for each of the 1024 pixels (a
 /// local error — a light's edge, a visibility seam — that the means would dilute).
-/// All comparisons together at a family-wise 1 % (Šidák; |z| ≲ 4.9).
+/// All comparisons together at a family-wise 1 % (Šidák; |z| ≲ 4.9), each one beyond it
+/// tried again on an independent render with 4× the paths (`retry_flagged`).
 ///
 /// What it catches: a one-sided quad light (its lit face points away from the floor:
 /// every pixel 100 % dark), a pdf off by a constant, a cone or cap density that is not
@@ -379,7 +423,6 @@ fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
 /// rim was 0.024 % — below this test; `offset`'s doc says how it was found).
 #[test]
 fn direct_light_matches_the_closed_form() {
-    let (w, h) = (32u32, 32u32);
     let configs = [
         ("bsdf", "independent", 40960u32),
         ("light", "independent", 2048),
@@ -387,99 +430,86 @@ fn direct_light_matches_the_closed_form() {
         ("mis", "sobol", 2048),
     ];
     let mut all = Vec::new();
+    let mut runs: Vec<(_, Box<dyn Fn() -> _>)> = Vec::new();
     for scene_name in ["direct-quad", "direct-sphere"] {
-        let scene = scenes::build(scene_name, Some((w, h)), 0.5, None).unwrap();
-        let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
-        let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-        assert!(
-            truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0),
-            "every pixel sees the lit floor"
-        );
-        for (stream, &(estimator, sampler, spp)) in configs.iter().enumerate() {
-            let a = Args::parse_from([
-                "pathtracer",
-                "--scene",
-                scene_name,
-                "--strategy",
-                estimator,
-                "--sampler",
-                sampler,
-                "--spp",
-                &spp.to_string(),
-                "--width",
-                "32",
-                "--height",
-                "32",
-                "--seed",
-                &(seed() * 1000 + stream as u64).to_string(),
-            ]);
-            let (_, image, summary) = render_quiet(&a, 2);
-            assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0);
-            let what = format!("{scene_name}, {estimator}, {sampler}");
-            // The closed form as a "render" with no noise.
-            let exact = |xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
-                let (mut sum, mut n) = (0.0, 0.0);
-                for y in ys {
-                    for x in xs.clone() {
-                        sum += expected[(y * w + x) as usize];
-                        n += 1.0;
-                    }
-                }
-                (sum / n, 0.0)
-            };
-            // Resolutions relative to the image's mean radiance: the floor far from the
-            // light is ten times darker than under it, and a relative 1 % there would cost
-            // BSDF sampling a hundred times the paths.
-            let cmp = |label: String, got: (f64, f64), want: (f64, f64)| Comparison {
-                what: format!(
-                    "{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}",
-                    got.0, got.1, want.0
-                ),
-                z: (got.0 - want.0) / got.1,
-                relative_se: got.1 / truth,
-                difference: (got.0 - want.0) / truth,
-                dof: None,
-            };
-            all.push((
-                cmp(
-                    "whole image".into(),
-                    region(&summary, w, 0..w, 0..h),
-                    exact(0..w, 0..h),
-                ),
-                0.005,
-            ));
-            let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
-            for ry in 0..4 {
-                for rx in 0..4 {
-                    let (xs, ys) = (rx * w / 4..(rx + 1) * w / 4, ry * h / 4..(ry + 1) * h / 4);
-                    all.push((
-                        cmp(
-                            format!("region ({rx}, {ry})"),
-                            region(&summary, w, xs.clone(), ys.clone()),
-                            exact(xs, ys),
-                        ),
-                        regional,
-                    ));
-                }
-            }
-            if estimator != "bsdf" {
-                for y in 0..h {
-                    for x in 0..w {
-                        all.push((
-                            cmp(
-                                format!("pixel ({x}, {y})"),
-                                region(&summary, w, x..x + 1, y..y + 1),
-                                exact(x..x + 1, y..y + 1),
-                            ),
-                            0.08,
-                        ));
-                    }
-                }
-            }
+        for (stream, &config) in configs.iter().enumerate() {
+            let seed = seed() * 1000 + stream as u64;
+            let comparisons = direct_comparisons(scene_name, config, seed);
+            let (estimator, sampler, spp) = config;
+            // The retry: 4× the paths (a bias at the resolution is then 10 standard errors).
+            let retry = move || direct_comparisons(scene_name, (estimator, sampler, 4 * spp), seed + 500);
+            runs.push((all.len()..all.len() + comparisons.len(), Box::new(retry)));
+            all.extend(comparisons);
         }
     }
     let family = all.len();
+    retry_flagged(&mut all, family, runs);
     assert_agree(&all, family);
+}
+
+/// The comparisons of one render of a direct scene with `(estimator, sampler, spp)` and
+/// render seed `seed` against its closed form: the image, its 4 × 4 regions and, but for
+/// BSDF sampling, its pixels (see `direct_light_matches_the_closed_form`).
+fn direct_comparisons(
+    scene_name: &str,
+    (estimator, sampler, spp): (&str, &str, u32),
+    seed: u64,
+) -> Vec<(Comparison, f64)> {
+    let (w, h) = (32u32, 32u32);
+    let scene = scenes::build(scene_name, Some((w, h)), 0.5, None).unwrap();
+    let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
+    let truth = expected.iter().sum::<f64>() / expected.len() as f64;
+    assert!(
+        truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0),
+        "every pixel sees the lit floor"
+    );
+    let a = sized_args(scene_name, estimator, sampler, (w, h), spp, seed, &[]);
+    let (_, image, summary) = render_quiet(&a, 2);
+    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0);
+    let what = format!("{scene_name}, {estimator}, {sampler}");
+    // The closed form as a "render" with no noise.
+    let exact = |xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
+        let (mut sum, mut n) = (0.0, 0.0);
+        for y in ys {
+            for x in xs.clone() {
+                sum += expected[(y * w + x) as usize];
+                n += 1.0;
+            }
+        }
+        (sum / n, 0.0)
+    };
+    // Resolutions relative to the image's mean radiance: the floor far from the light is
+    // ten times darker than under it, and a relative 1 % there would cost BSDF sampling a
+    // hundred times the paths.
+    let cmp = |label: String, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
+        let (got, want) = (region(&summary, w, xs.clone(), ys.clone()), exact(xs, ys));
+        Comparison {
+            what: format!(
+                "{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}",
+                got.0, got.1, want.0
+            ),
+            z: (got.0 - want.0) / got.1,
+            relative_se: got.1 / truth,
+            difference: (got.0 - want.0) / truth,
+            dof: None,
+        }
+    };
+    let mut all = vec![(cmp("whole image".into(), 0..w, 0..h), 0.005)];
+    let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
+    for ry in 0..4 {
+        for rx in 0..4 {
+            let (xs, ys) = (rx * w / 4..(rx + 1) * w / 4, ry * h / 4..(ry + 1) * h / 4);
+            all.push((cmp(format!("region ({rx}, {ry})"), xs, ys), regional));
+        }
+    }
+    if estimator != "bsdf" {
+        for y in 0..h {
+            for x in 0..w {
+                all.push((cmp(format!("pixel ({x}, {y})"), x..x + 1, y..y + 1), 0.08));
+            }
+        }
+    }
+    all
 }
 
 /// A stored reference: the region table of a long render by another estimator (written
@@ -650,15 +680,17 @@ fn a_sky_lit_scene_agrees_with_bsdf_sampling_region_by_region() {
 }
 
 /// Renders `scene` with each `(strategy, spp, resolution)` and checks every one against
-/// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %.
+/// the stored reference `table` (`compare_with_stored`), all at a family-wise 1 %, each
+/// comparison beyond it tried again on independent batches of 2× the paths
+/// (`retry_flagged`).
 fn agree_with_stored(
     scene: &str,
     size: (u32, u32),
     table: &[(u32, u32, u32, f64, f64)],
     configs: &[(&str, u32, f64)],
 ) {
-    let mut all = Vec::new();
-    for (stream, &(strategy, spp, resolution)) in configs.iter().enumerate() {
+    // The batches of a render of `spp` paths per pixel, with render seeds from `stream`.
+    let compare = |stream: u64, strategy: &str, spp: u32, resolution: f64| {
         assert_eq!(
             spp % BATCHES,
             0,
@@ -666,24 +698,25 @@ fn agree_with_stored(
         );
         let batches: Vec<Summary> = (0..BATCHES)
             .map(|b| {
-                independent_render(
-                    scene,
-                    strategy,
-                    size,
-                    spp / BATCHES,
-                    render_seed(1000 * (stream as u64 + 1) + b as u64),
-                )
+                let seed = render_seed(1000 * stream + b as u64);
+                independent_render(scene, strategy, size, spp / BATCHES, seed)
             })
             .collect();
-        all.extend(compare_with_stored(
-            &format!("{scene}, {strategy} vs the reference"),
-            &batches,
-            size,
-            table,
-            resolution,
-        ));
+        let what = format!("{scene}, {strategy} vs the reference");
+        compare_with_stored(&what, &batches, size, table, resolution)
+    };
+    let mut all = Vec::new();
+    let mut runs: Vec<(_, Box<dyn Fn() -> _>)> = Vec::new();
+    for (stream, &(strategy, spp, resolution)) in configs.iter().enumerate() {
+        let comparisons = compare(stream as u64 + 1, strategy, spp, resolution);
+        // The retry: 2× the paths, other seeds (a bias at the resolution is then ≥ 7
+        // standard errors).
+        let retry = move || compare(stream as u64 + 101, strategy, 2 * spp, resolution);
+        runs.push((all.len()..all.len() + comparisons.len(), Box::new(retry)));
+        all.extend(comparisons);
     }
     let family = all.len();
+    retry_flagged(&mut all, family, runs);
     assert_agree(&all, family);
 }
 
