@@ -135,7 +135,7 @@ fn main() -> common::Result {
 
     // The gallery, and every check on every warp shown in it.
     println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 13 tests):");
-    let t = 13;
+    let t = 15;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
     all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
@@ -150,6 +150,8 @@ fn main() -> common::Result {
     all &= check("GGX visible normals", &VisibleNormals { distribution: ggx, wo }, 10, t);
     all &= check("GGX reflection", &VisibleReflection { distribution: ggx, wo }, 11, t);
     all &= check("spherical triangle (Arvo)", &tri, 12, t);
+    all &= check("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, 14, t);
+    all &= check("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, 15, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
     println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
 
@@ -166,8 +168,11 @@ fn main() -> common::Result {
         panel("GGX normals α=0.3, θo=1.2", &VisibleNormals { distribution: ggx, wo }, false, &mut rng),
         panel("GGX reflection α=0.3", &VisibleReflection { distribution: ggx, wo }, false, &mut rng),
         panel("spherical triangle", &tri, false, &mut rng),
+        // The media row: phase functions.
+        panel("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, false, &mut rng),
+        panel("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, false, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 900), |root| { gallery(&root, &panels) });
+    figure!(dir, "sampling_gallery", (1200, 1200), |root| { gallery(&root, &panels) });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
     let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
@@ -216,7 +221,7 @@ where
     DB::ErrorType: 'static,
 {
     let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
-    for (area, p) in root.split_evenly((3, 4)).iter().zip(panels) {
+    for (area, p) in root.split_evenly((4, 4)).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;

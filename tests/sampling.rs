@@ -11,9 +11,10 @@ use pathmath::testing::wrong::CosineWithUniformPdf;
 use pathmath::testing::{self, ChiSquareConfig, Checks, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
-/// spherical + 6 cones + 5 lobes, plus the 6 wrong warps, which are tested at the same
-/// corrected level so that their rejection is as strict as the acceptance of the others.
-const CHI2_TESTS: usize = 23;
+/// spherical + 6 cones + 5 lobes + 7 phase functions, plus the 6 wrong warps, which are
+/// tested at the same corrected level so that their rejection is as strict as the
+/// acceptance of the others.
+const CHI2_TESTS: usize = 30;
 
 fn checks() -> Checks {
     common::verify::checks(CHI2_TESTS)
@@ -67,6 +68,53 @@ fn cones_from_tiny_to_the_whole_sphere() {
 fn power_cosine_lobes() {
     for (k, n) in [1.0f32, 10.0, 100.0, 1e3, 1e4].into_iter().enumerate() {
         common::verify::verify(&format!("power cosine n = {n}"), &PowerCosine::new(n), 20 + k as u64, &checks().zero_density_allowed());
+    }
+}
+
+/// Henyey–Greenstein from strong back scattering to a lobe of width ~0.05 rad (g = 0.95),
+/// through every check; and `sample_wi` with `eval` as a warp about a tilted `wo`.
+#[test]
+fn henyey_greenstein_phase_functions() {
+    for (k, g) in [-0.8f32, -0.3, 0.0, 0.3, 0.8, 0.95].into_iter().enumerate() {
+        verify(&format!("Henyey–Greenstein g = {g}"), &HenyeyGreenstein::new(g).unwrap(), 40 + k as u64);
+    }
+    struct Incoming(HenyeyGreenstein, Vec3);
+    impl Warp for Incoming {
+        type Point = Vec3;
+        fn sample(&self, u: Vec2) -> Vec3 {
+            self.0.sample_wi(self.1, u)
+        }
+        fn pdf(&self, wi: Vec3) -> f32 {
+            self.0.eval(self.1, wi)
+        }
+        fn invert(&self, _: Vec3) -> Option<Vec2> {
+            None
+        }
+        fn domain(&self) -> Domain {
+            Domain::Sphere
+        }
+    }
+    let incoming = Incoming(HenyeyGreenstein::new(0.7).unwrap(), Vec3::new(0.3, -0.5, 0.81).normalize());
+    common::verify::verify("Henyey–Greenstein sample_wi about a tilted wo", &incoming, 46, &checks().not_invertible());
+}
+
+/// `g` is the mean cosine: `E[μ] = ∫ μ p dω = g`, by 10⁶ samples for each g, within 5
+/// standard errors (the σ of μ is ≤ 1, so 5 σ/√n ≤ 0.005: a g off by 0.01 fails; the
+/// sign convention reversed fails by 2|g|).
+#[test]
+fn henyey_greenstein_mean_cosine_is_g() {
+    let mut rng = common::rng(47);
+    for g in [-0.8f32, -0.3, 0.0, 0.3, 0.8, 0.95] {
+        let hg = HenyeyGreenstein::new(g).unwrap();
+        let n = 1_000_000;
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let mu = hg.sample(Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng))).z as f64;
+            (s, s2) = (s + mu, s2 + mu * mu);
+        }
+        let mean = s / n as f64;
+        let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
+        assert!(mean.is_finite() && (mean - g as f64).abs() <= 5.0 * se, "g = {g}: E[μ] = {mean} ± {se}");
     }
 }
 

@@ -28,6 +28,7 @@ pub(crate) mod environment;
 mod hierarchical;
 mod microfacet;
 mod octahedral;
+mod phase;
 mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
@@ -44,6 +45,7 @@ pub use environment::EnvironmentMap;
 pub use hierarchical::{Hierarchical2D, MAX_SIDE};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
+pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,
     invert_cosine_hemisphere, invert_uniform_cone, invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone,
