@@ -21,8 +21,9 @@ use super::{Domain, Warp, azimuth_to_unit, sincos_turns};
 /// `ds = −2g dμ`, its CDF is
 /// `P(μ) = (1 − g²)/(2g) · (s(μ)^{−½} − (1 + g)^{−1})`, and `P = ξ` solves to
 /// `s = ((1 − g²)/(1 − g + 2gξ))²`, the textbook `μ = (1 + g² − s)/(2g)`. That form
-/// cancels as `g → 0` (pbrt-v4 switches to the uniform sphere below |g| = 10⁻³, which is
-/// then not quite the density it reports). Multiplying out over the common denominator
+/// cancels as `g → 0` (pbrt-v3 switches to the uniform sphere below |g| = 10⁻³, which is
+/// then not quite the density it reports; pbrt-v4 clamps g to ±0.99, where its f32 form
+/// loses the lobe). Multiplying out over the common denominator
 /// `d = 1 − g + 2gξ` removes the division by `g`:
 ///
 /// `μ = (2ξ (1 + g²)(1 − g + gξ) − (1 − g)²) / d²`,
