@@ -135,7 +135,7 @@ fn main() -> common::Result {
 
     // The gallery, and every check on every warp shown in it.
     println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 13 tests):");
-    let t = 15;
+    let t = 17;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
     all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
@@ -152,6 +152,8 @@ fn main() -> common::Result {
     all &= check("spherical triangle (Arvo)", &tri, 12, t);
     all &= check("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, 14, t);
     all &= check("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, 15, t);
+    all &= check("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, 16, t);
+    all &= check("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, 17, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
     println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
 
@@ -168,9 +170,11 @@ fn main() -> common::Result {
         panel("GGX normals α=0.3, θo=1.2", &VisibleNormals { distribution: ggx, wo }, false, &mut rng),
         panel("GGX reflection α=0.3", &VisibleReflection { distribution: ggx, wo }, false, &mut rng),
         panel("spherical triangle", &tri, false, &mut rng),
-        // The media row: phase functions.
+        // The last row: phase functions and more lobes.
         panel("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, false, &mut rng),
         panel("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, false, &mut rng),
+        panel("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, false, &mut rng),
+        panel("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, false, &mut rng),
     ];
     figure!(dir, "sampling_gallery", (1200, 1200), |root| { gallery(&root, &panels) });
 

@@ -11,10 +11,10 @@ use pathmath::testing::wrong::CosineWithUniformPdf;
 use pathmath::testing::{self, ChiSquareConfig, Checks, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
-/// spherical + 6 cones + 5 lobes + 7 phase functions, plus the 6 wrong warps, which are
-/// tested at the same corrected level so that their rejection is as strict as the
-/// acceptance of the others.
-const CHI2_TESTS: usize = 30;
+/// spherical + 6 cones + 5 lobes + 7 phase functions + 5 von Mises–Fisher + 4 Beckmann,
+/// plus the 6 wrong warps, which are tested at the same corrected level so that their
+/// rejection is as strict as the acceptance of the others.
+const CHI2_TESTS: usize = 39;
 
 fn checks() -> Checks {
     common::verify::checks(CHI2_TESTS)
@@ -96,6 +96,53 @@ fn henyey_greenstein_phase_functions() {
     }
     let incoming = Incoming(HenyeyGreenstein::new(0.7).unwrap(), Vec3::new(0.3, -0.5, 0.81).normalize());
     common::verify::verify("Henyey–Greenstein sample_wi about a tilted wo", &incoming, 46, &checks().not_invertible());
+}
+
+/// von Mises–Fisher from the uniform sphere (κ = 0) to a lobe of σ ≈ 0.03 rad (κ = 1000),
+/// and Beckmann's normals from a near-mirror (α = 0.05) to α = 1, through every check.
+#[test]
+fn von_mises_fisher_and_beckmann_lobes() {
+    for (k, kappa) in [0.0f32, 0.5, 5.0, 50.0, 1000.0].into_iter().enumerate() {
+        verify(&format!("von Mises–Fisher κ = {kappa}"), &VonMisesFisher::new(kappa).unwrap(), 50 + k as u64);
+    }
+    for (k, alpha) in [0.05f32, 0.2, 0.5, 1.0].into_iter().enumerate() {
+        verify(&format!("Beckmann normals α = {alpha}"), &BeckmannNormals::new(alpha).unwrap(), 60 + k as u64);
+    }
+}
+
+/// Moments with closed forms, which a density that is normalised and sampled
+/// consistently but is the wrong distribution would miss: von Mises–Fisher's
+/// `E[μ] = coth κ − 1/κ`, Beckmann's `E[tan² θ] = α²` (exponential, σ = α²). 10⁶ samples
+/// each, within 5 standard errors, which are ≤ 1 % of the moment (asserted; 0.5 % for
+/// both): a κ off by 2 % (the moment ≈ 1/κ) or an α off by 1 % (the moment ∝ α²) fails.
+#[test]
+fn lobe_moments_match_their_closed_forms() {
+    let mut rng = common::rng(65);
+    let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
+    let check = |what: String, exact: f64, x: &mut dyn FnMut() -> f64| {
+        let n = 1_000_000;
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let v = x();
+            (s, s2) = (s + v, s2 + v * v);
+        }
+        let mean = s / n as f64;
+        let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
+        assert!(5.0 * se <= 0.01 * exact.abs(), "{what}: {mean} ± {se} cannot resolve 1 %");
+        assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "{what}: {mean} ± {se}, closed form {exact}");
+    };
+    for kappa in [5.0f32, 50.0, 1000.0] {
+        let vmf = VonMisesFisher::new(kappa).unwrap();
+        let k = kappa as f64;
+        check(format!("vMF κ = {kappa}: E[1 − μ]"), 1.0 - (1.0 / k.tanh() - 1.0 / k), &mut || 1.0 - vmf.sample(u()).z as f64);
+    }
+    for alpha in [0.05f32, 0.3, 1.0] {
+        let b = BeckmannNormals::new(alpha).unwrap();
+        check(format!("Beckmann α = {alpha}: E[tan² θ]"), (alpha as f64).powi(2), &mut || {
+            let h = b.sample(u()).as_dvec3();
+            (h.x * h.x + h.y * h.y) / (h.z * h.z)
+        });
+    }
 }
 
 /// `g` is the mean cosine: `E[μ] = ∫ μ p dω = g`, by 10⁶ samples for each g, within 5

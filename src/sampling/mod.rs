@@ -26,6 +26,7 @@ mod disk;
 mod distribution;
 pub(crate) mod environment;
 mod hierarchical;
+mod lobes;
 mod microfacet;
 mod octahedral;
 mod phase;
@@ -43,6 +44,7 @@ pub use distribution::{AliasTable, ContinuousSample, DiscreteSample, Distributio
 pub use compact::CompactDistribution2D;
 pub use environment::EnvironmentMap;
 pub use hierarchical::{Hierarchical2D, MAX_SIDE};
+pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
