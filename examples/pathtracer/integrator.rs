@@ -42,13 +42,14 @@ pub enum Strategy {
 /// Bounces after which Russian roulette starts.
 pub const RR_DEPTH: u32 = 3;
 
-/// The radiance arriving along `ray`, one path of at most `settings.max_depth` bounces (0 sees
-/// only emission, 1 is direct light, for every strategy), found by `settings.strategy`. Each bounce takes four
-/// dimensions from `sampler`, already positioned at this pixel sample after the camera's
-/// four: the light sample's and the BSDF sample's 2-D points (one `sample_4d` block of
-/// Sobol). The discrete choices — which light, which lobe, whether roulette ends the
-/// path — come from `choices`, the path's own generator; a delta vertex, which takes no
-/// light sample, chooses its lobe with its light sample's first dimension instead.
+/// The radiance arriving along `ray`, one path of at most `settings.max_depth` bounces
+/// (0 sees only emission, 1 is direct light, for every strategy), found by
+/// `settings.strategy`. Each bounce takes four dimensions from `sampler`, already
+/// positioned at this pixel sample after the camera's four: the light sample's and the
+/// BSDF sample's 2-D points (one `sample_4d` block of Sobol). The discrete choices —
+/// which light, which lobe, whether roulette ends the path — come from `choices`, the
+/// path's own generator; a delta vertex, which takes no light sample, chooses its lobe
+/// with its light sample's first dimension instead.
 pub fn radiance<S: Sampler + ?Sized>(
     scene: &Scene,
     mut ray: Ray,

@@ -142,7 +142,10 @@ fn run(a: &Args) -> Result<(), String> {
     let bytes = common::encode_image(&out, &image, w, h, common::srgb_byte)?;
     common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
     let rate = (w * h) as f64 * a.settings.spp as f64 / secs / 1e6;
-    let what = format!("{:?} strategy, {:?} sampler", a.settings.strategy, a.settings.sampler);
+    let what = format!(
+        "{:?} strategy, {:?} sampler",
+        a.settings.strategy, a.settings.sampler
+    );
     say!(
         "{} {w}×{h}, {} spp, {what}, {threads} threads: {secs:.2} s, {rate:.3} M samples/s",
         a.scene,

@@ -225,7 +225,8 @@ impl Scene {
             Some((k, to)) => ((to - o).normalize(), (to - o).length() * (1.0 - 1e-6), k),
             None => (e.wi.as_dvec3().normalize(), f64::INFINITY, usize::MAX),
         };
-        let blocks = |(k, obj): (usize, &Object)| k != light && obj.shape.hit(o, d, t_max).is_some();
+        let blocks =
+            |(k, obj): (usize, &Object)| k != light && obj.shape.hit(o, d, t_max).is_some();
         !self.objects.iter().enumerate().any(blocks)
     }
 
@@ -237,7 +238,10 @@ impl Scene {
     /// A light chosen with `pick ∈ [0, 1)` (1/n each, the sky last) and sampled from `p`.
     pub fn sample_light(&self, p: Vec3, pick: f32, u: Vec2) -> Option<Emitter> {
         let n = self.light_count();
-        let mut e = match self.lights.get(((pick * n as f32) as usize).min(n.max(1) - 1)) {
+        let mut e = match self
+            .lights
+            .get(((pick * n as f32) as usize).min(n.max(1) - 1))
+        {
             Some(&(k, ref light)) => light.sample(p, u).map(|s| Emitter {
                 wi: s.wi,
                 pdf: s.pdf,
@@ -259,7 +263,11 @@ impl Scene {
     /// towards the light that is `object`, or the sky for `None` (0 if it is no light).
     pub fn light_pdf(&self, object: Option<usize>, p: Vec3, wi: Vec3) -> f32 {
         let pdf = match object {
-            Some(object) => self.lights.iter().find(|(k, _)| *k == object).map(|(_, l)| l.pdf(p, wi)),
+            Some(object) => self
+                .lights
+                .iter()
+                .find(|(k, _)| *k == object)
+                .map(|(_, l)| l.pdf(p, wi)),
             None => self.sky.as_ref().map(|sky| sky.radiance_and_pdf(wi).1),
         };
         pdf.unwrap_or(0.0) / self.light_count() as f32

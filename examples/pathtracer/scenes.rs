@@ -38,6 +38,30 @@ fn light(shape: Shape, radiance: f32) -> Object {
     obj(shape, Lambertian::new(Vec3::ZERO), radiance)
 }
 
+/// A diffuse square floor of half-width `half` at height `y`, its normal (e0 × e1) up.
+fn floor(y: f64, half: f64, rho: [f32; 3]) -> Object {
+    wall(
+        [-half, y, -half],
+        [0.0, 0.0, 2.0 * half],
+        [2.0 * half, 0.0, 0.0],
+        rho,
+    )
+}
+
+/// A sphere of `bsdf` that does not emit.
+fn ball(centre: [f64; 3], radius: f64, bsdf: impl Bsdf + Send + Sync + 'static) -> Object {
+    obj(Shape::sphere(centre, radius), bsdf, 0.0)
+}
+
+/// Rough gold: GGX α = 0.2, gold's complex index at about 650, 550 and 450 nm.
+fn gold() -> RoughConductor {
+    RoughConductor::new(
+        0.2,
+        Vec3::new(0.166, 0.433, 1.4),
+        Vec3::new(3.15, 2.36, 1.87),
+    )
+}
+
 /// The scene called `name` at `size` (or its default size); the `sky` scene's map is the
 /// lat-long image `env` if given.
 pub fn build(
@@ -75,21 +99,15 @@ fn camera((eye, target, vfov): ([f32; 3], [f32; 3], f32), (w, h): (u32, u32)) ->
 }
 
 /// A box 2 × 2 × 2 with a square light in the ceiling, a mirror and a glass sphere; with
-/// `gold`, the mirror is rough gold (GGX α = 0.2; gold's complex index at about 650, 550
-/// and 450 nm), so that the tracer exercises the library's rough conductor.
-pub fn cornell(size: (u32, u32), gold: bool) -> Scene {
-    let white = [0.725, 0.71, 0.68];
-    let sphere: Arc<dyn Bsdf + Send + Sync> = if gold {
-        Arc::new(RoughConductor::new(
-            0.2,
-            Vec3::new(0.166, 0.433, 1.400),
-            Vec3::new(3.15, 2.36, 1.87),
-        ))
-    } else {
-        Arc::new(Mirror::new(Vec3::splat(0.95)))
-    };
-    let (red, green) = ([0.63, 0.065, 0.05], [0.14, 0.45, 0.091]);
-    let objects = vec![
+/// `rough_gold`, the mirror is rough gold ([`gold`]), so that the tracer exercises the
+/// library's rough conductor.
+pub fn cornell(size: (u32, u32), rough_gold: bool) -> Scene {
+    let (white, red, green) = (
+        [0.725, 0.71, 0.68],
+        [0.63, 0.065, 0.05],
+        [0.14, 0.45, 0.091],
+    );
+    let mut objects = vec![
         wall([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0], white), // floor
         wall([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0], white), // ceiling
         wall([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0], white), // back
@@ -99,17 +117,14 @@ pub fn cornell(size: (u32, u32), gold: bool) -> Scene {
             Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
             17.0,
         ),
-        Object {
-            shape: Shape::sphere([-0.45, 0.4, -0.35], 0.4),
-            bsdf: sphere,
-            emission: Vec3::ZERO,
-        },
-        obj(
-            Shape::sphere([0.45, 0.4, 0.35], 0.4),
-            Dielectric::new(1.5),
-            0.0,
-        ),
+        ball([0.45, 0.4, 0.35], 0.4, Dielectric::new(1.5)),
     ];
+    let (c, r) = ([-0.45, 0.4, -0.35], 0.4);
+    objects.push(if rough_gold {
+        ball(c, r, gold())
+    } else {
+        ball(c, r, Mirror::new(Vec3::splat(0.95)))
+    });
     let view = ([0.0, 1.0, 3.9], [0.0, 1.0, 0.0], 40.0);
     Scene::new(objects, None, camera(view, size), size)
 }
@@ -174,18 +189,14 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         d([50.0, 40.8, -1e5 + 170.0], 1e5, [0.0, 0.0, 0.0]),
         d([50.0, 1e5, 81.6], 1e5, [0.75, 0.75, 0.75]),
         d([50.0, -1e5 + 81.6, 81.6], 1e5, [0.75, 0.75, 0.75]),
-        obj(
-            Shape::sphere([27.0, 16.5, 47.0], 16.5),
-            Mirror::new(Vec3::splat(0.999)),
-            0.0,
-        ),
-        obj(
-            Shape::sphere([73.0, 16.5, 78.0], 16.5),
+        ball([27.0, 16.5, 47.0], 16.5, Mirror::new(Vec3::splat(0.999))),
+        ball(
+            [73.0, 16.5, 78.0],
+            16.5,
             Scaled {
                 bsdf: Dielectric::schlick(1.5),
                 scale: Vec3::splat(0.999),
             },
-            0.0,
         ),
         light(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
     ];
@@ -223,7 +234,11 @@ fn procedural_sky() -> (Vec<Vec3>, usize, usize) {
     let pixel = |k: usize| {
         let phi = TAU * ((k % w) as f32 + 0.5) / w as f32;
         let theta = PI * ((k / w) as f32 + 0.5) / h as f32;
-        let d = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let d = Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.sin() * phi.sin(),
+            theta.cos(),
+        );
         let sky = if d.z > 0.0 {
             Vec3::new(0.3, 0.5, 1.0) * (0.4 + 0.6 * d.z)
         } else {
@@ -244,12 +259,11 @@ fn sky(size: (u32, u32), env: Option<&Path>) -> Result<Scene, String> {
     };
     let frame = Frame::from_normal_tangent(Vec3::Y, Vec3::X);
     let sky = EnvironmentLight::new(pixels, w, h, frame).map_err(|e| format!("--env: {e}"))?;
-    let gold = RoughConductor::new(0.2, Vec3::new(0.166, 0.433, 1.4), Vec3::new(3.15, 2.36, 1.87));
     let objects = vec![
-        wall([-20.0, 0.0, -20.0], [0.0, 0.0, 40.0], [40.0, 0.0, 0.0], [0.5; 3]),
-        obj(Shape::sphere([-2.2, 1.0, 0.0], 1.0), Dielectric::new(1.5), 0.0),
-        obj(Shape::sphere([0.0, 1.0, -0.5], 1.0), gold, 0.0),
-        diffuse(Shape::sphere([2.2, 1.0, 0.0], 1.0), [0.8; 3]),
+        floor(0.0, 20.0, [0.5; 3]),
+        ball([-2.2, 1.0, 0.0], 1.0, Dielectric::new(1.5)),
+        ball([0.0, 1.0, -0.5], 1.0, gold()),
+        ball([2.2, 1.0, 0.0], 1.0, Lambertian::new(Vec3::splat(0.8))),
     ];
     let view = ([0.0, 2.5, 8.0], [0.0, 0.8, 0.0], 40.0);
     Ok(Scene::new(objects, Some(sky), camera(view, size), size))
@@ -261,10 +275,10 @@ fn sky(size: (u32, u32), env: Option<&Path>) -> Result<Scene, String> {
 fn sky_furnace(size: (u32, u32)) -> Scene {
     let sky = EnvironmentLight::constant(Vec3::ONE).expect("a valid constant sky");
     let objects = vec![
-        wall([-1.5, -0.8, -1.5], [0.0, 0.0, 3.0], [3.0, 0.0, 0.0], [1.0; 3]),
-        diffuse(Shape::sphere([-0.6, 0.0, 0.0], 0.5), [1.0; 3]),
-        obj(Shape::sphere([0.5, 0.0, -0.3], 0.5), Dielectric::new(1.5), 0.0),
-        obj(Shape::sphere([0.2, 0.8, -0.8], 0.4), Mirror::new(Vec3::ONE), 0.0),
+        floor(-0.8, 1.5, [1.0; 3]),
+        ball([-0.6, 0.0, 0.0], 0.5, Lambertian::new(Vec3::ONE)),
+        ball([0.5, 0.0, -0.3], 0.5, Dielectric::new(1.5)),
+        ball([0.2, 0.8, -0.8], 0.4, Mirror::new(Vec3::ONE)),
     ];
     let view = ([0.0, 0.8, 3.0], [0.0, 0.1, 0.0], 50.0);
     Scene::new(objects, Some(sky), camera(view, size), size)
@@ -298,10 +312,6 @@ pub const DIRECT_CAMERA: ([f32; 3], [f32; 3], f32) = ([0.0, 0.95, 0.6], [0.0, 0.
 /// direct light alone and each pixel's expectation is the floor's `ρ E / π`, averaged
 /// over the pixel, with E in closed form (`reference::direct`).
 pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
-    let floor = diffuse(
-        Shape::quad([-12.0, 0.0, -12.0], [0.0, 0.0, 24.0], [24.0, 0.0, 0.0]),
-        [DIRECT_ALBEDO; 3],
-    );
     let emitter = match which {
         DirectLight::Quad => light(
             Shape::quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2),
@@ -312,11 +322,6 @@ pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
             DIRECT_SPHERE.2,
         ),
     };
-    let (eye, target, vfov) = DIRECT_CAMERA;
-    Scene::new(
-        vec![floor, emitter],
-        None,
-        camera((eye, target, vfov), size),
-        size,
-    )
+    let objects = vec![floor(0.0, 12.0, [DIRECT_ALBEDO; 3]), emitter];
+    Scene::new(objects, None, camera(DIRECT_CAMERA, size), size)
 }

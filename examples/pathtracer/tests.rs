@@ -113,7 +113,13 @@ fn independent_render(
 #[test]
 fn furnace_is_two_for_every_strategy_and_sampler() {
     let samplers = ["independent", "stratified", "halton", "sobol"];
-    every_pixel_is("furnace", crate::reference::furnace(0.5), &samplers, 20, (512, 1024));
+    every_pixel_is(
+        "furnace",
+        crate::reference::furnace(0.5),
+        &samplers,
+        20,
+        (512, 1024),
+    );
 }
 
 /// The white furnace (`sky-furnace`): a constant sky of radiance 1 over a white diffuse
@@ -131,7 +137,13 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
 /// the sky that nothing blocks (light sampling +14 %, 147 standard errors).
 #[test]
 fn the_white_furnace_is_one_for_every_strategy() {
-    every_pixel_is("sky-furnace", 1.0, &["independent", "sobol"], 64, (2048, 16384));
+    every_pixel_is(
+        "sky-furnace",
+        1.0,
+        &["independent", "sobol"],
+        64,
+        (2048, 16384),
+    );
 }
 
 /// Every pixel of `scene` has the expectation `truth`, for every strategy and each of
@@ -341,7 +353,10 @@ fn critical(c: &Comparison, family: usize) -> f64 {
 fn retry_flagged(
     all: &mut [(Comparison, f64)],
     family: usize,
-    runs: Vec<(std::ops::Range<usize>, Box<dyn Fn() -> Vec<(Comparison, f64)> + '_>)>,
+    runs: Vec<(
+        std::ops::Range<usize>,
+        Box<dyn Fn() -> Vec<(Comparison, f64)> + '_>,
+    )>,
 ) {
     for (range, retry) in runs {
         let start = range.start;
@@ -437,7 +452,8 @@ fn direct_light_matches_the_closed_form() {
             let comparisons = direct_comparisons(scene_name, config, seed);
             let (estimator, sampler, spp) = config;
             // The retry: 4× the paths (a bias at the resolution is then 10 standard errors).
-            let retry = move || direct_comparisons(scene_name, (estimator, sampler, 4 * spp), seed + 500);
+            let retry =
+                move || direct_comparisons(scene_name, (estimator, sampler, 4 * spp), seed + 500);
             runs.push((all.len()..all.len() + comparisons.len(), Box::new(retry)));
             all.extend(comparisons);
         }
@@ -908,8 +924,21 @@ fn an_env_file_lights_the_sky_scene() {
     for (x, px) in image[..8].iter().enumerate() {
         assert_eq!(*px, Vec3::from_array(c), "top row, pixel {x}");
     }
-    let a = sized_args("sky", "mis", "independent", (8, 8), 1, 1, &["--env", "/nonexistent.hdr"]);
-    assert!(a.scene().err().expect("a missing sky is refused").contains("cannot read the sky"));
+    let a = sized_args(
+        "sky",
+        "mis",
+        "independent",
+        (8, 8),
+        1,
+        1,
+        &["--env", "/nonexistent.hdr"],
+    );
+    assert!(
+        a.scene()
+            .err()
+            .expect("a missing sky is refused")
+            .contains("cannot read the sky")
+    );
 }
 
 /// A PFM holds the image as a reader expects it (`scripts/mse.py` reads them): the
