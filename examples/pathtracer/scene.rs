@@ -270,6 +270,6 @@ impl Scene {
                 .map(|(_, l)| l.pdf(p, wi)),
             None => self.sky.as_ref().map(|sky| sky.radiance_and_pdf(wi).1),
         };
-        pdf.unwrap_or(0.0) / self.light_count() as f32
+        pdf.unwrap_or(0.0) / self.light_count().max(1) as f32
     }
 }
