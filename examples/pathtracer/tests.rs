@@ -348,8 +348,7 @@ fn critical(c: &Comparison, family: usize) -> f64 {
 /// |z| ≈ 4.9 the right tail of their z is about twice the normal one (Edgeworth:
 /// `φ(z) γ (2z² + 1)/(6√n)` at skewness γ ≈ −1, n = 2048), which neither Student t nor
 /// batch means change: batches keep the mean's skewness `γ/√n`. Caustic paths through
-/// glass have heavy tails too. Under 20 seeds three comparisons failed so, each within
-/// its standard error of the truth in a longer render.
+/// glass have heavy tails too.
 fn retry_flagged(
     all: &mut [(Comparison, f64)],
     family: usize,
