@@ -195,7 +195,7 @@ fn every_pixel_is(scene: &str, truth: f64, samplers: &[&str], depth: u32, spp: (
 /// (stopping BSDF paths one bounce short of light sampling's gives 1.75 against 1.875 at
 /// D = 3, a 6.7 % difference). Whole-image means of 16² pixels × 1024 paths, each against
 /// its partial sum at 5 standard errors ≤ 0.5 % of it (asserted), within a family-wise
-/// 1 % over the 3 × 3 comparisons (Šidák, |z| ≤ 3.7; BSDF sampling is zero-variance
+/// 1 % over the 3 × 3 comparisons (Šidák, |z| ≤ 3.26; BSDF sampling is zero-variance
 /// here, so its tolerance is the f32 rounding of a few terms, 1e-5).
 #[test]
 fn max_depth_bounds_the_bounces_of_every_estimator() {
