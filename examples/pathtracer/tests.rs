@@ -103,7 +103,7 @@ fn independent_render(
 /// ≤ 0.5 % (asserted; the per-path standard errors overstate the QMC samplers' error, so
 /// for them the check is conservative). Each pixel of a 4 × 4 render at 1024 spp is
 /// compared with its own standard error. All 24 + 384 comparisons at a family-wise 1 %
-/// (Šidák, |z| ≤ 4.4), plus the f32 rounding that zero-variance estimators show (BSDF
+/// (Šidák, |z| ≤ 4.22), plus the f32 rounding that zero-variance estimators show (BSDF
 /// sampling without roulette returns 2 up to a few ulps of each of ~20 terms: ≲ 1e-5 of
 /// 2; `args` says why it stops at 20). Why 1024 per pixel: with roulette a path's value
 /// is nearly two-valued (it survives with q ≈ 1/8 or not), and at 64 samples a pixel
@@ -345,7 +345,7 @@ fn critical(c: &Comparison, family: usize) -> f64 {
 /// often as the single-stage test would fail, and ≥ 7 of a retry with ≥ 2× the paths,
 /// which then fails for certain: the power is the single-stage test's. Why it is needed:
 /// light sampling's paths are bounded above with a tail towards small values, and at
-/// |z| ≈ 4.9 the right tail of their z is about twice the normal one (Edgeworth:
+/// |z| ≈ 4.8 the right tail of their z is about twice the normal one (Edgeworth:
 /// `φ(z) γ (2z² + 1)/(6√n)` at skewness γ ≈ −1, n = 2048), which neither Student t nor
 /// batch means change: batches keep the mean's skewness `γ/√n`. Caustic paths through
 /// glass have heavy tails too.
@@ -428,7 +428,7 @@ fn assert_agree(comparisons: &[(Comparison, f64)], family: usize) {
 /// mean) or ≤ 3 % (BSDF sampling, whose σ is 3–5× the mean: it finds a small light only
 /// by chance), and, for light sampling and MIS, ≤ 8 % for each of the 1024 pixels (a
 /// local error — a light's edge, a visibility seam — that the means would dilute).
-/// All comparisons together at a family-wise 1 % (Šidák; |z| ≲ 4.9), each one beyond it
+/// All comparisons together at a family-wise 1 % (Šidák; |z| ≤ 4.80), each one beyond it
 /// tried again on an independent render with 4× the paths (`retry_flagged`).
 ///
 /// What it catches: a one-sided quad light (its lit face points away from the floor:
@@ -1002,7 +1002,7 @@ fn write_region_reference() {
 }
 
 /// Are the per-pixel z-scores of `direct_light_matches_the_closed_form` standard normal,
-/// so that its critical value (|z| ≲ 4.9 over ~8000 comparisons) means the level it
+/// so that its critical value (|z| ≤ 4.80 over 6280 comparisons) means the level it
 /// claims? Light sampling's paths are bounded but not normal, and a pixel's z divides by
 /// an estimated standard error, so this is a question to measure, not to assume.
 ///
