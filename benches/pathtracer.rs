@@ -5,6 +5,9 @@
 
 #![allow(dead_code, unused_imports)] // the example's modules carry more than this bench uses
 
+#[path = "../examples/common/mod.rs"]
+#[allow(unused_macros)]
+mod common;
 #[path = "../examples/pathtracer/integrator.rs"]
 mod integrator;
 #[path = "../examples/pathtracer/render.rs"]
