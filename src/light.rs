@@ -49,6 +49,17 @@
 //!   and integrates to the probability of not being refused, which next-event estimation
 //!   needs no more than (a refused sample contributes 0, and `E[f/p]` is still `∫ f`).
 //!
+//! # Emission: where light paths start
+//!
+//! Bidirectional path tracing and light tracing start paths at the light:
+//! [`Light::sample_emission`] draws a point of the light (uniform by area, `p_A = 1/A`;
+//! on a visible cap, by area over the cap), a face (a quad's two, ½ each; a sphere's
+//! the one the eye is on) and a direction cosine-distributed on that face,
+//! `p_ω = P(face) |cos θ| / π` (pbrt-v4's `SampleLe` and `PDF_Le`). With the light's
+//! radiance L, a path's starting weight is `L |cos θ| / (p_A p_ω) = L π A / P(face)`:
+//! E of it is `π A L` per face, the power the light emits (`tests/light.rs` checks both
+//! densities as warps and this power).
+//!
 //! # The environment
 //!
 //! [`EnvironmentLight`]: radiance from infinitely far away, an RGB lat-long image
@@ -88,7 +99,7 @@ pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
 
 use glam::{DVec3, Vec2, Vec3};
 
-use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, pull_inside, uniform_sphere};
+use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside, uniform_sphere};
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
 pub const DEFENSIVE: f64 = 0.1;
@@ -394,6 +405,122 @@ impl Light {
                 std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
             }
             Light::Sphere(_) => 4.0 * std::f64::consts::PI,
+        }
+    }
+}
+
+/// A light subpath's start (bidirectional path tracing, light tracing): a point of the
+/// light, the light's unit outward normal there, a unit direction leaving it, and their
+/// densities. See [`Light::sample_emission`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmissionSample {
+    /// The point of the light's surface.
+    pub point: DVec3,
+    /// The unit outward normal of the light at `point` (a quad's `e0 × e1`, normalised),
+    /// whichever face the direction leaves by.
+    pub normal: Vec3,
+    /// The unit direction the light leaves `point` in.
+    pub direction: Vec3,
+    /// The density of `point` per unit area, > 0 and finite.
+    pub pdf_area: f32,
+    /// The density of `direction` per solid angle (the choice of the face included),
+    /// > 0 and finite.
+    pub pdf_direction: f32,
+}
+
+impl Light {
+    /// A point of the light and a direction leaving it, for a light subpath that is to
+    /// reach `eye`: the point from `u_point ∈ [0, 1]²` — a quad's uniform by area, a
+    /// sphere's uniform by area over the whole sphere, or over its visible cap when it
+    /// has one; a face with `u_face ∈ [0, 1)`; and a cosine-distributed direction on that
+    /// face from `u_direction`. A quad leaves by each face with probability ½; a sphere
+    /// only by the face `eye` is on (outward from outside, inward from inside: light
+    /// leaving by the other face meets the opaque sphere before it can reach the eye).
+    ///
+    /// The densities are `pdf_area = 1/A` (`1/(r² Ω_cap)` on a cap, 0 off it) and
+    /// `pdf_direction = P(face) |cos θ| / π`, what [`Light::emission_pdf_area`] and
+    /// [`Light::emission_pdf_direction`] return for the same point and direction. A cap,
+    /// or one face of a sphere, leaves out light paths that could carry light (from the
+    /// rest of the sphere): an estimator that weights each path by every strategy's true
+    /// density (bidirectional path tracing's MIS) gives those paths to the strategies that
+    /// can make them, so this is unbiased there; used alone it measures only the light
+    /// that leaves the cap and the face. The radiance is the caller's (constant over the
+    /// light: [`Light`]'s lights are diffuse emitters). `None` if a density rounds to 0.
+    ///
+    /// ```
+    /// use pathmath::glam::{DVec3, Vec2, Vec3};
+    /// use pathmath::light::{Light, QuadLight};
+    ///
+    /// let quad = Light::Quad(QuadLight::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap());
+    /// let eye = Vec3::new(0.0, 1.0, 3.4);
+    /// let e = quad.sample_emission(eye, Vec2::new(0.3, 0.6), Vec2::new(0.2, 0.9), 0.7).unwrap();
+    /// assert!((e.point.y - 1.98).abs() < 1e-12);
+    /// assert!((e.pdf_area as f64 * 0.25 - 1.0).abs() < 1e-6); // 1/A, A = 0.25
+    /// // Half the subpaths leave by each face: ½ |cos θ| / π.
+    /// let cos = e.normal.dot(e.direction).abs();
+    /// assert!((e.pdf_direction - 0.5 * cos / std::f32::consts::PI).abs() < 1e-6);
+    /// assert_eq!(quad.emission_pdf_direction(eye, e.normal, e.direction), e.pdf_direction);
+    /// assert_eq!(quad.emission_pdf_area(e.normal), e.pdf_area);
+    /// ```
+    #[must_use]
+    pub fn sample_emission(&self, eye: Vec3, u_point: Vec2, u_direction: Vec2, u_face: f32) -> Option<EmissionSample> {
+        let u = u_point.clamp(Vec2::ZERO, Vec2::ONE);
+        let (point, normal) = match self {
+            Light::Quad(q) => (q.point(u), q.normal),
+            Light::Sphere(s) => {
+                let q = match s.cap {
+                    Some(cap) => s.cap_point(cap, u),
+                    None => s.centre + s.radius * uniform_sphere(u).as_dvec3().normalize(),
+                };
+                (q, (q - s.centre) / s.radius)
+            }
+        };
+        let normal = normal.as_vec3().normalize();
+        let outward = u_face < self.face_probability(eye, true);
+        let side = if outward { normal } else { -normal };
+        let direction = crate::frame::Frame::from_normal(side).to_world(cosine_hemisphere(u_direction)).normalize();
+        let pdf_area = self.emission_pdf_area(normal);
+        let pdf_direction = self.emission_pdf_direction(eye, normal, direction);
+        let ok = |p: f32| p > 0.0 && p.is_finite();
+        (ok(pdf_area) && ok(pdf_direction)).then_some(EmissionSample { point, normal, direction, pdf_area, pdf_direction })
+    }
+
+    /// The density per unit area with which [`Light::sample_emission`] starts at the point
+    /// of the light whose unit outward normal is `normal` (a quad's is the same
+    /// everywhere; a sphere's names its point): `1/A`, or on a sphere with a visible cap
+    /// `1/(r² Ω_cap)` on the cap and 0 off it.
+    #[must_use]
+    pub fn emission_pdf_area(&self, normal: Vec3) -> f32 {
+        let pdf = match self {
+            Light::Quad(q) => 1.0 / q.area,
+            Light::Sphere(s) => match s.cap {
+                None => 1.0 / (2.0 * std::f64::consts::TAU * s.radius * s.radius),
+                Some((axis, omc)) => {
+                    // `|n − axis|²/2 = 1 − cos` of the f32 normal, which rounding moves by
+                    // up to |n − axis| · √3 · 2⁻²⁴ = √(2 omc) · √3 · 2⁻²⁴: the rim gets that
+                    // slack (2⁻²² √(2 omc)), so a sample on it keeps its density.
+                    let on_cap = (normal.as_dvec3() - axis).length_squared() / 2.0 <= omc + (2.0 * omc).sqrt() * 2f64.powi(-22);
+                    if on_cap { 1.0 / (s.radius * s.radius * std::f64::consts::TAU * omc) } else { 0.0 }
+                }
+            },
+        };
+        pdf as f32
+    }
+
+    /// The density per solid angle with which [`Light::sample_emission`] for `eye` leaves
+    /// a point of outward normal `normal` along the unit `direction`: `P(face) |cos θ| / π`.
+    #[must_use]
+    pub fn emission_pdf_direction(&self, eye: Vec3, normal: Vec3, direction: Vec3) -> f32 {
+        let cos = normal.dot(direction);
+        self.face_probability(eye, cos > 0.0) * cos.abs() * std::f32::consts::FRAC_1_PI
+    }
+
+    /// The probability that an emission sample leaves by the outer face (`outward`) or
+    /// the inner one (see [`Light::sample_emission`]).
+    fn face_probability(&self, eye: Vec3, outward: bool) -> f32 {
+        match self {
+            Light::Quad(_) => 0.5,
+            Light::Sphere(s) => (outward == s.outside(eye.as_dvec3())) as u8 as f32,
         }
     }
 }

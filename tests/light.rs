@@ -306,3 +306,144 @@ fn environment_samples_measure_the_skys_power_and_irradiance() {
         }
     }
 }
+
+/// An emission sample's point as a warp onto the sphere's unit normals: its density per
+/// solid angle of normals is `pdf_area · r²` (a patch of normals dΩ is the area r² dΩ).
+struct EmissionPoints {
+    light: Light,
+    eye: Vec3,
+    radius: f32,
+    domain: Domain,
+}
+
+impl Warp for EmissionPoints {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        self.light.sample_emission(self.eye, u, Vec2::splat(0.5), 0.5).map_or(Vec3::NAN, |e| e.normal)
+    }
+    fn pdf(&self, n: Vec3) -> f32 {
+        self.light.emission_pdf_area(n) * self.radius * self.radius
+    }
+    fn invert(&self, _: Vec3) -> Option<Vec2> {
+        None
+    }
+    fn domain(&self) -> Domain {
+        self.domain
+    }
+}
+
+/// An emission sample's direction from the point `u_point` picks, as a warp onto the
+/// sphere of directions. For a light with two faces, `u.x < ½` and `u.x ≥ ½` are the two
+/// halves of `u_face`, each rescaled to the direction's first dimension; with one face,
+/// `u` is the direction's own. A refused sample (a direction that rounds into the face's
+/// plane, density 0) is reported as a direction in that plane, where the pdf is 0, so
+/// that the harness counts it.
+struct EmissionDirections {
+    light: Light,
+    eye: Vec3,
+    u_point: Vec2,
+    two_faces: bool,
+}
+
+impl EmissionDirections {
+    fn normal(&self) -> Vec3 {
+        self.light.sample_emission(self.eye, self.u_point, Vec2::splat(0.5), 0.25).unwrap().normal
+    }
+}
+
+impl Warp for EmissionDirections {
+    type Point = Vec3;
+    fn sample(&self, u: Vec2) -> Vec3 {
+        let (u_dir, u_face) = match self.two_faces {
+            true if u.x >= 1.0 => (Vec2::new(1.0, u.y), 0.999_999_9),
+            true => (Vec2::new((2.0 * u.x).fract(), u.y), u.x),
+            false => (u, 0.5),
+        };
+        self.light.sample_emission(self.eye, self.u_point, u_dir, u_face).map_or_else(|| self.normal().any_orthonormal_vector(), |e| e.direction)
+    }
+    fn pdf(&self, w: Vec3) -> f32 {
+        self.light.emission_pdf_direction(self.eye, self.normal(), w)
+    }
+    fn invert(&self, _: Vec3) -> Option<Vec2> {
+        None
+    }
+    fn domain(&self) -> Domain {
+        Domain::Sphere
+    }
+}
+
+/// `Light::sample_emission` (a light subpath's start) through `testing::verify`: its
+/// points, as normals of a sphere (whole, and smallpt's cap of 0.045 % of it), and its
+/// directions from a point of the Cornell box's quad (both faces, ½ each), of a sphere
+/// seen from outside (the outer face only) and of the furnace seen from inside (the inner
+/// face only). Each pdf must integrate to 1 over its domain and match 10⁶ samples (χ²,
+/// α = 1 % over the five), so a density that forgets the face's ½ (∫ = 2), takes the
+/// wrong face or the wrong cap area fails. The round trip does not apply (no inverse is
+/// offered); for the quad the face split at `u.x = ½` makes the warp piecewise, and the
+/// Jacobian check's finite differences across it are skipped with it (`not_injective`:
+/// the cosine warp's own Jacobian is verified in `tests/sampling.rs`).
+#[test]
+fn emission_samples_are_warps_of_points_and_directions() {
+    let sphere = Light::Sphere(SphereLight::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap());
+    let furnace = Light::Sphere(SphereLight::new(DVec3::ZERO, 1.0).unwrap());
+    let outside = Vec3::new(0.0, 1.0, 3.0);
+    let seed = common::stream_seed(510);
+    let points = [
+        ("sphere", EmissionPoints { light: sphere, eye: outside, radius: 0.3, domain: Domain::Sphere }),
+        ("smallpt's cap", EmissionPoints { light: smallpt(), eye: Vec3::new(50.0, 52.0, 295.6), radius: 600.0, domain: Domain::Cap { axis: Vec3::NEG_Y, one_minus_cos: 0.27 / 600.0 * 1.001 } }),
+    ];
+    for (what, warp) in &points {
+        let v = verify(warp, &Checks::default().not_invertible().tests(5).seed(seed));
+        assert!(v.passed(), "{what}: {v}");
+    }
+    let directions = [
+        ("cornell quad", EmissionDirections { light: cornell(), eye: Vec3::new(0.0, 1.0, 3.4), u_point: Vec2::new(0.3, 0.7), two_faces: true }),
+        ("sphere from outside", EmissionDirections { light: sphere, eye: outside, u_point: Vec2::new(0.6, 0.2), two_faces: false }),
+        ("furnace from inside", EmissionDirections { light: furnace, eye: Vec3::new(0.1, 0.2, 0.0), u_point: Vec2::new(0.4, 0.9), two_faces: false }),
+    ];
+    for (what, warp) in &directions {
+        // Zero densities are allowed: on the square's edge the cosine warp's direction
+        // lies in the face's plane to f32 rounding, where the density is 0 and the light
+        // refuses the sample (`None`); the χ² and normalisation checks still see any
+        // density that is wrong on a set of positive measure.
+        let checks = if warp.two_faces { Checks::default().not_injective() } else { Checks::default().not_invertible() };
+        let checks = checks.zero_density_allowed();
+        let v = verify(warp, &checks.tests(5).seed(seed));
+        assert!(v.passed(), "{what}: {v}");
+    }
+    // The face each sphere leaves by: outward from outside, inward from inside.
+    let n = directions[1].1.normal();
+    assert!(directions[1].1.sample(Vec2::new(0.8, 0.3)).dot(n) > 0.0);
+    let n = directions[2].1.normal();
+    assert!(directions[2].1.sample(Vec2::new(0.2, 0.3)).dot(n) < 0.0);
+}
+
+/// E[|cos θ| / (pdf_area · pdf_direction)] over emission samples is the light's area
+/// times π per face it can leave by — the power a unit radiance emits, Φ = π A per
+/// face: 2π A for the quad, 4π² r² for a sphere seen from outside, π r² Ω_cap for
+/// smallpt's cap. The estimator is constant for a correct sampler (`|cos θ|` cancels),
+/// so the mean over 4096 samples must equal the closed form to f32 rounding (10⁻⁵);
+/// points off a cap (density 0) or a density of the wrong face would show as a zero or
+/// an infinite term, a missing ½ as a factor 2.
+#[test]
+fn emission_samples_measure_the_power_the_light_emits() {
+    use std::f64::consts::PI;
+    let sphere = Light::Sphere(SphereLight::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap());
+    let cases = [
+        ("cornell quad", cornell(), Vec3::new(0.0, 1.0, 3.4), 2.0 * PI * 0.25),
+        ("sphere", sphere, Vec3::new(0.0, 1.0, 3.0), PI * 4.0 * PI * 0.09),
+        ("smallpt's cap", smallpt(), Vec3::new(50.0, 52.0, 295.6), PI * 600.0 * 600.0 * 2.0 * PI * (0.27 / 600.0)),
+    ];
+    let mut rng = Independent::new(common::stream_seed(520));
+    for (what, light, eye, power) in cases {
+        let mut sum = 0.0f64;
+        for i in 0..4096 {
+            rng.start(0, i);
+            let e = light.sample_emission(eye, rng.next_2d(), rng.next_2d(), rng.next_1d()).expect("an emission sample");
+            assert!(e.point.is_finite() && e.direction.is_finite(), "{what}: {e:?}");
+            sum += e.normal.dot(e.direction).abs() as f64 / (e.pdf_area as f64 * e.pdf_direction as f64);
+        }
+        let mean = sum / 4096.0;
+        assert!(mean.is_finite() && (mean / power - 1.0).abs() < 1e-5, "{what}: {mean} against {power}");
+    }
+}
