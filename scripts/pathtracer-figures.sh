@@ -29,8 +29,7 @@ render() {
         Bsdf) strategy="BSDF sampling" ;;
         Light) strategy="light sampling" ;;
         Mis) strategy="MIS" ;;
-        Smallpt) strategy="smallpt's estimator" ;;
-        Bdpt) strategy="BDPT" ;;
+        "") strategy="BDPT" ;; # the bdpt example names no strategy
     esac
     echo "$strategy, ${sampler,,}, $spp" > "$tmp/$name.label"
 }
@@ -44,7 +43,7 @@ render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy 
 # Chapter 1.5's bidirectional path tracing (the bdpt example, through the pathtracer's
 # view of smallpt's scene) against MIS at about equal time (a BDPT sample costs about
 # four times as much).
-pt=target/release/examples/bdpt render smallpt-bdpt --scene smallpt-view --width 400 --height 300 --spp 16 --strategy bdpt
+pt=target/release/examples/bdpt render smallpt-bdpt --scene smallpt --width 400 --height 300 --spp 16
 # Chapter 1.6's depth of field: the pinhole and a thin lens focused just in front of the
 # glass sphere, same samples per pixel.
 render cornell-pinhole --scene cornell --width 256 --height 256 --spp 256

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # Efficiency 1/(MSE · CPU-seconds) on smallpt's scene through the path tracer's view of it
 # (a pinhole with smallpt's field of view and near clip), 256 × 192, linear radiance, of
-# smallpt's own estimator (the bdpt example's `--strategy smallpt`, on the same view) and
-# of the path tracer's, each against a reference that a *different* estimator rendered:
-# BSDF sampling, light sampling and MIS against a long render of smallpt's estimator, and
-# smallpt's estimator against a long render of BSDF sampling. (A reference made by the
+# the path tracer's estimators and of bidirectional path tracing (the bdpt example), each
+# against a reference that a *different* estimator rendered: BSDF sampling, light
+# sampling and MIS against a long render by bidirectional path tracing, and bidirectional
+# path tracing against a long render of BSDF sampling. (A reference made by the
 # estimator under test shares its bias, and the MSE then leaves the bias out.) The
-# measurement behind chapter 1.5's comparison with smallpt.
+# measurement behind chapter 1.5's comparisons.
 #
 # A reference's own error adds to every MSE measured against it (independent errors
-# add). Two smallpt references with different seeds differ by twice that error: it is
-# printed and subtracted from the MSEs measured against the first. Against the BSDF
-# reference nothing is subtracted: its own MSE is of the same size, ≤ 1/64 of smallpt's
-# estimator's at 256 spp (it has 64× the samples and a similar variance per sample).
+# add). Two bidirectional references with different seeds differ by twice that error: it
+# is printed and subtracted from the MSEs measured against the first. Against the BSDF
+# reference nothing is subtracted: at 64× the samples of the longest measured render
+# its own MSE is ≲ 1/64 of what it is compared with.
 #
 # Usage: scripts/smallpt-efficiency.sh [DIR]   (default target/smallpt-efficiency;
 # REF_SPP=… sets the references' samples per pixel, 16384 by default; SIZE=WxH the image
@@ -31,24 +31,22 @@ pt="$dir/pathtracer"
 geometry=${SIZE:-256x192}
 size=(--width "${geometry%x*}" --height "${geometry#*x}")
 ref_spp=${REF_SPP:-16384}
-[ -f "$dir/ref-smallpt-a.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
-[ -f "$dir/ref-smallpt-b.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-smallpt-b.pfm"
+[ -f "$dir/ref-bdpt-a.pfm" ] || "$dir/bdpt" --scene smallpt "${size[@]}" --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-bdpt-a.pfm"
+[ -f "$dir/ref-bdpt-b.pfm" ] || "$dir/bdpt" --scene smallpt "${size[@]}" --sampler independent --spp "$ref_spp" --seed 202 --out "$dir/ref-bdpt-b.pfm"
 [ -f "$dir/ref-bsdf.pfm" ] || "$pt" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
-# Each smallpt reference's own MSE: half the MSE between the two.
-ref_mse=$(python3 -c "print($(python3 scripts/mse.py "$dir/ref-smallpt-a.pfm" "$dir/ref-smallpt-b.pfm") / 2)")
-echo "== each smallpt reference's own MSE: $ref_mse (half the MSE between the two); subtracted below"
+# Each bidirectional reference's own MSE: half the MSE between the two.
+ref_mse=$(python3 -c "print($(python3 scripts/mse.py "$dir/ref-bdpt-a.pfm" "$dir/ref-bdpt-b.pfm") / 2)")
+echo "== each bidirectional reference's own MSE: $ref_mse (half the MSE between the two); subtracted below"
 
-for config in "smallpt independent" "bsdf independent" "mis independent" "light sobol" "mis sobol" "bdpt independent" "bdpt sobol"; do
+for config in "bsdf independent" "mis independent" "light sobol" "mis sobol" "bdpt independent" "bdpt sobol"; do
     set -- $config
-    ref="$dir/ref-smallpt-a.pfm"
+    ref="$dir/ref-bdpt-a.pfm"
     sub=$ref_mse
-    if [ "$1" = smallpt ]; then ref="$dir/ref-bsdf.pfm"; sub=0; fi
-    # smallpt's estimator and bidirectional path tracing are the bdpt example's.
-    prog=("$pt" --scene smallpt)
-    case $1 in smallpt | bdpt) prog=("$dir/bdpt" --scene smallpt-view) ;; esac
+    prog=("$pt" --scene smallpt --strategy "$1")
+    if [ "$1" = bdpt ]; then ref="$dir/ref-bsdf.pfm"; sub=0; prog=("$dir/bdpt" --scene smallpt); fi
     for spp in 16 64 256; do
-        out=$("${prog[@]}" "${size[@]}" --strategy "$1" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
+        out=$("${prog[@]}" "${size[@]}" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
             --out "$dir/$1-$2-$spp.pfm")
         rate=$(grep -oE "[0-9.]+ M samples/s" <<<"$out" | head -1)
         mse=$(python3 scripts/mse.py "$dir/$1-$2-$spp.pfm" "$ref")

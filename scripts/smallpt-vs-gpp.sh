@@ -4,7 +4,7 @@
 # each program's 8-bit image (smallpt's tone map: clamp to [0, 1], gamma 2.2, +0.5 and
 # truncate) against a long render by *another* estimator, tone-mapped the same way but
 # not rounded. g++'s smallpt is scored against BSDF sampling's reference, ours (MIS,
-# Sobol) against smallpt's estimator's; efficiency is 1/(MSE · seconds).
+# Sobol) against bidirectional path tracing's; efficiency is 1/(MSE · seconds).
 #
 # Usage: scripts/smallpt-vs-gpp.sh SMALLPT [DIR] [RUNS]
 #   SMALLPT  a smallpt binary built with g++ -O3 from smallpt's published source (it is
@@ -25,7 +25,7 @@ cargo build --release --example pathtracer --example bdpt
 cp target/release/examples/pathtracer "$dir/pathtracer"
 cp target/release/examples/bdpt "$dir/bdpt"
 size=(--width 256 --height 192)
-[ -f "$dir/ref-smallpt-a.pfm" ] || "$dir/bdpt" --scene smallpt-view "${size[@]}" --strategy smallpt --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-smallpt-a.pfm"
+[ -f "$dir/ref-bdpt-a.pfm" ] || "$dir/bdpt" --scene smallpt "${size[@]}" --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-bdpt-a.pfm"
 [ -f "$dir/ref-bsdf.pfm" ] || "$dir/pathtracer" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
 now() { date +%s.%N; }
@@ -64,7 +64,7 @@ tone = lambda x: max(0.0, min(1.0, x)) ** (1 / 2.2) * 255 + 0.5  # smallpt's toI
 def mse(a, b):
     return sum((x - y) ** 2 for p, q in zip(a, b) for x, y in zip(p, q)) / (3 * len(a))
 
-(ws, ref_s), (wb, ref_b) = pfm(f'{d}/ref-smallpt-a.pfm'), pfm(f'{d}/ref-bsdf.pfm')
+(ws, ref_s), (wb, ref_b) = pfm(f'{d}/ref-bdpt-a.pfm'), pfm(f'{d}/ref-bsdf.pfm')
 (wg, gpp), (wo, ours) = ppm(f'{d}/image.ppm'), pfm(f'{d}/ours-64.pfm')
 assert ws == wb == wg == wo, (ws, wb, wg, wo)
 tm = lambda img: [tuple(tone(c) for c in p) for p in img]

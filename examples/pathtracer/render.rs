@@ -76,7 +76,7 @@ impl Summary {
 pub const TILE: u32 = 16;
 
 /// The seed of the paths' own generators is the render's seed XOR this ("choices!").
-const CHOICES_SEED: u64 = 0x6368_6f69_6365_7321;
+pub const CHOICES_SEED: u64 = 0x6368_6f69_6365_7321;
 
 /// Renders the image (rows top to bottom) in tiles on `threads` threads.
 pub fn render(
@@ -85,7 +85,24 @@ pub fn render(
     threads: usize,
     progress: &ProgressBar,
 ) -> (Vec<Vec3>, Summary) {
-    let (w, h) = (scene.width, scene.height);
+    let tile = |t| match s.sampler {
+        SamplerName::Independent => render_tile(scene, s, Independent::new(s.seed), t),
+        SamplerName::Stratified => render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), t),
+        SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), t),
+        SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), t),
+    };
+    in_tiles((scene.width, scene.height), s, threads, progress, tile)
+}
+
+/// The image of `w × h` pixels whose tiles `tile` renders (each pixel's index, colour,
+/// statistics and non-finite paths dropped), on `threads` threads.
+pub fn in_tiles(
+    (w, h): (u32, u32),
+    s: &Settings,
+    threads: usize,
+    progress: &ProgressBar,
+    tile: impl Fn((u32, u32)) -> Vec<(u32, Vec3, RunningStats, u64)> + Sync,
+) -> (Vec<Vec3>, Summary) {
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE))
         .flat_map(|ty| (0..w.div_ceil(TILE)).map(move |tx| (tx, ty)))
         .collect();
@@ -96,17 +113,8 @@ pub fn render(
     let done: Vec<Vec<(u32, Vec3, RunningStats, u64)>> = pool.install(|| {
         tiles
             .par_iter()
-            .map(|&tile| {
-                let pixels = match s.sampler {
-                    SamplerName::Independent => {
-                        render_tile(scene, s, Independent::new(s.seed), tile)
-                    }
-                    SamplerName::Stratified => {
-                        render_tile(scene, s, Stratified::for_samples(s.spp, s.seed), tile)
-                    }
-                    SamplerName::Halton => render_tile(scene, s, Halton::new(s.seed), tile),
-                    SamplerName::Sobol => render_tile(scene, s, Sobol::new(s.seed), tile),
-                };
+            .map(|&t| {
+                let pixels = tile(t);
                 progress.inc(pixels.len() as u64 * s.spp as u64);
                 pixels
             })
