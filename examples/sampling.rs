@@ -58,6 +58,10 @@ where
         Domain::Square => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]]),
         Domain::Disk => ((-1.05, 1.05), vec![circle(1.0)]),
         Domain::Triangle => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]]),
+        Domain::Rectangle { min, max } => {
+            let (a, b) = ((min.x as f64, min.y as f64), (max.x as f64, max.y as f64));
+            ((a.0.min(a.1), b.0.max(b.1)), vec![vec![a, (b.0, a.1), b, (a.0, b.1), a]])
+        }
         // The equator projects to radius √2, the far pole to 2.
         // Directions (the sphere, caps, lat-long maps; `Domain` is non-exhaustive, and a
         // domain added later is most likely one of directions too).
@@ -134,8 +138,8 @@ fn main() -> common::Result {
     let env = Distribution2D::new(&sky(), 32, 16)?;
 
     // The gallery, and every check on every warp shown in it.
-    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 13 tests):");
-    let t = 17;
+    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 21 tests):");
+    let t = 21;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
     all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
@@ -154,6 +158,13 @@ fn main() -> common::Result {
     all &= check("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, 15, t);
     all &= check("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, 16, t);
     all &= check("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, 17, t);
+    let (tent, gauss) = (PixelFilter::tent(Vec2::splat(1.5)).ok_or("r")?, PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("σ")?);
+    let linear = Linear::new(0.2, 5.0).ok_or("a, b")?;
+    all &= check("Box–Muller pair", &TwoNormal, 18, t);
+    // The tent is truly 0 at its edges, where the square's edge goes: no positivity check.
+    all &= check_with("tent filter r = 1.5", &tent, Checks::default().seed(19).tests(t).zero_density_allowed());
+    all &= check("Gaussian filter σ = 0.5, r = 1.5", &gauss, 20, t);
+    all &= check("linear a = 0.2, b = 5", &linear, 21, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
     println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
 
@@ -175,8 +186,12 @@ fn main() -> common::Result {
         panel("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, false, &mut rng),
         panel("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, false, &mut rng),
         panel("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, false, &mut rng),
+        panel("Box–Muller pair", &TwoNormal, true, &mut rng),
+        panel("tent filter r = 1.5", &tent, true, &mut rng),
+        panel("Gaussian filter σ = 0.5, r = 1.5", &gauss, true, &mut rng),
+        panel("linear a = 0.2, b = 5: (x, u₁)", &linear, true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 1200), |root| { gallery(&root, &panels) });
+    figure!(dir, "sampling_gallery", (1200, 1500), |root| { gallery(&root, &panels) });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
     let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
@@ -189,6 +204,8 @@ fn main() -> common::Result {
     let n = 100_000;
     let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [("L = 1", |_| 1.0, PI), ("L = 1 + 2cos²θ", |w| 1.0 + 2.0 * (w.z as f64).powi(2), 2.0 * PI)];
     let mut bars = Vec::new();
+    // Its own generator: the picture does not move when the gallery grows.
+    let mut rng = Pcg64::seed_from_u64(15);
     println!("E = ∫ L cos θ dω from {n} directions:");
     for (name, l, exact) in lights {
         for (strategy, cosine) in [("uniform", false), ("cosine", true)] {
@@ -225,7 +242,7 @@ where
     DB::ErrorType: 'static,
 {
     let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
-    for (area, p) in root.split_evenly((4, 4)).iter().zip(panels) {
+    for (area, p) in root.split_evenly((5, 4)).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;

@@ -30,6 +30,7 @@ mod lobes;
 mod microfacet;
 mod octahedral;
 mod phase;
+mod shapes;
 mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
@@ -48,6 +49,7 @@ pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
+pub use shapes::{Exponential, Linear, Logistic, Normal, PixelFilter, Tent, TwoNormal};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,
     invert_cosine_hemisphere, invert_uniform_cone, invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone,
@@ -109,6 +111,18 @@ pub enum Domain {
     EqualAreaSquare {
         /// Pixels per side.
         size: u32,
+    },
+    /// The rectangle `[min.x, max.x] × [min.y, max.y]`, area measure (points are
+    /// `Vec2`); total measure its area. For pixel-filter offsets, pairs of normal
+    /// deviates, and 1-D densities lifted to the plane (the sample in x, `u.y` passed
+    /// through in y on `[0, 1]`, so that the density in the plane is the 1-D one: see
+    /// [`Exponential`]). A density on an unbounded line is checked
+    /// on an interval that holds every f32 sample (say why where you use it).
+    Rectangle {
+        /// The lower corner.
+        min: Vec2,
+        /// The upper corner (`max > min` in both coordinates).
+        max: Vec2,
     },
 }
 

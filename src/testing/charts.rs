@@ -33,6 +33,8 @@ pub(crate) enum Chart {
     /// The equal-area octahedral square itself, measure 4π everywhere, pixel edges of a
     /// `size × size` image as chart lines ([`Domain::EqualAreaSquare`]).
     EqualArea { size: usize },
+    /// A rectangle, `min + s (max − min)`; measure its area ([`Domain::Rectangle`]).
+    Rectangle { min: (f64, f64), max: (f64, f64) },
 }
 
 /// What a chart point takes from its first coordinate alone (`s.0`): on the disk and the
@@ -73,6 +75,7 @@ impl Chart {
         let mut r = Along0 { s: s0, a: 0.0, sin: 0.0, jac: 1.0 };
         match *self {
             Chart::Square | Chart::LatLong { .. } | Chart::EqualArea { .. } => {}
+            Chart::Rectangle { min, max } => r.jac = (max.0 - min.0) * (max.1 - min.1),
             Chart::Disk => (r.a, r.jac) = (s0.sqrt(), std::f64::consts::PI),
             Chart::Triangle => (r.a, r.jac) = (s0, 1.0 - s0),
             Chart::Band { lo, hi, .. } => {
@@ -128,6 +131,10 @@ impl Chart {
                 (w.as_vec3(), TAU * height as f64 * dz)
             }
             Chart::EqualArea { .. } => (equal_area_square_to_sphere(glam::Vec2::new(s.0 as f32, s.1 as f32)), 4.0 * PI),
+            Chart::Rectangle { min, max } => {
+                let (x, y) = (min.0 + s.0 * (max.0 - min.0), min.1 + s.1 * (max.1 - min.1));
+                (Vec3::new(x as f32, y as f32, 0.0), a0.jac)
+            }
         }
     }
 
@@ -180,6 +187,10 @@ impl Chart {
                 let s = equal_area_sphere_to_square(p);
                 Some((s.x as f64, s.y as f64))
             }
+            Chart::Rectangle { min, max } => {
+                let t = |v: f32, lo: f64, hi: f64| ((v as f64 - lo) / (hi - lo)).clamp(0.0, 1.0);
+                Some((t(p.x, min.0, max.0), t(p.y, min.1, max.1)))
+            }
         }
     }
 }
@@ -227,6 +238,7 @@ pub(crate) fn charts(domain: Domain) -> Vec<Chart> {
         Domain::Sphere => vec![Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }],
         Domain::LatLong { width, height } => vec![Chart::LatLong { width: width.max(1) as usize, height: height.max(1) as usize }],
         Domain::EqualAreaSquare { size } => vec![Chart::EqualArea { size: size.max(1) as usize }],
+        Domain::Rectangle { min, max } => vec![Chart::Rectangle { min: (min.x as f64, min.y as f64), max: (max.x as f64, max.y as f64) }],
         Domain::Cap { axis, one_minus_cos } => {
             let frame = Frame::from_normal(axis);
             let c = (one_minus_cos as f64).clamp(0.0, 2.0);
@@ -250,6 +262,15 @@ pub(crate) fn in_domain(domain: Domain, p: Vec3) -> bool {
     match domain {
         Domain::Square => (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y),
         Domain::Disk => p.truncate().length_squared() <= 1.0 + SLACK,
+        Domain::Rectangle { min, max } => {
+            // Slack relative to the bounds' magnitude (an f32 sample near a bound of 6 is
+            // good to 6 ε).
+            let inside = |v: f32, lo: f32, hi: f32| {
+                let slack = SLACK * lo.abs().max(hi.abs()).max(1.0);
+                (lo - slack..=hi + slack).contains(&v)
+            };
+            inside(p.x, min.x, max.x) && inside(p.y, min.y, max.y)
+        }
         Domain::Triangle => p.min_element() >= -SLACK && (p.x + p.y + p.z - 1.0).abs() <= SLACK,
         Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
     }
@@ -263,7 +284,7 @@ mod tests {
     /// tested through their maps), about a tilted axis where it has one.
     fn charts_under_test() -> Vec<Chart> {
         let frame = Frame::from_normal(Vec3::new(0.3, -0.5, 0.8).normalize());
-        vec![Chart::Square, Chart::Disk, Chart::Triangle, Chart::Band { frame, lo: 0.1, hi: 0.7 }, Chart::Band { frame, lo: 1.0, hi: 2.0 }, Chart::LogBand { frame, lo: 0.01, hi: 1.0 }]
+        vec![Chart::Square, Chart::Disk, Chart::Triangle, Chart::Band { frame, lo: 0.1, hi: 0.7 }, Chart::Band { frame, lo: 1.0, hi: 2.0 }, Chart::LogBand { frame, lo: 0.01, hi: 1.0 }, Chart::Rectangle { min: (-2.0, 0.5), max: (3.0, 1.25) }]
     }
 
     /// `point` and `coords` are each other's inverse, and `point`'s measure density is

@@ -19,7 +19,7 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let (i, j) = projection(domain, p);
     let cross = (a[i] * b[j] - a[j] * b[i]).abs();
     match domain {
-        Domain::Square | Domain::Disk | Domain::Triangle => cross,
+        Domain::Square | Domain::Disk | Domain::Triangle | Domain::Rectangle { .. } => cross,
         Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
             let k = 3 - i - j;
             cross / (p[k].abs() / p.length())
@@ -31,7 +31,7 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
 /// points; for a direction, the two other than its largest.
 fn projection(domain: Domain, p: DVec3) -> (usize, usize) {
     match domain {
-        Domain::Square | Domain::Disk | Domain::Triangle => (0, 1),
+        Domain::Square | Domain::Disk | Domain::Triangle | Domain::Rectangle { .. } => (0, 1),
         Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
             let ap = p.abs();
             let k = if ap.z >= ap.x && ap.z >= ap.y { 2 } else if ap.x >= ap.y { 0 } else { 1 };

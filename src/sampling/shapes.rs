@@ -1,0 +1,480 @@
+//! §1.4 — One-dimensional shapes and the pixel filters built from them: linear, tent,
+//! exponential, logistic (whole and trimmed to an interval), the standard normal (by its
+//! inverse CDF, and as a pair by Box–Muller), and the tent and truncated Gaussian pixel
+//! filters (pbrt-v4's `SampleLinear`, `SampleTent`, `SampleExponential`,
+//! `SampleLogistic`, `SampleTrimmedLogistic`, `SampleNormal`, `SampleTwoNormal`).
+//!
+//! Each is the inverse CDF of its density: solve `F(x) = u`. The derivations are on each
+//! type. As [`Warp`]s the 1-D ones are lifted to the plane: the point is `(x, u.y)` on
+//! [`Domain::Rectangle`] `[lo, hi] × [0, 1]`, whose density is the 1-D density (`u.y`
+//! passes through with density 1), so that the harness checks them as it checks every
+//! other warp. A density on an unbounded line is checked on an interval that holds every
+//! f32 sample: `u` is clamped to `[2⁻²⁵, 1 − 2⁻²⁴]` where the inverse CDF would be
+//! infinite at 0 or 1, which bounds the samples (|x| ≤ 5.5σ for the normal, 17.4 scale
+//! lengths for the others) and moves a set of `u` of measure 2⁻²⁴ at most.
+//!
+//! ```
+//! use pathmath::glam::Vec2;
+//! use pathmath::sampling::{Exponential, Warp};
+//!
+//! let e = Exponential::new(2.0).unwrap();
+//! let p = e.sample(Vec2::new(0.5, 0.3));
+//! // The median of an exponential of rate a is ln 2 / a; the density there is a/2.
+//! assert!((p.x - std::f32::consts::LN_2 / 2.0).abs() < 1e-6 && p.y == 0.3);
+//! assert!((e.pdf(p) - 1.0).abs() < 1e-6);
+//! assert!((e.invert(p).unwrap() - Vec2::new(0.5, 0.3)).length() < 1e-6);
+//! ```
+
+use std::f64::consts::TAU;
+
+use glam::Vec2;
+
+use super::{Domain, Warp};
+
+/// The smallest and largest `u` the unbounded samplers use (see the module docs).
+const U_MIN: f32 = 1.0 / 33_554_432.0; // 2⁻²⁵
+const U_MAX: f32 = 1.0 - 1.0 / 16_777_216.0; // 1 − 2⁻²⁴, the largest f32 below 1
+
+fn rectangle(lo: f32, hi: f32) -> Domain {
+    Domain::Rectangle { min: Vec2::new(lo, 0.0), max: Vec2::new(hi, 1.0) }
+}
+
+/// The density `∝ (1 − x) a + x b` on `[0, 1]`, for `a, b ≥ 0`, `a + b > 0` (pbrt-v4's
+/// `SampleLinear`).
+///
+/// `p(x) = 2 ((1 − x) a + x b) / (a + b)`, `F(x) = x ((2 − x) a + x b) / (a + b)`.
+/// `F(x) = u` is the quadratic `(b − a) x²/2 + a x − u (a + b)/2 = 0`, whose root in
+/// `[0, 1]`, rationalised so that it neither divides by `b − a` nor cancels when `a ≈ b`,
+/// is `x = u (a + b) / (a + √((1 − u) a² + u b²))`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Linear {
+    a: f32,
+    b: f32,
+}
+
+impl Linear {
+    /// The density with values proportional to `a` at 0 and `b` at 1; `None` unless both
+    /// are finite, ≥ 0 and not both 0.
+    #[must_use]
+    pub fn new(a: f32, b: f32) -> Option<Linear> {
+        (a >= 0.0 && b >= 0.0 && a + b > 0.0 && (a + b).is_finite()).then_some(Linear { a, b })
+    }
+
+    /// The point for `u ∈ [0, 1]`.
+    #[must_use]
+    pub fn sample_1d(&self, u: f32) -> f32 {
+        let (a, b, u) = (self.a as f64, self.b as f64, u.clamp(0.0, 1.0) as f64);
+        let d = a + ((1.0 - u) * a * a + u * b * b).sqrt();
+        if d == 0.0 { 0.0 } else { ((u * (a + b) / d) as f32).min(1.0) }
+    }
+
+    /// The density at `x` (0 outside `[0, 1]`).
+    #[must_use]
+    pub fn pdf_1d(&self, x: f32) -> f32 {
+        if (0.0..=1.0).contains(&x) { 2.0 * ((1.0 - x) * self.a + x * self.b) / (self.a + self.b) } else { 0.0 }
+    }
+
+    /// `F(x)`, the `u` that gives `x`.
+    #[must_use]
+    pub fn invert_1d(&self, x: f32) -> f32 {
+        let (a, b, x) = (self.a as f64, self.b as f64, x.clamp(0.0, 1.0) as f64);
+        (x * ((2.0 - x) * a + x * b) / (a + b)) as f32
+    }
+}
+
+/// The tent `(r − |x|)/r²` on `[−r, r]`.
+///
+/// `F(x) = (r + x)²/(2r²)` for `x ≤ 0` and `1 − (r − x)²/(2r²)` after, so
+/// `x = −r (1 − √(2u))` for `u < ½` and `x = r (1 − √(2 (1 − u)))` after: each half is
+/// the linear density of [`Linear`] on its side, written out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tent {
+    radius: f32,
+}
+
+impl Tent {
+    /// The tent of half-width `radius`; `None` unless it is positive and finite.
+    #[must_use]
+    pub fn new(radius: f32) -> Option<Tent> {
+        (radius > 0.0 && radius.is_finite()).then_some(Tent { radius })
+    }
+
+    /// The point for `u ∈ [0, 1]`.
+    #[must_use]
+    pub fn sample_1d(&self, u: f32) -> f32 {
+        let u = u.clamp(0.0, 1.0);
+        if u < 0.5 { -self.radius * (1.0 - (2.0 * u).sqrt()) } else { self.radius * (1.0 - (2.0 * (1.0 - u)).sqrt()) }
+    }
+
+    /// The density at `x` (0 outside `[−r, r]`).
+    #[must_use]
+    pub fn pdf_1d(&self, x: f32) -> f32 {
+        let r = self.radius;
+        if x.abs() <= r { (r - x.abs()) / (r * r) } else { 0.0 }
+    }
+
+    /// `F(x)`.
+    #[must_use]
+    pub fn invert_1d(&self, x: f32) -> f32 {
+        let t = 1.0 - x.abs().min(self.radius) / self.radius;
+        if x <= 0.0 { 0.5 * t * t } else { 1.0 - 0.5 * t * t }
+    }
+}
+
+/// The exponential density `a e^{−a x}` on `[0, ∞)` (free-flight distances in a
+/// homogeneous medium of extinction `a`).
+///
+/// `F(x) = 1 − e^{−a x}`, so `x = −ln(1 − u)/a`, computed as `−ln_1p(−u)/a`: for small
+/// `u`, `1 − u` would round and `x ≈ u/a` lose its digits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exponential {
+    rate: f32,
+}
+
+impl Exponential {
+    /// The density of rate `rate`; `None` unless it is positive and finite.
+    #[must_use]
+    pub fn new(rate: f32) -> Option<Exponential> {
+        (rate > 0.0 && rate.is_finite()).then_some(Exponential { rate })
+    }
+
+    /// The point for `u ∈ [0, 1]` (at most `17.4/a`: `u ≤ 1 − 2⁻²⁴`).
+    #[must_use]
+    pub fn sample_1d(&self, u: f32) -> f32 {
+        (-(-(u.clamp(0.0, U_MAX) as f64)).ln_1p() / self.rate as f64) as f32
+    }
+
+    /// The density at `x` (0 for `x < 0`).
+    #[must_use]
+    pub fn pdf_1d(&self, x: f32) -> f32 {
+        if x >= 0.0 { self.rate * (-self.rate * x).exp() } else { 0.0 }
+    }
+
+    /// `F(x) = 1 − e^{−a x}`, as `−expm1(−a x)`.
+    #[must_use]
+    pub fn invert_1d(&self, x: f32) -> f32 {
+        (-(-(self.rate as f64) * x.max(0.0) as f64).exp_m1()) as f32
+    }
+}
+
+/// The logistic density `e^{−|x|/s} / (s (1 + e^{−|x|/s})²)` on ℝ, trimmed to
+/// `[min, max]` (possibly infinite: the whole logistic). Its CDF is
+/// `F(x) = 1/(1 + e^{−x/s})`, so `x = s ln(u/(1 − u))`; trimmed, `u` is first mapped to
+/// `F(min) + u (F(max) − F(min))` and the density divided by `F(max) − F(min)` (pbrt-v4's
+/// `SampleTrimmedLogistic`, which its hair BSDF uses for the azimuthal lobes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Logistic {
+    scale: f32,
+    min: f32,
+    max: f32,
+    /// `F(min)` and `F(max) − F(min)`, in f64.
+    f_min: f64,
+    mass: f64,
+}
+
+impl Logistic {
+    /// The logistic of scale `scale` on `[min, max]` (`f32::NEG_INFINITY` and
+    /// `f32::INFINITY` for the whole line); `None` unless the scale is positive and
+    /// finite and `min < max`.
+    #[must_use]
+    pub fn new(scale: f32, min: f32, max: f32) -> Option<Logistic> {
+        if !(scale > 0.0 && scale.is_finite() && min < max) {
+            return None;
+        }
+        let cdf = |x: f32| 1.0 / (1.0 + (-(x as f64) / scale as f64).exp());
+        let (f_min, f_max) = (cdf(min), cdf(max));
+        (f_max > f_min).then_some(Logistic { scale, min, max, f_min, mass: f_max - f_min })
+    }
+
+    /// The point for `u ∈ [0, 1]` (the whole logistic's within `17.4 s` of 0).
+    #[must_use]
+    pub fn sample_1d(&self, u: f32) -> f32 {
+        let v = (self.f_min + u.clamp(0.0, 1.0) as f64 * self.mass).clamp(U_MIN as f64, U_MAX as f64);
+        ((self.scale as f64 * (v / (1.0 - v)).ln()) as f32).clamp(self.min, self.max)
+    }
+
+    /// The density at `x` (0 outside `[min, max]`).
+    #[must_use]
+    pub fn pdf_1d(&self, x: f32) -> f32 {
+        if !(self.min..=self.max).contains(&x) {
+            return 0.0;
+        }
+        let e = (-(x.abs() as f64) / self.scale as f64).exp();
+        (e / (self.scale as f64 * (1.0 + e) * (1.0 + e)) / self.mass) as f32
+    }
+
+    /// `(F(x) − F(min)) / (F(max) − F(min))`.
+    #[must_use]
+    pub fn invert_1d(&self, x: f32) -> f32 {
+        let f = 1.0 / (1.0 + (-(x as f64) / self.scale as f64).exp());
+        (((f - self.f_min) / self.mass).clamp(0.0, 1.0)) as f32
+    }
+
+    fn bounds(&self) -> (f32, f32) {
+        (self.min.max(-18.0 * self.scale), self.max.min(18.0 * self.scale))
+    }
+}
+
+/// The normal density `e^{−(x − μ)²/(2σ²)} / (σ √(2π))`, by its inverse CDF
+/// `x = μ + σ Φ⁻¹(u)` (Acklam's rational approximation in f64, relative error below
+/// 1.2·10⁻⁹: far below f32's), so that stratified and low-discrepancy `u` stay
+/// stratified. `Φ` itself, for the inverse, is `erfc` by a Chebyshev fit of relative
+/// error below 1.2·10⁻⁷ (Numerical Recipes' `erfcc`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Normal {
+    mean: f32,
+    sigma: f32,
+}
+
+impl Normal {
+    /// The normal of mean `mean` and standard deviation `sigma`; `None` unless `sigma` is
+    /// positive and both are finite.
+    #[must_use]
+    pub fn new(mean: f32, sigma: f32) -> Option<Normal> {
+        (sigma > 0.0 && sigma.is_finite() && mean.is_finite()).then_some(Normal { mean, sigma })
+    }
+
+    /// The point for `u ∈ [0, 1]` (within 5.5σ of the mean: `u ∈ [2⁻²⁵, 1 − 2⁻²⁴]`).
+    #[must_use]
+    pub fn sample_1d(&self, u: f32) -> f32 {
+        (self.mean as f64 + self.sigma as f64 * inverse_normal_cdf(u.clamp(U_MIN, U_MAX) as f64)) as f32
+    }
+
+    /// The density at `x`.
+    #[must_use]
+    pub fn pdf_1d(&self, x: f32) -> f32 {
+        let z = (x as f64 - self.mean as f64) / self.sigma as f64;
+        ((-0.5 * z * z).exp() / (self.sigma as f64 * TAU.sqrt())) as f32
+    }
+
+    /// `Φ((x − μ)/σ)`.
+    #[must_use]
+    pub fn invert_1d(&self, x: f32) -> f32 {
+        normal_cdf((x as f64 - self.mean as f64) / self.sigma as f64) as f32
+    }
+}
+
+/// `Φ(z) = erfc(−z/√2)/2`.
+fn normal_cdf(z: f64) -> f64 {
+    0.5 * erfc(-z / std::f64::consts::SQRT_2)
+}
+
+/// `erfc(x)` with relative error below 1.2·10⁻⁷ everywhere (Numerical Recipes, `erfcc`).
+fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07 + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// `Φ⁻¹(p)` for `p ∈ (0, 1)` (Acklam 2003: rational fits in the centre and the tails).
+fn inverse_normal_cdf(p: f64) -> f64 {
+    const A: [f64; 6] = [-3.969_683_028_665_376e1, 2.209_460_984_245_205e2, -2.759_285_104_469_687e2, 1.383_577_518_672_69e2, -3.066_479_806_614_716e1, 2.506_628_277_459_239];
+    const B: [f64; 5] = [-5.447_609_879_822_406e1, 1.615_858_368_580_409e2, -1.556_989_798_598_866e2, 6.680_131_188_771_972e1, -1.328_068_155_288_572e1];
+    const C: [f64; 6] = [-7.784_894_002_430_293e-3, -3.223_964_580_411_365e-1, -2.400_758_277_161_838, -2.549_732_539_343_734, 4.374_664_141_464_968, 2.938_163_982_698_783];
+    const D: [f64; 4] = [7.784_695_709_041_462e-3, 3.224_671_290_700_398e-1, 2.445_134_137_142_996, 3.754_408_661_907_416];
+    let tail = |q: f64| {
+        let q = (-2.0 * q.ln()).sqrt();
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    };
+    if p < 0.024_25 {
+        tail(p)
+    } else if p > 1.0 - 0.024_25 {
+        -tail(1.0 - p)
+    } else {
+        let q = p - 0.5;
+        let r = q * q;
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
+    }
+}
+
+/// A pair of independent standard normal deviates by Box and Muller's transform: a
+/// radius with `r²/2` exponential, `r = √(−2 ln(1 − u₀))`, and a uniform angle
+/// `φ = 2π u₁`. Its density on the plane is `e^{−|p|²/2}/(2π)`: polar coordinates give
+/// `dA = r dr dφ`, and `du₀ = r e^{−r²/2} dr`, `du₁ = dφ/(2π)`. It has an inverse,
+/// `u₀ = 1 − e^{−|p|²/2}`, `u₁ = atan2(p_y, p_x)/2π` (pbrt-v4's `SampleTwoNormal`
+/// offers none). `u₀` is clamped at `1 − 2⁻²⁴`, so `|p| ≤ 5.8`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TwoNormal;
+
+impl Warp for TwoNormal {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let r = (-2.0 * (-(u.x.clamp(0.0, U_MAX) as f64)).ln_1p()).sqrt();
+        let (s, c) = (TAU * u.y.clamp(0.0, 1.0) as f64).sin_cos();
+        Vec2::new((r * c) as f32, (r * s) as f32)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        ((-0.5 * p.as_dvec2().length_squared()).exp() / TAU) as f32
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        let q = p.as_dvec2();
+        let phi = q.y.atan2(q.x) / TAU;
+        let u1 = if phi < 0.0 { phi + 1.0 } else { phi };
+        Some(Vec2::new((-(-0.5 * q.length_squared()).exp_m1()) as f32, (u1 as f32).min(1.0)))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Rectangle { min: Vec2::splat(-6.0), max: Vec2::splat(6.0) }
+    }
+}
+
+/// The 1-D samplers as warps lifted to the plane: the point `(x, u.y)`.
+macro_rules! lifted {
+    ($t:ty, |$s:ident| $bounds:expr) => {
+        impl Warp for $t {
+            type Point = Vec2;
+            fn sample(&self, u: Vec2) -> Vec2 {
+                Vec2::new(self.sample_1d(u.x), u.y)
+            }
+            fn pdf(&self, p: Vec2) -> f32 {
+                if (0.0..=1.0).contains(&p.y) { self.pdf_1d(p.x) } else { 0.0 }
+            }
+            fn invert(&self, p: Vec2) -> Option<Vec2> {
+                Some(Vec2::new(self.invert_1d(p.x), p.y))
+            }
+            fn domain(&self) -> Domain {
+                let $s = self;
+                let (lo, hi) = $bounds;
+                rectangle(lo, hi)
+            }
+        }
+    };
+}
+
+lifted!(Linear, |_s| (0.0, 1.0));
+lifted!(Tent, |s| (-s.radius, s.radius));
+lifted!(Exponential, |s| (0.0, 17.5 / s.rate));
+lifted!(Logistic, |s| s.bounds());
+lifted!(Normal, |s| (s.mean - 6.0 * s.sigma, s.mean + 6.0 * s.sigma));
+
+/// A pixel filter that is sampled exactly: `sample` gives an offset from the pixel's
+/// centre with density `pdf = f / ∫f`, so a camera sample's filter weight `f/pdf` is the
+/// constant `∫f` and the pixel's estimate is a plain mean (chapter 1.6). Offsets are in
+/// pixels, on [`Domain::Rectangle`] `[−r, r]²`.
+///
+/// * [`PixelFilter::tent`]: `f = (1 − |x|/r_x)(1 − |y|/r_y)`, the separable tent, each
+///   axis by [`Tent`]; `∫f = r_x r_y`.
+/// * [`PixelFilter::gaussian`]: `f = e^{−(x² + y²)/(2σ²)}` truncated to the square of
+///   half-width r, each axis a normal trimmed to `[−r, r]` by its inverse CDF:
+///   `x = σ Φ⁻¹(Φ(−r/σ) + u (Φ(r/σ) − Φ(−r/σ)))`; `∫f = 2π σ² (2Φ(r/σ) − 1)²`. (pbrt-v4's
+///   Gaussian subtracts `e^{−r²/(2σ²)}` so that it reaches 0 at the radius; this one is
+///   the truncated Gaussian itself, whose step at the radius is 1.1 % of its peak at
+///   r = 3σ.)
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelFilter {
+    kind: FilterKind,
+    radius: Vec2,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum FilterKind {
+    Tent,
+    /// σ, and `Φ(−r/σ)`, `Φ(r/σ) − Φ(−r/σ)` per axis.
+    Gaussian { sigma: f32, lo: [f64; 2], mass: [f64; 2] },
+}
+
+impl PixelFilter {
+    /// The separable tent of half-widths `radius` (pixels); `None` unless both are
+    /// positive and finite.
+    #[must_use]
+    pub fn tent(radius: Vec2) -> Option<PixelFilter> {
+        (radius.min_element() > 0.0 && radius.is_finite()).then_some(PixelFilter { kind: FilterKind::Tent, radius })
+    }
+
+    /// The Gaussian of standard deviation `sigma` truncated to `[−r, r]²`; `None` unless
+    /// both are positive and finite.
+    #[must_use]
+    pub fn gaussian(sigma: f32, radius: Vec2) -> Option<PixelFilter> {
+        if !(sigma > 0.0 && sigma.is_finite() && radius.min_element() > 0.0 && radius.is_finite()) {
+            return None;
+        }
+        let axis = |r: f32| {
+            let lo = normal_cdf(-(r as f64) / sigma as f64);
+            (lo, 1.0 - 2.0 * lo)
+        };
+        let (x, y) = (axis(radius.x), axis(radius.y));
+        Some(PixelFilter { kind: FilterKind::Gaussian { sigma, lo: [x.0, y.0], mass: [x.1, y.1] }, radius })
+    }
+
+    /// The filter's value at the offset `p` (1 at the centre, 0 outside its square).
+    #[must_use]
+    pub fn eval(&self, p: Vec2) -> f32 {
+        if p.x.abs() > self.radius.x || p.y.abs() > self.radius.y {
+            return 0.0;
+        }
+        match self.kind {
+            FilterKind::Tent => (1.0 - p.x.abs() / self.radius.x) * (1.0 - p.y.abs() / self.radius.y),
+            FilterKind::Gaussian { sigma, .. } => (-(p.length_squared() as f64) / (2.0 * sigma as f64 * sigma as f64)).exp() as f32,
+        }
+    }
+
+    /// `∫f` over the plane: what `f/pdf` is for every sample.
+    #[must_use]
+    pub fn integral(&self) -> f64 {
+        match self.kind {
+            FilterKind::Tent => self.radius.x as f64 * self.radius.y as f64,
+            FilterKind::Gaussian { sigma, mass, .. } => TAU * (sigma as f64).powi(2) * mass[0] * mass[1],
+        }
+    }
+
+    /// The radius (half-widths) in pixels.
+    #[must_use]
+    pub fn radius(&self) -> Vec2 {
+        self.radius
+    }
+}
+
+impl Warp for PixelFilter {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let axis = |k: usize, u: f32, r: f32| match self.kind {
+            FilterKind::Tent => Tent { radius: r }.sample_1d(u),
+            FilterKind::Gaussian { sigma, lo, mass } => {
+                let v = (lo[k] + u.clamp(0.0, 1.0) as f64 * mass[k]).clamp(U_MIN as f64, U_MAX as f64);
+                ((sigma as f64 * inverse_normal_cdf(v)) as f32).clamp(-r, r)
+            }
+        };
+        Vec2::new(axis(0, u.x, self.radius.x), axis(1, u.y, self.radius.y))
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        (self.eval(p) as f64 / self.integral()) as f32
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        let axis = |k: usize, x: f32, r: f32| match self.kind {
+            FilterKind::Tent => Tent { radius: r }.invert_1d(x),
+            FilterKind::Gaussian { sigma, lo, mass } => (((normal_cdf(x as f64 / sigma as f64) - lo[k]) / mass[k]).clamp(0.0, 1.0)) as f32,
+        };
+        Some(Vec2::new(axis(0, p.x, self.radius.x), axis(1, p.y, self.radius.y)))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Rectangle { min: -self.radius, max: self.radius }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `erfc` against values of `erfc` to 10 digits (Abramowitz and Stegun, table 7.1, and
+    /// `erfc(3) = 2.209049700·10⁻⁵`), relative error ≤ 1.2·10⁻⁷ as its fit promises; and
+    /// `Φ⁻¹(Φ(z)) = z` over [−5, 5] to 10⁻⁶ (`Φ⁻¹` is good to 10⁻⁹, so this checks the two
+    /// against each other where either is wrong by more than the fit).
+    #[test]
+    fn the_normal_cdf_and_its_inverse_agree_with_tables_and_each_other() {
+        for (x, want) in [(0.0, 1.0), (0.5, 0.479_500_122_2), (1.0, 0.157_299_207_1), (2.0, 4.677_734_981e-3), (3.0, 2.209_049_700e-5), (-1.0, 1.842_700_792_9)] {
+            let got = erfc(x);
+            assert!((got / want - 1.0).abs() <= 1.2e-7, "erfc({x}) = {got}, want {want}");
+        }
+        for k in -50..=50 {
+            let z = k as f64 / 10.0;
+            let back = inverse_normal_cdf(normal_cdf(z));
+            assert!((back - z).abs() < 1e-6 * z.abs().max(1.0), "{z} -> {back}");
+        }
+    }
+}

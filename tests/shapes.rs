@@ -1,0 +1,155 @@
+//! §1.4 — the 1-D shapes and pixel filters (`pathmath::sampling`'s `Linear`, `Tent`,
+//! `Exponential`, `Logistic`, `Normal`, `TwoNormal`, `PixelFilter`): each through
+//! `testing::verify` over its parameter range, the filters' densities against the
+//! filters, and moments against closed forms.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use glam::Vec2;
+use pathmath::sampling::*;
+use pathmath::testing::Checks;
+
+/// The χ² tests in this file, for the Šidák correction: 4 linear, 2 tents, 3
+/// exponentials, 3 logistics, 2 normals, Box–Muller, 4 filters.
+const CHI2_TESTS: usize = 19;
+
+fn verify<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
+    common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS));
+}
+
+/// The same for a density that is truly 0 at an end of its interval, where `u = 0` or
+/// `u = 1` lands (a linear density with `a = 0` or `b = 0`, the tents).
+fn verify_zero_at_an_end<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
+    common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS).zero_density_allowed());
+}
+
+fn filters() -> Vec<(&'static str, PixelFilter)> {
+    vec![
+        ("tent r = 0.5", PixelFilter::tent(Vec2::splat(0.5)).unwrap()),
+        ("tent r = (2, 1.5)", PixelFilter::tent(Vec2::new(2.0, 1.5)).unwrap()),
+        ("Gaussian σ = 0.5, r = 1.5", PixelFilter::gaussian(0.5, Vec2::splat(1.5)).unwrap()),
+        ("Gaussian σ = 1, r = (2, 3)", PixelFilter::gaussian(1.0, Vec2::new(2.0, 3.0)).unwrap()),
+    ]
+}
+
+/// Every shape through every check of `testing::verify` (normalisation, χ² of 10⁶
+/// samples at a family-wise α = 1 %, the round trip through the inverse, the Jacobian,
+/// finiteness and positivity on the closed square), at parameters from a near-constant
+/// density to a sharp one: linear from flat to 0 at one end and 25:1; exponentials of
+/// mean 10, 1 and 1/30 (the domain scales with it); the logistic whole, trimmed to
+/// [−π, π] (pbrt's hair lobes) and to [0.5, 2] (its tail only); the standard normal and
+/// a narrow one far from 0.
+#[test]
+fn every_shape_is_a_verified_warp() {
+    for (k, (a, b)) in [(1.0, 1.0), (0.0, 1.0), (1.0, 0.0), (0.2, 5.0)].into_iter().enumerate() {
+        let (name, linear) = (format!("linear a = {a}, b = {b}"), Linear::new(a, b).unwrap());
+        if a * b == 0.0 { verify_zero_at_an_end(&name, &linear, k as u64) } else { verify(&name, &linear, k as u64) }
+    }
+    for (k, r) in [0.5f32, 2.0].into_iter().enumerate() {
+        verify_zero_at_an_end(&format!("tent r = {r}"), &Tent::new(r).unwrap(), 10 + k as u64);
+    }
+    for (k, rate) in [0.1f32, 1.0, 30.0].into_iter().enumerate() {
+        verify(&format!("exponential a = {rate}"), &Exponential::new(rate).unwrap(), 20 + k as u64);
+    }
+    let logistics = [(0.3, f32::NEG_INFINITY, f32::INFINITY), (0.3, -std::f32::consts::PI, std::f32::consts::PI), (0.3, 0.5, 2.0)];
+    for (k, (s, lo, hi)) in logistics.into_iter().enumerate() {
+        verify(&format!("logistic s = {s} on [{lo}, {hi}]"), &Logistic::new(s, lo, hi).unwrap(), 30 + k as u64);
+    }
+    for (k, (mean, sigma)) in [(0.0, 1.0), (3.0, 0.01)].into_iter().enumerate() {
+        verify(&format!("normal μ = {mean}, σ = {sigma}"), &Normal::new(mean, sigma).unwrap(), 40 + k as u64);
+    }
+    verify("Box–Muller", &TwoNormal, 50);
+    for (k, (name, f)) in filters().into_iter().enumerate() {
+        if name.starts_with("tent") { verify_zero_at_an_end(name, &f, 60 + k as u64) } else { verify(name, &f, 60 + k as u64) }
+    }
+}
+
+/// A filter sampled exactly: `pdf · ∫f = f` everywhere (on a 41 × 41 grid over a square
+/// 1.2× the filter's, so the outside is 0 too), to 10⁻⁶ of the peak (f32 rounding of a
+/// quotient of two f64 values); and `∫f` itself, the constant weight every sample
+/// carries, against the midpoint rule on 2048² cells of the filter's square (another
+/// route than the closed forms `r_x r_y` and `2π σ² (2Φ(r/σ) − 1)²`), to 10⁻⁵: the rule's
+/// error is `h²/24 · ∫|f''|` ≈ 10⁻⁷ of ∫f for the Gaussian, and the tents' kinks sit on
+/// cell edges (an even cell count), where it is 0. A Gaussian whose integral left out
+/// the truncation (2π σ²) is 0.27 % off at r = 3σ: caught by 270× the tolerance.
+#[test]
+fn a_filters_density_times_its_integral_is_the_filter() {
+    for (name, f) in filters() {
+        let r = f.radius();
+        let total = f.integral();
+        for i in 0..=40 {
+            for j in 0..=40 {
+                let p = Vec2::new((i as f32 / 20.0 - 1.0) * 1.2 * r.x, (j as f32 / 20.0 - 1.0) * 1.2 * r.y);
+                let (pdf, value) = (f.pdf(p) as f64, f.eval(p) as f64);
+                assert!(pdf.is_finite() && (pdf * total - value).abs() <= 1e-6, "{name} at {p}: pdf · ∫f = {} against f = {value}", pdf * total);
+            }
+        }
+        let n = 2048;
+        let (hx, hy) = (2.0 * r.x as f64 / n as f64, 2.0 * r.y as f64 / n as f64);
+        let mut sum = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                let p = Vec2::new((-(r.x as f64) + (i as f64 + 0.5) * hx) as f32, (-(r.y as f64) + (j as f64 + 0.5) * hy) as f32);
+                sum += f.eval(p) as f64;
+            }
+        }
+        let quadrature = sum * hx * hy;
+        assert!((quadrature / total - 1.0).abs() < 1e-5, "{name}: ∫f = {total}, the midpoint rule gives {quadrature}");
+    }
+}
+
+/// Moments with closed forms, which a density that is normalised and sampled
+/// consistently but is the wrong shape would miss: linear `E[x] = (a + 2b)/(3(a + b))`,
+/// tent `E[x²] = r²/6`, exponential `E[x] = 1/a`, logistic `E[x²] = π² s²/3`, normal
+/// `E[(x − μ)²] = σ²`, Box–Muller `E[|p|²] = 2` and `E[p_x p_y] = 0`. 10⁶ samples each,
+/// within 5 standard errors, which are ≤ 1 % of the moment (asserted; for the zero
+/// correlation ≤ 0.01 absolute: a correlation of 0.01 fails): a scale off by 1 % fails the second moments by
+/// 2 %. The samples use stratified `u` nowhere: plain Pcg64 uniforms, so the standard
+/// errors are honest.
+#[test]
+fn shape_moments_match_their_closed_forms() {
+    let mut rng = common::rng(780);
+    let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
+    let check = |what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f64| {
+        let n = 1_000_000;
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let v = x();
+            (s, s2) = (s + v, s2 + v * v);
+        }
+        let mean = s / n as f64;
+        let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
+        assert!(5.0 * se <= 0.01 * scale, "{what}: {mean} ± {se} cannot resolve 1 % of {scale}");
+        assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "{what}: {mean} ± {se}, closed form {exact}");
+    };
+    let lin = Linear::new(0.2, 5.0).unwrap();
+    check("linear E[x]", (0.2 + 10.0) / (3.0 * 5.2), 0.65, &mut || lin.sample(u()).x as f64);
+    let tent = Tent::new(2.0).unwrap();
+    check("tent E[x²]", 4.0 / 6.0, 4.0 / 6.0, &mut || (tent.sample(u()).x as f64).powi(2));
+    let exp = Exponential::new(30.0).unwrap();
+    check("exponential E[x]", 1.0 / 30.0, 1.0 / 30.0, &mut || exp.sample(u()).x as f64);
+    let logistic = Logistic::new(0.3, f32::NEG_INFINITY, f32::INFINITY).unwrap();
+    check("logistic E[x²]", PI * PI * 0.09 / 3.0, PI * PI * 0.09 / 3.0, &mut || (logistic.sample(u()).x as f64).powi(2));
+    let normal = Normal::new(3.0, 0.01).unwrap();
+    check("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || (normal.sample(u()).x as f64 - 3.0).powi(2));
+    check("Box–Muller E[|p|²]", 2.0, 2.0, &mut || TwoNormal.sample(u()).as_dvec2().length_squared());
+    check("Box–Muller E[p_x p_y]", 0.0, 1.0, &mut || {
+        let p = TwoNormal.sample(u()).as_dvec2();
+        p.x * p.y
+    });
+}
+
+/// Parameters with no density are refused.
+#[test]
+fn bad_parameters_are_refused() {
+    assert!(Linear::new(-1.0, 1.0).is_none() && Linear::new(0.0, 0.0).is_none() && Linear::new(f32::NAN, 1.0).is_none() && Linear::new(f32::INFINITY, 1.0).is_none());
+    assert!(Tent::new(0.0).is_none() && Tent::new(f32::NAN).is_none());
+    assert!(Exponential::new(0.0).is_none() && Exponential::new(-1.0).is_none() && Exponential::new(f32::INFINITY).is_none());
+    assert!(Logistic::new(0.0, -1.0, 1.0).is_none() && Logistic::new(1.0, 1.0, 1.0).is_none() && Logistic::new(1.0, 2.0, 1.0).is_none() && Logistic::new(1.0, f32::NAN, 1.0).is_none());
+    // Trimmed to where F(max) − F(min) rounds to 0 in f64: no density left.
+    assert!(Logistic::new(0.001, 50.0, 60.0).is_none());
+    assert!(Normal::new(0.0, 0.0).is_none() && Normal::new(f32::NAN, 1.0).is_none());
+    assert!(PixelFilter::tent(Vec2::new(1.0, 0.0)).is_none() && PixelFilter::gaussian(0.0, Vec2::ONE).is_none() && PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).is_none());
+}
