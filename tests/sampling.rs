@@ -119,26 +119,15 @@ fn von_mises_fisher_and_beckmann_lobes() {
 fn lobe_moments_match_their_closed_forms() {
     let mut rng = common::rng(65);
     let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
-    let check = |what: String, exact: f64, x: &mut dyn FnMut() -> f64| {
-        let n = 1_000_000;
-        let (mut s, mut s2) = (0.0f64, 0.0f64);
-        for _ in 0..n {
-            let v = x();
-            (s, s2) = (s + v, s2 + v * v);
-        }
-        let mean = s / n as f64;
-        let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
-        assert!(5.0 * se <= 0.01 * exact.abs(), "{what}: {mean} ± {se} cannot resolve 1 %");
-        assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "{what}: {mean} ± {se}, closed form {exact}");
-    };
     for kappa in [5.0f32, 50.0, 1000.0] {
         let vmf = VonMisesFisher::new(kappa).unwrap();
         let k = kappa as f64;
-        check(format!("vMF κ = {kappa}: E[1 − μ]"), 1.0 - (1.0 / k.tanh() - 1.0 / k), &mut || 1.0 - vmf.sample(u()).z as f64);
+        let exact = 1.0 - (1.0 / k.tanh() - 1.0 / k);
+        common::check_moment(&format!("vMF κ = {kappa}: E[1 − μ]"), exact, exact, &mut || 1.0 - vmf.sample(u()).z as f64);
     }
     for alpha in [0.05f32, 0.3, 1.0] {
         let b = BeckmannNormals::new(alpha).unwrap();
-        check(format!("Beckmann α = {alpha}: E[tan² θ]"), (alpha as f64).powi(2), &mut || {
+        common::check_moment(&format!("Beckmann α = {alpha}: E[tan² θ]"), (alpha as f64).powi(2), (alpha as f64).powi(2), &mut || {
             let h = b.sample(u()).as_dvec3();
             (h.x * h.x + h.y * h.y) / (h.z * h.z)
         });

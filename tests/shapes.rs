@@ -112,30 +112,18 @@ fn a_filters_density_times_its_integral_is_the_filter() {
 fn shape_moments_match_their_closed_forms() {
     let mut rng = common::rng(780);
     let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
-    let check = |what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f64| {
-        let n = 1_000_000;
-        let (mut s, mut s2) = (0.0f64, 0.0f64);
-        for _ in 0..n {
-            let v = x();
-            (s, s2) = (s + v, s2 + v * v);
-        }
-        let mean = s / n as f64;
-        let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
-        assert!(5.0 * se <= 0.01 * scale, "{what}: {mean} ± {se} cannot resolve 1 % of {scale}");
-        assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "{what}: {mean} ± {se}, closed form {exact}");
-    };
     let lin = Linear::new(0.2, 5.0).unwrap();
-    check("linear E[x]", (0.2 + 10.0) / (3.0 * 5.2), 0.65, &mut || lin.sample(u()).x as f64);
+    common::check_moment("linear E[x]", (0.2 + 10.0) / (3.0 * 5.2), 0.65, &mut || lin.sample(u()).x as f64);
     let tent = Tent::new(2.0).unwrap();
-    check("tent E[x²]", 4.0 / 6.0, 4.0 / 6.0, &mut || (tent.sample(u()).x as f64).powi(2));
+    common::check_moment("tent E[x²]", 4.0 / 6.0, 4.0 / 6.0, &mut || (tent.sample(u()).x as f64).powi(2));
     let exp = Exponential::new(30.0).unwrap();
-    check("exponential E[x]", 1.0 / 30.0, 1.0 / 30.0, &mut || exp.sample(u()).x as f64);
+    common::check_moment("exponential E[x]", 1.0 / 30.0, 1.0 / 30.0, &mut || exp.sample(u()).x as f64);
     let logistic = Logistic::new(0.3, f32::NEG_INFINITY, f32::INFINITY).unwrap();
-    check("logistic E[x²]", PI * PI * 0.09 / 3.0, PI * PI * 0.09 / 3.0, &mut || (logistic.sample(u()).x as f64).powi(2));
+    common::check_moment("logistic E[x²]", PI * PI * 0.09 / 3.0, PI * PI * 0.09 / 3.0, &mut || (logistic.sample(u()).x as f64).powi(2));
     let normal = Normal::new(3.0, 0.01).unwrap();
-    check("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || (normal.sample(u()).x as f64 - 3.0).powi(2));
-    check("Box–Muller E[|p|²]", 2.0, 2.0, &mut || TwoNormal.sample(u()).as_dvec2().length_squared());
-    check("Box–Muller E[p_x p_y]", 0.0, 1.0, &mut || {
+    common::check_moment("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || (normal.sample(u()).x as f64 - 3.0).powi(2));
+    common::check_moment("Box–Muller E[|p|²]", 2.0, 2.0, &mut || TwoNormal.sample(u()).as_dvec2().length_squared());
+    common::check_moment("Box–Muller E[p_x p_y]", 0.0, 1.0, &mut || {
         let p = TwoNormal.sample(u()).as_dvec2();
         p.x * p.y
     });
