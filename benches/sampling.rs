@@ -1,7 +1,8 @@
 //! ns per sample of every warp, each drawing its uniforms from the same PCG32 generator,
 //! side by side with what a user would pick instead: `rand_distr`'s `UnitSphere` and
 //! `UnitDisc` (rejection methods, which need a variable number of uniforms and so cannot
-//! be driven by a low-discrepancy sequence).
+//! be driven by a low-discrepancy sequence), and its `Exp1` and `StandardNormal`
+//! (ziggurats).
 //!
 //! `cargo bench --bench sampling`. Each iteration draws 1024 samples and folds them into
 //! a sum, so that nothing is optimised away.
@@ -105,6 +106,22 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("AliasTable::sample", |b| b.iter(|| (0..N).map(|_| alias.sample(rng.random()).index).sum::<usize>()));
     g.bench_function("Distribution2D::sample (64×64)", |b| b.iter(|| sum2(&mut rng, |r| d2.sample(u2(r)))));
+    g.finish();
+
+    // 1-D shapes by their inverse CDF (one uniform each, so a stratified or Sobol u
+    // stays stratified) against rand_distr's ziggurat samplers, which draw as many
+    // uniforms as their rejection needs.
+    let (exp, normal) = (Exponential::new(1.0).unwrap(), Normal::new(0.0, 1.0).unwrap());
+    let sum1 = |rng: &mut Pcg32, f: &dyn Fn(&mut Pcg32) -> f32| (0..N).fold(0.0f32, |s, _| s + f(rng));
+    let mut g = c.benchmark_group("1-D shapes (1024 samples)");
+    g.bench_function("pathmath::Exponential", |b| b.iter(|| sum1(&mut rng, &|r| exp.sample_1d(r.random()))));
+    g.bench_function("rand_distr::Exp1", |b| b.iter(|| sum1(&mut rng, &|r| rand_distr::Exp1.sample(r))));
+    g.bench_function("pathmath::Normal (inverse CDF)", |b| b.iter(|| sum1(&mut rng, &|r| normal.sample_1d(r.random()))));
+    // 512 pairs: 1024 deviates.
+    g.bench_function("pathmath::TwoNormal (Box–Muller, 512 pairs)", |b| {
+        b.iter(|| (0..N / 2).fold(Vec2::ZERO, |s, _| s + TwoNormal.sample(u2(&mut rng))))
+    });
+    g.bench_function("rand_distr::StandardNormal", |b| b.iter(|| sum1(&mut rng, &|r| rand_distr::StandardNormal.sample(r))));
     g.finish();
     black_box(rng.next_u32());
 }

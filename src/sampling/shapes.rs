@@ -124,8 +124,9 @@ impl Tent {
 /// The exponential density `a e^{−a x}` on `[0, ∞)` (free-flight distances in a
 /// homogeneous medium of extinction `a`).
 ///
-/// `F(x) = 1 − e^{−a x}`, so `x = −ln(1 − u)/a`, computed as `−ln_1p(−u)/a`: for small
-/// `u`, `1 − u` would round and `x ≈ u/a` lose its digits.
+/// `F(x) = 1 − e^{−a x}`, so `x = −ln(1 − u)/a`, or, with `1 − u` as uniform as `u`,
+/// `x = −ln(u)/a`, which needs no `1 − u` (that would round, and `x ≈ u/a` lose its
+/// digits for small `u`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Exponential {
     rate: f32,
@@ -138,10 +139,12 @@ impl Exponential {
         (rate > 0.0 && rate.is_finite()).then_some(Exponential { rate })
     }
 
-    /// The point for `u ∈ [0, 1]` (at most `17.4/a`: `u ≤ 1 − 2⁻²⁴`).
+    /// The point for `u ∈ [0, 1]`: `x = −ln(u)/a`, the mirror image of `−ln(1 − u)/a` (the
+    /// same density, `u` decreasing in `x`), so that no `1 − u` rounds away the digits of
+    /// a small `u`; at most `17.4/a` (`u ≥ 2⁻²⁵`).
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        (-(-(u.clamp(0.0, U_MAX) as f64)).ln_1p() / self.rate as f64) as f32
+        -ln(u.clamp(U_MIN, 1.0)) / self.rate
     }
 
     /// The density at `x` (0 for `x < 0`).
@@ -150,10 +153,10 @@ impl Exponential {
         if x >= 0.0 { self.rate * (-self.rate * x).exp() } else { 0.0 }
     }
 
-    /// `F(x) = 1 − e^{−a x}`, as `−expm1(−a x)`.
+    /// The `u` that gives `x`: `e^{−a x}` (`1 − F(x)`, see [`Exponential::sample_1d`]).
     #[must_use]
     pub fn invert_1d(&self, x: f32) -> f32 {
-        (-(-(self.rate as f64) * x.max(0.0) as f64).exp_m1()) as f32
+        (-(self.rate as f64) * x.max(0.0) as f64).exp() as f32
     }
 }
 
@@ -254,6 +257,37 @@ impl Normal {
     }
 }
 
+/// `ln x` for a positive normal f32, in f32 arithmetic (Cephes' `logf`): `x = m 2^e` with
+/// `m ∈ [√½, √2)`, and `ln m = f − f²/2 + f³ P(f)`, `f = m − 1` exact (Sterbenz), the
+/// polynomial a minimax fit of degree 8; `e ln 2` is added in two parts (0.693359375,
+/// exact in 9 bits, and −2.12194440·10⁻⁴) so that the sum keeps its digits. Relative
+/// error ≤ 2·10⁻⁷ (the tests compare it with f64 over [2⁻²⁶, 2²⁰]), near 1 included, where
+/// `ln x ≈ x − 1` is small and an error relative to 1 would not do. The library's
+/// `ln_1p` and `ln` for f32 are calls into libm, several times the cost of the
+/// ziggurats in `rand_distr` that these samplers are measured against
+/// (`cargo bench --bench sampling`).
+#[inline]
+fn ln(x: f32) -> f32 {
+    const SQRT_HALF: f32 = std::f32::consts::FRAC_1_SQRT_2;
+    let bits = x.to_bits();
+    // m ∈ [0.5, 1): the exponent field set to 126; then doubled below √½, without a
+    // branch (for uniform x it would go either way 40 % of the time).
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f00_0000);
+    let low = (m < SQRT_HALF) as i32;
+    let e = ((bits >> 23) & 0xff) as i32 - 126 - low;
+    let m = m * (1 + low) as f32;
+    let f = m - 1.0;
+    let z = f * f;
+    const P: [f32; 9] = [7.037_683_6e-2, -1.151_461_0e-1, 1.167_699_9e-1, -1.242_014_1e-1, 1.424_932_3e-1, -1.666_805_8e-1, 2.000_071_5e-1, -2.499_999_4e-1, 3.333_333_1e-1];
+    // P[0] f⁸ + … + P[8] by Estrin's scheme: four independent pairs, then powers of f²,
+    // a chain of 5 dependent steps where Horner's has 16.
+    let (f4, pair) = (z * z, |hi: usize| P[hi] + P[hi - 1] * f);
+    let p = (pair(8) + z * pair(6)) + f4 * (pair(4) + z * pair(2)) + f4 * f4 * P[0];
+    let e = e as f32;
+    let y = f * z * p + e * -2.121_944_4e-4 - 0.5 * z;
+    f + y + e * 0.693_359_4
+}
+
 /// `Φ(z) = erfc(−z/√2)/2`.
 fn normal_cdf(z: f64) -> f64 {
     0.5 * erfc(-z / std::f64::consts::SQRT_2)
@@ -295,20 +329,20 @@ fn inverse_normal_cdf(p: f64) -> f64 {
 }
 
 /// A pair of independent standard normal deviates by Box and Muller's transform: a
-/// radius with `r²/2` exponential, `r = √(−2 ln(1 − u₀))`, and a uniform angle
-/// `φ = 2π u₁`. Its density on the plane is `e^{−|p|²/2}/(2π)`: polar coordinates give
-/// `dA = r dr dφ`, and `du₀ = r e^{−r²/2} dr`, `du₁ = dφ/(2π)`. It has an inverse,
-/// `u₀ = 1 − e^{−|p|²/2}`, `u₁ = atan2(p_y, p_x)/2π` (pbrt-v4's `SampleTwoNormal`
-/// offers none). `u₀` is clamped at `1 − 2⁻²⁴`, so `|p| ≤ 5.8`.
+/// radius with `r²/2` exponential, `r = √(−2 ln u₀)` ([`Exponential`]'s), and a uniform
+/// angle `φ = 2π u₁`. Its density on the plane is `e^{−|p|²/2}/(2π)`: polar coordinates
+/// give `dA = r dr dφ`, and `|du₀| = r e^{−r²/2} dr`, `du₁ = dφ/(2π)`. It has an inverse,
+/// `u₀ = e^{−|p|²/2}`, `u₁ = atan2(p_y, p_x)/2π` (pbrt-v4's `SampleTwoNormal` offers
+/// none). `u₀` is clamped at `2⁻²⁵`, so `|p| ≤ 5.9`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TwoNormal;
 
 impl Warp for TwoNormal {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
-        let r = (-2.0 * (-(u.x.clamp(0.0, U_MAX) as f64)).ln_1p()).sqrt();
-        let (s, c) = (TAU * u.y.clamp(0.0, 1.0) as f64).sin_cos();
-        Vec2::new((r * c) as f32, (r * s) as f32)
+        let r = (2.0 * Exponential { rate: 1.0 }.sample_1d(u.x)).sqrt();
+        let (s, c) = super::sincos_turns(u.y.clamp(0.0, 1.0));
+        Vec2::new(r * c, r * s)
     }
     fn pdf(&self, p: Vec2) -> f32 {
         ((-0.5 * p.as_dvec2().length_squared()).exp() / TAU) as f32
@@ -317,7 +351,7 @@ impl Warp for TwoNormal {
         let q = p.as_dvec2();
         let phi = q.y.atan2(q.x) / TAU;
         let u1 = if phi < 0.0 { phi + 1.0 } else { phi };
-        Some(Vec2::new((-(-0.5 * q.length_squared()).exp_m1()) as f32, (u1 as f32).min(1.0)))
+        Some(Vec2::new((-0.5 * q.length_squared()).exp() as f32, (u1 as f32).min(1.0)))
     }
     fn domain(&self) -> Domain {
         Domain::Rectangle { min: Vec2::splat(-6.0), max: Vec2::splat(6.0) }
@@ -465,6 +499,27 @@ mod tests {
     /// `erfc(3) = 2.209049700·10⁻⁵`), relative error ≤ 1.2·10⁻⁷ as its fit promises; and
     /// `Φ⁻¹(Φ(z)) = z` over [−5, 5] to 10⁻⁶ (`Φ⁻¹` is good to 10⁻⁹, so this checks the two
     /// against each other where either is wrong by more than the fit).
+    /// `ln` against f64's on 2²⁰ points spread geometrically over [2⁻²⁶, 2²⁰] and on every
+    /// f32 in [1 − 2⁻¹⁰, 1 + 2⁻⁹] (where `ln x ≈ x − 1` is small): relative error ≤ 2·10⁻⁷,
+    /// about 3 ulps (Cephes quotes 7.6·10⁻⁸ for its fit; the rest is f32 arithmetic).
+    #[test]
+    fn the_fast_logarithm_is_good_to_a_few_ulps() {
+        let check = |x: f32| {
+            let (got, want) = (ln(x) as f64, (x as f64).ln());
+            let err = if want == 0.0 { got.abs() } else { (got / want - 1.0).abs() };
+            assert!(err <= 2e-7, "ln({x:e}) = {got:e}, f64 gives {want:e}");
+        };
+        for k in 0..1 << 20 {
+            check(2f32.powf(-26.0 + 46.0 * k as f32 / (1 << 20) as f32));
+        }
+        let (mut x, hi) = (1.0 - 2f32.powi(-10), 1.0 + 2f32.powi(-9));
+        while x <= hi {
+            check(x);
+            x = f32::from_bits(x.to_bits() + 1);
+        }
+
+    }
+
     #[test]
     fn the_normal_cdf_and_its_inverse_agree_with_tables_and_each_other() {
         for (x, want) in [(0.0, 1.0), (0.5, 0.479_500_122_2), (1.0, 0.157_299_207_1), (2.0, 4.677_734_981e-3), (3.0, 2.209_049_700e-5), (-1.0, 1.842_700_792_9)] {
