@@ -19,6 +19,18 @@
 //!
 //! Every warp also exists as a small value implementing [`Warp`], so generic code (the
 //! verification harness, a user's own tests) can loop over all of them.
+//!
+//! **One-dimensional shapes** ([`Linear`], [`Tent`], [`Exponential`], [`Logistic`],
+//! [`Normal`]) and the pixel filters built from them ([`PixelFilter`]): each is the
+//! inverse CDF of its density, `F(x) = u` solved; the derivations are on each type. As
+//! [`Warp`]s the 1-D ones are lifted to the plane: the point is `(x, u.y)` on
+//! [`Domain::Rectangle`] `[lo, hi] × [0, 1]`, whose density is the 1-D density (`u.y`
+//! passes through with density 1), so that the harness checks them as it checks every
+//! other warp. A density on an unbounded line is checked on an interval that holds every
+//! f32 sample: `u` is clamped to `[2⁻²⁵, 1 − 2⁻²⁴]` where the inverse CDF would be
+//! infinite at 0 or 1, which bounds the samples (|x| ≤ 5.5σ for the normal, 17.4 scale
+//! lengths for the others) and moves a set of `u` of measure 2⁻²⁴ at most.
+//!
 
 mod cells;
 mod compact;
@@ -30,6 +42,7 @@ mod lobes;
 mod microfacet;
 mod octahedral;
 mod phase;
+mod reservoir;
 mod shapes;
 mod sphere;
 mod spherical_rectangle;
@@ -49,6 +62,7 @@ pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
+pub use reservoir::{Reservoir, RisSample, resample};
 pub use shapes::{Exponential, Linear, Logistic, Normal, PixelFilter, Tent, TwoNormal};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,

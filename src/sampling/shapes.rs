@@ -4,14 +4,7 @@
 //! filters (pbrt-v4's `SampleLinear`, `SampleTent`, `SampleExponential`,
 //! `SampleLogistic`, `SampleTrimmedLogistic`, `SampleNormal`, `SampleTwoNormal`).
 //!
-//! Each is the inverse CDF of its density: solve `F(x) = u`. The derivations are on each
-//! type. As [`Warp`]s the 1-D ones are lifted to the plane: the point is `(x, u.y)` on
-//! [`Domain::Rectangle`] `[lo, hi] × [0, 1]`, whose density is the 1-D density (`u.y`
-//! passes through with density 1), so that the harness checks them as it checks every
-//! other warp. A density on an unbounded line is checked on an interval that holds every
-//! f32 sample: `u` is clamped to `[2⁻²⁵, 1 − 2⁻²⁴]` where the inverse CDF would be
-//! infinite at 0 or 1, which bounds the samples (|x| ≤ 5.5σ for the normal, 17.4 scale
-//! lengths for the others) and moves a set of `u` of measure 2⁻²⁴ at most.
+//! The conventions are in the `sampling` module docs ("One-dimensional shapes").
 //!
 //! ```
 //! use pathmath::glam::Vec2;

@@ -1,0 +1,162 @@
+//! §1.4 — Weighted reservoir sampling and resampled importance sampling (RIS; Talbot,
+//! Cline and Egbert 2005), the core of ReSTIR's many-light sampling. The derivations are
+//! on [`Reservoir`].
+
+use glam::Vec2;
+
+use super::Warp;
+
+/// A weighted reservoir of one sample: the kept candidate, the sum of the weights offered
+/// and how many were.
+///
+/// # The reservoir
+///
+/// A stream of candidates `x₁, x₂, …` with weights `w_i ≥ 0` arrives one at a time; keep
+/// one. [`Reservoir::update`] replaces the kept candidate by `x_i` with probability
+/// `w_i / Σ_{j ≤ i} w_j`. By induction the kept one is `x_i` with probability
+/// `w_i / Σ_j w_j` after the whole stream: if that holds after `i − 1`, candidate `k < i`
+/// survives step `i` with probability `1 − w_i/W_i`, and
+/// `(w_k/W_{i−1})(W_{i−1}/W_i) = w_k/W_i`. One number per candidate, no storage.
+///
+/// # Resampled importance sampling
+///
+/// To sample a target `p̂` that can be evaluated but not sampled (the unshadowed light
+/// a shading point receives from each of a thousand lights) and need not be normalised,
+/// draw `M` candidates from a source density `p` that can be sampled, weight each by
+/// `w = p̂(x)/p(x)`, and keep one by the reservoir. The kept `y` is *not* distributed as
+/// `p̂/∫p̂`; its density tends to it as M grows, with a relative error of
+/// `δ(y) ≈ (c² + 1 − w(y)/Z)/M` to first order, where `Z = ∫p̂ = E_p[w]` and
+/// `c² = Var_p[w]/Z²` (`E[1/R]` for the ratio `R = (w(y) + Σ_{M−1} w_j)/(M Z)`, expanded
+/// about its mean: `1/E[R] + Var R/E[R]³`). So the target's pdf must not be used as the
+/// sample's density. What makes RIS exact is the **unbiased contribution weight**
+///
+/// `W = (1/p̂(y)) · (1/M) Σ_j w_j`,
+///
+/// for which `E[f(y) W] = ∫ f` for every `f` that is 0 where `p̂` is (Talbot's proof:
+/// `E[f(y)W | x₁…x_M] = Σ_k (w_k/Σw) f(x_k) Σw/(M p̂(x_k)) = (1/M) Σ_k f(x_k)/p(x_k)`,
+/// an average of M importance-sampling estimates). `W` is what a renderer multiplies a
+/// light sample's contribution by, in place of `1/pdf`.
+///
+/// ```
+/// use pathmath::sampling::Reservoir;
+///
+/// // Keep one of three candidates in proportion to its weight.
+/// let mut r = Reservoir::new();
+/// for (k, (x, w)) in [(10u32, 1.0f32), (20, 3.0), (30, 0.0)].into_iter().enumerate() {
+///     r.update(x, w, [0.9, 0.5, 0.1][k]);
+/// }
+/// // 10 is kept (u = 0.9 ≥ 1/1), then replaced by 20 (u = 0.5 < 3/4); 30 has no weight.
+/// assert_eq!(r.sample(), Some(20));
+/// assert_eq!((r.weight_sum(), r.count()), (4.0, 3));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reservoir<T> {
+    sample: Option<T>,
+    weight_sum: f64,
+    count: u32,
+}
+
+impl<T: Copy> Default for Reservoir<T> {
+    fn default() -> Reservoir<T> {
+        Reservoir::new()
+    }
+}
+
+impl<T: Copy> Reservoir<T> {
+    /// An empty reservoir.
+    #[must_use]
+    pub fn new() -> Reservoir<T> {
+        Reservoir { sample: None, weight_sum: 0.0, count: 0 }
+    }
+
+    /// Offers `x` with weight `w` (≥ 0 and finite; anything else counts as 0), with
+    /// `u ∈ [0, 1)` deciding: `x` replaces the kept candidate if `u < w / Σw`, the sum
+    /// including `w`. Returns whether it did.
+    pub fn update(&mut self, x: T, w: f32, u: f32) -> bool {
+        self.count += 1;
+        let w = if w > 0.0 && w.is_finite() { w as f64 } else { return false };
+        self.weight_sum += w;
+        let keep = (u as f64) < w / self.weight_sum;
+        if keep {
+            self.sample = Some(x);
+        }
+        keep
+    }
+
+    /// The kept candidate (`None` while every weight offered was 0).
+    #[must_use]
+    pub fn sample(&self) -> Option<T> {
+        self.sample
+    }
+
+    /// `Σ w` over the candidates offered.
+    #[must_use]
+    pub fn weight_sum(&self) -> f64 {
+        self.weight_sum
+    }
+
+    /// How many candidates were offered (M), zero weights included.
+    #[must_use]
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// RIS's unbiased contribution weight for a kept sample whose target value is
+    /// `target` (`p̂(y)`): `W = Σw / (M p̂(y))`; 0 when nothing is kept.
+    #[must_use]
+    pub fn contribution_weight(&self, target: f32) -> f32 {
+        if self.sample.is_none() || !(target > 0.0) {
+            return 0.0;
+        }
+        (self.weight_sum / (self.count as f64 * target as f64)) as f32
+    }
+}
+
+/// A sample by resampled importance sampling and its unbiased contribution weight `W`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RisSample<P> {
+    /// The kept candidate.
+    pub point: P,
+    /// `p̂(point)`.
+    pub target: f32,
+    /// The unbiased contribution weight `Σw / (M p̂)`: use `f(point) · weight` as the
+    /// estimate of `∫ f`, never `f / (p̂/∫p̂)`.
+    pub weight: f32,
+}
+
+/// RIS (see [`Reservoir`]): one candidate per `u` of `candidates`, drawn from
+/// `source`, weighted by `target(x) / source.pdf(x)`, and kept by a [`Reservoir`] whose
+/// decisions come from `choices` (one per candidate). `None` when every candidate has
+/// target 0.
+///
+/// ```
+/// use pathmath::glam::Vec2;
+/// use pathmath::sampling::{UniformDiskConcentric, resample};
+///
+/// // On the unit disk, resample uniform candidates towards p̂ = x² (unnormalised).
+/// let target = |p: Vec2| p.x * p.x;
+/// let us = (0..32).map(|k| Vec2::new((k as f32 + 0.5) / 32.0, 0.37));
+/// let choices = (0..32).map(|k| ((k * 7 + 3) % 32) as f32 / 32.0);
+/// let s = resample(&UniformDiskConcentric, target, us, choices).unwrap();
+/// // The contribution weight is Σw / (M p̂(y)): positive, finite.
+/// assert!(s.weight > 0.0 && s.weight.is_finite() && s.target == target(s.point));
+/// ```
+pub fn resample<W: Warp>(
+    source: &W,
+    target: impl Fn(W::Point) -> f32,
+    candidates: impl IntoIterator<Item = Vec2>,
+    choices: impl IntoIterator<Item = f32>,
+) -> Option<RisSample<W::Point>> {
+    let mut r = Reservoir::new();
+    let mut kept_target = 0.0;
+    for (u, c) in candidates.into_iter().zip(choices) {
+        let x = source.sample(u);
+        let (t, p) = (target(x), source.pdf(x));
+        let w = if p > 0.0 { t / p } else { 0.0 };
+        if r.update(x, w, c) {
+            kept_target = t;
+        }
+    }
+    let point = r.sample()?;
+    Some(RisSample { point, target: kept_target, weight: r.contribution_weight(kept_target) })
+}
