@@ -70,6 +70,40 @@ where
     Panel { name: name.into(), points, range, outline }
 }
 
+/// A 1-D shape lifted to the plane, `(x, u₁)`, drawn with its interval squeezed onto
+/// [0, 1] so that the panel is square (the picture only).
+struct Squeezed<W>(W);
+impl<W: Warp<Point = Vec2>> Warp for Squeezed<W> {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let (lo, hi) = self.bounds();
+        let p = self.0.sample(u);
+        Vec2::new((p.x - lo) / (hi - lo), p.y)
+    }
+    fn pdf(&self, _: Vec2) -> f32 {
+        unreachable!("drawn only")
+    }
+    fn invert(&self, _: Vec2) -> Option<Vec2> {
+        None
+    }
+    fn domain(&self) -> Domain {
+        Domain::Square
+    }
+}
+impl<W: Warp<Point = Vec2>> Squeezed<W> {
+    /// The interval the panel shows: the domain's, cut to where the samples of the
+    /// gallery's 1024 points fall (the domain holds every f32 sample, far into the tails).
+    fn bounds(&self) -> (f32, f32) {
+        match self.0.domain() {
+            Domain::Rectangle { min, max } => {
+                let (lo, hi) = (self.0.sample(Vec2::new(0.0005, 0.5)).x, self.0.sample(Vec2::new(0.9995, 0.5)).x);
+                (lo.min(hi).max(min.x), lo.max(hi).min(max.x))
+            }
+            _ => (0.0, 1.0),
+        }
+    }
+}
+
 /// Barycentrics drawn as the point `b0 (1, 0) + b1 (0, 1)` of the reference triangle.
 struct TriangleInPlane;
 impl Warp for TriangleInPlane {
@@ -138,8 +172,8 @@ fn main() -> common::Result {
     let env = Distribution2D::new(&sky(), 32, 16)?;
 
     // The gallery, and every check on every warp shown in it.
-    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 21 tests):");
-    let t = 21;
+    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 25 tests):");
+    let t = 25;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
     all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
@@ -165,6 +199,14 @@ fn main() -> common::Result {
     all &= check_with("tent filter r = 1.5", &tent, Checks::default().seed(19).tests(t).zero_density_allowed());
     all &= check("Gaussian filter σ = 0.5, r = 1.5", &gauss, 20, t);
     all &= check("linear a = 0.2, b = 5", &linear, 21, t);
+    let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0]).ok_or("w")?;
+    let (exponential, normal) = (Exponential::new(0.5).ok_or("rate")?, Normal::new(0.0, 1.0).ok_or("σ")?);
+    let logistic = Logistic::new(0.3, -std::f32::consts::PI, std::f32::consts::PI).ok_or("s")?;
+    // The bilinear density is truly 0 at its zero corner's edges: no positivity check.
+    all &= check_with("bilinear (0, 1, 2, 4)", &bilinear, Checks::default().seed(22).tests(t).zero_density_allowed());
+    all &= check("exponential a = 0.5", &exponential, 23, t);
+    all &= check("logistic s = 0.3 on [−π, π]", &logistic, 24, t);
+    all &= check("normal (inverse CDF)", &normal, 25, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
     println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
 
@@ -190,8 +232,12 @@ fn main() -> common::Result {
         panel("tent filter r = 1.5", &tent, true, &mut rng),
         panel("Gaussian filter σ = 0.5, r = 1.5", &gauss, true, &mut rng),
         panel("linear a = 0.2, b = 5: (x, u₁)", &linear, true, &mut rng),
+        panel("bilinear, corners (0, 1, 2, 4)", &bilinear, true, &mut rng),
+        panel("exponential a = 0.5: (x, u₁)", &Squeezed(exponential), true, &mut rng),
+        panel("logistic on [−π, π]: (x, u₁)", &Squeezed(logistic), true, &mut rng),
+        panel("normal: (x, u₁)", &Squeezed(normal), true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 1500), |root| { gallery(&root, &panels) });
+    figure!(dir, "sampling_gallery", (1200, 1800), |root| { gallery(&root, &panels) });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
     let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
@@ -242,7 +288,7 @@ where
     DB::ErrorType: 'static,
 {
     let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
-    for (area, p) in root.split_evenly((5, 4)).iter().zip(panels) {
+    for (area, p) in root.split_evenly((6, 4)).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;

@@ -12,15 +12,16 @@ use pathmath::sampling::*;
 use pathmath::testing::Checks;
 
 /// The χ² tests in this file, for the Šidák correction: 4 linear, 2 tents, 3
-/// exponentials, 3 logistics, 2 normals, Box–Muller, 4 filters.
-const CHI2_TESTS: usize = 19;
+/// exponentials, 3 logistics, 2 normals, Box–Muller, 4 filters, 3 bilinears.
+const CHI2_TESTS: usize = 22;
 
 fn verify<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
     common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS));
 }
 
 /// The same for a density that is truly 0 at an end of its interval, where `u = 0` or
-/// `u = 1` lands (a linear density with `a = 0` or `b = 0`, the tents).
+/// `u = 1` lands (a linear density with `a = 0` or `b = 0`, the tents, bilinear
+/// densities with a zero corner).
 fn verify_zero_at_an_end<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
     common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS).zero_density_allowed());
 }
@@ -61,6 +62,12 @@ fn every_shape_is_a_verified_warp() {
         verify(&format!("normal μ = {mean}, σ = {sigma}"), &Normal::new(mean, sigma).unwrap(), 40 + k as u64);
     }
     verify("Box–Muller", &TwoNormal, 50);
+    // Bilinear: near-uniform, a ramp to a zero corner, one corner only (zero at the
+    // opposite edges, where u's edges land).
+    for (k, w) in [[1.0f32, 1.1, 0.9, 1.0], [0.0, 1.0, 2.0, 4.0], [0.0, 0.0, 0.0, 1.0]].into_iter().enumerate() {
+        let (name, b) = (format!("bilinear {w:?}"), Bilinear::new(w).unwrap());
+        if w.contains(&0.0) { verify_zero_at_an_end(&name, &b, 70 + k as u64) } else { verify(&name, &b, 70 + k as u64) }
+    }
     for (k, (name, f)) in filters().into_iter().enumerate() {
         if name.starts_with("tent") { verify_zero_at_an_end(name, &f, 60 + k as u64) } else { verify(name, &f, 60 + k as u64) }
     }
@@ -102,6 +109,7 @@ fn a_filters_density_times_its_integral_is_the_filter() {
 
 /// Moments with closed forms, which a density that is normalised and sampled
 /// consistently but is the wrong shape would miss: linear `E[x] = (a + 2b)/(3(a + b))`,
+/// bilinear `E[x] = 4/7` for the corners (0, 1, 2, 4),
 /// tent `E[x²] = r²/6`, exponential `E[x] = 1/a`, logistic `E[x²] = π² s²/3`, normal
 /// `E[(x − μ)²] = σ²`, Box–Muller `E[|p|²] = 2` and `E[p_x p_y] = 0`. 10⁶ samples each,
 /// within 5 standard errors, which are ≤ 1 % of the moment (asserted; for the zero
@@ -122,6 +130,9 @@ fn shape_moments_match_their_closed_forms() {
     common::check_moment("logistic E[x²]", PI * PI * 0.09 / 3.0, PI * PI * 0.09 / 3.0, &mut || (logistic.sample(u()).x as f64).powi(2));
     let normal = Normal::new(3.0, 0.01).unwrap();
     common::check_moment("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || (normal.sample(u()).x as f64 - 3.0).powi(2));
+    // ∫∫ x b = 1/6 + 1/6 + 2/3 = 1 for the corners (0, 1, 2, 4), Σw = 7: E[x] = 4/7.
+    let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0]).unwrap();
+    common::check_moment("bilinear E[x]", 4.0 / 7.0, 4.0 / 7.0, &mut || bilinear.sample(u()).x as f64);
     common::check_moment("Box–Muller E[|p|²]", 2.0, 2.0, &mut || TwoNormal.sample(u()).as_dvec2().length_squared());
     common::check_moment("Box–Muller E[p_x p_y]", 0.0, 1.0, &mut || {
         let p = TwoNormal.sample(u()).as_dvec2();
@@ -139,5 +150,6 @@ fn bad_parameters_are_refused() {
     // Trimmed to where F(max) − F(min) rounds to 0 in f64: no density left.
     assert!(Logistic::new(0.001, 50.0, 60.0).is_none());
     assert!(Normal::new(0.0, 0.0).is_none() && Normal::new(f32::NAN, 1.0).is_none());
+    assert!(Bilinear::new([0.0; 4]).is_none() && Bilinear::new([1.0, -0.1, 1.0, 1.0]).is_none() && Bilinear::new([1.0, f32::INFINITY, 1.0, 1.0]).is_none());
     assert!(PixelFilter::tent(Vec2::new(1.0, 0.0)).is_none() && PixelFilter::gaussian(0.0, Vec2::ONE).is_none() && PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).is_none());
 }

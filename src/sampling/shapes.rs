@@ -75,6 +75,64 @@ impl Linear {
     }
 }
 
+/// The bilinear density on the unit square with corner values `w = [w₀₀, w₁₀, w₀₁, w₁₁]`
+/// (at `(0,0)`, `(1,0)`, `(0,1)`, `(1,1)`), `p(x, y) = 4 b(x, y) / Σw` with `b` the
+/// bilinear interpolation of the corners (pbrt-v4's `SampleBilinear`; a pixel of a
+/// bilinearly filtered texture or environment map).
+///
+/// Marginal and conditional: integrating `b` over x gives `y`'s density, linear between
+/// `(w₀₀ + w₁₀)/2` and `(w₀₁ + w₁₁)/2`, so `y` is a [`Linear`] sample of those; given `y`,
+/// `x` is linear between `lerp(y, w₀₀, w₀₁)` and `lerp(y, w₁₀, w₁₁)`. The inverse runs
+/// the two backwards.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bilinear {
+    w: [f32; 4],
+}
+
+impl Bilinear {
+    /// The density with corner values `w`; `None` unless all are finite, ≥ 0, and not all 0.
+    #[must_use]
+    pub fn new(w: [f32; 4]) -> Option<Bilinear> {
+        let sum: f32 = w.iter().sum();
+        (w.iter().all(|&v| v >= 0.0) && sum > 0.0 && sum.is_finite()).then_some(Bilinear { w })
+    }
+
+    /// The two linear densities: `y`'s marginal, and `x`'s given `y`.
+    fn marginal(&self) -> Linear {
+        Linear { a: self.w[0] + self.w[1], b: self.w[2] + self.w[3] }
+    }
+
+    fn conditional(&self, y: f32) -> Linear {
+        let lerp = |a: f32, b: f32| (1.0 - y) * a + y * b;
+        // A row of zero density (both ends 0) is never sampled; uniform there keeps the
+        // map defined.
+        let (a, b) = (lerp(self.w[0], self.w[2]), lerp(self.w[1], self.w[3]));
+        if a + b > 0.0 { Linear { a, b } } else { Linear { a: 1.0, b: 1.0 } }
+    }
+}
+
+impl Warp for Bilinear {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let y = self.marginal().sample_1d(u.y);
+        Vec2::new(self.conditional(y).sample_1d(u.x), y)
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        if !(p.cmpge(Vec2::ZERO).all() && p.cmple(Vec2::ONE).all()) {
+            return 0.0;
+        }
+        let [w00, w10, w01, w11] = self.w;
+        let b = (1.0 - p.x) * (1.0 - p.y) * w00 + p.x * (1.0 - p.y) * w10 + (1.0 - p.x) * p.y * w01 + p.x * p.y * w11;
+        4.0 * b / (w00 + w10 + w01 + w11)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Some(Vec2::new(self.conditional(p.y).invert_1d(p.x), self.marginal().invert_1d(p.y)))
+    }
+    fn domain(&self) -> Domain {
+        Domain::Square
+    }
+}
+
 /// The tent `(r − |x|)/r²` on `[−r, r]`.
 ///
 /// `F(x) = (r + x)²/(2r²)` for `x ≤ 0` and `1 − (r − x)²/(2r²)` after, so
