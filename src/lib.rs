@@ -19,6 +19,7 @@
 //! | 1.4 | lobes: von Mises–Fisher, Beckmann's microfacet normals | [`sampling::VonMisesFisher`], [`sampling::BeckmannNormals`] | `sampling` | `tests/sampling.rs` |
 //! | 1.4, 1.6 | 1-D shapes (linear, tent, exponential, logistic, normal, Box–Muller) and pixel filters (tent, Gaussian) | [`sampling::Exponential`], [`sampling::PixelFilter`], … | `sampling` | `tests/shapes.rs` |
 //! | 1.4 | many lights: weighted reservoir sampling, resampled importance sampling and its contribution weight | [`sampling::Reservoir`], [`sampling::resample`] | — | `tests/reservoir.rs` |
+//! | 1.4 | a table restricted to any window: summed-area table | [`sampling::WindowedDistribution2D`] | — | `tests/windowed.rs` |
 //! | 1.4 | verifying any warp in one call ([`testing::verify`]): normalisation, χ², inverse, Jacobian, finiteness, positivity | [`testing`] | `sampling` | `tests/harness.rs`, `tests/properties.rs` |
 //! | 1.4 | Monte Carlo estimators, Welford, intervals, convergence studies | [`estimate`] | `convergence` | `tests/sequence.rs` |
 //! | 1.4 | independent, stratified, Halton and Sobol samplers (Owen-scrambled) | [`sequence`] | `convergence` | `tests/sequence.rs` |

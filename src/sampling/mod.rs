@@ -48,6 +48,7 @@ mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
 mod triangle;
+mod windowed;
 
 // Every public item by name: a new item in a submodule is exported only when listed here.
 pub use disk::{
@@ -72,6 +73,7 @@ pub use sphere::{
 pub use spherical_rectangle::SphericalRectangle;
 pub use spherical_triangle::SphericalTriangle;
 pub use triangle::{UniformTriangle, invert_uniform_triangle, uniform_triangle};
+pub use windowed::{Window, WindowedDistribution2D};
 
 use glam::{Vec2, Vec3, Vec4};
 
