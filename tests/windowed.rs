@@ -11,11 +11,10 @@ use pathmath::sampling::{Distribution2D, Warp, WindowedDistribution2D};
 use pathmath::testing::Checks;
 use rand::RngExt;
 
-/// A 37 × 23 table of weights spanning four decades, with a band of zero columns (x ∈
+/// A `w × h` table of weights spanning four decades, with a band of zero columns (x ∈
 /// [10, 14)) and one zero row: windows then cross cells with no density.
-fn table() -> (Vec<f32>, usize, usize) {
-    let (w, h) = (37usize, 23usize);
-    let mut rng = common::rng(900);
+fn table_of(w: usize, h: usize, stream: u64) -> (Vec<f32>, usize, usize) {
+    let mut rng = common::rng(stream);
     let f = (0..w * h)
         .map(|k| {
             let (x, y) = (k % w, k / w);
@@ -25,18 +24,14 @@ fn table() -> (Vec<f32>, usize, usize) {
     (f, w, h)
 }
 
-/// A 48 × 24 table like [`table`]'s (zero columns x ∈ [10, 14), a zero row), whose cell
-/// edges the harness's χ² grid can hold: see the next test.
+/// 37 × 23: no cell edge on any grid a test uses.
+fn table() -> (Vec<f32>, usize, usize) {
+    table_of(37, 23, 900)
+}
+
+/// 48 × 24, whose cell edges the harness's χ² grid can hold: see the next test.
 fn aligned_table() -> (Vec<f32>, usize, usize) {
-    let (w, h) = (48usize, 24usize);
-    let mut rng = common::rng(905);
-    let f = (0..w * h)
-        .map(|k| {
-            let (x, y) = (k % w, k / w);
-            if (10..14).contains(&x) || y == 7 { 0.0 } else { 10f32.powf(4.0 * rng.random::<f32>() - 2.0) }
-        })
-        .collect();
-    (f, w, h)
+    table_of(48, 24, 905)
 }
 
 /// Four windows through every check of `verify` but the round trip (no inverse is
