@@ -181,13 +181,15 @@ impl Tent {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Exponential {
     rate: f32,
+    /// `1/rate`: a product per sample instead of a division.
+    mean: f32,
 }
 
 impl Exponential {
     /// The density of rate `rate`; `None` unless it is positive and finite.
     #[must_use]
     pub fn new(rate: f32) -> Option<Exponential> {
-        (rate > 0.0 && rate.is_finite()).then_some(Exponential { rate })
+        (rate > 0.0 && rate.is_finite()).then_some(Exponential { rate, mean: 1.0 / rate })
     }
 
     /// The point for `u ∈ [0, 1]`: `x = −ln(u)/a`, the mirror image of `−ln(1 − u)/a` (the
@@ -195,7 +197,7 @@ impl Exponential {
     /// a small `u`; at most `17.4/a` (`u ≥ 2⁻²⁵`).
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        -ln(u.clamp(U_MIN, 1.0)) / self.rate
+        -ln(u.clamp(U_MIN, 1.0)) * self.mean
     }
 
     /// The density at `x` (0 for `x < 0`).
@@ -391,7 +393,7 @@ pub struct TwoNormal;
 impl Warp for TwoNormal {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
-        let r = (2.0 * Exponential { rate: 1.0 }.sample_1d(u.x)).sqrt();
+        let r = (2.0 * Exponential { rate: 1.0, mean: 1.0 }.sample_1d(u.x)).sqrt();
         let (s, c) = super::sincos_turns(u.y.clamp(0.0, 1.0));
         Vec2::new(r * c, r * s)
     }
