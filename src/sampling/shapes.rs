@@ -544,6 +544,110 @@ impl Warp for PixelFilter {
     }
 }
 
+/// Any pixel filter, negative lobes included, sampled through a table of `|f|` (pbrt-v4's
+/// `FilterSampler`): offsets on `[−r, r]²` with the piecewise-constant density of `|f|` at
+/// the cells' centres ([`Distribution2D`](super::Distribution2D)), each with the weight
+/// `f(p)/pdf(p)`, so that `E[weight · g(p)] = ∫ f g` for any `g` — the camera sample's
+/// contribution to its pixel is its radiance times the weight. Unlike [`PixelFilter`]'s
+/// exact sampling the weights vary (and change sign in a negative lobe), by as much as
+/// `f` varies inside a cell of the table.
+///
+/// ```
+/// use pathmath::glam::Vec2;
+/// use pathmath::sampling::TabulatedFilter;
+///
+/// // A separable Mitchell–Netravali filter (B = C = 1/3), radius 2, which dips below 0.
+/// let mitchell = |x: f32| {
+///     let (b, c, x) = (1.0 / 3.0, 1.0 / 3.0, x.abs());
+///     let k = if x < 1.0 { (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b) }
+///         else if x < 2.0 { (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c) }
+///         else { 0.0 };
+///     k / 6.0
+/// };
+/// let f = TabulatedFilter::new(move |p: Vec2| mitchell(p.x) * mitchell(p.y), Vec2::splat(2.0), (64, 64)).unwrap();
+/// let s = f.sample(Vec2::new(0.3, 0.8));
+/// assert!(s.weight.is_finite() && s.offset.abs().max_element() <= 2.0);
+/// ```
+pub struct TabulatedFilter<F> {
+    f: F,
+    radius: Vec2,
+    table: super::Distribution2D,
+    /// `∫|f|` over the table, by the midpoint rule.
+    abs_integral: f64,
+}
+
+/// An offset drawn from a [`TabulatedFilter`] and its weight `f/pdf`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterSample {
+    /// The offset from the pixel's centre, in pixels.
+    pub offset: Vec2,
+    /// `f(offset)/pdf(offset)`.
+    pub weight: f32,
+}
+
+impl<F: Fn(Vec2) -> f32> TabulatedFilter<F> {
+    /// The filter `f` on `[−radius, radius]²`, tabulated at the centres of
+    /// `resolution = (columns, rows)` cells.
+    ///
+    /// # Errors
+    ///
+    /// [`DistributionError`](super::DistributionError) from the table: a non-finite
+    /// value of `f`, a zero resolution, or `f` zero at every cell centre.
+    pub fn new(f: F, radius: Vec2, (w, h): (usize, usize)) -> Result<TabulatedFilter<F>, super::DistributionError> {
+        if !(radius.min_element() > 0.0 && radius.is_finite()) {
+            return Err(super::DistributionError::Empty);
+        }
+        let centre = |i: usize, n: usize, r: f32| ((i as f32 + 0.5) / n as f32 * 2.0 - 1.0) * r;
+        let values: Vec<f32> = (0..w * h).map(|k| f(Vec2::new(centre(k % w, w, radius.x), centre(k / w, h, radius.y))).abs()).collect();
+        let table = super::Distribution2D::new(&values, w, h)?;
+        let abs_integral = values.iter().map(|&v| v as f64).sum::<f64>() * 4.0 * radius.x as f64 * radius.y as f64 / (w * h) as f64;
+        if !(abs_integral > 0.0) {
+            return Err(super::DistributionError::AllZero);
+        }
+        Ok(TabulatedFilter { f, radius, table, abs_integral })
+    }
+
+    /// An offset for `u ∈ [0, 1]²` and its weight `f/pdf`.
+    #[must_use]
+    pub fn sample(&self, u: Vec2) -> FilterSample {
+        let (s, pdf) = self.table.sample_with_pdf(u);
+        let offset = (s * 2.0 - Vec2::ONE) * self.radius;
+        let pdf = pdf / (4.0 * self.radius.x * self.radius.y);
+        FilterSample { offset, weight: if pdf > 0.0 { (self.f)(offset) / pdf } else { 0.0 } }
+    }
+
+    /// The filter's value at `p` (0 outside its square).
+    #[must_use]
+    pub fn eval(&self, p: Vec2) -> f32 {
+        if p.abs().cmple(self.radius).all() { (self.f)(p) } else { 0.0 }
+    }
+
+    /// `∫|f|` of the tabulated `|f|` (the midpoint rule on the table's cells).
+    #[must_use]
+    pub fn abs_integral(&self) -> f64 {
+        self.abs_integral
+    }
+}
+
+impl<F: Fn(Vec2) -> f32> Warp for TabulatedFilter<F> {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        TabulatedFilter::sample(self, u).offset
+    }
+    fn pdf(&self, p: Vec2) -> f32 {
+        if !p.abs().cmple(self.radius).all() {
+            return 0.0;
+        }
+        self.table.pdf((p / self.radius + Vec2::ONE) * 0.5) / (4.0 * self.radius.x * self.radius.y)
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        self.table.invert((p / self.radius + Vec2::ONE) * 0.5)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Rectangle { min: -self.radius, max: self.radius }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
