@@ -185,6 +185,11 @@ mod tests {
     /// the second bin of g = 0.7, 8 standard errors; checked), a free-flight density that is not the
     /// one restricted to the slab (a weight without `1 − e^{−σt d}`: −37 %), uniform
     /// directions without the `4π`.
+    /// The base seed: `PATHMATH_TEST_SEED` when set (a seed sweep), 11 otherwise.
+    fn seed() -> u64 {
+        std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
+    }
+
     #[test]
     fn both_estimators_match_the_closed_form_in_every_bin() {
         let slab = Slab { sigma_t: 1.0, sigma_s: 0.8, depth: 1.0 };
@@ -193,7 +198,7 @@ mod tests {
             let phase = HenyeyGreenstein::new(g).unwrap();
             let exact = slab.binned(&phase, 20);
             for (j, directions) in [Directions::Phase, Directions::Uniform].into_iter().enumerate() {
-                let (e, _) = simulate(slab, &phase, directions, 20, 2_000_000, 100 + 10 * k as u64 + j as u64);
+                let (e, _) = simulate(slab, &phase, directions, 20, 2_000_000, seed() * 1000 + 10 * k as u64 + j as u64);
                 let scale = exact.iter().sum::<f64>() / exact.len() as f64;
                 for (b, (&(m, se), &x)) in e.iter().zip(&exact).enumerate() {
                     assert!(m.is_finite() && se.is_finite() && se <= 0.01 * x.max(scale), "g = {g}, {directions:?}, bin {b}: {m} ± {se} cannot resolve 5 % of {}", x.max(scale));
