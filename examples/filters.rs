@@ -30,22 +30,12 @@ mod scenes;
 use glam::{Vec2, Vec3};
 use pathmath::camera::Camera;
 use pathmath::estimate::RunningStats;
-use pathmath::sampling::{PixelFilter, TabulatedFilter, Warp};
+use pathmath::sampling::{PixelFilter, TabulatedFilter, Warp, mitchell_netravali};
 use pathmath::sequence::{Independent, Sampler};
 
 /// The separable Mitchell–Netravali filter (B = C = 1/3) on [−2, 2]² (integral 1).
 fn mitchell(p: Vec2) -> f32 {
-    let k = |x: f32| {
-        let (b, c, x) = (1.0 / 3.0, 1.0 / 3.0, x.abs());
-        let v = if x < 1.0 {
-            (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b)
-        } else if x < 2.0 {
-            (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c)
-        } else {
-            0.0
-        };
-        v / 6.0
-    };
+    let k = |x: f32| mitchell_netravali(x, 1.0 / 3.0, 1.0 / 3.0);
     k(p.x) * k(p.y)
 }
 

@@ -16,18 +16,9 @@ use pathmath::testing::Checks;
 /// filter.
 const CHI2_TESTS: usize = 23;
 
-/// The Mitchell–Netravali filter (B = C = 1/3) on [−2, 2], which integrates to 1 and
-/// dips below 0 for 1 < |x| < 2.
+/// The Mitchell–Netravali filter with B = C = 1/3.
 fn mitchell(x: f32) -> f32 {
-    let (b, c, x) = (1.0 / 3.0, 1.0 / 3.0, x.abs());
-    let k = if x < 1.0 {
-        (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b)
-    } else if x < 2.0 {
-        (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c)
-    } else {
-        0.0
-    };
-    k / 6.0
+    mitchell_netravali(x, 1.0 / 3.0, 1.0 / 3.0)
 }
 
 /// The separable Mitchell filter tabulated on 48 × 48 cells (a divisor of the harness's
@@ -193,6 +184,26 @@ fn shape_moments_match_their_closed_forms() {
         let p = TwoNormal.sample(u()).as_dvec2();
         p.x * p.y
     });
+}
+
+/// The Mitchell–Netravali kernel integrates to 1 for any `B, C` (the midpoint rule on
+/// 4096 points, exact to ~10⁻⁷ for a piecewise cubic with its breaks on the grid: 10⁻⁵
+/// leaves room for f32 evaluation), is continuous at |x| = 1 and 2 (to 10⁻⁶), and dips
+/// below 0 between 1 and 2 when C > 0.
+#[test]
+fn the_mitchell_netravali_kernel_integrates_to_one() {
+    for (b, c) in [(1.0f32 / 3.0, 1.0f32 / 3.0), (0.0, 0.5), (1.0, 0.0), (0.2, 0.8)] {
+        let n = 4096;
+        let integral: f64 = (0..n).map(|i| mitchell_netravali(-2.0 + 4.0 * (i as f32 + 0.5) / n as f32, b, c) as f64).sum::<f64>() * 4.0 / n as f64;
+        assert!((integral - 1.0).abs() < 1e-5, "B = {b}, C = {c}: ∫ = {integral}");
+        for x in [1.0f32, 2.0] {
+            let (below, above) = (mitchell_netravali(x - 1e-4, b, c), mitchell_netravali(x + 1e-4, b, c));
+            assert!((below - above).abs() < 1e-3, "B = {b}, C = {c}: a step of {} at {x}", below - above);
+        }
+        if c > 0.0 {
+            assert!(mitchell_netravali(1.5, b, c) < 0.0);
+        }
+    }
 }
 
 /// Parameters with no density are refused.

@@ -544,6 +544,23 @@ impl Warp for PixelFilter {
     }
 }
 
+/// The Mitchell–Netravali cubic (1988) at `x`, a 1-D pixel-filter kernel on `[−2, 2]`
+/// with parameters `B`, `C` (`B = C = 1/3` is their recommendation): piecewise cubic,
+/// `C¹`, integrating to 1 for every `B, C`, with negative lobes for `1 < |x| < 2` when
+/// `C > 0`. Not a density: sample it with [`TabulatedFilter`].
+#[must_use]
+pub fn mitchell_netravali(x: f32, b: f32, c: f32) -> f32 {
+    let x = x.abs();
+    let k = if x < 1.0 {
+        (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b)
+    } else if x < 2.0 {
+        (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c)
+    } else {
+        0.0
+    };
+    k / 6.0
+}
+
 /// Any pixel filter, negative lobes included, sampled through a table of `|f|` (pbrt-v4's
 /// `FilterSampler`): offsets on `[−r, r]²` with the piecewise-constant density of `|f|` at
 /// the cells' centres ([`Distribution2D`](super::Distribution2D)), each with the weight
@@ -554,16 +571,10 @@ impl Warp for PixelFilter {
 ///
 /// ```
 /// use pathmath::glam::Vec2;
-/// use pathmath::sampling::TabulatedFilter;
+/// use pathmath::sampling::{TabulatedFilter, mitchell_netravali};
 ///
 /// // A separable Mitchell–Netravali filter (B = C = 1/3), radius 2, which dips below 0.
-/// let mitchell = |x: f32| {
-///     let (b, c, x) = (1.0 / 3.0, 1.0 / 3.0, x.abs());
-///     let k = if x < 1.0 { (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b) }
-///         else if x < 2.0 { (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c) }
-///         else { 0.0 };
-///     k / 6.0
-/// };
+/// let mitchell = |x: f32| mitchell_netravali(x, 1.0 / 3.0, 1.0 / 3.0);
 /// let f = TabulatedFilter::new(move |p: Vec2| mitchell(p.x) * mitchell(p.y), Vec2::splat(2.0), (64, 64)).unwrap();
 /// let s = f.sample(Vec2::new(0.3, 0.8));
 /// assert!(s.weight.is_finite() && s.offset.abs().max_element() <= 2.0);
