@@ -58,9 +58,12 @@ where
         Domain::Square => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]]),
         Domain::Disk => ((-1.05, 1.05), vec![circle(1.0)]),
         Domain::Triangle => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]]),
+        // A rectangle inside the unit square (a window of a table) is drawn in the square.
         Domain::Rectangle { min, max } => {
             let (a, b) = ((min.x as f64, min.y as f64), (max.x as f64, max.y as f64));
-            ((a.0.min(a.1), b.0.max(b.1)), vec![vec![a, (b.0, a.1), b, (a.0, b.1), a]])
+            let inside = a.0.min(a.1) >= 0.0 && b.0.max(b.1) <= 1.0;
+            let range = if inside { (0.0, 1.0) } else { (a.0.min(a.1), b.0.max(b.1)) };
+            (range, vec![vec![a, (b.0, a.1), b, (a.0, b.1), a]])
         }
         // The equator projects to radius √2, the far pole to 2.
         // Directions (the sphere, caps, lat-long maps; `Domain` is non-exhaustive, and a
@@ -101,6 +104,46 @@ impl<W: Warp<Point = Vec2>> Squeezed<W> {
             }
             _ => (0.0, 1.0),
         }
+    }
+}
+
+/// Resampled importance sampling from M uniform candidates towards `p̂ = 0.05 + x²` on
+/// the square (tests/reservoir.rs's), drawn only: its candidates come from a generator
+/// seeded by `u`. M = 1 is the source; by 32 the points follow p̂.
+struct Ris(usize);
+impl Warp for Ris {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        let mut rng = Pcg64::seed_from_u64(((u.x.to_bits() as u64) << 32) | u.y.to_bits() as u64);
+        let draws: Vec<(Vec2, f32)> = (0..self.0).map(|_| (Vec2::new(rng.random(), rng.random()), rng.random())).collect();
+        resample(&UnitSquare, |p: Vec2| 0.05 + p.x * p.x, draws.iter().map(|d| d.0), draws.iter().map(|d| d.1)).map_or(u, |s| s.point)
+    }
+    fn pdf(&self, _: Vec2) -> f32 {
+        unreachable!("drawn only")
+    }
+    fn invert(&self, _: Vec2) -> Option<Vec2> {
+        None
+    }
+    fn domain(&self) -> Domain {
+        Domain::Square
+    }
+}
+
+/// The uniform source of [`Ris`].
+struct UnitSquare;
+impl Warp for UnitSquare {
+    type Point = Vec2;
+    fn sample(&self, u: Vec2) -> Vec2 {
+        u
+    }
+    fn pdf(&self, _: Vec2) -> f32 {
+        1.0
+    }
+    fn invert(&self, p: Vec2) -> Option<Vec2> {
+        Some(p)
+    }
+    fn domain(&self) -> Domain {
+        Domain::Square
     }
 }
 
@@ -172,8 +215,8 @@ fn main() -> common::Result {
     let env = Distribution2D::new(&sky(), 32, 16)?;
 
     // The gallery, and every check on every warp shown in it.
-    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 25 tests):");
-    let t = 25;
+    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 27 tests):");
+    let t = 27;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
     all &= check("disk, concentric", &UniformDiskConcentric, 2, t);
@@ -207,6 +250,13 @@ fn main() -> common::Result {
     all &= check("exponential a = 0.5", &exponential, 23, t);
     all &= check("logistic s = 0.3 on [−π, π]", &logistic, 24, t);
     all &= check("normal (inverse CDF)", &normal, 25, t);
+    let windowed = WindowedDistribution2D::new(&sky(), 32, 16)?;
+    let (wa, wb) = (Vec2::new(0.5, 0.1), Vec2::new(0.9, 0.6));
+    let mitchell = TabulatedFilter::new(|p: Vec2| mitchell_netravali(p.x, 1.0 / 3.0, 1.0 / 3.0) * mitchell_netravali(p.y, 1.0 / 3.0, 1.0 / 3.0), Vec2::splat(2.0), (48, 48))?;
+    // A window of the sky table: its cells' edges are not on the harness's grid, so each
+    // χ² cell's expected count is integrated on 48 sub-cells per axis (see tests/windowed.rs).
+    all &= check_with("sky table, window [0.5, 0.9] × [0.1, 0.6]", &windowed.window(wa, wb), Checks::default().seed(26).tests(t).not_invertible().zero_density_allowed().sub(48));
+    all &= check("tabulated Mitchell filter", &mitchell, 27, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
     println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
 
@@ -236,8 +286,12 @@ fn main() -> common::Result {
         panel("exponential a = 0.5: (x, u₁)", &Squeezed(exponential), true, &mut rng),
         panel("logistic on [−π, π]: (x, u₁)", &Squeezed(logistic), true, &mut rng),
         panel("normal: (x, u₁)", &Squeezed(normal), true, &mut rng),
+        panel("RIS towards 0.05 + x², M = 1", &Ris(1), true, &mut rng),
+        panel("RIS towards 0.05 + x², M = 32", &Ris(32), true, &mut rng),
+        panel("sky table in a window", &windowed.window(wa, wb), true, &mut rng),
+        panel("Mitchell filter (tabulated)", &mitchell, true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 1800), |root| { gallery(&root, &panels) });
+    figure!(dir, "sampling_gallery", (1200, 2100), |root| { gallery(&root, &panels) });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
     let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
@@ -288,7 +342,7 @@ where
     DB::ErrorType: 'static,
 {
     let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
-    for (area, p) in root.split_evenly((6, 4)).iter().zip(panels) {
+    for (area, p) in root.split_evenly((7, 4)).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;
