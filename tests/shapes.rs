@@ -206,6 +206,34 @@ fn the_mitchell_netravali_kernel_integrates_to_one() {
     }
 }
 
+/// A bilinear patch sampled by area: `E[1/p_A] = A`, the patch's area, which the midpoint
+/// rule on 1024² cells of `|∂p/∂u × ∂p/∂v|` gives independently (to ~10⁻⁷: the area
+/// element is smooth); 10⁶ samples within 5 standard errors, ≤ 1 % of A (asserted), for
+/// a twisted patch (no two edges parallel) and a parallelogram,
+/// where `p_A = 1/A` everywhere to f32 rounding (10⁻⁶). Every sample is on the patch
+/// (its point is `point(uv)`) with a positive, finite density. A density that forgot
+/// the area element (the bilinear `p_uv` alone) is off by the patch's mean area element.
+#[test]
+fn a_bilinear_patch_is_sampled_by_area() {
+    use glam::DVec3;
+    let twisted = BilinearPatch::new(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.3), DVec3::new(0.2, 1.0, 0.0), DVec3::new(1.5, 1.6, 1.0)).unwrap();
+    let flat = BilinearPatch::new(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.5, 1.0, 0.0), DVec3::new(2.5, 1.0, 0.0)).unwrap();
+    for (name, patch) in [("twisted", twisted), ("parallelogram", flat)] {
+        let n_q = 1024;
+        let area: f64 = (0..n_q * n_q).map(|k| patch.area_element(Vec2::new(((k % n_q) as f32 + 0.5) / n_q as f32, ((k / n_q) as f32 + 0.5) / n_q as f32))).sum::<f64>() / (n_q * n_q) as f64;
+        let mut rng = common::rng(795);
+        common::check_moment(&format!("{name}: E[1/p_A]"), area, area, &mut || {
+            let (p, uv, pdf) = patch.sample(Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng)));
+            assert!(pdf > 0.0 && pdf.is_finite() && p == patch.point(uv), "{name}: {p} at {uv}: {pdf}");
+            if name == "parallelogram" {
+                assert!((pdf as f64 * area - 1.0).abs() < 1e-6, "{name}: p_A = {pdf}, 1/A = {}", 1.0 / area);
+            }
+            1.0 / pdf as f64
+        });
+    }
+    assert!(BilinearPatch::new(DVec3::ZERO, DVec3::ZERO, DVec3::Y, DVec3::ONE).is_none());
+}
+
 /// Parameters with no density are refused.
 #[test]
 fn bad_parameters_are_refused() {

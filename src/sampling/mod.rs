@@ -64,7 +64,7 @@ pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
 pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
-pub use shapes::{Bilinear, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter, TabulatedFilter, Tent, TwoNormal, mitchell_netravali};
+pub use shapes::{Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter, TabulatedFilter, Tent, TwoNormal, mitchell_netravali};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,
     invert_cosine_hemisphere, invert_uniform_cone, invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone,

@@ -133,6 +133,64 @@ impl Warp for Bilinear {
     }
 }
 
+/// A bilinear patch `p(u, v) = lerp(v, lerp(u, p₀₀, p₁₀), lerp(u, p₀₁, p₁₁))` sampled by
+/// area (pbrt-v4's `BilinearPatch::Sample` for patches that are not rectangles): its area
+/// element `|∂p/∂u × ∂p/∂v|` is approximated by the bilinear interpolation of its values
+/// at the four corners, `(u, v)` is drawn from that [`Bilinear`] density, and the density
+/// per unit area is then exactly `p_uv(u, v) / |∂p/∂u × ∂p/∂v|(u, v)` — whatever the
+/// approximation's error, which only makes the density less uniform. On a parallelogram
+/// the area element is constant and the density `1/A` exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BilinearPatch {
+    p: [glam::DVec3; 4],
+    uv: Bilinear,
+}
+
+impl BilinearPatch {
+    /// The patch with corners `p₀₀, p₁₀, p₀₁, p₁₁` (at `(u, v)` = (0,0), (1,0), (0,1),
+    /// (1,1)); `None` if a corner's area element is 0 (a degenerate corner) or not
+    /// finite.
+    #[must_use]
+    pub fn new(p00: glam::DVec3, p10: glam::DVec3, p01: glam::DVec3, p11: glam::DVec3) -> Option<BilinearPatch> {
+        let p = [p00, p10, p01, p11];
+        let mut patch = BilinearPatch { p, uv: Bilinear { w: [1.0; 4] } };
+        let w = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].map(|(u, v)| patch.area_element(Vec2::new(u, v)) as f32);
+        patch.uv = Bilinear::new(w)?;
+        w.iter().all(|&x| x > 0.0).then_some(patch)
+    }
+
+    /// The point at `(u, v)`.
+    #[must_use]
+    pub fn point(&self, uv: Vec2) -> glam::DVec3 {
+        let (u, v) = (uv.x as f64, uv.y as f64);
+        let [p00, p10, p01, p11] = self.p;
+        (p00 * (1.0 - u) + p10 * u) * (1.0 - v) + (p01 * (1.0 - u) + p11 * u) * v
+    }
+
+    /// `|∂p/∂u × ∂p/∂v|` at `(u, v)`: area per unit parameter area.
+    #[must_use]
+    pub fn area_element(&self, uv: Vec2) -> f64 {
+        let (u, v) = (uv.x as f64, uv.y as f64);
+        let [p00, p10, p01, p11] = self.p;
+        let du = (p10 - p00) * (1.0 - v) + (p11 - p01) * v;
+        let dv = (p01 - p00) * (1.0 - u) + (p11 - p10) * u;
+        du.cross(dv).length()
+    }
+
+    /// A point of the patch for `u ∈ [0, 1]²`: `(point, (u, v), density per unit area)`.
+    #[must_use]
+    pub fn sample(&self, u: Vec2) -> (glam::DVec3, Vec2, f32) {
+        let uv = self.uv.sample(u);
+        (self.point(uv), uv, self.pdf_area(uv))
+    }
+
+    /// The density per unit area at the point of parameters `(u, v)`.
+    #[must_use]
+    pub fn pdf_area(&self, uv: Vec2) -> f32 {
+        (self.uv.pdf(uv) as f64 / self.area_element(uv)) as f32
+    }
+}
+
 /// The tent `(r − |x|)/r²` on `[−r, r]`.
 ///
 /// `F(x) = (r + x)²/(2r²)` for `x ≤ 0` and `1 − (r − x)²/(2r²)` after, so

@@ -105,8 +105,10 @@ impl pathmath::sampling::Warp for SinThetaMap {
 }
 
 /// A moment against its closed form: the mean of 10⁶ draws of `x` within 5 standard
-/// errors of `exact`, after asserting that 5 standard errors are ≤ 1 % of `scale` (the
-/// size of difference the check is for: a bias of 1 % of `scale` then fails).
+/// errors of `exact` (plus 10⁻⁷ of it: an estimator with no variance, such as `1/p_A` of
+/// a uniform density, still carries the f32 rounding of its densities), after asserting
+/// that 5 standard errors are ≤ 1 % of `scale` (the size of difference the check is for:
+/// a bias of 1 % of `scale` then fails).
 #[allow(dead_code)] // not every test binary checks moments
 pub fn check_moment(what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f64) {
     let n = 1_000_000;
@@ -118,5 +120,5 @@ pub fn check_moment(what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f
     let mean = s / n as f64;
     let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
     assert!(5.0 * se <= 0.01 * scale, "{what}: {mean} ± {se} cannot resolve 1 % of {scale}");
-    assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "{what}: {mean} ± {se}, closed form {exact}");
+    assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se + 1e-7 * exact.abs(), "{what}: {mean} ± {se}, closed form {exact}");
 }
