@@ -139,7 +139,9 @@ impl WindowedDistribution2D {
         let u = u.clamp(Vec2::ZERO, Vec2::splat(1.0 - f32::EPSILON / 2.0)).as_dvec2();
         // y: the box's sum between a.y and y is piecewise linear in y.
         let y = invert_piecewise_linear(a.1, b.1, self.height, u.y * total, &|y| self.box_sum(a, (b.0, y)));
-        // x: row j's sum between a.x and x, piecewise linear in x.
+        // x: row j's sum between a.x and x, piecewise linear in x; j is the row of the
+        // f32 y returned, so that the density reported is the row's sampled.
+        let y = ((y as f32).clamp(a.1 as f32, b.1 as f32)) as f64;
         let j = Self::split(y, self.height).0;
         let row_to = |x: f64| {
             let (i, fx) = Self::split(x, self.width);
