@@ -77,9 +77,14 @@ fn the_reservoir_keeps_each_candidate_in_proportion_to_its_weight() {
     let total: f64 = weights.iter().map(|&w| w as f64).sum();
     let pmf: Vec<f64> = weights.iter().map(|&w| w as f64 / total).collect();
     let config = ChiSquareConfig { seed: common::stream_seed(800), ..ChiSquareConfig::default() };
+    // Each stream's generator is seeded by the harness's uniform and the stream's index:
+    // an f32 uniform alone takes ~2²⁴ values, so 10⁶ streams seeded by it would repeat
+    // ~3 % of their streams (birthdays) and the counts would not be independent.
+    let mut stream = 0u64;
     let report = chi_square_discrete(
         |u| {
-            let mut rng = Pcg32::seed_from_u64(u.to_bits() as u64);
+            stream += 1;
+            let mut rng = Pcg32::seed_from_u64((stream << 32) | u.to_bits() as u64);
             let mut r = Reservoir::new();
             for (k, &w) in weights.iter().enumerate() {
                 r.update(k, w, rng.random());
@@ -90,6 +95,7 @@ fn the_reservoir_keeps_each_candidate_in_proportion_to_its_weight() {
         &pmf,
         &config,
     );
+    println!("{report}");
     assert!(report.passed(), "{report}");
 }
 
