@@ -14,7 +14,7 @@ use crate::render::Summary;
 use crate::scene::Scene;
 use crate::{run, scenes};
 
-#[path = "../pathtracer/agree.rs"]
+#[path = "../common/agree.rs"]
 #[allow(dead_code)] // the retry is the pathtracer's
 mod agree;
 use agree::*;

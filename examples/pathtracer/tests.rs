@@ -13,7 +13,7 @@ use crate::render::{Summary, render};
 use crate::scene::Scene;
 use crate::{run, scenes};
 
-#[path = "agree.rs"]
+#[path = "../common/agree.rs"]
 mod agree;
 use agree::*;
 
