@@ -373,10 +373,9 @@ impl Normal {
 /// polynomial a minimax fit of degree 8; `e ln 2` is added in two parts (0.693359375,
 /// exact in 9 bits, and −2.12194440·10⁻⁴) so that the sum keeps its digits. Relative
 /// error ≤ 2·10⁻⁷ (the tests compare it with f64 over [2⁻²⁶, 2²⁰]), near 1 included, where
-/// `ln x ≈ x − 1` is small and an error relative to 1 would not do. The library's
-/// `ln_1p` and `ln` for f32 are calls into libm, several times the cost of the
-/// ziggurats in `rand_distr` that these samplers are measured against
-/// (`cargo bench --bench sampling`).
+/// `ln x ≈ x − 1` is small and an error relative to 1 would not do. It stands in for
+/// the standard library's f32 `ln` and `ln_1p`, which call into libm (the book's
+/// appendix has the side-by-side figures; `cargo bench --bench sampling`).
 #[inline]
 fn ln(x: f32) -> f32 {
     const SQRT_HALF: f32 = std::f32::consts::FRAC_1_SQRT_2;
