@@ -54,7 +54,7 @@
 //! eye of its measurement) — averaged over all `M = pixels × spp` light subpaths of the image. For
 //! the weights, the eye strategies of pixel j take `spp` samples with film density `K_j`
 //! and light tracing M with its own, so the eye's density of z₁ enters as `K_j J / pixels`
-//! in the same units (`Eye::density`).
+//! in the same units: `Camera::pdf_direction` for the box filter.
 //!
 //! **The pieces.** Scenes, intersection, light sampling and the unidirectional path tracer
 //! are the `pathtracer` example's; light subpaths start at `Light::sample_emission`,
