@@ -26,6 +26,10 @@ fn sum3(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> Vec3) -> Vec3 {
     (0..N).fold(Vec3::ZERO, |s, _| s + f(rng))
 }
 
+fn sum1(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> f32) -> f32 {
+    (0..N).fold(0.0f32, |s, _| s + f(rng))
+}
+
 fn sum2(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> Vec2) -> Vec2 {
     (0..N).fold(Vec2::ZERO, |s, _| s + f(rng))
 }
@@ -112,16 +116,17 @@ fn bench(c: &mut Criterion) {
     // stays stratified) against rand_distr's ziggurat samplers, which draw as many
     // uniforms as their rejection needs.
     let (exp, normal) = (Exponential::new(1.0).unwrap(), Normal::new(0.0, 1.0).unwrap());
-    let sum1 = |rng: &mut Pcg32, f: &dyn Fn(&mut Pcg32) -> f32| (0..N).fold(0.0f32, |s, _| s + f(rng));
     let mut g = c.benchmark_group("1-D shapes (1024 samples)");
-    g.bench_function("pathmath::Exponential", |b| b.iter(|| sum1(&mut rng, &|r| exp.sample_1d(r.random()))));
-    g.bench_function("rand_distr::Exp1", |b| b.iter(|| sum1(&mut rng, &|r| rand_distr::Exp1.sample(r))));
-    g.bench_function("pathmath::Normal (inverse CDF)", |b| b.iter(|| sum1(&mut rng, &|r| normal.sample_1d(r.random()))));
+    g.bench_function("pathmath::Exponential", |b| b.iter(|| sum1(&mut rng, |r| exp.sample_1d(r.random()))));
+    g.bench_function("rand_distr::Exp1", |b| b.iter(|| sum1(&mut rng, |r| rand_distr::Exp1.sample(r))));
+    // −ln(u) by the standard library's f32 logarithm (libm), for the crate's own.
+    g.bench_function("-ln(u), std", |b| b.iter(|| sum1(&mut rng, |r| -r.random::<f32>().max(1.0 / 33_554_432.0).ln())));
+    g.bench_function("pathmath::Normal (inverse CDF)", |b| b.iter(|| sum1(&mut rng, |r| normal.sample_1d(r.random()))));
     // 512 pairs: 1024 deviates.
     g.bench_function("pathmath::TwoNormal (Box–Muller, 512 pairs)", |b| {
         b.iter(|| (0..N / 2).fold(Vec2::ZERO, |s, _| s + TwoNormal.sample(u2(&mut rng))))
     });
-    g.bench_function("rand_distr::StandardNormal", |b| b.iter(|| sum1(&mut rng, &|r| rand_distr::StandardNormal.sample(r))));
+    g.bench_function("rand_distr::StandardNormal", |b| b.iter(|| sum1(&mut rng, |r| rand_distr::StandardNormal.sample(r))));
     g.finish();
     black_box(rng.next_u32());
 }

@@ -254,6 +254,7 @@ impl Exponential {
     /// same density, `u` decreasing in `x`), so that no `1 − u` rounds away the digits of
     /// a small `u`; at most `17.4/a` (`u ≥ 2⁻²⁵`).
     #[must_use]
+    #[inline]
     pub fn sample_1d(&self, u: f32) -> f32 {
         -ln(u.clamp(U_MIN, 1.0)) * self.mean
     }
@@ -350,6 +351,7 @@ impl Normal {
 
     /// The point for `u ∈ [0, 1]` (within 5.5σ of the mean: `u ∈ [2⁻²⁵, 1 − 2⁻²⁴]`).
     #[must_use]
+    #[inline]
     pub fn sample_1d(&self, u: f32) -> f32 {
         (self.mean as f64 + self.sigma as f64 * inverse_normal_cdf(u.clamp(U_MIN, U_MAX) as f64)) as f32
     }
@@ -368,35 +370,45 @@ impl Normal {
     }
 }
 
-/// `ln x` for a positive normal f32, in f32 arithmetic (Cephes' `logf`): `x = m 2^e` with
-/// `m ∈ [√½, √2)`, and `ln m = f − f²/2 + f³ P(f)`, `f = m − 1` exact (Sterbenz), the
-/// polynomial a minimax fit of degree 8; `e ln 2` is added in two parts (0.693359375,
-/// exact in 9 bits, and −2.12194440·10⁻⁴) so that the sum keeps its digits. Relative
-/// error ≤ 2·10⁻⁷ (the tests compare it with f64 over [2⁻²⁶, 2²⁰]), near 1 included, where
-/// `ln x ≈ x − 1` is small and an error relative to 1 would not do. It stands in for
-/// the standard library's f32 `ln` and `ln_1p`, which call into libm (the book's
-/// appendix has the side-by-side figures; `cargo bench --bench sampling`).
+/// `ln x` for a positive normal f32, by a table and a short series (the shape of the
+/// logarithms in libm's newer `logf`, derived here on its own): write `x = z 2^k` with
+/// `z ∈ [√½, √2)`, split that range into 32 pieces by the top five bits of `z`'s mantissa
+/// (counted from `√½`), and take for piece `i` a centre `c_i`; then
+/// `ln x = k ln 2 + ln c_i + ln(1 + r)`, `r = z/c_i − 1`, and `|r| ≤ 0.0153` on every
+/// piece, so `ln(1 + r) ≈ r − r²/2 + r³/3 − r⁴/4` leaves at most `|r|⁵/5 < 1.7·10⁻¹⁰`.
+/// The piece holding 1 takes `c = 1` exactly, so that near 1, where `ln x ≈ x − 1` is
+/// small, the result is `ln(1 + r)` itself, good relative to its own size (`r⁴/5`). In
+/// f64 the rest rounds far below f32's half ulp, `2⁻²⁴ ≈ 6·10⁻⁸`, which sets the error:
+/// relative error below 10⁻⁷ (the tests compare it with f64 over [2⁻²⁶, 2²⁰] and on every
+/// f32 near 1). It stands in for the standard library's `ln`, which calls into libm
+/// (the book's appendix has the side-by-side figures; `cargo bench --bench sampling`).
 #[inline]
 fn ln(x: f32) -> f32 {
-    const SQRT_HALF: f32 = std::f32::consts::FRAC_1_SQRT_2;
-    let bits = x.to_bits();
-    // m ∈ [0.5, 1): the exponent field set to 126; then doubled below √½, without a
-    // branch (for uniform x it would go either way 40 % of the time).
-    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f00_0000);
-    let low = (m < SQRT_HALF) as i32;
-    let e = ((bits >> 23) & 0xff) as i32 - 126 - low;
-    let m = m * (1 + low) as f32;
-    let f = m - 1.0;
-    let z = f * f;
-    const P: [f32; 9] = [7.037_683_6e-2, -1.151_461_0e-1, 1.167_699_9e-1, -1.242_014_1e-1, 1.424_932_3e-1, -1.666_805_8e-1, 2.000_071_5e-1, -2.499_999_4e-1, 3.333_333_1e-1];
-    // P[0] f⁸ + … + P[8] by Estrin's scheme: four independent pairs, then powers of f²,
-    // a chain of 5 dependent steps where Horner's has 16.
-    let (f4, pair) = (z * z, |hi: usize| P[hi] + P[hi - 1] * f);
-    let p = (pair(8) + z * pair(6)) + f4 * (pair(4) + z * pair(2)) + f4 * f4 * P[0];
-    let e = e as f32;
-    let y = f * z * p + e * -2.121_944_4e-4 - 0.5 * z;
-    f + y + e * 0.693_359_4
+    // Subtracting the bits of √½ carries into the exponent field exactly when z ≥ √½ (no
+    // compare, no branch); k taken back out of the bits leaves z.
+    let bits = x.to_bits() as i32;
+    let t = bits - LN_OFFSET as i32;
+    let k = t >> 23;
+    let (inv_c, ln_c) = LN_TABLE[((t >> 18) & 31) as usize];
+    let r = f32::from_bits((bits - (k << 23)) as u32) as f64 * inv_c - 1.0;
+    let r2 = r * r;
+    let series = r + r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * -0.25);
+    (series + ln_c + k as f64 * std::f64::consts::LN_2) as f32
 }
+
+/// The bits of `√½`, where `z`'s range starts.
+const LN_OFFSET: u32 = std::f32::consts::FRAC_1_SQRT_2.to_bits();
+
+/// `(1/c_i, ln c_i)` for the 32 pieces of [`ln`]: `c_i` the middle of piece `i` (`1` for
+/// the piece that holds 1), computed once.
+static LN_TABLE: std::sync::LazyLock<[(f64, f64); 32]> = std::sync::LazyLock::new(|| {
+    std::array::from_fn(|i| {
+        let edge = |i: u32| f32::from_bits(LN_OFFSET + (i << 18)) as f64;
+        let (lo, hi) = (edge(i as u32), edge(i as u32 + 1));
+        let c = if (lo..hi).contains(&1.0) { 1.0 } else { 0.5 * (lo + hi) };
+        (1.0 / c, c.ln())
+    })
+});
 
 /// `Φ(z) = erfc(−z/√2)/2`.
 fn normal_cdf(z: f64) -> f64 {
@@ -418,6 +430,7 @@ fn erfc(x: f64) -> f64 {
 }
 
 /// `Φ⁻¹(p)` for `p ∈ (0, 1)` (Acklam 2003: rational fits in the centre and the tails).
+#[inline]
 fn inverse_normal_cdf(p: f64) -> f64 {
     const A: [f64; 6] = [-3.969_683_028_665_376e1, 2.209_460_984_245_205e2, -2.759_285_104_469_687e2, 1.383_577_518_672_69e2, -3.066_479_806_614_716e1, 2.506_628_277_459_239];
     const B: [f64; 5] = [-5.447_609_879_822_406e1, 1.615_858_368_580_409e2, -1.556_989_798_598_866e2, 6.680_131_188_771_972e1, -1.328_068_155_288_572e1];
@@ -449,6 +462,7 @@ pub struct TwoNormal;
 
 impl Warp for TwoNormal {
     type Point = Vec2;
+    #[inline]
     fn sample(&self, u: Vec2) -> Vec2 {
         let r = (2.0 * Exponential { rate: 1.0, mean: 1.0 }.sample_1d(u.x)).sqrt();
         let (s, c) = super::sincos_turns(u.y.clamp(0.0, 1.0));
@@ -720,19 +734,17 @@ impl<F: Fn(Vec2) -> f32> Warp for TabulatedFilter<F> {
 mod tests {
     use super::*;
 
-    /// `erfc` against values of `erfc` to 10 digits (Abramowitz and Stegun, table 7.1, and
-    /// `erfc(3) = 2.209049700·10⁻⁵`), relative error ≤ 1.2·10⁻⁷ as its fit promises; and
-    /// `Φ⁻¹(Φ(z)) = z` over [−5, 5] to 10⁻⁶ (`Φ⁻¹` is good to 10⁻⁹, so this checks the two
-    /// against each other where either is wrong by more than the fit).
     /// `ln` against f64's on 2²⁰ points spread geometrically over [2⁻²⁶, 2²⁰] and on every
-    /// f32 in [1 − 2⁻¹⁰, 1 + 2⁻⁹] (where `ln x ≈ x − 1` is small): relative error ≤ 2·10⁻⁷,
-    /// about 3 ulps (Cephes quotes 7.6·10⁻⁸ for its fit; the rest is f32 arithmetic).
+    /// f32 in [1 − 2⁻¹⁰, 1 + 2⁻⁹] (where `ln x ≈ x − 1` is small): relative error ≤ 10⁻⁷,
+    /// the f32 rounding of the result (≤ 2⁻²⁴ ≈ 6·10⁻⁸) plus the series' remainder
+    /// (≤ 1.7·10⁻¹⁰ absolute, at most 2.2·10⁻⁸ of a result ≥ 0.0079 off the piece of 1, and
+    /// `r⁴/5 ≤ 3.7·10⁻⁹` of it on that piece). A dropped `r⁴` term fails (by up to 1.7·10⁻⁶).
     #[test]
     fn the_fast_logarithm_is_good_to_a_few_ulps() {
         let check = |x: f32| {
             let (got, want) = (ln(x) as f64, (x as f64).ln());
             let err = if want == 0.0 { got.abs() } else { (got / want - 1.0).abs() };
-            assert!(err <= 2e-7, "ln({x:e}) = {got:e}, f64 gives {want:e}");
+            assert!(err.is_finite() && err <= 1e-7, "ln({x:e}) = {got:e}, f64 gives {want:e}");
         };
         for k in 0..1 << 20 {
             check(2f32.powf(-26.0 + 46.0 * k as f32 / (1 << 20) as f32));
@@ -745,6 +757,10 @@ mod tests {
 
     }
 
+    /// `erfc` against values of `erfc` to 10 digits (Abramowitz and Stegun, table 7.1, and
+    /// `erfc(3) = 2.209049700·10⁻⁵`), relative error ≤ 1.2·10⁻⁷ as its fit promises; and
+    /// `Φ⁻¹(Φ(z)) = z` over [−5, 5] to 10⁻⁶ (`Φ⁻¹` is good to 10⁻⁹, so this checks the two
+    /// against each other where either is wrong by more than the fit).
     #[test]
     fn the_normal_cdf_and_its_inverse_agree_with_tables_and_each_other() {
         for (x, want) in [(0.0, 1.0), (0.5, 0.479_500_122_2), (1.0, 0.157_299_207_1), (2.0, 4.677_734_981e-3), (3.0, 2.209_049_700e-5), (-1.0, 1.842_700_792_9)] {
