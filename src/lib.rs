@@ -30,6 +30,7 @@
 //! | 1.4, 1.5 | area lights sampled from a shading point: quads (spherical rectangle or area), spheres (cone, visible cap) | [`light`] | `pathtracer` | `tests/light.rs` |
 //! | 1.5 | where light subpaths start: emission sampling (a point by area, a face, a cosine direction) | [`light::Light::sample_emission`] | `bdpt` | `tests/light.rs`, the `bdpt` example's closed forms |
 //! | 1.4, 1.5 | an environment light: an RGB sky sampled by luminance, for light sampling and escaped rays | [`light::EnvironmentLight`] | `pathtracer --scene sky` | `tests/light.rs`, the `pathtracer` example's white furnace and sky tests |
+//! | 1.5 | where a ray meets a sphere or a quad, and the hit point's error bound | [`shape`] | `pathtracer` | `tests/shape.rs` |
 //! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | `pathtracer` | `tests/spawn.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
@@ -100,6 +101,7 @@ pub mod mis;
 pub mod radiometry;
 pub mod sampling;
 pub mod sequence;
+pub mod shape;
 pub mod solid_angle;
 pub mod spawn;
 #[cfg(feature = "testing")]

@@ -100,6 +100,7 @@ pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside, uniform_sphere};
+use crate::shape::{Quad, ShapeError, Sphere};
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
 pub const DEFENSIVE: f64 = 0.1;
@@ -117,36 +118,15 @@ pub struct LightSample {
     pub pdf: f32,
 }
 
-/// Why a light could not be built.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightError {
-    /// A coordinate or size is NaN or infinite.
-    NotFinite,
-    /// The quad's edges are parallel or zero, or the sphere's radius is not positive.
-    Degenerate,
-}
-
-impl std::fmt::Display for LightError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LightError::NotFinite => write!(f, "a light's geometry must be finite"),
-            LightError::Degenerate => write!(f, "a light must have a positive area (non-parallel edges, a positive radius)"),
-        }
-    }
-}
-
-impl std::error::Error for LightError {}
+/// Why a light could not be built: why its shape could not be (a light is a
+/// [`crate::shape`] that emits).
+pub type LightError = ShapeError;
 
 /// A parallelogram light emitting from both faces (see the [module docs](self)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuadLight {
-    corner: DVec3,
-    e0: DVec3,
-    e1: DVec3,
-    normal: DVec3,
+    quad: Quad,
     area: f64,
-    /// `q − corner = s e0 + t e1` gives `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`.
-    duals: (DVec3, DVec3),
 }
 
 /// A sphere light, optionally with the cap of it that the scene can see.
@@ -183,6 +163,20 @@ pub enum Light {
     Sphere(SphereLight),
 }
 
+/// The quad as a light.
+impl From<Quad> for QuadLight {
+    fn from(quad: Quad) -> QuadLight {
+        QuadLight { quad, area: quad.e0.cross(quad.e1).length() }
+    }
+}
+
+/// The sphere as a light (no visible cap).
+impl From<Sphere> for SphereLight {
+    fn from(sphere: Sphere) -> SphereLight {
+        SphereLight { centre: sphere.centre(), radius: sphere.radius(), cap: None }
+    }
+}
+
 impl QuadLight {
     /// The parallelogram `corner + s e0 + t e1`, s, t ∈ [0, 1]; its normal is `e0 × e1`
     /// normalised (it emits from both faces).
@@ -192,16 +186,7 @@ impl QuadLight {
     /// [`LightError::NotFinite`] for a non-finite coordinate, [`LightError::Degenerate`]
     /// when the edges are parallel or zero.
     pub fn new(corner: DVec3, e0: DVec3, e1: DVec3) -> Result<QuadLight, LightError> {
-        if !(corner.is_finite() && e0.is_finite() && e1.is_finite()) {
-            return Err(LightError::NotFinite);
-        }
-        let n = e0.cross(e1);
-        let nn = n.length_squared();
-        if !(nn > 0.0 && nn.is_finite()) {
-            return Err(LightError::Degenerate);
-        }
-        let duals = (e1.cross(n) / nn, n.cross(e0) / nn);
-        Ok(QuadLight { corner, e0, e1, normal: n / nn.sqrt(), area: nn.sqrt(), duals })
+        Ok(Quad::new(corner, e0, e1)?.into())
     }
 
     /// The area `|e0 × e1|`.
@@ -213,51 +198,44 @@ impl QuadLight {
     /// The unit normal `e0 × e1 / |e0 × e1|`.
     #[must_use]
     pub fn normal(&self) -> DVec3 {
-        self.normal
+        self.quad.normal
     }
 
     /// The point `corner + u.x e0 + u.y e1`: uniform by area, density `1/A`.
     #[must_use]
     pub fn point(&self, u: Vec2) -> DVec3 {
-        self.corner + u.x as f64 * self.e0 + u.y as f64 * self.e1
+        self.quad.corner + u.x as f64 * self.quad.e0 + u.y as f64 * self.quad.e1
     }
 
     /// The distance `t > 0` along the unit direction `d` from `o` at which the ray meets
     /// the quad (edges included), if it does.
     #[must_use]
     pub fn intersect(&self, o: DVec3, d: DVec3) -> Option<f64> {
-        let t = self.normal.dot(self.corner - o) / self.normal.dot(d);
-        // Also false for NaN (d in the plane and o on it) and ±∞ (d in the plane).
-        if !(t > 0.0 && t < f64::INFINITY) {
-            return None;
-        }
-        let r = o + t * d - self.corner;
-        let (s, v) = (r.dot(self.duals.0), r.dot(self.duals.1));
-        ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
+        self.quad.intersect(o, d, f64::INFINITY)
     }
 
     /// The spherical rectangle the quad subtends from `p`, when it is sampled by solid
     /// angle there: a rectangle within one diagonal of its centre.
     fn rectangle(&self, p: Vec3) -> Option<SphericalRectangle> {
-        let to_centre = self.corner + 0.5 * (self.e0 + self.e1) - p.as_dvec3();
-        if to_centre.length_squared() > self.e0.length_squared() + self.e1.length_squared() {
+        let to_centre = self.quad.corner + 0.5 * (self.quad.e0 + self.quad.e1) - p.as_dvec3();
+        if to_centre.length_squared() > self.quad.e0.length_squared() + self.quad.e1.length_squared() {
             return None;
         }
-        SphericalRectangle::new(p, self.corner, self.e0, self.e1)
+        SphericalRectangle::new(p, self.quad.corner, self.quad.e0, self.quad.e1)
     }
 
     /// The point of the quad that the direction `w` from `o` meets, kept on the quad if
     /// rounding puts it a hair outside (for a `w` known to meet it).
     fn plane_point(&self, o: DVec3, w: Vec3) -> DVec3 {
         let d = w.as_dvec3();
-        let rel = o + d * (self.normal.dot(self.corner - o) / self.normal.dot(d)) - self.corner;
-        let (s, v) = (rel.dot(self.duals.0).clamp(0.0, 1.0), rel.dot(self.duals.1).clamp(0.0, 1.0));
-        self.corner + s * self.e0 + v * self.e1
+        let rel = o + d * (self.quad.normal.dot(self.quad.corner - o) / self.quad.normal.dot(d)) - self.quad.corner;
+        let (s, v) = (rel.dot(self.quad.duals.0).clamp(0.0, 1.0), rel.dot(self.quad.duals.1).clamp(0.0, 1.0));
+        self.quad.corner + s * self.quad.e0 + v * self.quad.e1
     }
 
     /// The area density at the first point `d` from `o` meets: `d² / (A |cos θl|)`.
     fn area_density(&self, t: f64, d: DVec3) -> f64 {
-        t * t / (self.area * self.normal.dot(d).abs())
+        t * t / (self.area * self.quad.normal.dot(d).abs())
     }
 }
 
@@ -269,13 +247,7 @@ impl SphereLight {
     /// [`LightError::NotFinite`] for a non-finite coordinate or radius,
     /// [`LightError::Degenerate`] for a radius ≤ 0.
     pub fn new(centre: DVec3, radius: f64) -> Result<SphereLight, LightError> {
-        if !(centre.is_finite() && radius.is_finite()) {
-            return Err(LightError::NotFinite);
-        }
-        if !(radius > 0.0) {
-            return Err(LightError::Degenerate);
-        }
-        Ok(SphereLight { centre, radius, cap: None })
+        Ok(Sphere::new(centre, radius)?.into())
     }
 
     /// The same sphere sampled, from outside, by the defensive mixture of its cone and the
@@ -399,7 +371,7 @@ impl Light {
     #[must_use]
     pub fn solid_angle(&self, p: Vec3) -> f64 {
         match self {
-            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.corner, q.e0, q.e1),
+            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.quad.corner, q.quad.e0, q.quad.e1),
             Light::Sphere(s) if s.outside(p.as_dvec3()) => {
                 let s2 = (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
                 std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
@@ -466,7 +438,7 @@ impl Light {
     pub fn sample_emission(&self, eye: Vec3, u_point: Vec2, u_direction: Vec2, u_face: f32) -> Option<EmissionSample> {
         let u = u_point.clamp(Vec2::ZERO, Vec2::ONE);
         let (point, normal) = match self {
-            Light::Quad(q) => (q.point(u), q.normal),
+            Light::Quad(q) => (q.point(u), q.normal()),
             Light::Sphere(s) => {
                 let q = match s.cap {
                     Some(cap) => s.cap_point(cap, u),

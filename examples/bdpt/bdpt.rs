@@ -376,8 +376,8 @@ fn emission_pdf_dir(scene: &Scene, k: usize, n: Vec3, dir: Vec3, eye: Vec3) -> f
 /// The unit outward normal of object `k` at its point `p`.
 fn normal_at(scene: &Scene, k: usize, p: DVec3) -> Vec3 {
     match scene.objects[k].shape {
-        Shape::Sphere { centre, .. } => (p - centre).normalize().as_vec3(),
-        Shape::Quad { normal, .. } => normal.as_vec3(),
+        Shape::Sphere(s) => (p - s.centre()).normalize().as_vec3(),
+        Shape::Quad(q) => q.normal().as_vec3(),
     }
 }
 

@@ -2,8 +2,8 @@
 //! camera, its lights (every emissive shape, sampled by `pathmath::light`) and, if it
 //! has one, a sky (`pathmath::light::EnvironmentLight`) that rays escaping the scene see.
 //!
-//! Intersections run in f64 — smallpt's walls are spheres of radius 10⁵, whose quadratic
-//! has no digits left in f32 — and hand f32 points and normals to the shading code. With
+//! Intersections are the library's (`pathmath::shape`, in f64: smallpt's walls are spheres
+//! of radius 10⁵) and hand f32 points and normals to the shading code. With
 //! ≤ 12 shapes, most of them walls around everything, a flat list is the acceleration
 //! structure: a bounding-volume hierarchy would test about as many boxes.
 
@@ -12,92 +12,40 @@ use std::sync::Arc;
 use glam::{DVec3, Vec2, Vec3};
 use pathmath::bsdf::Bsdf;
 use pathmath::camera::{Camera, Ray};
-use pathmath::light::{EnvironmentLight, Light, QuadLight, SphereLight};
-use pathmath::spawn::rounding_error;
+use pathmath::light::{EnvironmentLight, Light};
+use pathmath::shape::{Quad, Sphere};
 
-/// A sphere, or the parallelogram `corner + s e0 + t e1` (s, t ∈ [0, 1]) with its unit
-/// normal `e0 × e1 / |e0 × e1|` and the dual vectors of its edges (`q − corner = s e0 +
-/// t e1` gives `s = (q − corner)·duals.0`, `t = (q − corner)·duals.1`).
+/// A shape of the library's (`pathmath::shape`).
 #[derive(Clone, Copy, Debug)]
 pub enum Shape {
-    Sphere {
-        centre: DVec3,
-        radius: f64,
-    },
-    Quad {
-        corner: DVec3,
-        e0: DVec3,
-        e1: DVec3,
-        normal: DVec3,
-        duals: (DVec3, DVec3),
-    },
+    Sphere(Sphere),
+    Quad(Quad),
 }
 
 impl Shape {
     pub fn sphere(centre: [f64; 3], radius: f64) -> Shape {
-        Shape::Sphere {
-            centre: DVec3::from_array(centre),
-            radius,
-        }
+        Shape::Sphere(Sphere::new(DVec3::from_array(centre), radius).expect("a positive radius"))
     }
 
     pub fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
-        let (e0, e1) = (DVec3::from_array(e0), DVec3::from_array(e1));
-        let n = e0.cross(e1);
-        let nn = n.length_squared();
-        Shape::Quad {
-            corner: DVec3::from_array(corner),
-            e0,
-            e1,
-            normal: n / nn.sqrt(),
-            duals: (e1.cross(n) / nn, n.cross(e0) / nn),
-        }
+        let [c, e0, e1] = [corner, e0, e1].map(DVec3::from_array);
+        Shape::Quad(Quad::new(c, e0, e1).expect("a quad has non-parallel edges"))
     }
 
-    /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets the
-    /// shape. Rays start off their surface (`pathmath::spawn`), so `t > 0` is enough.
+    /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets it.
     #[inline(always)] // a speed trick that pays ≥ 10 % (book 1.5, "The compact rewrite")
     pub fn hit(&self, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
-        match *self {
-            Shape::Sphere { centre, radius } => {
-                // |o + t d − c|² = r²: t = b ∓ √(b² − k), b = d·(c − o), k = |c − o|² − r².
-                let oc = centre - o;
-                let b = d.dot(oc);
-                let disc = b * b - (oc.length_squared() - radius * radius);
-                if disc < 0.0 {
-                    return None;
-                }
-                let s = disc.sqrt();
-                let t = if b - s > 0.0 { b - s } else { b + s };
-                (t > 0.0 && t < t_max).then_some(t)
-            }
-            Shape::Quad {
-                corner,
-                normal,
-                duals,
-                ..
-            } => {
-                // Also false for a ray parallel to the plane (t = ±∞ or NaN).
-                let t = normal.dot(corner - o) / normal.dot(d);
-                if !(t > 0.0 && t < t_max) {
-                    return None;
-                }
-                let q = o + t * d - corner;
-                let (s, v) = (q.dot(duals.0), q.dot(duals.1));
-                ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
-            }
+        match self {
+            Shape::Sphere(s) => s.intersect(o, d, t_max),
+            Shape::Quad(q) => q.intersect(o, d, t_max),
         }
     }
 
     /// The light that this shape is when it emits.
     fn light(&self) -> Light {
         match *self {
-            Shape::Sphere { centre, radius } => Light::Sphere(
-                SphereLight::new(centre, radius).expect("a sphere light has a positive radius"),
-            ),
-            Shape::Quad { corner, e0, e1, .. } => Light::Quad(
-                QuadLight::new(corner, e0, e1).expect("a quad light has non-parallel edges"),
-            ),
+            Shape::Sphere(s) => Light::Sphere(s.into()),
+            Shape::Quad(q) => Light::Quad(q.into()),
         }
     }
 }
@@ -182,34 +130,14 @@ impl Scene {
             }
         }
         let object = best?;
-        let p = o + t_best * d;
-        let (normal, size) = match self.objects[object].shape {
-            Shape::Sphere { centre, radius } => {
-                ((p - centre) / radius, centre.abs().max_element() + radius)
-            }
-            Shape::Quad {
-                corner,
-                e0,
-                e1,
-                normal,
-                ..
-            } => (
-                normal,
-                corner.abs().max_element() + e0.abs().max_element() + e1.abs().max_element(),
-            ),
+        let at = match &self.objects[object].shape {
+            Shape::Sphere(s) => s.surface_point(o, d, t_best),
+            Shape::Quad(q) => q.surface_point(o, d, t_best),
         };
-        // The f64 point is good to a few f64 ulps of the magnitudes it was computed from
-        // (the origin, the distance, the shape's coordinates; the sphere's b − √disc
-        // cancels them): 2⁻⁴⁴ of their sum leaves a factor of ~100. Rounding it to f32
-        // adds `rounding_error`. A point on y = 0 shows why the first term is needed: its
-        // f32 rounding error is ~0, its f64 one is not, and a ray spawned on the wrong side
-        // of the floor finds the floor again (−15 % on the direct scenes, tried).
-        let computed = ((o.abs().max_element() + t_best + size) * 2f64.powi(-44)) as f32;
-        let point = p.as_vec3();
         Some(Hit {
-            point,
-            error: rounding_error(point) + computed,
-            normal: normal.as_vec3().normalize(),
+            point: at.point,
+            error: at.error,
+            normal: at.normal,
             object,
         })
     }

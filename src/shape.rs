@@ -1,0 +1,250 @@
+//! §1.5 — Where a ray meets a shape: spheres and parallelograms ("quads"), the shapes of
+//! the Cornell box and of smallpt's scene, intersected in f64, and the bound on the error
+//! of the point found, which a ray leaving it needs ([`crate::spawn`]).
+//!
+//! Rays are `o + t d` with `|d| = 1`, and a hit is the nearest `t ∈ (0, t_max)`. Nothing
+//! here offsets `t` by an epsilon: rays leave surfaces from origins pushed off them by
+//! their error bound ([`crate::spawn::offset_ray_origin`]), so `t > 0` is enough.
+//!
+//! # Sphere
+//!
+//! `|o + t d − c|² = r²` is `t² − 2 b t + k = 0` with `b = d·(c − o)` and
+//! `k = |c − o|² − r²`, so `t = b ∓ √(b² − k)`: no real root if `b² < k` (the ray passes
+//! by), else the nearer root if it is in front of the origin and the farther one if not
+//! (from inside, `k < 0`, only `b + √(b² − k)` is positive). In f64 the subtraction in
+//! `k` keeps what a renderer needs even for smallpt's walls, spheres of radius 10⁵ seen
+//! from 50 units inside them: `|c − o|²` and `r²` are ~10¹⁰ and agree in their first 6
+//! digits, which leaves 10 of f64's 16 (f32's 7 would leave none; smallpt itself
+//! intersects in double for that reason).
+//!
+//! # Quad
+//!
+//! The parallelogram `corner + s e₀ + v e₁`, `s, v ∈ [0, 1]`, with `n = e₀ × e₁`. The ray
+//! meets its plane at `t = n·(corner − o) / n·d` (NaN or ±∞ for a ray in or parallel to
+//! the plane, which the comparisons `0 < t < t_max` then refuse). There
+//! `q = o + t d − corner = s e₀ + v e₁`, and the dual vectors `d₀ = e₁ × n/|n|²` and
+//! `d₁ = n × e₀/|n|²` pick out the coordinates: `q·d₀ = s e₀·(e₁ × n)/|n|² = s` since
+//! `e₀·(e₁ × n) = (e₀ × e₁)·n = |n|²` and `e₁·(e₁ × n) = 0` (and so for `v`).
+//!
+//! An axis-aligned rectangle could skip the dot products (`t = (a − o_k)/d_k`, two
+//! coordinates compared). In the path tracer, whose Cornell box is all such rectangles,
+//! that shorter test measured no faster per sample (the book's appendix), so there is
+//! one test for every quad.
+//!
+//! # The error of the point
+//!
+//! The f64 point `o + t d` is good to a few f64 ulps of the magnitudes it was computed
+//! from — the origin, the distance and the shape's coordinates (the sphere's `b − √(b² − k)`
+//! cancels them) — and `2⁻⁴⁴` of their sum leaves a margin of ~100 over f64's `2⁻⁵³`.
+//! Rounded to f32 it gains [`crate::spawn::rounding_error`]. A point on the plane `y = 0`
+//! shows why the first term is needed: its f32 rounding error in `y` is ~0, its f64 error
+//! is not, and a ray spawned from the wrong side of the floor finds the floor again.
+//!
+//! ```
+//! use pathmath::glam::DVec3;
+//! use pathmath::shape::{Quad, Sphere};
+//!
+//! // A unit sphere 3 in front of the origin: the ray meets it at t = 2, and from its
+//! // centre (inside it) at t = 1.
+//! let sphere = Sphere::new(DVec3::new(0.0, 0.0, 3.0), 1.0).unwrap();
+//! assert_eq!(sphere.intersect(DVec3::ZERO, DVec3::Z, f64::INFINITY), Some(2.0));
+//! assert_eq!(sphere.intersect(DVec3::new(0.0, 0.0, 3.0), DVec3::Z, f64::INFINITY), Some(1.0));
+//! // Not beyond t_max, and not behind the origin.
+//! assert_eq!(sphere.intersect(DVec3::ZERO, DVec3::Z, 1.5), None);
+//! assert_eq!(sphere.intersect(DVec3::ZERO, -DVec3::Z, f64::INFINITY), None);
+//!
+//! // A 2 × 2 floor at y = 0 and the same floor turned by 30° about y: a ray down from
+//! // (0.5, 1, 0.5) meets both at t = 1 (the turned one to its rounding, a few 10⁻¹⁶).
+//! let floor = Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 2.0)).unwrap();
+//! let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+//! let turned = Quad::new(DVec3::new(-c - s, 0.0, s - c), DVec3::new(2.0 * c, 0.0, -2.0 * s), DVec3::new(2.0 * s, 0.0, 2.0 * c)).unwrap();
+//! let o = DVec3::new(0.5, 1.0, 0.5);
+//! assert_eq!(floor.intersect(o, -DVec3::Y, f64::INFINITY), Some(1.0));
+//! assert!((turned.intersect(o, -DVec3::Y, f64::INFINITY).unwrap() - 1.0).abs() < 1e-15);
+//! // A ray beside the floor misses it; the hit point's error bound contains the point.
+//! assert_eq!(floor.intersect(DVec3::new(1.5, 1.0, 0.0), -DVec3::Y, f64::INFINITY), None);
+//! let hit = floor.surface_point(o, -DVec3::Y, 1.0);
+//! assert!(hit.point.y.abs() <= hit.error.y && hit.error.y > 0.0);
+//! assert_eq!(hit.normal.y.abs(), 1.0);
+//! ```
+
+use glam::{DVec3, Vec3};
+
+use crate::spawn::rounding_error;
+
+/// Why a shape could not be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeError {
+    /// A coordinate or size is NaN or infinite.
+    NotFinite,
+    /// The quad's edges are parallel or zero, or the sphere's radius is not positive.
+    Degenerate,
+}
+
+impl std::fmt::Display for ShapeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ShapeError::NotFinite => write!(f, "a shape's geometry must be finite"),
+            ShapeError::Degenerate => write!(f, "a shape must have a positive area (non-parallel edges, a positive radius)"),
+        }
+    }
+}
+
+impl std::error::Error for ShapeError {}
+
+/// A hit point: rounded to f32, the bound on its error per coordinate (what
+/// [`crate::spawn::offset_ray_origin`] takes), and the shape's unit outward normal there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point, rounded to f32.
+    pub point: Vec3,
+    /// A bound on its error in each coordinate.
+    pub error: Vec3,
+    /// The unit normal there.
+    pub normal: Vec3,
+}
+
+/// The point `o + t d` of a hit, its error bound (module docs) for a shape whose
+/// coordinates are at most `size`, and the f64 `normal`.
+fn surface_point(o: DVec3, d: DVec3, t: f64, size: f64, normal: DVec3) -> SurfacePoint {
+    let p = o + t * d;
+    let computed = ((o.abs().max_element() + t.abs() + size) * 2f64.powi(-44)) as f32;
+    let point = p.as_vec3();
+    SurfacePoint { point, error: rounding_error(point) + computed, normal: normal.as_vec3().normalize() }
+}
+
+/// A sphere (module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    centre: DVec3,
+    radius: f64,
+}
+
+impl Sphere {
+    /// The sphere of radius `radius` about `centre`.
+    ///
+    /// # Errors
+    ///
+    /// [`ShapeError::NotFinite`] for a non-finite coordinate or radius,
+    /// [`ShapeError::Degenerate`] for a radius ≤ 0.
+    pub fn new(centre: DVec3, radius: f64) -> Result<Sphere, ShapeError> {
+        if !(centre.is_finite() && radius.is_finite()) {
+            return Err(ShapeError::NotFinite);
+        }
+        if !(radius > 0.0) {
+            return Err(ShapeError::Degenerate);
+        }
+        Ok(Sphere { centre, radius })
+    }
+
+    /// The centre.
+    #[must_use]
+    pub fn centre(&self) -> DVec3 {
+        self.centre
+    }
+
+    /// The radius.
+    #[must_use]
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The nearest `t ∈ (0, t_max)` at which the ray from `origin` along the unit
+    /// `direction` meets the sphere, if any.
+    #[inline(always)]
+    #[must_use]
+    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
+        debug_assert!((direction.length_squared() - 1.0).abs() < 1e-6, "the direction must be a unit vector");
+        let oc = self.centre - origin;
+        let b = direction.dot(oc);
+        let disc = b * b - (oc.length_squared() - self.radius * self.radius);
+        if disc < 0.0 {
+            return None;
+        }
+        let s = disc.sqrt();
+        let t = if b - s > 0.0 { b - s } else { b + s };
+        (t > 0.0 && t < t_max).then_some(t)
+    }
+
+    /// The point at `t` along the ray (from [`Sphere::intersect`]), with its error bound and
+    /// the outward normal.
+    #[must_use]
+    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
+        let normal = (origin + t * direction - self.centre) / self.radius;
+        surface_point(origin, direction, t, self.centre.abs().max_element() + self.radius, normal)
+    }
+}
+
+/// A parallelogram (module docs), one-sided in nothing: it is hit from both faces.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quad {
+    pub(crate) corner: DVec3,
+    pub(crate) e0: DVec3,
+    pub(crate) e1: DVec3,
+    /// The unit normal, along `e₀ × e₁`.
+    pub(crate) normal: DVec3,
+    /// `q − corner = s e₀ + v e₁` gives `s = (q − corner)·duals.0`, `v = (q − corner)·duals.1`.
+    pub(crate) duals: (DVec3, DVec3),
+}
+
+impl Quad {
+    /// The parallelogram `corner + s e0 + v e1`, `s, v ∈ [0, 1]`; its normal is `e0 × e1`
+    /// normalised.
+    ///
+    /// # Errors
+    ///
+    /// [`ShapeError::NotFinite`] for a non-finite coordinate, [`ShapeError::Degenerate`]
+    /// when the edges are parallel or zero.
+    pub fn new(corner: DVec3, e0: DVec3, e1: DVec3) -> Result<Quad, ShapeError> {
+        if !(corner.is_finite() && e0.is_finite() && e1.is_finite()) {
+            return Err(ShapeError::NotFinite);
+        }
+        let n = e0.cross(e1);
+        let nn = n.length_squared();
+        if !(nn > 0.0 && nn.is_finite()) {
+            return Err(ShapeError::Degenerate);
+        }
+        Ok(Quad { corner, e0, e1, normal: n / nn.sqrt(), duals: (e1.cross(n) / nn, n.cross(e0) / nn) })
+    }
+
+    /// The corner.
+    #[must_use]
+    pub fn corner(&self) -> DVec3 {
+        self.corner
+    }
+
+    /// The edges `e0`, `e1`.
+    #[must_use]
+    pub fn edges(&self) -> (DVec3, DVec3) {
+        (self.e0, self.e1)
+    }
+
+    /// The unit normal, along `e0 × e1`.
+    #[must_use]
+    pub fn normal(&self) -> DVec3 {
+        self.normal
+    }
+
+    /// The nearest `t ∈ (0, t_max)` at which the ray from `origin` along the unit
+    /// `direction` meets the quad, if any (edges included).
+    #[inline(always)]
+    #[must_use]
+    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
+        // Also false for a ray parallel to the plane (t = ±∞ or NaN).
+        let t = self.normal.dot(self.corner - origin) / self.normal.dot(direction);
+        if !(t > 0.0 && t < t_max) {
+            return None;
+        }
+        let q = origin + t * direction - self.corner;
+        let (s, v) = (q.dot(self.duals.0), q.dot(self.duals.1));
+        ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
+    }
+
+    /// The point at `t` along the ray (from [`Quad::intersect`]), with its error bound and
+    /// the normal (along `e0 × e1`, whichever face the ray meets).
+    #[must_use]
+    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
+        let size = self.corner.abs().max_element() + self.e0.abs().max_element() + self.e1.abs().max_element();
+        surface_point(origin, direction, t, size, self.normal)
+    }
+}

@@ -1,0 +1,148 @@
+//! Ray–shape intersection (`pathmath::shape`): rays aimed at points of a sphere or a quad
+//! hit them at their distance, with an error bound that contains the point; rays aimed
+//! beside them miss. The points are made in f64 from the shape's own parameters (a
+//! direction from the centre, the quad's `s` and `v`), not by the code under test.
+
+mod common;
+
+use pathmath::glam::DVec3;
+use pathmath::shape::{Quad, ShapeError, Sphere, SurfacePoint};
+use rand::RngExt;
+
+/// A unit vector from two uniforms, in f64.
+fn unit(u: f64, v: f64) -> DVec3 {
+    let z = 1.0 - 2.0 * u;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (std::f64::consts::TAU * v).sin_cos();
+    DVec3::new(r * c, r * s, z)
+}
+
+/// The surface point contains `target` within its error bound, in every coordinate.
+fn contains(at: &SurfacePoint, target: DVec3) -> bool {
+    (at.point.as_dvec3() - target).abs().cmple(at.error.as_dvec3()).all()
+}
+
+/// What a hit may be off by: the distance is computed from `o`, `d` and the shape's
+/// coordinates, each good to an f64 ulp, through a few operations, so `2⁻⁴⁰` of their
+/// magnitudes (500 ulps) holds it with room; a wrong root, a wrong plane or a hit of the
+/// wrong shape is off by the shape's size.
+fn close(t: f64, want: f64, magnitude: f64) -> bool {
+    (t - want).abs() <= magnitude * 2f64.powi(-40)
+}
+
+/// Spheres from radius 10⁻² to smallpt's walls (10⁵, seen from 50 inside), 10⁴ rays
+/// each aimed from outside at a point of the near half (the hemisphere facing the
+/// origin, at least 3° from grazing, where the root's error grows as 1/cos) and from
+/// inside at any point: each hits at the point's distance (to `2⁻⁴⁰` of the magnitudes,
+/// [`close`]) with the point within its error bound, and not before `t_max` = 0.999
+/// of it. Rays aimed at the sphere's silhouette widened by 10⁻⁶ miss. A sphere returning
+/// its far root from outside fails by the chord (at least `2 r sin 3°`).
+#[test]
+fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
+    let mut rng = common::rng(700);
+    let spheres = [(DVec3::new(0.3, -0.2, 2.0), 0.01), (DVec3::new(1.0, 2.0, 3.0), 1.5), (DVec3::new(1e5 + 1.0, 40.8, 81.6), 1e5)];
+    for (centre, radius) in spheres {
+        let sphere = Sphere::new(centre, radius).unwrap();
+        for k in 0..10_000 {
+            let inside = k % 2 == 1;
+            // An origin outside at up to 10 radii, or inside at up to 0.99 of the radius
+            // (for the wall: 50 inside it, where smallpt's camera is).
+            let o = if radius > 1e4 {
+                DVec3::new(50.0, 40.8, 81.6) + unit(rng.random(), rng.random()) * 10.0
+            } else if inside {
+                centre + unit(rng.random(), rng.random()) * radius * 0.99 * rng.random::<f64>()
+            } else {
+                centre + unit(rng.random(), rng.random()) * radius * (1.1 + 9.0 * rng.random::<f64>())
+            };
+            let outside = (o - centre).length() > radius;
+            let n = unit(rng.random(), rng.random());
+            let target = centre + n * radius;
+            let (d, dist) = ((target - o).normalize(), (target - o).length());
+            // From outside only the near half is the first hit; skip grazing directions.
+            if outside && d.dot(n) > -0.05 {
+                continue;
+            }
+            let magnitude = o.abs().max_element() + centre.abs().max_element() + radius;
+            let t = sphere.intersect(o, d, f64::INFINITY);
+            assert!(t.is_some_and(|t| close(t, dist, magnitude)), "{centre} r {radius}: from {o} to {target}: {t:?}, want {dist}");
+            assert!(contains(&sphere.surface_point(o, d, t.unwrap()), target), "{centre} r {radius}: {target} outside its bound");
+            assert_eq!(sphere.intersect(o, d, dist * 0.999), None);
+            if outside {
+                // Aimed at a point beyond the silhouette: closest approach 1 + 10⁻⁶ radii.
+                let c = centre - o;
+                let side = c.cross(unit(rng.random(), rng.random())).normalize();
+                let miss = (c.length_squared() - radius * radius).sqrt();
+                let aim = (c.normalize() * miss + side * radius * (1.0 + 1e-6)).normalize();
+                assert_eq!(sphere.intersect(o, aim, f64::INFINITY), None, "{centre} r {radius}: from {o} along {aim}");
+            }
+        }
+    }
+}
+
+/// Quads: the Cornell box's floor and light, one tilted by an arbitrary rotation and one
+/// in the plane z = 1 with its edges turned within it. 10⁴ rays each from origins up to 3 sizes away, aimed at
+/// `corner + s e₀ + v e₁`: for `s, v ∈ [0, 1]` they hit at the distance (to
+/// [`close`]'s `2⁻⁴⁰`) with the point in its error bound, and not before 0.999 of it; for
+/// `s` or `v` outside `[−10⁻⁶, 1 + 10⁻⁶]` they miss. A dual vector of the other edge
+/// fails at once; so
+/// does an error bound without its f64 term (on the floor, `y = 0`, where rounding to
+/// f32 has no error to bound).
+#[test]
+fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
+    let mut rng = common::rng(701);
+    let turn = unit(0.3, 0.7);
+    let (a, b) = (turn.any_orthonormal_pair().0, turn.any_orthonormal_pair().1);
+    let quads = [
+        Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 2.0)).unwrap(),
+        Quad::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap(),
+        Quad::new(DVec3::new(0.3, 0.1, -0.4), a * 1.3, (b + 0.4 * a) * 0.7).unwrap(),
+        Quad::new(DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.6, 0.8, 0.0), DVec3::new(-0.8, 0.6, 0.0) * 2.0).unwrap(),
+    ];
+    for quad in quads {
+        let (e0, e1) = quad.edges();
+        let size = e0.length() + e1.length();
+        let centre = quad.corner() + 0.5 * (e0 + e1);
+        for _ in 0..10_000 {
+            // An origin off the plane (at least 1 % of the size from it).
+            let mut o = centre + unit(rng.random(), rng.random()) * size * 3.0 * rng.random::<f64>();
+            let h = (o - centre).dot(quad.normal());
+            if h.abs() < 0.01 * size {
+                o += quad.normal() * 0.01 * size * h.signum();
+            }
+            let magnitude = o.abs().max_element() + quad.corner().abs().max_element() + size;
+            let (s, v) = (rng.random::<f64>(), rng.random::<f64>());
+            let target = quad.corner() + s * e0 + v * e1;
+            let (d, dist) = ((target - o).normalize(), (target - o).length());
+            let t = quad.intersect(o, d, f64::INFINITY);
+            assert!(t.is_some_and(|t| close(t, dist, magnitude)), "from {o} to ({s}, {v}): {t:?}, want {dist}");
+            assert!(contains(&quad.surface_point(o, d, t.unwrap()), target), "{target} outside its bound");
+            assert_eq!(quad.intersect(o, d, dist * 0.999), None);
+            // Outside in s or in v, by 10⁻⁶ of an edge to half an edge.
+            let out = 1e-6 + 0.5 * rng.random::<f64>();
+            let (s, v) = if rng.random::<bool>() { (if s < 0.5 { -out } else { 1.0 + out }, v) } else { (s, if v < 0.5 { -out } else { 1.0 + out }) };
+            let beside = quad.corner() + s * e0 + v * e1;
+            assert_eq!(quad.intersect(o, (beside - o).normalize(), f64::INFINITY), None, "from {o} to ({s}, {v})");
+        }
+    }
+}
+
+/// Rays in the quad's plane or parallel to it, and rays away from a shape, miss (no NaN
+/// `t` slips through); bad shapes are refused.
+#[test]
+fn parallel_rays_miss_and_bad_shapes_are_refused() {
+    let floor = Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 2.0)).unwrap();
+    let tilted = Quad::new(DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 1.0)).unwrap();
+    for q in [floor, tilted] {
+        let (e0, e1) = q.edges();
+        let along = e0.normalize();
+        assert_eq!(q.intersect(q.corner() + 0.5 * e1, along, f64::INFINITY), None, "in the plane");
+        assert_eq!(q.intersect(q.corner() + q.normal() - along, along, f64::INFINITY), None, "parallel");
+        assert_eq!(q.intersect(q.corner() + q.normal(), q.normal(), f64::INFINITY), None, "away");
+    }
+    assert_eq!(Quad::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0), Err(ShapeError::Degenerate));
+    assert_eq!(Quad::new(DVec3::ZERO, DVec3::X, DVec3::ZERO), Err(ShapeError::Degenerate));
+    assert_eq!(Quad::new(DVec3::NAN, DVec3::X, DVec3::Y), Err(ShapeError::NotFinite));
+    assert_eq!(Sphere::new(DVec3::ZERO, 0.0), Err(ShapeError::Degenerate));
+    assert_eq!(Sphere::new(DVec3::ZERO, f64::INFINITY), Err(ShapeError::NotFinite));
+    assert_eq!(Sphere::new(DVec3::ZERO, 1.0).unwrap().intersect(DVec3::new(0.0, 0.0, 2.0), DVec3::Z, f64::INFINITY), None);
+}
