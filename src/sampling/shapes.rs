@@ -400,15 +400,43 @@ fn ln(x: f32) -> f32 {
 const LN_OFFSET: u32 = std::f32::consts::FRAC_1_SQRT_2.to_bits();
 
 /// `(1/c_i, ln c_i)` for the 32 pieces of [`ln`]: `c_i` the middle of piece `i` (`1` for
-/// the piece that holds 1), computed once.
-static LN_TABLE: std::sync::LazyLock<[(f64, f64); 32]> = std::sync::LazyLock::new(|| {
-    std::array::from_fn(|i| {
-        let edge = |i: u32| f32::from_bits(LN_OFFSET + (i << 18)) as f64;
-        let (lo, hi) = (edge(i as u32), edge(i as u32 + 1));
-        let c = if (lo..hi).contains(&1.0) { 1.0 } else { 0.5 * (lo + hi) };
-        (1.0 / c, c.ln())
-    })
-});
+/// the piece that holds 1). Written out (a static computed on first use costs an atomic
+/// load per call); the tests compute it again from this definition.
+#[rustfmt::skip]
+const LN_TABLE: [(f64, f64); 32] = [
+    (1.398759333036249, -0.33558565303371185),
+    (1.3688424402433355, -0.31396544855304265),
+    (1.3401784842015225, -0.2928028022581805),
+    (1.3126903687542872, -0.2720787478263524),
+    (1.286307195828913, -0.2517754742942342),
+    (1.2609636548459893, -0.23187623408206903),
+    (1.2365994829154008, -0.21236525999199377),
+    (1.2131589864262005, -0.19322769014990374),
+    (1.1905906160356021, -0.17444949999569553),
+    (1.168846588230409, -0.1560174405422489),
+    (1.1478825476137289, -0.13791898222230176),
+    (1.1276572648940153, -0.12014226372711144),
+    (1.108132366249247, -0.10267604531369112),
+    (1.0892720903282362, -0.08550966612029393),
+    (1.071043069651504, -0.06863300508420796),
+    (1.053414133600477, -0.052036445103094235),
+    (1.0363561305479347, -0.03571084012210544),
+    (1.019841766994596, -0.01964748486476008),
+    (1.0, 0.0),
+    (0.9769550583166589, 0.02331462767325837),
+    (0.9480123865544338, 0.05338771082678482),
+    (0.9207352484218954, 0.08258274504851856),
+    (0.8949838977521934, 0.11094955220745913),
+    (0.8706337968454578, 0.1385338304411567),
+    (0.847573602360182, 0.16537759705577312),
+    (0.8257034630276926, 0.19151957351681329),
+    (0.8049335742841404, 0.2169955213854575),
+    (0.7851829456921732, 0.2418385365149263),
+    (0.7663783454791112, 0.2660793075796842),
+    (0.7484533931933687, 0.2897463440038478),
+    (0.7313477767828209, 0.312866177534947),
+    (0.7150065746345681, 0.3354635410373037),
+];
 
 /// `Φ(z) = erfc(−z/√2)/2`.
 fn normal_cdf(z: f64) -> f64 {
@@ -739,6 +767,21 @@ mod tests {
     /// the f32 rounding of the result (≤ 2⁻²⁴ ≈ 6·10⁻⁸) plus the series' remainder
     /// (≤ 1.7·10⁻¹⁰ absolute, at most 2.2·10⁻⁸ of a result ≥ 0.0079 off the piece of 1, and
     /// `r⁴/5 ≤ 3.7·10⁻⁹` of it on that piece). A dropped `r⁴` term fails (by up to 1.7·10⁻⁶).
+    /// The table of [`ln`] is its definition: piece `i` spans the f32s from `√½`'s bits
+    /// plus `i·2¹⁸` to plus `(i + 1)·2¹⁸`, its centre is their midpoint (1 for the piece
+    /// that holds 1), and the entries are `1/c` and `ln c` to 2 f64 ulps (another
+    /// platform's `ln` may round the last bit the other way).
+    #[test]
+    fn the_logarithms_table_is_its_definition() {
+        for (i, &(inv_c, ln_c)) in LN_TABLE.iter().enumerate() {
+            let edge = |i: u32| f32::from_bits(LN_OFFSET + (i << 18)) as f64;
+            let (lo, hi) = (edge(i as u32), edge(i as u32 + 1));
+            let c = if (lo..hi).contains(&1.0) { 1.0 } else { 0.5 * (lo + hi) };
+            let ulps = |a: f64, b: f64| (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE));
+            assert!(ulps(inv_c, 1.0 / c) <= 2.0 && (ln_c - c.ln()).abs() <= 2.0 * f64::EPSILON * c.ln().abs(), "piece {i}");
+        }
+    }
+
     #[test]
     fn the_fast_logarithm_is_good_to_a_few_ulps() {
         let check = |x: f32| {
