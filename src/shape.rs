@@ -11,11 +11,12 @@
 //! `|o + t d − c|² = r²` is `t² − 2 b t + k = 0` with `b = d·(c − o)` and
 //! `k = |c − o|² − r²`, so `t = b ∓ √(b² − k)`: no real root if `b² < k` (the ray passes
 //! by), else the nearer root if it is in front of the origin and the farther one if not
-//! (from inside, `k < 0`, only `b + √(b² − k)` is positive). In f64 the subtraction in
-//! `k` keeps what a renderer needs even for smallpt's walls, spheres of radius 10⁵ seen
-//! from 50 units inside them: `|c − o|²` and `r²` are ~10¹⁰ and agree in their first 6
-//! digits, which leaves 10 of f64's 16 (f32's 7 would leave none; smallpt itself
-//! intersects in double for that reason).
+//! (from inside, `k < 0`, only `b + √(b² − k)` is positive). f64 keeps what a renderer
+//! needs even for smallpt's walls, spheres of radius 10⁵ seen from ~50 units inside
+//! them: `|c − o|²` and `r²` are ~10¹⁰ and differ by ~10⁷ (3 digits cancel in `k`), and
+//! the root, ~50, is the sum of two numbers of size ~10⁵ and opposite sign (3–4 more). Of
+//! f64's 16 digits that leaves about 9; of f32's 7 it would leave an error of ~10⁻² in
+//! `t` (smallpt itself intersects in double for that reason).
 //!
 //! # Quad
 //!
