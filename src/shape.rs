@@ -78,7 +78,8 @@ use crate::spawn::rounding_error;
 pub enum ShapeError {
     /// A coordinate or size is NaN or infinite.
     NotFinite,
-    /// The quad's edges are parallel or zero, or the sphere's radius is not positive.
+    /// The quad's edges are parallel or zero, the sphere's radius is not positive, or (for
+    /// a [`crate::light::SphereLight`]) its visible cap is empty or its axis not a unit vector.
     Degenerate,
 }
 
@@ -86,7 +87,7 @@ impl std::fmt::Display for ShapeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ShapeError::NotFinite => write!(f, "a shape's geometry must be finite"),
-            ShapeError::Degenerate => write!(f, "a shape must have a positive area (non-parallel edges, a positive radius)"),
+            ShapeError::Degenerate => write!(f, "a degenerate shape or light: parallel or zero edges, a radius ≤ 0, or an empty visible cap"),
         }
     }
 }
