@@ -95,7 +95,6 @@ fn the_reservoir_keeps_each_candidate_in_proportion_to_its_weight() {
         &pmf,
         &config,
     );
-    println!("{report}");
     assert!(report.passed(), "{report}");
 }
 

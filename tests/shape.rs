@@ -22,10 +22,12 @@ fn contains(at: &SurfacePoint, target: DVec3) -> bool {
     (at.point.as_dvec3() - target).abs().cmple(at.error.as_dvec3()).all()
 }
 
-/// What a hit may be off by: the distance is computed from `o`, `d` and the shape's
-/// coordinates, each good to an f64 ulp, through a few operations, so `2⁻⁴⁰` of their
-/// magnitudes (500 ulps) holds it with room; a wrong root, a wrong plane or a hit of the
-/// wrong shape is off by the shape's size.
+/// What a hit may be off by: `2⁻⁴⁰` (8192 f64 ulps) of the magnitudes it is computed
+/// from. The largest error these tests meet is a sphere's root 3° from grazing, seen from
+/// up to 10 radii: `k = |c − o|² − r²` rounds by `ε·100 r²` (`ε = 2⁻⁵³`), and the root
+/// moves by that over `2√(b² − k) ≥ 0.1 r`, about `1000 ε r`, an eighth of `2⁻⁴⁰ r`; the
+/// quads' `t` is a few ulps. A wrong root, a wrong plane or a hit of the wrong shape is
+/// off by a fraction of the shape's size (the far root by at least `2 r sin 3° ≈ 0.1 r`).
 fn close(t: f64, want: f64, magnitude: f64) -> bool {
     (t - want).abs() <= magnitude * 2f64.powi(-40)
 }
