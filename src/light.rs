@@ -100,7 +100,7 @@ pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside, uniform_sphere};
-use crate::shape::{Quad, ShapeError, Sphere};
+use crate::shape::{Quad, Shape, ShapeError, Sphere};
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
 pub const DEFENSIVE: f64 = 0.1;
@@ -174,6 +174,16 @@ impl From<Quad> for QuadLight {
 impl From<Sphere> for SphereLight {
     fn from(sphere: Sphere) -> SphereLight {
         SphereLight { centre: sphere.centre(), radius: sphere.radius(), cap: None }
+    }
+}
+
+/// The shape as a light: a quad's [`QuadLight`], a sphere's [`SphereLight`].
+impl From<Shape> for Light {
+    fn from(shape: Shape) -> Light {
+        match shape {
+            Shape::Quad(q) => Light::Quad(q.into()),
+            Shape::Sphere(s) => Light::Sphere(s.into()),
+        }
     }
 }
 

@@ -250,3 +250,130 @@ impl Quad {
         surface_point(origin, direction, t, size, self.normal)
     }
 }
+
+/// A sphere or a quad: what a scene of this module's shapes holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// A sphere.
+    Sphere(Sphere),
+    /// A parallelogram.
+    Quad(Quad),
+}
+
+impl From<Sphere> for Shape {
+    fn from(s: Sphere) -> Shape {
+        Shape::Sphere(s)
+    }
+}
+
+impl From<Quad> for Shape {
+    fn from(q: Quad) -> Shape {
+        Shape::Quad(q)
+    }
+}
+
+impl Shape {
+    /// [`Sphere::intersect`] or [`Quad::intersect`].
+    #[inline(always)]
+    #[must_use]
+    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
+        match self {
+            Shape::Sphere(s) => s.intersect(origin, direction, t_max),
+            Shape::Quad(q) => q.intersect(origin, direction, t_max),
+        }
+    }
+
+    /// [`Sphere::surface_point`] or [`Quad::surface_point`].
+    #[must_use]
+    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
+        match self {
+            Shape::Sphere(s) => s.surface_point(origin, direction, t),
+            Shape::Quad(q) => q.surface_point(origin, direction, t),
+        }
+    }
+}
+
+/// A flat list of shapes, the acceleration structure of a scene of a few dozen (a
+/// bounding-volume hierarchy over the Cornell box's eight would test about as many boxes
+/// as this tests shapes). Shapes are known by their place in the list they were built
+/// from; inside, the spheres and the quads are kept apart, so that each kind's loop has no
+/// branch on the kind (`cargo bench --bench shape` times it beside a loop that matches).
+///
+/// ```
+/// use pathmath::glam::DVec3;
+/// use pathmath::shape::{Quad, Shape, Shapes, Sphere};
+///
+/// // A floor at y = 0 and a unit ball resting on it.
+/// let floor = Quad::new(DVec3::new(-5.0, 0.0, -5.0), DVec3::new(10.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 10.0)).unwrap();
+/// let ball = Sphere::new(DVec3::new(0.0, 1.0, 0.0), 1.0).unwrap();
+/// let shapes = Shapes::new([Shape::from(floor), Shape::from(ball)]);
+/// // Straight down from y = 3 the ball (shape 1) comes first, at t = 1; beside it, the floor.
+/// assert_eq!(shapes.nearest(DVec3::new(0.0, 3.0, 0.0), -DVec3::Y, f64::INFINITY), Some((1, 1.0)));
+/// assert_eq!(shapes.nearest(DVec3::new(3.0, 3.0, 0.0), -DVec3::Y, f64::INFINITY), Some((0, 3.0)));
+/// // The ball blocks the way down to the floor below it, unless it is the shape skipped.
+/// let (o, down) = (DVec3::new(0.0, 3.0, 0.0), -DVec3::Y);
+/// assert!(shapes.any_hit(o, down, 2.9, None));
+/// assert!(!shapes.any_hit(o, down, 2.9, Some(1)));
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct Shapes {
+    spheres: Vec<(usize, Sphere)>,
+    quads: Vec<(usize, Quad)>,
+}
+
+impl Shapes {
+    /// The shapes of `shapes`, numbered from 0 in their order.
+    #[must_use]
+    pub fn new(shapes: impl IntoIterator<Item = Shape>) -> Shapes {
+        let mut all = Shapes::default();
+        for (k, shape) in shapes.into_iter().enumerate() {
+            match shape {
+                Shape::Sphere(s) => all.spheres.push((k, s)),
+                Shape::Quad(q) => all.quads.push((k, q)),
+            }
+        }
+        all
+    }
+
+    /// How many shapes there are.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.spheres.len() + self.quads.len()
+    }
+
+    /// Whether there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The nearest hit along the ray from `origin` along the unit `direction` with
+    /// `t ∈ (0, t_max)`: which shape, and `t` (as that shape's `intersect` gives it). Of
+    /// shapes hit at the very same `t` (where two walls meet), any one.
+    #[inline]
+    #[must_use]
+    pub fn nearest(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<(usize, f64)> {
+        let (mut t_best, mut best) = (t_max, None);
+        for &(k, ref s) in &self.spheres {
+            if let Some(t) = s.intersect(origin, direction, t_best) {
+                (t_best, best) = (t, Some(k));
+            }
+        }
+        for &(k, ref q) in &self.quads {
+            if let Some(t) = q.intersect(origin, direction, t_best) {
+                (t_best, best) = (t, Some(k));
+            }
+        }
+        best.map(|k| (k, t_best))
+    }
+
+    /// Whether any shape but `skip` meets the ray at a `t ∈ (0, t_max)`: a shadow ray's
+    /// test, which stops at the first hit found.
+    #[inline]
+    #[must_use]
+    pub fn any_hit(&self, origin: DVec3, direction: DVec3, t_max: f64, skip: Option<usize>) -> bool {
+        let other = |k: usize| Some(k) != skip;
+        self.spheres.iter().any(|&(k, ref s)| other(k) && s.intersect(origin, direction, t_max).is_some())
+            || self.quads.iter().any(|&(k, ref q)| other(k) && q.intersect(origin, direction, t_max).is_some())
+    }
+}

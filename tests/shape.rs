@@ -6,7 +6,7 @@
 mod common;
 
 use pathmath::glam::DVec3;
-use pathmath::shape::{Quad, ShapeError, Sphere, SurfacePoint};
+use pathmath::shape::{Quad, Shape, ShapeError, Shapes, Sphere, SurfacePoint};
 use rand::RngExt;
 
 /// A unit vector from two uniforms, in f64.
@@ -147,4 +147,71 @@ fn parallel_rays_miss_and_bad_shapes_are_refused() {
     assert_eq!(Sphere::new(DVec3::ZERO, 0.0), Err(ShapeError::Degenerate));
     assert_eq!(Sphere::new(DVec3::ZERO, f64::INFINITY), Err(ShapeError::NotFinite));
     assert_eq!(Sphere::new(DVec3::ZERO, 1.0).unwrap().intersect(DVec3::new(0.0, 0.0, 2.0), DVec3::Z, f64::INFINITY), None);
+}
+
+/// `Shapes`, the flat list: its nearest hit is the nearest of its shapes' own hits, and
+/// its shadow test is whether any of them but the one skipped is hit before `t_max`,
+/// against a loop over every shape in list order. Scenes of 24 random spheres and quads
+/// (overlapping, inside and around each other) and the Cornell box's eight, 2·10⁴ rays
+/// each from random origins, with `t_max` ∞ or random and a random shape skipped. The
+/// answers must be equal, not close: both come from the same shape's `intersect`, whose
+/// `t` does not depend on `t_max`. Put back by hand, each fails: a list that tested its
+/// quads against `t_max` rather than the best `t` so far (so a farther quad replaced a
+/// nearer sphere), and one that ignored `skip`.
+#[test]
+fn a_list_of_shapes_finds_the_nearest_hit_and_any_blocker() {
+    let mut rng = common::rng(703);
+    let mut r = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+    let mut scenes: Vec<Vec<Shape>> = (0..3)
+        .map(|_| {
+            (0..24)
+                .map(|k| {
+                    let c = DVec3::new(r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0));
+                    if k % 2 == 0 {
+                        Sphere::new(c, r(0.05, 1.0)).unwrap().into()
+                    } else {
+                        let e0 = DVec3::new(r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0));
+                        let e1 = DVec3::new(r(-2.0, 2.0), r(-2.0, 2.0), r(-2.0, 2.0));
+                        Quad::new(c, e0, e1).unwrap().into()
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| Shape::from(Quad::new(c.into(), e0.into(), e1.into()).unwrap());
+    scenes.push(vec![
+        q([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+        q([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
+        q([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]),
+        q([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+        q([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
+        q([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
+        Sphere::new(DVec3::new(0.45, 0.4, 0.35), 0.4).unwrap().into(),
+        Sphere::new(DVec3::new(-0.45, 0.4, -0.35), 0.4).unwrap().into(),
+    ]);
+    let (mut hits, mut blocked) = (0, 0);
+    for shapes in &scenes {
+        let list = Shapes::new(shapes.iter().copied());
+        assert_eq!(list.len(), shapes.len());
+        for k in 0..20_000 {
+            let o = DVec3::new(r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0));
+            let d = unit(r(0.0, 1.0), r(0.0, 1.0));
+            let t_max = if k % 2 == 0 { f64::INFINITY } else { r(0.0, 6.0) };
+            let own: Vec<Option<f64>> = shapes.iter().map(|s| s.intersect(o, d, f64::INFINITY)).collect();
+            let nearest = own.iter().filter_map(|&t| t).filter(|&t| t < t_max).fold(f64::INFINITY, f64::min);
+            match list.nearest(o, d, t_max) {
+                Some((j, t)) => {
+                    assert!(t.is_finite() && t == nearest && own[j] == Some(t), "ray {k}: shape {j} at {t}, nearest {nearest}");
+                    hits += 1;
+                }
+                None => assert!(nearest == f64::INFINITY, "ray {k}: no hit found, nearest {nearest}"),
+            }
+            let skip = (k % 3 != 0).then(|| k % shapes.len());
+            let any = (0..shapes.len()).any(|j| Some(j) != skip && shapes[j].intersect(o, d, t_max).is_some());
+            assert_eq!(list.any_hit(o, d, t_max, skip), any, "ray {k}, skipping {skip:?}");
+            blocked += any as u32;
+        }
+    }
+    // Both answers occur often, so both branches were tested (more than a tenth of rays).
+    assert!(hits > 8000 && blocked > 8000, "{hits} hits, {blocked} blocked of 80 000");
 }

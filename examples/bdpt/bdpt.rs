@@ -83,7 +83,8 @@ use pathmath::spawn::{offset_ray_origin, rounding_error, spawn_ray};
 
 use crate::integrator::RR_DEPTH;
 use crate::render::Settings;
-use crate::scene::{Emitter, Scene, Shape};
+use crate::scene::{Emitter, Scene};
+use pathmath::shape::Shape;
 
 /// Light tracing's contributions to the image, summed exactly (fixed point, 2⁻³² units,
 /// 128 bits per channel as two atomic words) so that the sum does not depend on the order

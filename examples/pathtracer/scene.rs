@@ -13,42 +13,7 @@ use glam::{DVec3, Vec2, Vec3};
 use pathmath::bsdf::Bsdf;
 use pathmath::camera::{Camera, Ray};
 use pathmath::light::{EnvironmentLight, Light};
-use pathmath::shape::{Quad, Sphere};
-
-/// A shape of the library's (`pathmath::shape`).
-#[derive(Clone, Copy, Debug)]
-pub enum Shape {
-    Sphere(Sphere),
-    Quad(Quad),
-}
-
-impl Shape {
-    pub fn sphere(centre: [f64; 3], radius: f64) -> Shape {
-        Shape::Sphere(Sphere::new(DVec3::from_array(centre), radius).expect("a positive radius"))
-    }
-
-    pub fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
-        let [c, e0, e1] = [corner, e0, e1].map(DVec3::from_array);
-        Shape::Quad(Quad::new(c, e0, e1).expect("a quad has non-parallel edges"))
-    }
-
-    /// The nearest `t ∈ (0, t_max)` where the ray from `o` along the unit `d` meets it.
-    #[inline(always)] // a speed trick that pays ≥ 10 % (book 1.5, "The compact rewrite")
-    pub fn hit(&self, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
-        match self {
-            Shape::Sphere(s) => s.intersect(o, d, t_max),
-            Shape::Quad(q) => q.intersect(o, d, t_max),
-        }
-    }
-
-    /// The light that this shape is when it emits.
-    fn light(&self) -> Light {
-        match *self {
-            Shape::Sphere(s) => Light::Sphere(s.into()),
-            Shape::Quad(q) => Light::Quad(q.into()),
-        }
-    }
-}
+use pathmath::shape::{Shape, Shapes};
 
 /// A hit: the point, a bound on its error per coordinate, the unit outward normal of the
 /// shape there, and which object.
@@ -74,6 +39,8 @@ pub struct Scene {
     /// Light from infinitely far away, if any.
     pub sky: Option<EnvironmentLight>,
     pub camera: Camera,
+    /// The objects' shapes, numbered as the objects are.
+    pub shapes: Shapes,
     pub width: u32,
     pub height: u32,
 }
@@ -100,9 +67,10 @@ impl Scene {
             .iter()
             .enumerate()
             .filter(|(_, o)| o.emission.max_element() > 0.0)
-            .map(|(k, o)| (k, o.shape.light()))
+            .map(|(k, o)| (k, o.shape.into()))
             .collect();
         Scene {
+            shapes: Shapes::new(objects.iter().map(|o| o.shape)),
             objects,
             lights,
             sky,
@@ -123,17 +91,8 @@ impl Scene {
 
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3().normalize());
-        let (mut t_best, mut best) = (f64::INFINITY, None);
-        for (k, obj) in self.objects.iter().enumerate() {
-            if let Some(t) = obj.shape.hit(o, d, t_best) {
-                (t_best, best) = (t, Some(k));
-            }
-        }
-        let object = best?;
-        let at = match &self.objects[object].shape {
-            Shape::Sphere(s) => s.surface_point(o, d, t_best),
-            Shape::Quad(q) => q.surface_point(o, d, t_best),
-        };
+        let (object, t) = self.shapes.nearest(o, d, f64::INFINITY)?;
+        let at = self.objects[object].shape.surface_point(o, d, t);
         Some(Hit {
             point: at.point,
             error: at.error,
@@ -150,12 +109,10 @@ impl Scene {
     pub fn unoccluded(&self, from: Vec3, e: &Emitter) -> bool {
         let o = from.as_dvec3();
         let (d, t_max, light) = match e.end {
-            Some((k, to)) => ((to - o).normalize(), (to - o).length() * (1.0 - 1e-6), k),
-            None => (e.wi.as_dvec3().normalize(), f64::INFINITY, usize::MAX),
+            Some((k, to)) => ((to - o).normalize(), (to - o).length() * (1.0 - 1e-6), Some(k)),
+            None => (e.wi.as_dvec3().normalize(), f64::INFINITY, None),
         };
-        let blocks =
-            |(k, obj): (usize, &Object)| k != light && obj.shape.hit(o, d, t_max).is_some();
-        !self.objects.iter().enumerate().any(blocks)
+        !self.shapes.any_hit(o, d, t_max, light)
     }
 
     /// The number of lights, the sky included: each is chosen with probability 1/n.

@@ -14,8 +14,18 @@ use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, Scale
 use pathmath::camera::Camera;
 use pathmath::frame::Frame;
 use pathmath::light::{EnvironmentLight, Light, SphereLight};
+use pathmath::shape::{Quad, Shape, Sphere};
 
-use crate::scene::{Object, Scene, Shape};
+use crate::scene::{Object, Scene};
+
+fn sphere(centre: [f64; 3], radius: f64) -> Shape {
+    Sphere::new(DVec3::from_array(centre), radius).expect("a positive radius").into()
+}
+
+fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
+    let [c, e0, e1] = [corner, e0, e1].map(DVec3::from_array);
+    Quad::new(c, e0, e1).expect("a quad has non-parallel edges").into()
+}
 
 fn obj(shape: Shape, bsdf: impl Bsdf + Send + Sync + 'static, emission: f32) -> Object {
     Object {
@@ -31,7 +41,7 @@ fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
 
 /// A diffuse parallelogram `corner + s e0 + t e1`.
 fn wall(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3], rho: [f32; 3]) -> Object {
-    diffuse(Shape::quad(corner, e0, e1), rho)
+    diffuse(quad(corner, e0, e1), rho)
 }
 
 fn light(shape: Shape, radiance: f32) -> Object {
@@ -50,7 +60,7 @@ fn floor(y: f64, half: f64, rho: [f32; 3]) -> Object {
 
 /// A sphere of `bsdf` that does not emit.
 fn ball(centre: [f64; 3], radius: f64, bsdf: impl Bsdf + Send + Sync + 'static) -> Object {
-    obj(Shape::sphere(centre, radius), bsdf, 0.0)
+    obj(sphere(centre, radius), bsdf, 0.0)
 }
 
 /// Rough gold: GGX α = 0.2, gold's complex index at about 650, 550 and 450 nm.
@@ -114,7 +124,7 @@ pub fn cornell(size: (u32, u32), rough_gold: bool) -> Scene {
         wall([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0], red),   // left
         wall([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0], green),  // right
         light(
-            Shape::quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
+            quad([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
             17.0,
         ),
         ball([0.45, 0.4, 0.35], 0.4, Dielectric::new(1.5)),
@@ -144,7 +154,7 @@ pub fn veach(size: (u32, u32)) -> Scene {
         .iter()
         .map(|&((y1, z1), (y2, z2), a)| {
             obj(
-                Shape::quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]),
+                quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]),
                 metal(a),
                 0.0,
             )
@@ -156,7 +166,7 @@ pub fn veach(size: (u32, u32)) -> Scene {
         (1.25, 0.3, 11.11),
         (3.75, 0.9, 1.235),
     ] {
-        objects.push(light(Shape::sphere([x, 0.0, 0.0], r), l));
+        objects.push(light(sphere([x, 0.0, 0.0], r), l));
     }
     objects.push(wall(
         [-20.0, -4.14615, -20.0],
@@ -181,7 +191,7 @@ pub fn veach(size: (u32, u32)) -> Scene {
 /// smallpt's. The light is a sphere of radius 600 whose cap below the ceiling (y = 81.6)
 /// is all the room sees: outward normals within `acos(1 − 0.27/600)` of −y.
 pub fn smallpt(size: (u32, u32)) -> Scene {
-    let d = |c: [f64; 3], r: f64, rho: [f32; 3]| diffuse(Shape::sphere(c, r), rho);
+    let d = |c: [f64; 3], r: f64, rho: [f32; 3]| diffuse(sphere(c, r), rho);
     let objects = vec![
         d([1e5 + 1.0, 40.8, 81.6], 1e5, [0.75, 0.25, 0.25]),
         d([-1e5 + 99.0, 40.8, 81.6], 1e5, [0.25, 0.25, 0.75]),
@@ -198,7 +208,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
                 scale: Vec3::splat(0.999),
             },
         ),
-        light(Shape::sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
+        light(sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
     ];
     let eye = Vec3::new(50.0, 52.0, 295.6);
     // The target far along the view: near the eye, f32's 3·10⁻⁵ at 295 would tilt it.
@@ -217,7 +227,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
 /// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
     let objects = vec![obj(
-        Shape::sphere([0.0, 0.0, 0.0], 1.0),
+        sphere([0.0, 0.0, 0.0], 1.0),
         Lambertian::new(Vec3::splat(albedo)),
         1.0,
     )];
@@ -314,11 +324,11 @@ pub const DIRECT_CAMERA: ([f32; 3], [f32; 3], f32) = ([0.0, 0.95, 0.6], [0.0, 0.
 pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
     let emitter = match which {
         DirectLight::Quad => light(
-            Shape::quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2),
+            quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2),
             DIRECT_QUAD.3,
         ),
         DirectLight::Sphere => light(
-            Shape::sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1),
+            sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1),
             DIRECT_SPHERE.2,
         ),
     };

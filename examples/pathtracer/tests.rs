@@ -611,7 +611,7 @@ fn veach_lights_have_equal_power() {
         .lights
         .iter()
         .map(|&(k, _)| match scene.objects[k].shape {
-            crate::scene::Shape::Sphere(s) => {
+            pathmath::shape::Shape::Sphere(s) => {
                 scene.objects[k].emission.x as f64 * s.radius() * s.radius()
             }
             _ => 0.0,
