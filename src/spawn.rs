@@ -69,20 +69,17 @@ pub fn rounding_error(p: Vec3) -> Vec3 {
     (p.abs() * (f32::EPSILON / 2.0)).max(Vec3::splat(f32::MIN_POSITIVE))
 }
 
-/// The next f32 above `x` (`x` finite).
+/// `q` moved to the next f32 in the direction of `o`'s sign: up for `o > 0`, down for
+/// `o < 0`, not at all for `o = ±0` (`q` finite). In the bits of a float, the next one
+/// away from zero is `+1` and the next one towards it `−1`; from ±0 it is the smallest
+/// subnormal of `o`'s sign. Selects rather than branches: the signs of a normal's
+/// components are data, which a branch mispredicts.
 #[inline]
-fn next_up(x: f32) -> f32 {
-    if x == 0.0 {
-        return f32::from_bits(1);
-    }
-    let b = x.to_bits();
-    f32::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
-}
-
-/// The next f32 below `x` (`x` finite).
-#[inline]
-fn next_down(x: f32) -> f32 {
-    -next_up(-x)
+fn step_towards(q: f32, o: f32) -> f32 {
+    let (b, sign) = (q.to_bits(), o.to_bits() & 0x8000_0000);
+    let away_from_zero = b & 0x8000_0000 == sign;
+    let moved = if q == 0.0 { sign | 1 } else if away_from_zero { b + 1 } else { b - 1 };
+    if o == 0.0 { q } else { f32::from_bits(moved) }
 }
 
 /// The origin of a ray leaving the surface point `p` (within `error` of the true point in
@@ -101,8 +98,7 @@ pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(error);
     let offset = if w.dot(n) < 0.0 { -d * n } else { d * n };
     let q = p + offset;
-    let away = |q: f32, o: f32| if o > 0.0 { next_up(q) } else if o < 0.0 { next_down(q) } else { q };
-    Vec3::new(away(q.x, offset.x), away(q.y, offset.y), away(q.z, offset.z))
+    Vec3::new(step_towards(q.x, offset.x), step_towards(q.y, offset.y), step_towards(q.z, offset.z))
 }
 
 /// A ray leaving the surface point `p` (within `error`, normal `n`) in the unit direction
@@ -141,4 +137,31 @@ pub fn spawn_segment(p0: Vec3, error0: Vec3, n0: Vec3, p1: Vec3, error1: Vec3, n
     let seg = to - from;
     let len = seg.length();
     (len > 0.0 && len.is_finite()).then(|| (Ray { origin: from, direction: seg / len }, len * (1.0 - SHADOW_EPSILON)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_towards;
+
+    /// `step_towards` is the standard library's `next_up` for `o > 0` and `next_down` for
+    /// `o < 0`, and the identity for `o = ±0`, on ±0, the subnormals' ends, ±1, the
+    /// largest finite floats' neighbours, and 10⁵ floats of every exponent from random
+    /// bits. Exact: a step of the wrong sign or size differs by an ulp at least.
+    #[test]
+    fn a_step_towards_a_sign_is_the_next_float_that_way() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let special = [0.0, -0.0, f32::from_bits(1), -f32::from_bits(1), f32::MIN_POSITIVE, 1.0, -1.0, f32::MAX.next_down(), f32::MIN.next_up()];
+        let random = (0..100_000).map(|_| {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            f32::from_bits((state >> 32) as u32)
+        });
+        for q in special.into_iter().chain(random).filter(|q| q.is_finite() && q.abs() < f32::MAX) {
+            for o in [2.5f32, f32::from_bits(1), -3.0, -f32::from_bits(1)] {
+                let want = if o > 0.0 { q.next_up() } else { q.next_down() };
+                assert_eq!(step_towards(q, o).to_bits(), want.to_bits(), "{q:e} towards {o:e}");
+            }
+            assert_eq!(step_towards(q, 0.0).to_bits(), q.to_bits());
+            assert_eq!(step_towards(q, -0.0).to_bits(), q.to_bits());
+        }
+    }
 }
