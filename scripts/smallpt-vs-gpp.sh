@@ -14,6 +14,9 @@
 #   RUNS     alternating timed runs of each program (default 5; medians)
 #   REF_SPP  (environment) the references' samples per pixel (default 16384; their noise
 #            adds the same to both programs' MSE, so a smaller one understates the ratio)
+#   REF_OURS (environment) the reference ours is scored against, if not DIR/ref-bdpt-a.pfm
+#            (any long render of the scene by an estimator other than MIS: smallpt's
+#            estimator's, say, from an earlier sitting)
 # Nothing else should run meanwhile: the times are the measurement.
 set -euo pipefail
 smallpt=$(realpath "$1")
@@ -25,7 +28,8 @@ cargo build --release --example pathtracer --example bdpt
 cp target/release/examples/pathtracer "$dir/pathtracer"
 cp target/release/examples/bdpt "$dir/bdpt"
 size=(--width 256 --height 192)
-[ -f "$dir/ref-bdpt-a.pfm" ] || "$dir/bdpt" --scene smallpt "${size[@]}" --sampler independent --spp "$ref_spp" --seed 201 --out "$dir/ref-bdpt-a.pfm"
+ref_ours=${REF_OURS:-$dir/ref-bdpt-a.pfm}
+[ -f "$ref_ours" ] || "$dir/bdpt" --scene smallpt "${size[@]}" --sampler independent --spp "$ref_spp" --seed 201 --out "$ref_ours"
 [ -f "$dir/ref-bsdf.pfm" ] || "$dir/pathtracer" --scene smallpt "${size[@]}" --strategy bsdf --sampler independent --spp "$ref_spp" --seed 203 --out "$dir/ref-bsdf.pfm"
 
 now() { date +%s.%N; }
@@ -40,7 +44,7 @@ for run in $(seq "$runs"); do
     ours+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$out" | grep -oE '[0-9.]+')")
 done
 
-python3 - "$dir" "${gpp[*]}" "${ours[*]}" <<'PY'
+python3 - "$dir" "${gpp[*]}" "${ours[*]}" "$ref_ours" <<'PY'
 import statistics, struct, sys
 
 d, gpp_t, ours_t = sys.argv[1], list(map(float, sys.argv[2].split())), list(map(float, sys.argv[3].split()))
@@ -64,7 +68,7 @@ tone = lambda x: max(0.0, min(1.0, x)) ** (1 / 2.2) * 255 + 0.5  # smallpt's toI
 def mse(a, b):
     return sum((x - y) ** 2 for p, q in zip(a, b) for x, y in zip(p, q)) / (3 * len(a))
 
-(ws, ref_s), (wb, ref_b) = pfm(f'{d}/ref-bdpt-a.pfm'), pfm(f'{d}/ref-bsdf.pfm')
+(ws, ref_s), (wb, ref_b) = pfm(sys.argv[4]), pfm(f'{d}/ref-bsdf.pfm')
 (wg, gpp), (wo, ours) = ppm(f'{d}/image.ppm'), pfm(f'{d}/ours-64.pfm')
 assert ws == wb == wg == wo, (ws, wb, wg, wo)
 tm = lambda img: [tuple(tone(c) for c in p) for p in img]
@@ -73,7 +77,7 @@ ours8 = [tuple(int(c) for c in p) for p in tm(ours)]
 m_gpp, m_ours = mse(gpp, ref_b), mse(ours8, ref_s)
 tg, to = statistics.median(gpp_t), statistics.median(ours_t)
 print(f"g++ smallpt, 64 spp: {tg:.2f} s (median of {gpp_t}), 8-bit RMSE {m_gpp ** 0.5:.3f} against BSDF sampling's reference: efficiency {1 / (m_gpp * tg):.4g}")
-print(f"ours, MIS + Sobol, 64 spp: {to:.2f} s (median of {ours_t}), 8-bit RMSE {m_ours ** 0.5:.3f} against smallpt's estimator's reference: efficiency {1 / (m_ours * to):.4g}")
+print(f"ours, MIS + Sobol, 64 spp: {to:.2f} s (median of {ours_t}), 8-bit RMSE {m_ours ** 0.5:.3f} against {sys.argv[4]}: efficiency {1 / (m_ours * to):.4g}")
 print(f"the two references differ by an 8-bit RMSE of {mse(ref_s, ref_b) ** 0.5:.3f} (their noise and any difference of the scenes)")
 print(f"ours / g++ smallpt: {(1 / (m_ours * to)) / (1 / (m_gpp * tg)):.2f}x the efficiency")
 PY

@@ -107,12 +107,14 @@ pub struct SurfacePoint {
 }
 
 /// The point `o + t d` of a hit, its error bound (module docs) for a shape whose
-/// coordinates are at most `size`, and the f64 `normal`.
+/// coordinates are at most `size`, and the f64 unit `normal`.
 fn surface_point(o: DVec3, d: DVec3, t: f64, size: f64, normal: DVec3) -> SurfacePoint {
     let p = o + t * d;
     let computed = ((o.abs().max_element() + t.abs() + size) * 2f64.powi(-44)) as f32;
     let point = p.as_vec3();
-    SurfacePoint { point, error: rounding_error(point) + computed, normal: normal.as_vec3().normalize() }
+    // A unit f64 vector rounded to f32 is unit to f32's rounding, as a normalisation in
+    // f32 would leave it: there is nothing left to normalise.
+    SurfacePoint { point, error: rounding_error(point) + computed, normal: normal.as_vec3() }
 }
 
 /// A sphere (module docs).
