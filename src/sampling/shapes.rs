@@ -762,11 +762,6 @@ impl<F: Fn(Vec2) -> f32> Warp for TabulatedFilter<F> {
 mod tests {
     use super::*;
 
-    /// `ln` against f64's on 2²⁰ points spread geometrically over [2⁻²⁶, 2²⁰] and on every
-    /// f32 in [1 − 2⁻¹⁰, 1 + 2⁻⁹] (where `ln x ≈ x − 1` is small): relative error ≤ 10⁻⁷,
-    /// the f32 rounding of the result (≤ 2⁻²⁴ ≈ 6·10⁻⁸) plus the series' remainder
-    /// (≤ 1.7·10⁻¹⁰ absolute, at most 2.2·10⁻⁸ of a result ≥ 0.0079 off the piece of 1, and
-    /// `r⁴/5 ≤ 3.7·10⁻⁹` of it on that piece). A dropped `r⁴` term fails (by up to 1.7·10⁻⁶).
     /// The table of [`ln`] is its definition: piece `i` spans the f32s from `√½`'s bits
     /// plus `i·2¹⁸` to plus `(i + 1)·2¹⁸`, its centre is their midpoint (1 for the piece
     /// that holds 1), and the entries are `1/c` and `ln c` to 2 f64 ulps (another
@@ -782,6 +777,11 @@ mod tests {
         }
     }
 
+    /// `ln` against f64's on 2²⁰ points spread geometrically over [2⁻²⁶, 2²⁰] and on every
+    /// f32 in [1 − 2⁻¹⁰, 1 + 2⁻⁹] (where `ln x ≈ x − 1` is small): relative error ≤ 10⁻⁷,
+    /// the f32 rounding of the result (≤ 2⁻²⁴ ≈ 6·10⁻⁸) plus the series' remainder
+    /// (≤ 1.7·10⁻¹⁰ absolute, at most 2.2·10⁻⁸ of a result ≥ 0.0079 off the piece of 1, and
+    /// `r⁴/5 ≤ 3.7·10⁻⁹` of it on that piece). A dropped `r⁴` term fails (by up to 1.7·10⁻⁶).
     #[test]
     fn the_fast_logarithm_is_good_to_a_few_ulps() {
         let check = |x: f32| {
