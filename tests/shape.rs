@@ -22,6 +22,16 @@ fn contains(at: &SurfacePoint, target: DVec3) -> bool {
     (at.point.as_dvec3() - target).abs().cmple(at.error.as_dvec3()).all()
 }
 
+/// The hit's normal is `want` (a unit f64 vector) to `2⁻²²` in each component: the f32
+/// rounding of a unit vector moves a component by at most `2⁻²⁴`, and the f64 normal it
+/// rounds is off by the point's error over the radius (at most `2⁻⁴⁰ · 3 / 0.01 ≈ 3·10⁻¹⁰`
+/// for the smallest sphere here). So the normal is unit to `√3 · 2⁻²²` without a
+/// normalisation in f32; a normal not divided by the radius, or of the wrong face, is off
+/// by far more.
+fn normal_is(at: &SurfacePoint, want: DVec3) -> bool {
+    (at.normal.as_dvec3() - want).abs().max_element() <= 2f64.powi(-22)
+}
+
 /// What a hit may be off by: `2⁻⁴⁰` (8192 f64 ulps) of the magnitudes it is computed
 /// from. The largest error these tests meet is a sphere's root 3° from grazing, seen from
 /// up to 10 radii: `k = |c − o|² − r²` rounds by `ε·100 r²` (`ε = 2⁻⁵³`), and the root
@@ -67,7 +77,9 @@ fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
             let magnitude = o.abs().max_element() + centre.abs().max_element() + radius;
             let t = sphere.intersect(o, d, f64::INFINITY);
             assert!(t.is_some_and(|t| close(t, dist, magnitude)), "{centre} r {radius}: from {o} to {target}: {t:?}, want {dist}");
-            assert!(contains(&sphere.surface_point(o, d, t.unwrap()), target), "{centre} r {radius}: {target} outside its bound");
+            let at = sphere.surface_point(o, d, t.unwrap());
+            assert!(contains(&at, target), "{centre} r {radius}: {target} outside its bound");
+            assert!(normal_is(&at, n), "{centre} r {radius}: normal {} at {target}, want {n}", at.normal);
             assert_eq!(sphere.intersect(o, d, dist * 0.999), None);
             if outside {
                 // Aimed at a point beyond the silhouette: closest approach 1 + 10⁻⁶ radii.
@@ -117,7 +129,9 @@ fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
             let (d, dist) = ((target - o).normalize(), (target - o).length());
             let t = quad.intersect(o, d, f64::INFINITY);
             assert!(t.is_some_and(|t| close(t, dist, magnitude)), "from {o} to ({s}, {v}): {t:?}, want {dist}");
-            assert!(contains(&quad.surface_point(o, d, t.unwrap()), target), "{target} outside its bound");
+            let at = quad.surface_point(o, d, t.unwrap());
+            assert!(contains(&at, target), "{target} outside its bound");
+            assert!(normal_is(&at, quad.normal()), "normal {} at {target}, want {}", at.normal, quad.normal());
             assert_eq!(quad.intersect(o, d, dist * 0.999), None);
             // Outside in s or in v, by 10⁻⁶ of an edge to half an edge.
             let out = 1e-6 + 0.5 * rng.random::<f64>();
