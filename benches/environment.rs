@@ -74,7 +74,11 @@ fn push_cdf(f: &[f32], out: &mut Vec<f32>) -> f32 {
     out.push(0.0);
     for &v in f {
         acc += v as f64;
-        out.push(if total > 0.0 { (acc / total) as f32 } else { 1.0 });
+        out.push(if total > 0.0 {
+            (acc / total) as f32
+        } else {
+            1.0
+        });
     }
     *out.last_mut().unwrap() = 1.0;
     total as f32
@@ -95,7 +99,10 @@ impl RowCdfs {
             func.extend(row.iter().map(|&v| (v as f64 * d) as f32));
         }
         let mut cdf = Vec::with_capacity((w + 1) * h);
-        let marginal_func: Vec<f32> = func.chunks_exact(w).map(|row| push_cdf(row, &mut cdf)).collect();
+        let marginal_func: Vec<f32> = func
+            .chunks_exact(w)
+            .map(|row| push_cdf(row, &mut cdf))
+            .collect();
         let mut marginal_cdf = Vec::with_capacity(h + 1);
         let total = push_cdf(&marginal_func, &mut marginal_cdf);
         RowCdfs {
@@ -138,7 +145,8 @@ impl Alias {
         let weight = |k: usize| l[k] as f64 * dz(k / w, h);
         let total: f64 = (0..n).map(weight).sum();
         let mut q: Vec<f64> = (0..n).map(|k| weight(k) * n as f64 / total).collect();
-        let (mut small, mut large): (Vec<u32>, Vec<u32>) = (0..n as u32).partition(|&k| q[k as usize] < 1.0);
+        let (mut small, mut large): (Vec<u32>, Vec<u32>) =
+            (0..n as u32).partition(|&k| q[k as usize] < 1.0);
         let pmf = (0..n).map(|k| (weight(k) / total) as f32).collect();
         let (mut prob, mut alias) = (vec![1.0f32; n], (0..n as u32).collect::<Vec<_>>());
         while let (Some(s), Some(&g)) = (small.pop(), large.last()) {
@@ -189,11 +197,17 @@ fn bench(c: &mut Criterion) {
         let l = sky(w, h);
         let label = format!("{w}x{h}");
         let mut g = c.benchmark_group(format!("environment build {label}"));
-        g.sample_size(10).throughput(Throughput::Elements((w * h) as u64));
-        g.bench_function("map", |b| b.iter(|| EnvironmentMap::new(black_box(&l), w, h).unwrap()));
+        g.sample_size(10)
+            .throughput(Throughput::Elements((w * h) as u64));
+        g.bench_function("map", |b| {
+            b.iter(|| EnvironmentMap::new(black_box(&l), w, h).unwrap())
+        });
         g.bench_function("pyramid", |b| {
             b.iter(|| {
-                Hierarchical2D::from_fn(w, h, |x, y| (black_box(&l)[y * w + x] as f64 * dz(y, h)) as f32).unwrap()
+                Hierarchical2D::from_fn(w, h, |x, y| {
+                    (black_box(&l)[y * w + x] as f64 * dz(y, h)) as f32
+                })
+                .unwrap()
             })
         });
         g.bench_function("row CDFs", |b| b.iter(|| RowCdfs::new(black_box(&l), w, h)));
@@ -201,8 +215,11 @@ fn bench(c: &mut Criterion) {
         g.finish();
 
         let map = EnvironmentMap::new(&l, w, h).unwrap();
-        let pyramid = Hierarchical2D::from_fn(w, h, |x, y| (l[y * w + x] as f64 * dz(y, h)) as f32).unwrap();
-        let compact = CompactDistribution2D::from_fn(w, h, |x, y| (l[y * w + x] as f64 * dz(y, h)) as f32).unwrap();
+        let pyramid =
+            Hierarchical2D::from_fn(w, h, |x, y| (l[y * w + x] as f64 * dz(y, h)) as f32).unwrap();
+        let compact =
+            CompactDistribution2D::from_fn(w, h, |x, y| (l[y * w + x] as f64 * dz(y, h)) as f32)
+                .unwrap();
         let rows = RowCdfs::new(&l, w, h);
         let alias = Alias::new(&l, w, h);
         let px = (w * h) as f64;

@@ -24,7 +24,14 @@ use integrator::Strategy;
 use render::{SamplerName, Settings};
 
 fn settings(strategy: Strategy, sampler: SamplerName) -> Settings {
-    Settings { spp: 8, sampler, strategy, seed: 1, max_depth: 64, roulette: true }
+    Settings {
+        spp: 8,
+        sampler,
+        strategy,
+        seed: 1,
+        max_depth: 64,
+        roulette: true,
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -32,19 +39,29 @@ fn bench(c: &mut Criterion) {
     let scene = scenes::cornell((32, 32), false);
     let mut g = c.benchmark_group("cornell 32x32 x 8 spp, one thread");
     g.sample_size(20);
-    for (name, strategy) in [("bsdf", Strategy::Bsdf), ("light", Strategy::Light), ("mis", Strategy::Mis)] {
+    for (name, strategy) in [
+        ("bsdf", Strategy::Bsdf),
+        ("light", Strategy::Light),
+        ("mis", Strategy::Mis),
+    ] {
         let s = settings(strategy, SamplerName::Sobol);
-        g.bench_function(format!("{name}, sobol"), |b| b.iter(|| render::render(&scene, &s, 1, &hidden).0));
+        g.bench_function(format!("{name}, sobol"), |b| {
+            b.iter(|| render::render(&scene, &s, 1, &hidden).0)
+        });
     }
     let s = settings(Strategy::Mis, SamplerName::Independent);
-    g.bench_function("mis, independent", |b| b.iter(|| render::render(&scene, &s, 1, &hidden).0));
+    g.bench_function("mis, independent", |b| {
+        b.iter(|| render::render(&scene, &s, 1, &hidden).0)
+    });
     g.finish();
     // smallpt's nine spheres: f64 spheres of radius 10⁵ are the hot loop.
     let scene = scenes::smallpt((32, 24));
     let mut g = c.benchmark_group("smallpt 32x24 x 8 spp, one thread");
     g.sample_size(20);
     let s = settings(Strategy::Mis, SamplerName::Sobol);
-    g.bench_function("mis, sobol", |b| b.iter(|| render::render(&scene, &s, 1, &hidden).0));
+    g.bench_function("mis, sobol", |b| {
+        b.iter(|| render::render(&scene, &s, 1, &hidden).0)
+    });
     g.finish();
 }
 

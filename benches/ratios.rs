@@ -27,7 +27,10 @@ fn u2(rng: &mut Pcg32) -> Vec2 {
 
 /// 1024 samples of `f`, summed (every component, so that none is optimised away).
 #[inline(never)]
-fn batch<T: std::ops::Add<Output = T> + Default>(rng: &mut Pcg32, f: impl Fn(&mut Pcg32) -> T) -> T {
+fn batch<T: std::ops::Add<Output = T> + Default>(
+    rng: &mut Pcg32,
+    f: impl Fn(&mut Pcg32) -> T,
+) -> T {
     black_box((0..N).fold(T::default(), |s, _| s + f(rng)))
 }
 
@@ -51,7 +54,8 @@ fn fresh_generators() -> Vec2 {
 
 fn main() {
     let mut rng = Pcg32::seed_from_u64(3);
-    let (mut sobol, mut halton, mut independent) = (Sobol::new(3), Halton::new(3), Independent::new(3));
+    let (mut sobol, mut halton, mut independent) =
+        (Sobol::new(3), Halton::new(3), Independent::new(3));
     let lifted = |r: &mut Pcg32| {
         let [x, y]: [f32; 2] = UnitDisc.sample(r);
         Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
@@ -70,7 +74,14 @@ fn main() {
         "Sobol (generic)",
     ];
     // (numerator, denominator, goal): the table of issue 15.
-    let ratios = [(0, 1, 1.0), (2, 4, 1.0), (3, 4, 1.0), (5, 6, 1.0), (7, 8, 1.1), (9, 10, 2.0)];
+    let ratios = [
+        (0, 1, 1.0),
+        (2, 4, 1.0),
+        (3, 4, 1.0),
+        (5, 6, 1.0),
+        (7, 8, 1.1),
+        (9, 10, 2.0),
+    ];
     for repeat in 1..=3 {
         let mut best = [f64::INFINITY; 11];
         for _round in 0..3000 {
@@ -99,7 +110,10 @@ fn main() {
         for (a, b, goal) in ratios {
             let r = best[a] / best[b];
             let met = if r <= goal { "met" } else { "NOT met" };
-            println!("  {:>26} / {:<26} {r:5.2}×  (goal ≤ {goal}×: {met})", names[a], names[b]);
+            println!(
+                "  {:>26} / {:<26} {r:5.2}×  (goal ≤ {goal}×: {met})",
+                names[a], names[b]
+            );
         }
     }
 }

@@ -34,13 +34,26 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("2-D samples (1024)");
     let mut sobol = Sobol::new(3);
     g.bench_function("pathmath Sobol", |b| b.iter(|| draw(black_box(&mut sobol))));
-    g.bench_function("pathmath Sobol (generic)", |b| b.iter(|| draw_generic(black_box(&mut sobol))));
+    g.bench_function("pathmath Sobol (generic)", |b| {
+        b.iter(|| draw_generic(black_box(&mut sobol)))
+    });
     g.bench_function("sobol_burley::sample directly", |b| {
-        b.iter(|| (0..N).fold(Vec2::ZERO, |acc, i| acc + Vec2::new(sobol_burley::sample(i, 0, black_box(3)), sobol_burley::sample(i, 1, 3))))
+        b.iter(|| {
+            (0..N).fold(Vec2::ZERO, |acc, i| {
+                acc + Vec2::new(
+                    sobol_burley::sample(i, 0, black_box(3)),
+                    sobol_burley::sample(i, 1, 3),
+                )
+            })
+        })
     });
     let mut ind = Independent::new(3);
-    g.bench_function("pathmath Independent (new stream per sample)", |b| b.iter(|| draw(black_box(&mut ind))));
-    g.bench_function("pathmath Independent (generic)", |b| b.iter(|| draw_generic(black_box(&mut ind))));
+    g.bench_function("pathmath Independent (new stream per sample)", |b| {
+        b.iter(|| draw(black_box(&mut ind)))
+    });
+    g.bench_function("pathmath Independent (generic)", |b| {
+        b.iter(|| draw_generic(black_box(&mut ind)))
+    });
     g.bench_function("Pcg32 directly (new generator per sample)", |b| {
         b.iter(|| {
             (0..N).fold(Vec2::ZERO, |acc, i| {
@@ -50,12 +63,24 @@ fn bench(c: &mut Criterion) {
         })
     });
     let mut one = Pcg32::seed_from_u64(3);
-    g.bench_function("Pcg32 directly (one generator)", |b| b.iter(|| (0..N).fold(Vec2::ZERO, |acc, _| acc + Vec2::new(one.random(), one.random()))));
+    g.bench_function("Pcg32 directly (one generator)", |b| {
+        b.iter(|| {
+            (0..N).fold(Vec2::ZERO, |acc, _| {
+                acc + Vec2::new(one.random(), one.random())
+            })
+        })
+    });
     let mut strat = Stratified::new(32, 3);
-    g.bench_function("pathmath Stratified 32²", |b| b.iter(|| draw(black_box(&mut strat))));
+    g.bench_function("pathmath Stratified 32²", |b| {
+        b.iter(|| draw(black_box(&mut strat)))
+    });
     let mut halton = Halton::new(3);
-    g.bench_function("pathmath Halton (Owen)", |b| b.iter(|| draw(black_box(&mut halton))));
-    g.bench_function("pathmath Halton (Owen, generic)", |b| b.iter(|| draw_generic(black_box(&mut halton))));
+    g.bench_function("pathmath Halton (Owen)", |b| {
+        b.iter(|| draw(black_box(&mut halton)))
+    });
+    g.bench_function("pathmath Halton (Owen, generic)", |b| {
+        b.iter(|| draw_generic(black_box(&mut halton)))
+    });
     g.finish();
 }
 

@@ -17,18 +17,37 @@ fn bench(c: &mut Criterion) {
     let rays: Vec<(DVec3, DVec3)> = (0..1024)
         .map(|_| {
             let o = DVec3::new(rng.random(), rng.random::<f64>() + 0.5, rng.random()) - 0.5;
-            let d = DVec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5).normalize();
+            let d = DVec3::new(
+                rng.random::<f64>() - 0.5,
+                rng.random::<f64>() - 0.5,
+                rng.random::<f64>() - 0.5,
+            )
+            .normalize();
             (o, d)
         })
         .collect();
     let quad = Quad::new(DVec3::new(-0.5, 0.0, -0.5), DVec3::X, DVec3::Z).unwrap();
     let sphere = Sphere::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap();
     let mut g = c.benchmark_group("ray tests (1024 rays)");
-    g.bench_function("Quad", |b| b.iter(|| rays.iter().filter(|&&(o, d)| quad.intersect(o, d, f64::INFINITY).is_some()).count()));
-    g.bench_function("Sphere", |b| b.iter(|| rays.iter().filter(|&&(o, d)| sphere.intersect(o, d, f64::INFINITY).is_some()).count()));
+    g.bench_function("Quad", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|&&(o, d)| quad.intersect(o, d, f64::INFINITY).is_some())
+                .count()
+        })
+    });
+    g.bench_function("Sphere", |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter(|&&(o, d)| sphere.intersect(o, d, f64::INFINITY).is_some())
+                .count()
+        })
+    });
     g.finish();
 
-    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| Shape::from(Quad::new(c.into(), e0.into(), e1.into()).unwrap());
+    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| {
+        Shape::from(Quad::new(c.into(), e0.into(), e1.into()).unwrap())
+    };
     let cornell = [
         q([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
         q([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
@@ -36,14 +55,29 @@ fn bench(c: &mut Criterion) {
         q([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
         q([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
         q([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
-        Sphere::new(DVec3::new(0.45, 0.4, 0.35), 0.4).unwrap().into(),
-        Sphere::new(DVec3::new(-0.45, 0.4, -0.35), 0.4).unwrap().into(),
+        Sphere::new(DVec3::new(0.45, 0.4, 0.35), 0.4)
+            .unwrap()
+            .into(),
+        Sphere::new(DVec3::new(-0.45, 0.4, -0.35), 0.4)
+            .unwrap()
+            .into(),
     ];
     let list = Shapes::new(cornell);
     // The rays from inside the box (its centre ± 0.5).
-    let inside: Vec<(DVec3, DVec3)> = rays.iter().map(|&(o, d)| (o + DVec3::new(0.0, 0.5, 0.0), d)).collect();
+    let inside: Vec<(DVec3, DVec3)> = rays
+        .iter()
+        .map(|&(o, d)| (o + DVec3::new(0.0, 0.5, 0.0), d))
+        .collect();
     let mut g = c.benchmark_group("nearest hit, Cornell box (1024 rays)");
-    g.bench_function("Shapes::nearest", |b| b.iter(|| inside.iter().filter_map(|&(o, d)| list.nearest(o, d, f64::INFINITY)).map(|(k, _)| k).sum::<usize>()));
+    g.bench_function("Shapes::nearest", |b| {
+        b.iter(|| {
+            inside
+                .iter()
+                .filter_map(|&(o, d)| list.nearest(o, d, f64::INFINITY))
+                .map(|(k, _)| k)
+                .sum::<usize>()
+        })
+    });
     g.bench_function("loop over [Shape]", |b| {
         b.iter(|| {
             let nearest = |o, d| {
@@ -55,7 +89,10 @@ fn bench(c: &mut Criterion) {
                 }
                 best
             };
-            inside.iter().filter_map(|&(o, d)| nearest(o, d)).sum::<usize>()
+            inside
+                .iter()
+                .filter_map(|&(o, d)| nearest(o, d))
+                .sum::<usize>()
         })
     });
     g.finish();

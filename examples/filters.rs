@@ -45,7 +45,12 @@ type Filter<'a> = (&'a str, Box<dyn Fn(Vec2) -> (Vec2, f32) + 'a>);
 
 /// Renders `scene` with `filter`: the image, and per pixel the statistics of its samples'
 /// weighted radiance (the mean of the three channels).
-fn render(scene: &scene::Scene, filter: &dyn Fn(Vec2) -> (Vec2, f32), spp: u32, settings: &render::Settings) -> (Vec<Vec3>, Vec<RunningStats>) {
+fn render(
+    scene: &scene::Scene,
+    filter: &dyn Fn(Vec2) -> (Vec2, f32),
+    spp: u32,
+    settings: &render::Settings,
+) -> (Vec<Vec3>, Vec<RunningStats>) {
     let (w, h) = (scene.width, scene.height);
     let (mut sampler, mut choices) = (Independent::new(3), Independent::new(4));
     let mut image = Vec::new();
@@ -60,7 +65,8 @@ fn render(scene: &scene::Scene, filter: &dyn Fn(Vec2) -> (Vec2, f32), spp: u32, 
                 let lens = sampler.next_2d();
                 let film = Camera::film((x, y), Vec2::splat(0.5) + offset, w, h);
                 let ray = scene.camera.ray(film, lens);
-                let l = integrator::radiance(scene, ray, &mut sampler, &mut choices, settings) * weight;
+                let l =
+                    integrator::radiance(scene, ray, &mut sampler, &mut choices, settings) * weight;
                 let l = if l.is_finite() { l } else { Vec3::ZERO };
                 sum += l;
                 st.push(((l.x + l.y + l.z) / 3.0) as f64);
@@ -76,30 +82,56 @@ fn main() -> common::Result {
     let dir = common::out_dir()?;
     let size = (128, 128);
     let scene = scenes::build("cornell", Some(size), 0.5, None)?;
-    let settings = render::Settings { spp: 64, sampler: render::SamplerName::Independent, strategy: integrator::Strategy::Mis, seed: 0, max_depth: 64, roulette: true };
+    let settings = render::Settings {
+        spp: 64,
+        sampler: render::SamplerName::Independent,
+        strategy: integrator::Strategy::Mis,
+        seed: 0,
+        max_depth: 64,
+        roulette: true,
+    };
     let tent = PixelFilter::tent(Vec2::splat(1.0)).ok_or("tent")?;
     let gauss = PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("gaussian")?;
     let table = TabulatedFilter::new(mitchell, Vec2::splat(2.0), (64, 64))?;
     let filters: Vec<Filter> = vec![
-        ("box, 1 pixel", Box::new(|u: Vec2| (u - Vec2::splat(0.5), 1.0))),
+        (
+            "box, 1 pixel",
+            Box::new(|u: Vec2| (u - Vec2::splat(0.5), 1.0)),
+        ),
         ("tent, radius 1", Box::new(move |u| (tent.sample(u), 1.0))),
-        ("Gaussian σ = 0.5, radius 1.5", Box::new(move |u| (gauss.sample(u), 1.0))),
-        ("Mitchell (tabulated, signed)", Box::new(|u| {
-            let s = table.sample(u);
-            (s.offset, s.weight) // ∫f = 1: the weight is f/pdf
-        })),
+        (
+            "Gaussian σ = 0.5, radius 1.5",
+            Box::new(move |u| (gauss.sample(u), 1.0)),
+        ),
+        (
+            "Mitchell (tabulated, signed)",
+            Box::new(|u| {
+                let s = table.sample(u);
+                (s.offset, s.weight) // ∫f = 1: the weight is f/pdf
+            }),
+        ),
     ];
-    println!("Cornell box {}×{}, MIS, independent samples, {} per pixel:", size.0, size.1, settings.spp);
+    println!(
+        "Cornell box {}×{}, MIS, independent samples, {} per pixel:",
+        size.0, size.1, settings.spp
+    );
     let mut images = Vec::new();
     let mut box_var = 0.0;
     for (k, (name, f)) in filters.iter().enumerate() {
         let (image, stats) = render(&scene, f.as_ref(), settings.spp, &settings);
         let var = stats.iter().map(|s| s.variance()).sum::<f64>() / stats.len() as f64;
-        let mean = image.iter().map(|c| ((c.x + c.y + c.z) / 3.0) as f64).sum::<f64>() / image.len() as f64;
+        let mean = image
+            .iter()
+            .map(|c| ((c.x + c.y + c.z) / 3.0) as f64)
+            .sum::<f64>()
+            / image.len() as f64;
         if k == 0 {
             box_var = var;
         }
-        println!("  {name:<30} image mean {mean:.4}; variance per sample of a pixel {var:.4e} ({:.2}× the box's)", var / box_var);
+        println!(
+            "  {name:<30} image mean {mean:.4}; variance per sample of a pixel {var:.4e} ({:.2}× the box's)",
+            var / box_var
+        );
         images.push(image);
     }
     // The four images side by side, 4 pixels of black between them.
@@ -114,6 +146,10 @@ fn main() -> common::Result {
     let out = dir.join("filters.png");
     let bytes = common::encode_image(&out, &strip, width as u32, h as u32, common::srgb_byte)?;
     common::write_atomic(&out, &bytes)?;
-    println!("wrote {} (left to right: {})", out.display(), filters.iter().map(|f| f.0).collect::<Vec<_>>().join("; "));
+    println!(
+        "wrote {} (left to right: {})",
+        out.display(),
+        filters.iter().map(|f| f.0).collect::<Vec<_>>().join("; ")
+    );
     Ok(())
 }

@@ -36,38 +36,87 @@ fn main() -> common::Result {
             let (t, b) = onb_duff(n);
             ed = ed.max(basis_error(t, b, n));
         }
-        if x <= 0.0 { continue; }
+        if x <= 0.0 {
+            continue;
+        }
         frisvad.push((x, ef.max(FLOOR)));
         duff.push((x, ed.max(FLOOR)));
-        if ef > worst_f.0 { worst_f = (ef, x); }
-        if ed > worst_d.0 { worst_d = (ed, x); }
+        if ef > worst_f.0 {
+            worst_f = (ef, x);
+        }
+        if ed > worst_d.0 {
+            worst_d = (ed, x);
+        }
     }
-    println!("basis error (Duff et al.'s metric; accept < 1e-10), worst over the sweep of 1 + z ∈ [1e-7, 1]:");
-    println!("  Frisvad 2012:   {:.2e} at 1 + z = {:.2e}", worst_f.0, worst_f.1);
-    println!("  Duff et al. 2017: {:.2e} at 1 + z = {:.2e}", worst_d.0, worst_d.1);
-    for n in [Vec3::new(0.00038527316, 0.00038460016, -0.99999988079), Vec3::new(-0.00019813581, -0.00008946839, -0.99999988079)] {
+    println!(
+        "basis error (Duff et al.'s metric; accept < 1e-10), worst over the sweep of 1 + z ∈ [1e-7, 1]:"
+    );
+    println!(
+        "  Frisvad 2012:   {:.2e} at 1 + z = {:.2e}",
+        worst_f.0, worst_f.1
+    );
+    println!(
+        "  Duff et al. 2017: {:.2e} at 1 + z = {:.2e}",
+        worst_d.0, worst_d.1
+    );
+    for n in [
+        Vec3::new(0.00038527316, 0.00038460016, -0.99999988079),
+        Vec3::new(-0.00019813581, -0.00008946839, -0.99999988079),
+    ] {
         let (tf, bf) = onb_frisvad(n);
         let (td, bd) = onb_duff(n);
-        println!("  Duff et al.'s bad vector {n}: Frisvad {:.2e}, Duff {:.2e}", basis_error(tf, bf, n), basis_error(td, bd, n));
+        println!(
+            "  Duff et al.'s bad vector {n}: Frisvad {:.2e}, Duff {:.2e}",
+            basis_error(tf, bf, n),
+            basis_error(td, bd, n)
+        );
     }
     // The seed's listing with GLSL's sign(0) = 0, on the equator.
     let n = Vec3::X;
     let s = 0.0f32; // sign(n.z) in GLSL
     let a = -1.0 / (s + n.z);
     let t = Vec3::new(1.0 + s * n.x * n.x * a, s * n.x * n.y * a, -s * n.x);
-    println!("  the seed's GLSL listing (sign(0) = 0) at n = +x: T = {t} — broken; onb_duff: {:?}", onb_duff(n));
+    println!(
+        "  the seed's GLSL listing (sign(0) = 0) at n = +x: T = {t} — broken; onb_duff: {:?}",
+        onb_duff(n)
+    );
 
     figure!(dir, "frames", (900, 560), |root| {
         let mut chart = ChartBuilder::on(&root)
-            .caption("orthonormal basis error as the normal approaches −z", common::caption_font())
-            .margin(14).x_label_area_size(45).y_label_area_size(70)
+            .caption(
+                "orthonormal basis error as the normal approaches −z",
+                common::caption_font(),
+            )
+            .margin(14)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
             .build_cartesian_2d((5e-8f64..1.0f64).log_scale(), (FLOOR..1.0f64).log_scale())?;
-        chart.configure_mesh().x_desc("1 + z").y_desc("mean squared deviation from orthonormality")
-            .x_label_formatter(&|x| format!("{x:.0e}")).y_label_formatter(&|y| format!("{y:.0e}"))
-            .label_style(common::label_font()).draw()?;
-        common::line(&mut chart, "Frisvad 2012", frisvad.clone(), common::palette(1).stroke_width(2))?;
-        common::line(&mut chart, "Duff et al. 2017", duff.clone(), common::palette(0).stroke_width(2))?;
-        common::line(&mut chart, "acceptance threshold 1e-10", vec![(5e-8, 1e-10), (1.0, 1e-10)], BLACK.mix(0.6).stroke_width(1))?;
+        chart
+            .configure_mesh()
+            .x_desc("1 + z")
+            .y_desc("mean squared deviation from orthonormality")
+            .x_label_formatter(&|x| format!("{x:.0e}"))
+            .y_label_formatter(&|y| format!("{y:.0e}"))
+            .label_style(common::label_font())
+            .draw()?;
+        common::line(
+            &mut chart,
+            "Frisvad 2012",
+            frisvad.clone(),
+            common::palette(1).stroke_width(2),
+        )?;
+        common::line(
+            &mut chart,
+            "Duff et al. 2017",
+            duff.clone(),
+            common::palette(0).stroke_width(2),
+        )?;
+        common::line(
+            &mut chart,
+            "acceptance threshold 1e-10",
+            vec![(5e-8, 1e-10), (1.0, 1e-10)],
+            BLACK.mix(0.6).stroke_width(1),
+        )?;
         common::legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     });

@@ -44,7 +44,11 @@ impl Slab {
     /// `L(μ) μ`, the single-scattered flux per solid angle leaving the far face (see the
     /// module docs), for a phase function of asymmetry g.
     fn exitant(&self, phase: &HenyeyGreenstein, mu: f64) -> f64 {
-        let p = phase.pdf(Vec3::new((1.0 - mu * mu).max(0.0).sqrt() as f32, 0.0, mu as f32)) as f64;
+        let p = phase.pdf(Vec3::new(
+            (1.0 - mu * mu).max(0.0).sqrt() as f32,
+            0.0,
+            mu as f32,
+        )) as f64;
         let (st, d) = (self.sigma_t, self.depth);
         let path = if (1.0 - mu).abs() < 1e-9 {
             d
@@ -58,7 +62,14 @@ impl Slab {
     /// on 1000 points per bin (the integrand is smooth in μ: its error is ~10⁻⁷ of it).
     fn binned(&self, phase: &HenyeyGreenstein, bins: usize) -> Vec<f64> {
         (0..bins)
-            .map(|b| (0..1000).map(|k| self.exitant(phase, (b as f64 + (k as f64 + 0.5) / 1000.0) / bins as f64)).sum::<f64>() / 1000.0)
+            .map(|b| {
+                (0..1000)
+                    .map(|k| {
+                        self.exitant(phase, (b as f64 + (k as f64 + 0.5) / 1000.0) / bins as f64)
+                    })
+                    .sum::<f64>()
+                    / 1000.0
+            })
             .collect()
     }
 }
@@ -75,7 +86,14 @@ enum Directions {
 /// `n` photons: per bin of μ the estimate of `L μ` (the bin's tally over `n · 2π Δμ`) and
 /// its standard error; and the transmitted single-scattered flux (all bins) with its
 /// standard error.
-fn simulate(slab: Slab, phase: &HenyeyGreenstein, directions: Directions, bins: usize, n: usize, seed: u64) -> (Vec<(f64, f64)>, (f64, f64)) {
+fn simulate(
+    slab: Slab,
+    phase: &HenyeyGreenstein,
+    directions: Directions,
+    bins: usize,
+    n: usize,
+    seed: u64,
+) -> (Vec<(f64, f64)>, (f64, f64)) {
     let mut rng = Pcg64::seed_from_u64(seed);
     let flight = Exponential::new(slab.sigma_t as f32).expect("a positive extinction");
     // The exponential restricted to [0, d]: u scaled into the CDF's range below d.
@@ -121,48 +139,98 @@ fn simulate(slab: Slab, phase: &HenyeyGreenstein, directions: Directions, bins: 
 
 /// The largest |z| of the estimates against the closed form.
 fn worst_z(estimates: &[(f64, f64)], exact: &[f64]) -> f64 {
-    estimates.iter().zip(exact).map(|(&(m, se), &e)| ((m - e) / se).abs()).fold(0.0, f64::max)
+    estimates
+        .iter()
+        .zip(exact)
+        .map(|(&(m, se), &e)| ((m - e) / se).abs())
+        .fold(0.0, f64::max)
 }
 
 fn main() -> common::Result {
     common::register_font();
     let dir = common::out_dir()?;
-    let slab = Slab { sigma_t: 1.0, sigma_s: 0.8, depth: 1.0 };
+    let slab = Slab {
+        sigma_t: 1.0,
+        sigma_s: 0.8,
+        depth: 1.0,
+    };
     let bins = 20;
     let mut curves = Vec::new();
     for g in [0.7f32, -0.3] {
         let phase = HenyeyGreenstein::new(g)?;
         let exact = slab.binned(&phase, bins);
-        println!("g = {g}: single-scattered L·μ leaving the slab (σt = 1, σs = 0.8, d = 1), 10⁶ photons");
+        println!(
+            "g = {g}: single-scattered L·μ leaving the slab (σt = 1, σs = 0.8, d = 1), 10⁶ photons"
+        );
         let mut est = Vec::new();
         let flux = exact.iter().sum::<f64>() * std::f64::consts::TAU / bins as f64;
         for directions in [Directions::Phase, Directions::Uniform] {
             let (e, (total, total_se)) = simulate(slab, &phase, directions, bins, 1_000_000, 7);
             let mean_se = e.iter().map(|x| x.1 / x.0.max(1e-300)).sum::<f64>() / bins as f64;
-            println!("  {directions:?} directions: largest |z| over the {bins} bins {:.2}; mean relative standard error of a bin {:.3} %; transmitted flux {total:.5} ± {total_se:.5} (closed form {flux:.5}, relative standard error {:.3} %)", worst_z(&e, &exact), 100.0 * mean_se, 100.0 * total_se / total);
+            println!(
+                "  {directions:?} directions: largest |z| over the {bins} bins {:.2}; mean relative standard error of a bin {:.3} %; transmitted flux {total:.5} ± {total_se:.5} (closed form {flux:.5}, relative standard error {:.3} %)",
+                worst_z(&e, &exact),
+                100.0 * mean_se,
+                100.0 * total_se / total
+            );
             est.push(e);
         }
         for (b, x) in exact.iter().enumerate().step_by(4) {
-            println!("    μ ∈ [{:.2}, {:.2}): closed form {x:.5}, phase sampling {:.5} ± {:.5}", b as f64 / bins as f64, (b + 1) as f64 / bins as f64, est[0][b].0, est[0][b].1);
+            println!(
+                "    μ ∈ [{:.2}, {:.2}): closed form {x:.5}, phase sampling {:.5} ± {:.5}",
+                b as f64 / bins as f64,
+                (b + 1) as f64 / bins as f64,
+                est[0][b].0,
+                est[0][b].1
+            );
         }
         curves.push((g, exact, est.swap_remove(0)));
     }
     figure!(dir, "media_slab", (900, 560), |root| {
         root.fill(&WHITE)?;
-        let top = curves.iter().flat_map(|c| c.1.iter()).fold(0.0f64, |a, &b| a.max(b)) * 1.1;
+        let top = curves
+            .iter()
+            .flat_map(|c| c.1.iter())
+            .fold(0.0f64, |a, &b| a.max(b))
+            * 1.1;
         let mut chart = ChartBuilder::on(&root)
-            .caption("Single scattering out of a slab: closed form (lines), HG sampling (points, ±2 se)", common::caption_font())
+            .caption(
+                "Single scattering out of a slab: closed form (lines), HG sampling (points, ±2 se)",
+                common::caption_font(),
+            )
             .margin(14)
             .x_label_area_size(46)
             .y_label_area_size(64)
             .build_cartesian_2d(0.0..1.0, 0.0..top)?;
-        chart.configure_mesh().x_desc("μ = cos θ at the far face").y_desc("L μ (beam of unit irradiance)").label_style(common::label_font()).draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("μ = cos θ at the far face")
+            .y_desc("L μ (beam of unit irradiance)")
+            .label_style(common::label_font())
+            .draw()?;
         for (k, (g, exact, est)) in curves.iter().enumerate() {
             let colour = common::palette(k);
             let mid = |b: usize| (b as f64 + 0.5) / bins as f64;
-            chart.draw_series(LineSeries::new(exact.iter().enumerate().map(|(b, &x)| (mid(b), x)), colour.stroke_width(2)))?.label(format!("g = {g}")).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-            chart.draw_series(est.iter().enumerate().map(|(b, &(m, se))| PathElement::new(vec![(mid(b), m - 2.0 * se), (mid(b), m + 2.0 * se)], colour.stroke_width(2))))?;
-            chart.draw_series(est.iter().enumerate().map(|(b, &(m, _))| Circle::new((mid(b), m), 3, colour.filled())))?;
+            chart
+                .draw_series(LineSeries::new(
+                    exact.iter().enumerate().map(|(b, &x)| (mid(b), x)),
+                    colour.stroke_width(2),
+                ))?
+                .label(format!("g = {g}"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            chart.draw_series(est.iter().enumerate().map(|(b, &(m, se))| {
+                PathElement::new(
+                    vec![(mid(b), m - 2.0 * se), (mid(b), m + 2.0 * se)],
+                    colour.stroke_width(2),
+                )
+            }))?;
+            chart.draw_series(
+                est.iter()
+                    .enumerate()
+                    .map(|(b, &(m, _))| Circle::new((mid(b), m), 3, colour.filled())),
+            )?;
         }
         common::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
@@ -187,22 +255,46 @@ mod tests {
     /// directions without the `4π`.
     /// The base seed: `PATHMATH_TEST_SEED` when set (a seed sweep), 11 otherwise.
     fn seed() -> u64 {
-        std::env::var("PATHMATH_TEST_SEED").ok().and_then(|s| s.trim().parse().ok()).unwrap_or(11)
+        std::env::var("PATHMATH_TEST_SEED")
+            .ok()
+            .and_then(|s| s.trim().parse().ok())
+            .unwrap_or(11)
     }
 
     #[test]
     fn both_estimators_match_the_closed_form_in_every_bin() {
-        let slab = Slab { sigma_t: 1.0, sigma_s: 0.8, depth: 1.0 };
+        let slab = Slab {
+            sigma_t: 1.0,
+            sigma_s: 0.8,
+            depth: 1.0,
+        };
         let z_max = 3.83;
         for (k, g) in [0.7f32, -0.3].into_iter().enumerate() {
             let phase = HenyeyGreenstein::new(g).unwrap();
             let exact = slab.binned(&phase, 20);
-            for (j, directions) in [Directions::Phase, Directions::Uniform].into_iter().enumerate() {
-                let (e, _) = simulate(slab, &phase, directions, 20, 2_000_000, seed() * 1000 + 10 * k as u64 + j as u64);
+            for (j, directions) in [Directions::Phase, Directions::Uniform]
+                .into_iter()
+                .enumerate()
+            {
+                let (e, _) = simulate(
+                    slab,
+                    &phase,
+                    directions,
+                    20,
+                    2_000_000,
+                    seed() * 1000 + 10 * k as u64 + j as u64,
+                );
                 let scale = exact.iter().sum::<f64>() / exact.len() as f64;
                 for (b, (&(m, se), &x)) in e.iter().zip(&exact).enumerate() {
-                    assert!(m.is_finite() && se.is_finite() && se <= 0.01 * x.max(scale), "g = {g}, {directions:?}, bin {b}: {m} ± {se} cannot resolve 5 % of {}", x.max(scale));
-                    assert!(((m - x) / se).abs() <= z_max, "g = {g}, {directions:?}, bin {b}: {m} ± {se} against the closed form {x}");
+                    assert!(
+                        m.is_finite() && se.is_finite() && se <= 0.01 * x.max(scale),
+                        "g = {g}, {directions:?}, bin {b}: {m} ± {se} cannot resolve 5 % of {}",
+                        x.max(scale)
+                    );
+                    assert!(
+                        ((m - x) / se).abs() <= z_max,
+                        "g = {g}, {directions:?}, bin {b}: {m} ± {se} against the closed form {x}"
+                    );
                 }
             }
         }

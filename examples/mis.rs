@@ -43,7 +43,11 @@ impl Scene {
 
     /// `f(ω) = L(ω) · lobe(ω) · max(0, cos θ)`.
     fn f(&self, w: Vec3) -> f64 {
-        if self.light.pdf(w) > 0.0 { self.radiance * self.lobe.pdf(w) as f64 * w.z.max(0.0) as f64 } else { 0.0 }
+        if self.light.pdf(w) > 0.0 {
+            self.radiance * self.lobe.pdf(w) as f64 * w.z.max(0.0) as f64
+        } else {
+            0.0
+        }
     }
 }
 
@@ -56,7 +60,14 @@ const STRATEGIES: [(&str, Heuristic, [u32; 2]); 4] = [
 
 fn estimate(scene: &Scene, h: Heuristic, counts: [u32; 2], rng: &mut Pcg64) -> Estimate {
     let strategies: [&dyn Warp<Point = Vec3>; 2] = [&scene.lobe, &scene.light];
-    multi_sample(&strategies, &counts, h, |w| scene.f(w), 200_000, || Vec2::new(rng.random(), rng.random()))
+    multi_sample(
+        &strategies,
+        &counts,
+        h,
+        |w| scene.f(w),
+        200_000,
+        || Vec2::new(rng.random(), rng.random()),
+    )
 }
 
 fn main() -> common::Result {
@@ -66,18 +77,37 @@ fn main() -> common::Result {
 
     let exponents = [10.0f32, 100.0, 1000.0, 10000.0];
     let lights = [0.3f32, 0.1, 0.03, 0.01];
-    println!("Variance of one estimate (2 samples: 2 from one strategy, or 1 + 1 with MIS), 2·10⁵ estimates each;");
-    println!("the light has power 1, so every mean is the lobe's average over the light's cone times cos θ.\n");
-    println!("{:>8} {:>7} | {:>12} {:>12} {:>12} {:>12} | {:<10} {:>6}", "lobe n", "light", "lobe only", "light only", "balance", "power", "best", "pow/bal");
+    println!(
+        "Variance of one estimate (2 samples: 2 from one strategy, or 1 + 1 with MIS), 2·10⁵ estimates each;"
+    );
+    println!(
+        "the light has power 1, so every mean is the lobe's average over the light's cone times cos θ.\n"
+    );
+    println!(
+        "{:>8} {:>7} | {:>12} {:>12} {:>12} {:>12} | {:<10} {:>6}",
+        "lobe n", "light", "lobe only", "light only", "balance", "power", "best", "pow/bal"
+    );
     let mut rows = Vec::new();
     let (mut power_wins, mut dominant_ratios, mut bound_holds) = (0, Vec::new(), true);
     for &n in &exponents {
         for &a in &lights {
             let scene = Scene::new(n, a);
-            let e: Vec<Estimate> = STRATEGIES.iter().map(|(_, h, c)| estimate(&scene, *h, *c, &mut rng)).collect();
+            let e: Vec<Estimate> = STRATEGIES
+                .iter()
+                .map(|(_, h, c)| estimate(&scene, *h, *c, &mut rng))
+                .collect();
             // Every strategy is unbiased: the four means agree within their errors.
-            let worst = e.iter().map(|x| ((x.mean - e[2].mean) / (x.standard_error.powi(2) + e[2].standard_error.powi(2)).sqrt()).abs()).fold(0.0, f64::max);
-            let best = (0..4).min_by(|&i, &j| e[i].variance.total_cmp(&e[j].variance)).unwrap_or(0);
+            let worst = e
+                .iter()
+                .map(|x| {
+                    ((x.mean - e[2].mean)
+                        / (x.standard_error.powi(2) + e[2].standard_error.powi(2)).sqrt())
+                    .abs()
+                })
+                .fold(0.0, f64::max);
+            let best = (0..4)
+                .min_by(|&i, &j| e[i].variance.total_cmp(&e[j].variance))
+                .unwrap_or(0);
             let ratio = e[3].variance / e[2].variance;
             let single = (e[0].variance / e[1].variance).max(e[1].variance / e[0].variance);
             if ratio < 1.0 {
@@ -100,8 +130,13 @@ fn main() -> common::Result {
         }
     }
     dominant_ratios.sort_by(f64::total_cmp);
-    println!("\nBalance heuristic within Veach's bound (≤ 2·min single + μ²/2) in every row: {bound_holds}");
-    println!("Power beats balance in {power_wins} of {} configurations.", rows.len());
+    println!(
+        "\nBalance heuristic within Veach's bound (≤ 2·min single + μ²/2) in every row: {bound_holds}"
+    );
+    println!(
+        "Power beats balance in {power_wins} of {} configurations.",
+        rows.len()
+    );
     if let (Some(lo), Some(hi)) = (dominant_ratios.first(), dominant_ratios.last()) {
         println!(
             "Where one strategy is ≥ 100× better than the other ({} rows), power/balance ranges {lo:.3}…{hi:.3} (median {:.3}): \
@@ -112,8 +147,12 @@ fn main() -> common::Result {
     }
 
     let slice_scene = Scene::new(1000.0, 0.03);
-    figure!(dir, "mis_slice", (1000, 760), |root| { slice(&root, &slice_scene) });
-    figure!(dir, "mis_variance", (1000, 900), |root| { variance_plot(&root, &rows, &lights) });
+    figure!(dir, "mis_slice", (1000, 760), |root| {
+        slice(&root, &slice_scene)
+    });
+    figure!(dir, "mis_variance", (1000, 900), |root| {
+        variance_plot(&root, &rows, &lights)
+    });
     Ok(())
 }
 
@@ -128,15 +167,23 @@ where
     DB::ErrorType: 'static,
 {
     let (lo, hi) = (36f64.to_radians(), 45f64.to_radians());
-    let ts: Vec<f64> = (0..=1200).map(|i| lo + (hi - lo) * i as f64 / 1200.0).collect();
+    let ts: Vec<f64> = (0..=1200)
+        .map(|i| lo + (hi - lo) * i as f64 / 1200.0)
+        .collect();
     let (top, bottom) = root.split_vertically(430);
     let mut chart = ChartBuilder::on(&top)
-        .caption("Lobe n = 1000 times a light of radius 0.03 rad, along the plane of both axes", common::caption_font())
+        .caption(
+            "Lobe n = 1000 times a light of radius 0.03 rad, along the plane of both axes",
+            common::caption_font(),
+        )
         .margin(10)
         .margin_right(24)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .build_cartesian_2d(lo.to_degrees()..hi.to_degrees(), (1e-2f64..1e5f64).log_scale())?;
+        .build_cartesian_2d(
+            lo.to_degrees()..hi.to_degrees(),
+            (1e-2f64..1e5f64).log_scale(),
+        )?;
     chart
         .configure_mesh()
         .x_desc("θ (degrees)")
@@ -150,7 +197,10 @@ where
         ("light pdf", Box::new(|w| s.light.pdf(w) as f64)),
     ];
     for (k, (name, g)) in series.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = ts.iter().map(|&t| (t.to_degrees(), g(along(t)).max(1e-2))).collect();
+        let pts: Vec<(f64, f64)> = ts
+            .iter()
+            .map(|&t| (t.to_degrees(), g(along(t)).max(1e-2)))
+            .collect();
         common::line(&mut chart, name, pts, common::palette(k).stroke_width(2))?;
     }
     common::legend(&mut chart, SeriesLabelPosition::UpperRight)?;
@@ -162,35 +212,70 @@ where
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d(lo.to_degrees()..hi.to_degrees(), 0.0..1.05)?;
-    chart.configure_mesh().x_desc("θ (degrees)").y_desc("w_light").label_style(common::label_font()).draw()?;
-    for (k, (name, h)) in [("balance", Heuristic::Balance), ("power (β = 2)", Heuristic::Power(2.0))].iter().enumerate() {
+    chart
+        .configure_mesh()
+        .x_desc("θ (degrees)")
+        .y_desc("w_light")
+        .label_style(common::label_font())
+        .draw()?;
+    for (k, (name, h)) in [
+        ("balance", Heuristic::Balance),
+        ("power (β = 2)", Heuristic::Power(2.0)),
+    ]
+    .iter()
+    .enumerate()
+    {
         let pts: Vec<(f64, f64)> = ts
             .iter()
             .map(|&t| {
                 let w = along(t);
-                (t.to_degrees(), h.weight(1, &[(1, s.lobe.pdf(w)), (1, s.light.pdf(w))]) as f64)
+                (
+                    t.to_degrees(),
+                    h.weight(1, &[(1, s.lobe.pdf(w)), (1, s.light.pdf(w))]) as f64,
+                )
             })
             .collect();
-        common::line(&mut chart, name, pts, common::palette(3 + k).stroke_width(2))?;
+        common::line(
+            &mut chart,
+            name,
+            pts,
+            common::palette(3 + k).stroke_width(2),
+        )?;
     }
     common::legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
-fn variance_plot<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, rows: &[(f32, f32, Vec<Estimate>)], lights: &[f32]) -> common::Result
+fn variance_plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    rows: &[(f32, f32, Vec<Estimate>)],
+    lights: &[f32],
+) -> common::Result
 where
     DB::ErrorType: 'static,
 {
     // Two by two: at the page's 750 px every text is ≥ 12 px.
-    let areas = root.titled("Variance per estimate vs light radius, for four lobes (log scale)", common::caption_font())?.split_evenly((2, 2));
+    let areas = root
+        .titled(
+            "Variance per estimate vs light radius, for four lobes (log scale)",
+            common::caption_font(),
+        )?
+        .split_evenly((2, 2));
     for (area, chunk) in areas.iter().zip(rows.chunks(lights.len())) {
-        let (vmin, vmax) = chunk.iter().flat_map(|r| r.2.iter().map(|e| e.variance)).filter(|v| *v > 0.0).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+        let (vmin, vmax) = chunk
+            .iter()
+            .flat_map(|r| r.2.iter().map(|e| e.variance))
+            .filter(|v| *v > 0.0)
+            .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let mut chart = ChartBuilder::on(area)
             .caption(format!("lobe n = {}", chunk[0].0), ("sans-serif", 20))
             .margin(10)
             .x_label_area_size(48)
             .y_label_area_size(84)
-            .build_cartesian_2d((0.008f64..0.4f64).log_scale(), ((vmin * 0.5).max(1e-12)..vmax * 2.0).log_scale())?;
+            .build_cartesian_2d(
+                (0.008f64..0.4f64).log_scale(),
+                ((vmin * 0.5).max(1e-12)..vmax * 2.0).log_scale(),
+            )?;
         chart
             .configure_mesh()
             .x_desc("light radius (rad)")
@@ -203,9 +288,17 @@ where
             .axis_desc_style(("sans-serif", 17))
             .draw()?;
         for (k, (name, _, _)) in STRATEGIES.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = chunk.iter().map(|r| (r.1 as f64, r.2[k].variance.max(1e-12))).collect();
+            let pts: Vec<(f64, f64)> = chunk
+                .iter()
+                .map(|r| (r.1 as f64, r.2[k].variance.max(1e-12)))
+                .collect();
             let style = common::palette(k).stroke_width(2);
-            chart.draw_series(PointSeries::of_element(pts.clone(), 4, style, &|c, s, st| Circle::new(c, s, st.filled())))?;
+            chart.draw_series(PointSeries::of_element(
+                pts.clone(),
+                4,
+                style,
+                &|c, s, st| Circle::new(c, s, st.filled()),
+            ))?;
             common::line(&mut chart, name, pts, style)?;
         }
         if chunk[0].0 == 1000.0 {

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
 use pathmath::testing::wrong::CosineWithUniformPdf;
-use pathmath::testing::{self, ChiSquareConfig, ChiSquareReport, Checks, DomainPoint};
+use pathmath::testing::{self, Checks, ChiSquareConfig, ChiSquareReport, DomainPoint};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -41,7 +41,10 @@ struct Panel {
 }
 
 fn circle(r: f64) -> Vec<(f64, f64)> {
-    (0..=128).map(|i| (i as f64 / 128.0 * 2.0 * PI).sin_cos()).map(|(s, c)| (r * c, r * s)).collect()
+    (0..=128)
+        .map(|i| (i as f64 / 128.0 * 2.0 * PI).sin_cos())
+        .map(|(s, c)| (r * c, r * s))
+        .collect()
 }
 
 /// 1024 points of `warp` from a 32 × 32 jittered grid (stratified, so that structure in
@@ -51,18 +54,39 @@ where
     W::Point: DomainPoint,
 {
     let points = (0..1024)
-        .map(|k| Vec2::new(((k / 32) as f32 + rng.random::<f32>()) / 32.0, ((k % 32) as f32 + rng.random::<f32>()) / 32.0))
+        .map(|k| {
+            Vec2::new(
+                ((k / 32) as f32 + rng.random::<f32>()) / 32.0,
+                ((k % 32) as f32 + rng.random::<f32>()) / 32.0,
+            )
+        })
         .map(|u| project(warp.sample(u).to_vec3(), planar))
         .collect();
     let (range, outline) = match warp.domain() {
-        Domain::Square => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)]]),
+        Domain::Square => (
+            (0.0, 1.0),
+            vec![vec![
+                (0.0, 0.0),
+                (1.0, 0.0),
+                (1.0, 1.0),
+                (0.0, 1.0),
+                (0.0, 0.0),
+            ]],
+        ),
         Domain::Disk => ((-1.05, 1.05), vec![circle(1.0)]),
-        Domain::Triangle => ((0.0, 1.0), vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]]),
+        Domain::Triangle => (
+            (0.0, 1.0),
+            vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.0, 0.0)]],
+        ),
         // A rectangle inside the unit square (a window of a table) is drawn in the square.
         Domain::Rectangle { min, max } => {
             let (a, b) = ((min.x as f64, min.y as f64), (max.x as f64, max.y as f64));
             let inside = a.0.min(a.1) >= 0.0 && b.0.max(b.1) <= 1.0;
-            let range = if inside { (0.0, 1.0) } else { (a.0.min(a.1), b.0.max(b.1)) };
+            let range = if inside {
+                (0.0, 1.0)
+            } else {
+                (a.0.min(a.1), b.0.max(b.1))
+            };
             (range, vec![vec![a, (b.0, a.1), b, (a.0, b.1), a]])
         }
         // The equator projects to radius √2, the far pole to 2.
@@ -70,7 +94,12 @@ where
         // domain added later is most likely one of directions too).
         _ => ((-2.05, 2.05), vec![circle(2.0), circle(2f64.sqrt())]),
     };
-    Panel { name: name.into(), points, range, outline }
+    Panel {
+        name: name.into(),
+        points,
+        range,
+        outline,
+    }
 }
 
 /// A 1-D shape lifted to the plane, `(x, u₁)`, drawn with its interval squeezed onto
@@ -99,7 +128,10 @@ impl<W: Warp<Point = Vec2>> Squeezed<W> {
     fn bounds(&self) -> (f32, f32) {
         match self.0.domain() {
             Domain::Rectangle { min, max } => {
-                let (lo, hi) = (self.0.sample(Vec2::new(0.0005, 0.5)).x, self.0.sample(Vec2::new(0.9995, 0.5)).x);
+                let (lo, hi) = (
+                    self.0.sample(Vec2::new(0.0005, 0.5)).x,
+                    self.0.sample(Vec2::new(0.9995, 0.5)).x,
+                );
                 (lo.min(hi).max(min.x), lo.max(hi).min(max.x))
             }
             _ => (0.0, 1.0),
@@ -115,8 +147,16 @@ impl Warp for Ris {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
         let mut rng = Pcg64::seed_from_u64(((u.x.to_bits() as u64) << 32) | u.y.to_bits() as u64);
-        let draws: Vec<(Vec2, f32)> = (0..self.0).map(|_| (Vec2::new(rng.random(), rng.random()), rng.random())).collect();
-        resample(&UnitSquare, |p: Vec2| 0.05 + p.x * p.x, draws.iter().map(|d| d.0), draws.iter().map(|d| d.1)).map_or(u, |s| s.point)
+        let draws: Vec<(Vec2, f32)> = (0..self.0)
+            .map(|_| (Vec2::new(rng.random(), rng.random()), rng.random()))
+            .collect();
+        resample(
+            &UnitSquare,
+            |p: Vec2| 0.05 + p.x * p.x,
+            draws.iter().map(|d| d.0),
+            draws.iter().map(|d| d.1),
+        )
+        .map_or(u, |s| s.point)
     }
     fn pdf(&self, _: Vec2) -> f32 {
         unreachable!("drawn only")
@@ -156,10 +196,18 @@ impl Warp for TriangleInPlane {
         Vec2::new(b.x, b.y)
     }
     fn pdf(&self, p: Vec2) -> f32 {
-        if p.min_element() >= 0.0 && p.x + p.y <= 1.0 { 2.0 } else { 0.0 }
+        if p.min_element() >= 0.0 && p.x + p.y <= 1.0 {
+            2.0
+        } else {
+            0.0
+        }
     }
     fn invert(&self, p: Vec2) -> Option<Vec2> {
-        Some(invert_uniform_triangle(Vec3::new(p.x, p.y, 1.0 - p.x - p.y)))
+        Some(invert_uniform_triangle(Vec3::new(
+            p.x,
+            p.y,
+            1.0 - p.x - p.y,
+        )))
     }
     fn domain(&self) -> Domain {
         Domain::Triangle
@@ -211,11 +259,18 @@ fn main() -> common::Result {
 
     let wo = Vec3::new(1.2f32.sin(), 0.0, 1.2f32.cos());
     let ggx = TrowbridgeReitz::new(0.3);
-    let tri = SphericalTriangle::new(Vec3::new(0.9, -0.2, 0.4), Vec3::new(-0.1, 0.8, 0.5), Vec3::new(-0.4, -0.5, 0.8)).ok_or("degenerate triangle")?;
+    let tri = SphericalTriangle::new(
+        Vec3::new(0.9, -0.2, 0.4),
+        Vec3::new(-0.1, 0.8, 0.5),
+        Vec3::new(-0.4, -0.5, 0.8),
+    )
+    .ok_or("degenerate triangle")?;
     let env = Distribution2D::new(&sky(), 32, 16)?;
 
     // The gallery, and every check on every warp shown in it.
-    println!("Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 27 tests):");
+    println!(
+        "Every check per warp (testing::verify, defaults: 10⁶-sample chi-square, Šidák over 27 tests):"
+    );
     let t = 27;
     let mut all = true;
     all &= check("disk, polar", &UniformDiskPolar, 1, t);
@@ -227,38 +282,111 @@ fn main() -> common::Result {
     all &= check("cosine hemisphere", &CosineHemisphere, 7, t);
     all &= check("cone θmax = 0.5", &UniformCone::from_angle(0.5), 8, t);
     // A power-cosine lobe is truly 0 at its rim, where the square's edge goes: no positivity check.
-    all &= check_with("power cosine n = 20", &PowerCosine::new(20.0), Checks::default().seed(9).tests(t).zero_density_allowed());
-    all &= check("GGX visible normals", &VisibleNormals { distribution: ggx, wo }, 10, t);
-    all &= check("GGX reflection", &VisibleReflection { distribution: ggx, wo }, 11, t);
+    all &= check_with(
+        "power cosine n = 20",
+        &PowerCosine::new(20.0),
+        Checks::default().seed(9).tests(t).zero_density_allowed(),
+    );
+    all &= check(
+        "GGX visible normals",
+        &VisibleNormals {
+            distribution: ggx,
+            wo,
+        },
+        10,
+        t,
+    );
+    all &= check(
+        "GGX reflection",
+        &VisibleReflection {
+            distribution: ggx,
+            wo,
+        },
+        11,
+        t,
+    );
     all &= check("spherical triangle (Arvo)", &tri, 12, t);
-    all &= check("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, 14, t);
-    all &= check("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, 15, t);
-    all &= check("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, 16, t);
-    all &= check("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, 17, t);
-    let (tent, gauss) = (PixelFilter::tent(Vec2::splat(1.5)).ok_or("r")?, PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("σ")?);
+    all &= check(
+        "Henyey–Greenstein g = 0.6",
+        &HenyeyGreenstein::new(0.6)?,
+        14,
+        t,
+    );
+    all &= check(
+        "Henyey–Greenstein g = −0.3",
+        &HenyeyGreenstein::new(-0.3)?,
+        15,
+        t,
+    );
+    all &= check(
+        "von Mises–Fisher κ = 20",
+        &VonMisesFisher::new(20.0).ok_or("κ")?,
+        16,
+        t,
+    );
+    all &= check(
+        "Beckmann normals α = 0.3",
+        &BeckmannNormals::new(0.3).ok_or("α")?,
+        17,
+        t,
+    );
+    let (tent, gauss) = (
+        PixelFilter::tent(Vec2::splat(1.5)).ok_or("r")?,
+        PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("σ")?,
+    );
     let linear = Linear::new(0.2, 5.0).ok_or("a, b")?;
     all &= check("Box–Muller pair", &TwoNormal, 18, t);
     // The tent is truly 0 at its edges, where the square's edge goes: no positivity check.
-    all &= check_with("tent filter r = 1.5", &tent, Checks::default().seed(19).tests(t).zero_density_allowed());
+    all &= check_with(
+        "tent filter r = 1.5",
+        &tent,
+        Checks::default().seed(19).tests(t).zero_density_allowed(),
+    );
     all &= check("Gaussian filter σ = 0.5, r = 1.5", &gauss, 20, t);
     all &= check("linear a = 0.2, b = 5", &linear, 21, t);
     let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0]).ok_or("w")?;
-    let (exponential, normal) = (Exponential::new(0.5).ok_or("rate")?, Normal::new(0.0, 1.0).ok_or("σ")?);
+    let (exponential, normal) = (
+        Exponential::new(0.5).ok_or("rate")?,
+        Normal::new(0.0, 1.0).ok_or("σ")?,
+    );
     let logistic = Logistic::new(0.3, -std::f32::consts::PI, std::f32::consts::PI).ok_or("s")?;
     // The bilinear density is truly 0 at its zero corner's edges: no positivity check.
-    all &= check_with("bilinear (0, 1, 2, 4)", &bilinear, Checks::default().seed(22).tests(t).zero_density_allowed());
+    all &= check_with(
+        "bilinear (0, 1, 2, 4)",
+        &bilinear,
+        Checks::default().seed(22).tests(t).zero_density_allowed(),
+    );
     all &= check("exponential a = 0.5", &exponential, 23, t);
     all &= check("logistic s = 0.3 on [−π, π]", &logistic, 24, t);
     all &= check("normal (inverse CDF)", &normal, 25, t);
     let windowed = WindowedDistribution2D::new(&sky(), 32, 16)?;
     let (wa, wb) = (Vec2::new(0.5, 0.1), Vec2::new(0.9, 0.6));
-    let mitchell = TabulatedFilter::new(|p: Vec2| mitchell_netravali(p.x, 1.0 / 3.0, 1.0 / 3.0) * mitchell_netravali(p.y, 1.0 / 3.0, 1.0 / 3.0), Vec2::splat(2.0), (48, 48))?;
+    let mitchell = TabulatedFilter::new(
+        |p: Vec2| {
+            mitchell_netravali(p.x, 1.0 / 3.0, 1.0 / 3.0)
+                * mitchell_netravali(p.y, 1.0 / 3.0, 1.0 / 3.0)
+        },
+        Vec2::splat(2.0),
+        (48, 48),
+    )?;
     // A window of the sky table: its cells' edges are not on the harness's grid, so each
     // χ² cell's expected count is integrated on 48 sub-cells per axis (see tests/windowed.rs).
-    all &= check_with("sky table, window [0.5, 0.9] × [0.1, 0.6]", &windowed.window(wa, wb), Checks::default().seed(26).tests(t).not_invertible().zero_density_allowed().sub(48));
+    all &= check_with(
+        "sky table, window [0.5, 0.9] × [0.1, 0.6]",
+        &windowed.window(wa, wb),
+        Checks::default()
+            .seed(26)
+            .tests(t)
+            .not_invertible()
+            .zero_density_allowed()
+            .sub(48),
+    );
     all &= check("tabulated Mitchell filter", &mitchell, 27, t);
     let wrong = check("cosine samples, uniform pdf", &CosineWithUniformPdf, 13, t);
-    println!("→ every warp passes: {all}; the deliberately wrong one fails: {}", !wrong);
+    println!(
+        "→ every warp passes: {all}; the deliberately wrong one fails: {}",
+        !wrong
+    );
 
     let panels = vec![
         panel("disk, polar", &UniformDiskPolar, true, &mut rng),
@@ -268,41 +396,131 @@ fn main() -> common::Result {
         panel("sphere", &UniformSphere, false, &mut rng),
         panel("hemisphere", &UniformHemisphere, false, &mut rng),
         panel("cosine hemisphere", &CosineHemisphere, false, &mut rng),
-        panel("cone θmax = 0.5", &UniformCone::from_angle(0.5), false, &mut rng),
-        panel("power cosine n = 20", &PowerCosine::new(20.0), false, &mut rng),
-        panel("GGX normals α=0.3, θo=1.2", &VisibleNormals { distribution: ggx, wo }, false, &mut rng),
-        panel("GGX reflection α=0.3", &VisibleReflection { distribution: ggx, wo }, false, &mut rng),
+        panel(
+            "cone θmax = 0.5",
+            &UniformCone::from_angle(0.5),
+            false,
+            &mut rng,
+        ),
+        panel(
+            "power cosine n = 20",
+            &PowerCosine::new(20.0),
+            false,
+            &mut rng,
+        ),
+        panel(
+            "GGX normals α=0.3, θo=1.2",
+            &VisibleNormals {
+                distribution: ggx,
+                wo,
+            },
+            false,
+            &mut rng,
+        ),
+        panel(
+            "GGX reflection α=0.3",
+            &VisibleReflection {
+                distribution: ggx,
+                wo,
+            },
+            false,
+            &mut rng,
+        ),
         panel("spherical triangle", &tri, false, &mut rng),
         // The last row: phase functions and more lobes.
-        panel("Henyey–Greenstein g = 0.6", &HenyeyGreenstein::new(0.6)?, false, &mut rng),
-        panel("Henyey–Greenstein g = −0.3", &HenyeyGreenstein::new(-0.3)?, false, &mut rng),
-        panel("von Mises–Fisher κ = 20", &VonMisesFisher::new(20.0).ok_or("κ")?, false, &mut rng),
-        panel("Beckmann normals α = 0.3", &BeckmannNormals::new(0.3).ok_or("α")?, false, &mut rng),
+        panel(
+            "Henyey–Greenstein g = 0.6",
+            &HenyeyGreenstein::new(0.6)?,
+            false,
+            &mut rng,
+        ),
+        panel(
+            "Henyey–Greenstein g = −0.3",
+            &HenyeyGreenstein::new(-0.3)?,
+            false,
+            &mut rng,
+        ),
+        panel(
+            "von Mises–Fisher κ = 20",
+            &VonMisesFisher::new(20.0).ok_or("κ")?,
+            false,
+            &mut rng,
+        ),
+        panel(
+            "Beckmann normals α = 0.3",
+            &BeckmannNormals::new(0.3).ok_or("α")?,
+            false,
+            &mut rng,
+        ),
         panel("Box–Muller pair", &TwoNormal, true, &mut rng),
         panel("tent filter r = 1.5", &tent, true, &mut rng),
         panel("Gaussian filter σ = 0.5, r = 1.5", &gauss, true, &mut rng),
         panel("linear a = 0.2, b = 5: (x, u₁)", &linear, true, &mut rng),
         panel("bilinear, corners (0, 1, 2, 4)", &bilinear, true, &mut rng),
-        panel("exponential a = 0.5: (x, u₁)", &Squeezed(exponential), true, &mut rng),
-        panel("logistic on [−π, π]: (x, u₁)", &Squeezed(logistic), true, &mut rng),
+        panel(
+            "exponential a = 0.5: (x, u₁)",
+            &Squeezed(exponential),
+            true,
+            &mut rng,
+        ),
+        panel(
+            "logistic on [−π, π]: (x, u₁)",
+            &Squeezed(logistic),
+            true,
+            &mut rng,
+        ),
         panel("normal: (x, u₁)", &Squeezed(normal), true, &mut rng),
         panel("RIS towards 0.05 + x², M = 1", &Ris(1), true, &mut rng),
         panel("RIS towards 0.05 + x², M = 32", &Ris(32), true, &mut rng),
-        panel("sky table in a window", &windowed.window(wa, wb), true, &mut rng),
+        panel(
+            "sky table in a window",
+            &windowed.window(wa, wb),
+            true,
+            &mut rng,
+        ),
         panel("Mitchell filter (tabulated)", &mitchell, true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 2100), |root| { gallery(&root, &panels) });
+    figure!(dir, "sampling_gallery", (1200, 2100), |root| {
+        gallery(&root, &panels)
+    });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
-    let good = testing::chi_square(&CosineHemisphere, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
-    let bad = testing::chi_square(&CosineWithUniformPdf, &ChiSquareConfig { resolution: 24, ..ChiSquareConfig::default() });
+    let good = testing::chi_square(
+        &CosineHemisphere,
+        &ChiSquareConfig {
+            resolution: 24,
+            ..ChiSquareConfig::default()
+        },
+    );
+    let bad = testing::chi_square(
+        &CosineWithUniformPdf,
+        &ChiSquareConfig {
+            resolution: 24,
+            ..ChiSquareConfig::default()
+        },
+    );
     println!("heatmap: cosine hemisphere {good}\n         cosine samples, uniform pdf {bad}");
-    figure!(dir, "sampling_heatmap", (1200, 900), |root| { heatmaps(&root, &[("cosine hemisphere", &good), ("cosine samples, uniform pdf", &bad)]) });
+    figure!(dir, "sampling_heatmap", (1200, 900), |root| {
+        heatmaps(
+            &root,
+            &[
+                ("cosine hemisphere", &good),
+                ("cosine samples, uniform pdf", &bad),
+            ],
+        )
+    });
 
     // The notes' lesson: E = ∫ L cos θ dω with L = 1 (E = π), and with a sky L(ω) = 1 + 2 z²
     // (E = π + 2·2π∫z³dz = π + π = 2π).
     let n = 100_000;
-    let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [("L = 1", |_| 1.0, PI), ("L = 1 + 2cos²θ", |w| 1.0 + 2.0 * (w.z as f64).powi(2), 2.0 * PI)];
+    let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [
+        ("L = 1", |_| 1.0, PI),
+        (
+            "L = 1 + 2cos²θ",
+            |w| 1.0 + 2.0 * (w.z as f64).powi(2),
+            2.0 * PI,
+        ),
+    ];
     let mut bars = Vec::new();
     // Its own generator: the picture does not move when the gallery grows.
     let mut rng = Pcg64::seed_from_u64(15);
@@ -324,13 +542,21 @@ fn main() -> common::Result {
             }
             let mean = s / n as f64;
             let var = (s2 / n as f64 - mean * mean).max(0.0) * n as f64 / (n - 1) as f64;
-            println!("  {name:<16} {strategy:<8} mean {mean:.5} (exact {exact:.5}), variance per sample {var:.5}, std error {:.1e}", (var / n as f64).sqrt());
+            println!(
+                "  {name:<16} {strategy:<8} mean {mean:.5} (exact {exact:.5}), variance per sample {var:.5}, std error {:.1e}",
+                (var / n as f64).sqrt()
+            );
             bars.push((format!("{name}, {strategy}"), var));
         }
     }
     // Uniform, L = 1: f/p = 2π cos θ with cos θ uniform on [0, 1]: variance 4π²/12 = π²/3.
-    println!("  exact variance, uniform, L = 1: π²/3 = {:.5}; cosine, L = 1: 0 (f/p = π for every direction)", PI * PI / 3.0);
-    figure!(dir, "sampling_variance", (900, 500), |root| { variance_bars(&root, &bars) });
+    println!(
+        "  exact variance, uniform, L = 1: π²/3 = {:.5}; cosine, L = 1: 0 (f/p = π for every direction)",
+        PI * PI / 3.0
+    );
+    figure!(dir, "sampling_variance", (900, 500), |root| {
+        variance_bars(&root, &bars)
+    });
     if !all || wrong {
         return Err("a check did not come out as expected (see above)".into());
     }
@@ -341,13 +567,23 @@ fn gallery<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) 
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("1024 points of each warp (directions: equal-area projection about +z)", common::caption_font())?;
+    let root = root.titled(
+        "1024 points of each warp (directions: equal-area projection about +z)",
+        common::caption_font(),
+    )?;
     for (area, p) in root.split_evenly((7, 4)).iter().zip(panels) {
-        let mut chart = ChartBuilder::on(area).caption(&p.name, ("sans-serif", 19)).margin(6).build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.name, ("sans-serif", 19))
+            .margin(6)
+            .build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
             chart.draw_series(LineSeries::new(o.clone(), BLACK.mix(0.35)))?;
         }
-        chart.draw_series(p.points.iter().map(|&q| Circle::new(q, 1, common::palette(0).filled())))?;
+        chart.draw_series(
+            p.points
+                .iter()
+                .map(|&q| Circle::new(q, 1, common::palette(0).filled())),
+        )?;
     }
     Ok(())
 }
@@ -356,23 +592,46 @@ where
 fn diverging(t: f64) -> RGBColor {
     let t = t.clamp(-1.0, 1.0);
     let w = |c: f64| (255.0 * c) as u8;
-    if t >= 0.0 { RGBColor(255, w(1.0 - t), w(1.0 - t)) } else { RGBColor(w(1.0 + t), w(1.0 + t), 255) }
+    if t >= 0.0 {
+        RGBColor(255, w(1.0 - t), w(1.0 - t))
+    } else {
+        RGBColor(w(1.0 + t), w(1.0 + t), 255)
+    }
 }
 
-fn heatmaps<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, reports: &[(&str, &ChiSquareReport)]) -> common::Result
+fn heatmaps<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    reports: &[(&str, &ChiSquareReport)],
+) -> common::Result
 where
     DB::ErrorType: 'static,
 {
     // Shown 750 px wide in the book: every text is at least 18 px here, 11 px there.
-    let root = root.titled("χ² cells: samples per cell, observed and expected, and (obs − exp)/√exp", common::caption_font())?;
+    let root = root.titled(
+        "χ² cells: samples per cell, observed and expected, and (obs − exp)/√exp",
+        common::caption_font(),
+    )?;
     let bands = root.split_evenly((reports.len(), 1));
     for (r, (name, rep)) in reports.iter().enumerate() {
         let band = bands[r].titled(name, ("sans-serif", 22))?;
         let cells = band.split_evenly((1, 3));
         let n = rep.resolution;
-        let max = rep.observed.iter().chain(&rep.expected).cloned().fold(0.0, f64::max).max(1.0);
+        let max = rep
+            .observed
+            .iter()
+            .chain(&rep.expected)
+            .cloned()
+            .fold(0.0, f64::max)
+            .max(1.0);
         for (c, kind) in ["observed", "expected", "residual"].iter().enumerate() {
-            let title = format!("{kind}{}", if c == 2 { format!(", p = {:.0e}", rep.p_value) } else { String::new() });
+            let title = format!(
+                "{kind}{}",
+                if c == 2 {
+                    format!(", p = {:.0e}", rep.p_value)
+                } else {
+                    String::new()
+                }
+            );
             // The panel, and at its right a colour bar: counts per cell, or the residual
             // in standard deviations (±5 saturates).
             let (w, _) = cells[c].dim_in_pixel();
@@ -388,7 +647,16 @@ where
                 .x_label_area_size(44)
                 .y_label_area_size(52)
                 .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
-            chart.configure_mesh().disable_mesh().x_desc("φ / 2π").y_desc("1 − cos θ").label_style(("sans-serif", 18)).axis_desc_style(("sans-serif", 18)).x_labels(3).y_labels(3).draw()?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc("φ / 2π")
+                .y_desc("1 − cos θ")
+                .label_style(("sans-serif", 18))
+                .axis_desc_style(("sans-serif", 18))
+                .x_labels(3)
+                .y_labels(3)
+                .draw()?;
             chart.draw_series((0..n * n).map(|k| {
                 let (i, j) = (k / n, k % n);
                 let (o, e) = (rep.observed[k], rep.expected[k]);
@@ -396,23 +664,36 @@ where
                     0 => common::sequential(o / max),
                     1 => common::sequential(e / max),
                     // ±5σ saturates.
-                    _ => diverging(if e > 0.0 { (o - e) / e.sqrt() / 5.0 } else { 0.0 }),
+                    _ => diverging(if e > 0.0 {
+                        (o - e) / e.sqrt() / 5.0
+                    } else {
+                        0.0
+                    }),
                 };
                 let (x0, y0) = (j as f64 / n as f64, i as f64 / n as f64);
-                Rectangle::new([(x0, y0), (x0 + 1.0 / n as f64, y0 + 1.0 / n as f64)], colour.filled())
+                Rectangle::new(
+                    [(x0, y0), (x0 + 1.0 / n as f64, y0 + 1.0 / n as f64)],
+                    colour.filled(),
+                )
             }))?;
         }
     }
     Ok(())
 }
 
-fn variance_bars<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, bars: &[(String, f64)]) -> common::Result
+fn variance_bars<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    bars: &[(String, f64)],
+) -> common::Result
 where
     DB::ErrorType: 'static,
 {
     let top = bars.iter().map(|b| b.1).fold(0.0, f64::max) * 1.15;
     let mut chart = ChartBuilder::on(root)
-        .caption("Variance per sample of f/p for E = ∫ L cos θ dω (blue: uniform, green: cosine)", ("sans-serif", 20))
+        .caption(
+            "Variance per sample of f/p for E = ∫ L cos θ dω (blue: uniform, green: cosine)",
+            ("sans-serif", 20),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -430,9 +711,24 @@ where
         .draw()?;
     for cosine in [false, true] {
         let style = common::palette(if cosine { 2 } else { 0 }).filled();
-        let data = bars.iter().enumerate().filter(|(_, b)| b.0.ends_with("cosine") == cosine).map(|(i, b)| (i, b.1));
-        chart.draw_series(Histogram::vertical(&chart).margin(30).style(style).data(data))?;
+        let data = bars
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.0.ends_with("cosine") == cosine)
+            .map(|(i, b)| (i, b.1));
+        chart.draw_series(
+            Histogram::vertical(&chart)
+                .margin(30)
+                .style(style)
+                .data(data),
+        )?;
     }
-    chart.draw_series(bars.iter().enumerate().map(|(i, b)| Text::new(format!("{:.3}", b.1), (SegmentValue::CenterOf(i), b.1 + top * 0.04), ("sans-serif", 16))))?;
+    chart.draw_series(bars.iter().enumerate().map(|(i, b)| {
+        Text::new(
+            format!("{:.3}", b.1),
+            (SegmentValue::CenterOf(i), b.1 + top * 0.04),
+            ("sans-serif", 16),
+        )
+    }))?;
     Ok(())
 }

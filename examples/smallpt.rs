@@ -101,17 +101,53 @@ impl Sphere {
 }
 
 fn spheres() -> [Sphere; 9] {
-    let s = |rad, p: [f64; 3], e: f64, c: [f64; 3], refl| Sphere { rad, p: DVec3::from(p), e: DVec3::splat(e), c: DVec3::from(c), refl };
+    let s = |rad, p: [f64; 3], e: f64, c: [f64; 3], refl| Sphere {
+        rad,
+        p: DVec3::from(p),
+        e: DVec3::splat(e),
+        c: DVec3::from(c),
+        refl,
+    };
     [
-        s(1e5, [1e5 + 1.0, 40.8, 81.6], 0.0, [0.75, 0.25, 0.25], Refl::Diff), // left
-        s(1e5, [-1e5 + 99.0, 40.8, 81.6], 0.0, [0.25, 0.25, 0.75], Refl::Diff), // right
-        s(1e5, [50.0, 40.8, 1e5], 0.0, [0.75, 0.75, 0.75], Refl::Diff),       // back
-        s(1e5, [50.0, 40.8, -1e5 + 170.0], 0.0, [0.0, 0.0, 0.0], Refl::Diff), // front
-        s(1e5, [50.0, 1e5, 81.6], 0.0, [0.75, 0.75, 0.75], Refl::Diff),       // bottom
-        s(1e5, [50.0, -1e5 + 81.6, 81.6], 0.0, [0.75, 0.75, 0.75], Refl::Diff), // top
-        s(16.5, [27.0, 16.5, 47.0], 0.0, [0.999; 3], Refl::Spec),             // mirror
-        s(16.5, [73.0, 16.5, 78.0], 0.0, [0.999; 3], Refl::Refr),             // glass
-        s(600.0, [50.0, 681.6 - 0.27, 81.6], 12.0, [0.0; 3], Refl::Diff),     // light
+        s(
+            1e5,
+            [1e5 + 1.0, 40.8, 81.6],
+            0.0,
+            [0.75, 0.25, 0.25],
+            Refl::Diff,
+        ), // left
+        s(
+            1e5,
+            [-1e5 + 99.0, 40.8, 81.6],
+            0.0,
+            [0.25, 0.25, 0.75],
+            Refl::Diff,
+        ), // right
+        s(1e5, [50.0, 40.8, 1e5], 0.0, [0.75, 0.75, 0.75], Refl::Diff), // back
+        s(
+            1e5,
+            [50.0, 40.8, -1e5 + 170.0],
+            0.0,
+            [0.0, 0.0, 0.0],
+            Refl::Diff,
+        ), // front
+        s(1e5, [50.0, 1e5, 81.6], 0.0, [0.75, 0.75, 0.75], Refl::Diff), // bottom
+        s(
+            1e5,
+            [50.0, -1e5 + 81.6, 81.6],
+            0.0,
+            [0.75, 0.75, 0.75],
+            Refl::Diff,
+        ), // top
+        s(16.5, [27.0, 16.5, 47.0], 0.0, [0.999; 3], Refl::Spec),       // mirror
+        s(16.5, [73.0, 16.5, 78.0], 0.0, [0.999; 3], Refl::Refr),       // glass
+        s(
+            600.0,
+            [50.0, 681.6 - 0.27, 81.6],
+            12.0,
+            [0.0; 3],
+            Refl::Diff,
+        ), // light
     ]
 }
 
@@ -128,7 +164,9 @@ fn intersect(scene: &[Sphere], o: DVec3, d: DVec3) -> Option<(f64, usize)> {
 }
 
 fn radiance(scene: &[Sphere], o: DVec3, d: DVec3, depth: u32, xi: &mut Erand48) -> DVec3 {
-    let Some((t, id)) = intersect(scene, o, d) else { return DVec3::ZERO };
+    let Some((t, id)) = intersect(scene, o, d) else {
+        return DVec3::ZERO;
+    };
     let obj = &scene[id];
     let x = o + d * t;
     let n = (x - obj.p).normalize();
@@ -152,7 +190,9 @@ fn radiance(scene: &[Sphere], o: DVec3, d: DVec3, depth: u32, xi: &mut Erand48) 
             let (r1, r2) = (2.0 * std::f64::consts::PI * xi.next(), xi.next());
             let r2s = r2.sqrt();
             let w = nl;
-            let u = (if w.x.abs() > 0.1 { DVec3::Y } else { DVec3::X }).cross(w).normalize();
+            let u = (if w.x.abs() > 0.1 { DVec3::Y } else { DVec3::X })
+                .cross(w)
+                .normalize();
             let v = w.cross(u);
             let dir = (u * r1.cos() * r2s + v * r1.sin() * r2s + w * (1.0 - r2).sqrt()).normalize();
             obj.e + f * radiance(scene, x, dir, depth, xi)
@@ -167,7 +207,9 @@ fn radiance(scene: &[Sphere], o: DVec3, d: DVec3, depth: u32, xi: &mut Erand48) 
             if cos2t < 0.0 {
                 return obj.e + f * radiance(scene, x, refl, depth, xi); // total internal reflection
             }
-            let tdir = (d * nnt - n * ((if into { 1.0 } else { -1.0 }) * (ddn * nnt + cos2t.sqrt()))).normalize();
+            let tdir = (d * nnt
+                - n * ((if into { 1.0 } else { -1.0 }) * (ddn * nnt + cos2t.sqrt())))
+            .normalize();
             let (a, b) = (nt - nc, nt + nc);
             let r0 = a * a / (b * b);
             let c = 1.0 - if into { -ddn } else { tdir.dot(n) };
@@ -177,7 +219,11 @@ fn radiance(scene: &[Sphere], o: DVec3, d: DVec3, depth: u32, xi: &mut Erand48) 
             let (rp, tp) = (re / pr, tr / (1.0 - pr));
             obj.e
                 + f * if depth > 2 {
-                    if xi.next() < pr { radiance(scene, x, refl, depth, xi) * rp } else { radiance(scene, x, tdir, depth, xi) * tp }
+                    if xi.next() < pr {
+                        radiance(scene, x, refl, depth, xi) * rp
+                    } else {
+                        radiance(scene, x, tdir, depth, xi) * tp
+                    }
                 } else {
                     // g++ evaluates the right operand of smallpt's `A*Re + B*Tr` first.
                     let transmitted = radiance(scene, x, tdir, depth, xi) * tr;
@@ -194,11 +240,20 @@ fn to_int(x: f64) -> u8 {
 
 /// Row `y` (counted from the bottom, as smallpt counts) of a `w × h` image.
 fn row(scene: &[Sphere], y: u32, (w, h): (u32, u32), samps: u32) -> Vec<DVec3> {
-    let (eye, dir) = (DVec3::new(50.0, 52.0, 295.6), DVec3::new(0.0, -0.042612, -1.0).normalize());
+    let (eye, dir) = (
+        DVec3::new(50.0, 52.0, 295.6),
+        DVec3::new(0.0, -0.042612, -1.0).normalize(),
+    );
     let cx = DVec3::new(w as f64 * 0.5135 / h as f64, 0.0, 0.0);
     let cy = cx.cross(dir).normalize() * 0.5135;
     let mut xi = Erand48::for_row(y);
-    let tent = |r: f64| if r < 1.0 { r.sqrt() - 1.0 } else { 1.0 - (2.0 - r).sqrt() };
+    let tent = |r: f64| {
+        if r < 1.0 {
+            r.sqrt() - 1.0
+        } else {
+            1.0 - (2.0 - r).sqrt()
+        }
+    };
     (0..w)
         .map(|x| {
             let mut c = DVec3::ZERO;
@@ -207,7 +262,9 @@ fn row(scene: &[Sphere], y: u32, (w, h): (u32, u32), samps: u32) -> Vec<DVec3> {
                     let mut r = DVec3::ZERO;
                     for _ in 0..samps {
                         let (dx, dy) = (tent(2.0 * xi.next()), tent(2.0 * xi.next()));
-                        let d = cx * (((sx as f64 + 0.5 + dx) / 2.0 + x as f64) / w as f64 - 0.5) + cy * (((sy as f64 + 0.5 + dy) / 2.0 + y as f64) / h as f64 - 0.5) + dir;
+                        let d = cx * (((sx as f64 + 0.5 + dx) / 2.0 + x as f64) / w as f64 - 0.5)
+                            + cy * (((sy as f64 + 0.5 + dy) / 2.0 + y as f64) / h as f64 - 0.5)
+                            + dir;
                         let d = d.normalize();
                         r += radiance(scene, eye + d * 140.0, d, 0, &mut xi) * (1.0 / samps as f64);
                     }
@@ -224,8 +281,14 @@ fn row(scene: &[Sphere], y: u32, (w, h): (u32, u32), samps: u32) -> Vec<DVec3> {
 fn render(w: u32, h: u32, spp: u32) -> Vec<u8> {
     let scene = spheres();
     // smallpt's row y counts from the bottom: image row r is its row h − 1 − r.
-    let rows: Vec<Vec<DVec3>> = (0..h).into_par_iter().map(|r| row(&scene, h - 1 - r, (w, h), spp / 4)).collect();
-    rows.iter().flatten().flat_map(|c| [to_int(c.x), to_int(c.y), to_int(c.z)]).collect()
+    let rows: Vec<Vec<DVec3>> = (0..h)
+        .into_par_iter()
+        .map(|r| row(&scene, h - 1 - r, (w, h), spp / 4))
+        .collect();
+    rows.iter()
+        .flatten()
+        .flat_map(|c| [to_int(c.x), to_int(c.y), to_int(c.z)])
+        .collect()
 }
 
 /// smallpt's output file: a plain PPM, `P3`, every value followed by a space.
@@ -238,12 +301,21 @@ fn ppm(bytes: &[u8], w: u32, h: u32) -> Vec<u8> {
 fn main() {
     let a = Args::parse();
     if a.spp % 4 != 0 {
-        eprintln!("smallpt: --spp must be a multiple of 4 (2 × 2 subpixels), got {}", a.spp);
+        eprintln!(
+            "smallpt: --spp must be a multiple of 4 (2 × 2 subpixels), got {}",
+            a.spp
+        );
         std::process::exit(1);
     }
     let (w, h) = (a.width, a.height);
-    let threads = a.threads.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+    let threads = a.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
     let start = std::time::Instant::now();
     let bytes = pool.install(|| render(w, h, a.spp));
     let secs = start.elapsed().as_secs_f64();
@@ -252,12 +324,22 @@ fn main() {
         Some("png") => {
             let mut out = Vec::new();
             use image::ImageEncoder;
-            image::codecs::png::PngEncoder::new(&mut out).write_image(&bytes, w, h, image::ExtendedColorType::Rgb8).map(|_| out).map_err(|e| e.to_string())
+            image::codecs::png::PngEncoder::new(&mut out)
+                .write_image(&bytes, w, h, image::ExtendedColorType::Rgb8)
+                .map(|_| out)
+                .map_err(|e| e.to_string())
         }
-        _ => Err(format!("{}: the output must end in .png or .ppm", a.out.display())),
+        _ => Err(format!(
+            "{}: the output must end in .png or .ppm",
+            a.out.display()
+        )),
     };
     match file.and_then(|f| common::write_atomic(&a.out, &f).map_err(|e| e.to_string())) {
-        Ok(()) => println!("smallpt {w}×{h}, {} spp, {threads} threads: {secs:.2} s; wrote {}", a.spp, a.out.display()),
+        Ok(()) => println!(
+            "smallpt {w}×{h}, {} spp, {threads} threads: {secs:.2} s; wrote {}",
+            a.spp,
+            a.out.display()
+        ),
         Err(e) => {
             eprintln!("smallpt: {e}");
             std::process::exit(1);
@@ -277,7 +359,13 @@ mod tests {
     #[test]
     fn the_port_writes_smallpts_image_byte_for_byte() {
         let file = super::ppm(&super::render(64, 48, 8), 64, 48);
-        let fnv = file.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
-        assert_eq!((file.len(), fnv), (25_667, 0x93c7_093e_8ee7_8af2), "not smallpt's image");
+        let fnv = file.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+        });
+        assert_eq!(
+            (file.len(), fnv),
+            (25_667, 0x93c7_093e_8ee7_8af2),
+            "not smallpt's image"
+        );
     }
 }

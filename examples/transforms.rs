@@ -32,37 +32,76 @@ fn main() -> common::Result {
         rows.push((p2, good, bad));
     }
     println!("M = shear(x += 0.8 y) · scale(2.5, 0.6, 1); {count} points on the unit circle:");
-    println!("  max |cos(normal, tangent)| with (M⁻¹)ᵀ n: {worst_good:.2e}  (perpendicular to rounding)");
-    println!("  max |cos(normal, tangent)| with M n:      {worst_bad:.3}  (= {:.1}° off perpendicular)", 90.0 - worst_bad.acos().to_degrees());
+    println!(
+        "  max |cos(normal, tangent)| with (M⁻¹)ᵀ n: {worst_good:.2e}  (perpendicular to rounding)"
+    );
+    println!(
+        "  max |cos(normal, tangent)| with M n:      {worst_bad:.3}  (= {:.1}° off perpendicular)",
+        90.0 - worst_bad.acos().to_degrees()
+    );
 
     figure!(dir, "transforms", (1000, 560), |root| {
         let mut chart = ChartBuilder::on(&root)
-            .caption("normals under M = shear · scale(2.5, 0.6): (M⁻¹)ᵀn (green) vs M n (red)", common::caption_font())
-            .margin(12).x_label_area_size(30).y_label_area_size(40)
+            .caption(
+                "normals under M = shear · scale(2.5, 0.6): (M⁻¹)ᵀn (green) vs M n (red)",
+                common::caption_font(),
+            )
+            .margin(12)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
             .build_cartesian_2d(-4.0f32..4.0f32, -2.0f32..2.2f32)?;
-        chart.configure_mesh().disable_mesh().label_style(common::label_font()).draw()?;
-        let ellipse: Vec<(f32, f32)> = (0..=200).map(|i| {
-            let phi = std::f32::consts::TAU * i as f32 / 200.0;
-            let q = m.point(Vec3::new(phi.cos(), phi.sin(), 0.0));
-            (q.x, q.y)
-        }).collect();
-        let circle: Vec<(f32, f32)> = (0..=200).map(|i| {
-            let phi = std::f32::consts::TAU * i as f32 / 200.0;
-            (phi.cos(), phi.sin())
-        }).collect();
-        common::line(&mut chart, "unit circle", circle, BLACK.mix(0.3).stroke_width(1))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .label_style(common::label_font())
+            .draw()?;
+        let ellipse: Vec<(f32, f32)> = (0..=200)
+            .map(|i| {
+                let phi = std::f32::consts::TAU * i as f32 / 200.0;
+                let q = m.point(Vec3::new(phi.cos(), phi.sin(), 0.0));
+                (q.x, q.y)
+            })
+            .collect();
+        let circle: Vec<(f32, f32)> = (0..=200)
+            .map(|i| {
+                let phi = std::f32::consts::TAU * i as f32 / 200.0;
+                (phi.cos(), phi.sin())
+            })
+            .collect();
+        common::line(
+            &mut chart,
+            "unit circle",
+            circle,
+            BLACK.mix(0.3).stroke_width(1),
+        )?;
         common::line(&mut chart, "M · circle", ellipse, BLACK.stroke_width(2))?;
         let len = 0.5;
         let segments = |pick: fn(&(Vec3, Vec3, Vec3)) -> Vec3| -> Vec<Vec<(f32, f32)>> {
-            rows.iter().map(|r| { let (p, d) = (r.0, pick(r)); vec![(p.x, p.y), (p.x + len * d.x, p.y + len * d.y)] }).collect()
+            rows.iter()
+                .map(|r| {
+                    let (p, d) = (r.0, pick(r));
+                    vec![(p.x, p.y), (p.x + len * d.x, p.y + len * d.y)]
+                })
+                .collect()
         };
         for (name, pick, color, width) in [
-            ("(M⁻¹)ᵀ n: perpendicular", (|r: &(Vec3, Vec3, Vec3)| r.1) as fn(&(Vec3, Vec3, Vec3)) -> Vec3, common::palette(2), 3),
+            (
+                "(M⁻¹)ᵀ n: perpendicular",
+                (|r: &(Vec3, Vec3, Vec3)| r.1) as fn(&(Vec3, Vec3, Vec3)) -> Vec3,
+                common::palette(2),
+                3,
+            ),
             ("M n: not perpendicular", |r| r.2, common::palette(1), 2),
         ] {
             let style = color.stroke_width(width);
-            chart.draw_series(segments(pick).into_iter().map(|s| PathElement::new(s, style)))?
-                .label(name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            chart
+                .draw_series(
+                    segments(pick)
+                        .into_iter()
+                        .map(|s| PathElement::new(s, style)),
+                )?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
         common::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())

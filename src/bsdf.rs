@@ -78,7 +78,9 @@ use std::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 
 use crate::sampling::{TrowbridgeReitz, cosine_hemisphere};
-use crate::vector::{fresnel_conductor_rgb, fresnel_dielectric, fresnel_f0, fresnel_schlick, refract};
+use crate::vector::{
+    fresnel_conductor_rgb, fresnel_dielectric, fresnel_f0, fresnel_schlick, refract,
+};
 
 /// A direction sampled by [`Bsdf::sample`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -192,7 +194,10 @@ impl Lambertian {
     /// [`testing::verify_bsdf`](crate::testing::verify_bsdf) rejects it.)
     #[must_use]
     pub fn new(reflectance: Vec3) -> Lambertian {
-        assert!(reflectance.is_finite() && reflectance.min_element() >= 0.0, "Lambertian: reflectance must be finite and >= 0, got {reflectance}");
+        assert!(
+            reflectance.is_finite() && reflectance.min_element() >= 0.0,
+            "Lambertian: reflectance must be finite and >= 0, got {reflectance}"
+        );
         Lambertian { reflectance }
     }
 
@@ -205,16 +210,29 @@ impl Lambertian {
 
 impl Bsdf for Lambertian {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        if wo.z * wi.z > 0.0 { self.reflectance * FRAC_1_PI } else { Vec3::ZERO }
+        if wo.z * wi.z > 0.0 {
+            self.reflectance * FRAC_1_PI
+        } else {
+            Vec3::ZERO
+        }
     }
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z * wi.z > 0.0 { wi.z.abs() * FRAC_1_PI } else { 0.0 }
+        if wo.z * wi.z > 0.0 {
+            wi.z.abs() * FRAC_1_PI
+        } else {
+            0.0
+        }
     }
     fn sample(&self, wo: Vec3, u: Vec2, _u_lobe: f32) -> Option<BsdfSample> {
         let (_, sign) = upper(wo);
         let w = cosine_hemisphere(u);
         // The disk's rim lifts to z = 0: a direction in the tangent plane carries nothing.
-        (wo.z != 0.0 && w.z > 0.0).then(|| BsdfSample { wi: w * Vec3::new(1.0, 1.0, sign), weight: self.reflectance, pdf: w.z * FRAC_1_PI, delta: false })
+        (wo.z != 0.0 && w.z > 0.0).then(|| BsdfSample {
+            wi: w * Vec3::new(1.0, 1.0, sign),
+            weight: self.reflectance,
+            pdf: w.z * FRAC_1_PI,
+            delta: false,
+        })
     }
 }
 
@@ -233,7 +251,10 @@ impl Mirror {
     /// If a channel is negative or not finite.
     #[must_use]
     pub fn new(reflectance: Vec3) -> Mirror {
-        assert!(reflectance.is_finite() && reflectance.min_element() >= 0.0, "Mirror: reflectance must be finite and >= 0, got {reflectance}");
+        assert!(
+            reflectance.is_finite() && reflectance.min_element() >= 0.0,
+            "Mirror: reflectance must be finite and >= 0, got {reflectance}"
+        );
         Mirror { reflectance }
     }
 
@@ -255,7 +276,12 @@ impl Bsdf for Mirror {
         0.0
     }
     fn sample(&self, wo: Vec3, _u: Vec2, _u_lobe: f32) -> Option<BsdfSample> {
-        (wo.z != 0.0).then(|| BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: self.reflectance, pdf: 1.0, delta: true })
+        (wo.z != 0.0).then(|| BsdfSample {
+            wi: Vec3::new(-wo.x, -wo.y, wo.z),
+            weight: self.reflectance,
+            pdf: 1.0,
+            delta: true,
+        })
     }
 }
 
@@ -313,15 +339,24 @@ impl Dielectric {
     /// If `eta` is not finite and > 0.
     #[must_use]
     pub fn new(eta: f32) -> Dielectric {
-        assert!(eta.is_finite() && eta > 0.0, "Dielectric: eta must be finite and > 0, got {eta}");
-        Dielectric { eta, fresnel: FresnelModel::Exact }
+        assert!(
+            eta.is_finite() && eta > 0.0,
+            "Dielectric: eta must be finite and > 0, got {eta}"
+        );
+        Dielectric {
+            eta,
+            fresnel: FresnelModel::Exact,
+        }
     }
 
     /// The same interface with Schlick's reflectance on the air-side cosine
     /// ([`FresnelModel::Schlick`]).
     #[must_use]
     pub fn schlick(eta: f32) -> Dielectric {
-        Dielectric { fresnel: FresnelModel::Schlick, ..Dielectric::new(eta) }
+        Dielectric {
+            fresnel: FresnelModel::Schlick,
+            ..Dielectric::new(eta)
+        }
     }
 
     /// The reflectance model.
@@ -338,10 +373,14 @@ impl Dielectric {
         // η_i / η_o: the index on the side light refracts into over wo's.
         let etap = if sign > 0.0 { self.eta } else { 1.0 / self.eta };
         // vector::refract: the incident direction towards the surface, the normal against it.
-        let Some(t) = refract(-up, Vec3::Z, 1.0 / etap) else { return (1.0, None, 1.0) };
+        let Some(t) = refract(-up, Vec3::Z, 1.0 / etap) else {
+            return (1.0, None, 1.0);
+        };
         let r = match self.fresnel {
             FresnelModel::Exact => fresnel_dielectric(up.z, 1.0 / etap),
-            FresnelModel::Schlick => fresnel_schlick(if etap >= 1.0 { up.z } else { -t.z }, fresnel_f0(self.eta)),
+            FresnelModel::Schlick => {
+                fresnel_schlick(if etap >= 1.0 { up.z } else { -t.z }, fresnel_f0(self.eta))
+            }
         };
         (r, Some(t * sign), 1.0 / (etap * etap))
     }
@@ -349,13 +388,27 @@ impl Dielectric {
     /// Reflection with probability `r`, else the refraction `t` with the radiance weight
     /// `radiance` (what [`Dielectric::reflectance`] returns); `None` for `wo` in the
     /// tangent plane.
-    pub(crate) fn choose(wo: Vec3, u_lobe: f32, (r, t, radiance): (f32, Option<Vec3>, f32)) -> Option<BsdfSample> {
+    pub(crate) fn choose(
+        wo: Vec3,
+        u_lobe: f32,
+        (r, t, radiance): (f32, Option<Vec3>, f32),
+    ) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
         }
         Some(match t {
-            Some(wt) if u_lobe >= r => BsdfSample { wi: wt, weight: Vec3::splat(radiance), pdf: 1.0 - r, delta: true },
-            _ => BsdfSample { wi: Vec3::new(-wo.x, -wo.y, wo.z), weight: Vec3::ONE, pdf: r, delta: true },
+            Some(wt) if u_lobe >= r => BsdfSample {
+                wi: wt,
+                weight: Vec3::splat(radiance),
+                pdf: 1.0 - r,
+                delta: true,
+            },
+            _ => BsdfSample {
+                wi: Vec3::new(-wo.x, -wo.y, wo.z),
+                weight: Vec3::ONE,
+                pdf: r,
+                delta: true,
+            },
         })
     }
 }
@@ -439,8 +492,15 @@ impl RoughConductor {
     /// As [`RoughConductor::new`].
     #[must_use]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32, eta: Vec3, k: Vec3) -> RoughConductor {
-        assert!(eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0, "RoughConductor: needs eta > 0 and k >= 0 finite, got {eta}, {k}");
-        RoughConductor { distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y), eta, k }
+        assert!(
+            eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0,
+            "RoughConductor: needs eta > 0 and k >= 0 finite, got {eta}, {k}"
+        );
+        RoughConductor {
+            distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y),
+            eta,
+            k,
+        }
     }
 
     /// The microfacet distribution.
@@ -461,7 +521,9 @@ impl Bsdf for RoughConductor {
         }
         let (wo, s) = upper(wo);
         let wi = wi * s;
-        let Some(h) = (wo + wi).try_normalize() else { return Vec3::ZERO };
+        let Some(h) = (wo + wi).try_normalize() else {
+            return Vec3::ZERO;
+        };
         let d = &self.distribution;
         self.fresnel(wo.dot(h)) * (d.d(h) * d.g2(wo, wi) / (4.0 * wo.z * wi.z))
     }
@@ -487,7 +549,12 @@ impl Bsdf for RoughConductor {
         // F G2 / G1, with F at the facet that reflected (wo·h of the recomputed half
         // vector, which is the sampled one to rounding).
         let hh = (up + wi).normalize();
-        (pdf > 0.0).then(|| BsdfSample { wi: wi * s, weight: self.fresnel(up.dot(hh)) * (d.g2(up, wi) / d.g1(up)), pdf, delta: false })
+        (pdf > 0.0).then(|| BsdfSample {
+            wi: wi * s,
+            weight: self.fresnel(up.dot(hh)) * (d.g2(up, wi) / d.g1(up)),
+            pdf,
+            delta: false,
+        })
     }
 }
 
@@ -544,8 +611,14 @@ impl RoughDielectric {
     /// As [`RoughDielectric::new`].
     #[must_use]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32, eta: f32) -> RoughDielectric {
-        assert!(eta.is_finite() && eta > 0.0 && eta != 1.0, "RoughDielectric: eta must be finite, > 0 and != 1 (use Dielectric for eta = 1), got {eta}");
-        RoughDielectric { distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y), eta }
+        assert!(
+            eta.is_finite() && eta > 0.0 && eta != 1.0,
+            "RoughDielectric: eta must be finite, > 0 and != 1 (use Dielectric for eta = 1), got {eta}"
+        );
+        RoughDielectric {
+            distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y),
+            eta,
+        }
     }
 
     /// The facet normal (turned to +z) that scatters `wo` into `wi`, `η_i/η_o`, and
@@ -556,7 +629,13 @@ impl RoughDielectric {
             return None;
         }
         let reflect = wo.z * wi.z > 0.0;
-        let etap = if reflect { 1.0 } else if wo.z > 0.0 { self.eta } else { 1.0 / self.eta };
+        let etap = if reflect {
+            1.0
+        } else if wo.z > 0.0 {
+            self.eta
+        } else {
+            1.0 / self.eta
+        };
         let h = (wo + etap * wi).try_normalize()?;
         let h = if h.z < 0.0 { -h } else { h };
         // The facet must face both directions from their own sides.
@@ -576,7 +655,11 @@ impl RoughDielectric {
     /// side, `f(wo, wi)` and `f(wi, wo)` disagreed by 1.9× at a facet 0.03° from grazing
     /// on the air side (a pair `verify_bsdf` found). From the rarer side nothing cancels.
     fn fresnel_pair(&self, wo: Vec3, wi: Vec3, h: Vec3, etap: f32) -> f32 {
-        if etap >= 1.0 { fresnel_dielectric(wo.dot(h).abs(), 1.0 / etap) } else { fresnel_dielectric(wi.dot(h).abs(), etap) }
+        if etap >= 1.0 {
+            fresnel_dielectric(wo.dot(h).abs(), 1.0 / etap)
+        } else {
+            fresnel_dielectric(wi.dot(h).abs(), etap)
+        }
     }
 
     /// `D_wo(h)`, the visible-normal density from `wo`'s side.
@@ -587,9 +670,15 @@ impl RoughDielectric {
 
 impl Bsdf for RoughDielectric {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        let Some((h, etap, reflect)) = self.facet(wo, wi) else { return Vec3::ZERO };
+        let Some((h, etap, reflect)) = self.facet(wo, wi) else {
+            return Vec3::ZERO;
+        };
         let d = &self.distribution;
-        let f = if reflect { self.fresnel(wo, h) } else { self.fresnel_pair(wo, wi, h, etap) };
+        let f = if reflect {
+            self.fresnel(wo, h)
+        } else {
+            self.fresnel_pair(wo, wi, h, etap)
+        };
         let dg = d.d(h) * d.g2(wo, wi);
         Vec3::splat(if reflect {
             f * dg / (4.0 * (wo.z * wi.z).abs())
@@ -599,12 +688,19 @@ impl Bsdf for RoughDielectric {
         })
     }
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        let Some((h, etap, reflect)) = self.facet(wo, wi) else { return 0.0 };
-        let f = if reflect { self.fresnel(wo, h) } else { self.fresnel_pair(wo, wi, h, etap) };
+        let Some((h, etap, reflect)) = self.facet(wo, wi) else {
+            return 0.0;
+        };
+        let f = if reflect {
+            self.fresnel(wo, h)
+        } else {
+            self.fresnel_pair(wo, wi, h, etap)
+        };
         if reflect {
             f * self.visible(wo, h) / (4.0 * wo.dot(h).abs())
         } else {
-            (1.0 - f) * self.visible(wo, h) * wi.dot(h).abs() / (wi.dot(h) + wo.dot(h) / etap).powi(2)
+            (1.0 - f) * self.visible(wo, h) * wi.dot(h).abs()
+                / (wi.dot(h) + wo.dot(h) / etap).powi(2)
         }
     }
     fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
@@ -630,7 +726,12 @@ impl Bsdf for RoughDielectric {
             return None;
         }
         let g = d.g2(wo, wi) / d.g1(wo);
-        Some(BsdfSample { wi, weight: Vec3::splat(if reflect { g } else { g / (etap * etap) }), pdf, delta: false })
+        Some(BsdfSample {
+            wi,
+            weight: Vec3::splat(if reflect { g } else { g / (etap * etap) }),
+            pdf,
+            delta: false,
+        })
     }
     fn eta(&self) -> f32 {
         self.eta
@@ -684,7 +785,10 @@ impl<B: Bsdf> Bsdf for YUp<B> {
         self.0.pdf(to_y_up(wo), to_y_up(wi))
     }
     fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-        self.0.sample(to_y_up(wo), u, u_lobe).map(|s| BsdfSample { wi: from_y_up(s.wi), ..s })
+        self.0.sample(to_y_up(wo), u, u_lobe).map(|s| BsdfSample {
+            wi: from_y_up(s.wi),
+            ..s
+        })
     }
     fn eta(&self) -> f32 {
         self.0.eta()
@@ -696,7 +800,12 @@ impl<B: Bsdf> Bsdf for YUp<B> {
         self.0.eval_importance(to_y_up(wo), to_y_up(wi))
     }
     fn sample_importance(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-        self.0.sample_importance(to_y_up(wo), u, u_lobe).map(|s| BsdfSample { wi: from_y_up(s.wi), ..s })
+        self.0
+            .sample_importance(to_y_up(wo), u, u_lobe)
+            .map(|s| BsdfSample {
+                wi: from_y_up(s.wi),
+                ..s
+            })
     }
 }
 
@@ -713,16 +822,30 @@ mod tests {
     fn rough_dielectric_weights_are_eval_cos_over_pdf() {
         let b = RoughDielectric::new(0.3, 1.5);
         let mut checked = [0usize; 2];
-        for wo in [Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.3, -0.2, -0.93).normalize()] {
+        for wo in [
+            Vec3::new(0.6, 0.0, 0.8),
+            Vec3::new(0.3, -0.2, -0.93).normalize(),
+        ] {
             for k in 0..400 {
                 let u = Vec2::new((k as f32 + 0.5) / 400.0, (k as f32 * 0.618_034).fract());
-                let Some(s) = b.sample(wo, u, (k as f32 * 0.414_213).fract()) else { continue };
+                let Some(s) = b.sample(wo, u, (k as f32 * 0.414_213).fract()) else {
+                    continue;
+                };
                 let direct = b.eval(wo, s.wi) * s.wi.z.abs() / b.pdf(wo, s.wi);
-                assert!(direct.is_finite() && (direct - s.weight).abs().max_element() <= 1e-4 * s.weight.max_element(), "{wo} -> {}: {direct} vs {}", s.wi, s.weight);
+                assert!(
+                    direct.is_finite()
+                        && (direct - s.weight).abs().max_element() <= 1e-4 * s.weight.max_element(),
+                    "{wo} -> {}: {direct} vs {}",
+                    s.wi,
+                    s.weight
+                );
                 checked[(wo.z * s.wi.z < 0.0) as usize] += 1;
             }
         }
-        assert!(checked[0] > 20 && checked[1] > 100, "both lobes sampled: {checked:?}");
+        assert!(
+            checked[0] > 20 && checked[1] > 100,
+            "both lobes sampled: {checked:?}"
+        );
     }
 
     /// The adapter's two rotations are inverse to each other and keep the normal's
@@ -734,7 +857,11 @@ mod tests {
         for w in [Vec3::new(0.3, -0.5, 0.81), Vec3::X, Vec3::NEG_Z] {
             assert_eq!(from_y_up(to_y_up(w)), w);
         }
-        assert_eq!(to_y_up(Vec3::X).cross(to_y_up(Vec3::Y)), to_y_up(Vec3::Z), "right-handed");
+        assert_eq!(
+            to_y_up(Vec3::X).cross(to_y_up(Vec3::Y)),
+            to_y_up(Vec3::Z),
+            "right-handed"
+        );
     }
 
     #[test]
@@ -745,7 +872,11 @@ mod tests {
         assert_eq!(importance_factor(1.5, down, up), 1.0 / 2.25);
         let g = Dielectric::new(1.5);
         let s = g.sample_importance(up, Vec2::ZERO, 0.999).unwrap();
-        assert!(s.wi.z < 0.0 && (s.weight - Vec3::ONE).abs().max_element() < 1e-6, "importance through glass carries 1: {}", s.weight);
+        assert!(
+            s.wi.z < 0.0 && (s.weight - Vec3::ONE).abs().max_element() < 1e-6,
+            "importance through glass carries 1: {}",
+            s.weight
+        );
     }
 }
 
@@ -778,7 +909,10 @@ impl<B: Bsdf> Bsdf for Scaled<B> {
         self.bsdf.pdf(wo, wi)
     }
     fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-        self.bsdf.sample(wo, u, u_lobe).map(|s| BsdfSample { weight: s.weight * self.scale, ..s })
+        self.bsdf.sample(wo, u, u_lobe).map(|s| BsdfSample {
+            weight: s.weight * self.scale,
+            ..s
+        })
     }
     fn eta(&self) -> f32 {
         self.bsdf.eta()
@@ -790,6 +924,11 @@ impl<B: Bsdf> Bsdf for Scaled<B> {
         self.bsdf.eval_importance(wo, wi) * self.scale
     }
     fn sample_importance(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
-        self.bsdf.sample_importance(wo, u, u_lobe).map(|s| BsdfSample { weight: s.weight * self.scale, ..s })
+        self.bsdf
+            .sample_importance(wo, u, u_lobe)
+            .map(|s| BsdfSample {
+                weight: s.weight * self.scale,
+                ..s
+            })
     }
 }

@@ -68,12 +68,23 @@ impl fmt::Display for CameraError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             CameraError::NoViewDirection => write!(f, "the eye and the target are the same point"),
-            CameraError::UpParallelToView => write!(f, "the up vector is zero or parallel to the view direction"),
-            CameraError::FieldOfView(v) => write!(f, "vertical field of view must be in (0, 180) degrees, got {v}"),
+            CameraError::UpParallelToView => {
+                write!(f, "the up vector is zero or parallel to the view direction")
+            }
+            CameraError::FieldOfView(v) => write!(
+                f,
+                "vertical field of view must be in (0, 180) degrees, got {v}"
+            ),
             CameraError::Aspect(a) => write!(f, "aspect ratio must be finite and > 0, got {a}"),
-            CameraError::Aperture(r) => write!(f, "aperture radius must be finite and >= 0, got {r}"),
-            CameraError::FocusDistance(d) => write!(f, "focus distance must be finite and > 0, got {d}"),
-            CameraError::NearClip(d) => write!(f, "near clipping distance must be finite and >= 0, got {d}"),
+            CameraError::Aperture(r) => {
+                write!(f, "aperture radius must be finite and >= 0, got {r}")
+            }
+            CameraError::FocusDistance(d) => {
+                write!(f, "focus distance must be finite and > 0, got {d}")
+            }
+            CameraError::NearClip(d) => {
+                write!(f, "near clipping distance must be finite and >= 0, got {d}")
+            }
         }
     }
 }
@@ -113,15 +124,34 @@ impl Camera {
     /// A pinhole camera at `eye` looking at `target`, with `up` (any vector not parallel
     /// to the view) giving the image's vertical, a vertical field of view in degrees and
     /// an aspect ratio width/height.
-    pub fn pinhole(eye: Vec3, target: Vec3, up: Vec3, vfov_degrees: f32, aspect: f32) -> Result<Camera, CameraError> {
+    pub fn pinhole(
+        eye: Vec3,
+        target: Vec3,
+        up: Vec3,
+        vfov_degrees: f32,
+        aspect: f32,
+    ) -> Result<Camera, CameraError> {
         Camera::thin_lens(eye, target, up, vfov_degrees, aspect, 0.0, 1.0)
     }
 
     /// A thin-lens camera: as [`Camera::pinhole`], with a lens of `aperture_radius` (world
     /// units; 0 is a pinhole) focused at `focus_distance` along the view direction.
-    pub fn thin_lens(eye: Vec3, target: Vec3, up: Vec3, vfov_degrees: f32, aspect: f32, aperture_radius: f32, focus_distance: f32) -> Result<Camera, CameraError> {
-        let forward = (target - eye).try_normalize().ok_or(CameraError::NoViewDirection)?;
-        let right = forward.cross(up).try_normalize().ok_or(CameraError::UpParallelToView)?;
+    pub fn thin_lens(
+        eye: Vec3,
+        target: Vec3,
+        up: Vec3,
+        vfov_degrees: f32,
+        aspect: f32,
+        aperture_radius: f32,
+        focus_distance: f32,
+    ) -> Result<Camera, CameraError> {
+        let forward = (target - eye)
+            .try_normalize()
+            .ok_or(CameraError::NoViewDirection)?;
+        let right = forward
+            .cross(up)
+            .try_normalize()
+            .ok_or(CameraError::UpParallelToView)?;
         // Parallel within rounding: the cross product is tiny and its direction noise.
         if forward.cross(up).length() < 1e-6 * up.length() {
             return Err(CameraError::UpParallelToView);
@@ -156,14 +186,22 @@ impl Camera {
     /// lens of `aperture_radius` focused at `focus_distance` along the view (radius 0 is
     /// a pinhole, and the focus distance then changes no ray). Refuses what
     /// [`Camera::thin_lens`] refuses.
-    pub fn with_lens(&self, aperture_radius: f32, focus_distance: f32) -> Result<Camera, CameraError> {
+    pub fn with_lens(
+        &self,
+        aperture_radius: f32,
+        focus_distance: f32,
+    ) -> Result<Camera, CameraError> {
         if !(aperture_radius >= 0.0 && aperture_radius.is_finite()) {
             return Err(CameraError::Aperture(aperture_radius));
         }
         if !(focus_distance > 0.0 && focus_distance.is_finite()) {
             return Err(CameraError::FocusDistance(focus_distance));
         }
-        Ok(Camera { lens_radius: aperture_radius, focus_distance, ..*self })
+        Ok(Camera {
+            lens_radius: aperture_radius,
+            focus_distance,
+            ..*self
+        })
     }
 
     /// The same camera with its rays starting `distance` along their direction from the
@@ -174,7 +212,10 @@ impl Camera {
         if !(distance >= 0.0 && distance.is_finite()) {
             return Err(CameraError::NearClip(distance));
         }
-        Ok(Camera { near: distance, ..*self })
+        Ok(Camera {
+            near: distance,
+            ..*self
+        })
     }
 
     /// The near clipping distance (see [`Camera::with_near_clip`]).
@@ -225,7 +266,11 @@ impl Camera {
     #[must_use]
     pub fn importance(&self, direction: Vec3) -> f32 {
         let cos = direction.dot(self.forward) / direction.length();
-        if cos > 0.0 { self.pdf_direction(direction) / cos } else { 0.0 }
+        if cos > 0.0 {
+            self.pdf_direction(direction) / cos
+        } else {
+            0.0
+        }
     }
 
     /// The lens radius (0 for a pinhole).
@@ -271,7 +316,10 @@ impl Camera {
     /// is the pixel centre), for an image of `width × height` pixels.
     #[must_use]
     pub fn film(pixel: (u32, u32), offset: Vec2, width: u32, height: u32) -> Vec2 {
-        Vec2::new((pixel.0 as f32 + offset.x) / width as f32, (pixel.1 as f32 + offset.y) / height as f32)
+        Vec2::new(
+            (pixel.0 as f32 + offset.x) / width as f32,
+            (pixel.1 as f32 + offset.y) / height as f32,
+        )
     }
 
     /// The unnormalised pinhole direction through film position `s` (depth 1 along
@@ -296,7 +344,10 @@ impl Camera {
             let origin = self.eye + p.x * self.right + p.y * self.up;
             (origin, (focus - origin).normalize())
         };
-        Ray { origin: origin + self.near * direction, direction }
+        Ray {
+            origin: origin + self.near * direction,
+            direction,
+        }
     }
 
     /// The film position whose pinhole ray points along `direction` (the inverse

@@ -57,7 +57,11 @@ use crate::vector::is_unit;
 #[inline]
 #[must_use]
 pub fn onb_duff(n: Vec3) -> (Vec3, Vec3) {
-    debug_assert!(is_unit(n), "onb_duff: n must be unit length, |n| = {}", n.length());
+    debug_assert!(
+        is_unit(n),
+        "onb_duff: n must be unit length, |n| = {}",
+        n.length()
+    );
     let s = 1.0f32.copysign(n.z);
     let a = -1.0 / (s + n.z);
     let c = n.x * n.y * a;
@@ -94,13 +98,20 @@ pub fn onb_duff(n: Vec3) -> (Vec3, Vec3) {
 #[inline]
 #[must_use]
 pub fn onb_frisvad(n: Vec3) -> (Vec3, Vec3) {
-    debug_assert!(is_unit(n), "onb_frisvad: n must be unit length, |n| = {}", n.length());
+    debug_assert!(
+        is_unit(n),
+        "onb_frisvad: n must be unit length, |n| = {}",
+        n.length()
+    );
     if n.z < -0.999_999_9 {
         return (Vec3::new(0.0, -1.0, 0.0), Vec3::new(-1.0, 0.0, 0.0));
     }
     let a = 1.0 / (1.0 + n.z);
     let c = -n.x * n.y * a;
-    (Vec3::new(1.0 - n.x * n.x * a, c, -n.x), Vec3::new(c, 1.0 - n.y * n.y * a, -n.y))
+    (
+        Vec3::new(1.0 - n.x * n.x * a, c, -n.x),
+        Vec3::new(c, 1.0 - n.y * n.y * a, -n.y),
+    )
 }
 
 /// Duff et al.'s error metric of a basis: the mean of the six squared deviations from
@@ -111,8 +122,12 @@ pub fn onb_frisvad(n: Vec3) -> (Vec3, Vec3) {
 pub fn basis_error(t: Vec3, b: Vec3, n: Vec3) -> f64 {
     let (t, b, n) = (t.as_dvec3(), b.as_dvec3(), n.as_dvec3());
     let sq = |x: f64| x * x;
-    (sq(t.length() - 1.0) + sq(b.length() - 1.0) + sq(n.length() - 1.0)
-        + sq(t.dot(b)) + sq(b.dot(n)) + sq(n.dot(t)))
+    (sq(t.length() - 1.0)
+        + sq(b.length() - 1.0)
+        + sq(n.length() - 1.0)
+        + sq(t.dot(b))
+        + sq(b.dot(n))
+        + sq(n.dot(t)))
         / 6.0
 }
 
@@ -170,7 +185,11 @@ impl Frame {
     /// `n` is unit length (`debug_assert!`ed).
     #[must_use]
     pub fn from_normal_tangent(n: Vec3, tangent: Vec3) -> Frame {
-        debug_assert!(is_unit(n), "Frame::from_normal_tangent: n must be unit length, |n| = {}", n.length());
+        debug_assert!(
+            is_unit(n),
+            "Frame::from_normal_tangent: n must be unit length, |n| = {}",
+            n.length()
+        );
         let projected = tangent - tangent.dot(n) * n;
         // Relative to |tangent|, a projection shorter than ~1e-3 has lost more than 3 of
         // f32's 7 significant digits to the subtraction: fall back.
@@ -184,7 +203,11 @@ impl Frame {
         // precision however close `tangent` came to `n`.
         let t = projected / len;
         let t = (t - t.dot(n) * n).normalize();
-        Frame { t, b: n.cross(t), n }
+        Frame {
+            t,
+            b: n.cross(t),
+            n,
+        }
     }
 
     /// World → local: the coordinates `(v · t, v · b, v · n)`.
@@ -209,13 +232,24 @@ mod tests {
     #[test]
     fn seed_listing_with_glsl_sign_breaks_on_the_equator() {
         // The seed's buildONB with GLSL sign(): sign(0) = 0.
-        let glsl_sign = |x: f32| if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 };
+        let glsl_sign = |x: f32| {
+            if x > 0.0 {
+                1.0
+            } else if x < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
         let n = Vec3::X;
         let s: f32 = glsl_sign(n.z);
         let a = -1.0 / (s + n.z);
         let b = n.x * n.y * a;
         let t = Vec3::new(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
-        assert!(!t.is_finite(), "the seed's listing should fail at n.z = 0, got t = {t}");
+        assert!(
+            !t.is_finite(),
+            "the seed's listing should fail at n.z = 0, got t = {t}"
+        );
         // ... and copysign does not.
         let (t, b) = onb_duff(n);
         assert!(t.is_finite() && b.is_finite());

@@ -99,7 +99,10 @@ pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
 
 use glam::{DVec3, Vec2, Vec3};
 
-use crate::sampling::{Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside, uniform_sphere};
+use crate::sampling::{
+    Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside,
+    uniform_sphere,
+};
 use crate::shape::{Quad, Shape, ShapeError, Sphere};
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
@@ -166,14 +169,21 @@ pub enum Light {
 /// The quad as a light.
 impl From<Quad> for QuadLight {
     fn from(quad: Quad) -> QuadLight {
-        QuadLight { quad, area: quad.e0.cross(quad.e1).length() }
+        QuadLight {
+            quad,
+            area: quad.e0.cross(quad.e1).length(),
+        }
     }
 }
 
 /// The sphere as a light (no visible cap).
 impl From<Sphere> for SphereLight {
     fn from(sphere: Sphere) -> SphereLight {
-        SphereLight { centre: sphere.centre(), radius: sphere.radius(), cap: None }
+        SphereLight {
+            centre: sphere.centre(),
+            radius: sphere.radius(),
+            cap: None,
+        }
     }
 }
 
@@ -228,7 +238,9 @@ impl QuadLight {
     /// angle there: a rectangle within one diagonal of its centre.
     fn rectangle(&self, p: Vec3) -> Option<SphericalRectangle> {
         let to_centre = self.quad.corner + 0.5 * (self.quad.e0 + self.quad.e1) - p.as_dvec3();
-        if to_centre.length_squared() > self.quad.e0.length_squared() + self.quad.e1.length_squared() {
+        if to_centre.length_squared()
+            > self.quad.e0.length_squared() + self.quad.e1.length_squared()
+        {
             return None;
         }
         SphericalRectangle::new(p, self.quad.corner, self.quad.e0, self.quad.e1)
@@ -238,8 +250,12 @@ impl QuadLight {
     /// rounding puts it a hair outside (for a `w` known to meet it).
     fn plane_point(&self, o: DVec3, w: Vec3) -> DVec3 {
         let d = w.as_dvec3();
-        let rel = o + d * (self.quad.normal.dot(self.quad.corner - o) / self.quad.normal.dot(d)) - self.quad.corner;
-        let (s, v) = (rel.dot(self.quad.duals.0).clamp(0.0, 1.0), rel.dot(self.quad.duals.1).clamp(0.0, 1.0));
+        let rel = o + d * (self.quad.normal.dot(self.quad.corner - o) / self.quad.normal.dot(d))
+            - self.quad.corner;
+        let (s, v) = (
+            rel.dot(self.quad.duals.0).clamp(0.0, 1.0),
+            rel.dot(self.quad.duals.1).clamp(0.0, 1.0),
+        );
         self.quad.corner + s * self.quad.e0 + v * self.quad.e1
     }
 
@@ -268,11 +284,18 @@ impl SphereLight {
     ///
     /// [`LightError::Degenerate`] unless `axis` is unit length (within 10⁻⁶) and
     /// `one_minus_cos ∈ (0, 2]`.
-    pub fn with_visible_cap(self, axis: DVec3, one_minus_cos: f64) -> Result<SphereLight, LightError> {
+    pub fn with_visible_cap(
+        self,
+        axis: DVec3,
+        one_minus_cos: f64,
+    ) -> Result<SphereLight, LightError> {
         if !((axis.length() - 1.0).abs() < 1e-6 && one_minus_cos > 0.0 && one_minus_cos <= 2.0) {
             return Err(LightError::Degenerate);
         }
-        Ok(SphereLight { cap: Some((axis, one_minus_cos)), ..self })
+        Ok(SphereLight {
+            cap: Some((axis, one_minus_cos)),
+            ..self
+        })
     }
 
     /// The centre.
@@ -299,7 +322,10 @@ impl SphereLight {
         let to = self.centre - p;
         let s2 = (self.radius * self.radius / to.length_squared()).min(1.0);
         let omc = (s2 / (1.0 + (1.0 - s2).sqrt())).max(f32::MIN_POSITIVE as f64);
-        Oriented::new(UniformCone::from_one_minus_cos(omc as f32), to.normalize().as_vec3())
+        Oriented::new(
+            UniformCone::from_one_minus_cos(omc as f32),
+            to.normalize().as_vec3(),
+        )
     }
 
     /// Where the unit direction `d` from `o` first meets the sphere: from outside the
@@ -310,7 +336,11 @@ impl SphereLight {
         let to = self.centre - o;
         let (b, k) = (d.dot(to), to.length_squared() - self.radius * self.radius);
         let disc = (b * b - k).max(0.0);
-        let t = if outside { k / (b + disc.sqrt()) } else { b + disc.sqrt() };
+        let t = if outside {
+            k / (b + disc.sqrt())
+        } else {
+            b + disc.sqrt()
+        };
         let q = o + t * d;
         self.centre + (q - self.centre) * (self.radius / (q - self.centre).length())
     }
@@ -357,7 +387,11 @@ impl Light {
             Light::Sphere(s) if s.outside(p.as_dvec3()) => View::Cone(s.cone(p.as_dvec3())),
             Light::Sphere(_) => View::Inside,
         };
-        LightFromPoint { light: self, p, view }
+        LightFromPoint {
+            light: self,
+            p,
+            view,
+        }
     }
 
     /// A direction from `p` towards the light for `u ∈ [0, 1]²`, the light point it aims at
@@ -381,9 +415,15 @@ impl Light {
     #[must_use]
     pub fn solid_angle(&self, p: Vec3) -> f64 {
         match self {
-            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.quad.corner, q.quad.e0, q.quad.e1),
+            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(
+                p.as_dvec3(),
+                q.quad.corner,
+                q.quad.e0,
+                q.quad.e1,
+            ),
             Light::Sphere(s) if s.outside(p.as_dvec3()) => {
-                let s2 = (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
+                let s2 =
+                    (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
                 std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
             }
             Light::Sphere(_) => 4.0 * std::f64::consts::PI,
@@ -445,7 +485,13 @@ impl Light {
     /// assert_eq!(quad.emission_pdf_area(e.normal), e.pdf_area);
     /// ```
     #[must_use]
-    pub fn sample_emission(&self, eye: Vec3, u_point: Vec2, u_direction: Vec2, u_face: f32) -> Option<EmissionSample> {
+    pub fn sample_emission(
+        &self,
+        eye: Vec3,
+        u_point: Vec2,
+        u_direction: Vec2,
+        u_face: f32,
+    ) -> Option<EmissionSample> {
         let u = u_point.clamp(Vec2::ZERO, Vec2::ONE);
         let (point, normal) = match self {
             Light::Quad(q) => (q.point(u), q.normal()),
@@ -460,11 +506,19 @@ impl Light {
         let normal = normal.as_vec3().normalize();
         let outward = u_face < self.face_probability(eye, true);
         let side = if outward { normal } else { -normal };
-        let direction = crate::frame::Frame::from_normal(side).to_world(cosine_hemisphere(u_direction)).normalize();
+        let direction = crate::frame::Frame::from_normal(side)
+            .to_world(cosine_hemisphere(u_direction))
+            .normalize();
         let pdf_area = self.emission_pdf_area(normal);
         let pdf_direction = self.emission_pdf_direction(eye, normal, direction);
         let ok = |p: f32| p > 0.0 && p.is_finite();
-        (ok(pdf_area) && ok(pdf_direction)).then_some(EmissionSample { point, normal, direction, pdf_area, pdf_direction })
+        (ok(pdf_area) && ok(pdf_direction)).then_some(EmissionSample {
+            point,
+            normal,
+            direction,
+            pdf_area,
+            pdf_direction,
+        })
     }
 
     /// The density per unit area with which [`Light::sample_emission`] starts at the point
@@ -481,8 +535,13 @@ impl Light {
                     // `|n − axis|²/2 = 1 − cos` of the f32 normal, which rounding moves by
                     // up to |n − axis| · √3 · 2⁻²⁴ = √(2 omc) · √3 · 2⁻²⁴: the rim gets that
                     // slack (2⁻²² √(2 omc)), so a sample on it keeps its density.
-                    let on_cap = (normal.as_dvec3() - axis).length_squared() / 2.0 <= omc + (2.0 * omc).sqrt() * 2f64.powi(-22);
-                    if on_cap { 1.0 / (s.radius * s.radius * std::f64::consts::TAU * omc) } else { 0.0 }
+                    let on_cap = (normal.as_dvec3() - axis).length_squared() / 2.0
+                        <= omc + (2.0 * omc).sqrt() * 2f64.powi(-22);
+                    if on_cap {
+                        1.0 / (s.radius * s.radius * std::f64::consts::TAU * omc)
+                    } else {
+                        0.0
+                    }
                 }
             },
         };
@@ -518,16 +577,32 @@ impl LightFromPoint<'_> {
             // Inside by construction: the point and density need no membership test.
             (Light::Quad(q), View::Rectangle(r)) => {
                 let wi = r.sample(u);
-                return Some(LightSample { wi, point: q.plane_point(pd, wi), pdf: (1.0 / r.solid_angle() as f64) as f32 });
+                return Some(LightSample {
+                    wi,
+                    point: q.plane_point(pd, wi),
+                    pdf: (1.0 / r.solid_angle() as f64) as f32,
+                });
             }
             (Light::Quad(q), _) => {
                 let wi = towards(q.point(u));
                 let on = |w: Vec3| q.intersect(pd, w.as_dvec3().normalize());
                 // A rounded direction a hair outside the quad is pulled back in.
-                let wi = if on(wi).is_some() { wi } else { pull_inside(wi.as_dvec3(), (q.point(Vec2::splat(0.5)) - pd).normalize(), |w| on(w).is_some()) };
+                let wi = if on(wi).is_some() {
+                    wi
+                } else {
+                    pull_inside(
+                        wi.as_dvec3(),
+                        (q.point(Vec2::splat(0.5)) - pd).normalize(),
+                        |w| on(w).is_some(),
+                    )
+                };
                 let (t, d) = (on(wi)?, wi.as_dvec3().normalize());
                 let pdf = q.area_density(t, d) as f32;
-                return (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point: pd + t * d, pdf });
+                return (pdf > 0.0 && pdf.is_finite()).then_some(LightSample {
+                    wi,
+                    point: pd + t * d,
+                    pdf,
+                });
             }
             (_, View::Inside) => uniform_sphere(u),
             (Light::Sphere(s), View::Cone(cone)) => match s.cap {
@@ -538,13 +613,21 @@ impl LightFromPoint<'_> {
                         return None; // the far side: this direction meets the sphere elsewhere first
                     }
                     let wi = towards(q);
-                    if cone.pdf(wi) > 0.0 { wi } else { pull_inside(wi.as_dvec3(), cone.frame.n.as_dvec3(), |w| cone.pdf(w) > 0.0) }
+                    if cone.pdf(wi) > 0.0 {
+                        wi
+                    } else {
+                        pull_inside(wi.as_dvec3(), cone.frame.n.as_dvec3(), |w| {
+                            cone.pdf(w) > 0.0
+                        })
+                    }
                 }
                 // u.x chooses the mixture's component and is reused, rescaled, inside it.
                 Some(_) => cone.sample(Vec2::new((u.x / DEFENSIVE as f32).min(1.0), u.y)),
                 None => cone.sample(u),
             },
-            (Light::Sphere(_), View::Area | View::Rectangle(_)) => unreachable!("a sphere is not sampled as a quad"),
+            (Light::Sphere(_), View::Area | View::Rectangle(_)) => {
+                unreachable!("a sphere is not sampled as a quad")
+            }
         };
         let (point, pdf) = self.point_and_density(wi)?;
         (pdf > 0.0 && pdf.is_finite()).then_some(LightSample { wi, point, pdf })
@@ -565,7 +648,10 @@ impl LightFromPoint<'_> {
                 let t = q.intersect(o, d)?;
                 (o + t * d, q.area_density(t, d))
             }
-            (Light::Sphere(s), View::Inside) => (s.first_point(o, d, false), 1.0 / (4.0 * std::f64::consts::PI)),
+            (Light::Sphere(s), View::Inside) => (
+                s.first_point(o, d, false),
+                1.0 / (4.0 * std::f64::consts::PI),
+            ),
             (Light::Sphere(s), View::Cone(cone)) => {
                 let cone_pdf = cone.pdf(wi) as f64;
                 if !(cone_pdf > 0.0) {
@@ -578,7 +664,16 @@ impl LightFromPoint<'_> {
                         let n = (q - s.centre) / s.radius;
                         let on_cap = (n - axis).length_squared() / 2.0 <= omc;
                         let dist2 = (q - o).length_squared();
-                        let cap = if on_cap { dist2 / (s.radius * s.radius * std::f64::consts::TAU * omc * n.dot(d).abs()) } else { 0.0 };
+                        let cap = if on_cap {
+                            dist2
+                                / (s.radius
+                                    * s.radius
+                                    * std::f64::consts::TAU
+                                    * omc
+                                    * n.dot(d).abs())
+                        } else {
+                            0.0
+                        };
                         DEFENSIVE * cone_pdf + (1.0 - DEFENSIVE) * cap
                     }
                 };
@@ -597,11 +692,17 @@ impl LightFromPoint<'_> {
                 let pd = self.p.as_dvec3();
                 let axis = (q.point(Vec2::splat(0.5)) - pd).normalize();
                 let corners = [Vec2::ZERO, Vec2::X, Vec2::Y, Vec2::ONE].map(|c| q.point(c));
-                let omc = corners.iter().map(|&c| 1.0 - (c - pd).normalize().dot(axis)).fold(0.0, f64::max);
+                let omc = corners
+                    .iter()
+                    .map(|&c| 1.0 - (c - pd).normalize().dot(axis))
+                    .fold(0.0, f64::max);
                 (axis.as_vec3(), ((omc * 1.01 + 1e-6) as f32).min(2.0))
             }
             (_, View::Cone(cone)) => match cone.domain() {
-                Domain::Cap { axis, one_minus_cos } => (axis, one_minus_cos),
+                Domain::Cap {
+                    axis,
+                    one_minus_cos,
+                } => (axis, one_minus_cos),
                 _ => unreachable!("a cone's domain is a cap"),
             },
             _ => (Vec3::Z, 2.0),
@@ -612,7 +713,8 @@ impl LightFromPoint<'_> {
 impl Warp for LightFromPoint<'_> {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        self.sample_light(u).map_or(-self.bounding_cone().0, |s| s.wi)
+        self.sample_light(u)
+            .map_or(-self.bounding_cone().0, |s| s.wi)
     }
     fn pdf(&self, wi: Vec3) -> f32 {
         self.point_and_density(wi).map_or(0.0, |(_, pdf)| pdf)
@@ -623,6 +725,9 @@ impl Warp for LightFromPoint<'_> {
     }
     fn domain(&self) -> Domain {
         let (axis, one_minus_cos) = self.bounding_cone();
-        Domain::Cap { axis, one_minus_cos }
+        Domain::Cap {
+            axis,
+            one_minus_cos,
+        }
     }
 }

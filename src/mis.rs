@@ -84,9 +84,15 @@ impl Heuristic {
         }
         let q = |j: usize| density(strategies[j].0, strategies[j].1);
         // Infinite densities (deltas) take everything, shared equally among themselves.
-        let infinite = (0..strategies.len()).filter(|&j| q(j) == f64::INFINITY).count();
+        let infinite = (0..strategies.len())
+            .filter(|&j| q(j) == f64::INFINITY)
+            .count();
         if infinite > 0 {
-            return if qi == f64::INFINITY { 1.0 / infinite as f64 } else { 0.0 };
+            return if qi == f64::INFINITY {
+                1.0 / infinite as f64
+            } else {
+                0.0
+            };
         }
         match *self {
             Heuristic::Balance => 1.0 / (0..strategies.len()).map(|j| q(j) / qi).sum::<f64>(),
@@ -101,16 +107,27 @@ impl Heuristic {
             }
             Heuristic::Maximum => {
                 let max = (0..strategies.len()).map(q).fold(0.0, f64::max);
-                if qi < max { 0.0 } else { 1.0 / (0..strategies.len()).filter(|&j| q(j) == max).count() as f64 }
+                if qi < max {
+                    0.0
+                } else {
+                    1.0 / (0..strategies.len()).filter(|&j| q(j) == max).count() as f64
+                }
             }
             Heuristic::Cutoff(alpha) => {
-                debug_assert!((0.0..=1.0).contains(&alpha), "cutoff heuristic: alpha must be in [0, 1]");
+                debug_assert!(
+                    (0.0..=1.0).contains(&alpha),
+                    "cutoff heuristic: alpha must be in [0, 1]"
+                );
                 let max = (0..strategies.len()).map(q).fold(0.0, f64::max);
                 let threshold = alpha * max;
                 if qi < threshold {
                     return 0.0;
                 }
-                1.0 / (0..strategies.len()).map(q).filter(|&qj| qj >= threshold).map(|qj| qj / qi).sum::<f64>()
+                1.0 / (0..strategies.len())
+                    .map(q)
+                    .filter(|&qj| qj >= threshold)
+                    .map(|qj| qj / qi)
+                    .sum::<f64>()
             }
         }
     }
@@ -161,7 +178,13 @@ pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
         return 0.0;
     }
     if f == f64::INFINITY || g == f64::INFINITY {
-        return if f < g { 0.0 } else if f > g { 1.0 } else { 0.5 };
+        return if f < g {
+            0.0
+        } else if f > g {
+            1.0
+        } else {
+            0.5
+        };
     }
     let r = g / f;
     (1.0 / (1.0 + r * r)) as f32
@@ -169,7 +192,10 @@ pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 
 /// Power heuristic with exponent `beta > 0` (β = 1 is the balance heuristic, β → ∞ the
 /// maximum heuristic).
-#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Power(beta).weight2(nf, f_pdf, ng, g_pdf)")]
+#[deprecated(
+    since = "0.2.0",
+    note = "use mis::Heuristic::Power(beta).weight2(nf, f_pdf, ng, g_pdf)"
+)]
 #[inline]
 #[must_use]
 pub fn power_heuristic_beta(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, beta: f32) -> f32 {
@@ -177,7 +203,10 @@ pub fn power_heuristic_beta(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, beta: f32)
 }
 
 /// Maximum heuristic for two strategies: 1 if `nf f > ng g`, 0 if less, ½ on a tie.
-#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Maximum.weight2(nf, f_pdf, ng, g_pdf)")]
+#[deprecated(
+    since = "0.2.0",
+    note = "use mis::Heuristic::Maximum.weight2(nf, f_pdf, ng, g_pdf)"
+)]
 #[inline]
 #[must_use]
 pub fn maximum_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
@@ -185,7 +214,10 @@ pub fn maximum_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 }
 
 /// Cutoff heuristic for two strategies with threshold `alpha ∈ [0, 1]`.
-#[deprecated(since = "0.2.0", note = "use mis::Heuristic::Cutoff(alpha).weight2(nf, f_pdf, ng, g_pdf)")]
+#[deprecated(
+    since = "0.2.0",
+    note = "use mis::Heuristic::Cutoff(alpha).weight2(nf, f_pdf, ng, g_pdf)"
+)]
 #[inline]
 #[must_use]
 pub fn cutoff_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32, alpha: f32) -> f32 {
@@ -207,7 +239,11 @@ pub fn multi_sample<P: Copy>(
     repetitions: u64,
     mut uniforms: impl FnMut() -> Vec2,
 ) -> Estimate {
-    assert_eq!(strategies.len(), counts.len(), "multi_sample: one count per strategy");
+    assert_eq!(
+        strategies.len(),
+        counts.len(),
+        "multi_sample: one count per strategy"
+    );
     let mut stats = RunningStats::new();
     let mut pdfs = vec![(0u32, 0.0f64); strategies.len()];
     for _ in 0..repetitions {
@@ -250,9 +286,14 @@ pub fn one_sample<P: Copy>(
     samples: u64,
     mut uniforms: impl FnMut() -> (f64, Vec2),
 ) -> Estimate {
-    assert_eq!(strategies.len(), probabilities.len(), "one_sample: one probability per strategy");
+    assert_eq!(
+        strategies.len(),
+        probabilities.len(),
+        "one_sample: one probability per strategy"
+    );
     assert!(
-        probabilities.iter().all(|&c| c >= 0.0) && (probabilities.iter().sum::<f64>() - 1.0).abs() <= 1e-6,
+        probabilities.iter().all(|&c| c >= 0.0)
+            && (probabilities.iter().sum::<f64>() - 1.0).abs() <= 1e-6,
         "one_sample: probabilities must be >= 0 and sum to 1"
     );
     let mut stats = RunningStats::new();
@@ -274,7 +315,11 @@ pub fn one_sample<P: Copy>(
         for (k, t) in strategies.iter().enumerate() {
             dens[k] = (1, probabilities[k] * t.pdf(x) as f64);
         }
-        let v = if dens[i].1 > 0.0 { heuristic.weight64(i, &dens) * f(x) / dens[i].1 } else { 0.0 };
+        let v = if dens[i].1 > 0.0 {
+            heuristic.weight64(i, &dens) * f(x) / dens[i].1
+        } else {
+            0.0
+        };
         stats.push(v);
     }
     stats.estimate()
@@ -299,10 +344,17 @@ mod tests {
         assert_eq!(power_heuristic(3, 1.0, 1, 1.0), 0.9);
         assert_eq!(Heuristic::Maximum.weight2(1, 2.0, 1, 2.0), 0.5);
         assert_eq!(Heuristic::Cutoff(0.1).weight2(1, 1.0, 1, 0.05), 1.0);
-        assert_eq!(Heuristic::Power(1.0).weight2(1, 2.0, 1, 1.0), balance_heuristic(1, 2.0, 1, 1.0));
+        assert_eq!(
+            Heuristic::Power(1.0).weight2(1, 2.0, 1, 1.0),
+            balance_heuristic(1, 2.0, 1, 1.0)
+        );
         // The deprecated spellings are the same functions.
         #[allow(deprecated)]
-        let old = (maximum_heuristic(1, 2.0, 1, 2.0), cutoff_heuristic(1, 1.0, 1, 0.05, 0.1), power_heuristic_beta(1, 2.0, 1, 1.0, 1.0));
+        let old = (
+            maximum_heuristic(1, 2.0, 1, 2.0),
+            cutoff_heuristic(1, 1.0, 1, 0.05, 0.1),
+            power_heuristic_beta(1, 2.0, 1, 1.0, 1.0),
+        );
         assert_eq!(old, (0.5, 1.0, balance_heuristic(1, 2.0, 1, 1.0)));
         // Zero samples from a strategy: it has no weight.
         assert_eq!(balance_heuristic(0, 1.0, 1, 1.0), 0.0);

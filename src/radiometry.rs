@@ -122,7 +122,11 @@ pub fn sphere_intensity(radiance: f32, radius: f32) -> f32 {
 #[must_use]
 pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f32) -> f32 {
     debug_assert!(
-        radius >= 0.0 && distance >= 0.0 && radius.is_finite() && distance.is_finite() && cos_theta.is_finite(),
+        radius >= 0.0
+            && distance >= 0.0
+            && radius.is_finite()
+            && distance.is_finite()
+            && cos_theta.is_finite(),
         "irradiance_sphere: radius and distance must be finite and >= 0, cos_theta finite"
     );
     let l = radiance as f64;
@@ -184,16 +188,28 @@ pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f
 /// `normal` unit length (`debug_assert!`ed); the vertices of a simple planar polygon, in
 /// either orientation; all finite.
 #[must_use]
-pub fn irradiance_polygon(radiance: f32, p: glam::Vec3, normal: glam::Vec3, vertices: &[glam::Vec3]) -> f32 {
+pub fn irradiance_polygon(
+    radiance: f32,
+    p: glam::Vec3,
+    normal: glam::Vec3,
+    vertices: &[glam::Vec3],
+) -> f32 {
     use glam::DVec3;
-    debug_assert!((normal.length_squared() - 1.0).abs() < 1e-4, "irradiance_polygon: normal must be unit length, got {normal}");
+    debug_assert!(
+        (normal.length_squared() - 1.0).abs() < 1e-4,
+        "irradiance_polygon: normal must be unit length, got {normal}"
+    );
     let n = normal.as_dvec3();
     let p = p.as_dvec3();
     // ½ Θ (n·Γ) of the great-circle arc from a to b (both above or on the horizon).
     let arc = |a: DVec3, b: DVec3| -> f64 {
         let c = a.cross(b);
         let s = c.length();
-        if s == 0.0 { 0.0 } else { s.atan2(a.dot(b)) * c.dot(n) / s }
+        if s == 0.0 {
+            0.0
+        } else {
+            s.atan2(a.dot(b)) * c.dot(n) / s
+        }
     };
     let count = vertices.len();
     if count < 3 {

@@ -87,7 +87,10 @@ impl std::fmt::Display for ShapeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ShapeError::NotFinite => write!(f, "a shape's geometry must be finite"),
-            ShapeError::Degenerate => write!(f, "a degenerate shape or light: parallel or zero edges, a radius ≤ 0, or an empty visible cap"),
+            ShapeError::Degenerate => write!(
+                f,
+                "a degenerate shape or light: parallel or zero edges, a radius ≤ 0, or an empty visible cap"
+            ),
         }
     }
 }
@@ -114,7 +117,11 @@ fn surface_point(o: DVec3, d: DVec3, t: f64, size: f64, normal: DVec3) -> Surfac
     let point = p.as_vec3();
     // A unit f64 vector rounded to f32 is unit to f32's rounding, as a normalisation in
     // f32 would leave it: there is nothing left to normalise.
-    SurfacePoint { point, error: rounding_error(point) + computed, normal: normal.as_vec3() }
+    SurfacePoint {
+        point,
+        error: rounding_error(point) + computed,
+        normal: normal.as_vec3(),
+    }
 }
 
 /// A sphere (module docs).
@@ -158,7 +165,10 @@ impl Sphere {
     #[inline(always)]
     #[must_use]
     pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
-        debug_assert!((direction.length_squared() - 1.0).abs() < 1e-6, "the direction must be a unit vector");
+        debug_assert!(
+            (direction.length_squared() - 1.0).abs() < 1e-6,
+            "the direction must be a unit vector"
+        );
         let oc = self.centre - origin;
         let b = direction.dot(oc);
         let disc = b * b - (oc.length_squared() - self.radius * self.radius);
@@ -175,7 +185,13 @@ impl Sphere {
     #[must_use]
     pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
         let normal = (origin + t * direction - self.centre) / self.radius;
-        surface_point(origin, direction, t, self.centre.abs().max_element() + self.radius, normal)
+        surface_point(
+            origin,
+            direction,
+            t,
+            self.centre.abs().max_element() + self.radius,
+            normal,
+        )
     }
 }
 
@@ -208,7 +224,13 @@ impl Quad {
         if !(nn > 0.0 && nn.is_finite()) {
             return Err(ShapeError::Degenerate);
         }
-        Ok(Quad { corner, e0, e1, normal: n / nn.sqrt(), duals: (e1.cross(n) / nn, n.cross(e0) / nn) })
+        Ok(Quad {
+            corner,
+            e0,
+            e1,
+            normal: n / nn.sqrt(),
+            duals: (e1.cross(n) / nn, n.cross(e0) / nn),
+        })
     }
 
     /// The corner.
@@ -248,7 +270,9 @@ impl Quad {
     /// the normal (along `e0 × e1`, whichever face the ray meets).
     #[must_use]
     pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
-        let size = self.corner.abs().max_element() + self.e0.abs().max_element() + self.e1.abs().max_element();
+        let size = self.corner.abs().max_element()
+            + self.e0.abs().max_element()
+            + self.e1.abs().max_element();
         surface_point(origin, direction, t, size, self.normal)
     }
 }
@@ -373,9 +397,20 @@ impl Shapes {
     /// test, which stops at the first hit found.
     #[inline]
     #[must_use]
-    pub fn any_hit(&self, origin: DVec3, direction: DVec3, t_max: f64, skip: Option<usize>) -> bool {
+    pub fn any_hit(
+        &self,
+        origin: DVec3,
+        direction: DVec3,
+        t_max: f64,
+        skip: Option<usize>,
+    ) -> bool {
         let other = |k: usize| Some(k) != skip;
-        self.spheres.iter().any(|&(k, ref s)| other(k) && s.intersect(origin, direction, t_max).is_some())
-            || self.quads.iter().any(|&(k, ref q)| other(k) && q.intersect(origin, direction, t_max).is_some())
+        self.spheres
+            .iter()
+            .any(|&(k, ref s)| other(k) && s.intersect(origin, direction, t_max).is_some())
+            || self
+                .quads
+                .iter()
+                .any(|&(k, ref q)| other(k) && q.intersect(origin, direction, t_max).is_some())
     }
 }

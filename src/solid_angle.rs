@@ -100,7 +100,11 @@ pub fn sphere_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
     );
     let d = (p - center).length();
     if d <= radius {
-        return if d == radius { 2.0 * std::f64::consts::PI } else { 4.0 * std::f64::consts::PI };
+        return if d == radius {
+            2.0 * std::f64::consts::PI
+        } else {
+            4.0 * std::f64::consts::PI
+        };
     }
     // r/d first, then square: r² or d² alone could overflow or underflow.
     let s = radius / d;
@@ -158,7 +162,10 @@ pub fn parallelogram_seen_from(p: DVec3, corner: DVec3, e0: DVec3, e1: DVec3) ->
 }
 
 /// [`sphere_seen_from`] in f32, with the point last (the 0.1 spelling).
-#[deprecated(since = "0.2.0", note = "use solid_angle::sphere_seen_from(p, center, radius): the point first, in f64")]
+#[deprecated(
+    since = "0.2.0",
+    note = "use solid_angle::sphere_seen_from(p, center, radius): the point first, in f64"
+)]
 #[must_use]
 pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
     sphere_seen_from(p.as_dvec3(), center.as_dvec3(), radius as f64) as f32
@@ -183,7 +190,10 @@ pub fn sphere_from_point(center: Vec3, radius: f32, p: Vec3) -> f32 {
 /// unnormalised, use [`triangle_seen_from`].
 #[must_use]
 pub fn spherical_triangle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
-    debug_assert!(is_unit(a) && is_unit(b) && is_unit(c), "spherical_triangle: vertices must be unit vectors");
+    debug_assert!(
+        is_unit(a) && is_unit(b) && is_unit(c),
+        "spherical_triangle: vertices must be unit vectors"
+    );
     let det = a.dot(b.cross(c)).abs();
     let denom = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
     2.0 * det.atan2(denom)
@@ -197,10 +207,18 @@ pub fn triangle_from_point(p: Vec3, v0: Vec3, v1: Vec3, v2: Vec3) -> f32 {
 }
 
 /// [`parallelogram_seen_from`] in f32 (the 0.1 spelling).
-#[deprecated(since = "0.2.0", note = "use solid_angle::parallelogram_seen_from, in f64")]
+#[deprecated(
+    since = "0.2.0",
+    note = "use solid_angle::parallelogram_seen_from, in f64"
+)]
 #[must_use]
 pub fn parallelogram_from_point(p: Vec3, corner: Vec3, e0: Vec3, e1: Vec3) -> f32 {
-    parallelogram_seen_from(p.as_dvec3(), corner.as_dvec3(), e0.as_dvec3(), e1.as_dvec3()) as f32
+    parallelogram_seen_from(
+        p.as_dvec3(),
+        corner.as_dvec3(),
+        e0.as_dvec3(),
+        e1.as_dvec3(),
+    ) as f32
 }
 
 /// Converts a density over **area** on a surface into a density over **solid angle**
@@ -260,7 +278,10 @@ mod tests {
     fn sphere_inside_and_on_surface() {
         let tau = std::f64::consts::TAU;
         assert_eq!(sphere_seen_from(DVec3::ZERO, DVec3::ZERO, 1.0), 2.0 * tau);
-        assert_eq!(sphere_seen_from(DVec3::new(0.0, 2.0, 0.0), DVec3::ZERO, 2.0), tau);
+        assert_eq!(
+            sphere_seen_from(DVec3::new(0.0, 2.0, 0.0), DVec3::ZERO, 2.0),
+            tau
+        );
         assert_eq!(sphere_seen_from(DVec3::X, DVec3::ZERO, 0.0), 0.0);
         // The deprecated f32 spelling is the same function, the point last.
         #[allow(deprecated)]

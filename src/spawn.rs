@@ -78,7 +78,13 @@ pub fn rounding_error(p: Vec3) -> Vec3 {
 fn step_towards(q: f32, o: f32) -> f32 {
     let (b, sign) = (q.to_bits(), o.to_bits() & 0x8000_0000);
     let away_from_zero = b & 0x8000_0000 == sign;
-    let moved = if q == 0.0 { sign | 1 } else if away_from_zero { b + 1 } else { b - 1 };
+    let moved = if q == 0.0 {
+        sign | 1
+    } else if away_from_zero {
+        b + 1
+    } else {
+        b - 1
+    };
     if o == 0.0 { q } else { f32::from_bits(moved) }
 }
 
@@ -94,11 +100,19 @@ fn step_towards(q: f32, o: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
-    debug_assert!(crate::vector::is_unit(n), "offset_ray_origin: n must be unit length, |n| = {}", n.length());
+    debug_assert!(
+        crate::vector::is_unit(n),
+        "offset_ray_origin: n must be unit length, |n| = {}",
+        n.length()
+    );
     let d = n.abs().dot(error);
     let offset = if w.dot(n) < 0.0 { -d * n } else { d * n };
     let q = p + offset;
-    Vec3::new(step_towards(q.x, offset.x), step_towards(q.y, offset.y), step_towards(q.z, offset.z))
+    Vec3::new(
+        step_towards(q.x, offset.x),
+        step_towards(q.y, offset.y),
+        step_towards(q.z, offset.z),
+    )
 }
 
 /// A ray leaving the surface point `p` (within `error`, normal `n`) in the unit direction
@@ -106,7 +120,10 @@ pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 #[inline]
 #[must_use]
 pub fn spawn_ray(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Ray {
-    Ray { origin: offset_ray_origin(p, error, n, w), direction: w }
+    Ray {
+        origin: offset_ray_origin(p, error, n, w),
+        direction: w,
+    }
 }
 
 /// The fraction of a shadow segment's length that a visibility test should stop short
@@ -130,13 +147,28 @@ pub const SHADOW_EPSILON: f32 = 1e-4;
 /// assert!(ray.origin.y > 0.0 && ray.at(t_max).y < 2.0 && t_max < (light - floor).length());
 /// ```
 #[must_use]
-pub fn spawn_segment(p0: Vec3, error0: Vec3, n0: Vec3, p1: Vec3, error1: Vec3, n1: Vec3) -> Option<(Ray, f32)> {
+pub fn spawn_segment(
+    p0: Vec3,
+    error0: Vec3,
+    n0: Vec3,
+    p1: Vec3,
+    error1: Vec3,
+    n1: Vec3,
+) -> Option<(Ray, f32)> {
     let d = p1 - p0;
     let from = offset_ray_origin(p0, error0, n0, d);
     let to = offset_ray_origin(p1, error1, n1, -d);
     let seg = to - from;
     let len = seg.length();
-    (len > 0.0 && len.is_finite()).then(|| (Ray { origin: from, direction: seg / len }, len * (1.0 - SHADOW_EPSILON)))
+    (len > 0.0 && len.is_finite()).then(|| {
+        (
+            Ray {
+                origin: from,
+                direction: seg / len,
+            },
+            len * (1.0 - SHADOW_EPSILON),
+        )
+    })
 }
 
 #[cfg(test)]
@@ -150,15 +182,35 @@ mod tests {
     #[test]
     fn a_step_towards_a_sign_is_the_next_float_that_way() {
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let special = [0.0, -0.0, f32::from_bits(1), -f32::from_bits(1), f32::MIN_POSITIVE, 1.0, -1.0, f32::MAX.next_down(), f32::MIN.next_up()];
+        let special = [
+            0.0,
+            -0.0,
+            f32::from_bits(1),
+            -f32::from_bits(1),
+            f32::MIN_POSITIVE,
+            1.0,
+            -1.0,
+            f32::MAX.next_down(),
+            f32::MIN.next_up(),
+        ];
         let random = (0..100_000).map(|_| {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
             f32::from_bits((state >> 32) as u32)
         });
-        for q in special.into_iter().chain(random).filter(|q| q.is_finite() && q.abs() < f32::MAX) {
+        for q in special
+            .into_iter()
+            .chain(random)
+            .filter(|q| q.is_finite() && q.abs() < f32::MAX)
+        {
             for o in [2.5f32, f32::from_bits(1), -3.0, -f32::from_bits(1)] {
                 let want = if o > 0.0 { q.next_up() } else { q.next_down() };
-                assert_eq!(step_towards(q, o).to_bits(), want.to_bits(), "{q:e} towards {o:e}");
+                assert_eq!(
+                    step_towards(q, o).to_bits(),
+                    want.to_bits(),
+                    "{q:e} towards {o:e}"
+                );
             }
             assert_eq!(step_towards(q, 0.0).to_bits(), q.to_bits());
             assert_eq!(step_towards(q, -0.0).to_bits(), q.to_bits());

@@ -61,7 +61,11 @@ pub struct SingularMatrix {
 
 impl fmt::Display for SingularMatrix {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "matrix is not invertible (determinant {})", self.determinant)
+        write!(
+            f,
+            "matrix is not invertible (determinant {})",
+            self.determinant
+        )
     }
 }
 
@@ -75,7 +79,10 @@ impl Default for Transform {
 
 impl Transform {
     /// The identity.
-    pub const IDENTITY: Transform = Transform { m: Mat4::IDENTITY, m_inv: Mat4::IDENTITY };
+    pub const IDENTITY: Transform = Transform {
+        m: Mat4::IDENTITY,
+        m_inv: Mat4::IDENTITY,
+    };
 
     /// The transform with matrix `m`; its inverse is computed once here.
     ///
@@ -102,7 +109,10 @@ impl Transform {
     /// Translation by `d`: moves points, leaves vectors and normals alone.
     #[must_use]
     pub fn translate(d: Vec3) -> Transform {
-        Transform { m: Mat4::from_translation(d), m_inv: Mat4::from_translation(-d) }
+        Transform {
+            m: Mat4::from_translation(d),
+            m_inv: Mat4::from_translation(-d),
+        }
     }
 
     /// Scale by `s` along the axes.
@@ -117,7 +127,10 @@ impl Transform {
             s.is_finite() && s.x != 0.0 && s.y != 0.0 && s.z != 0.0,
             "Transform::scale: every factor must be finite and non-zero, got {s}"
         );
-        Transform { m: Mat4::from_scale(s), m_inv: Mat4::from_scale(s.recip()) }
+        Transform {
+            m: Mat4::from_scale(s),
+            m_inv: Mat4::from_scale(s.recip()),
+        }
     }
 
     /// Rotation by `angle` radians about the unit `axis` (right-handed).
@@ -128,7 +141,10 @@ impl Transform {
     #[must_use]
     pub fn rotate(axis: Vec3, angle: f32) -> Transform {
         let r = Mat4::from_axis_angle(axis, angle);
-        Transform { m: r, m_inv: r.transpose() }
+        Transform {
+            m: r,
+            m_inv: r.transpose(),
+        }
     }
 
     /// The matrix `M`.
@@ -146,7 +162,10 @@ impl Transform {
     /// The inverse transform: `M` and `M⁻¹` swapped, no arithmetic.
     #[must_use]
     pub fn inverse(&self) -> Transform {
-        Transform { m: self.m_inv, m_inv: self.m }
+        Transform {
+            m: self.m_inv,
+            m_inv: self.m,
+        }
     }
 
     /// A point, `w = 1`: `M (p, 1)`, divided by the resulting `w` when it is not 1
@@ -155,7 +174,11 @@ impl Transform {
     #[must_use]
     pub fn point(&self, p: Vec3) -> Vec3 {
         let h = self.m * p.extend(1.0);
-        if h.w == 1.0 { h.truncate() } else { h.truncate() / h.w }
+        if h.w == 1.0 {
+            h.truncate()
+        } else {
+            h.truncate() / h.w
+        }
     }
 
     /// A vector, `w = 0`: `M (v, 0)`; translation does not apply. Meaningful for affine
@@ -187,7 +210,10 @@ impl Transform {
 impl Mul for Transform {
     type Output = Transform;
     fn mul(self, rhs: Transform) -> Transform {
-        Transform { m: self.m * rhs.m, m_inv: rhs.m_inv * self.m_inv }
+        Transform {
+            m: self.m * rhs.m,
+            m_inv: rhs.m_inv * self.m_inv,
+        }
     }
 }
 

@@ -66,7 +66,11 @@ pub(crate) fn is_unit(v: Vec3) -> bool {
 #[inline]
 #[must_use]
 pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
-    debug_assert!(is_unit(n), "reflect: n must be unit length, |n| = {}", n.length());
+    debug_assert!(
+        is_unit(n),
+        "reflect: n must be unit length, |n| = {}",
+        n.length()
+    );
     v - 2.0 * v.dot(n) * n
 }
 
@@ -105,9 +109,20 @@ pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
 #[inline]
 #[must_use]
 pub fn refract(v: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
-    debug_assert!(is_unit(v), "refract: v must be unit length, |v| = {}", v.length());
-    debug_assert!(is_unit(n), "refract: n must be unit length, |n| = {}", n.length());
-    debug_assert!(eta > 0.0 && eta.is_finite(), "refract: eta must be positive and finite, got {eta}");
+    debug_assert!(
+        is_unit(v),
+        "refract: v must be unit length, |v| = {}",
+        v.length()
+    );
+    debug_assert!(
+        is_unit(n),
+        "refract: n must be unit length, |n| = {}",
+        n.length()
+    );
+    debug_assert!(
+        eta > 0.0 && eta.is_finite(),
+        "refract: eta must be positive and finite, got {eta}"
+    );
     let n_dot_v = n.dot(v);
     let k = 1.0 - eta * eta * (1.0 - n_dot_v * n_dot_v);
     if k < 0.0 {
@@ -155,7 +170,10 @@ pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn fresnel_dielectric_polarized(cos_theta_i: f32, eta: f32) -> (f32, f32) {
-    debug_assert!(eta > 0.0 && eta.is_finite(), "fresnel_dielectric: eta must be positive and finite, got {eta}");
+    debug_assert!(
+        eta > 0.0 && eta.is_finite(),
+        "fresnel_dielectric: eta must be positive and finite, got {eta}"
+    );
     let mut cos_i = cos_theta_i.clamp(-1.0, 1.0);
     let mut eta = eta;
     if cos_i < 0.0 {
@@ -240,7 +258,10 @@ pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
 /// `eta > 0`, `k ≥ 0`, both finite (`debug_assert!`ed).
 #[must_use]
 pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
-    debug_assert!(eta > 0.0 && eta.is_finite() && k >= 0.0 && k.is_finite(), "fresnel_conductor: needs eta > 0 and k >= 0 finite, got ({eta}, {k})");
+    debug_assert!(
+        eta > 0.0 && eta.is_finite() && k >= 0.0 && k.is_finite(),
+        "fresnel_conductor: needs eta > 0 and k >= 0 finite, got ({eta}, {k})"
+    );
     let c = f64::from(cos_theta_i.clamp(0.0, 1.0));
     let n = (f64::from(eta), f64::from(k));
     let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
@@ -253,12 +274,18 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
     let s = div((1.0 - c * c, 0.0), n2);
     let z = (1.0 - s.0, -s.1);
     let r = z.0.hypot(z.1);
-    let cos_t = (((r + z.0) * 0.5).max(0.0).sqrt(), (((r - z.0) * 0.5).max(0.0).sqrt()).copysign(z.1));
+    let cos_t = (
+        ((r + z.0) * 0.5).max(0.0).sqrt(),
+        (((r - z.0) * 0.5).max(0.0).sqrt()).copysign(z.1),
+    );
     let n_ct = mul(n, cos_t);
     let n_ci = (n.0 * c, n.1 * c);
     let norm2 = |a: (f64, f64)| a.0 * a.0 + a.1 * a.1;
     let r_s = div((c - n_ct.0, -n_ct.1), (c + n_ct.0, n_ct.1));
-    let r_p = div((n_ci.0 - cos_t.0, n_ci.1 - cos_t.1), (n_ci.0 + cos_t.0, n_ci.1 + cos_t.1));
+    let r_p = div(
+        (n_ci.0 - cos_t.0, n_ci.1 - cos_t.1),
+        (n_ci.0 + cos_t.0, n_ci.1 + cos_t.1),
+    );
     (0.5 * (norm2(r_s) + norm2(r_p))) as f32
 }
 
@@ -288,7 +315,9 @@ pub fn fresnel_conductor_rgb(cos_theta_i: f32, eta: Vec3, k: Vec3) -> Vec3 {
     let c = cos_theta_i.clamp(0.0, 1.0);
     let (c2, s2) = (c * c, (1.0 - c * c).max(0.0));
     let t0 = eta * eta - k * k - Vec3::splat(s2);
-    let ab = (t0 * t0 + 4.0 * eta * eta * k * k).max(Vec3::ZERO).powf(0.5);
+    let ab = (t0 * t0 + 4.0 * eta * eta * k * k)
+        .max(Vec3::ZERO)
+        .powf(0.5);
     let a = (0.5 * (ab + t0)).max(Vec3::ZERO).powf(0.5);
     let (t1, t2) = (ab + Vec3::splat(c2), 2.0 * c * a);
     let rs = (t1 - t2) / (t1 + t2);
@@ -366,7 +395,10 @@ mod tests {
         assert_eq!(fresnel_dielectric(0.0, 1.0 / 1.5), 1.0);
         assert_eq!(fresnel_dielectric(0.0, 1.5), 1.0);
         // Negative cosine is the other side: eta is inverted.
-        assert_eq!(fresnel_dielectric(-0.7, 1.5), fresnel_dielectric(0.7, 1.0 / 1.5));
+        assert_eq!(
+            fresnel_dielectric(-0.7, 1.5),
+            fresnel_dielectric(0.7, 1.0 / 1.5)
+        );
         // Schlick is exact at the ends.
         assert_eq!(fresnel_schlick(1.0, 0.04), 0.04);
         assert_eq!(fresnel_schlick(0.0, 0.04), 1.0);

@@ -20,20 +20,51 @@ const ANGLE_TOL: f32 = 1e-6;
 fn centre_ray_and_field_of_view() {
     for (eye, target, up, vfov, aspect) in [
         (Vec3::ZERO, Vec3::NEG_Z, Vec3::Y, 60.0f32, 1.5f32),
-        (Vec3::new(50.0, 52.0, 295.6), Vec3::new(50.0, 52.0 - 0.042612, 294.6), Vec3::Y, 30.0, 4.0 / 3.0),
-        (Vec3::new(0.0, 6.0, 27.5), Vec3::new(0.0, -1.5, 2.5), Vec3::Y, 25.0, 1.5),
-        (Vec3::new(1.0, 2.0, 3.0), Vec3::new(-2.0, 0.5, 1.0), Vec3::new(0.1, 0.0, 1.0), 120.0, 0.5),
+        (
+            Vec3::new(50.0, 52.0, 295.6),
+            Vec3::new(50.0, 52.0 - 0.042612, 294.6),
+            Vec3::Y,
+            30.0,
+            4.0 / 3.0,
+        ),
+        (
+            Vec3::new(0.0, 6.0, 27.5),
+            Vec3::new(0.0, -1.5, 2.5),
+            Vec3::Y,
+            25.0,
+            1.5,
+        ),
+        (
+            Vec3::new(1.0, 2.0, 3.0),
+            Vec3::new(-2.0, 0.5, 1.0),
+            Vec3::new(0.1, 0.0, 1.0),
+            120.0,
+            0.5,
+        ),
     ] {
         let cam = Camera::pinhole(eye, target, up, vfov, aspect).unwrap();
         let c = cam.ray(Vec2::splat(0.5), Vec2::ZERO);
         assert_eq!(c.origin, eye);
-        assert!(angle(c.direction, (target - eye).normalize()) <= ANGLE_TOL, "centre ray off by {}", angle(c.direction, (target - eye).normalize()));
+        assert!(
+            angle(c.direction, (target - eye).normalize()) <= ANGLE_TOL,
+            "centre ray off by {}",
+            angle(c.direction, (target - eye).normalize())
+        );
         let dir = |x: f32, y: f32| cam.ray(Vec2::new(x, y), Vec2::ZERO).direction;
         let v = angle(dir(0.5, 0.0), dir(0.5, 1.0));
-        assert!((v - vfov.to_radians()).abs() <= 2.0 * ANGLE_TOL, "vertical fov {} vs {vfov}", v.to_degrees());
+        assert!(
+            (v - vfov.to_radians()).abs() <= 2.0 * ANGLE_TOL,
+            "vertical fov {} vs {vfov}",
+            v.to_degrees()
+        );
         let h = angle(dir(0.0, 0.5), dir(1.0, 0.5));
         let expect = 2.0 * (aspect * (0.5 * vfov.to_radians()).tan()).atan();
-        assert!((h - expect).abs() <= 2.0 * ANGLE_TOL, "horizontal fov {} vs {}", h.to_degrees(), expect.to_degrees());
+        assert!(
+            (h - expect).abs() <= 2.0 * ANGLE_TOL,
+            "horizontal fov {} vs {}",
+            h.to_degrees(),
+            expect.to_degrees()
+        );
         // Corners: the top-left ray points up and to the left of the view.
         let (right, upv, _) = cam.frame();
         assert!(dir(0.0, 0.0).dot(right) < 0.0 && dir(0.0, 0.0).dot(upv) > 0.0);
@@ -65,10 +96,17 @@ fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
             for _ in 0..20 {
                 let r = cam.ray(s, Vec2::new(rng.random(), rng.random()));
                 assert!((r.direction.length() - 1.0).abs() < 1e-6);
-                assert!((r.origin - eye).length() <= radius * (1.0 + 1e-5), "ray leaves from outside the lens");
+                assert!(
+                    (r.origin - eye).length() <= radius * (1.0 + 1e-5),
+                    "ray leaves from outside the lens"
+                );
                 // Rounding of points at distance ~focus: a few ulps of focus·(1 + tan).
                 let tol = 8.0 * f32::EPSILON * focus * 4.0;
-                assert!((focus_point(r) - p0).length() <= tol, "r = {radius}, d = {focus}: {} apart", (focus_point(r) - p0).length());
+                assert!(
+                    (focus_point(r) - p0).length() <= tol,
+                    "r = {radius}, d = {focus}: {} apart",
+                    (focus_point(r) - p0).length()
+                );
                 spread.push(((r.origin - eye).length() / radius) as f64);
             }
             lens_spread = lens_spread.merge(&spread);
@@ -81,7 +119,11 @@ fn every_thin_lens_ray_from_one_film_point_meets_the_same_point_of_focus() {
         let n = lens_spread.count() as f64;
         assert_eq!(n, 1000.0);
         let se = (1.0f64 / 18.0 / n).sqrt();
-        assert!(lens_spread.mean().is_finite() && (lens_spread.mean() - 2.0 / 3.0).abs() <= 5.0 * se, "r = {radius}: mean |origin − eye| / r = {}", lens_spread.mean());
+        assert!(
+            lens_spread.mean().is_finite() && (lens_spread.mean() - 2.0 / 3.0).abs() <= 5.0 * se,
+            "r = {radius}: mean |origin − eye| / r = {}",
+            lens_spread.mean()
+        );
     }
 }
 
@@ -91,7 +133,10 @@ fn a_zero_aperture_is_the_pinhole() {
     let lens = Camera::thin_lens(Vec3::ONE, Vec3::ZERO, Vec3::Z, 45.0, 2.0, 0.0, 7.0).unwrap();
     let mut rng = common::rng(701);
     for _ in 0..1000 {
-        let (s, u) = (Vec2::new(rng.random(), rng.random()), Vec2::new(rng.random(), rng.random()));
+        let (s, u) = (
+            Vec2::new(rng.random(), rng.random()),
+            Vec2::new(rng.random(), rng.random()),
+        );
         assert_eq!(pin.ray(s, u), lens.ray(s, u));
     }
 }
@@ -99,13 +144,50 @@ fn a_zero_aperture_is_the_pinhole() {
 #[test]
 fn bad_cameras_are_refused_clearly() {
     let ok = |r: Result<Camera, CameraError>| r.map(|_| ());
-    assert_eq!(ok(Camera::pinhole(Vec3::ONE, Vec3::ONE, Vec3::Y, 45.0, 1.0)), Err(CameraError::NoViewDirection));
-    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Y, Vec3::Y, 45.0, 1.0)), Err(CameraError::UpParallelToView));
-    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::ZERO, 45.0, 1.0)), Err(CameraError::UpParallelToView));
-    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 180.0, 1.0)), Err(CameraError::FieldOfView(180.0)));
-    assert_eq!(ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 0.0)), Err(CameraError::Aspect(0.0)));
-    assert_eq!(ok(Camera::thin_lens(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 1.0, -1.0, 1.0)), Err(CameraError::Aperture(-1.0)));
-    assert_eq!(ok(Camera::thin_lens(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 1.0, 0.1, 0.0)), Err(CameraError::FocusDistance(0.0)));
+    assert_eq!(
+        ok(Camera::pinhole(Vec3::ONE, Vec3::ONE, Vec3::Y, 45.0, 1.0)),
+        Err(CameraError::NoViewDirection)
+    );
+    assert_eq!(
+        ok(Camera::pinhole(Vec3::ZERO, Vec3::Y, Vec3::Y, 45.0, 1.0)),
+        Err(CameraError::UpParallelToView)
+    );
+    assert_eq!(
+        ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::ZERO, 45.0, 1.0)),
+        Err(CameraError::UpParallelToView)
+    );
+    assert_eq!(
+        ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 180.0, 1.0)),
+        Err(CameraError::FieldOfView(180.0))
+    );
+    assert_eq!(
+        ok(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 0.0)),
+        Err(CameraError::Aspect(0.0))
+    );
+    assert_eq!(
+        ok(Camera::thin_lens(
+            Vec3::ZERO,
+            Vec3::Z,
+            Vec3::Y,
+            45.0,
+            1.0,
+            -1.0,
+            1.0
+        )),
+        Err(CameraError::Aperture(-1.0))
+    );
+    assert_eq!(
+        ok(Camera::thin_lens(
+            Vec3::ZERO,
+            Vec3::Z,
+            Vec3::Y,
+            45.0,
+            1.0,
+            0.1,
+            0.0
+        )),
+        Err(CameraError::FocusDistance(0.0))
+    );
     assert!(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, f32::NAN, 1.0).is_err());
 }
 
@@ -117,11 +199,17 @@ fn with_lens_keeps_the_view_and_changes_only_the_lens() {
     let (eye, target) = (Vec3::new(0.0, 1.0, 3.9), Vec3::new(0.0, 1.0, 0.0));
     let pin = Camera::pinhole(eye, target, Vec3::Y, 40.0, 1.5).unwrap();
     let lens = pin.with_lens(0.15, 3.2).unwrap();
-    assert_eq!(lens, Camera::thin_lens(eye, target, Vec3::Y, 40.0, 1.5, 0.15, 3.2).unwrap());
+    assert_eq!(
+        lens,
+        Camera::thin_lens(eye, target, Vec3::Y, 40.0, 1.5, 0.15, 3.2).unwrap()
+    );
     assert_eq!((lens.aperture_radius(), lens.focus_distance()), (0.15, 3.2));
     assert_eq!(lens.with_lens(0.0, 1.0).unwrap(), pin);
     assert_eq!(pin.with_lens(-0.1, 1.0), Err(CameraError::Aperture(-0.1)));
-    assert_eq!(pin.with_lens(0.1, f32::INFINITY), Err(CameraError::FocusDistance(f32::INFINITY)));
+    assert_eq!(
+        pin.with_lens(0.1, f32::INFINITY),
+        Err(CameraError::FocusDistance(f32::INFINITY))
+    );
     assert!(pin.with_lens(f32::NAN, 1.0).is_err());
 }
 
@@ -145,7 +233,11 @@ fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
         }
         fn pdf(&self, w: Vec3) -> f32 {
             let p = self.0.pdf_direction(w);
-            if self.1 { p * w.dot(self.0.forward()) } else { p }
+            if self.1 {
+                p * w.dot(self.0.forward())
+            } else {
+                p
+            }
         }
         fn invert(&self, w: Vec3) -> Option<Vec2> {
             self.0.film_of(w)
@@ -155,12 +247,28 @@ fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
         }
     }
     let square = Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, 60.0, 1.0).unwrap();
-    let wide = Camera::pinhole(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 1.5, 0.0), Vec3::Y, 100.0, 16.0 / 9.0).unwrap();
+    let wide = Camera::pinhole(
+        Vec3::new(1.0, 2.0, 3.0),
+        Vec3::new(0.0, 1.5, 0.0),
+        Vec3::Y,
+        100.0,
+        16.0 / 9.0,
+    )
+    .unwrap();
     for (what, cam) in [("square", square), ("wide", wide)] {
-        let v = verify(&Film(cam, false), &Checks::default().tests(2).seed(common::stream_seed(600)));
+        let v = verify(
+            &Film(cam, false),
+            &Checks::default().tests(2).seed(common::stream_seed(600)),
+        );
         assert!(v.passed(), "{what}: {v}");
-        let wrong = verify(&Film(cam, true), &Checks::default().seed(common::stream_seed(601)));
-        assert!(!wrong.passed(), "{what}: a density with a cosine too few passed");
+        let wrong = verify(
+            &Film(cam, true),
+            &Checks::default().seed(common::stream_seed(601)),
+        );
+        assert!(
+            !wrong.passed(),
+            "{what}: a density with a cosine too few passed"
+        );
         // ∫ W cos θ dω over the frustum, with dω = cos³θ dA on the image plane at depth 1
         // written out here (not the camera's pdf): the midpoint rule on 256² cells of that
         // plane, (x, y) ∈ [−a tan, a tan] × [−tan, tan], cos θ = 1/√(1 + x² + y²). The
@@ -179,7 +287,10 @@ fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
             let w = (x as f32 * right + y as f32 * up + forward).normalize();
             sum += cam.importance(w) as f64 * cos * cos.powi(3) * cell;
         }
-        assert!(sum.is_finite() && (sum - 1.0).abs() < 1e-4, "{what}: ∫ W cos θ dω = {sum}");
+        assert!(
+            sum.is_finite() && (sum - 1.0).abs() < 1e-4,
+            "{what}: ∫ W cos θ dω = {sum}"
+        );
     }
 }
 
@@ -188,12 +299,25 @@ fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
 /// non-finite distance is refused.
 #[test]
 fn a_near_clip_moves_the_origin_along_the_ray() {
-    let cam = Camera::pinhole(Vec3::new(50.0, 52.0, 295.6), Vec3::new(50.0, 50.0, 200.0), Vec3::Y, 40.0, 1.5).unwrap();
+    let cam = Camera::pinhole(
+        Vec3::new(50.0, 52.0, 295.6),
+        Vec3::new(50.0, 50.0, 200.0),
+        Vec3::Y,
+        40.0,
+        1.5,
+    )
+    .unwrap();
     let clipped = cam.with_near_clip(140.0).unwrap();
     for s in [Vec2::ZERO, Vec2::new(0.3, 0.9), Vec2::ONE] {
-        let (a, b) = (cam.ray(s, Vec2::splat(0.5)), clipped.ray(s, Vec2::splat(0.5)));
+        let (a, b) = (
+            cam.ray(s, Vec2::splat(0.5)),
+            clipped.ray(s, Vec2::splat(0.5)),
+        );
         assert_eq!(a.direction, b.direction);
-        assert!(((b.origin - a.origin).length() - 140.0).abs() < 1e-3 && (b.origin - a.origin).normalize().dot(a.direction) > 1.0 - 1e-6);
+        assert!(
+            ((b.origin - a.origin).length() - 140.0).abs() < 1e-3
+                && (b.origin - a.origin).normalize().dot(a.direction) > 1.0 - 1e-6
+        );
     }
     assert!(cam.with_near_clip(-1.0).is_err() && cam.with_near_clip(f32::NAN).is_err());
     assert_eq!(clipped.near_clip(), 140.0);

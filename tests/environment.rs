@@ -19,11 +19,28 @@ fn sky(w: usize, h: usize, sun: f64, sun_gain: f32, ground: f32) -> Vec<f32> {
     (0..w * h)
         .map(|k| {
             let (x, y) = (k % w, k / w);
-            let (phi, theta) = (2.0 * PI * (x as f64 + 0.5) / w as f64, PI * (y as f64 + 0.5) / h as f64);
-            let d = [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()];
-            let s = [sun_dir.0.sin() * sun_dir.1.cos(), sun_dir.0.sin() * sun_dir.1.sin(), sun_dir.0.cos()];
-            let angle = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2]).clamp(-1.0, 1.0).acos();
-            let base = if d[2] > 0.0 { 0.2 + d[2] as f32 } else { ground };
+            let (phi, theta) = (
+                2.0 * PI * (x as f64 + 0.5) / w as f64,
+                PI * (y as f64 + 0.5) / h as f64,
+            );
+            let d = [
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ];
+            let s = [
+                sun_dir.0.sin() * sun_dir.1.cos(),
+                sun_dir.0.sin() * sun_dir.1.sin(),
+                sun_dir.0.cos(),
+            ];
+            let angle = (d[0] * s[0] + d[1] * s[1] + d[2] * s[2])
+                .clamp(-1.0, 1.0)
+                .acos();
+            let base = if d[2] > 0.0 {
+                0.2 + d[2] as f32
+            } else {
+                ground
+            };
             if angle < sun { base + sun_gain } else { base }
         })
         .collect()
@@ -37,12 +54,37 @@ fn maps() -> Vec<(&'static str, EnvironmentMap)> {
         *v = if (k % 16 + k / 16) % 2 == 0 { 1.0 } else { 0.0 };
     }
     vec![
-        ("37 × 23 sky with a sun", EnvironmentMap::new(&sky(w, h, 0.2, 20.0, 0.05), w, h).unwrap()),
-        ("512 × 256 sky, sun 10⁴ × the sky, black ground", EnvironmentMap::new(&sky(512, 256, 0.02, 1e4, 0.0), 512, 256).unwrap()),
-        ("1 × 1 constant (uniform)", EnvironmentMap::new(&[2.5], 1, 1).unwrap()),
-        ("1 × 64 rows only", EnvironmentMap::new(&(0..64).map(|y| (y as f32 * 0.37).sin().abs()).collect::<Vec<_>>(), 1, 64).unwrap()),
-        ("16 × 8 checkerboard of black pixels", EnvironmentMap::new(&checker, 16, 8).unwrap()),
-        ("black (uniform)", EnvironmentMap::new(&[0.0; 6], 3, 2).unwrap()),
+        (
+            "37 × 23 sky with a sun",
+            EnvironmentMap::new(&sky(w, h, 0.2, 20.0, 0.05), w, h).unwrap(),
+        ),
+        (
+            "512 × 256 sky, sun 10⁴ × the sky, black ground",
+            EnvironmentMap::new(&sky(512, 256, 0.02, 1e4, 0.0), 512, 256).unwrap(),
+        ),
+        (
+            "1 × 1 constant (uniform)",
+            EnvironmentMap::new(&[2.5], 1, 1).unwrap(),
+        ),
+        (
+            "1 × 64 rows only",
+            EnvironmentMap::new(
+                &(0..64)
+                    .map(|y| (y as f32 * 0.37).sin().abs())
+                    .collect::<Vec<_>>(),
+                1,
+                64,
+            )
+            .unwrap(),
+        ),
+        (
+            "16 × 8 checkerboard of black pixels",
+            EnvironmentMap::new(&checker, 16, 8).unwrap(),
+        ),
+        (
+            "black (uniform)",
+            EnvironmentMap::new(&[0.0; 6], 3, 2).unwrap(),
+        ),
     ]
 }
 
@@ -69,13 +111,19 @@ fn normalisation_is_exact_on_the_pixel_grid() {
         for n in [7, 32, 128] {
             let r = testing::normalisation(&map, n);
             for i in [r.integral, r.coarse, r.coarser] {
-                assert!(i.is_finite() && (i - 1.0).abs() < 1e-6, "{name}, n = {n}: ∫ pdf = {i:.9}");
+                assert!(
+                    i.is_finite() && (i - 1.0).abs() < 1e-6,
+                    "{name}, n = {n}: ∫ pdf = {i:.9}"
+                );
             }
         }
         // The map's own total is the sum of its pixels' radiance × solid angle.
         let (w, h) = map.size();
         let solid: f64 = (0..h).map(|y| map.pixel_solid_angle(y) * w as f64).sum();
-        assert!((solid - 4.0 * PI).abs() < 1e-12, "{name}: the pixels cover {solid}");
+        assert!(
+            (solid - 4.0 * PI).abs() < 1e-12,
+            "{name}: the pixels cover {solid}"
+        );
     }
 }
 
@@ -111,7 +159,11 @@ impl Warp for HalfPixelOff<'_> {
     }
     fn pdf(&self, w: Vec3) -> f32 {
         let a = -PI as f32 / self.0.size().0 as f32;
-        self.0.pdf(Vec3::new(w.x * a.cos() - w.y * a.sin(), w.x * a.sin() + w.y * a.cos(), w.z))
+        self.0.pdf(Vec3::new(
+            w.x * a.cos() - w.y * a.sin(),
+            w.x * a.sin() + w.y * a.cos(),
+            w.z,
+        ))
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         self.0.invert(w)
@@ -126,8 +178,18 @@ impl Warp for HalfPixelOff<'_> {
 /// correct, but not constant on a pixel (it varies as `sin θ_centre / sin θ` within a
 /// row, without bound at the poles). Declared on the pixel-aligned domain.
 fn sin_theta_map(l: &[f32], w: usize, h: usize) -> common::SinThetaMap {
-    let f: Vec<f32> = l.iter().enumerate().map(|(k, &v)| v * (PI * ((k / w) as f64 + 0.5) / h as f64).sin() as f32).collect();
-    common::SinThetaMap { table: pathmath::sampling::Distribution2D::new(&f, w, h).unwrap(), domain: Domain::LatLong { width: w as u32, height: h as u32 } }
+    let f: Vec<f32> = l
+        .iter()
+        .enumerate()
+        .map(|(k, &v)| v * (PI * ((k / w) as f64 + 0.5) / h as f64).sin() as f32)
+        .collect();
+    common::SinThetaMap {
+        table: pathmath::sampling::Distribution2D::new(&f, w, h).unwrap(),
+        domain: Domain::LatLong {
+            width: w as u32,
+            height: h as u32,
+        },
+    }
 }
 
 /// The bugs a user makes writing an environment map, each rejected, by the checks that
@@ -152,19 +214,49 @@ fn the_harness_rejects_wrong_environment_maps() {
     let right = EnvironmentMap::new(&l, w, h).unwrap();
     // Weights L/Δz: the map then draws pixels in proportion to L.
     let dz = |y: usize| (PI * y as f64 / h as f64).cos() - (PI * (y + 1) as f64 / h as f64).cos();
-    let no_solid_angle = EnvironmentMap::new(&l.iter().enumerate().map(|(k, &v)| (v as f64 / dz(k / w)) as f32).collect::<Vec<_>>(), w, h).unwrap();
+    let no_solid_angle = EnvironmentMap::new(
+        &l.iter()
+            .enumerate()
+            .map(|(k, &v)| (v as f64 / dz(k / w)) as f32)
+            .collect::<Vec<_>>(),
+        w,
+        h,
+    )
+    .unwrap();
     let c = checks(4).seed(common::stream_seed(0xe4));
-    let rejected = |v: &testing::Verification| [v.chi_square.passed(), v.jacobian.as_ref().is_some_and(|j| j.passed())].map(|p| !p);
+    let rejected = |v: &testing::Verification| {
+        [
+            v.chi_square.passed(),
+            v.jacobian.as_ref().is_some_and(|j| j.passed()),
+        ]
+        .map(|p| !p)
+    };
 
-    let v = testing::verify(&Mixed { sampler: no_solid_angle.clone(), scorer: right.clone() }, &c);
+    let v = testing::verify(
+        &Mixed {
+            sampler: no_solid_angle.clone(),
+            scorer: right.clone(),
+        },
+        &c,
+    );
     println!("forgot ΔΩ: {v}");
     assert_eq!(rejected(&v), [true, true], "forgot ΔΩ:\n{v}");
     let v = testing::verify(&HalfPixelOff(&right), &c);
     println!("half a pixel off: {v}");
     assert_eq!(rejected(&v), [true, true], "half a pixel off:\n{v}");
-    let v = testing::verify(&Mixed { sampler: sin_theta_map(&l, w, h), scorer: right.clone() }, &c.not_invertible());
+    let v = testing::verify(
+        &Mixed {
+            sampler: sin_theta_map(&l, w, h),
+            scorer: right.clone(),
+        },
+        &c.not_invertible(),
+    );
     println!("sin θ sampling, hat-box density: {v}");
-    assert_eq!(rejected(&v), [true, true], "sin θ sampling, hat-box density:\n{v}");
+    assert_eq!(
+        rejected(&v),
+        [true, true],
+        "sin θ sampling, hat-box density:\n{v}"
+    );
     let v = testing::verify(&sin_theta_map(&l, w, h), &c);
     println!("pbrt-v3: {v}");
     assert!(v.passed(), "pbrt-v3's form is correct:\n{v}");

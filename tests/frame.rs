@@ -20,7 +20,11 @@ fn check(n: Vec3) {
     assert!(e < ACCEPT, "onb_duff({n:?}) error {e:e}");
     // Right-handed: t × b = n. Components of t, b carry a few EPS; the cross product
     // adds 2 rounding steps: 8 EPS per component.
-    assert!((t.cross(b) - n).abs().max_element() <= 8.0 * EPS, "t × b = {} for n = {n}", t.cross(b));
+    assert!(
+        (t.cross(b) - n).abs().max_element() <= 8.0 * EPS,
+        "t × b = {} for n = {n}",
+        t.cross(b)
+    );
 }
 
 #[test]
@@ -77,7 +81,10 @@ fn frisvad_degrades_near_minus_z() {
         let (t, b) = onb_frisvad(n);
         let e = basis_error(t, b, n);
         assert!(e.is_finite());
-        assert!(e > 1e3 * ACCEPT, "Frisvad error {e:e} for {n:?} — expected a failure");
+        assert!(
+            e > 1e3 * ACCEPT,
+            "Frisvad error {e:e} for {n:?} — expected a failure"
+        );
     }
     // ... and it is fine away from −z.
     let (t, b) = onb_frisvad(Vec3::new(0.3, 0.4, 0.866).normalize());

@@ -39,7 +39,12 @@ impl<W: Warp<Point = Vec3>> Warp for Scaled<W> {
 
 /// Which checks reject a warp: normalisation, χ², round trip, Jacobian.
 fn rejected_by(v: &Verification) -> [bool; 4] {
-    [!v.normalisation.passed(), !v.chi_square.passed(), !v.round_trip.as_ref().is_some_and(|r| r.passed()), !v.jacobian.as_ref().is_some_and(|j| j.passed())]
+    [
+        !v.normalisation.passed(),
+        !v.chi_square.passed(),
+        !v.round_trip.as_ref().is_some_and(|r| r.passed()),
+        !v.jacobian.as_ref().is_some_and(|j| j.passed()),
+    ]
 }
 
 /// The detection table: correct warps driven by a skewed square, `u₀ ↦ u₀^k`, and scored
@@ -65,12 +70,32 @@ fn the_detection_table() {
         for &k in &exponents {
             stream += 1;
             let v = match name {
-                "uniform_disk_polar" => testing::verify(&Skewed { warp: UniformDiskPolar, exponent: k }, &checks(stream)),
-                _ => testing::verify(&Skewed { warp: CosineHemisphere, exponent: k }, &checks(stream)),
+                "uniform_disk_polar" => testing::verify(
+                    &Skewed {
+                        warp: UniformDiskPolar,
+                        exponent: k,
+                    },
+                    &checks(stream),
+                ),
+                _ => testing::verify(
+                    &Skewed {
+                        warp: CosineHemisphere,
+                        exponent: k,
+                    },
+                    &checks(stream),
+                ),
             };
             let r = rejected_by(&v);
             let cell = |caught: bool| if caught { "caught" } else { "passes" };
-            println!("| {name} | {k} | {} | {} (p = {:.1e}) | {} | {} ({:.1e}) |", cell(r[0]), cell(r[1]), v.chi_square.p_value, cell(r[2]), cell(r[3]), v.jacobian.as_ref().map_or(f64::NAN, |j| j.max_error));
+            println!(
+                "| {name} | {k} | {} | {} (p = {:.1e}) | {} | {} ({:.1e}) |",
+                cell(r[0]),
+                cell(r[1]),
+                v.chi_square.p_value,
+                cell(r[2]),
+                cell(r[3]),
+                v.jacobian.as_ref().map_or(f64::NAN, |j| j.max_error)
+            );
             rows.push((name, k, r, v));
         }
     }
@@ -79,9 +104,15 @@ fn the_detection_table() {
             assert!(v.passed(), "{name}, the correct warp: {v}");
             continue;
         }
-        assert!(!r[0] && !r[2], "{name}, k = {k}: normalisation and the round trip cannot see a skew: {v}");
+        assert!(
+            !r[0] && !r[2],
+            "{name}, k = {k}: normalisation and the round trip cannot see a skew: {v}"
+        );
         if *k >= 1.01 {
-            assert!(r[3], "{name}, k = {k}: the Jacobian check must catch it: {v}");
+            assert!(
+                r[3],
+                "{name}, k = {k}: the Jacobian check must catch it: {v}"
+            );
         }
         if *k >= 1.05 {
             assert!(r[1], "{name}, k = {k}: χ² must catch it: {v}");
@@ -97,7 +128,12 @@ fn the_detection_table() {
 /// 0.5 % off, at every size: normalisation sees it.
 #[test]
 fn cones_of_every_size_about_any_axis() {
-    let axes = [Vec3::Z, Vec3::new(0.3, -0.5, 0.81).normalize(), Vec3::new(-0.7, 0.1, -0.7).normalize(), Vec3::new(0.01, 0.99, 0.1).normalize()];
+    let axes = [
+        Vec3::Z,
+        Vec3::new(0.3, -0.5, 0.81).normalize(),
+        Vec3::new(-0.7, 0.1, -0.7).normalize(),
+        Vec3::new(0.01, 0.99, 0.1).normalize(),
+    ];
     let mut stream = 100;
     for theta in [0.4f32, 0.05, 0.01, 0.00465, 0.001] {
         for (k, &axis) in axes.iter().enumerate() {
@@ -108,7 +144,10 @@ fn cones_of_every_size_about_any_axis() {
             let cone = Oriented::new(UniformCone::from_angle(theta), axis);
             let v = testing::verify(&cone, &checks(stream));
             assert!(v.passed(), "cone θ = {theta} about {axis}: {v}");
-            println!("cone θ = {theta} about {axis}: Jacobian resolution {:.1e}", v.jacobian.as_ref().map_or(f64::NAN, |j| j.noise));
+            println!(
+                "cone θ = {theta} about {axis}: Jacobian resolution {:.1e}",
+                v.jacobian.as_ref().map_or(f64::NAN, |j| j.noise)
+            );
         }
     }
 }
@@ -116,7 +155,16 @@ fn cones_of_every_size_about_any_axis() {
 /// A pdf 0.5 % too large, on the smallest cone about a tilted axis: caught.
 #[test]
 fn a_half_percent_pdf_error_is_caught_on_a_tiny_tilted_cone() {
-    let v = testing::verify(&Scaled(Oriented::new(UniformCone::from_angle(0.001), Vec3::new(0.3, -0.5, 0.81).normalize()), 1.005), &checks(200));
+    let v = testing::verify(
+        &Scaled(
+            Oriented::new(
+                UniformCone::from_angle(0.001),
+                Vec3::new(0.3, -0.5, 0.81).normalize(),
+            ),
+            1.005,
+        ),
+        &checks(200),
+    );
     assert!(!v.normalisation.passed(), "{v}");
 }
 
@@ -146,18 +194,32 @@ fn an_environment_map_normalises_at_every_resolution() {
     // A sky: a smooth gradient and a sun 20 pixels wide, 37 × 23 pixels (sizes that do not
     // divide the chart's grid, so pixel edges fall inside cells).
     let (w, h) = (37usize, 23usize);
-    let sky: Vec<f32> = (0..w * h).map(|k| {
-        let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
-        0.3 + (1.0 - y) + 20.0 * (-((x - 0.3).powi(2) + (y - 0.3).powi(2)) * 300.0).exp()
-    }).collect();
-    let map = common::SinThetaMap { table: Distribution2D::new(&sky, w, h).unwrap(), domain: Domain::Sphere };
+    let sky: Vec<f32> = (0..w * h)
+        .map(|k| {
+            let (x, y) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
+            0.3 + (1.0 - y) + 20.0 * (-((x - 0.3).powi(2) + (y - 0.3).powi(2)) * 300.0).exp()
+        })
+        .collect();
+    let map = common::SinThetaMap {
+        table: Distribution2D::new(&sky, w, h).unwrap(),
+        domain: Domain::Sphere,
+    };
     let mut errors = Vec::new();
     for n in [32, 64, 128] {
         let r = testing::normalisation(&map, n);
-        assert!(r.passed(), "n = {n}: ∫ pdf = {} (coarser grids {}, {})", r.integral, r.coarse, r.coarser);
+        assert!(
+            r.passed(),
+            "n = {n}: ∫ pdf = {} (coarser grids {}, {})",
+            r.integral,
+            r.coarse,
+            r.coarser
+        );
         errors.push((r.integral - 1.0).abs());
     }
-    assert!(errors[2] < errors[1] && errors[1] < errors[0], "the quadrature must converge: {errors:?}");
+    assert!(
+        errors[2] < errors[1] && errors[1] < errors[0],
+        "the quadrature must converge: {errors:?}"
+    );
 }
 
 /// The χ² test's own calibration: run on a correct sampler again and again, it must reject
@@ -172,18 +234,39 @@ fn an_environment_map_normalises_at_every_resolution() {
 #[test]
 fn the_chi_square_test_rejects_a_correct_sampler_at_its_level() {
     let pmf = [0.9, 0.09, 0.00997, 2e-5, 1e-5];
-    let cdf: Vec<f64> = pmf.iter().scan(0.0, |acc, p| { *acc += p; Some(*acc) }).collect();
+    let cdf: Vec<f64> = pmf
+        .iter()
+        .scan(0.0, |acc, p| {
+            *acc += p;
+            Some(*acc)
+        })
+        .collect();
     let runs = 4000;
     let (mut at1, mut at01) = (0, 0);
     for r in 0..runs {
-        let config = testing::ChiSquareConfig { samples: 10_000, seed: common::stream_seed(7000 + r as u64), ..Default::default() };
-        let rep = testing::chi_square_discrete(|u| cdf.iter().position(|&c| (u as f64) < c).unwrap_or(pmf.len() - 1), &pmf, &config);
+        let config = testing::ChiSquareConfig {
+            samples: 10_000,
+            seed: common::stream_seed(7000 + r as u64),
+            ..Default::default()
+        };
+        let rep = testing::chi_square_discrete(
+            |u| {
+                cdf.iter()
+                    .position(|&c| (u as f64) < c)
+                    .unwrap_or(pmf.len() - 1)
+            },
+            &pmf,
+            &config,
+        );
         assert!(rep.p_value.is_finite());
         at1 += (rep.p_value < 0.01) as usize;
         at01 += (rep.p_value < 0.001) as usize;
     }
     println!("rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
-    assert!(at1 <= 40 + 4 * 7 && at01 <= 4 + 4 * 2, "rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}");
+    assert!(
+        at1 <= 40 + 4 * 7 && at01 <= 4 + 4 * 2,
+        "rejections at 1 %: {at1}, at 0.1 %: {at01} of {runs}"
+    );
 }
 
 /// A warp that overrides `sample_with_pdf` to save work must return what `sample` and
@@ -217,7 +300,12 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
     // z = 0, where the pdf was 0 and a factor could not change it), so the 1 % drift
     // shows at all 65² grid points and the 25 edge combinations.
     assert_eq!(r.checked, 65 * 65 + 25);
-    assert!(!r.passed() && r.count == r.checked, "{} of {}", r.count, r.checked);
+    assert!(
+        !r.passed() && r.count == r.checked,
+        "{} of {}",
+        r.count,
+        r.checked
+    );
 }
 
 /// The false verdict a 20-seed sweep found (`PATHMATH_TEST_SEED=117`, the GGX property):
@@ -233,11 +321,20 @@ fn sample_with_pdf_must_agree_with_sample_and_pdf() {
 /// this thin that is the check's resolution, which the book's detection table states.)
 #[test]
 fn a_lobe_thinner_than_the_grid_is_refined_not_failed() {
-    let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.31499556, 0.027221786), wo: Vec3::new(0.99933684, 0.0, 0.036413323) };
+    let warp = VisibleNormals {
+        distribution: TrowbridgeReitz::anisotropic(0.31499556, 0.027221786),
+        wo: Vec3::new(0.99933684, 0.0, 0.036413323),
+    };
     let n = testing::normalisation(&warp, 128);
-    println!("α = (0.315, 0.027) at grazing: ∫ pdf = {:.6} on {}² cells (coarser {:.6}, {:.6})", n.integral, n.resolution, n.coarse, n.coarser);
+    println!(
+        "α = (0.315, 0.027) at grazing: ∫ pdf = {:.6} on {}² cells (coarser {:.6}, {:.6})",
+        n.integral, n.resolution, n.coarse, n.coarser
+    );
     assert!(n.passed() && n.resolution > 512, "{n:?}");
     let wrong = testing::normalisation(&Scaled(warp, 1.0002), 128);
-    println!("the same, 2·10⁻⁴ too large: ∫ pdf = {:.6} on {}² cells", wrong.integral, wrong.resolution);
+    println!(
+        "the same, 2·10⁻⁴ too large: ∫ pdf = {:.6} on {}² cells",
+        wrong.integral, wrong.resolution
+    );
     assert!(!wrong.passed() && wrong.resolution == 2048, "{wrong:?}");
 }

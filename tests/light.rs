@@ -13,7 +13,14 @@ use pathmath::testing::{Checks, verify};
 
 /// The Cornell box's light (0.5 × 0.5, 2 cm below the ceiling at y = 2).
 fn cornell() -> Light {
-    Light::Quad(QuadLight::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap())
+    Light::Quad(
+        QuadLight::new(
+            DVec3::new(-0.25, 1.98, -0.25),
+            DVec3::new(0.5, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 0.5),
+        )
+        .unwrap(),
+    )
 }
 
 /// smallpt's light: a sphere of radius 600 whose cap below its ceiling (y = 81.6) is all
@@ -26,29 +33,101 @@ fn smallpt() -> Light {
 /// The light, the point, and whether every sample is a direction (no refusals).
 fn cases() -> Vec<(&'static str, Light, Vec3, bool)> {
     let sphere = Light::Sphere(SphereLight::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap());
-    let rhombus = Light::Quad(QuadLight::new(DVec3::new(-0.2, 1.0, 0.0), DVec3::new(0.6, 0.0, 0.0), DVec3::new(0.3, 0.0, 0.4)).unwrap());
+    let rhombus = Light::Quad(
+        QuadLight::new(
+            DVec3::new(-0.2, 1.0, 0.0),
+            DVec3::new(0.6, 0.0, 0.0),
+            DVec3::new(0.3, 0.0, 0.4),
+        )
+        .unwrap(),
+    );
     let furnace = Light::Sphere(SphereLight::new(DVec3::ZERO, 1.0).unwrap());
     vec![
-        ("cornell, room centre", cornell(), Vec3::new(0.0, 1.0, 0.0), true),
-        ("cornell, 5 mm below the light", cornell(), Vec3::new(0.1, 1.975, 0.05), true),
-        ("cornell, in the gap above the light", cornell(), Vec3::new(0.05, 1.995, -0.1), true),
-        ("cornell, ceiling beside the light (edge-on)", cornell(), Vec3::new(0.32, 1.999_999, 0.0), true),
-        ("cornell, floor (by area)", cornell(), Vec3::new(0.6, 0.0, 0.7), true),
-        ("a rhombus, near (by area: not a rectangle)", rhombus, Vec3::new(0.1, 0.9, 0.2), true),
-        ("a sphere, 2 mm from its surface", sphere, Vec3::new(0.0, 0.698, 0.0), true),
-        ("a sphere, 10⁴ radii away", sphere, Vec3::new(3000.0, 1.0, 0.0), true),
+        (
+            "cornell, room centre",
+            cornell(),
+            Vec3::new(0.0, 1.0, 0.0),
+            true,
+        ),
+        (
+            "cornell, 5 mm below the light",
+            cornell(),
+            Vec3::new(0.1, 1.975, 0.05),
+            true,
+        ),
+        (
+            "cornell, in the gap above the light",
+            cornell(),
+            Vec3::new(0.05, 1.995, -0.1),
+            true,
+        ),
+        (
+            "cornell, ceiling beside the light (edge-on)",
+            cornell(),
+            Vec3::new(0.32, 1.999_999, 0.0),
+            true,
+        ),
+        (
+            "cornell, floor (by area)",
+            cornell(),
+            Vec3::new(0.6, 0.0, 0.7),
+            true,
+        ),
+        (
+            "a rhombus, near (by area: not a rectangle)",
+            rhombus,
+            Vec3::new(0.1, 0.9, 0.2),
+            true,
+        ),
+        (
+            "a sphere, 2 mm from its surface",
+            sphere,
+            Vec3::new(0.0, 0.698, 0.0),
+            true,
+        ),
+        (
+            "a sphere, 10⁴ radii away",
+            sphere,
+            Vec3::new(3000.0, 1.0, 0.0),
+            true,
+        ),
         ("furnace, inside", furnace, Vec3::new(0.1, 0.2, 0.05), true),
-        ("smallpt, floor", smallpt(), Vec3::new(50.0, 1.0, 80.0), true),
-        ("smallpt, 6 below the light", smallpt(), Vec3::new(50.0, 75.0, 81.6), true),
-        ("smallpt, left wall", smallpt(), Vec3::new(2.0, 40.0, 60.0), true),
+        (
+            "smallpt, floor",
+            smallpt(),
+            Vec3::new(50.0, 1.0, 80.0),
+            true,
+        ),
+        (
+            "smallpt, 6 below the light",
+            smallpt(),
+            Vec3::new(50.0, 75.0, 81.6),
+            true,
+        ),
+        (
+            "smallpt, left wall",
+            smallpt(),
+            Vec3::new(2.0, 40.0, 60.0),
+            true,
+        ),
         // Seen at 2.4° from the cap's plane, the cap is a sliver 3 cells of the χ² chart
         // tall with a density 8000× the cone's, whose cell integrals the harness's
         // quadrature overestimates (∫ pdf = 1.021 on its finest grid, where sampling the
         // sliver's own cone measures the cap's share as 0.892 ± 0.005 of the expected
         // 0.9): χ² failed under 6 of 20 seeds, here alone. Its density is checked by the
         // cap-share test below and by E[1/pdf].
-        ("smallpt, mostly hidden", smallpt(), Vec3::new(95.0, 78.0, 10.0), false),
-        ("smallpt, 0.33 below the light (refusals)", smallpt(), Vec3::new(50.0, 81.0, 81.6), false),
+        (
+            "smallpt, mostly hidden",
+            smallpt(),
+            Vec3::new(95.0, 78.0, 10.0),
+            false,
+        ),
+        (
+            "smallpt, 0.33 below the light (refusals)",
+            smallpt(),
+            Vec3::new(50.0, 81.0, 81.6),
+            false,
+        ),
     ]
 }
 
@@ -67,7 +146,11 @@ fn each_light_is_a_warp_whose_pdf_is_its_density() {
         let _ = whole;
         let seen = light.seen_from(p);
         let mixture = matches!(light, Light::Sphere(_)) && what.starts_with("smallpt");
-        let checks = if mixture { Checks::default().not_injective() } else { Checks::default().not_invertible() };
+        let checks = if mixture {
+            Checks::default().not_injective()
+        } else {
+            Checks::default().not_invertible()
+        };
         let v = verify(&seen, &checks.tests(tests).seed(common::stream_seed(500)));
         assert!(v.passed(), "{what}: {v}");
     }
@@ -94,12 +177,29 @@ fn light_samples_measure_the_solid_angle_the_light_subtends() {
         for i in 0..n {
             rng.start(0, i);
             let u = rng.next_2d();
-            let Some(s) = seen.sample_light(u) else { continue };
-            assert!(s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(), "{what}: sample {s:?}");
-            assert_eq!(seen.pdf(s.wi), s.pdf, "{what}: pdf(sample) is not the sample's pdf");
+            let Some(s) = seen.sample_light(u) else {
+                continue;
+            };
+            assert!(
+                s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(),
+                "{what}: sample {s:?}"
+            );
+            assert_eq!(
+                seen.pdf(s.wi),
+                s.pdf,
+                "{what}: pdf(sample) is not the sample's pdf"
+            );
             if i % 64 == 0 {
-                assert_eq!(light.sample(p, u), Some(s), "{what}: Light::sample and LightFromPoint disagree");
-                assert_eq!(light.pdf(p, s.wi), s.pdf, "{what}: Light::pdf and LightFromPoint disagree");
+                assert_eq!(
+                    light.sample(p, u),
+                    Some(s),
+                    "{what}: Light::sample and LightFromPoint disagree"
+                );
+                assert_eq!(
+                    light.pdf(p, s.wi),
+                    s.pdf,
+                    "{what}: Light::pdf and LightFromPoint disagree"
+                );
             }
             let x = 1.0 / s.pdf as f64;
             (sum, sum2) = (sum + x, sum2 + x * x);
@@ -107,8 +207,14 @@ fn light_samples_measure_the_solid_angle_the_light_subtends() {
         let mean = sum / n as f64;
         let se = ((sum2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
         let omega = light.solid_angle(p);
-        assert!(5.0 * se <= 0.01 * omega, "{what}: E[1/pdf] = {mean} ± {se}: too noisy to check");
-        assert!(mean.is_finite() && (mean - omega).abs() <= 5.0 * se + 2e-4 * omega, "{what}: E[1/pdf] = {mean} ± {se}, subtended {omega}");
+        assert!(
+            5.0 * se <= 0.01 * omega,
+            "{what}: E[1/pdf] = {mean} ± {se}: too noisy to check"
+        );
+        assert!(
+            mean.is_finite() && (mean - omega).abs() <= 5.0 * se + 2e-4 * omega,
+            "{what}: E[1/pdf] = {mean} ± {se}, subtended {omega}"
+        );
     }
 }
 
@@ -121,14 +227,31 @@ fn a_light_sample_aims_at_a_point_of_the_light() {
         let edge = [0.0, 2f32.powi(-24), 0.5, 1.0 - 2f32.powi(-24), 1.0];
         for &a in &edge {
             for &b in &edge {
-                let Some(s) = light.sample(p, Vec2::new(a, b)) else { continue };
-                let to = s.point - p.as_dvec3();
-                assert!(to.normalize().dot(s.wi.as_dvec3()) > 1.0 - 1e-6, "{what}: u = ({a}, {b}): aims {:?}, wi {}", to.normalize(), s.wi);
-                let on = match light {
-                    Light::Quad(q) => (s.point - p.as_dvec3()).length() > 0.0 && q.normal().dot(s.point - q.point(Vec2::ZERO)).abs() < 1e-9 * (1.0 + s.point.length()),
-                    Light::Sphere(sp) => ((s.point - sp.centre()).length() - sp.radius()).abs() < 1e-9 * sp.radius(),
+                let Some(s) = light.sample(p, Vec2::new(a, b)) else {
+                    continue;
                 };
-                assert!(on, "{what}: u = ({a}, {b}): {:?} is not on the light", s.point);
+                let to = s.point - p.as_dvec3();
+                assert!(
+                    to.normalize().dot(s.wi.as_dvec3()) > 1.0 - 1e-6,
+                    "{what}: u = ({a}, {b}): aims {:?}, wi {}",
+                    to.normalize(),
+                    s.wi
+                );
+                let on = match light {
+                    Light::Quad(q) => {
+                        (s.point - p.as_dvec3()).length() > 0.0
+                            && q.normal().dot(s.point - q.point(Vec2::ZERO)).abs()
+                                < 1e-9 * (1.0 + s.point.length())
+                    }
+                    Light::Sphere(sp) => {
+                        ((s.point - sp.centre()).length() - sp.radius()).abs() < 1e-9 * sp.radius()
+                    }
+                };
+                assert!(
+                    on,
+                    "{what}: u = ({a}, {b}): {:?} is not on the light",
+                    s.point
+                );
             }
         }
     }
@@ -158,8 +281,15 @@ fn a_density_without_the_light_cosine_is_caught() {
     }
     let light = cornell();
     let p = Vec3::new(0.6, 0.0, 0.7);
-    let Light::Quad(q) = light else { unreachable!() };
-    let v = verify(&NoCosine(light.seen_from(p), q.normal()), &Checks::default().not_invertible().seed(common::stream_seed(502)));
+    let Light::Quad(q) = light else {
+        unreachable!()
+    };
+    let v = verify(
+        &NoCosine(light.seen_from(p), q.normal()),
+        &Checks::default()
+            .not_invertible()
+            .seed(common::stream_seed(502)),
+    );
     assert!(!v.passed(), "a density without cos θl passed: {v}");
 }
 
@@ -167,10 +297,24 @@ fn a_density_without_the_light_cosine_is_caught() {
 #[test]
 fn degenerate_lights_are_refused() {
     use pathmath::light::LightError;
-    assert_eq!(QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0), Err(LightError::Degenerate));
-    assert_eq!(QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)), Err(LightError::NotFinite));
-    assert_eq!(SphereLight::new(DVec3::ZERO, 0.0), Err(LightError::Degenerate));
-    assert_eq!(SphereLight::new(DVec3::ZERO, 1.0).unwrap().with_visible_cap(DVec3::new(0.0, 2.0, 0.0), 0.1), Err(LightError::Degenerate));
+    assert_eq!(
+        QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0),
+        Err(LightError::Degenerate)
+    );
+    assert_eq!(
+        QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)),
+        Err(LightError::NotFinite)
+    );
+    assert_eq!(
+        SphereLight::new(DVec3::ZERO, 0.0),
+        Err(LightError::Degenerate)
+    );
+    assert_eq!(
+        SphereLight::new(DVec3::ZERO, 1.0)
+            .unwrap()
+            .with_visible_cap(DVec3::new(0.0, 2.0, 0.0), 0.1),
+        Err(LightError::Degenerate)
+    );
 }
 
 /// The visible cap's share of the mixture: over the directions towards smallpt's cap (a
@@ -187,14 +331,33 @@ fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
     use pathmath::sampling::{Oriented, UniformCone};
     let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0).unwrap();
     let (plain, capped) = (Light::Sphere(sphere), smallpt());
-    for p in [Vec3::new(50.0, 1.0, 80.0), Vec3::new(50.0, 75.0, 81.6), Vec3::new(2.0, 40.0, 60.0), Vec3::new(95.0, 78.0, 10.0), Vec3::new(50.0, 81.0, 81.6)] {
+    for p in [
+        Vec3::new(50.0, 1.0, 80.0),
+        Vec3::new(50.0, 75.0, 81.6),
+        Vec3::new(2.0, 40.0, 60.0),
+        Vec3::new(95.0, 78.0, 10.0),
+        Vec3::new(50.0, 81.0, 81.6),
+    ] {
         let (seen, cone) = (capped.seen_from(p), plain.seen_from(p));
         // The cap's rim: normals at 1 − cos β = 0.27/600 from −y, as points of the sphere.
         let beta = (1.0 - 0.27f64 / 600.0).acos();
-        let rim = |phi: f64| sphere.centre() + 600.0 * DVec3::new(beta.sin() * phi.cos(), -beta.cos(), beta.sin() * phi.sin());
+        let rim = |phi: f64| {
+            sphere.centre()
+                + 600.0 * DVec3::new(beta.sin() * phi.cos(), -beta.cos(), beta.sin() * phi.sin())
+        };
         let axis = (DVec3::new(50.0, 81.33, 81.6) - p.as_dvec3()).normalize();
-        let widest = (0..256).map(|k| (rim(k as f64 * std::f64::consts::TAU / 256.0) - p.as_dvec3()).normalize().dot(axis).acos()).fold(0.0, f64::max);
-        let around = Oriented::new(UniformCone::from_angle(((widest * 1.05 + 0.01) as f32).min(3.1)), axis.as_vec3());
+        let widest = (0..256)
+            .map(|k| {
+                (rim(k as f64 * std::f64::consts::TAU / 256.0) - p.as_dvec3())
+                    .normalize()
+                    .dot(axis)
+                    .acos()
+            })
+            .fold(0.0, f64::max);
+        let around = Oriented::new(
+            UniformCone::from_angle(((widest * 1.05 + 0.01) as f32).min(3.1)),
+            axis.as_vec3(),
+        );
         let omega = around.warp.solid_angle() as f64;
         let mut rng = Independent::new(common::stream_seed(503));
         let n = 20_000_000u32;
@@ -212,8 +375,14 @@ fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
         let mean = sum / n as f64;
         let se = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
         let mass = (1.0 - DEFENSIVE) * (1.0 - refused as f64 / n as f64);
-        assert!(5.0 * se <= 0.015 * mass, "{p}: the cap's share {mean} ± {se} is too noisy to check");
-        assert!(mean.is_finite() && (mean - mass).abs() <= 5.0 * se, "{p}: the cap's share is {mean} ± {se}, its branch's mass {mass}");
+        assert!(
+            5.0 * se <= 0.015 * mass,
+            "{p}: the cap's share {mean} ± {se} is too noisy to check"
+        );
+        assert!(
+            mean.is_finite() && (mean - mass).abs() <= 5.0 * se,
+            "{p}: the cap's share is {mean} ± {se}, its branch's mass {mass}"
+        );
     }
 }
 
@@ -226,13 +395,29 @@ fn coloured_sky() -> (Vec<Vec3>, usize, usize, pathmath::frame::Frame) {
     let sky = (0..w * h)
         .map(|k| {
             let (x, y) = (k % w, k / w);
-            let (phi, theta) = (std::f32::consts::TAU * (x as f32 + 0.5) / w as f32, std::f32::consts::PI * (y as f32 + 0.5) / h as f32);
-            let d = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
-            let base = if d.z > 0.0 { Vec3::new(0.2, 0.4, 0.9) * (0.3 + 0.7 * d.z) } else { Vec3::new(0.12, 0.08, 0.05) };
-            if d.dot(sun) > 0.1f32.cos() { base + Vec3::new(300.0, 280.0, 200.0) } else { base }
+            let (phi, theta) = (
+                std::f32::consts::TAU * (x as f32 + 0.5) / w as f32,
+                std::f32::consts::PI * (y as f32 + 0.5) / h as f32,
+            );
+            let d = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            );
+            let base = if d.z > 0.0 {
+                Vec3::new(0.2, 0.4, 0.9) * (0.3 + 0.7 * d.z)
+            } else {
+                Vec3::new(0.12, 0.08, 0.05)
+            };
+            if d.dot(sun) > 0.1f32.cos() {
+                base + Vec3::new(300.0, 280.0, 200.0)
+            } else {
+                base
+            }
         })
         .collect();
-    let frame = pathmath::frame::Frame::from_normal_tangent(Vec3::new(0.3, 0.8, 0.5).normalize(), Vec3::X);
+    let frame =
+        pathmath::frame::Frame::from_normal_tangent(Vec3::new(0.3, 0.8, 0.5).normalize(), Vec3::X);
     (sky, w, h, frame)
 }
 
@@ -253,8 +438,13 @@ fn an_environment_light_is_its_map_turned_into_the_world() {
     for i in 0..=64 {
         for j in 0..=64 {
             let u = Vec2::new(i as f32 / 64.0, j as f32 / 64.0);
-            let s = light.sample(u).expect("a sky without black pixels always samples");
-            assert!((s.wi - frame.to_world(map.sample(u))).length() < 1e-6, "{u}: {s:?}");
+            let s = light
+                .sample(u)
+                .expect("a sky without black pixels always samples");
+            assert!(
+                (s.wi - frame.to_world(map.sample(u))).length() < 1e-6,
+                "{u}: {s:?}"
+            );
             let (x, y) = map.pixel(frame.to_local(s.wi));
             assert_eq!(s.radiance, sky[y * w + x], "{u}");
             assert_eq!(s.pdf, map.pdf(frame.to_local(s.wi)), "{u}");
@@ -279,7 +469,10 @@ fn environment_samples_measure_the_skys_power_and_irradiance() {
     let (mut power, mut irradiance) = (pathmath::glam::DVec3::ZERO, pathmath::glam::DVec3::ZERO);
     for (k, c) in sky.iter().enumerate() {
         let y = k / w;
-        let (top, bottom) = ((pi * y as f64 / h as f64).cos(), (pi * (y + 1) as f64 / h as f64).cos());
+        let (top, bottom) = (
+            (pi * y as f64 / h as f64).cos(),
+            (pi * (y + 1) as f64 / h as f64).cos(),
+        );
         let c = c.as_dvec3() * (2.0 * pi / w as f64);
         power += c * (top - bottom);
         irradiance += c * (top.max(0.0).powi(2) - bottom.max(0.0).powi(2)) / 2.0;
@@ -297,12 +490,28 @@ fn environment_samples_measure_the_skys_power_and_irradiance() {
             sum[1] += v * v;
         }
     }
-    for ((what, exact), [sum, sum2]) in [("power", power), ("irradiance", irradiance)].into_iter().zip(sums) {
+    for ((what, exact), [sum, sum2]) in [("power", power), ("irradiance", irradiance)]
+        .into_iter()
+        .zip(sums)
+    {
         let mean = sum / n as f64;
-        let se = ((sum2 / n as f64 - mean * mean).max(pathmath::glam::DVec3::ZERO) / (n - 1) as f64).powf(0.5);
+        let se = ((sum2 / n as f64 - mean * mean).max(pathmath::glam::DVec3::ZERO)
+            / (n - 1) as f64)
+            .powf(0.5);
         for c in 0..3 {
-            assert!(5.0 * se[c] <= 0.01 * exact[c], "{what}[{c}]: {} ± {}: too noisy to check", mean[c], se[c]);
-            assert!(mean[c].is_finite() && (mean[c] - exact[c]).abs() <= 5.0 * se[c], "{what}[{c}]: {} ± {}, closed form {}", mean[c], se[c], exact[c]);
+            assert!(
+                5.0 * se[c] <= 0.01 * exact[c],
+                "{what}[{c}]: {} ± {}: too noisy to check",
+                mean[c],
+                se[c]
+            );
+            assert!(
+                mean[c].is_finite() && (mean[c] - exact[c]).abs() <= 5.0 * se[c],
+                "{what}[{c}]: {} ± {}, closed form {}",
+                mean[c],
+                se[c],
+                exact[c]
+            );
         }
     }
 }
@@ -319,7 +528,9 @@ struct EmissionPoints {
 impl Warp for EmissionPoints {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        self.light.sample_emission(self.eye, u, Vec2::splat(0.5), 0.5).map_or(Vec3::NAN, |e| e.normal)
+        self.light
+            .sample_emission(self.eye, u, Vec2::splat(0.5), 0.5)
+            .map_or(Vec3::NAN, |e| e.normal)
     }
     fn pdf(&self, n: Vec3) -> f32 {
         self.light.emission_pdf_area(n) * self.radius * self.radius
@@ -347,7 +558,10 @@ struct EmissionDirections {
 
 impl EmissionDirections {
     fn normal(&self) -> Vec3 {
-        self.light.sample_emission(self.eye, self.u_point, Vec2::splat(0.5), 0.25).unwrap().normal
+        self.light
+            .sample_emission(self.eye, self.u_point, Vec2::splat(0.5), 0.25)
+            .unwrap()
+            .normal
     }
 }
 
@@ -359,10 +573,13 @@ impl Warp for EmissionDirections {
             true => (Vec2::new((2.0 * u.x).fract(), u.y), u.x),
             false => (u, 0.5),
         };
-        self.light.sample_emission(self.eye, self.u_point, u_dir, u_face).map_or_else(|| self.normal().any_orthonormal_vector(), |e| e.direction)
+        self.light
+            .sample_emission(self.eye, self.u_point, u_dir, u_face)
+            .map_or_else(|| self.normal().any_orthonormal_vector(), |e| e.direction)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        self.light.emission_pdf_direction(self.eye, self.normal(), w)
+        self.light
+            .emission_pdf_direction(self.eye, self.normal(), w)
     }
     fn invert(&self, _: Vec3) -> Option<Vec2> {
         None
@@ -389,24 +606,74 @@ fn emission_samples_are_warps_of_points_and_directions() {
     let outside = Vec3::new(0.0, 1.0, 3.0);
     let seed = common::stream_seed(510);
     let points = [
-        ("sphere", EmissionPoints { light: sphere, eye: outside, radius: 0.3, domain: Domain::Sphere }),
-        ("smallpt's cap", EmissionPoints { light: smallpt(), eye: Vec3::new(50.0, 52.0, 295.6), radius: 600.0, domain: Domain::Cap { axis: Vec3::NEG_Y, one_minus_cos: 0.27 / 600.0 * 1.001 } }),
+        (
+            "sphere",
+            EmissionPoints {
+                light: sphere,
+                eye: outside,
+                radius: 0.3,
+                domain: Domain::Sphere,
+            },
+        ),
+        (
+            "smallpt's cap",
+            EmissionPoints {
+                light: smallpt(),
+                eye: Vec3::new(50.0, 52.0, 295.6),
+                radius: 600.0,
+                domain: Domain::Cap {
+                    axis: Vec3::NEG_Y,
+                    one_minus_cos: 0.27 / 600.0 * 1.001,
+                },
+            },
+        ),
     ];
     for (what, warp) in &points {
-        let v = verify(warp, &Checks::default().not_invertible().tests(5).seed(seed));
+        let v = verify(
+            warp,
+            &Checks::default().not_invertible().tests(5).seed(seed),
+        );
         assert!(v.passed(), "{what}: {v}");
     }
     let directions = [
-        ("cornell quad", EmissionDirections { light: cornell(), eye: Vec3::new(0.0, 1.0, 3.4), u_point: Vec2::new(0.3, 0.7), two_faces: true }),
-        ("sphere from outside", EmissionDirections { light: sphere, eye: outside, u_point: Vec2::new(0.6, 0.2), two_faces: false }),
-        ("furnace from inside", EmissionDirections { light: furnace, eye: Vec3::new(0.1, 0.2, 0.0), u_point: Vec2::new(0.4, 0.9), two_faces: false }),
+        (
+            "cornell quad",
+            EmissionDirections {
+                light: cornell(),
+                eye: Vec3::new(0.0, 1.0, 3.4),
+                u_point: Vec2::new(0.3, 0.7),
+                two_faces: true,
+            },
+        ),
+        (
+            "sphere from outside",
+            EmissionDirections {
+                light: sphere,
+                eye: outside,
+                u_point: Vec2::new(0.6, 0.2),
+                two_faces: false,
+            },
+        ),
+        (
+            "furnace from inside",
+            EmissionDirections {
+                light: furnace,
+                eye: Vec3::new(0.1, 0.2, 0.0),
+                u_point: Vec2::new(0.4, 0.9),
+                two_faces: false,
+            },
+        ),
     ];
     for (what, warp) in &directions {
         // Zero densities are allowed: on the square's edge the cosine warp's direction
         // lies in the face's plane to f32 rounding, where the density is 0 and the light
         // refuses the sample (`None`); the χ² and normalisation checks still see any
         // density that is wrong on a set of positive measure.
-        let checks = if warp.two_faces { Checks::default().not_injective() } else { Checks::default().not_invertible() };
+        let checks = if warp.two_faces {
+            Checks::default().not_injective()
+        } else {
+            Checks::default().not_invertible()
+        };
         let checks = checks.zero_density_allowed();
         let v = verify(warp, &checks.tests(5).seed(seed));
         assert!(v.passed(), "{what}: {v}");
@@ -430,20 +697,44 @@ fn emission_samples_measure_the_power_the_light_emits() {
     use std::f64::consts::PI;
     let sphere = Light::Sphere(SphereLight::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap());
     let cases = [
-        ("cornell quad", cornell(), Vec3::new(0.0, 1.0, 3.4), 2.0 * PI * 0.25),
-        ("sphere", sphere, Vec3::new(0.0, 1.0, 3.0), PI * 4.0 * PI * 0.09),
-        ("smallpt's cap", smallpt(), Vec3::new(50.0, 52.0, 295.6), PI * 600.0 * 600.0 * 2.0 * PI * (0.27 / 600.0)),
+        (
+            "cornell quad",
+            cornell(),
+            Vec3::new(0.0, 1.0, 3.4),
+            2.0 * PI * 0.25,
+        ),
+        (
+            "sphere",
+            sphere,
+            Vec3::new(0.0, 1.0, 3.0),
+            PI * 4.0 * PI * 0.09,
+        ),
+        (
+            "smallpt's cap",
+            smallpt(),
+            Vec3::new(50.0, 52.0, 295.6),
+            PI * 600.0 * 600.0 * 2.0 * PI * (0.27 / 600.0),
+        ),
     ];
     let mut rng = Independent::new(common::stream_seed(520));
     for (what, light, eye, power) in cases {
         let mut sum = 0.0f64;
         for i in 0..4096 {
             rng.start(0, i);
-            let e = light.sample_emission(eye, rng.next_2d(), rng.next_2d(), rng.next_1d()).expect("an emission sample");
-            assert!(e.point.is_finite() && e.direction.is_finite(), "{what}: {e:?}");
-            sum += e.normal.dot(e.direction).abs() as f64 / (e.pdf_area as f64 * e.pdf_direction as f64);
+            let e = light
+                .sample_emission(eye, rng.next_2d(), rng.next_2d(), rng.next_1d())
+                .expect("an emission sample");
+            assert!(
+                e.point.is_finite() && e.direction.is_finite(),
+                "{what}: {e:?}"
+            );
+            sum += e.normal.dot(e.direction).abs() as f64
+                / (e.pdf_area as f64 * e.pdf_direction as f64);
         }
         let mean = sum / 4096.0;
-        assert!(mean.is_finite() && (mean / power - 1.0).abs() < 1e-5, "{what}: {mean} against {power}");
+        assert!(
+            mean.is_finite() && (mean / power - 1.0).abs() < 1e-5,
+            "{what}: {mean} against {power}"
+        );
     }
 }

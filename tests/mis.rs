@@ -10,7 +10,13 @@ use pathmath::sampling::*;
 use proptest::prelude::*;
 use rand::RngExt;
 
-const HEURISTICS: [Heuristic; 5] = [Heuristic::Balance, Heuristic::Power(2.0), Heuristic::Power(5.0), Heuristic::Maximum, Heuristic::Cutoff(0.1)];
+const HEURISTICS: [Heuristic; 5] = [
+    Heuristic::Balance,
+    Heuristic::Power(2.0),
+    Heuristic::Power(5.0),
+    Heuristic::Maximum,
+    Heuristic::Cutoff(0.1),
+];
 
 /// A pdf a renderer can hand over: 0, +∞ (a delta), or a magnitude from 10⁻³⁰ to 10³⁰.
 fn pdf_value() -> impl Strategy<Value = f32> {
@@ -107,11 +113,21 @@ fn at(strategies: &[(u32, Pdf)], x: f64) -> Vec<(u32, f64)> {
 
 /// `E[F] = Σᵢ ∫ wᵢ f` and `Var F = Σᵢ (1/nᵢ) (∫ wᵢ² f²/pᵢ − (∫ wᵢ f)²)` of the
 /// multi-sample estimator, by quadrature, for any weighting `w(i, x)`.
-fn moments(strategies: &[(u32, Pdf)], f: fn(f64) -> f64, w: &dyn Fn(usize, f64) -> f64) -> (f64, f64) {
+fn moments(
+    strategies: &[(u32, Pdf)],
+    f: fn(f64) -> f64,
+    w: &dyn Fn(usize, f64) -> f64,
+) -> (f64, f64) {
     let (mut mean, mut var) = (0.0, 0.0);
     for (i, &(n, p)) in strategies.iter().enumerate() {
         let m1 = integrate(|x| w(i, x) * f(x));
-        let m2 = integrate(|x| if p(x) > 0.0 { (w(i, x) * f(x)).powi(2) / p(x) } else { 0.0 });
+        let m2 = integrate(|x| {
+            if p(x) > 0.0 {
+                (w(i, x) * f(x)).powi(2) / p(x)
+            } else {
+                0.0
+            }
+        });
         mean += m1;
         var += (m2 - m1 * m1) / n as f64;
     }
@@ -136,7 +152,10 @@ fn mis_is_unbiased_exactly_when_the_strategies_cover_the_integrand() {
                 let (mean, _) = moments(s, f, &heuristic_weight(h, s));
                 // Σᵢ wᵢ = 1 to a few f64 ulps at each of M points; the two sums of M
                 // terms then differ by ≤ M · 4ε₆₄ · max f ≈ 2e-11 (max f ≤ 25).
-                assert!((mean - truth).abs() <= 1e-9, "{name}, {h:?}: E[F] = {mean} vs ∫f = {truth}");
+                assert!(
+                    (mean - truth).abs() <= 1e-9,
+                    "{name}, {h:?}: E[F] = {mean} vs ∫f = {truth}"
+                );
             }
         }
         // `linear` has pdf 0 at x = 0 only (measure zero); `left_half` alone misses
@@ -144,7 +163,11 @@ fn mis_is_unbiased_exactly_when_the_strategies_cover_the_integrand() {
         let s: Vec<(u32, Pdf)> = vec![(1, left_half), (2, left_half)];
         let (mean, _) = moments(&s, f, &heuristic_weight(Heuristic::Balance, &s));
         let missing = integrate(|x| if x >= 0.5 { f(x) } else { 0.0 });
-        assert!((truth - mean - missing).abs() <= 1e-9, "{name}: bias {} vs uncovered ∫ {missing}", truth - mean);
+        assert!(
+            (truth - mean - missing).abs() <= 1e-9,
+            "{name}: bias {} vs uncovered ∫ {missing}",
+            truth - mean
+        );
     }
 }
 
@@ -156,7 +179,10 @@ fn veach_theorem_9_2_the_balance_heuristic_is_nearly_optimal() {
     type W = Box<dyn Fn(usize, f64) -> f64>;
     let blends: Vec<(&str, W)> = vec![
         ("½–½", Box::new(|_, _| 0.5)),
-        ("x, 1 − x", Box::new(|i, x| if i == 0 { x } else { 1.0 - x })),
+        (
+            "x, 1 − x",
+            Box::new(|i, x| if i == 0 { x } else { 1.0 - x }),
+        ),
         ("0.9, 0.1", Box::new(|i, _| if i == 0 { 0.9 } else { 0.1 })),
     ];
     for counts in [(1u32, 1u32), (1, 3), (4, 2)] {
@@ -167,12 +193,22 @@ fn veach_theorem_9_2_the_balance_heuristic_is_nearly_optimal() {
             let mu = integrate(f);
             let (_, balance) = moments(&s, f, &heuristic_weight(Heuristic::Balance, &s));
             let bound = (1.0 / n_min - 1.0 / n_sum) * mu * mu;
-            let mut others: Vec<(String, f64)> = HEURISTICS[1..].iter().map(|&h| (format!("{h:?}"), moments(&s, f, &heuristic_weight(h, &s)).1)).collect();
-            others.extend(blends.iter().map(|(n, w)| (n.to_string(), moments(&s, f, w.as_ref()).1)));
+            let mut others: Vec<(String, f64)> = HEURISTICS[1..]
+                .iter()
+                .map(|&h| (format!("{h:?}"), moments(&s, f, &heuristic_weight(h, &s)).1))
+                .collect();
+            others.extend(
+                blends
+                    .iter()
+                    .map(|(n, w)| (n.to_string(), moments(&s, f, w.as_ref()).1)),
+            );
             for (other, var) in others {
                 // Both variances are quadratures of the same grid: exact to ~1e-12
                 // relative; the theorem leaves no slack to tune.
-                assert!(balance <= var + bound + 1e-12 * var.abs(), "n = {counts:?}, {name}: balance {balance} > {other} {var} + {bound}");
+                assert!(
+                    balance <= var + bound + 1e-12 * var.abs(),
+                    "n = {counts:?}, {name}: balance {balance} > {other} {var} + {bound}"
+                );
             }
         }
     }
@@ -204,15 +240,26 @@ fn one_sample_mis_has_at_least_the_variance_of_multi_sample() {
     // N samples split as nᵢ = cᵢ N (multi-sample, balance) against N one-sample draws
     // with selection probabilities cᵢ: Var₁/N = (∫ f²/Σ cⱼpⱼ − μ²)/N.
     let n_total = 4u32;
-    for (c0, pdfs) in [(0.5, [uniform as Pdf, bump as Pdf]), (0.25, [uniform as Pdf, linear as Pdf])] {
+    for (c0, pdfs) in [
+        (0.5, [uniform as Pdf, bump as Pdf]),
+        (0.25, [uniform as Pdf, linear as Pdf]),
+    ] {
         let c = [c0, 1.0 - c0];
-        let counts = [(c[0] * n_total as f64) as u32, (c[1] * n_total as f64) as u32];
+        let counts = [
+            (c[0] * n_total as f64) as u32,
+            (c[1] * n_total as f64) as u32,
+        ];
         let s: Vec<(u32, Pdf)> = vec![(counts[0], pdfs[0]), (counts[1], pdfs[1])];
         for (name, f) in integrands() {
             let mu = integrate(f);
-            let one = (integrate(|x| f(x) * f(x) / (c[0] * pdfs[0](x) + c[1] * pdfs[1](x))) - mu * mu) / n_total as f64;
+            let one = (integrate(|x| f(x) * f(x) / (c[0] * pdfs[0](x) + c[1] * pdfs[1](x)))
+                - mu * mu)
+                / n_total as f64;
             let (_, multi) = moments(&s, f, &heuristic_weight(Heuristic::Balance, &s));
-            assert!(one >= multi * (1.0 - 1e-12), "{name}: one-sample {one} < multi-sample {multi}");
+            assert!(
+                one >= multi * (1.0 - 1e-12),
+                "{name}: one-sample {one} < multi-sample {multi}"
+            );
             println!("{name}, c = {c:?}: one-sample {one:.5e} ≥ multi-sample {multi:.5e}");
         }
     }
@@ -228,7 +275,11 @@ impl Warp for UniformSquare {
         u
     }
     fn pdf(&self, p: Vec2) -> f32 {
-        if (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y) { 1.0 } else { 0.0 }
+        if (0.0..=1.0).contains(&p.x) && (0.0..=1.0).contains(&p.y) {
+            1.0
+        } else {
+            0.0
+        }
     }
     fn invert(&self, p: Vec2) -> Option<Vec2> {
         Some(p)
@@ -248,24 +299,49 @@ const SIGMAS: f64 = 4.0;
 fn mis_estimators_are_unbiased_by_monte_carlo() {
     // A table that roughly follows the integrand's bump, and the uniform square.
     let bump2 = |p: Vec2| (-((p.x - 0.7).powi(2) + (p.y - 0.4).powi(2)) / 0.01).exp();
-    let table: Vec<f32> = (0..32 * 32).map(|k| 0.05 + bump2(Vec2::new(((k % 32) as f32 + 0.5) / 32.0, ((k / 32) as f32 + 0.5) / 32.0))).collect();
+    let table: Vec<f32> = (0..32 * 32)
+        .map(|k| {
+            0.05 + bump2(Vec2::new(
+                ((k % 32) as f32 + 0.5) / 32.0,
+                ((k / 32) as f32 + 0.5) / 32.0,
+            ))
+        })
+        .collect();
     let env = Distribution2D::new(&table, 32, 32).unwrap();
     let f = |p: Vec2| (p.x * p.y + 5.0 * bump2(p)) as f64;
     // ∫∫ xy = 1/4; the bump's integral on the square by fine quadrature (it is ~π·0.01,
     // truncated a little by the square's edges).
     let n = 2000;
-    let bump_integral: f64 = (0..n * n).map(|k| bump2(Vec2::new(((k % n) as f32 + 0.5) / n as f32, ((k / n) as f32 + 0.5) / n as f32)) as f64).sum::<f64>() / (n * n) as f64;
+    let bump_integral: f64 = (0..n * n)
+        .map(|k| {
+            bump2(Vec2::new(
+                ((k % n) as f32 + 0.5) / n as f32,
+                ((k / n) as f32 + 0.5) / n as f32,
+            )) as f64
+        })
+        .sum::<f64>()
+        / (n * n) as f64;
     let truth = 0.25 + 5.0 * bump_integral;
     let strategies: [&dyn Warp<Point = Vec2>; 2] = [&UniformSquare, &env];
     let mut rng = common::rng(500);
     for h in HEURISTICS {
         for counts in [[1, 1], [3, 1], [1, 4], [2, 0]] {
-            let e = multi_sample(&strategies, &counts, h, f, 10_000, || Vec2::new(rng.random(), rng.random()));
-            assert!(e.mean.is_finite() && e.sigmas_from(truth).abs() < SIGMAS, "{h:?}, n = {counts:?}: {e} vs {truth}");
+            let e = multi_sample(&strategies, &counts, h, f, 10_000, || {
+                Vec2::new(rng.random(), rng.random())
+            });
+            assert!(
+                e.mean.is_finite() && e.sigmas_from(truth).abs() < SIGMAS,
+                "{h:?}, n = {counts:?}: {e} vs {truth}"
+            );
         }
         let c = [0.3, 0.7];
-        let e = one_sample(&strategies, &c, h, f, 40_000, || (rng.random(), Vec2::new(rng.random(), rng.random())));
-        assert!(e.sigmas_from(truth).abs() < SIGMAS, "one-sample {h:?}: {e} vs {truth}");
+        let e = one_sample(&strategies, &c, h, f, 40_000, || {
+            (rng.random(), Vec2::new(rng.random(), rng.random()))
+        });
+        assert!(
+            e.sigmas_from(truth).abs() < SIGMAS,
+            "one-sample {h:?}: {e} vs {truth}"
+        );
         println!("∫ f = {truth:.6}; one-sample {h:?}: {e}");
     }
     // Directions: a cosine lobe and a power-cosine lobe for ∫ cos⁴θ dω = 2π/5.
@@ -273,7 +349,12 @@ fn mis_estimators_are_unbiased_by_monte_carlo() {
     let g = |w: Vec3| (w.z.max(0.0) as f64).powi(4);
     let truth = 2.0 * std::f64::consts::PI / 5.0;
     for h in HEURISTICS {
-        let e = multi_sample(&lobes, &[1, 1], h, g, 10_000, || Vec2::new(rng.random(), rng.random()));
-        assert!(e.sigmas_from(truth).abs() < SIGMAS, "lobes {h:?}: {e} vs {truth}");
+        let e = multi_sample(&lobes, &[1, 1], h, g, 10_000, || {
+            Vec2::new(rng.random(), rng.random())
+        });
+        assert!(
+            e.sigmas_from(truth).abs() < SIGMAS,
+            "lobes {h:?}: {e} vs {truth}"
+        );
     }
 }

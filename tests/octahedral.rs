@@ -7,8 +7,11 @@ mod common;
 
 use common::verify::{checks, verify};
 use glam::{Vec2, Vec3};
-use pathmath::sampling::{EqualAreaEnvironmentMap, EqualAreaSphere, Warp, equal_area_sphere_to_square, equal_area_square_to_sphere};
 use pathmath::sampling::DistributionError;
+use pathmath::sampling::{
+    EqualAreaEnvironmentMap, EqualAreaSphere, Warp, equal_area_sphere_to_square,
+    equal_area_square_to_sphere,
+};
 
 /// The χ² tests of this file (Šidák): the map itself and the five environment maps.
 const CHI2_TESTS: usize = 1 + 5;
@@ -20,9 +23,15 @@ fn sky(n: usize, sun: f32, gain: f32) -> Vec<f32> {
     let s = Vec3::new(60f32.to_radians().sin(), 0.0, 60f32.to_radians().cos());
     (0..n * n)
         .map(|k| {
-            let d = equal_area_square_to_sphere((Vec2::new((k % n) as f32, (k / n) as f32) + 0.5) / n as f32);
+            let d = equal_area_square_to_sphere(
+                (Vec2::new((k % n) as f32, (k / n) as f32) + 0.5) / n as f32,
+            );
             let base = if d.z > 0.0 { 0.2 + d.z } else { 0.05 };
-            if d.dot(s).clamp(-1.0, 1.0).acos() < sun { base + gain } else { base }
+            if d.dot(s).clamp(-1.0, 1.0).acos() < sun {
+                base + gain
+            } else {
+                base
+            }
         })
         .collect()
 }
@@ -33,7 +42,12 @@ fn sky(n: usize, sun: f32, gain: f32) -> Vec<f32> {
 /// such as `z = ±(1 − r)`, fails that check). Its inverse is checked too.
 #[test]
 fn the_map_is_equal_area_and_invertible() {
-    verify("equal-area octahedral map", &EqualAreaSphere, 0, &checks(CHI2_TESTS));
+    verify(
+        "equal-area octahedral map",
+        &EqualAreaSphere,
+        0,
+        &checks(CHI2_TESTS),
+    );
 }
 
 /// Where the landmarks go (the conventions the docs state): the centre to +z, the corners
@@ -44,7 +58,10 @@ fn landmarks() {
     let at = |x: f32, y: f32| equal_area_square_to_sphere(Vec2::new(x, y));
     assert!((at(0.5, 0.5) - Vec3::Z).length() < 1e-6);
     for c in [Vec2::ZERO, Vec2::X, Vec2::Y, Vec2::ONE] {
-        assert!((equal_area_square_to_sphere(c) + Vec3::Z).length() < 1e-6, "corner {c}");
+        assert!(
+            (equal_area_square_to_sphere(c) + Vec3::Z).length() < 1e-6,
+            "corner {c}"
+        );
     }
     assert!((at(1.0, 0.5) - Vec3::X).length() < 1e-6 && (at(0.0, 0.5) + Vec3::X).length() < 1e-6);
     assert!((at(0.5, 1.0) - Vec3::Y).length() < 1e-6 && (at(0.5, 0.0) + Vec3::Y).length() < 1e-6);
@@ -54,8 +71,16 @@ fn landmarks() {
         let w = at(0.5 * (t + 1.0), 0.5 * (2.0 - t));
         assert!(w.z.abs() < 1e-6 && (w.length() - 1.0).abs() < 1e-6, "{w}");
     }
-    for u in [Vec2::new(0.5, 0.5), Vec2::new(0.9, 0.1), Vec2::new(0.26, 0.74), Vec2::new(0.03, 0.5)] {
-        assert!((equal_area_sphere_to_square(equal_area_square_to_sphere(u)) - u).length() < 1e-6, "{u}");
+    for u in [
+        Vec2::new(0.5, 0.5),
+        Vec2::new(0.9, 0.1),
+        Vec2::new(0.26, 0.74),
+        Vec2::new(0.03, 0.5),
+    ] {
+        assert!(
+            (equal_area_sphere_to_square(equal_area_square_to_sphere(u)) - u).length() < 1e-6,
+            "{u}"
+        );
     }
     // Degenerate input has no direction: the centre, not NaN.
     assert_eq!(equal_area_sphere_to_square(Vec3::ZERO), Vec2::splat(0.5));
@@ -78,11 +103,26 @@ fn equal_area_environment_maps_pass_every_check() {
         *v = if (k % 16 + k / 16) % 2 == 0 { 1.0 } else { 0.0 };
     }
     let maps = [
-        ("32² sky with a sun", EqualAreaEnvironmentMap::new(&sky(32, 0.2, 20.0), 32).unwrap()),
-        ("128² sky, sun 10⁴ × the sky", EqualAreaEnvironmentMap::new(&sky(128, 0.06, 1e4), 128).unwrap()),
-        ("1 × 1 constant (uniform)", EqualAreaEnvironmentMap::new(&[2.5], 1).unwrap()),
-        ("16² checkerboard of black pixels", EqualAreaEnvironmentMap::new(&checker, 16).unwrap()),
-        ("black (uniform)", EqualAreaEnvironmentMap::new(&[0.0; 9], 3).unwrap()),
+        (
+            "32² sky with a sun",
+            EqualAreaEnvironmentMap::new(&sky(32, 0.2, 20.0), 32).unwrap(),
+        ),
+        (
+            "128² sky, sun 10⁴ × the sky",
+            EqualAreaEnvironmentMap::new(&sky(128, 0.06, 1e4), 128).unwrap(),
+        ),
+        (
+            "1 × 1 constant (uniform)",
+            EqualAreaEnvironmentMap::new(&[2.5], 1).unwrap(),
+        ),
+        (
+            "16² checkerboard of black pixels",
+            EqualAreaEnvironmentMap::new(&checker, 16).unwrap(),
+        ),
+        (
+            "black (uniform)",
+            EqualAreaEnvironmentMap::new(&[0.0; 9], 3).unwrap(),
+        ),
     ];
     let c = checks(CHI2_TESTS);
     for (k, (name, map)) in maps.iter().enumerate() {
@@ -112,7 +152,10 @@ fn density_pixels_and_samples_agree() {
         // of 257 units, a row or a pixel of share s is off by one unit of U = 2³² − 1, 1/(U s):
         // here s ≥ 1/13 (weights 1 to 5), 3e-9 each; and the f32 rounding of the density,
         // 6e-8: 1e-6 leaves a wide margin.
-        assert!(pdf.is_finite() && ((pdf as f64) - expected).abs() <= 1e-6 * expected, "{u}: {pdf} vs {expected}");
+        assert!(
+            pdf.is_finite() && ((pdf as f64) - expected).abs() <= 1e-6 * expected,
+            "{u}: {pdf} vs {expected}"
+        );
         assert_eq!(map.pdf(w), pdf, "{u}");
     }
 }
@@ -125,21 +168,52 @@ fn density_pixels_and_samples_agree() {
 /// not (3 of 60 below 0.05, 2 below 0.01: what chance gives).
 #[test]
 fn normalisation_is_exact_on_the_pixel_grid() {
-    for (n, map) in [(32, EqualAreaEnvironmentMap::new(&sky(32, 0.2, 20.0), 32).unwrap()), (5, EqualAreaEnvironmentMap::new(&[1.0, 0.0, 3.0, 0.5, 7.0].repeat(5), 5).unwrap())] {
-        assert_eq!(map.domain(), pathmath::sampling::Domain::EqualAreaSquare { size: n as u32 });
+    for (n, map) in [
+        (
+            32,
+            EqualAreaEnvironmentMap::new(&sky(32, 0.2, 20.0), 32).unwrap(),
+        ),
+        (
+            5,
+            EqualAreaEnvironmentMap::new(&[1.0, 0.0, 3.0, 0.5, 7.0].repeat(5), 5).unwrap(),
+        ),
+    ] {
+        assert_eq!(
+            map.domain(),
+            pathmath::sampling::Domain::EqualAreaSquare { size: n as u32 }
+        );
         for grid in [7, 16, 64] {
             let r = pathmath::testing::normalisation(&map, grid);
-            assert!((r.integral - 1.0).abs() < 1e-6 && (r.coarser - 1.0).abs() < 1e-6, "{n}² map, grid {grid}: {r:?}");
+            assert!(
+                (r.integral - 1.0).abs() < 1e-6 && (r.coarser - 1.0).abs() < 1e-6,
+                "{n}² map, grid {grid}: {r:?}"
+            );
         }
     }
 }
 
 #[test]
 fn bad_maps_are_refused() {
-    assert_eq!(EqualAreaEnvironmentMap::new(&[], 0), Err(DistributionError::Empty));
-    assert_eq!(EqualAreaEnvironmentMap::new(&[1.0; 6], 2), Err(DistributionError::Shape { len: 6, width: 2, height: 2 }));
-    assert_eq!(EqualAreaEnvironmentMap::new(&[1.0, -1.0, 1.0, 1.0], 2), Err(DistributionError::InvalidWeight(1)));
-    assert_eq!(EqualAreaEnvironmentMap::new(&[f32::NAN], 1), Err(DistributionError::InvalidWeight(0)));
+    assert_eq!(
+        EqualAreaEnvironmentMap::new(&[], 0),
+        Err(DistributionError::Empty)
+    );
+    assert_eq!(
+        EqualAreaEnvironmentMap::new(&[1.0; 6], 2),
+        Err(DistributionError::Shape {
+            len: 6,
+            width: 2,
+            height: 2
+        })
+    );
+    assert_eq!(
+        EqualAreaEnvironmentMap::new(&[1.0, -1.0, 1.0, 1.0], 2),
+        Err(DistributionError::InvalidWeight(1))
+    );
+    assert_eq!(
+        EqualAreaEnvironmentMap::new(&[f32::NAN], 1),
+        Err(DistributionError::InvalidWeight(0))
+    );
     let black = EqualAreaEnvironmentMap::new(&[0.0; 4], 2).unwrap();
     assert_eq!(black.integral(), 0.0);
     assert!((black.pdf(Vec3::Y) - 0.25 / std::f32::consts::PI).abs() < 1e-7);

@@ -22,7 +22,10 @@ const CASES: u32 = 12;
 const PROPERTIES: usize = 7;
 
 fn checks(seed: u64) -> Checks {
-    Checks::default().samples(200_000).tests(CASES as usize * PROPERTIES).seed(common::stream_seed(seed))
+    Checks::default()
+        .samples(200_000)
+        .tests(CASES as usize * PROPERTIES)
+        .seed(common::stream_seed(seed))
 }
 
 /// A log-uniform value in `[lo, hi]`.

@@ -44,8 +44,14 @@ fn uniform_hemisphere_and_cap() {
     // Uniform L over the hemisphere: α = π/2 around the normal itself.
     let (q, bound) = cone_irradiance_quadrature(1.0, PI / 2.0, 1.0, 800);
     let e = irradiance_uniform_hemisphere(1.0) as f64;
-    assert!((q - e).abs() <= bound + 1e-6, "πL: {e} vs quadrature {q} ± {bound:e}");
-    assert!((q - 2.0 * PI).abs() > 1.0, "the missing factor: ∫cos dω is π, not 2π");
+    assert!(
+        (q - e).abs() <= bound + 1e-6,
+        "πL: {e} vs quadrature {q} ± {bound:e}"
+    );
+    assert!(
+        (q - 2.0 * PI).abs() > 1.0,
+        "the missing factor: ∫cos dω is π, not 2π"
+    );
     for alpha in [0.05f64, 0.5, 1.2] {
         let (q, bound) = cone_irradiance_quadrature(2.5, alpha, 1.0, 800);
         let e = irradiance_uniform_cap(2.5, (alpha.sin() * alpha.sin()) as f32) as f64;
@@ -105,7 +111,9 @@ fn lambertian_flux_by_integration() {
     let (q, bound) = cone_irradiance_quadrature(4.0, PI / 2.0, 1.0, 800);
     let area = 0.5f32;
     let flux = flux_lambertian(4.0, area) as f64;
-    assert!((q * area as f64 - flux).abs() <= bound * area as f64 + 4.0 * f32::EPSILON as f64 * flux);
+    assert!(
+        (q * area as f64 - flux).abs() <= bound * area as f64 + 4.0 * f32::EPSILON as f64 * flux
+    );
     let l = radiance_lambertian(flux as f32, area);
     assert!((l - 4.0).abs() <= 8.0 * f32::EPSILON * 4.0);
     // A sphere's flux: 4π × its intensity = π × (4π r²) × L.
@@ -117,7 +125,15 @@ fn lambertian_flux_by_integration() {
 
 /// E = L ∫_A max(0, n·ω) |cos θ_l| / d² dA over the parallelogram `corner + s e0 + t e1`,
 /// by the midpoint rule on an `m × m` grid in f64.
-fn polygon_irradiance_quadrature(l: f64, p: [f64; 3], n: [f64; 3], corner: [f64; 3], e0: [f64; 3], e1: [f64; 3], m: usize) -> f64 {
+fn polygon_irradiance_quadrature(
+    l: f64,
+    p: [f64; 3],
+    n: [f64; 3],
+    corner: [f64; 3],
+    e0: [f64; 3],
+    e1: [f64; 3],
+    m: usize,
+) -> f64 {
     let v = |a: [f64; 3]| glam::DVec3::from_array(a);
     let (p, n, corner, e0, e1) = (v(p), v(n), v(corner), v(e0), v(e1));
     let normal = e0.cross(e1);
@@ -126,7 +142,8 @@ fn polygon_irradiance_quadrature(l: f64, p: [f64; 3], n: [f64; 3], corner: [f64;
     let mut sum = 0.0;
     for i in 0..m {
         for j in 0..m {
-            let q = corner + e0 * ((i as f64 + 0.5) / m as f64) + e1 * ((j as f64 + 0.5) / m as f64);
+            let q =
+                corner + e0 * ((i as f64 + 0.5) / m as f64) + e1 * ((j as f64 + 0.5) / m as f64);
             let d = q - p;
             let d2 = d.length_squared();
             let w = d / d2.sqrt();
@@ -148,13 +165,48 @@ fn polygon_irradiance_quadrature(l: f64, p: [f64; 3], n: [f64; 3], corner: [f64;
 fn polygon_irradiance_matches_quadrature() {
     let cases: [([f64; 3], [f64; 3], [f64; 3], [f64; 3]); 7] = [
         // (receiver normal, corner, e0, e1), receiver at the origin
-        ([0.0, 1.0, 0.0], [-0.5, 1.0, -0.3], [1.0, 0.0, 0.0], [0.0, 0.0, 0.6]), // overhead
-        ([0.0, 1.0, 0.0], [2.0, 0.3, -0.5], [0.5, 0.0, 0.0], [0.0, 0.4, 1.0]), // low, tilted
-        ([0.0, 1.0, 0.0], [0.5, -0.5, -0.5], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]), // straddling, wall (walk starts below)
-        ([0.0, 1.0, 0.0], [0.5, 0.5, -0.5], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]), // the same wall, walk starts above
-        ([0.6, 0.8, 0.0], [-1.0, -0.2, 0.3], [0.7, 0.5, 0.0], [0.0, 0.3, 0.8]), // straddling, tilted receiver
-        ([0.0, 1.0, 0.0], [-0.1, 0.02, -0.1], [0.2, 0.0, 0.0], [0.0, 0.0, 0.2]), // 2 cm above: nearly a hemisphere's worth
-        ([0.0, -1.0, 0.0], [-0.5, 1.0, -0.3], [1.0, 0.0, 0.0], [0.0, 0.0, 0.6]), // below the horizon: 0
+        (
+            [0.0, 1.0, 0.0],
+            [-0.5, 1.0, -0.3],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.6],
+        ), // overhead
+        (
+            [0.0, 1.0, 0.0],
+            [2.0, 0.3, -0.5],
+            [0.5, 0.0, 0.0],
+            [0.0, 0.4, 1.0],
+        ), // low, tilted
+        (
+            [0.0, 1.0, 0.0],
+            [0.5, -0.5, -0.5],
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+        ), // straddling, wall (walk starts below)
+        (
+            [0.0, 1.0, 0.0],
+            [0.5, 0.5, -0.5],
+            [0.0, 0.0, 1.0],
+            [0.0, -1.0, 0.0],
+        ), // the same wall, walk starts above
+        (
+            [0.6, 0.8, 0.0],
+            [-1.0, -0.2, 0.3],
+            [0.7, 0.5, 0.0],
+            [0.0, 0.3, 0.8],
+        ), // straddling, tilted receiver
+        (
+            [0.0, 1.0, 0.0],
+            [-0.1, 0.02, -0.1],
+            [0.2, 0.0, 0.0],
+            [0.0, 0.0, 0.2],
+        ), // 2 cm above: nearly a hemisphere's worth
+        (
+            [0.0, -1.0, 0.0],
+            [-0.5, 1.0, -0.3],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.6],
+        ), // below the horizon: 0
     ];
     let mut clipped_seen = 0;
     for (k, &(n, corner, e0, e1)) in cases.iter().enumerate() {
@@ -167,7 +219,10 @@ fn polygon_irradiance_matches_quadrature() {
         let coarse = polygon_irradiance_quadrature(3.0, [0.0; 3], n, corner, e0, e1, 1000);
         let fine = polygon_irradiance_quadrature(3.0, [0.0; 3], n, corner, e0, e1, 2000);
         let tol = 2.0 * (fine - coarse).abs() + (4.0 * f32::EPSILON as f64 + 4e-6) * fine + 1e-12;
-        assert!((e - fine).abs() <= tol, "case {k}: Lambert {e}, quadrature {fine} ± {tol:e}");
+        assert!(
+            (e - fine).abs() <= tol,
+            "case {k}: Lambert {e}, quadrature {fine} ± {tol:e}"
+        );
         // The three straddling quads: Lambert's sum over the unclipped edges (the formula
         // used without clipping) is far off — the horizon handling is what the test sees.
         if (2..=4).contains(&k) {
@@ -181,7 +236,10 @@ fn polygon_irradiance_matches_quadrature() {
                 .sum::<f64>()
                 .abs()
                 * 1.5;
-            assert!((naive - fine).abs() > 10.0 * tol, "case {k}: unclipped {naive} vs {fine}: the case does not test clipping");
+            assert!(
+                (naive - fine).abs() > 10.0 * tol,
+                "case {k}: unclipped {naive} vs {fine}: the case does not test clipping"
+            );
             clipped_seen += 1;
         }
     }

@@ -22,7 +22,11 @@ impl Warp for Uniform {
         u
     }
     fn pdf(&self, p: Vec2) -> f32 {
-        if p.cmpge(Vec2::ZERO).all() && p.cmple(Vec2::ONE).all() { 1.0 } else { 0.0 }
+        if p.cmpge(Vec2::ZERO).all() && p.cmple(Vec2::ONE).all() {
+            1.0
+        } else {
+            0.0
+        }
     }
     fn invert(&self, p: Vec2) -> Option<Vec2> {
         Some(p)
@@ -42,8 +46,15 @@ const Z: f64 = 0.05 + 1.0 / 3.0;
 /// (so that the harness's samples, each a `u`, stay independent and reproducible).
 fn ris(m: usize, u: Vec2) -> Option<pathmath::sampling::RisSample<Vec2>> {
     let mut rng = Pcg32::seed_from_u64(((u.x.to_bits() as u64) << 32) | u.y.to_bits() as u64);
-    let candidates: Vec<(Vec2, f32)> = (0..m).map(|_| (Vec2::new(rng.random(), rng.random()), rng.random())).collect();
-    resample(&Uniform, target, candidates.iter().map(|c| c.0), candidates.iter().map(|c| c.1))
+    let candidates: Vec<(Vec2, f32)> = (0..m)
+        .map(|_| (Vec2::new(rng.random(), rng.random()), rng.random()))
+        .collect();
+    resample(
+        &Uniform,
+        target,
+        candidates.iter().map(|c| c.0),
+        candidates.iter().map(|c| c.1),
+    )
 }
 
 /// RIS with M candidates as a warp whose pdf is the *normalised target*: χ² then measures
@@ -76,7 +87,10 @@ fn the_reservoir_keeps_each_candidate_in_proportion_to_its_weight() {
     let weights = [0.5f32, 0.0, 3.0, 1.0, 1e-3, 2.0, 7.0];
     let total: f64 = weights.iter().map(|&w| w as f64).sum();
     let pmf: Vec<f64> = weights.iter().map(|&w| w as f64 / total).collect();
-    let config = ChiSquareConfig { seed: common::stream_seed(800), ..ChiSquareConfig::default() };
+    let config = ChiSquareConfig {
+        seed: common::stream_seed(800),
+        ..ChiSquareConfig::default()
+    };
     // Each stream's generator is seeded by the harness's uniform and the stream's index:
     // an f32 uniform alone takes ~2²⁴ values, so 10⁶ streams seeded by it would repeat
     // ~3 % of their streams (birthdays) and the counts would not be independent.
@@ -124,18 +138,33 @@ fn ris_with_its_contribution_weight_is_unbiased_and_the_target_pdf_is_not() {
             (s, s2) = (s + v, s2 + v * v);
         }
         let mean = s / n as f64;
-        (mean, ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt())
+        (
+            mean,
+            ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt(),
+        )
     };
     for m in [1usize, 2, 4, 16] {
         let (mean, se) = estimate(m, &mut rng, false);
         println!("M = {m}: E[f W] = {mean:.5} ± {se:.5} (∫f = {exact})");
-        assert!(5.0 * se <= 0.01 * exact, "M = {m}: {mean} ± {se} cannot resolve 1 %");
-        assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se, "M = {m}: E[f W] = {mean} ± {se}, ∫f = {exact}");
+        assert!(
+            5.0 * se <= 0.01 * exact,
+            "M = {m}: {mean} ± {se} cannot resolve 1 %"
+        );
+        assert!(
+            mean.is_finite() && (mean - exact).abs() <= 5.0 * se,
+            "M = {m}: E[f W] = {mean} ± {se}, ∫f = {exact}"
+        );
     }
     for m in [2usize, 4] {
         let (mean, se) = estimate(m, &mut rng, true);
-        println!("M = {m}: E[f / p_target] = {mean:.5} ± {se:.5} ({:+.2} %)", 100.0 * (mean / exact - 1.0));
-        assert!(mean.is_finite() && (mean - exact).abs() > 10.0 * se, "M = {m}: the target pdf as the density gave {mean} ± {se}: the detection case is not detected");
+        println!(
+            "M = {m}: E[f / p_target] = {mean:.5} ± {se:.5} ({:+.2} %)",
+            100.0 * (mean / exact - 1.0)
+        );
+        assert!(
+            mean.is_finite() && (mean - exact).abs() > 10.0 * se,
+            "M = {m}: the target pdf as the density gave {mean} ± {se}: the detection case is not detected"
+        );
     }
 }
 
@@ -158,19 +187,34 @@ fn ris_approaches_the_target_at_the_derived_rate() {
     let xs = (0..n_q).map(|i| (i as f64 + 0.5) / n_q as f64);
     let w = |x: f64| 0.05 + x * x;
     let c2 = xs.clone().map(|x| (w(x) / Z - 1.0).powi(2)).sum::<f64>() / n_q as f64;
-    let k = xs.map(|x| w(x) / Z * (c2 + 1.0 - w(x) / Z).powi(2)).sum::<f64>() / n_q as f64;
+    let k = xs
+        .map(|x| w(x) / Z * (c2 + 1.0 - w(x) / Z).powi(2))
+        .sum::<f64>()
+        / n_q as f64;
     let n = 1_000_000usize;
     let m_fail = ((n as f64 * k / 400.0).sqrt()).floor() as usize;
     let m_pass = ((n as f64 * k).sqrt()).ceil() as usize;
     println!("c² = {c2:.4}, K = {k:.4}: λ = 400 at M = {m_fail}, λ = 1 at M = {m_pass}");
-    let config = |stream: u64| ChiSquareConfig { samples: n, resolution: 16, seed: common::stream_seed(stream), tests: 1, ..ChiSquareConfig::default() };
+    let config = |stream: u64| ChiSquareConfig {
+        samples: n,
+        resolution: 16,
+        seed: common::stream_seed(stream),
+        tests: 1,
+        ..ChiSquareConfig::default()
+    };
     let source = chi_square(&Ris(1), &config(820));
-    assert!(!source.passed(), "M = 1 is the source, not the target: {source}");
+    assert!(
+        !source.passed(),
+        "M = 1 is the source, not the target: {source}"
+    );
     let small = chi_square(&Ris(m_fail), &config(821));
     let excess = small.statistic - small.dof as f64;
     let lambda = n as f64 * k / (m_fail * m_fail) as f64;
     println!("M = {m_fail}: {small}; excess over the dof {excess:.0}, λ derived {lambda:.0}");
-    assert!(!small.passed() && excess > lambda / 1.5 && excess < lambda * 1.5, "M = {m_fail}: {small}; excess {excess:.0} against the derived λ = {lambda:.0}");
+    assert!(
+        !small.passed() && excess > lambda / 1.5 && excess < lambda * 1.5,
+        "M = {m_fail}: {small}; excess {excess:.0} against the derived λ = {lambda:.0}"
+    );
     let large = chi_square(&Ris(m_pass), &config(822));
     println!("M = {m_pass}: {large}");
     assert!(large.passed(), "M = {m_pass}: {large}");

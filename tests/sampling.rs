@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
 use pathmath::testing::wrong::CosineWithUniformPdf;
-use pathmath::testing::{self, ChiSquareConfig, Checks, DomainPoint};
+use pathmath::testing::{self, Checks, ChiSquareConfig, DomainPoint};
 
 /// Number of chi-square tests in this file (for the Šidák correction): 3 planar + 3
 /// spherical + 6 cones + 5 lobes + 7 phase functions + 5 von Mises–Fisher + 4 Beckmann,
@@ -56,8 +56,15 @@ fn spherical_warps() {
 
 #[test]
 fn cones_from_tiny_to_the_whole_sphere() {
-    for (k, theta) in [1e-3f32, 0.1, 1.0, PI / 2.0, 2.5, PI].into_iter().enumerate() {
-        verify(&format!("uniform cone θmax = {theta}"), &UniformCone::from_angle(theta), 10 + k as u64);
+    for (k, theta) in [1e-3f32, 0.1, 1.0, PI / 2.0, 2.5, PI]
+        .into_iter()
+        .enumerate()
+    {
+        verify(
+            &format!("uniform cone θmax = {theta}"),
+            &UniformCone::from_angle(theta),
+            10 + k as u64,
+        );
     }
 }
 
@@ -67,7 +74,12 @@ fn cones_from_tiny_to_the_whole_sphere() {
 #[test]
 fn power_cosine_lobes() {
     for (k, n) in [1.0f32, 10.0, 100.0, 1e3, 1e4].into_iter().enumerate() {
-        common::verify::verify(&format!("power cosine n = {n}"), &PowerCosine::new(n), 20 + k as u64, &checks().zero_density_allowed());
+        common::verify::verify(
+            &format!("power cosine n = {n}"),
+            &PowerCosine::new(n),
+            20 + k as u64,
+            &checks().zero_density_allowed(),
+        );
     }
 }
 
@@ -76,7 +88,11 @@ fn power_cosine_lobes() {
 #[test]
 fn henyey_greenstein_phase_functions() {
     for (k, g) in [-0.8f32, -0.3, 0.0, 0.3, 0.8, 0.95].into_iter().enumerate() {
-        verify(&format!("Henyey–Greenstein g = {g}"), &HenyeyGreenstein::new(g).unwrap(), 40 + k as u64);
+        verify(
+            &format!("Henyey–Greenstein g = {g}"),
+            &HenyeyGreenstein::new(g).unwrap(),
+            40 + k as u64,
+        );
     }
     struct Incoming(HenyeyGreenstein, Vec3);
     impl Warp for Incoming {
@@ -94,8 +110,16 @@ fn henyey_greenstein_phase_functions() {
             Domain::Sphere
         }
     }
-    let incoming = Incoming(HenyeyGreenstein::new(0.7).unwrap(), Vec3::new(0.3, -0.5, 0.81).normalize());
-    common::verify::verify("Henyey–Greenstein sample_wi about a tilted wo", &incoming, 46, &checks().not_invertible());
+    let incoming = Incoming(
+        HenyeyGreenstein::new(0.7).unwrap(),
+        Vec3::new(0.3, -0.5, 0.81).normalize(),
+    );
+    common::verify::verify(
+        "Henyey–Greenstein sample_wi about a tilted wo",
+        &incoming,
+        46,
+        &checks().not_invertible(),
+    );
 }
 
 /// von Mises–Fisher from the uniform sphere (κ = 0) to a lobe of σ ≈ 0.03 rad (κ = 1000),
@@ -103,10 +127,18 @@ fn henyey_greenstein_phase_functions() {
 #[test]
 fn von_mises_fisher_and_beckmann_lobes() {
     for (k, kappa) in [0.0f32, 0.5, 5.0, 50.0, 1000.0].into_iter().enumerate() {
-        verify(&format!("von Mises–Fisher κ = {kappa}"), &VonMisesFisher::new(kappa).unwrap(), 50 + k as u64);
+        verify(
+            &format!("von Mises–Fisher κ = {kappa}"),
+            &VonMisesFisher::new(kappa).unwrap(),
+            50 + k as u64,
+        );
     }
     for (k, alpha) in [0.05f32, 0.2, 0.5, 1.0].into_iter().enumerate() {
-        verify(&format!("Beckmann normals α = {alpha}"), &BeckmannNormals::new(alpha).unwrap(), 60 + k as u64);
+        verify(
+            &format!("Beckmann normals α = {alpha}"),
+            &BeckmannNormals::new(alpha).unwrap(),
+            60 + k as u64,
+        );
     }
 }
 
@@ -118,19 +150,34 @@ fn von_mises_fisher_and_beckmann_lobes() {
 #[test]
 fn lobe_moments_match_their_closed_forms() {
     let mut rng = common::rng(65);
-    let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
+    let mut u = || {
+        Vec2::new(
+            rand::RngExt::random(&mut rng),
+            rand::RngExt::random(&mut rng),
+        )
+    };
     for kappa in [5.0f32, 50.0, 1000.0] {
         let vmf = VonMisesFisher::new(kappa).unwrap();
         let k = kappa as f64;
         let exact = 1.0 - (1.0 / k.tanh() - 1.0 / k);
-        common::check_moment(&format!("vMF κ = {kappa}: E[1 − μ]"), exact, exact, &mut || 1.0 - vmf.sample(u()).z as f64);
+        common::check_moment(
+            &format!("vMF κ = {kappa}: E[1 − μ]"),
+            exact,
+            exact,
+            &mut || 1.0 - vmf.sample(u()).z as f64,
+        );
     }
     for alpha in [0.05f32, 0.3, 1.0] {
         let b = BeckmannNormals::new(alpha).unwrap();
-        common::check_moment(&format!("Beckmann α = {alpha}: E[tan² θ]"), (alpha as f64).powi(2), (alpha as f64).powi(2), &mut || {
-            let h = b.sample(u()).as_dvec3();
-            (h.x * h.x + h.y * h.y) / (h.z * h.z)
-        });
+        common::check_moment(
+            &format!("Beckmann α = {alpha}: E[tan² θ]"),
+            (alpha as f64).powi(2),
+            (alpha as f64).powi(2),
+            &mut || {
+                let h = b.sample(u()).as_dvec3();
+                (h.x * h.x + h.y * h.y) / (h.z * h.z)
+            },
+        );
     }
 }
 
@@ -145,12 +192,20 @@ fn henyey_greenstein_mean_cosine_is_g() {
         let n = 1_000_000;
         let (mut s, mut s2) = (0.0f64, 0.0f64);
         for _ in 0..n {
-            let mu = hg.sample(Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng))).z as f64;
+            let mu = hg
+                .sample(Vec2::new(
+                    rand::RngExt::random(&mut rng),
+                    rand::RngExt::random(&mut rng),
+                ))
+                .z as f64;
             (s, s2) = (s + mu, s2 + mu * mu);
         }
         let mean = s / n as f64;
         let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
-        assert!(mean.is_finite() && (mean - g as f64).abs() <= 5.0 * se, "g = {g}: E[μ] = {mean} ± {se}");
+        assert!(
+            mean.is_finite() && (mean - g as f64).abs() <= 5.0 * se,
+            "g = {g}: E[μ] = {mean} ± {se}"
+        );
     }
 }
 
@@ -164,8 +219,14 @@ fn free_functions_match_the_warps() {
         let c = rng.random_range(-1.0f32..0.999);
         assert_eq!(uniform_cone(u, c), UniformCone::from_cos(c).sample(u));
         let w = uniform_cone(u, c);
-        assert_eq!(invert_uniform_cone(w, c), UniformCone::from_cos(c).invert(w).unwrap());
-        assert_eq!(CosineHemisphere.pdf(cosine_hemisphere(u)), cosine_hemisphere_pdf(cosine_hemisphere(u).z));
+        assert_eq!(
+            invert_uniform_cone(w, c),
+            UniformCone::from_cos(c).invert(w).unwrap()
+        );
+        assert_eq!(
+            CosineHemisphere.pdf(cosine_hemisphere(u)),
+            cosine_hemisphere_pdf(cosine_hemisphere(u).z)
+        );
         let b = uniform_triangle(u);
         // b sums to 1 up to one rounding.
         assert!((b.x + b.y + b.z - 1.0).abs() <= f32::EPSILON);
@@ -254,7 +315,10 @@ fn pdf_off_by_pi_fails_normalisation_and_jacobian() {
     assert!(!norm.passed());
     assert!((norm.integral - std::f64::consts::PI).abs() < 1e-3);
     let jac = jacobian(&PdfOffByPi);
-    assert!(!jac.passed() && (jac.max_error - (std::f64::consts::PI - 1.0)).abs() < 0.05, "{jac}");
+    assert!(
+        !jac.passed() && (jac.max_error - (std::f64::consts::PI - 1.0)).abs() < 0.05,
+        "{jac}"
+    );
     // The chi-square test integrates the same wrong pdf into expected counts π times too
     // large: it fails too.
     assert!(!testing::chi_square(&PdfOffByPi, &chi2_config(101)).passed());
@@ -317,6 +381,12 @@ impl Warp for ZeroPdf {
 fn a_zero_pdf_fails_every_density_check() {
     assert!(!testing::normalisation(&ZeroPdf, 64).passed());
     assert!(!jacobian(&ZeroPdf).passed());
-    let chi2 = testing::chi_square(&ZeroPdf, &ChiSquareConfig { samples: 10_000, ..chi2_config(105) });
+    let chi2 = testing::chi_square(
+        &ZeroPdf,
+        &ChiSquareConfig {
+            samples: 10_000,
+            ..chi2_config(105)
+        },
+    );
     assert!(!chi2.passed(), "{chi2}");
 }

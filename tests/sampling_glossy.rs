@@ -25,7 +25,11 @@ const ALPHAS: [f32; 4] = [0.01, 0.1, 0.5, 1.0];
 /// The incident direction at polar angle θ (azimuth 0.3 rad, off every axis); θ = π/2
 /// is exactly grazing (`z = 0`).
 fn incident(theta: f32) -> Vec3 {
-    let (s, c) = if theta == FRAC_PI_2 { (1.0, 0.0) } else { theta.sin_cos() };
+    let (s, c) = if theta == FRAC_PI_2 {
+        (1.0, 0.0)
+    } else {
+        theta.sin_cos()
+    };
     Vec3::new(s * 0.3f32.cos(), s * 0.3f32.sin(), c).normalize()
 }
 
@@ -33,12 +37,28 @@ fn incident(theta: f32) -> Vec3 {
 fn ggx_visible_normals() {
     for (i, &alpha) in ALPHAS.iter().enumerate() {
         for (j, theta) in [0.0, 0.8, 1.4, FRAC_PI_2].into_iter().enumerate() {
-            let warp = VisibleNormals { distribution: TrowbridgeReitz::new(alpha), wo: incident(theta) };
-            verify(&format!("GGX visible normals α = {alpha}, θo = {theta}"), &warp, 100 + (4 * i + j) as u64, &checks());
+            let warp = VisibleNormals {
+                distribution: TrowbridgeReitz::new(alpha),
+                wo: incident(theta),
+            };
+            verify(
+                &format!("GGX visible normals α = {alpha}, θo = {theta}"),
+                &warp,
+                100 + (4 * i + j) as u64,
+                &checks(),
+            );
         }
     }
-    let warp = VisibleNormals { distribution: TrowbridgeReitz::anisotropic(0.05, 0.4), wo: incident(1.0) };
-    verify("GGX visible normals α = (0.05, 0.4), θo = 1", &warp, 120, &checks());
+    let warp = VisibleNormals {
+        distribution: TrowbridgeReitz::anisotropic(0.05, 0.4),
+        wo: incident(1.0),
+    };
+    verify(
+        "GGX visible normals α = (0.05, 0.4), θo = 1",
+        &warp,
+        120,
+        &checks(),
+    );
 }
 
 /// Round trip of reflected directions: `ωi` has O(1) components rounded to δ ≈ 1.2e-7
@@ -59,15 +79,27 @@ fn ggx_visible_normals() {
 fn reflection_checks(warp: &VisibleReflection) -> Checks {
     let alpha = warp.distribution.alpha().min_element() as f64;
     let c = checks();
-    if (warp.wo.z as f64) < 2.0 * alpha { c.sub(((0.26 / alpha).ceil() as usize).max(c.chi_square.sub)) } else { c }
+    if (warp.wo.z as f64) < 2.0 * alpha {
+        c.sub(((0.26 / alpha).ceil() as usize).max(c.chi_square.sub))
+    } else {
+        c
+    }
 }
 
 #[test]
 fn ggx_reflected_directions() {
     for (i, alpha) in [0.01f32, 0.3, 1.0].into_iter().enumerate() {
         for (j, theta) in [0.0, 1.2, FRAC_PI_2].into_iter().enumerate() {
-            let warp = VisibleReflection { distribution: TrowbridgeReitz::new(alpha), wo: incident(theta) };
-            verify(&format!("GGX reflection α = {alpha}, θo = {theta}"), &warp, 130 + (3 * i + j) as u64, &reflection_checks(&warp));
+            let warp = VisibleReflection {
+                distribution: TrowbridgeReitz::new(alpha),
+                wo: incident(theta),
+            };
+            verify(
+                &format!("GGX reflection α = {alpha}, θo = {theta}"),
+                &warp,
+                130 + (3 * i + j) as u64,
+                &reflection_checks(&warp),
+            );
         }
     }
 }
@@ -90,12 +122,20 @@ fn ggx_normal_distribution_is_normalised() {
         }
         fn domain(&self) -> Domain {
             let a = self.0.alpha().max_element();
-            Domain::Cap { axis: Vec3::Z, one_minus_cos: (8.0 * a * a).min(1.0) }
+            Domain::Cap {
+                axis: Vec3::Z,
+                one_minus_cos: (8.0 * a * a).min(1.0),
+            }
         }
     }
     for alpha in ALPHAS {
         let n = testing::normalisation(&ProjectedD(TrowbridgeReitz::new(alpha)), 256);
-        assert!(n.passed(), "α = {alpha}: ∫ D cos = {} (coarse {})", n.integral, n.coarse);
+        assert!(
+            n.passed(),
+            "α = {alpha}: ∫ D cos = {} (coarse {})",
+            n.integral,
+            n.coarse
+        );
     }
 }
 
@@ -120,19 +160,27 @@ fn visible_normals_without_masking_fail_normalisation() {
             self.0.domain()
         }
     }
-    let warp = NoMasking(VisibleNormals { distribution: TrowbridgeReitz::new(0.5), wo: incident(1.4) });
+    let warp = NoMasking(VisibleNormals {
+        distribution: TrowbridgeReitz::new(0.5),
+        wo: incident(1.4),
+    });
     let g1 = TrowbridgeReitz::new(0.5).g1(incident(1.4)) as f64;
     let n = testing::normalisation(&warp, 256);
     println!("no masking: ∫ = {} (1/G1 = {})", n.integral, 1.0 / g1);
     assert!(!n.passed() && (n.integral * g1 - 1.0).abs() < 1e-3);
-    assert!(!testing::chi_square(&warp, &checks().seed(common::stream_seed(199)).chi_square).passed());
+    assert!(
+        !testing::chi_square(&warp, &checks().seed(common::stream_seed(199)).chi_square).passed()
+    );
 }
 
 /// The smallest altitude of a spherical triangle (rad): the angular distance from each
 /// vertex to the great circle through the other two.
 fn min_altitude(t: &SphericalTriangle) -> f32 {
     let (a, b, c) = t.vertices();
-    [(a, b, c), (b, c, a), (c, a, b)].iter().map(|&(v, p, q)| v.dot(p.cross(q).normalize()).abs().asin()).fold(f32::INFINITY, f32::min)
+    [(a, b, c), (b, c, a), (c, a, b)]
+        .iter()
+        .map(|&(v, p, q)| v.dot(p.cross(q).normalize()).abs().asin())
+        .fold(f32::INFINITY, f32::min)
 }
 
 /// The crate's default checks, with the χ² sub-grid a sliver needs: the chart is a cap
@@ -154,23 +202,62 @@ fn spherical_triangles() {
     let mut rng = common::rng(201);
     let mut k = 0;
     while k < 8 {
-        let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
+        let v: Vec<Vec3> = (0..3)
+            .map(|_| common::unit_from(rng.random(), rng.random()))
+            .collect();
         // Random triangles, skipping the near-degenerate (tested below on purpose).
-        let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) else { continue };
+        let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) else {
+            continue;
+        };
         if min_altitude(&t) < 0.05 {
             continue;
         }
-        verify(&format!("random triangle {k}: Ω = {}", t.solid_angle()), &t, 210 + k, &triangle_checks(&t));
+        verify(
+            &format!("random triangle {k}: Ω = {}", t.solid_angle()),
+            &t,
+            210 + k,
+            &triangle_checks(&t),
+        );
         k += 1;
     }
     // A small triangle, 0.01 rad across, seen from a point (a distant triangle light).
-    let small = SphericalTriangle::from_point(Vec3::ZERO, Vec3::new(100.0, 0.3, 0.2), Vec3::new(100.0, 1.3, 0.2), Vec3::new(100.0, 0.5, 1.1)).unwrap();
-    verify(&format!("small triangle: Ω = {:.3e}", small.solid_angle()), &small, 220, &triangle_checks(&small));
+    let small = SphericalTriangle::from_point(
+        Vec3::ZERO,
+        Vec3::new(100.0, 0.3, 0.2),
+        Vec3::new(100.0, 1.3, 0.2),
+        Vec3::new(100.0, 0.5, 1.1),
+    )
+    .unwrap();
+    verify(
+        &format!("small triangle: Ω = {:.3e}", small.solid_angle()),
+        &small,
+        220,
+        &triangle_checks(&small),
+    );
     // Slivers: aspect ratio 30, in both orientations of the vertex order.
-    let (a, b, c) = (Vec3::new(1.0, -0.5, 0.0), Vec3::new(1.0, 0.5, 0.0), Vec3::new(1.0, 0.0, 0.035));
-    for (k, t) in [SphericalTriangle::new(a, b, c), SphericalTriangle::new(c, b, a)].into_iter().enumerate() {
+    let (a, b, c) = (
+        Vec3::new(1.0, -0.5, 0.0),
+        Vec3::new(1.0, 0.5, 0.0),
+        Vec3::new(1.0, 0.0, 0.035),
+    );
+    for (k, t) in [
+        SphericalTriangle::new(a, b, c),
+        SphericalTriangle::new(c, b, a),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let t = t.unwrap();
-        verify(&format!("sliver {k}: Ω = {:.3e}, h_min = {:.3}", t.solid_angle(), min_altitude(&t)), &t, 230 + k as u64, &triangle_checks(&t));
+        verify(
+            &format!(
+                "sliver {k}: Ω = {:.3e}, h_min = {:.3}",
+                t.solid_angle(),
+                min_altitude(&t)
+            ),
+            &t,
+            230 + k as u64,
+            &triangle_checks(&t),
+        );
     }
 }
 
@@ -178,7 +265,9 @@ fn spherical_triangles() {
 fn spherical_triangle_solid_angle_matches_the_crate() {
     let mut rng = common::rng(240);
     for _ in 0..1000 {
-        let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
+        let v: Vec<Vec3> = (0..3)
+            .map(|_| common::unit_from(rng.random(), rng.random()))
+            .collect();
         if let Some(t) = SphericalTriangle::new(v[0], v[1], v[2]) {
             let omega = pathmath::solid_angle::spherical_triangle(v[0], v[1], v[2]);
             // Both are the atan2 form `2 atan2(N, D)`, `N = |a·(b×c)|`, `D = 1 + a·b + b·c
@@ -190,11 +279,19 @@ fn spherical_triangle_solid_angle_matches_the_crate() {
             // result's own rounding (2 ε Ω). A fixed 1e-5 failed for such a triangle under
             // one seed in ten.
             let (a, b, c) = (v[0].as_dvec3(), v[1].as_dvec3(), v[2].as_dvec3());
-            let (n, d) = (a.dot(b.cross(c)).abs(), 1.0 + a.dot(b) + b.dot(c) + c.dot(a));
+            let (n, d) = (
+                a.dot(b.cross(c)).abs(),
+                1.0 + a.dot(b) + b.dot(c) + c.dot(a),
+            );
             let eps = f32::EPSILON as f64;
-            let tol = 2.0 * (8.0 * eps + 8.0 * eps) / (n * n + d * d).sqrt() + 2.0 * eps * omega as f64;
+            let tol =
+                2.0 * (8.0 * eps + 8.0 * eps) / (n * n + d * d).sqrt() + 2.0 * eps * omega as f64;
             let err = (t.solid_angle() as f64 - omega as f64).abs();
-            assert!(err.is_finite() && err <= tol, "{} vs {omega}: error {err:.3e} > {tol:.3e}", t.solid_angle());
+            assert!(
+                err.is_finite() && err <= tol,
+                "{} vs {omega}: error {err:.3e} > {tol:.3e}",
+                t.solid_angle()
+            );
         }
     }
 }
@@ -205,11 +302,21 @@ fn oriented_warps() {
     // solid angle, so every check must still pass.
     let axis = Vec3::new(-0.5, 0.3, 0.81).normalize();
     // (A power-cosine lobe's density is truly 0 at its rim: no positivity check.)
-    verify("PowerCosine n = 50 about a tilted axis", &Oriented::new(PowerCosine::new(50.0), axis), 250, &checks().zero_density_allowed());
+    verify(
+        "PowerCosine n = 50 about a tilted axis",
+        &Oriented::new(PowerCosine::new(50.0), axis),
+        250,
+        &checks().zero_density_allowed(),
+    );
     // Turned away from +z, a direction's components are all O(1) and round to ~6e-8: the
     // derived checks allow for the finite differences' larger rounding there.
     let theta = 1.0f32;
-verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from_angle(theta), -axis), 251, &checks());
+    verify(
+        "UniformCone 1 rad about a tilted axis",
+        &Oriented::new(UniformCone::from_angle(theta), -axis),
+        251,
+        &checks(),
+    );
 }
 
 /// A sharp lobe turned by a frame must integrate as it does unturned: rotation preserves
@@ -221,12 +328,22 @@ verify("UniformCone 1 rad about a tilted axis", &Oriented::new(UniformCone::from
 /// (≤ 16 ε relative each), with a margin of 5; it fails at a tenth of the old error.
 #[test]
 fn sharp_lobes_integrate_the_same_about_any_axis() {
-    let axes = [Vec3::new(0.0152591, 0.9778637, 0.20868587), Vec3::new(-0.5, 0.3, 0.81), Vec3::new(0.577, -0.577, -0.577), Vec3::new(1e-4, -1e-4, -1.0)];
+    let axes = [
+        Vec3::new(0.0152591, 0.9778637, 0.20868587),
+        Vec3::new(-0.5, 0.3, 0.81),
+        Vec3::new(0.577, -0.577, -0.577),
+        Vec3::new(1e-4, -1e-4, -1.0),
+    ];
     for n in [100.0f32, 5452.0, 10_000.0] {
         let flat = testing::normalisation(&PowerCosine::new(n), 64).integral;
         for axis in axes {
-            let turned = testing::normalisation(&Oriented::new(PowerCosine::new(n), axis.normalize()), 64).integral;
-            assert!(flat.is_finite() && turned.is_finite() && (turned - flat).abs() < 1e-5, "n = {n}, axis {axis}: {turned} turned vs {flat}");
+            let turned =
+                testing::normalisation(&Oriented::new(PowerCosine::new(n), axis.normalize()), 64)
+                    .integral;
+            assert!(
+                flat.is_finite() && turned.is_finite() && (turned - flat).abs() < 1e-5,
+                "n = {n}, axis {axis}: {turned} turned vs {flat}"
+            );
         }
     }
 }
@@ -241,16 +358,54 @@ fn sharp_lobes_integrate_the_same_about_any_axis() {
 #[test]
 fn spherical_rectangles() {
     let cases = [
-        ("cube face", Vec3::ZERO, Vec3::new(-1.0, -1.0, 1.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)),
-        ("off to the side", Vec3::new(0.3, -0.2, 0.1), Vec3::new(1.0, 0.5, 2.0), Vec3::new(0.0, 1.5, 0.0), Vec3::new(-0.4, 0.0, 0.0)),
-        ("edge-on from the ceiling", Vec3::new(0.32, 2.0, 0.0), Vec3::new(-0.25, 1.98, -0.25), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.5)),
-        ("distant", Vec3::ZERO, Vec3::new(30.0, -0.5, 10.0), Vec3::new(0.0, 1.0, 0.0), Vec3::new(-0.3, 0.0, 0.9)),
+        (
+            "cube face",
+            Vec3::ZERO,
+            Vec3::new(-1.0, -1.0, 1.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        ),
+        (
+            "off to the side",
+            Vec3::new(0.3, -0.2, 0.1),
+            Vec3::new(1.0, 0.5, 2.0),
+            Vec3::new(0.0, 1.5, 0.0),
+            Vec3::new(-0.4, 0.0, 0.0),
+        ),
+        (
+            "edge-on from the ceiling",
+            Vec3::new(0.32, 2.0, 0.0),
+            Vec3::new(-0.25, 1.98, -0.25),
+            Vec3::new(0.5, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.5),
+        ),
+        (
+            "distant",
+            Vec3::ZERO,
+            Vec3::new(30.0, -0.5, 10.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(-0.3, 0.0, 0.9),
+        ),
     ];
     for (k, (what, p, corner, e0, e1)) in cases.into_iter().enumerate() {
         let r = SphericalRectangle::new(p, corner, e0, e1).unwrap();
-        let omega = pathmath::solid_angle::parallelogram_seen_from(p.as_dvec3(), corner.as_dvec3(), e0.as_dvec3(), e1.as_dvec3());
+        let omega = pathmath::solid_angle::parallelogram_seen_from(
+            p.as_dvec3(),
+            corner.as_dvec3(),
+            e0.as_dvec3(),
+            e1.as_dvec3(),
+        );
         let rel = (r.solid_angle() as f64 - omega) / omega;
-        assert!(rel.abs() < 2.4e-7, "{what}: Ω = {} vs {omega}", r.solid_angle());
-        verify(&format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()), &r, 260 + k as u64, &checks());
+        assert!(
+            rel.abs() < 2.4e-7,
+            "{what}: Ω = {} vs {omega}",
+            r.solid_angle()
+        );
+        verify(
+            &format!("spherical rectangle, {what}: Ω = {:.3e}", r.solid_angle()),
+            &r,
+            260 + k as u64,
+            &checks(),
+        );
     }
 }

@@ -15,7 +15,10 @@ use rand::RngExt;
 fn box_counts(points: &[Vec2], cols: u32, rows: u32) -> Vec<u32> {
     let mut c = vec![0u32; (cols * rows) as usize];
     for p in points {
-        let (i, j) = (((p.x * cols as f32) as u32).min(cols - 1), ((p.y * rows as f32) as u32).min(rows - 1));
+        let (i, j) = (
+            ((p.x * cols as f32) as u32).min(cols - 1),
+            ((p.y * rows as f32) as u32).min(rows - 1),
+        );
         c[(j * cols + i) as usize] += 1;
     }
     c
@@ -37,13 +40,26 @@ fn sobol_first_2_to_the_m_points_are_a_0_m_2_net() {
         let n = 1u32 << m;
         let sets: Vec<(String, Vec<Vec2>)> = [0u32, 1, 7, 1234]
             .iter()
-            .map(|&s| (format!("Owen-Sobol seed {s}"), first_points(&mut Sobol::new(u64::from(base ^ s)), n)))
-            .chain(std::iter::once(("unscrambled".to_string(), (0..n).map(sobol_2d).collect())))
+            .map(|&s| {
+                (
+                    format!("Owen-Sobol seed {s}"),
+                    first_points(&mut Sobol::new(u64::from(base ^ s)), n),
+                )
+            })
+            .chain(std::iter::once((
+                "unscrambled".to_string(),
+                (0..n).map(sobol_2d).collect(),
+            )))
             .collect();
         for (name, pts) in sets {
             for i in 0..=m {
                 let counts = box_counts(&pts, 1 << i, 1 << (m - i));
-                assert!(counts.iter().all(|&c| c == 1), "{name}: 2^{m} points, boxes 2^{i} × 2^{}: counts {:?}", m - i, &counts[..counts.len().min(16)]);
+                assert!(
+                    counts.iter().all(|&c| c == 1),
+                    "{name}: 2^{m} points, boxes 2^{i} × 2^{}: counts {:?}",
+                    m - i,
+                    &counts[..counts.len().min(16)]
+                );
             }
         }
     }
@@ -57,7 +73,10 @@ fn halton_first_2a_3b_points_fill_every_box_once() {
             let (cols, rows) = (2u32.pow(a), 3u32.pow(b));
             let pts = first_points(&mut h, cols * rows);
             let counts = box_counts(&pts, cols, rows);
-            assert!(counts.iter().all(|&c| c == 1), "seed {seed}: 2^{a}·3^{b} points in {cols} × {rows} boxes");
+            assert!(
+                counts.iter().all(|&c| c == 1),
+                "seed {seed}: 2^{a}·3^{b} points in {cols} × {rows} boxes"
+            );
         }
     }
 }
@@ -77,15 +96,37 @@ fn stratified_puts_one_point_per_stratum() {
                 pts1.push(s.next_1d());
                 next.push(s.next_2d());
             }
-            assert!(box_counts(&pts2, per_axis, per_axis).iter().all(|&c| c == 1), "2-D strata, {per_axis}²");
-            assert!(box_counts(&next, per_axis, per_axis).iter().all(|&c| c == 1), "second 2-D pair, {per_axis}²");
+            assert!(
+                box_counts(&pts2, per_axis, per_axis)
+                    .iter()
+                    .all(|&c| c == 1),
+                "2-D strata, {per_axis}²"
+            );
+            assert!(
+                box_counts(&next, per_axis, per_axis)
+                    .iter()
+                    .all(|&c| c == 1),
+                "second 2-D pair, {per_axis}²"
+            );
             let xs: Vec<Vec2> = pts1.iter().map(|&x| Vec2::new(x, 0.5)).collect();
-            assert!(box_counts(&xs, n, 1).iter().all(|&c| c == 1), "1-D strata, {n}");
+            assert!(
+                box_counts(&xs, n, 1).iter().all(|&c| c == 1),
+                "1-D strata, {n}"
+            );
             // The shuffle decorrelates dimensions: the two 2-D pairs do not reuse one
             // order of strata (for more than a handful of strata).
             if n >= 16 {
-                let same = pts2.iter().zip(&next).filter(|(a, b)| (**a * per_axis as f32).floor() == (**b * per_axis as f32).floor()).count();
-                assert!(same < n as usize / 2, "dimensions share their strata order: {same} of {n}");
+                let same = pts2
+                    .iter()
+                    .zip(&next)
+                    .filter(|(a, b)| {
+                        (**a * per_axis as f32).floor() == (**b * per_axis as f32).floor()
+                    })
+                    .count();
+                assert!(
+                    same < n as usize / 2,
+                    "dimensions share their strata order: {same} of {n}"
+                );
             }
         }
     }
@@ -114,8 +155,15 @@ fn samplers_are_reproducible_and_in_range() {
         let other = draw(&mut s, 4, 2);
         let b = draw(&mut s, 3, 17);
         assert_eq!(a, b, "{name}: not reproducible");
-        assert_eq!(other, draw(&mut make(), 4, 2), "{name}: a stream's numbers depend on the stream drawn before");
-        assert!(a.iter().chain(&other).all(|x| (0.0..1.0).contains(x)), "{name}: a value outside [0, 1)");
+        assert_eq!(
+            other,
+            draw(&mut make(), 4, 2),
+            "{name}: a stream's numbers depend on the stream drawn before"
+        );
+        assert!(
+            a.iter().chain(&other).all(|x| (0.0..1.0).contains(x)),
+            "{name}: a value outside [0, 1)"
+        );
     }
 }
 
@@ -139,17 +187,32 @@ fn independent_samples_and_streams_are_independent() {
     const PAIRS: u32 = 1 << 20;
     let alpha_each = 1.0 - (1.0f64 - 1e-3).powf(1.0 / 6.0);
     let dist = ChiSquared::new((CELLS * CELLS - 1) as f64).unwrap();
-    let (low, high) = (dist.inverse_cdf(alpha_each / 2.0), dist.inverse_cdf(1.0 - alpha_each / 2.0));
-    assert!(low.is_finite() && high.is_finite() && (800.0..900.0).contains(&low) && (1150.0..1250.0).contains(&high), "thresholds {low}, {high}");
+    let (low, high) = (
+        dist.inverse_cdf(alpha_each / 2.0),
+        dist.inverse_cdf(1.0 - alpha_each / 2.0),
+    );
+    assert!(
+        low.is_finite()
+            && high.is_finite()
+            && (800.0..900.0).contains(&low)
+            && (1150.0..1250.0).contains(&high),
+        "thresholds {low}, {high}"
+    );
     let chi2 = |pairs: &mut dyn FnMut(u32) -> (f32, f32)| -> f64 {
         let mut counts = vec![0u32; CELLS * CELLS];
         for i in 0..PAIRS {
             let (a, b) = pairs(i);
-            assert!((0.0..1.0).contains(&a) && (0.0..1.0).contains(&b), "{a}, {b}");
+            assert!(
+                (0.0..1.0).contains(&a) && (0.0..1.0).contains(&b),
+                "{a}, {b}"
+            );
             counts[(a * CELLS as f32) as usize * CELLS + (b * CELLS as f32) as usize] += 1;
         }
         let expected = PAIRS as f64 / (CELLS * CELLS) as f64;
-        counts.iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum()
+        counts
+            .iter()
+            .map(|&c| (c as f64 - expected).powi(2) / expected)
+            .sum()
     };
     let first = |s: &mut Independent, stream: u32, index: u32| {
         s.start(stream, index);
@@ -165,9 +228,18 @@ fn independent_samples_and_streams_are_independent() {
             let p = s.next_2d();
             (p.x, p.y)
         });
-        println!("seed {seed}: χ² neighbouring samples {samples:.1}, streams {streams:.1}, x and y {within:.1}");
-        for (what, x) in [("neighbouring samples", samples), ("neighbouring streams", streams), ("x and y of a draw", within)] {
-            assert!(x.is_finite() && (low..high).contains(&x), "seed {seed}: {what}: χ² = {x:.1} outside [{low:.1}, {high:.1}]");
+        println!(
+            "seed {seed}: χ² neighbouring samples {samples:.1}, streams {streams:.1}, x and y {within:.1}"
+        );
+        for (what, x) in [
+            ("neighbouring samples", samples),
+            ("neighbouring streams", streams),
+            ("x and y of a draw", within),
+        ] {
+            assert!(
+                x.is_finite() && (low..high).contains(&x),
+                "seed {seed}: {what}: χ² = {x:.1} outside [{low:.1}, {high:.1}]"
+            );
         }
     }
     // The controls: PCG32's first number from a given state (XSH-RR of the state itself).
@@ -179,8 +251,13 @@ fn independent_samples_and_streams_are_independent() {
     let consecutive = chi2(&mut |i| (pcg(key + 2 * i as u64), pcg(key + 2 * i as u64 + 1)));
     let weyl = |i: u32| pcg(key.wrapping_add((i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)));
     let unfinalised = chi2(&mut |i| (weyl(2 * i), weyl(2 * i + 1)));
-    println!("χ² band [{low:.0}, {high:.0}]; state key + index: {consecutive:.3e}; Weyl states unfinalised: {unfinalised:.1}");
-    assert!(consecutive > 1e3 * high && unfinalised < low, "a control passes: {consecutive}, {unfinalised}");
+    println!(
+        "χ² band [{low:.0}, {high:.0}]; state key + index: {consecutive:.3e}; Weyl states unfinalised: {unfinalised:.1}"
+    );
+    assert!(
+        consecutive > 1e3 * high && unfinalised < low,
+        "a control passes: {consecutive}, {unfinalised}"
+    );
 }
 
 // ---- statistics -----------------------------------------------------------------------
@@ -196,12 +273,26 @@ fn welford_matches_two_pass_and_merges_exactly() {
         let s: RunningStats = xs.iter().copied().collect();
         // Two-pass is the reference (error ~ n ε |x|²/var relative, here ≤ 1e-6);
         // Welford is as accurate.
-        assert!((s.mean() - mean).abs() <= 1e-9 * offset.abs().max(1.0), "n = {n}: mean");
-        assert!((s.variance() - var).abs() <= 1e-6 * var, "n = {n}: variance {} vs {var}", s.variance());
+        assert!(
+            (s.mean() - mean).abs() <= 1e-9 * offset.abs().max(1.0),
+            "n = {n}: mean"
+        );
+        assert!(
+            (s.variance() - var).abs() <= 1e-6 * var,
+            "n = {n}: variance {} vs {var}",
+            s.variance()
+        );
         let k = n / 3;
-        let merged = xs[..k].iter().copied().collect::<RunningStats>().merge(&xs[k..].iter().copied().collect());
+        let merged = xs[..k]
+            .iter()
+            .copied()
+            .collect::<RunningStats>()
+            .merge(&xs[k..].iter().copied().collect());
         assert_eq!(merged.count(), n as u64);
-        assert!((merged.variance() - s.variance()).abs() <= 1e-9 * var, "n = {n}: merge");
+        assert!(
+            (merged.variance() - s.variance()).abs() <= 1e-9 * var,
+            "n = {n}: merge"
+        );
         assert!((merged.mean() - s.mean()).abs() <= 1e-12 * offset.abs().max(1.0));
     }
 }
@@ -220,7 +311,10 @@ fn the_95_percent_interval_covers_the_mean_95_percent_of_the_time() {
         })
         .count() as f64;
     let sigma = (2000.0f64 * 0.95 * 0.05).sqrt();
-    assert!((covered - 1900.0).abs() <= 3.0 * sigma, "covered {covered} of 2000");
+    assert!(
+        (covered - 1900.0).abs() <= 3.0 * sigma,
+        "covered {covered} of 2000"
+    );
 }
 
 #[test]
@@ -237,7 +331,13 @@ fn the_intervals_t_quantile_is_students() {
     // ν = 100 and 2·10⁻⁶ at 10⁶: far outside.
     use statrs::distribution::{ContinuousCDF, StudentsT};
     // The standard normal's quantiles at 0.75, 0.95, 0.975, 0.995, 0.9995.
-    let levels: [(f64, f64); 5] = [(0.5, 0.674_489_750_196_081_7), (0.9, 1.644_853_626_951_472_2), (0.95, 1.959_963_984_540_054), (0.99, 2.575_829_303_548_900_4), (0.999, 3.290_526_731_491_894_5)];
+    let levels: [(f64, f64); 5] = [
+        (0.5, 0.674_489_750_196_081_7),
+        (0.9, 1.644_853_626_951_472_2),
+        (0.95, 1.959_963_984_540_054),
+        (0.99, 2.575_829_303_548_900_4),
+        (0.999, 3.290_526_731_491_894_5),
+    ];
     for n in [2u64, 3, 4, 6, 11, 31, 101, 1001, 10_001, 1_000_001] {
         let s: RunningStats = (0..n).map(|k| (k % 2) as f64).collect();
         let nu = (n - 1) as f64;
@@ -245,15 +345,23 @@ fn the_intervals_t_quantile_is_students() {
             let (lo, hi) = s.confidence_interval(level);
             let t = (hi - lo) / 2.0 / s.standard_error();
             let reference = if nu <= 100.0 {
-                StudentsT::new(0.0, 1.0, nu).unwrap().inverse_cdf(0.5 + 0.5 * level)
+                StudentsT::new(0.0, 1.0, nu)
+                    .unwrap()
+                    .inverse_cdf(0.5 + 0.5 * level)
             } else {
                 let g1 = (z.powi(3) + z) / 4.0;
                 let g2 = (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / 96.0;
                 let g3 = (3.0 * z.powi(7) + 19.0 * z.powi(5) + 17.0 * z.powi(3) - 15.0 * z) / 384.0;
-                let g4 = (79.0 * z.powi(9) + 776.0 * z.powi(7) + 1482.0 * z.powi(5) - 1920.0 * z.powi(3) - 945.0 * z) / 92160.0;
+                let g4 = (79.0 * z.powi(9) + 776.0 * z.powi(7) + 1482.0 * z.powi(5)
+                    - 1920.0 * z.powi(3)
+                    - 945.0 * z)
+                    / 92160.0;
                 z + g1 / nu + g2 / nu.powi(2) + g3 / nu.powi(3) + g4 / nu.powi(4)
             };
-            assert!(t.is_finite() && ((t - reference) / reference).abs() < 1e-8, "n = {n}, level {level}: t = {t}, reference {reference}");
+            assert!(
+                t.is_finite() && ((t - reference) / reference).abs() < 1e-8,
+                "n = {n}, level {level}: t = {t}, reference {reference}"
+            );
         }
     }
 }
@@ -265,10 +373,36 @@ fn integrands() -> Vec<(&'static str, fn(Vec2) -> f64, f64, bool)> {
     use std::f64::consts::PI;
     let erf1 = 0.842_700_792_949_714_9_f64; // erf(1)
     vec![
-        ("disk", |p| if (p.x as f64).powi(2) + (p.y as f64).powi(2) < 2.0 / PI { 1.0 } else { 0.0 }, 0.5, false),
-        ("triangle", |p| if p.y < p.x { 1.0 } else { 0.0 }, 0.5, false),
-        ("step", |p| if (p.x as f64) < 1.0 / PI { 1.0 } else { 0.0 }, 1.0 / PI, false),
-        ("gaussian", |p| (-((p.x as f64).powi(2) + (p.y as f64).powi(2))).exp(), (PI.sqrt() / 2.0 * erf1).powi(2), true),
+        (
+            "disk",
+            |p| {
+                if (p.x as f64).powi(2) + (p.y as f64).powi(2) < 2.0 / PI {
+                    1.0
+                } else {
+                    0.0
+                }
+            },
+            0.5,
+            false,
+        ),
+        (
+            "triangle",
+            |p| if p.y < p.x { 1.0 } else { 0.0 },
+            0.5,
+            false,
+        ),
+        (
+            "step",
+            |p| if (p.x as f64) < 1.0 / PI { 1.0 } else { 0.0 },
+            1.0 / PI,
+            false,
+        ),
+        (
+            "gaussian",
+            |p| (-((p.x as f64).powi(2) + (p.y as f64).powi(2))).exp(),
+            (PI.sqrt() / 2.0 * erf1).powi(2),
+            true,
+        ),
         ("bilinear", |p| p.x as f64 * p.y as f64, 0.25, true),
     ]
 }
@@ -278,7 +412,11 @@ const R: u64 = 64;
 const M_MIN: u32 = 4;
 const M_MAX: u32 = 14;
 
-fn study(make: &dyn Fn(u64) -> Box<dyn Sampler>, f: fn(Vec2) -> f64, truth: f64) -> ConvergenceStudy {
+fn study(
+    make: &dyn Fn(u64) -> Box<dyn Sampler>,
+    f: fn(Vec2) -> f64,
+    truth: f64,
+) -> ConvergenceStudy {
     ConvergenceStudy::run(make, &f, truth, M_MIN, M_MAX, R)
 }
 
@@ -291,7 +429,13 @@ fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
             let mse: f64 = (0..R)
                 .map(|seed| {
                     let mut s = Stratified::new(per_axis, common::stream_seed(seed));
-                    let mean = (0..n).map(|i| { s.start(0, i); f(s.next_2d()) }).sum::<f64>() / n as f64;
+                    let mean = (0..n)
+                        .map(|i| {
+                            s.start(0, i);
+                            f(s.next_2d())
+                        })
+                        .sum::<f64>()
+                        / n as f64;
                     (mean - truth).powi(2)
                 })
                 .sum::<f64>()
@@ -321,9 +465,18 @@ fn stratified_study(f: fn(Vec2) -> f64, truth: f64) -> Vec<(f64, f64)> {
 fn convergence_rates_are_the_claimed_slopes() {
     let base = common::base_seed();
     let independent = |seed: u64| -> Box<dyn Sampler> { Box::new(Independent::new(base ^ seed)) };
-    let sobol = |seed: u64| -> Box<dyn Sampler> { Box::new(Sobol::new(u64::from((base ^ seed.wrapping_mul(0x9e37_79b9)) as u32))) };
-    let halton = |seed: u64| -> Box<dyn Sampler> { Box::new(Halton::new(base ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15))) };
-    println!("{:<10} {:>12} {:>12} {:>12} {:>12}", "integrand", "independent", "jittered", "Owen-Sobol", "Owen-Halton");
+    let sobol = |seed: u64| -> Box<dyn Sampler> {
+        Box::new(Sobol::new(u64::from(
+            (base ^ seed.wrapping_mul(0x9e37_79b9)) as u32,
+        )))
+    };
+    let halton = |seed: u64| -> Box<dyn Sampler> {
+        Box::new(Halton::new(base ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)))
+    };
+    println!(
+        "{:<10} {:>12} {:>12} {:>12} {:>12}",
+        "integrand", "independent", "jittered", "Owen-Sobol", "Owen-Halton"
+    );
     for (name, f, truth, smooth) in integrands() {
         let ind = study(&independent, f, truth);
         let sob = study(&sobol, f, truth);
@@ -331,9 +484,22 @@ fn convergence_rates_are_the_claimed_slopes() {
         let jit = fit_line(&stratified_study(f, truth));
         println!(
             "{name:<10} {:>12.3} {:>12.3} {:>12.3} {:>12.3}   (± {:.3}, {:.3}, {:.3}, {:.3})",
-            ind.fit.slope, jit.slope, sob.fit.slope, hal.fit.slope, ind.fit.slope_error, jit.slope_error, sob.fit.slope_error, hal.fit.slope_error
+            ind.fit.slope,
+            jit.slope,
+            sob.fit.slope,
+            hal.fit.slope,
+            ind.fit.slope_error,
+            jit.slope_error,
+            sob.fit.slope_error,
+            hal.fit.slope_error
         );
-        println!("  Halton RMSE at N = 2⁴ … 2¹⁴: {:?}", hal.rmse.iter().map(|&(_, e)| format!("{e:.3e}")).collect::<Vec<_>>());
+        println!(
+            "  Halton RMSE at N = 2⁴ … 2¹⁴: {:?}",
+            hal.rmse
+                .iter()
+                .map(|&(_, e)| format!("{e:.3e}"))
+                .collect::<Vec<_>>()
+        );
         // A power law fits these curves closely (standard error < 0.05), except the
         // step's stratified ones: 1/π falls at a different place in each level of
         // dyadic strata, so their RMSE zigzags about its trend (see the figure).
@@ -345,20 +511,44 @@ fn convergence_rates_are_the_claimed_slopes() {
                 assert!(fit.slope_error < 0.05, "{name}: unsteady fit {fit:?}");
             }
         }
-        assert!((-0.6..=-0.4).contains(&ind.fit.slope), "{name}: independent slope {}", ind.fit.slope);
+        assert!(
+            (-0.6..=-0.4).contains(&ind.fit.slope),
+            "{name}: independent slope {}",
+            ind.fit.slope
+        );
         if smooth {
             assert!(jit.slope <= -0.9, "{name}: jittered slope {}", jit.slope);
-            assert!(sob.fit.slope <= -1.3, "{name}: Owen-Sobol slope {}", sob.fit.slope);
-            assert!(hal.fit.slope <= -0.9, "{name}: Owen-Halton slope {}", hal.fit.slope);
+            assert!(
+                sob.fit.slope <= -1.3,
+                "{name}: Owen-Sobol slope {}",
+                sob.fit.slope
+            );
+            assert!(
+                hal.fit.slope <= -0.9,
+                "{name}: Owen-Halton slope {}",
+                hal.fit.slope
+            );
         } else {
-            assert!((-0.85..=-0.65).contains(&jit.slope), "{name}: jittered slope {}", jit.slope);
+            assert!(
+                (-0.85..=-0.65).contains(&jit.slope),
+                "{name}: jittered slope {}",
+                jit.slope
+            );
             if name != "step" {
-                assert!((-0.85..=-0.65).contains(&hal.fit.slope), "{name}: Owen-Halton slope {}", hal.fit.slope);
+                assert!(
+                    (-0.85..=-0.65).contains(&hal.fit.slope),
+                    "{name}: Owen-Halton slope {}",
+                    hal.fit.slope
+                );
             }
             if name != "step" {
                 // The step x < 1/π depends on x alone, where Sobol's first dimension is a
                 // 1-D net: its rate is −1, not −¾ (printed, not banded).
-                assert!((-0.85..=-0.65).contains(&sob.fit.slope), "{name}: Owen-Sobol slope {}", sob.fit.slope);
+                assert!(
+                    (-0.85..=-0.65).contains(&sob.fit.slope),
+                    "{name}: Owen-Sobol slope {}",
+                    sob.fit.slope
+                );
             }
         }
         // Owen (1997): a scrambled (0, m, 2)-net in base 2 has at most (b/(b−1))^{s−1} = 2
@@ -366,7 +556,10 @@ fn convergence_rates_are_the_claimed_slopes() {
         // repetitions has relative error ~1/√(2R), hence the factor (1 + 3/√(2R)).
         let slack = 2f64.sqrt() * (1.0 + 3.0 / (2.0 * R as f64).sqrt());
         for (&(n, s), &(_, i)) in sob.rmse.iter().zip(&ind.rmse) {
-            assert!(s <= slack * i, "{name}, N = {n}: Owen-Sobol RMSE {s:.3e} > √2 × independent {i:.3e} × (1 + 3/√(2R))");
+            assert!(
+                s <= slack * i,
+                "{name}, N = {n}: Owen-Sobol RMSE {s:.3e} > √2 × independent {i:.3e} × (1 + 3/√(2R))"
+            );
         }
     }
 }
@@ -388,7 +581,13 @@ fn sobol_keeps_converging_past_2_to_the_16() {
         let mse: f64 = (0..256u64)
             .map(|r| {
                 let mut s = Sobol::new(common::stream_seed(300 + r));
-                let mean = (0..n).map(|i| { s.start(7, i); f(s.next_2d()) }).sum::<f64>() / n as f64;
+                let mean = (0..n)
+                    .map(|i| {
+                        s.start(7, i);
+                        f(s.next_2d())
+                    })
+                    .sum::<f64>()
+                    / n as f64;
                 (mean - truth).powi(2)
             })
             .sum::<f64>()
@@ -396,7 +595,15 @@ fn sobol_keeps_converging_past_2_to_the_16() {
         mse.sqrt()
     };
     let (e16, e17, e18) = (rmse(1 << 16), rmse(1 << 17), rmse(1 << 18));
-    println!("{name}: RMSE at 2¹⁶, 2¹⁷, 2¹⁸: {e16:.3e}, {e17:.3e}, {e18:.3e}; ratios {:.3}, {:.3}", e17 / e16, e18 / e16);
+    println!(
+        "{name}: RMSE at 2¹⁶, 2¹⁷, 2¹⁸: {e16:.3e}, {e17:.3e}, {e18:.3e}; ratios {:.3}, {:.3}",
+        e17 / e16,
+        e18 / e16
+    );
     assert!(e16.is_finite() && e18.is_finite() && e16 > 0.0);
-    assert!((0.375..=0.625).contains(&(e18 / e16)), "RMSE 2¹⁸ / 2¹⁶ = {:.3}, not the ½ of independent blocks", e18 / e16);
+    assert!(
+        (0.375..=0.625).contains(&(e18 / e16)),
+        "RMSE 2¹⁸ / 2¹⁶ = {:.3}, not the ½ of independent blocks",
+        e18 / e16
+    );
 }

@@ -19,7 +19,10 @@ fn unit(u: f64, v: f64) -> DVec3 {
 
 /// The surface point contains `target` within its error bound, in every coordinate.
 fn contains(at: &SurfacePoint, target: DVec3) -> bool {
-    (at.point.as_dvec3() - target).abs().cmple(at.error.as_dvec3()).all()
+    (at.point.as_dvec3() - target)
+        .abs()
+        .cmple(at.error.as_dvec3())
+        .all()
 }
 
 /// The hit's normal is `want` (a unit f64 vector) to `2⁻²²` in each component: the f32
@@ -52,7 +55,11 @@ fn close(t: f64, want: f64, magnitude: f64) -> bool {
 #[test]
 fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
     let mut rng = common::rng(700);
-    let spheres = [(DVec3::new(0.3, -0.2, 2.0), 0.01), (DVec3::new(1.0, 2.0, 3.0), 1.5), (DVec3::new(1e5 + 1.0, 40.8, 81.6), 1e5)];
+    let spheres = [
+        (DVec3::new(0.3, -0.2, 2.0), 0.01),
+        (DVec3::new(1.0, 2.0, 3.0), 1.5),
+        (DVec3::new(1e5 + 1.0, 40.8, 81.6), 1e5),
+    ];
     for (centre, radius) in spheres {
         let sphere = Sphere::new(centre, radius).unwrap();
         for k in 0..10_000 {
@@ -64,7 +71,8 @@ fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
             } else if inside {
                 centre + unit(rng.random(), rng.random()) * radius * 0.99 * rng.random::<f64>()
             } else {
-                centre + unit(rng.random(), rng.random()) * radius * (1.1 + 9.0 * rng.random::<f64>())
+                centre
+                    + unit(rng.random(), rng.random()) * radius * (1.1 + 9.0 * rng.random::<f64>())
             };
             let outside = (o - centre).length() > radius;
             let n = unit(rng.random(), rng.random());
@@ -76,10 +84,20 @@ fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
             }
             let magnitude = o.abs().max_element() + centre.abs().max_element() + radius;
             let t = sphere.intersect(o, d, f64::INFINITY);
-            assert!(t.is_some_and(|t| close(t, dist, magnitude)), "{centre} r {radius}: from {o} to {target}: {t:?}, want {dist}");
+            assert!(
+                t.is_some_and(|t| close(t, dist, magnitude)),
+                "{centre} r {radius}: from {o} to {target}: {t:?}, want {dist}"
+            );
             let at = sphere.surface_point(o, d, t.unwrap());
-            assert!(contains(&at, target), "{centre} r {radius}: {target} outside its bound");
-            assert!(normal_is(&at, n), "{centre} r {radius}: normal {} at {target}, want {n}", at.normal);
+            assert!(
+                contains(&at, target),
+                "{centre} r {radius}: {target} outside its bound"
+            );
+            assert!(
+                normal_is(&at, n),
+                "{centre} r {radius}: normal {} at {target}, want {n}",
+                at.normal
+            );
             assert_eq!(sphere.intersect(o, d, dist * 0.999), None);
             if outside {
                 // Aimed at a point beyond the silhouette: closest approach 1 + 10⁻⁶ radii.
@@ -87,7 +105,11 @@ fn rays_aimed_at_a_sphere_hit_it_where_aimed() {
                 let side = c.cross(unit(rng.random(), rng.random())).normalize();
                 let miss = (c.length_squared() - radius * radius).sqrt();
                 let aim = (c.normalize() * miss + side * radius * (1.0 + 1e-6)).normalize();
-                assert_eq!(sphere.intersect(o, aim, f64::INFINITY), None, "{centre} r {radius}: from {o} along {aim}");
+                assert_eq!(
+                    sphere.intersect(o, aim, f64::INFINITY),
+                    None,
+                    "{centre} r {radius}: from {o} along {aim}"
+                );
             }
         }
     }
@@ -107,10 +129,25 @@ fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
     let turn = unit(0.3, 0.7);
     let (a, b) = (turn.any_orthonormal_pair().0, turn.any_orthonormal_pair().1);
     let quads = [
-        Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 2.0)).unwrap(),
-        Quad::new(DVec3::new(-0.25, 1.98, -0.25), DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.0, 0.5)).unwrap(),
+        Quad::new(
+            DVec3::new(-1.0, 0.0, -1.0),
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 2.0),
+        )
+        .unwrap(),
+        Quad::new(
+            DVec3::new(-0.25, 1.98, -0.25),
+            DVec3::new(0.5, 0.0, 0.0),
+            DVec3::new(0.0, 0.0, 0.5),
+        )
+        .unwrap(),
         Quad::new(DVec3::new(0.3, 0.1, -0.4), a * 1.3, (b + 0.4 * a) * 0.7).unwrap(),
-        Quad::new(DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.6, 0.8, 0.0), DVec3::new(-0.8, 0.6, 0.0) * 2.0).unwrap(),
+        Quad::new(
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(0.6, 0.8, 0.0),
+            DVec3::new(-0.8, 0.6, 0.0) * 2.0,
+        )
+        .unwrap(),
     ];
     for quad in quads {
         let (e0, e1) = quad.edges();
@@ -118,7 +155,8 @@ fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
         let centre = quad.corner() + 0.5 * (e0 + e1);
         for _ in 0..10_000 {
             // An origin off the plane (at least 1 % of the size from it).
-            let mut o = centre + unit(rng.random(), rng.random()) * size * 3.0 * rng.random::<f64>();
+            let mut o =
+                centre + unit(rng.random(), rng.random()) * size * 3.0 * rng.random::<f64>();
             let h = (o - centre).dot(quad.normal());
             if h.abs() < 0.01 * size {
                 o += quad.normal() * 0.01 * size * h.signum();
@@ -128,16 +166,32 @@ fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
             let target = quad.corner() + s * e0 + v * e1;
             let (d, dist) = ((target - o).normalize(), (target - o).length());
             let t = quad.intersect(o, d, f64::INFINITY);
-            assert!(t.is_some_and(|t| close(t, dist, magnitude)), "from {o} to ({s}, {v}): {t:?}, want {dist}");
+            assert!(
+                t.is_some_and(|t| close(t, dist, magnitude)),
+                "from {o} to ({s}, {v}): {t:?}, want {dist}"
+            );
             let at = quad.surface_point(o, d, t.unwrap());
             assert!(contains(&at, target), "{target} outside its bound");
-            assert!(normal_is(&at, quad.normal()), "normal {} at {target}, want {}", at.normal, quad.normal());
+            assert!(
+                normal_is(&at, quad.normal()),
+                "normal {} at {target}, want {}",
+                at.normal,
+                quad.normal()
+            );
             assert_eq!(quad.intersect(o, d, dist * 0.999), None);
             // Outside in s or in v, by 10⁻⁶ of an edge to half an edge.
             let out = 1e-6 + 0.5 * rng.random::<f64>();
-            let (s, v) = if rng.random::<bool>() { (if s < 0.5 { -out } else { 1.0 + out }, v) } else { (s, if v < 0.5 { -out } else { 1.0 + out }) };
+            let (s, v) = if rng.random::<bool>() {
+                (if s < 0.5 { -out } else { 1.0 + out }, v)
+            } else {
+                (s, if v < 0.5 { -out } else { 1.0 + out })
+            };
             let beside = quad.corner() + s * e0 + v * e1;
-            assert_eq!(quad.intersect(o, (beside - o).normalize(), f64::INFINITY), None, "from {o} to ({s}, {v})");
+            assert_eq!(
+                quad.intersect(o, (beside - o).normalize(), f64::INFINITY),
+                None,
+                "from {o} to ({s}, {v})"
+            );
         }
     }
 }
@@ -146,21 +200,62 @@ fn rays_aimed_at_a_quad_hit_it_inside_and_miss_it_outside() {
 /// `t` slips through); bad shapes are refused.
 #[test]
 fn parallel_rays_miss_and_bad_shapes_are_refused() {
-    let floor = Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 2.0)).unwrap();
-    let tilted = Quad::new(DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 1.0)).unwrap();
+    let floor = Quad::new(
+        DVec3::new(-1.0, 0.0, -1.0),
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 2.0),
+    )
+    .unwrap();
+    let tilted = Quad::new(
+        DVec3::ZERO,
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(0.0, 1.0, 1.0),
+    )
+    .unwrap();
     for q in [floor, tilted] {
         let (e0, e1) = q.edges();
         let along = e0.normalize();
-        assert_eq!(q.intersect(q.corner() + 0.5 * e1, along, f64::INFINITY), None, "in the plane");
-        assert_eq!(q.intersect(q.corner() + q.normal() - along, along, f64::INFINITY), None, "parallel");
-        assert_eq!(q.intersect(q.corner() + q.normal(), q.normal(), f64::INFINITY), None, "away");
+        assert_eq!(
+            q.intersect(q.corner() + 0.5 * e1, along, f64::INFINITY),
+            None,
+            "in the plane"
+        );
+        assert_eq!(
+            q.intersect(q.corner() + q.normal() - along, along, f64::INFINITY),
+            None,
+            "parallel"
+        );
+        assert_eq!(
+            q.intersect(q.corner() + q.normal(), q.normal(), f64::INFINITY),
+            None,
+            "away"
+        );
     }
-    assert_eq!(Quad::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0), Err(ShapeError::Degenerate));
-    assert_eq!(Quad::new(DVec3::ZERO, DVec3::X, DVec3::ZERO), Err(ShapeError::Degenerate));
-    assert_eq!(Quad::new(DVec3::NAN, DVec3::X, DVec3::Y), Err(ShapeError::NotFinite));
+    assert_eq!(
+        Quad::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0),
+        Err(ShapeError::Degenerate)
+    );
+    assert_eq!(
+        Quad::new(DVec3::ZERO, DVec3::X, DVec3::ZERO),
+        Err(ShapeError::Degenerate)
+    );
+    assert_eq!(
+        Quad::new(DVec3::NAN, DVec3::X, DVec3::Y),
+        Err(ShapeError::NotFinite)
+    );
     assert_eq!(Sphere::new(DVec3::ZERO, 0.0), Err(ShapeError::Degenerate));
-    assert_eq!(Sphere::new(DVec3::ZERO, f64::INFINITY), Err(ShapeError::NotFinite));
-    assert_eq!(Sphere::new(DVec3::ZERO, 1.0).unwrap().intersect(DVec3::new(0.0, 0.0, 2.0), DVec3::Z, f64::INFINITY), None);
+    assert_eq!(
+        Sphere::new(DVec3::ZERO, f64::INFINITY),
+        Err(ShapeError::NotFinite)
+    );
+    assert_eq!(
+        Sphere::new(DVec3::ZERO, 1.0).unwrap().intersect(
+            DVec3::new(0.0, 0.0, 2.0),
+            DVec3::Z,
+            f64::INFINITY
+        ),
+        None
+    );
 }
 
 /// `Shapes`, the flat list: its nearest hit is the nearest of its shapes' own hits, and
@@ -192,7 +287,9 @@ fn a_list_of_shapes_finds_the_nearest_hit_and_any_blocker() {
                 .collect()
         })
         .collect();
-    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| Shape::from(Quad::new(c.into(), e0.into(), e1.into()).unwrap());
+    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| {
+        Shape::from(Quad::new(c.into(), e0.into(), e1.into()).unwrap())
+    };
     scenes.push(vec![
         q([-1.0, 0.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
         q([-1.0, 2.0, -1.0], [2.0, 0.0, 0.0], [0.0, 0.0, 2.0]),
@@ -200,8 +297,12 @@ fn a_list_of_shapes_finds_the_nearest_hit_and_any_blocker() {
         q([-1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
         q([1.0, 0.0, -1.0], [0.0, 0.0, 2.0], [0.0, 2.0, 0.0]),
         q([-0.25, 1.98, -0.25], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]),
-        Sphere::new(DVec3::new(0.45, 0.4, 0.35), 0.4).unwrap().into(),
-        Sphere::new(DVec3::new(-0.45, 0.4, -0.35), 0.4).unwrap().into(),
+        Sphere::new(DVec3::new(0.45, 0.4, 0.35), 0.4)
+            .unwrap()
+            .into(),
+        Sphere::new(DVec3::new(-0.45, 0.4, -0.35), 0.4)
+            .unwrap()
+            .into(),
     ]);
     let (mut hits, mut blocked) = (0, 0);
     for shapes in &scenes {
@@ -210,22 +311,47 @@ fn a_list_of_shapes_finds_the_nearest_hit_and_any_blocker() {
         for k in 0..20_000 {
             let o = DVec3::new(r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0));
             let d = unit(r(0.0, 1.0), r(0.0, 1.0));
-            let t_max = if k % 2 == 0 { f64::INFINITY } else { r(0.0, 6.0) };
-            let own: Vec<Option<f64>> = shapes.iter().map(|s| s.intersect(o, d, f64::INFINITY)).collect();
-            let nearest = own.iter().filter_map(|&t| t).filter(|&t| t < t_max).fold(f64::INFINITY, f64::min);
+            let t_max = if k % 2 == 0 {
+                f64::INFINITY
+            } else {
+                r(0.0, 6.0)
+            };
+            let own: Vec<Option<f64>> = shapes
+                .iter()
+                .map(|s| s.intersect(o, d, f64::INFINITY))
+                .collect();
+            let nearest = own
+                .iter()
+                .filter_map(|&t| t)
+                .filter(|&t| t < t_max)
+                .fold(f64::INFINITY, f64::min);
             match list.nearest(o, d, t_max) {
                 Some((j, t)) => {
-                    assert!(t.is_finite() && t == nearest && own[j] == Some(t), "ray {k}: shape {j} at {t}, nearest {nearest}");
+                    assert!(
+                        t.is_finite() && t == nearest && own[j] == Some(t),
+                        "ray {k}: shape {j} at {t}, nearest {nearest}"
+                    );
                     hits += 1;
                 }
-                None => assert!(nearest == f64::INFINITY, "ray {k}: no hit found, nearest {nearest}"),
+                None => assert!(
+                    nearest == f64::INFINITY,
+                    "ray {k}: no hit found, nearest {nearest}"
+                ),
             }
             let skip = (k % 3 != 0).then(|| k % shapes.len());
-            let any = (0..shapes.len()).any(|j| Some(j) != skip && shapes[j].intersect(o, d, t_max).is_some());
-            assert_eq!(list.any_hit(o, d, t_max, skip), any, "ray {k}, skipping {skip:?}");
+            let any = (0..shapes.len())
+                .any(|j| Some(j) != skip && shapes[j].intersect(o, d, t_max).is_some());
+            assert_eq!(
+                list.any_hit(o, d, t_max, skip),
+                any,
+                "ray {k}, skipping {skip:?}"
+            );
             blocked += any as u32;
         }
     }
     // Both answers occur often, so both branches were tested (more than a tenth of rays).
-    assert!(hits > 8000 && blocked > 8000, "{hits} hits, {blocked} blocked of 80 000");
+    assert!(
+        hits > 8000 && blocked > 8000,
+        "{hits} hits, {blocked} blocked of 80 000"
+    );
 }

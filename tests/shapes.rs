@@ -24,26 +24,50 @@ fn mitchell(x: f32) -> f32 {
 /// The separable Mitchell filter tabulated on 48 × 48 cells (a divisor of the harness's
 /// 288 sub-cells per axis, so that χ² integrates the table's density exactly).
 fn tabulated_mitchell() -> TabulatedFilter<impl Fn(Vec2) -> f32> {
-    TabulatedFilter::new(|p: Vec2| mitchell(p.x) * mitchell(p.y), Vec2::splat(2.0), (48, 48)).unwrap()
+    TabulatedFilter::new(
+        |p: Vec2| mitchell(p.x) * mitchell(p.y),
+        Vec2::splat(2.0),
+        (48, 48),
+    )
+    .unwrap()
 }
 
 fn verify<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
-    common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS));
+    common::verify::verify(
+        name,
+        warp,
+        700 + stream,
+        &Checks::default().tests(CHI2_TESTS),
+    );
 }
 
 /// The same for a density that is truly 0 at an end of its interval, where `u = 0` or
 /// `u = 1` lands (a linear density with `a = 0` or `b = 0`, the tents, bilinear
 /// densities with a zero corner).
 fn verify_zero_at_an_end<W: Warp<Point = Vec2>>(name: &str, warp: &W, stream: u64) {
-    common::verify::verify(name, warp, 700 + stream, &Checks::default().tests(CHI2_TESTS).zero_density_allowed());
+    common::verify::verify(
+        name,
+        warp,
+        700 + stream,
+        &Checks::default().tests(CHI2_TESTS).zero_density_allowed(),
+    );
 }
 
 fn filters() -> Vec<(&'static str, PixelFilter)> {
     vec![
         ("tent r = 0.5", PixelFilter::tent(Vec2::splat(0.5)).unwrap()),
-        ("tent r = (2, 1.5)", PixelFilter::tent(Vec2::new(2.0, 1.5)).unwrap()),
-        ("Gaussian σ = 0.5, r = 1.5", PixelFilter::gaussian(0.5, Vec2::splat(1.5)).unwrap()),
-        ("Gaussian σ = 1, r = (2, 3)", PixelFilter::gaussian(1.0, Vec2::new(2.0, 3.0)).unwrap()),
+        (
+            "tent r = (2, 1.5)",
+            PixelFilter::tent(Vec2::new(2.0, 1.5)).unwrap(),
+        ),
+        (
+            "Gaussian σ = 0.5, r = 1.5",
+            PixelFilter::gaussian(0.5, Vec2::splat(1.5)).unwrap(),
+        ),
+        (
+            "Gaussian σ = 1, r = (2, 3)",
+            PixelFilter::gaussian(1.0, Vec2::new(2.0, 3.0)).unwrap(),
+        ),
     ]
 }
 
@@ -56,33 +80,78 @@ fn filters() -> Vec<(&'static str, PixelFilter)> {
 /// a narrow one far from 0.
 #[test]
 fn every_shape_is_a_verified_warp() {
-    for (k, (a, b)) in [(1.0, 1.0), (0.0, 1.0), (1.0, 0.0), (0.2, 5.0)].into_iter().enumerate() {
-        let (name, linear) = (format!("linear a = {a}, b = {b}"), Linear::new(a, b).unwrap());
-        if a * b == 0.0 { verify_zero_at_an_end(&name, &linear, k as u64) } else { verify(&name, &linear, k as u64) }
+    for (k, (a, b)) in [(1.0, 1.0), (0.0, 1.0), (1.0, 0.0), (0.2, 5.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let (name, linear) = (
+            format!("linear a = {a}, b = {b}"),
+            Linear::new(a, b).unwrap(),
+        );
+        if a * b == 0.0 {
+            verify_zero_at_an_end(&name, &linear, k as u64)
+        } else {
+            verify(&name, &linear, k as u64)
+        }
     }
     for (k, r) in [0.5f32, 2.0].into_iter().enumerate() {
-        verify_zero_at_an_end(&format!("tent r = {r}"), &Tent::new(r).unwrap(), 10 + k as u64);
+        verify_zero_at_an_end(
+            &format!("tent r = {r}"),
+            &Tent::new(r).unwrap(),
+            10 + k as u64,
+        );
     }
     for (k, rate) in [0.1f32, 1.0, 30.0].into_iter().enumerate() {
-        verify(&format!("exponential a = {rate}"), &Exponential::new(rate).unwrap(), 20 + k as u64);
+        verify(
+            &format!("exponential a = {rate}"),
+            &Exponential::new(rate).unwrap(),
+            20 + k as u64,
+        );
     }
-    let logistics = [(0.3, f32::NEG_INFINITY, f32::INFINITY), (0.3, -std::f32::consts::PI, std::f32::consts::PI), (0.3, 0.5, 2.0)];
+    let logistics = [
+        (0.3, f32::NEG_INFINITY, f32::INFINITY),
+        (0.3, -std::f32::consts::PI, std::f32::consts::PI),
+        (0.3, 0.5, 2.0),
+    ];
     for (k, (s, lo, hi)) in logistics.into_iter().enumerate() {
-        verify(&format!("logistic s = {s} on [{lo}, {hi}]"), &Logistic::new(s, lo, hi).unwrap(), 30 + k as u64);
+        verify(
+            &format!("logistic s = {s} on [{lo}, {hi}]"),
+            &Logistic::new(s, lo, hi).unwrap(),
+            30 + k as u64,
+        );
     }
     for (k, (mean, sigma)) in [(0.0, 1.0), (3.0, 0.01)].into_iter().enumerate() {
-        verify(&format!("normal μ = {mean}, σ = {sigma}"), &Normal::new(mean, sigma).unwrap(), 40 + k as u64);
+        verify(
+            &format!("normal μ = {mean}, σ = {sigma}"),
+            &Normal::new(mean, sigma).unwrap(),
+            40 + k as u64,
+        );
     }
     verify("Box–Muller", &TwoNormal, 50);
     // Bilinear: near-uniform, a ramp to a zero corner, one corner only (zero at the
     // opposite edges, where u's edges land).
-    for (k, w) in [[1.0f32, 1.1, 0.9, 1.0], [0.0, 1.0, 2.0, 4.0], [0.0, 0.0, 0.0, 1.0]].into_iter().enumerate() {
+    for (k, w) in [
+        [1.0f32, 1.1, 0.9, 1.0],
+        [0.0, 1.0, 2.0, 4.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let (name, b) = (format!("bilinear {w:?}"), Bilinear::new(w).unwrap());
-        if w.contains(&0.0) { verify_zero_at_an_end(&name, &b, 70 + k as u64) } else { verify(&name, &b, 70 + k as u64) }
+        if w.contains(&0.0) {
+            verify_zero_at_an_end(&name, &b, 70 + k as u64)
+        } else {
+            verify(&name, &b, 70 + k as u64)
+        }
     }
     verify("tabulated Mitchell filter", &tabulated_mitchell(), 80);
     for (k, (name, f)) in filters().into_iter().enumerate() {
-        if name.starts_with("tent") { verify_zero_at_an_end(name, &f, 60 + k as u64) } else { verify(name, &f, 60 + k as u64) }
+        if name.starts_with("tent") {
+            verify_zero_at_an_end(name, &f, 60 + k as u64)
+        } else {
+            verify(name, &f, 60 + k as u64)
+        }
     }
 }
 
@@ -101,9 +170,16 @@ fn a_filters_density_times_its_integral_is_the_filter() {
         let total = f.integral();
         for i in 0..=40 {
             for j in 0..=40 {
-                let p = Vec2::new((i as f32 / 20.0 - 1.0) * 1.2 * r.x, (j as f32 / 20.0 - 1.0) * 1.2 * r.y);
+                let p = Vec2::new(
+                    (i as f32 / 20.0 - 1.0) * 1.2 * r.x,
+                    (j as f32 / 20.0 - 1.0) * 1.2 * r.y,
+                );
                 let (pdf, value) = (f.pdf(p) as f64, f.eval(p) as f64);
-                assert!(pdf.is_finite() && (pdf * total - value).abs() <= 1e-6, "{name} at {p}: pdf · ∫f = {} against f = {value}", pdf * total);
+                assert!(
+                    pdf.is_finite() && (pdf * total - value).abs() <= 1e-6,
+                    "{name} at {p}: pdf · ∫f = {} against f = {value}",
+                    pdf * total
+                );
             }
         }
         let n = 2048;
@@ -111,12 +187,18 @@ fn a_filters_density_times_its_integral_is_the_filter() {
         let mut sum = 0.0f64;
         for i in 0..n {
             for j in 0..n {
-                let p = Vec2::new((-(r.x as f64) + (i as f64 + 0.5) * hx) as f32, (-(r.y as f64) + (j as f64 + 0.5) * hy) as f32);
+                let p = Vec2::new(
+                    (-(r.x as f64) + (i as f64 + 0.5) * hx) as f32,
+                    (-(r.y as f64) + (j as f64 + 0.5) * hy) as f32,
+                );
                 sum += f.eval(p) as f64;
             }
         }
         let quadrature = sum * hx * hy;
-        assert!((quadrature / total - 1.0).abs() < 1e-5, "{name}: ∫f = {total}, the midpoint rule gives {quadrature}");
+        assert!(
+            (quadrature / total - 1.0).abs() < 1e-5,
+            "{name}: ∫f = {total}, the midpoint rule gives {quadrature}"
+        );
     }
 }
 
@@ -134,7 +216,12 @@ fn a_filters_density_times_its_integral_is_the_filter() {
 fn a_tabulated_filters_weighted_samples_integrate_against_the_filter() {
     let f = tabulated_mitchell();
     let mut rng = common::rng(790);
-    let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
+    let mut u = || {
+        Vec2::new(
+            rand::RngExt::random(&mut rng),
+            rand::RngExt::random(&mut rng),
+        )
+    };
     let n_q = 4096;
     let xs = || (0..n_q).map(|i| -2.0 + 4.0 * (i as f64 + 0.5) / n_q as f64);
     let k1: f64 = xs().map(|x| mitchell(x as f32) as f64).sum::<f64>() * 4.0 / n_q as f64;
@@ -142,15 +229,23 @@ fn a_tabulated_filters_weighted_samples_integrate_against_the_filter() {
     assert!((k1 - 1.0).abs() < 1e-6, "∫ Mitchell = {k1}");
     common::check_moment("tabulated Mitchell: E[w]", k1 * k1, 1.0, &mut || {
         let s = f.sample(u());
-        assert!((s.weight * f.pdf(s.offset) - f.eval(s.offset)).abs() <= 1e-6 * 0.79, "{s:?}");
+        assert!(
+            (s.weight * f.pdf(s.offset) - f.eval(s.offset)).abs() <= 1e-6 * 0.79,
+            "{s:?}"
+        );
         s.weight as f64
     });
     // The second moment's weights spread more (x² grows where the lobes are negative): its
     // 5 standard errors are held to 3 % of it, not 1 %.
-    common::check_moment("tabulated Mitchell: E[w x²]", k2 * k1, 3.0 * k2 * k1, &mut || {
-        let s = f.sample(u());
-        s.weight as f64 * (s.offset.x as f64).powi(2)
-    });
+    common::check_moment(
+        "tabulated Mitchell: E[w x²]",
+        k2 * k1,
+        3.0 * k2 * k1,
+        &mut || {
+            let s = f.sample(u());
+            s.weight as f64 * (s.offset.x as f64).powi(2)
+        },
+    );
 }
 
 /// Moments with closed forms, which a density that is normalised and sampled
@@ -165,21 +260,43 @@ fn a_tabulated_filters_weighted_samples_integrate_against_the_filter() {
 #[test]
 fn shape_moments_match_their_closed_forms() {
     let mut rng = common::rng(780);
-    let mut u = || Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng));
+    let mut u = || {
+        Vec2::new(
+            rand::RngExt::random(&mut rng),
+            rand::RngExt::random(&mut rng),
+        )
+    };
     let lin = Linear::new(0.2, 5.0).unwrap();
-    common::check_moment("linear E[x]", (0.2 + 10.0) / (3.0 * 5.2), 0.65, &mut || lin.sample(u()).x as f64);
+    common::check_moment("linear E[x]", (0.2 + 10.0) / (3.0 * 5.2), 0.65, &mut || {
+        lin.sample(u()).x as f64
+    });
     let tent = Tent::new(2.0).unwrap();
-    common::check_moment("tent E[x²]", 4.0 / 6.0, 4.0 / 6.0, &mut || (tent.sample(u()).x as f64).powi(2));
+    common::check_moment("tent E[x²]", 4.0 / 6.0, 4.0 / 6.0, &mut || {
+        (tent.sample(u()).x as f64).powi(2)
+    });
     let exp = Exponential::new(30.0).unwrap();
-    common::check_moment("exponential E[x]", 1.0 / 30.0, 1.0 / 30.0, &mut || exp.sample(u()).x as f64);
+    common::check_moment("exponential E[x]", 1.0 / 30.0, 1.0 / 30.0, &mut || {
+        exp.sample(u()).x as f64
+    });
     let logistic = Logistic::new(0.3, f32::NEG_INFINITY, f32::INFINITY).unwrap();
-    common::check_moment("logistic E[x²]", PI * PI * 0.09 / 3.0, PI * PI * 0.09 / 3.0, &mut || (logistic.sample(u()).x as f64).powi(2));
+    common::check_moment(
+        "logistic E[x²]",
+        PI * PI * 0.09 / 3.0,
+        PI * PI * 0.09 / 3.0,
+        &mut || (logistic.sample(u()).x as f64).powi(2),
+    );
     let normal = Normal::new(3.0, 0.01).unwrap();
-    common::check_moment("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || (normal.sample(u()).x as f64 - 3.0).powi(2));
+    common::check_moment("normal E[(x − μ)²]", 1e-4, 1e-4, &mut || {
+        (normal.sample(u()).x as f64 - 3.0).powi(2)
+    });
     // ∫∫ x b = 1/6 + 1/6 + 2/3 = 1 for the corners (0, 1, 2, 4), Σw = 7: E[x] = 4/7.
     let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0]).unwrap();
-    common::check_moment("bilinear E[x]", 4.0 / 7.0, 4.0 / 7.0, &mut || bilinear.sample(u()).x as f64);
-    common::check_moment("Box–Muller E[|p|²]", 2.0, 2.0, &mut || TwoNormal.sample(u()).as_dvec2().length_squared());
+    common::check_moment("bilinear E[x]", 4.0 / 7.0, 4.0 / 7.0, &mut || {
+        bilinear.sample(u()).x as f64
+    });
+    common::check_moment("Box–Muller E[|p|²]", 2.0, 2.0, &mut || {
+        TwoNormal.sample(u()).as_dvec2().length_squared()
+    });
     common::check_moment("Box–Muller E[p_x p_y]", 0.0, 1.0, &mut || {
         let p = TwoNormal.sample(u()).as_dvec2();
         p.x * p.y
@@ -192,13 +309,32 @@ fn shape_moments_match_their_closed_forms() {
 /// below 0 between 1 and 2 when C > 0.
 #[test]
 fn the_mitchell_netravali_kernel_integrates_to_one() {
-    for (b, c) in [(1.0f32 / 3.0, 1.0f32 / 3.0), (0.0, 0.5), (1.0, 0.0), (0.2, 0.8)] {
+    for (b, c) in [
+        (1.0f32 / 3.0, 1.0f32 / 3.0),
+        (0.0, 0.5),
+        (1.0, 0.0),
+        (0.2, 0.8),
+    ] {
         let n = 4096;
-        let integral: f64 = (0..n).map(|i| mitchell_netravali(-2.0 + 4.0 * (i as f32 + 0.5) / n as f32, b, c) as f64).sum::<f64>() * 4.0 / n as f64;
-        assert!((integral - 1.0).abs() < 1e-5, "B = {b}, C = {c}: ∫ = {integral}");
+        let integral: f64 = (0..n)
+            .map(|i| mitchell_netravali(-2.0 + 4.0 * (i as f32 + 0.5) / n as f32, b, c) as f64)
+            .sum::<f64>()
+            * 4.0
+            / n as f64;
+        assert!(
+            (integral - 1.0).abs() < 1e-5,
+            "B = {b}, C = {c}: ∫ = {integral}"
+        );
         for x in [1.0f32, 2.0] {
-            let (below, above) = (mitchell_netravali(x - 1e-4, b, c), mitchell_netravali(x + 1e-4, b, c));
-            assert!((below - above).abs() < 1e-3, "B = {b}, C = {c}: a step of {} at {x}", below - above);
+            let (below, above) = (
+                mitchell_netravali(x - 1e-4, b, c),
+                mitchell_netravali(x + 1e-4, b, c),
+            );
+            assert!(
+                (below - above).abs() < 1e-3,
+                "B = {b}, C = {c}: a step of {} at {x}",
+                below - above
+            );
         }
         if c > 0.0 {
             assert!(mitchell_netravali(1.5, b, c) < 0.0);
@@ -216,17 +352,47 @@ fn the_mitchell_netravali_kernel_integrates_to_one() {
 #[test]
 fn a_bilinear_patch_is_sampled_by_area() {
     use glam::DVec3;
-    let twisted = BilinearPatch::new(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.3), DVec3::new(0.2, 1.0, 0.0), DVec3::new(1.5, 1.6, 1.0)).unwrap();
-    let flat = BilinearPatch::new(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.5, 1.0, 0.0), DVec3::new(2.5, 1.0, 0.0)).unwrap();
+    let twisted = BilinearPatch::new(
+        DVec3::ZERO,
+        DVec3::new(2.0, 0.0, 0.3),
+        DVec3::new(0.2, 1.0, 0.0),
+        DVec3::new(1.5, 1.6, 1.0),
+    )
+    .unwrap();
+    let flat = BilinearPatch::new(
+        DVec3::ZERO,
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(0.5, 1.0, 0.0),
+        DVec3::new(2.5, 1.0, 0.0),
+    )
+    .unwrap();
     for (name, patch) in [("twisted", twisted), ("parallelogram", flat)] {
         let n_q = 1024;
-        let area: f64 = (0..n_q * n_q).map(|k| patch.area_element(Vec2::new(((k % n_q) as f32 + 0.5) / n_q as f32, ((k / n_q) as f32 + 0.5) / n_q as f32))).sum::<f64>() / (n_q * n_q) as f64;
+        let area: f64 = (0..n_q * n_q)
+            .map(|k| {
+                patch.area_element(Vec2::new(
+                    ((k % n_q) as f32 + 0.5) / n_q as f32,
+                    ((k / n_q) as f32 + 0.5) / n_q as f32,
+                ))
+            })
+            .sum::<f64>()
+            / (n_q * n_q) as f64;
         let mut rng = common::rng(795);
         common::check_moment(&format!("{name}: E[1/p_A]"), area, area, &mut || {
-            let (p, uv, pdf) = patch.sample(Vec2::new(rand::RngExt::random(&mut rng), rand::RngExt::random(&mut rng)));
-            assert!(pdf > 0.0 && pdf.is_finite() && p == patch.point(uv), "{name}: {p} at {uv}: {pdf}");
+            let (p, uv, pdf) = patch.sample(Vec2::new(
+                rand::RngExt::random(&mut rng),
+                rand::RngExt::random(&mut rng),
+            ));
+            assert!(
+                pdf > 0.0 && pdf.is_finite() && p == patch.point(uv),
+                "{name}: {p} at {uv}: {pdf}"
+            );
             if name == "parallelogram" {
-                assert!((pdf as f64 * area - 1.0).abs() < 1e-6, "{name}: p_A = {pdf}, 1/A = {}", 1.0 / area);
+                assert!(
+                    (pdf as f64 * area - 1.0).abs() < 1e-6,
+                    "{name}: p_A = {pdf}, 1/A = {}",
+                    1.0 / area
+                );
             }
             1.0 / pdf as f64
         });
@@ -237,13 +403,35 @@ fn a_bilinear_patch_is_sampled_by_area() {
 /// Parameters with no density are refused.
 #[test]
 fn bad_parameters_are_refused() {
-    assert!(Linear::new(-1.0, 1.0).is_none() && Linear::new(0.0, 0.0).is_none() && Linear::new(f32::NAN, 1.0).is_none() && Linear::new(f32::INFINITY, 1.0).is_none());
+    assert!(
+        Linear::new(-1.0, 1.0).is_none()
+            && Linear::new(0.0, 0.0).is_none()
+            && Linear::new(f32::NAN, 1.0).is_none()
+            && Linear::new(f32::INFINITY, 1.0).is_none()
+    );
     assert!(Tent::new(0.0).is_none() && Tent::new(f32::NAN).is_none());
-    assert!(Exponential::new(0.0).is_none() && Exponential::new(-1.0).is_none() && Exponential::new(f32::INFINITY).is_none());
-    assert!(Logistic::new(0.0, -1.0, 1.0).is_none() && Logistic::new(1.0, 1.0, 1.0).is_none() && Logistic::new(1.0, 2.0, 1.0).is_none() && Logistic::new(1.0, f32::NAN, 1.0).is_none());
+    assert!(
+        Exponential::new(0.0).is_none()
+            && Exponential::new(-1.0).is_none()
+            && Exponential::new(f32::INFINITY).is_none()
+    );
+    assert!(
+        Logistic::new(0.0, -1.0, 1.0).is_none()
+            && Logistic::new(1.0, 1.0, 1.0).is_none()
+            && Logistic::new(1.0, 2.0, 1.0).is_none()
+            && Logistic::new(1.0, f32::NAN, 1.0).is_none()
+    );
     // Trimmed to where F(max) − F(min) rounds to 0 in f64: no density left.
     assert!(Logistic::new(0.001, 50.0, 60.0).is_none());
     assert!(Normal::new(0.0, 0.0).is_none() && Normal::new(f32::NAN, 1.0).is_none());
-    assert!(Bilinear::new([0.0; 4]).is_none() && Bilinear::new([1.0, -0.1, 1.0, 1.0]).is_none() && Bilinear::new([1.0, f32::INFINITY, 1.0, 1.0]).is_none());
-    assert!(PixelFilter::tent(Vec2::new(1.0, 0.0)).is_none() && PixelFilter::gaussian(0.0, Vec2::ONE).is_none() && PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).is_none());
+    assert!(
+        Bilinear::new([0.0; 4]).is_none()
+            && Bilinear::new([1.0, -0.1, 1.0, 1.0]).is_none()
+            && Bilinear::new([1.0, f32::INFINITY, 1.0, 1.0]).is_none()
+    );
+    assert!(
+        PixelFilter::tent(Vec2::new(1.0, 0.0)).is_none()
+            && PixelFilter::gaussian(0.0, Vec2::ONE).is_none()
+            && PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).is_none()
+    );
 }

@@ -4,8 +4,8 @@
 
 mod common;
 
-use std::f64::consts::PI as PI64;
 use std::f32::consts::PI;
+use std::f64::consts::PI as PI64;
 
 use common::EPS;
 /// One f64 rounding's relative error bound is EPS64 / 2: EPS64 counts like EPS.
@@ -43,7 +43,10 @@ fn octants_in_both_orientations_sum_to_the_sphere() {
             }
         }
     }
-    assert!((total - 4.0 * PI64).abs() <= 16.0 * EPS as f64 * 4.0 * PI64, "eight octants: {total}");
+    assert!(
+        (total - 4.0 * PI64).abs() <= 16.0 * EPS as f64 * 4.0 * PI64,
+        "eight octants: {total}"
+    );
 }
 
 #[test]
@@ -63,20 +66,30 @@ fn cube_faces_seen_from_the_centre() {
         let omega = parallelogram_seen_from(DVec3::ZERO, corner, e0, e1);
         // Two triangles, each ~20 roundings on values ≤ 8 feeding an atan2 ≤ 2π: 16 EPS64
         // relative to the face's 2π/3.
-        assert!((omega - 4.0 * PI64 / 6.0).abs() <= 16.0 * EPS64 * 4.0 * PI64 / 6.0, "face {omega}");
+        assert!(
+            (omega - 4.0 * PI64 / 6.0).abs() <= 16.0 * EPS64 * 4.0 * PI64 / 6.0,
+            "face {omega}"
+        );
         total += omega;
     }
     assert!((total - 4.0 * PI64).abs() <= 16.0 * EPS64 * 4.0 * PI64);
     // The deprecated f32 spelling is the same function rounded once at each end.
     #[allow(deprecated)]
-    let old = parallelogram_from_point(Vec3::ZERO, faces[0].0.as_vec3(), faces[0].1.as_vec3(), faces[0].2.as_vec3());
+    let old = parallelogram_from_point(
+        Vec3::ZERO,
+        faces[0].0.as_vec3(),
+        faces[0].1.as_vec3(),
+        faces[0].2.as_vec3(),
+    );
     assert_eq!(old, (4.0 * PI64 / 6.0) as f32);
     // Seen from just inside the corner (−1, −1, −1), the three faces that do not touch
     // it (x = +1, y = +1, z = +1) fill the octant (+x, +y, +z): π/2 in the limit. At
     // 1e-3 from the corner each face's edges are seen 1e-3/2 rad off: O(1e-3) deficit.
     let p = DVec3::splat(-1.0 + 1e-3);
-    let far: f64 = [faces[0], faces[2], faces[4]].iter()
-        .map(|&(c, e0, e1)| parallelogram_seen_from(p, c, e0, e1)).sum();
+    let far: f64 = [faces[0], faces[2], faces[4]]
+        .iter()
+        .map(|&(c, e0, e1)| parallelogram_seen_from(p, c, e0, e1))
+        .sum();
     assert!((far - PI64 / 2.0).abs() < 1e-2, "{far}");
 }
 
@@ -97,7 +110,9 @@ fn random_triangles_against_a_monte_carlo_count() {
     let mut rng = common::rng(31);
     const N: usize = 400_000;
     for _ in 0..20 {
-        let v: Vec<Vec3> = (0..3).map(|_| common::unit_from(rng.random(), rng.random())).collect();
+        let v: Vec<Vec3> = (0..3)
+            .map(|_| common::unit_from(rng.random(), rng.random()))
+            .collect();
         let (a, b, c) = (v[0], v[1], v[2]);
         let omega = spherical_triangle(a, b, c);
         assert!(omega.is_finite());
@@ -126,9 +141,20 @@ fn triangle_seen_from_agrees_with_unit_form_and_keeps_small_triangles() {
     let mut rng = common::rng(32);
     for _ in 0..10_000 {
         let p = Vec3::new(rng.random(), rng.random(), rng.random()) * 4.0 - 2.0;
-        let v: Vec<Vec3> = (0..3).map(|_| Vec3::new(rng.random(), rng.random(), rng.random()) * 4.0 - 2.0).collect();
-        let general = triangle_seen_from(p.as_dvec3(), v[0].as_dvec3(), v[1].as_dvec3(), v[2].as_dvec3());
-        let unit = spherical_triangle((v[0] - p).normalize(), (v[1] - p).normalize(), (v[2] - p).normalize());
+        let v: Vec<Vec3> = (0..3)
+            .map(|_| Vec3::new(rng.random(), rng.random(), rng.random()) * 4.0 - 2.0)
+            .collect();
+        let general = triangle_seen_from(
+            p.as_dvec3(),
+            v[0].as_dvec3(),
+            v[1].as_dvec3(),
+            v[2].as_dvec3(),
+        );
+        let unit = spherical_triangle(
+            (v[0] - p).normalize(),
+            (v[1] - p).normalize(),
+            (v[2] - p).normalize(),
+        );
         assert!(general.is_finite() && unit.is_finite());
         // The same formula up to normalisation, which moves each f32 vertex direction by
         // ≤ 2 EPS (the differences v − p round too: ≤ 1 EPS more): the numerator and
@@ -136,8 +162,14 @@ fn triangle_seen_from_agrees_with_unit_form_and_keeps_small_triangles() {
         // 1/√(x² + y²); Ω = 2 atan2. (x² + y² → 0 only for triangles that degenerate onto
         // a great circle, where Ω jumps from 0 to 2π.) The f64 side adds nothing at f32's
         // scale.
-        let (a, b, c) = ((v[0] - p).normalize(), (v[1] - p).normalize(), (v[2] - p).normalize());
-        let hyp = a.dot(b.cross(c)).hypot(1.0 + a.dot(b) + b.dot(c) + c.dot(a));
+        let (a, b, c) = (
+            (v[0] - p).normalize(),
+            (v[1] - p).normalize(),
+            (v[2] - p).normalize(),
+        );
+        let hyp = a
+            .dot(b.cross(c))
+            .hypot(1.0 + a.dot(b) + b.dot(c) + c.dot(a));
         let tol = (2.0 * 2.0 * 18.0 * EPS / hyp + 4.0 * EPS * 2.0 * PI) as f64;
         assert!((general - unit as f64).abs() <= tol, "{general} vs {unit}");
     }
@@ -147,15 +179,25 @@ fn triangle_seen_from_agrees_with_unit_form_and_keeps_small_triangles() {
     // 1e-6, a handful of roundings: 8 EPS relative. (Off-axis, the f32 coordinates
     // themselves — spaced 6e-5 at 1000 — could not place a 1 mm triangle to better than
     // a few per cent.)
-    let (a, b, c) = (Vec3::new(0.0, 0.0, 1000.0), Vec3::new(1e-3, 0.0, 1000.0), Vec3::new(0.0, 1e-3, 1000.0));
+    let (a, b, c) = (
+        Vec3::new(0.0, 0.0, 1000.0),
+        Vec3::new(1e-3, 0.0, 1000.0),
+        Vec3::new(0.0, 1e-3, 1000.0),
+    );
     let leg = 1e-3f32 as f64; // the f32 legs: 1e-3 · (1 + 4.7·10⁻⁸)
     let reference = 0.5 * leg * leg / 1e6;
     let general = triangle_seen_from(DVec3::ZERO, a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
     let unit = spherical_triangle(a.normalize(), b.normalize(), c.normalize()) as f64;
     // The f64 form: the f32 vertices are exact in f64, their edges too; a few roundings
     // of the edges' cross product and the dot with a (16 EPS64) besides the limit's 10⁻¹².
-    assert!(((general - reference) / reference).abs() <= 1e-12 + 16.0 * EPS64, "{general} vs {reference}");
-    assert!(((unit - reference) / reference).abs() <= 8.0 * EPS as f64, "{unit} vs {reference}");
+    assert!(
+        ((general - reference) / reference).abs() <= 1e-12 + 16.0 * EPS64,
+        "{general} vs {reference}"
+    );
+    assert!(
+        ((unit - reference) / reference).abs() <= 8.0 * EPS as f64,
+        "{unit} vs {reference}"
+    );
     // Off-axis, where f32 coordinates could not place it, f64 does: the same 1 mm
     // triangle 1 km away in a direction (1, 1, 1)/√3, against the small-triangle limit
     // A / d² (face on). The limit is off by O((size/d)²) = 10⁻¹²; the f64 vertices,
@@ -163,7 +205,10 @@ fn triangle_seen_from_agrees_with_unit_form_and_keeps_small_triangles() {
     // by a few 10⁻¹⁰: 10⁻⁸ leaves a factor 30. (In f32 the spacing is 6·10⁻⁵: 6 %. With
     // a · (b × c) formed from the long vectors, b × c cancels: 1.4·10⁻⁵ off, tried.)
     let (n, d) = (DVec3::ONE.normalize(), 1000.0);
-    let (t, s) = (n.cross(DVec3::Z).normalize(), n.cross(n.cross(DVec3::Z)).normalize());
+    let (t, s) = (
+        n.cross(DVec3::Z).normalize(),
+        n.cross(n.cross(DVec3::Z)).normalize(),
+    );
     let centre = n * d;
     let omega = triangle_seen_from(DVec3::ZERO, centre, centre + 1e-3 * t, centre + 1e-3 * s);
     let limit = 0.5e-6 / (d * d);
@@ -174,7 +219,14 @@ fn triangle_seen_from_agrees_with_unit_form_and_keeps_small_triangles() {
 fn far_spheres_keep_their_digits() {
     // Reference: Ω = 2π (1 − √(1 − s²)) with s = r/d, by the series π s² (1 + s²/4 + s⁴/8)
     // in f64 (truncation ≤ 5π s⁸/64, relative ≤ s⁶ < 1e-18 for s ≤ 1e-3).
-    for &(r, d) in &[(1.0f32, 1e3f32), (1.0, 1e4), (1.0, 1e6), (1e-3, 1.0), (1e-6, 10.0), (2.0, 3e5)] {
+    for &(r, d) in &[
+        (1.0f32, 1e3f32),
+        (1.0, 1e4),
+        (1.0, 1e6),
+        (1e-3, 1.0),
+        (1e-6, 10.0),
+        (2.0, 3e5),
+    ] {
         let omega = sphere_seen_from(DVec3::ZERO, DVec3::new(0.0, 0.0, d as f64), r as f64);
         let s = r as f64 / d as f64;
         let s2 = s * s;
@@ -183,7 +235,10 @@ fn far_spheres_keep_their_digits() {
         // r/d, its square, a square root and a division: ≤ 8 roundings, 8 EPS64 relative;
         // 16 EPS64 leaves a factor 2.
         let rel = (omega - reference).abs() / reference;
-        assert!(rel <= 16.0 * EPS64, "r {r}, d {d}: {omega} vs {reference} (rel {rel:e})");
+        assert!(
+            rel <= 16.0 * EPS64,
+            "r {r}, d {d}: {omega} vs {reference} (rel {rel:e})"
+        );
         // The naive f32 formula loses everything: f32 spacing below 1 is 2⁻²⁴, so 1 − s²
         // rounds to 1 for s² < 2⁻²⁵, i.e. s < 2^−12.5 = 1.726e-4 (the `solid_angle` example
         // finds that edge by walking the f32s). 1.7e-4 keeps clear of the rounding of s.
@@ -211,16 +266,27 @@ fn d_omega_is_sin_theta_d_theta_d_phi() {
     // the integrand does not depend on φ).
     let n = 1000;
     let h = PI64 / n as f64;
-    let integral: f64 = 2.0 * PI64 * (0..n).map(|i| ((i as f64 + 0.5) * h).sin() * h).sum::<f64>();
+    let integral: f64 = 2.0
+        * PI64
+        * (0..n)
+            .map(|i| ((i as f64 + 0.5) * h).sin() * h)
+            .sum::<f64>();
     let bound = 2.0 * PI64 * PI64 * h * h / 24.0;
-    assert!((integral - 4.0 * PI64).abs() <= bound, "{integral} vs 4π (bound {bound:e})");
+    assert!(
+        (integral - 4.0 * PI64).abs() <= bound,
+        "{integral} vs 4π (bound {bound:e})"
+    );
     // Without the Jacobian sin θ, the "area" of the sphere would be 2π² ≈ 19.7, not 4π.
     let wrong: f64 = 2.0 * PI64 * (0..n).map(|_| h).sum::<f64>();
     assert!((wrong - 2.0 * PI64 * PI64).abs() < 1e-9 && (wrong - 4.0 * PI64).abs() > 7.0);
     // A cap by quadrature against cap(): θ ∈ [0, θmax].
     for theta_max in [0.1f64, 1.0, 2.0] {
         let h = theta_max / n as f64;
-        let q: f64 = 2.0 * PI64 * (0..n).map(|i| ((i as f64 + 0.5) * h).sin() * h).sum::<f64>();
+        let q: f64 = 2.0
+            * PI64
+            * (0..n)
+                .map(|i| ((i as f64 + 0.5) * h).sin() * h)
+                .sum::<f64>();
         let bound = 2.0 * PI64 * theta_max * h * h / 24.0 + 8.0 * EPS as f64 * 4.0 * PI64;
         assert!((q - cap(theta_max.cos() as f32) as f64).abs() <= bound);
     }
@@ -238,7 +304,15 @@ fn area_and_solid_angle_densities_convert() {
     assert!((back * area - 1.0).abs() <= 8.0 * EPS);
     // The exact solid angle of a 0.1 × 0.1 square at distance 5 on axis (cos = 1)
     // matches the small-patch approximation to O((side/d)²) = 4e-4 relative.
-    let exact = parallelogram_seen_from(DVec3::ZERO, DVec3::new(-0.05, -0.05, 5.0), DVec3::new(0.1, 0.0, 0.0), DVec3::new(0.0, 0.1, 0.0));
+    let exact = parallelogram_seen_from(
+        DVec3::ZERO,
+        DVec3::new(-0.05, -0.05, 5.0),
+        DVec3::new(0.1, 0.0, 0.0),
+        DVec3::new(0.0, 0.1, 0.0),
+    );
     let approx = 1e-2 / 25.0;
-    assert!(((exact - approx) / approx).abs() < 1e-3, "{exact} vs {approx}");
+    assert!(
+        ((exact - approx) / approx).abs() < 1e-3,
+        "{exact} vs {approx}"
+    );
 }

@@ -32,25 +32,41 @@ fn offset_origins_are_on_the_rays_side_of_the_true_plane() {
         rng.start(0, k);
         let scale = 10f64.powf(-3.0 + 7.0 * rng.next_1d() as f64);
         let n_true = unit(rng.next_1d() as f64, rng.next_1d() as f64);
-        let origin = unit(rng.next_1d() as f64, rng.next_1d() as f64) * scale * 1e3 * rng.next_1d() as f64;
+        let origin =
+            unit(rng.next_1d() as f64, rng.next_1d() as f64) * scale * 1e3 * rng.next_1d() as f64;
         let q = origin + unit(rng.next_1d() as f64, rng.next_1d() as f64) * scale;
         let exact = q - n_true * (q - origin).dot(n_true);
         let p = exact.as_vec3();
         let n = n_true.as_vec3().normalize();
         for side in [1.0f32, -1.0] {
-            let w = (n * side + Vec3::new(rng.next_1d() - 0.5, rng.next_1d() - 0.5, rng.next_1d() - 0.5) * 0.9).normalize();
+            let w = (n * side
+                + Vec3::new(
+                    rng.next_1d() - 0.5,
+                    rng.next_1d() - 0.5,
+                    rng.next_1d() - 0.5,
+                ) * 0.9)
+                .normalize();
             let sign = f64::from(w.dot(n).signum());
             let dist = |o: Vec3| (o.as_dvec3() - exact).dot(n_true) * sign;
             let o = offset_ray_origin(p, rounding_error(p), n, w);
-            assert!(o.is_finite() && dist(o) > 0.0, "plane {n_true} through {exact}: origin {o} is {} on the wrong side for w = {w}", dist(o));
+            assert!(
+                o.is_finite() && dist(o) > 0.0,
+                "plane {n_true} through {exact}: origin {o} is {} on the wrong side for w = {w}",
+                dist(o)
+            );
             naive_wrong += (dist(p) <= 0.0) as u32;
             let d = n.abs().dot(rounding_error(p));
             nearest_wrong += (dist(p + n * (d * w.dot(n).signum())) <= 0.0) as u32;
             checked += 1;
         }
     }
-    println!("{checked} rays: the hit point itself on the wrong side {naive_wrong} times, the offset rounded to nearest {nearest_wrong} times");
-    assert!(naive_wrong > 1000 && nearest_wrong > 0, "the check must be able to fail: {naive_wrong}, {nearest_wrong}");
+    println!(
+        "{checked} rays: the hit point itself on the wrong side {naive_wrong} times, the offset rounded to nearest {nearest_wrong} times"
+    );
+    assert!(
+        naive_wrong > 1000 && nearest_wrong > 0,
+        "the check must be able to fail: {naive_wrong}, {nearest_wrong}"
+    );
 }
 
 /// Spheres of radius 10⁻² … 10³ centred up to 10³ away: true points on them in f64,
@@ -73,12 +89,18 @@ fn offset_origins_leave_true_spheres_on_the_right_side() {
         for side in [1.0f32, -1.0] {
             let o = offset_ray_origin(p, rounding_error(p), n, n * side);
             let out = (o.as_dvec3() - c).length() - r;
-            assert!(out * f64::from(side) > 0.0, "sphere r = {r} at {c}: origin {o} at {out} from the surface, side {side}");
+            assert!(
+                out * f64::from(side) > 0.0,
+                "sphere r = {r} at {c}: origin {o} at {out} from the surface, side {side}"
+            );
             naive_wrong += (((p.as_dvec3() - c).length() - r) * f64::from(side) <= 0.0) as u32;
         }
     }
     println!("the hit point itself on the wrong side {naive_wrong} of 200000 times");
-    assert!(naive_wrong > 10_000, "the check must be able to fail: {naive_wrong}");
+    assert!(
+        naive_wrong > 10_000,
+        "the check must be able to fail: {naive_wrong}"
+    );
 }
 
 /// Shadow segments between a floor point and a point of a light above it, at scales
@@ -90,13 +112,37 @@ fn shadow_segments_stop_short_of_both_surfaces() {
     for k in 0..100_000u32 {
         rng.start(2, k);
         let scale = 10f64.powf(-2.0 + 6.0 * rng.next_1d() as f64);
-        let (h0, h1) = (scale * (rng.next_1d() as f64 - 0.5), scale * (1.0 + rng.next_1d() as f64));
-        let a = DVec3::new(scale * (rng.next_1d() as f64 - 0.5) * 10.0, h0, scale * (rng.next_1d() as f64 - 0.5) * 10.0);
-        let b = DVec3::new(scale * (rng.next_1d() as f64 - 0.5) * 10.0, h1, scale * (rng.next_1d() as f64 - 0.5) * 10.0);
+        let (h0, h1) = (
+            scale * (rng.next_1d() as f64 - 0.5),
+            scale * (1.0 + rng.next_1d() as f64),
+        );
+        let a = DVec3::new(
+            scale * (rng.next_1d() as f64 - 0.5) * 10.0,
+            h0,
+            scale * (rng.next_1d() as f64 - 0.5) * 10.0,
+        );
+        let b = DVec3::new(
+            scale * (rng.next_1d() as f64 - 0.5) * 10.0,
+            h1,
+            scale * (rng.next_1d() as f64 - 0.5) * 10.0,
+        );
         let (pa, pb) = (a.as_vec3(), b.as_vec3());
-        let (ray, t_max) = spawn_segment(pa, rounding_error(pa), Vec3::Y, pb, rounding_error(pb), Vec3::NEG_Y).expect("distinct points");
+        let (ray, t_max) = spawn_segment(
+            pa,
+            rounding_error(pa),
+            Vec3::Y,
+            pb,
+            rounding_error(pb),
+            Vec3::NEG_Y,
+        )
+        .expect("distinct points");
         let end = ray.origin.as_dvec3() + ray.direction.as_dvec3() * f64::from(t_max);
-        assert!(ray.origin.as_dvec3().y > h0 && end.y < h1, "segment {a} → {b}: starts {} above the floor, ends {} below the light", ray.origin.as_dvec3().y - h0, h1 - end.y);
+        assert!(
+            ray.origin.as_dvec3().y > h0 && end.y < h1,
+            "segment {a} → {b}: starts {} above the floor, ends {} below the light",
+            ray.origin.as_dvec3().y - h0,
+            h1 - end.y
+        );
         assert!(t_max > 0.0 && f64::from(t_max) < (b - a).length());
     }
 }

@@ -40,7 +40,14 @@ fn affine() -> impl Strategy<Value = Transform> {
 
 /// Frobenius-norm condition number ‖M‖ ‖M⁻¹‖ of the linear (3×3) part, ≥ the 2-norm one.
 fn condition(t: &Transform) -> f32 {
-    let norm = |m: Mat4| glam::Mat3::from_mat4(m).to_cols_array().iter().map(|x| x * x).sum::<f32>().sqrt();
+    let norm = |m: Mat4| {
+        glam::Mat3::from_mat4(m)
+            .to_cols_array()
+            .iter()
+            .map(|x| x * x)
+            .sum::<f32>()
+            .sqrt()
+    };
     norm(t.matrix()) * norm(t.inverse_matrix())
 }
 
@@ -121,7 +128,9 @@ fn normals_transformed_as_vectors_break() {
     let (mut broken, mut total) = (0, 0);
     for _ in 0..10_000 {
         let (m, n, helper) = strategy.new_tree(&mut runner).unwrap().current();
-        let Some(t) = tangent_of(n, helper) else { continue };
+        let Some(t) = tangent_of(n, helper) else {
+            continue;
+        };
         total += 1;
         let tol = 16.0 * EPS * condition(&m);
         let good = cos_angle(m.normal(n), m.vector(t));

@@ -10,7 +10,9 @@ mod common;
 use common::{EPS, proptest_config, unit_vector};
 use glam::{DVec3, Vec3};
 use pathmath::frame::Frame;
-use pathmath::vector::{critical_sin, fresnel_dielectric, fresnel_f0, fresnel_schlick, reflect, refract};
+use pathmath::vector::{
+    critical_sin, fresnel_dielectric, fresnel_f0, fresnel_schlick, reflect, refract,
+};
 use proptest::prelude::*;
 
 /// An incident direction toward the surface with normal `n`: `v` flipped so `v · n < 0`.
@@ -179,7 +181,11 @@ fn schlick_max_error(eta: f32, use_cos_t: bool, theta_max_deg: f64) -> (f32, f64
 
 /// The largest overestimate and the largest underestimate of Schlick's approximation
 /// against the exact reflectance, each with its angle in degrees (0 where there is none).
-fn schlick_signed_errors(eta: f32, use_cos_t: bool, theta_max_deg: f64) -> ((f32, f64), (f32, f64)) {
+fn schlick_signed_errors(
+    eta: f32,
+    use_cos_t: bool,
+    theta_max_deg: f64,
+) -> ((f32, f64), (f32, f64)) {
     let f0 = fresnel_f0(eta);
     let (mut over, mut under) = ((0.0f32, 0.0f64), (0.0f32, 0.0f64));
     for i in 0..=100_000 {
@@ -214,10 +220,15 @@ fn schlick_error_for_glass() {
     // overestimates near grazing and underestimates at middle angles; the largest error
     // is the overestimate.
     let ((over, at_over), (under, at_under)) = schlick_signed_errors(1.0 / 1.5, false, 90.0);
-    println!("air→glass: Schlick over by up to {over:.5} at {at_over:.2}°, under by up to {under:.5} at {at_under:.2}°");
+    println!(
+        "air→glass: Schlick over by up to {over:.5} at {at_over:.2}°, under by up to {under:.5} at {at_under:.2}°"
+    );
     assert!((over - 0.0357).abs() < 0.00005, "max overestimate {over}");
     assert!((at_over - 85.0).abs() < 0.05, "at {at_over}°");
-    assert!((under - 0.0196).abs() < 0.00005, "max underestimate {under}");
+    assert!(
+        (under - 0.0196).abs() < 0.00005,
+        "max underestimate {under}"
+    );
     assert!((at_under - 62.3).abs() < 0.05, "at {at_under}°");
     let (e, at) = schlick_max_error(1.0 / 1.5, false, 90.0);
     assert!(e == over && at == at_over);
@@ -226,7 +237,10 @@ fn schlick_error_for_glass() {
     // θ¹⁰ against the exact curve's θ²); 1e-6 leaves room for f32 rounding of values
     // near 0.04 (ulp 3.7e-9) at the smallest angles, where the two agree.
     assert!(over60 < 1e-6, "Schlick overestimates below 60°: {over60}");
-    assert!((under60 - 0.0192).abs() < 0.00005 && (at60 - 60.0).abs() < 0.05, "up to 60°: {under60} at {at60}°");
+    assert!(
+        (under60 - 0.0192).abs() < 0.00005 && (at60 - 60.0).abs() < 0.05,
+        "up to 60°: {under60} at {at60}°"
+    );
     // Glass to air with cos θi, Schlick ignores total internal reflection: off by up to
     // 0.959 just past the critical angle; with cos θt (and 1 past θc) it is exactly as
     // good as the air→glass case, because the exact formula is reciprocal.
@@ -248,7 +262,9 @@ fn refract_round_trip_reverses_the_ray() {
         let n = common::unit_from(rng.random(), rng.random());
         let v = toward(common::unit_from(rng.random(), rng.random()), n);
         let eta: f32 = rng.random_range(0.4..2.5);
-        let Some(t) = refract(v, n, eta) else { continue };
+        let Some(t) = refract(v, n, eta) else {
+            continue;
+        };
         // The reversed ray t' = −t arrives from the other side: its normal is −n.
         let (k, k_back) = (discriminant(v, n, eta), discriminant(-t, -n, 1.0 / eta));
         if k.min(k_back) < 1e-3 {

@@ -18,7 +18,11 @@ fn table_of(w: usize, h: usize, stream: u64) -> (Vec<f32>, usize, usize) {
     let f = (0..w * h)
         .map(|k| {
             let (x, y) = (k % w, k / w);
-            if (10..14).contains(&x) || y == 7 { 0.0 } else { 10f32.powf(4.0 * rng.random::<f32>() - 2.0) }
+            if (10..14).contains(&x) || y == 7 {
+                0.0
+            } else {
+                10f32.powf(4.0 * rng.random::<f32>() - 2.0)
+            }
         })
         .collect();
     (f, w, h)
@@ -53,16 +57,28 @@ fn aligned_table() -> (Vec<f32>, usize, usize) {
 fn every_window_is_a_verified_warp() {
     let (f, w, h) = aligned_table();
     let t = WindowedDistribution2D::new(&f, w, h).unwrap();
-    let window = |ax: f32, ay: f32| (Vec2::new(ax / 1152.0, ay / 576.0), Vec2::new(ax / 1152.0 + 0.25, ay / 576.0 + 0.5));
+    let window = |ax: f32, ay: f32| {
+        (
+            Vec2::new(ax / 1152.0, ay / 576.0),
+            Vec2::new(ax / 1152.0 + 0.25, ay / 576.0 + 0.5),
+        )
+    };
     let (cut, zero) = (window(150.0, 50.0), window(200.0, 144.0));
     let windows = [
         ("the whole square", Vec2::ZERO, Vec2::ONE),
         ("cutting cells", cut.0, cut.1),
-        ("inside one cell", Vec2::new(0.401, 0.5), Vec2::new(0.403, 0.5004)),
+        (
+            "inside one cell",
+            Vec2::new(0.401, 0.5),
+            Vec2::new(0.403, 0.5004),
+        ),
         ("half in the zero band", zero.0, zero.1),
     ];
     for (k, (name, a, b)) in windows.into_iter().enumerate() {
-        let checks = Checks::default().not_invertible().zero_density_allowed().tests(4);
+        let checks = Checks::default()
+            .not_invertible()
+            .zero_density_allowed()
+            .tests(4);
         common::verify::verify(name, &t.window(a, b), 910 + k as u64, &checks);
     }
 }
@@ -77,12 +93,23 @@ fn window_integrals_are_the_sums_over_the_cells_they_overlap() {
     let total: f64 = f.iter().map(|&v| v as f64).sum::<f64>() / (w * h) as f64;
     let mut rng = common::rng(920);
     for _ in 0..1000 {
-        let (p, q) = (Vec2::new(rng.random(), rng.random()), Vec2::new(rng.random(), rng.random()));
+        let (p, q) = (
+            Vec2::new(rng.random(), rng.random()),
+            Vec2::new(rng.random(), rng.random()),
+        );
         let (a, b) = (p.min(q), p.max(q));
-        let overlap = |lo: f32, hi: f32, i: usize, n: usize| ((hi as f64).min((i + 1) as f64 / n as f64) - (lo as f64).max(i as f64 / n as f64)).max(0.0);
-        let direct: f64 = (0..w * h).map(|k| f[k] as f64 * overlap(a.x, b.x, k % w, w) * overlap(a.y, b.y, k / w, h)).sum();
+        let overlap = |lo: f32, hi: f32, i: usize, n: usize| {
+            ((hi as f64).min((i + 1) as f64 / n as f64) - (lo as f64).max(i as f64 / n as f64))
+                .max(0.0)
+        };
+        let direct: f64 = (0..w * h)
+            .map(|k| f[k] as f64 * overlap(a.x, b.x, k % w, w) * overlap(a.y, b.y, k / w, h))
+            .sum();
         let got = t.integral(a, b);
-        assert!((got - direct).abs() <= 1e-12 * total, "[{a}, {b}]: {got} against {direct}");
+        assert!(
+            (got - direct).abs() <= 1e-12 * total,
+            "[{a}, {b}]: {got} against {direct}"
+        );
     }
 }
 
@@ -95,16 +122,25 @@ fn a_cell_aligned_window_is_the_table_of_its_cells() {
     let (f, w, h) = table();
     let t = WindowedDistribution2D::new(&f, w, h).unwrap();
     let (x0, x1, y0, y1) = (5usize, 30usize, 3usize, 20usize);
-    let sub: Vec<f32> = (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y))).map(|(x, y)| f[y * w + x]).collect();
+    let sub: Vec<f32> = (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .map(|(x, y)| f[y * w + x])
+        .collect();
     let d = Distribution2D::new(&sub, x1 - x0, y1 - y0).unwrap();
-    let (a, b) = (Vec2::new(x0 as f32 / w as f32, y0 as f32 / h as f32), Vec2::new(x1 as f32 / w as f32, y1 as f32 / h as f32));
+    let (a, b) = (
+        Vec2::new(x0 as f32 / w as f32, y0 as f32 / h as f32),
+        Vec2::new(x1 as f32 / w as f32, y1 as f32 / h as f32),
+    );
     let area = (b - a).x * (b - a).y;
     for i in 0..64 {
         for j in 0..64 {
             let s = Vec2::new((i as f32 + 0.5) / 64.0, (j as f32 + 0.5) / 64.0);
             let p = a + s * (b - a);
             let (got, want) = (t.pdf(p, a, b), d.pdf(s) / area);
-            assert!(got.is_finite() && (got - want).abs() <= 1e-5 * want.max(1e-3), "{p}: {got} against {want}");
+            assert!(
+                got.is_finite() && (got - want).abs() <= 1e-5 * want.max(1e-3),
+                "{p}: {got} against {want}"
+            );
         }
     }
 }
@@ -117,18 +153,30 @@ fn a_cell_aligned_window_is_the_table_of_its_cells() {
 #[test]
 fn an_8k_sky_keeps_a_small_windows_integral() {
     let (w, h) = (8192usize, 4096usize);
-    let f: Vec<f32> = (0..w * h).map(|k| 1.0 + ((k * 2_654_435_761) % 1000) as f32 / 100.0).collect();
+    let f: Vec<f32> = (0..w * h)
+        .map(|k| 1.0 + ((k * 2_654_435_761) % 1000) as f32 / 100.0)
+        .collect();
     let t = WindowedDistribution2D::new(&f, w, h).unwrap();
     let (x0, y0) = (6001usize, 3001usize);
-    let (a, b) = (Vec2::new(x0 as f32 / w as f32, y0 as f32 / h as f32), Vec2::new((x0 + 3) as f32 / w as f32, (y0 + 2) as f32 / h as f32));
-    let direct: f64 = (y0..y0 + 2).flat_map(|y| (x0..x0 + 3).map(move |x| (x, y))).map(|(x, y)| f[y * w + x] as f64).sum::<f64>() / (w * h) as f64;
+    let (a, b) = (
+        Vec2::new(x0 as f32 / w as f32, y0 as f32 / h as f32),
+        Vec2::new((x0 + 3) as f32 / w as f32, (y0 + 2) as f32 / h as f32),
+    );
+    let direct: f64 = (y0..y0 + 2)
+        .flat_map(|y| (x0..x0 + 3).map(move |x| (x, y)))
+        .map(|(x, y)| f[y * w + x] as f64)
+        .sum::<f64>()
+        / (w * h) as f64;
     let got = t.integral(a, b);
     assert!((got / direct - 1.0).abs() < 1e-6, "{got} against {direct}");
     assert!(t.bytes() >= 8 * w * h);
     for k in 0..100 {
         let u = Vec2::new((k % 10) as f32 / 10.0 + 0.05, (k / 10) as f32 / 10.0 + 0.05);
         let (p, pdf) = t.sample(u, a, b).expect("the window has density");
-        assert!(p.cmpge(a).all() && p.cmple(b).all() && pdf == t.pdf(p, a, b) && pdf > 0.0, "{p}, {pdf}");
+        assert!(
+            p.cmpge(a).all() && p.cmple(b).all() && pdf == t.pdf(p, a, b) && pdf > 0.0,
+            "{p}, {pdf}"
+        );
     }
 }
 
@@ -141,9 +189,21 @@ fn bad_tables_and_windows_are_refused() {
     assert!(WindowedDistribution2D::new(&[1.0, f32::NAN], 2, 1).is_err());
     let t = WindowedDistribution2D::new(&[0.0, 1.0], 2, 1).unwrap();
     // A box where the density is 0, an empty box, a box outside the square: no sample.
-    assert!(t.sample(Vec2::splat(0.5), Vec2::ZERO, Vec2::new(0.5, 1.0)).is_none());
-    assert!(t.sample(Vec2::splat(0.5), Vec2::splat(0.5), Vec2::splat(0.5)).is_none());
-    assert!(t.sample(Vec2::splat(0.5), Vec2::new(0.5, 0.0), Vec2::new(1.5, 1.0)).is_none());
-    assert_eq!(t.pdf(Vec2::new(0.25, 0.5), Vec2::new(0.5, 0.0), Vec2::ONE), 0.0);
+    assert!(
+        t.sample(Vec2::splat(0.5), Vec2::ZERO, Vec2::new(0.5, 1.0))
+            .is_none()
+    );
+    assert!(
+        t.sample(Vec2::splat(0.5), Vec2::splat(0.5), Vec2::splat(0.5))
+            .is_none()
+    );
+    assert!(
+        t.sample(Vec2::splat(0.5), Vec2::new(0.5, 0.0), Vec2::new(1.5, 1.0))
+            .is_none()
+    );
+    assert_eq!(
+        t.pdf(Vec2::new(0.25, 0.5), Vec2::new(0.5, 0.0), Vec2::ONE),
+        0.0
+    );
     let _ = t.window(Vec2::ZERO, Vec2::ONE).domain();
 }

@@ -16,7 +16,8 @@ pub type Result<T = ()> = std::result::Result<T, Box<dyn Error>>;
 /// missing; a clear error if that fails.
 pub fn out_dir() -> Result<PathBuf> {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "figures".into()));
-    fs::create_dir_all(&dir).map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
+    fs::create_dir_all(&dir)
+        .map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))?;
     Ok(dir)
 }
 
@@ -41,7 +42,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result {
 }
 
 /// Draws a PNG of `size` with `draw` into memory, then writes it atomically.
-pub fn write_png(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result) -> Result {
+pub fn write_png(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result,
+) -> Result {
     let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
@@ -50,12 +55,21 @@ pub fn write_png(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<Bi
         root.present()?;
     }
     let mut png = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut png).write_image(&rgb, size.0, size.1, image::ExtendedColorType::Rgb8)?;
+    image::codecs::png::PngEncoder::new(&mut png).write_image(
+        &rgb,
+        size.0,
+        size.1,
+        image::ExtendedColorType::Rgb8,
+    )?;
     write_atomic(path, &png)
 }
 
 /// Draws an SVG of `size` with `draw` into memory, then writes it atomically.
-pub fn write_svg(path: &Path, size: (u32, u32), draw: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result) -> Result {
+pub fn write_svg(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result,
+) -> Result {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -92,7 +106,13 @@ pub fn caption_font() -> TextStyle<'static> {
 /// A dark-blue → yellow colour ramp for t in [0, 1] (viridis' end points, linear).
 pub fn sequential(t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
-    let stops = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let stops = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
     let x = t * (stops.len() - 1) as f64;
     let i = (x as usize).min(stops.len() - 2);
     let f = x - i as f64;
@@ -139,7 +159,10 @@ where
 }
 
 /// The legend box in the given corner.
-pub fn legend<'a, DB, X, Y>(chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>, pos: SeriesLabelPosition) -> Result
+pub fn legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    pos: SeriesLabelPosition,
+) -> Result
 where
     DB: DrawingBackend + 'a,
     DB::ErrorType: 'static,
@@ -158,7 +181,12 @@ where
 
 /// A vertical colour bar from `lo` to `hi` (labelled on its right), coloured by
 /// `colour(t)` for t ∈ [0, 1].
-pub fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi: f64, colour: &dyn Fn(f64) -> RGBColor) -> Result
+pub fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lo: f64,
+    hi: f64,
+    colour: &dyn Fn(f64) -> RGBColor,
+) -> Result
 where
     DB::ErrorType: 'static,
 {
@@ -174,13 +202,21 @@ where
         .disable_x_axis()
         .y_labels(6)
         // Enough decimals for about three significant digits of the range.
-        .y_label_formatter(&|v| format!("{v:.*}", (2.0 - (hi - lo).log10().floor()).clamp(0.0, 6.0) as usize))
+        .y_label_formatter(&|v| {
+            format!(
+                "{v:.*}",
+                (2.0 - (hi - lo).log10().floor()).clamp(0.0, 6.0) as usize
+            )
+        })
         .label_style(("sans-serif", 18))
         .draw()?;
     let steps = 64;
     chart.draw_series((0..steps).map(|k| {
         let (t0, t1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-        Rectangle::new([(0.0, lo + (hi - lo) * t0), (1.0, lo + (hi - lo) * t1)], colour(0.5 * (t0 + t1)).filled())
+        Rectangle::new(
+            [(0.0, lo + (hi - lo) * t0), (1.0, lo + (hi - lo) * t1)],
+            colour(0.5 * (t0 + t1)).filled(),
+        )
     }))?;
     Ok(())
 }
@@ -188,22 +224,42 @@ where
 /// A lat-long sky from an image file (Radiance `.hdr`, OpenEXR, or anything `image`
 /// reads), as linear RGB rows top to bottom, and its size.
 pub fn load_sky(path: &Path) -> std::result::Result<(Vec<glam::Vec3>, usize, usize), String> {
-    let img = image::open(path).map_err(|e| format!("cannot read the sky {}: {e}", path.display()))?.into_rgb32f();
+    let img = image::open(path)
+        .map_err(|e| format!("cannot read the sky {}: {e}", path.display()))?
+        .into_rgb32f();
     let (w, h) = (img.width() as usize, img.height() as usize);
-    Ok((img.pixels().map(|p| glam::Vec3::from_array(p.0)).collect(), w, h))
+    Ok((
+        img.pixels().map(|p| glam::Vec3::from_array(p.0)).collect(),
+        w,
+        h,
+    ))
 }
 
 /// Encodes a linear RGB image (rows top to bottom) for `path`'s extension: `.png` through
 /// `to_byte` (a tone map to 8 bits, [`srgb_byte`] or a renderer's own), `.pfm` and `.exr`
 /// as linear f32 radiance; an unknown extension is an error, so that a program can refuse
 /// it before it renders.
-pub fn encode_image(path: &Path, image: &[glam::Vec3], w: u32, h: u32, to_byte: fn(f32) -> u8) -> std::result::Result<Vec<u8>, String> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+pub fn encode_image(
+    path: &Path,
+    image: &[glam::Vec3],
+    w: u32,
+    h: u32,
+    to_byte: fn(f32) -> u8,
+) -> std::result::Result<Vec<u8>, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let mut out = Vec::new();
     match ext.as_deref() {
         Some("png") => {
-            let rgb: Vec<u8> = image.iter().flat_map(|c| [to_byte(c.x), to_byte(c.y), to_byte(c.z)]).collect();
-            image::codecs::png::PngEncoder::new(&mut out).write_image(&rgb, w, h, image::ExtendedColorType::Rgb8).map_err(|e| e.to_string())?;
+            let rgb: Vec<u8> = image
+                .iter()
+                .flat_map(|c| [to_byte(c.x), to_byte(c.y), to_byte(c.z)])
+                .collect();
+            image::codecs::png::PngEncoder::new(&mut out)
+                .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
+                .map_err(|e| e.to_string())?;
         }
         Some("pfm") => {
             // Portable float map: header, then little-endian f32 RGB rows, bottom row first.
@@ -218,11 +274,22 @@ pub fn encode_image(path: &Path, image: &[glam::Vec3], w: u32, h: u32, to_byte: 
         }
         Some("exr") => {
             // Rgb32F data as bytes in native order, as `image` expects.
-            let data: Vec<u8> = image.iter().flat_map(|c| c.to_array()).flat_map(f32::to_ne_bytes).collect();
+            let data: Vec<u8> = image
+                .iter()
+                .flat_map(|c| c.to_array())
+                .flat_map(f32::to_ne_bytes)
+                .collect();
             let mut cursor = std::io::Cursor::new(&mut out);
-            image::codecs::openexr::OpenExrEncoder::new(&mut cursor).write_image(&data, w, h, image::ExtendedColorType::Rgb32F).map_err(|e| e.to_string())?;
+            image::codecs::openexr::OpenExrEncoder::new(&mut cursor)
+                .write_image(&data, w, h, image::ExtendedColorType::Rgb32F)
+                .map_err(|e| e.to_string())?;
         }
-        _ => return Err(format!("{}: the output must end in .png, .pfm or .exr", path.display())),
+        _ => {
+            return Err(format!(
+                "{}: the output must end in .png, .pfm or .exr",
+                path.display()
+            ));
+        }
     }
     Ok(out)
 }
@@ -230,6 +297,10 @@ pub fn encode_image(path: &Path, image: &[glam::Vec3], w: u32, h: u32, to_byte: 
 /// Linear radiance to an 8-bit sRGB value (the sRGB transfer curve, clamped).
 pub fn srgb_byte(x: f32) -> u8 {
     let x = x.clamp(0.0, 1.0);
-    let v = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    let v = if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    };
     (255.0 * v + 0.5) as u8
 }

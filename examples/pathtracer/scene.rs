@@ -109,7 +109,11 @@ impl Scene {
     pub fn unoccluded(&self, from: Vec3, e: &Emitter) -> bool {
         let o = from.as_dvec3();
         let (d, t_max, light) = match e.end {
-            Some((k, to)) => ((to - o).normalize(), (to - o).length() * (1.0 - 1e-6), Some(k)),
+            Some((k, to)) => (
+                (to - o).normalize(),
+                (to - o).length() * (1.0 - 1e-6),
+                Some(k),
+            ),
             None => (e.wi.as_dvec3().normalize(), f64::INFINITY, None),
         };
         !self.shapes.any_hit(o, d, t_max, light)

@@ -19,12 +19,16 @@ use pathmath::shape::{Quad, Shape, Sphere};
 use crate::scene::{Object, Scene};
 
 fn sphere(centre: [f64; 3], radius: f64) -> Shape {
-    Sphere::new(DVec3::from_array(centre), radius).expect("a positive radius").into()
+    Sphere::new(DVec3::from_array(centre), radius)
+        .expect("a positive radius")
+        .into()
 }
 
 fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
     let [c, e0, e1] = [corner, e0, e1].map(DVec3::from_array);
-    Quad::new(c, e0, e1).expect("a quad has non-parallel edges").into()
+    Quad::new(c, e0, e1)
+        .expect("a quad has non-parallel edges")
+        .into()
 }
 
 fn obj(shape: Shape, bsdf: impl Bsdf + Send + Sync + 'static, emission: f32) -> Object {
@@ -327,10 +331,7 @@ pub fn direct(size: (u32, u32), which: DirectLight) -> Scene {
             quad(DIRECT_QUAD.0, DIRECT_QUAD.1, DIRECT_QUAD.2),
             DIRECT_QUAD.3,
         ),
-        DirectLight::Sphere => light(
-            sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1),
-            DIRECT_SPHERE.2,
-        ),
+        DirectLight::Sphere => light(sphere(DIRECT_SPHERE.0, DIRECT_SPHERE.1), DIRECT_SPHERE.2),
     };
     let objects = vec![floor(0.0, 12.0, [DIRECT_ALBEDO; 3]), emitter];
     Scene::new(objects, None, camera(DIRECT_CAMERA, size), size)

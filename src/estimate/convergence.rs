@@ -10,7 +10,12 @@ use crate::sequence::Sampler;
 /// the mean of `f(uᵢ)`, with its statistics. (For a low-discrepancy sampler the samples
 /// are not independent and the reported standard error is not the error of the mean;
 /// repeat over seeds — [`ConvergenceStudy`] — to measure it.)
-pub fn monte_carlo(sampler: &mut dyn Sampler, stream: u32, n: u32, f: impl Fn(Vec2) -> f64) -> Estimate {
+pub fn monte_carlo(
+    sampler: &mut dyn Sampler,
+    stream: u32,
+    n: u32,
+    f: impl Fn(Vec2) -> f64,
+) -> Estimate {
     let mut s = RunningStats::new();
     for i in 0..n {
         sampler.start(stream, i);
@@ -22,7 +27,13 @@ pub fn monte_carlo(sampler: &mut dyn Sampler, stream: u32, n: u32, f: impl Fn(Ve
 /// The importance-sampled estimate of `∫ f` over a warp's domain: the mean of
 /// `f(x)/p(x)` for `x = warp.sample(u)`, `u` from the sampler. A sample where the pdf is
 /// 0 (only possible on the support's boundary) contributes 0.
-pub fn importance<P: Copy>(sampler: &mut dyn Sampler, stream: u32, n: u32, warp: &dyn Warp<Point = P>, f: impl Fn(P) -> f64) -> Estimate {
+pub fn importance<P: Copy>(
+    sampler: &mut dyn Sampler,
+    stream: u32,
+    n: u32,
+    warp: &dyn Warp<Point = P>,
+    f: impl Fn(P) -> f64,
+) -> Estimate {
     let mut s = RunningStats::new();
     for i in 0..n {
         sampler.start(stream, i);
@@ -59,8 +70,15 @@ pub fn fit_line(points: &[(f64, f64)]) -> LineFit {
     let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
-    let rss: f64 = points.iter().map(|p| (p.1 - intercept - slope * p.0).powi(2)).sum();
-    LineFit { intercept, slope, slope_error: (rss / (n - 2.0) / sxx).sqrt() }
+    let rss: f64 = points
+        .iter()
+        .map(|p| (p.1 - intercept - slope * p.0).powi(2))
+        .sum();
+    LineFit {
+        intercept,
+        slope,
+        slope_error: (rss / (n - 2.0) / sxx).sqrt(),
+    }
 }
 
 /// A convergence study: for an integrand on `[0, 1]²` with a known integral, the RMSE of
@@ -92,7 +110,10 @@ impl ConvergenceStudy {
         m_max: u32,
         repetitions: u64,
     ) -> ConvergenceStudy {
-        assert!(m_max >= m_min + 2 && repetitions > 0, "ConvergenceStudy: need ≥ 3 sizes and ≥ 1 repetition");
+        assert!(
+            m_max >= m_min + 2 && repetitions > 0,
+            "ConvergenceStudy: need ≥ 3 sizes and ≥ 1 repetition"
+        );
         let sizes: Vec<u32> = (m_min..=m_max).map(|m| 1u32 << m).collect();
         let mut sq = vec![0.0f64; sizes.len()];
         for seed in 0..repetitions {
@@ -108,8 +129,18 @@ impl ConvergenceStudy {
                 }
             }
         }
-        let rmse: Vec<(u32, f64)> = sizes.iter().zip(&sq).map(|(&n, &s)| (n, (s / repetitions as f64).sqrt())).collect();
-        let pts: Vec<(f64, f64)> = rmse.iter().map(|&(n, e)| ((n as f64).log2(), e.max(1e-300).log2())).collect();
-        ConvergenceStudy { fit: fit_line(&pts), rmse }
+        let rmse: Vec<(u32, f64)> = sizes
+            .iter()
+            .zip(&sq)
+            .map(|(&n, &s)| (n, (s / repetitions as f64).sqrt()))
+            .collect();
+        let pts: Vec<(f64, f64)> = rmse
+            .iter()
+            .map(|&(n, e)| ((n as f64).log2(), e.max(1e-300).log2()))
+            .collect();
+        ConvergenceStudy {
+            fit: fit_line(&pts),
+            rmse,
+        }
     }
 }

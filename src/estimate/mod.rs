@@ -89,13 +89,21 @@ impl RunningStats {
     /// The unbiased sample variance `M₂/(n − 1)` (0 for fewer than two values).
     #[must_use]
     pub fn variance(&self) -> f64 {
-        if self.n < 2 { 0.0 } else { self.m2 / (self.n - 1) as f64 }
+        if self.n < 2 {
+            0.0
+        } else {
+            self.m2 / (self.n - 1) as f64
+        }
     }
 
     /// The standard error of the mean, `√(variance/n)`.
     #[must_use]
     pub fn standard_error(&self) -> f64 {
-        if self.n < 2 { f64::INFINITY } else { (self.variance() / self.n as f64).sqrt() }
+        if self.n < 2 {
+            f64::INFINITY
+        } else {
+            (self.variance() / self.n as f64).sqrt()
+        }
     }
 
     /// The two-sided confidence interval for the mean at `level` (e.g. 0.95), from the
@@ -107,7 +115,10 @@ impl RunningStats {
     /// If `level` is not in (0, 1).
     #[must_use]
     pub fn confidence_interval(&self, level: f64) -> (f64, f64) {
-        assert!(level > 0.0 && level < 1.0, "confidence level must be in (0, 1), got {level}");
+        assert!(
+            level > 0.0 && level < 1.0,
+            "confidence level must be in (0, 1), got {level}"
+        );
         if self.n < 2 {
             return (f64::NEG_INFINITY, f64::INFINITY);
         }
@@ -119,7 +130,13 @@ impl RunningStats {
     /// The summary of these statistics.
     #[must_use]
     pub fn estimate(&self) -> Estimate {
-        Estimate { mean: self.mean(), variance: self.variance(), standard_error: self.standard_error(), interval: self.confidence_interval(0.95), count: self.n }
+        Estimate {
+            mean: self.mean(),
+            variance: self.variance(),
+            standard_error: self.standard_error(),
+            interval: self.confidence_interval(0.95),
+            count: self.n,
+        }
     }
 }
 
@@ -159,7 +176,11 @@ impl Estimate {
 
 impl fmt::Display for Estimate {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:.6} ± {:.2e} (variance {:.4e}, n = {})", self.mean, self.standard_error, self.variance, self.count)
+        write!(
+            f,
+            "{:.6} ± {:.2e} (variance {:.4e}, n = {})",
+            self.mean, self.standard_error, self.variance, self.count
+        )
     }
 }
 
@@ -175,8 +196,12 @@ mod tests {
         let s: RunningStats = xs.iter().copied().collect();
         assert!((s.variance() - 5.0 / 3.0).abs() < 1e-6, "{}", s.variance());
         let n = xs.len() as f64;
-        let naive = (xs.iter().map(|x| x * x).sum::<f64>() - xs.iter().sum::<f64>().powi(2) / n) / (n - 1.0);
-        assert!((naive - 5.0 / 3.0).abs() > 1e-3, "the naive formula was expected to fail here: {naive}");
+        let naive = (xs.iter().map(|x| x * x).sum::<f64>() - xs.iter().sum::<f64>().powi(2) / n)
+            / (n - 1.0);
+        assert!(
+            (naive - 5.0 / 3.0).abs() > 1e-3,
+            "the naive formula was expected to fail here: {naive}"
+        );
         assert_eq!(RunningStats::new().standard_error(), f64::INFINITY);
     }
 }

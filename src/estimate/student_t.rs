@@ -62,7 +62,10 @@ fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
     for m in 1..10_000 {
         let m = m as f64;
         let m2 = 2.0 * m;
-        for aa in [m * (b - m) * x / ((qam + m2) * (a + m2)), -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))] {
+        for aa in [
+            m * (b - m) * x / ((qam + m2) * (a + m2)),
+            -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)),
+        ] {
             d = 1.0 + aa * d;
             d = 1.0 / if d.abs() < TINY { TINY } else { d };
             c = 1.0 + aa / c;
@@ -108,7 +111,10 @@ fn bisect(f: impl Fn(f64) -> f64, target: f64) -> f64 {
 /// The quantile `t_p` of Student's t with `nu > 0` degrees of freedom, for `p ∈ (0, 1)`:
 /// `P(T ≤ t_p) = p`.
 pub(crate) fn quantile(p: f64, nu: f64) -> f64 {
-    debug_assert!(p > 0.0 && p < 1.0 && nu > 0.0, "student_t::quantile: p in (0, 1) and nu > 0, got {p}, {nu}");
+    debug_assert!(
+        p > 0.0 && p < 1.0 && nu > 0.0,
+        "student_t::quantile: p in (0, 1) and nu > 0, got {p}, {nu}"
+    );
     if p < 0.5 {
         return -quantile(1.0 - p, nu);
     }
@@ -132,7 +138,11 @@ mod tests {
         for p in [0.5000001, 0.6, 0.75, 0.9, 0.975, 0.995, 0.9995, 0.999_999] {
             // tan(π(p − ½)) = 1/tan(π(1 − p)), each where its argument is far from π/2
             // (p − ½ and 1 − p are exact; tan near its pole multiplies their rounding).
-            let cauchy = if p < 0.75 { (PI * (p - 0.5)).tan() } else { 1.0 / (PI * (1.0 - p)).tan() };
+            let cauchy = if p < 0.75 {
+                (PI * (p - 0.5)).tan()
+            } else {
+                1.0 / (PI * (1.0 - p)).tan()
+            };
             let two = (2.0 * p - 1.0) / (2.0 * p * (1.0 - p)).sqrt();
             // Bisection to the last bit of y; the tail's evaluation carries ~10⁻¹⁴
             // relative (ln Γ, the fraction's 10⁻¹⁶ stopping rule, a dozen roundings),
@@ -141,7 +151,10 @@ mod tests {
             // 1 − 10⁻⁶) needs 1 − y to its relative digits: the second bisection.
             for (nu, exact) in [(1.0, cauchy), (2.0, two)] {
                 let t = quantile(p, nu);
-                assert!(t.is_finite() && ((t - exact) / exact).abs() < 1e-11, "ν = {nu}, p = {p}: {t} vs {exact}");
+                assert!(
+                    t.is_finite() && ((t - exact) / exact).abs() < 1e-11,
+                    "ν = {nu}, p = {p}: {t} vs {exact}"
+                );
                 assert_eq!(quantile(1.0 - p, nu), -t);
             }
         }

@@ -3,7 +3,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::frame::Frame;
-use crate::sampling::{Domain, DistributionError, EnvironmentMap, Warp};
+use crate::sampling::{DistributionError, Domain, EnvironmentMap, Warp};
 
 /// Rec. 709 (sRGB primaries) luminance `0.2126 R + 0.7152 G + 0.0722 B`: the weight by
 /// which [`EnvironmentLight`] samples a colour. Every coefficient is positive, so a colour
@@ -77,18 +77,35 @@ impl EnvironmentLight {
     /// Those of [`EnvironmentMap::new`]: [`DistributionError::Empty`],
     /// [`DistributionError::Shape`], [`DistributionError::InvalidWeight`] for a pixel
     /// with a negative, NaN or infinite channel (its index), [`DistributionError::TooLarge`].
-    pub fn new(radiance: Vec<Vec3>, width: usize, height: usize, frame: Frame) -> Result<EnvironmentLight, DistributionError> {
+    pub fn new(
+        radiance: Vec<Vec3>,
+        width: usize,
+        height: usize,
+        frame: Frame,
+    ) -> Result<EnvironmentLight, DistributionError> {
         if radiance.is_empty() {
             return Err(DistributionError::Empty);
         }
         if width == 0 || height == 0 || radiance.len() != width.saturating_mul(height) {
-            return Err(DistributionError::Shape { len: radiance.len(), width, height });
+            return Err(DistributionError::Shape {
+                len: radiance.len(),
+                width,
+                height,
+            });
         }
-        if let Some(k) = radiance.iter().position(|c| !(c.is_finite() && c.min_element() >= 0.0)) {
+        if let Some(k) = radiance
+            .iter()
+            .position(|c| !(c.is_finite() && c.min_element() >= 0.0))
+        {
             return Err(DistributionError::InvalidWeight(k));
         }
-        let map = EnvironmentMap::from_fn(width, height, |x, y| luminance(radiance[y * width + x]))?;
-        Ok(EnvironmentLight { map, radiance, frame })
+        let map =
+            EnvironmentMap::from_fn(width, height, |x, y| luminance(radiance[y * width + x]))?;
+        Ok(EnvironmentLight {
+            map,
+            radiance,
+            frame,
+        })
     }
 
     /// A constant environment, `radiance` from every direction: the white furnace's light.
@@ -138,7 +155,10 @@ impl EnvironmentLight {
             return (Vec3::ZERO, 0.0);
         }
         let (x, y) = self.map.pixel(self.frame.to_local(wi));
-        (self.radiance[y * self.map.size().0 + x], self.map.pixel_pdf(x, y))
+        (
+            self.radiance[y * self.map.size().0 + x],
+            self.map.pixel_pdf(x, y),
+        )
     }
 }
 
@@ -166,17 +186,36 @@ mod tests {
     #[test]
     fn bad_skies_are_refused() {
         let f = Frame::from_normal(Vec3::Z);
-        assert_eq!(EnvironmentLight::new(vec![], 0, 0, f), Err(DistributionError::Empty));
-        assert_eq!(EnvironmentLight::new(vec![Vec3::ONE; 3], 2, 2, f), Err(DistributionError::Shape { len: 3, width: 2, height: 2 }));
+        assert_eq!(
+            EnvironmentLight::new(vec![], 0, 0, f),
+            Err(DistributionError::Empty)
+        );
+        assert_eq!(
+            EnvironmentLight::new(vec![Vec3::ONE; 3], 2, 2, f),
+            Err(DistributionError::Shape {
+                len: 3,
+                width: 2,
+                height: 2
+            })
+        );
         // A negative red channel whose luminance is still positive is refused too.
         let bad = vec![Vec3::ONE, Vec3::new(-0.1, 1.0, 1.0)];
-        assert_eq!(EnvironmentLight::new(bad, 2, 1, f), Err(DistributionError::InvalidWeight(1)));
-        assert_eq!(EnvironmentLight::constant(Vec3::new(0.0, f32::NAN, 0.0)), Err(DistributionError::InvalidWeight(0)));
+        assert_eq!(
+            EnvironmentLight::new(bad, 2, 1, f),
+            Err(DistributionError::InvalidWeight(1))
+        );
+        assert_eq!(
+            EnvironmentLight::constant(Vec3::new(0.0, f32::NAN, 0.0)),
+            Err(DistributionError::InvalidWeight(0))
+        );
         let c = EnvironmentLight::constant(Vec3::splat(2.0)).unwrap();
         assert_eq!(c.radiance_and_pdf(Vec3::ZERO), (Vec3::ZERO, 0.0));
         assert_eq!(c.radiance_and_pdf(Vec3::NAN), (Vec3::ZERO, 0.0));
         // A constant sky is sampled uniformly: 1/(4π) to the table's fixed point (10⁻⁶).
         let (l, pdf) = c.radiance_and_pdf(Vec3::new(0.3, -2.0, 0.1));
-        assert!(l == Vec3::splat(2.0) && (pdf * 4.0 * std::f32::consts::PI - 1.0).abs() < 1e-6, "{pdf}");
+        assert!(
+            l == Vec3::splat(2.0) && (pdf * 4.0 * std::f32::consts::PI - 1.0).abs() < 1e-6,
+            "{pdf}"
+        );
     }
 }

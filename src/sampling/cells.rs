@@ -64,7 +64,10 @@ fn inside_cell(i: usize, t: f64, n: usize) -> f32 {
 pub(crate) fn sample(table: &impl CellTable, u: Vec2) -> (Vec2, f32) {
     let Cell { x, y, t } = table.walk(u);
     let (w, h) = table.cells();
-    (Vec2::new(inside_cell(x, t.0, w), inside_cell(y, t.1, h)), table.cell_density(x, y) as f32)
+    (
+        Vec2::new(inside_cell(x, t.0, w), inside_cell(y, t.1, h)),
+        table.cell_density(x, y) as f32,
+    )
 }
 
 /// A `width × height` table's weights `f` are there and of the right number.
@@ -73,7 +76,11 @@ pub(crate) fn check_shape(f: &[f32], width: usize, height: usize) -> Result<(), 
         return Err(DistributionError::Empty);
     }
     if width == 0 || height == 0 || f.len() != width.saturating_mul(height) {
-        return Err(DistributionError::Shape { len: f.len(), width, height });
+        return Err(DistributionError::Shape {
+            len: f.len(),
+            width,
+            height,
+        });
     }
     Ok(())
 }

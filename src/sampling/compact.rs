@@ -44,8 +44,18 @@ fn write_cdf(w: &[f64], total: f64, out: &mut [u32]) {
         lifted_before = lifted;
         lambda = (UNIT - MIN_UNITS * lifted as f64) / rest;
     }
-    let q = |v: f64| if v > 0.0 { (v * lambda).max(MIN_UNITS) } else { 0.0 };
-    let scale = if lifted_before == 0 { 1.0 } else { UNIT / w.iter().map(|&v| q(v)).sum::<f64>() };
+    let q = |v: f64| {
+        if v > 0.0 {
+            (v * lambda).max(MIN_UNITS)
+        } else {
+            0.0
+        }
+    };
+    let scale = if lifted_before == 0 {
+        1.0
+    } else {
+        UNIT / w.iter().map(|&v| q(v)).sum::<f64>()
+    };
     let mut cum = 0.0f64;
     for (c, &v) in out.iter_mut().zip(w) {
         *c = (cum * scale).min(UNIT) as u32;
@@ -106,7 +116,12 @@ fn find(c: &[u32], u: f32) -> (usize, f64) {
 fn find_indexed(c: &[u32], coarse: &[u32], coarser: &[u32], u: f32) -> (usize, f64) {
     let (t, floor) = target(u);
     let k = last_at_most(coarser, 0, coarser.len(), floor);
-    let j = last_at_most(coarse, GROUP * k, (GROUP * (k + 1)).min(coarse.len()), floor);
+    let j = last_at_most(
+        coarse,
+        GROUP * k,
+        (GROUP * (k + 1)).min(coarse.len()),
+        floor,
+    );
     let i = last_at_most(c, GROUP * j, (GROUP * (j + 1)).min(c.len()), floor);
     (i, fraction(c, i, t))
 }
@@ -203,7 +218,11 @@ impl CompactDistribution2D {
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
     /// `width × height`, [`DistributionError::InvalidWeight`] (its index),
     /// [`DistributionError::TooLarge`] for a side above [`MAX_SIDE`] (that side).
-    pub fn new(f: &[f32], width: usize, height: usize) -> Result<CompactDistribution2D, DistributionError> {
+    pub fn new(
+        f: &[f32],
+        width: usize,
+        height: usize,
+    ) -> Result<CompactDistribution2D, DistributionError> {
         check_shape(f, width, height)?;
         CompactDistribution2D::from_fn(width, height, |x, y| f[y * width + x])
     }
@@ -217,7 +236,11 @@ impl CompactDistribution2D {
     ///
     /// As [`CompactDistribution2D::new`]; [`DistributionError::InvalidWeight`] gives the
     /// row-major index `y · width + x` of the first weight that is negative or not finite.
-    pub fn from_fn(width: usize, height: usize, weight: impl Fn(usize, usize) -> f32 + Sync) -> Result<CompactDistribution2D, DistributionError> {
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        weight: impl Fn(usize, usize) -> f32 + Sync,
+    ) -> Result<CompactDistribution2D, DistributionError> {
         if width == 0 || height == 0 {
             return Err(DistributionError::Empty);
         }
@@ -248,12 +271,21 @@ impl CompactDistribution2D {
         #[cfg(feature = "parallel")]
         let sums: Result<Vec<f64>, usize> = {
             use rayon::prelude::*;
-            rows.par_chunks_mut(width).enumerate().map_init(|| vec![0.0f64; width], |scratch, (y, out)| fill(y, out, scratch)).collect()
+            rows.par_chunks_mut(width)
+                .enumerate()
+                .map_init(
+                    || vec![0.0f64; width],
+                    |scratch, (y, out)| fill(y, out, scratch),
+                )
+                .collect()
         };
         #[cfg(not(feature = "parallel"))]
         let sums: Result<Vec<f64>, usize> = {
             let mut scratch = vec![0.0f64; width];
-            rows.chunks_mut(width).enumerate().map(|(y, out)| fill(y, out, &mut scratch)).collect()
+            rows.chunks_mut(width)
+                .enumerate()
+                .map(|(y, out)| fill(y, out, &mut scratch))
+                .collect()
         };
         // Rows run in any order: the error names the first invalid weight of all.
         let sums = sums.map_err(|_| {
@@ -270,18 +302,34 @@ impl CompactDistribution2D {
         // Every 16th start of each row of n (allocated at its size: no growth to peak).
         let every = |c: &[u32], n: usize| -> Vec<u32> {
             let mut out = Vec::with_capacity(c.len() / n * n.div_ceil(GROUP));
-            out.extend(c.chunks(n).flat_map(|row| row.iter().step_by(GROUP).copied()));
+            out.extend(
+                c.chunks(n)
+                    .flat_map(|row| row.iter().step_by(GROUP).copied()),
+            );
             out
         };
         let coarse = every(&rows, width);
         let coarser = every(&coarse, width.div_ceil(GROUP));
-        Ok(CompactDistribution2D { width, height, rows, coarse, coarser, marginal, integral: total / (width * height) as f64 })
+        Ok(CompactDistribution2D {
+            width,
+            height,
+            rows,
+            coarse,
+            coarser,
+            marginal,
+            integral: total / (width * height) as f64,
+        })
     }
 
     /// Bytes held, for the memory budget a renderer plans with.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        (self.rows.capacity() + self.coarse.capacity() + self.coarser.capacity() + self.marginal.capacity()) * 4 + std::mem::size_of::<Self>()
+        (self.rows.capacity()
+            + self.coarse.capacity()
+            + self.coarser.capacity()
+            + self.marginal.capacity())
+            * 4
+            + std::mem::size_of::<Self>()
     }
 
     fn row(&self, y: usize) -> &[u32] {
@@ -301,15 +349,24 @@ impl CellTable for CompactDistribution2D {
             return 0.0;
         }
         let row = self.row(y);
-        let (py, px) = (upper(&self.marginal, y) - self.marginal[y] as f64, upper(row, x) - row[x] as f64);
+        let (py, px) = (
+            upper(&self.marginal, y) - self.marginal[y] as f64,
+            upper(row, x) - row[x] as f64,
+        );
         py * px / (UNIT * UNIT) * (self.width * self.height) as f64
     }
 
     /// The cell `u` falls in and its fractions there.
     fn walk(&self, u: Vec2) -> Cell {
         let (y, t1) = find(&self.marginal, u.y);
-        let (cw, cww) = (self.width.div_ceil(GROUP), self.width.div_ceil(GROUP * GROUP));
-        let (coarse, coarser) = (&self.coarse[y * cw..(y + 1) * cw], &self.coarser[y * cww..(y + 1) * cww]);
+        let (cw, cww) = (
+            self.width.div_ceil(GROUP),
+            self.width.div_ceil(GROUP * GROUP),
+        );
+        let (coarse, coarser) = (
+            &self.coarse[y * cw..(y + 1) * cw],
+            &self.coarser[y * cww..(y + 1) * cww],
+        );
         let (x, t0) = find_indexed(self.row(y), coarse, coarser, u.x);
         Cell { x, y, t: (t0, t1) }
     }
@@ -320,8 +377,13 @@ impl CellTable for CompactDistribution2D {
         if self.cell_density(x, y) <= 0.0 {
             return None;
         }
-        let at = |c: &[u32], i: usize, t: f64| ((c[i] as f64 + t.clamp(0.0, 1.0) * (upper(c, i) - c[i] as f64)) / UNIT) as f32;
-        Some(Vec2::new(at(self.row(y), x, t.0), at(&self.marginal, y, t.1)))
+        let at = |c: &[u32], i: usize, t: f64| {
+            ((c[i] as f64 + t.clamp(0.0, 1.0) * (upper(c, i) - c[i] as f64)) / UNIT) as f32
+        };
+        Some(Vec2::new(
+            at(self.row(y), x, t.0),
+            at(&self.marginal, y, t.1),
+        ))
     }
 }
 
@@ -354,7 +416,10 @@ mod tests {
         // Every positive bin is reached by some f32: here, the tiny ones.
         for i in [1usize, 6] {
             let u = (c[i] as f64 / UNIT) as f32;
-            let hits = (0..512).map(|k| f32::from_bits(u.to_bits() + k)).filter(|&v| find(&c, v).0 == i).count();
+            let hits = (0..512)
+                .map(|k| f32::from_bits(u.to_bits() + k))
+                .filter(|&v| find(&c, v).0 == i)
+                .count();
             assert!(hits > 0, "bin {i} is reached by no f32 near its start");
         }
     }
@@ -366,8 +431,20 @@ mod tests {
     #[test]
     fn the_indexed_search_finds_the_plain_searchs_bin() {
         for n in [1usize, 15, 16, 17, 255, 256, 257, 1000, 4097] {
-            let w: Vec<f64> = (0..n).map(|i| if (i / 7) % 3 == 1 || i < 3 || i + 20 > n && n > 40 { 0.0 } else { 1.0 + (i % 11) as f64 }).collect();
-            let w = if w.iter().all(|&v| v == 0.0) { vec![1.0; n] } else { w };
+            let w: Vec<f64> = (0..n)
+                .map(|i| {
+                    if (i / 7) % 3 == 1 || i < 3 || i + 20 > n && n > 40 {
+                        0.0
+                    } else {
+                        1.0 + (i % 11) as f64
+                    }
+                })
+                .collect();
+            let w = if w.iter().all(|&v| v == 0.0) {
+                vec![1.0; n]
+            } else {
+                w
+            };
             let mut c = vec![0u32; n];
             write_cdf(&w, w.iter().sum(), &mut c);
             let coarse: Vec<u32> = c.iter().step_by(GROUP).copied().collect();
@@ -389,12 +466,22 @@ mod tests {
     #[test]
     fn unwalk_inverts_walk() {
         let (w, h) = (12usize, 5usize);
-        let t = CompactDistribution2D::from_fn(w, h, |x, y| if (x + y) % 4 == 0 || y == 2 { 0.0 } else { (1 + x * y) as f32 }).unwrap();
+        let t = CompactDistribution2D::from_fn(w, h, |x, y| {
+            if (x + y) % 4 == 0 || y == 2 {
+                0.0
+            } else {
+                (1 + x * y) as f32
+            }
+        })
+        .unwrap();
         for i in 0..=64 {
             for j in 0..=64 {
                 let u = Vec2::new(i as f32 / 64.0, j as f32 / 64.0);
                 let c = t.walk(u);
-                assert!(t.cell_density(c.x, c.y) > 0.0, "a cell of weight 0 was drawn at {u}");
+                assert!(
+                    t.cell_density(c.x, c.y) > 0.0,
+                    "a cell of weight 0 was drawn at {u}"
+                );
                 let back = t.unwalk(c.x, c.y, c.t).unwrap();
                 // Two f64 interpolations and their inverses, rounded to f32.
                 assert!((back - u).abs().max_element() < 1e-6, "{u} → {back}");

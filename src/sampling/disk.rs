@@ -22,7 +22,11 @@ pub fn uniform_disk_pdf() -> f32 {
 
 #[inline]
 fn disk_pdf_at(p: Vec2) -> f32 {
-    if p.length_squared() <= RIM { uniform_disk_pdf() } else { 0.0 }
+    if p.length_squared() <= RIM {
+        uniform_disk_pdf()
+    } else {
+        0.0
+    }
 }
 
 /// Uniform point on the unit disk by polar coordinates: `r = √u₀`, `φ = 2π u₁`.
@@ -94,7 +98,12 @@ pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
     let big2 = if a2 > b2 { a2 } else { b2 };
     let small2 = if a2 > b2 { b2 } else { a2 };
     // At the centre both are 0: divide by the smallest normal number instead (t = 0).
-    let t2 = small2 / if big2 > f32::MIN_POSITIVE { big2 } else { f32::MIN_POSITIVE };
+    let t2 = small2
+        / if big2 > f32::MIN_POSITIVE {
+            big2
+        } else {
+            f32::MIN_POSITIVE
+        };
     let [even, odd] = WEDGE_CUBICS.0[usize::from(a2 > b2)];
     // (k₀ + k₁t², k₂ + k₃t²) for both lanes at once, then (k₀ + k₁t²) + t⁴(k₂ + k₃t²).
     let halves = even + odd * t2;
@@ -120,10 +129,21 @@ static WEDGE_CUBICS: WedgeCubics = {
         (c as f64 * q) as f32
     }
     let c = [1.0, DISK_COS[0], DISK_COS[1], DISK_COS[2]];
-    let s = [scaled(1.0, 1), scaled(SIN_COEFFS[0], 3), scaled(SIN_COEFFS[1], 5), scaled(SIN_COEFFS[2], 7)];
+    let s = [
+        scaled(1.0, 1),
+        scaled(SIN_COEFFS[0], 3),
+        scaled(SIN_COEFFS[1], 5),
+        scaled(SIN_COEFFS[2], 7),
+    ];
     WedgeCubics([
-        [Vec4::new(s[0], c[0], s[2], c[2]), Vec4::new(s[1], c[1], s[3], c[3])],
-        [Vec4::new(c[0], s[0], c[2], s[2]), Vec4::new(c[1], s[1], c[3], s[3])],
+        [
+            Vec4::new(s[0], c[0], s[2], c[2]),
+            Vec4::new(s[1], c[1], s[3], c[3]),
+        ],
+        [
+            Vec4::new(c[0], s[0], c[2], s[2]),
+            Vec4::new(c[1], s[1], c[3], s[3]),
+        ],
     ])
 };
 
@@ -150,7 +170,10 @@ pub fn invert_uniform_disk_concentric(p: Vec2) -> Vec2 {
     } else {
         ((phi - 3.0 * FRAC_PI_2) * r / FRAC_PI_4, -r)
     };
-    Vec2::new(((a + 1.0) * 0.5).clamp(0.0, 1.0), ((b + 1.0) * 0.5).clamp(0.0, 1.0))
+    Vec2::new(
+        ((a + 1.0) * 0.5).clamp(0.0, 1.0),
+        ((b + 1.0) * 0.5).clamp(0.0, 1.0),
+    )
 }
 
 /// [`uniform_disk_polar`] as a [`Warp`].
@@ -243,10 +266,14 @@ mod tests {
                 } else if a.abs() > b.abs() {
                     (a, std::f64::consts::FRAC_PI_4 * (b / a))
                 } else {
-                    (b, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b))
+                    (
+                        b,
+                        std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b),
+                    )
                 };
                 let p = uniform_disk_concentric(u);
-                let err = ((p.x as f64 - r * phi.cos()).abs()).max((p.y as f64 - r * phi.sin()).abs());
+                let err =
+                    ((p.x as f64 - r * phi.cos()).abs()).max((p.y as f64 - r * phi.sin()).abs());
                 worst = worst.max(err);
             }
         }

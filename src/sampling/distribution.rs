@@ -39,12 +39,23 @@ impl fmt::Display for DistributionError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             DistributionError::Empty => write!(f, "a distribution needs at least one weight"),
-            DistributionError::InvalidWeight(i) => write!(f, "weight {i} is negative or not finite"),
-            DistributionError::Shape { len, width, height } => {
-                write!(f, "a {width} × {height} table needs {} weights, got {len}", width * height)
+            DistributionError::InvalidWeight(i) => {
+                write!(f, "weight {i} is negative or not finite")
             }
-            DistributionError::AllZero => write!(f, "every weight is 0: there is nothing to choose"),
-            DistributionError::TooLarge(n) => write!(f, "{n} entries along one dimension are too many (at most 2^24)"),
+            DistributionError::Shape { len, width, height } => {
+                write!(
+                    f,
+                    "a {width} × {height} table needs {} weights, got {len}",
+                    width * height
+                )
+            }
+            DistributionError::AllZero => {
+                write!(f, "every weight is 0: there is nothing to choose")
+            }
+            DistributionError::TooLarge(n) => write!(
+                f,
+                "{n} entries along one dimension are too many (at most 2^24)"
+            ),
         }
     }
 }
@@ -73,7 +84,16 @@ pub(crate) fn check_weights(f: &[f32]) -> Result<(), DistributionError> {
 /// it changes nothing measurable.
 fn drawable(f: &[f32]) -> (Vec<f32>, f64) {
     let total: f64 = f.iter().map(|&w| w as f64).sum();
-    let kept: Vec<f32> = f.iter().map(|&w| if total > 0.0 && ((w as f64 / total) as f32) > 0.0 { w } else { 0.0 }).collect();
+    let kept: Vec<f32> = f
+        .iter()
+        .map(|&w| {
+            if total > 0.0 && ((w as f64 / total) as f32) > 0.0 {
+                w
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let sum = kept.iter().map(|&w| w as f64).sum();
     (kept, sum)
 }
@@ -182,9 +202,17 @@ impl Distribution1D {
         let mut acc = 0.0f64;
         for (i, &w) in f.iter().enumerate() {
             acc += if total > 0.0 { w as f64 } else { 1.0 };
-            cdf.push(if i + 1 == n { 1.0 } else { acc / if total > 0.0 { total } else { n as f64 } });
+            cdf.push(if i + 1 == n {
+                1.0
+            } else {
+                acc / if total > 0.0 { total } else { n as f64 }
+            });
         }
-        Ok(Distribution1D { func: f.to_vec(), cdf, integral: total / n as f64 })
+        Ok(Distribution1D {
+            func: f.to_vec(),
+            cdf,
+            integral: total / n as f64,
+        })
     }
 
     /// Number of bins.
@@ -263,7 +291,10 @@ impl Distribution1D {
     #[must_use]
     pub fn sample_discrete(&self, u: f32) -> DiscreteSample {
         let i = self.find(u.clamp(0.0, 1.0) as f64);
-        DiscreteSample { index: i, pmf: self.pmf(i) }
+        DiscreteSample {
+            index: i,
+            pmf: self.pmf(i),
+        }
     }
 
     /// Like [`Distribution1D::sample_discrete`], also returning `u` remapped to [0, 1)
@@ -274,7 +305,11 @@ impl Distribution1D {
         let i = self.find(u);
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
         let r = (((u - lo) / (hi - lo)) as f32).clamp(0.0, 1.0f32.next_down());
-        RemappedSample { index: i, pmf: self.pmf(i), remapped: r }
+        RemappedSample {
+            index: i,
+            pmf: self.pmf(i),
+            remapped: r,
+        }
     }
 
     /// A point `x ∈ [0, 1]` with density [`Distribution1D::pdf`], its density and its
@@ -289,7 +324,11 @@ impl Distribution1D {
         let t = ((u - lo) / (hi - lo)).clamp(0.0, 1.0);
         let x = ((i as f64 + t) / n as f64) as f32;
         let (bl, bh) = bin_bounds(i, n);
-        ContinuousSample { x: x.clamp(bl, bh), pdf: (self.pmf64(i) * n as f64) as f32, index: i }
+        ContinuousSample {
+            x: x.clamp(bl, bh),
+            pdf: (self.pmf64(i) * n as f64) as f32,
+            index: i,
+        }
     }
 
     /// The `u` that [`Distribution1D::sample_continuous`] maps to `x`; `None` outside
@@ -343,14 +382,30 @@ pub struct Distribution2D {
 
 impl Distribution2D {
     /// The distribution of the `width × height` table `f` (row-major).
-    pub fn new(f: &[f32], width: usize, height: usize) -> Result<Distribution2D, DistributionError> {
+    pub fn new(
+        f: &[f32],
+        width: usize,
+        height: usize,
+    ) -> Result<Distribution2D, DistributionError> {
         if width == 0 || height == 0 || f.len() != width.saturating_mul(height) {
-            return Err(if f.is_empty() { DistributionError::Empty } else { DistributionError::Shape { len: f.len(), width, height } });
+            return Err(if f.is_empty() {
+                DistributionError::Empty
+            } else {
+                DistributionError::Shape {
+                    len: f.len(),
+                    width,
+                    height,
+                }
+            });
         }
         check_weights(f)?;
         let (f, _) = drawable(f);
-        let rows: Vec<Distribution1D> = f.chunks_exact(width).map(|r| Distribution1D::new(r)).collect::<Result<_, _>>()?;
-        let marginal = Distribution1D::new(&rows.iter().map(|r| r.integral() as f32).collect::<Vec<_>>())?;
+        let rows: Vec<Distribution1D> = f
+            .chunks_exact(width)
+            .map(|r| Distribution1D::new(r))
+            .collect::<Result<_, _>>()?;
+        let marginal =
+            Distribution1D::new(&rows.iter().map(|r| r.integral() as f32).collect::<Vec<_>>())?;
         Ok(Distribution2D { rows, marginal })
     }
 
@@ -404,8 +459,12 @@ impl Warp for Distribution2D {
     }
     /// The point and its density, from the two bins the walk chose.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec2, f32) {
-        let ContinuousSample { x: y, index: row, .. } = self.marginal.sample_continuous(u.y);
-        let ContinuousSample { x, index: column, .. } = self.rows[row].sample_continuous(u.x);
+        let ContinuousSample {
+            x: y, index: row, ..
+        } = self.marginal.sample_continuous(u.y);
+        let ContinuousSample {
+            x, index: column, ..
+        } = self.rows[row].sample_continuous(u.x);
         (Vec2::new(x, y), self.cell_density(column, row) as f32)
     }
     fn pdf(&self, p: Vec2) -> f32 {
@@ -536,8 +595,15 @@ impl AliasTable {
         // would keep even a bucket of probability 10⁻⁵⁰. Testing the middle of the
         // lattice step instead makes P(keep) = prob to within half a step.
         let frac = (x - bucket as f64 + 0.5 * n as f64 * f64::from(f32::EPSILON) * 0.5).min(1.0);
-        let i = if frac < self.prob[bucket] { bucket } else { self.alias[bucket] as usize };
-        DiscreteSample { index: i, pmf: self.pmf(i) }
+        let i = if frac < self.prob[bucket] {
+            bucket
+        } else {
+            self.alias[bucket] as usize
+        };
+        DiscreteSample {
+            index: i,
+            pmf: self.pmf(i),
+        }
     }
 
     /// The probability that [`AliasTable::sample`] returns `i`, recomputed from the
@@ -563,11 +629,27 @@ mod tests {
     #[test]
     fn errors_and_edges() {
         assert_eq!(Distribution1D::new(&[]), Err(DistributionError::Empty));
-        assert_eq!(Distribution1D::new(&[1.0, -1.0]), Err(DistributionError::InvalidWeight(1)));
-        assert_eq!(Distribution1D::new(&[f32::NAN]), Err(DistributionError::InvalidWeight(0)));
-        assert!(matches!(Distribution2D::new(&[1.0; 5], 2, 2), Err(DistributionError::Shape { .. })));
-        assert_eq!(AliasTable::new(&[0.0, 0.0]), Err(DistributionError::AllZero));
-        assert!(DistributionError::AllZero.to_string().contains("every weight is 0"));
+        assert_eq!(
+            Distribution1D::new(&[1.0, -1.0]),
+            Err(DistributionError::InvalidWeight(1))
+        );
+        assert_eq!(
+            Distribution1D::new(&[f32::NAN]),
+            Err(DistributionError::InvalidWeight(0))
+        );
+        assert!(matches!(
+            Distribution2D::new(&[1.0; 5], 2, 2),
+            Err(DistributionError::Shape { .. })
+        ));
+        assert_eq!(
+            AliasTable::new(&[0.0, 0.0]),
+            Err(DistributionError::AllZero)
+        );
+        assert!(
+            DistributionError::AllZero
+                .to_string()
+                .contains("every weight is 0")
+        );
         // Zeros: uniform, integral 0.
         let z = Distribution1D::new(&[0.0; 4]).unwrap();
         assert_eq!(z.integral(), 0.0);

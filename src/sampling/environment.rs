@@ -2,9 +2,9 @@
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
-use super::distribution::DistributionError;
 use super::cells::{Cell, CellTable};
 use super::compact::CompactDistribution2D;
+use super::distribution::DistributionError;
 use super::{Domain, Warp};
 
 /// An equirectangular (lat-long) environment map as a warp: directions drawn with a
@@ -124,7 +124,13 @@ pub(crate) fn latlong_pixel(w: Vec3, width: usize, height: usize) -> (usize, usi
 
 /// The direction at fractions `(t₀, t₁)` of a pixel in `column` and the row whose band
 /// starts at `z_top` and is `dz` high, in f64.
-pub(crate) fn latlong_direction(column: usize, t: (f64, f64), width: usize, z_top: f64, dz: f64) -> DVec3 {
+pub(crate) fn latlong_direction(
+    column: usize,
+    t: (f64, f64),
+    width: usize,
+    z_top: f64,
+    dz: f64,
+) -> DVec3 {
     let phi = std::f64::consts::TAU * (column as f64 + t.0) / width as f64;
     let z = (z_top - t.1 * dz).clamp(-1.0, 1.0);
     let sin = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
@@ -137,7 +143,12 @@ pub(crate) fn latlong_direction(column: usize, t: (f64, f64), width: usize, z_to
 /// moves from `start` towards `centre` (the pixel's centre in the same coordinates,
 /// whose direction `inside` accepts) by the smallest step — 10⁻⁶ of the way, growing 4×
 /// at a time — that lands inside; the centre itself if none does.
-pub(crate) fn pulled_into_pixel(start: DVec2, centre: DVec2, at: impl Fn(DVec2) -> Vec3, inside: impl Fn(Vec3) -> bool) -> Vec3 {
+pub(crate) fn pulled_into_pixel(
+    start: DVec2,
+    centre: DVec2,
+    at: impl Fn(DVec2) -> Vec3,
+    inside: impl Fn(Vec3) -> bool,
+) -> Vec3 {
     let mut w = at(start);
     let mut step = 1e-6;
     while !inside(w) && step < 1.0 {
@@ -158,12 +169,20 @@ impl EnvironmentMap {
     /// `width × height`, [`DistributionError::InvalidWeight`] for a negative, NaN or
     /// infinite value (its index), [`DistributionError::TooLarge`] for a side above
     /// 2²³ pixels ([`MAX_SIDE`](super::MAX_SIDE)).
-    pub fn new(luminance: &[f32], width: usize, height: usize) -> Result<EnvironmentMap, DistributionError> {
+    pub fn new(
+        luminance: &[f32],
+        width: usize,
+        height: usize,
+    ) -> Result<EnvironmentMap, DistributionError> {
         if luminance.is_empty() {
             return Err(DistributionError::Empty);
         }
         if width == 0 || height == 0 || luminance.len() != width.saturating_mul(height) {
-            return Err(DistributionError::Shape { len: luminance.len(), width, height });
+            return Err(DistributionError::Shape {
+                len: luminance.len(),
+                width,
+                height,
+            });
         }
         EnvironmentMap::from_fn(width, height, |x, y| luminance[y * width + x])
     }
@@ -173,7 +192,11 @@ impl EnvironmentMap {
     /// [`EnvironmentMap::new`], the index of an invalid value being `y * width + x`.
     /// `luminance` is called twice per pixel, from several threads with the `parallel`
     /// feature.
-    pub fn from_fn(width: usize, height: usize, luminance: impl Fn(usize, usize) -> f32 + Sync) -> Result<EnvironmentMap, DistributionError> {
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        luminance: impl Fn(usize, usize) -> f32 + Sync,
+    ) -> Result<EnvironmentMap, DistributionError> {
         if width == 0 || height == 0 {
             return Err(DistributionError::Empty);
         }
@@ -186,11 +209,28 @@ impl EnvironmentMap {
         // Weights L Δz / 2 (≤ L, so finite for every finite L): the constant cancels.
         let table = CompactDistribution2D::from_fn(width, height, |x, y| {
             let l = luminance(x, y);
-            if black { (0.5 * dz[y]) as f32 } else if l >= 0.0 && l.is_finite() { (l as f64 * 0.5 * dz[y]) as f32 } else { f32::NAN }
+            if black {
+                (0.5 * dz[y]) as f32
+            } else if l >= 0.0 && l.is_finite() {
+                (l as f64 * 0.5 * dz[y]) as f32
+            } else {
+                f32::NAN
+            }
         })?;
         // Φ = Σ L Δz 2π/w = (mean weight) · w h · 2 · 2π/w.
-        let integral = if black { 0.0 } else { table.integral() * height as f64 * 4.0 * std::f64::consts::PI };
-        Ok(EnvironmentMap { table, width, height, z, dz, integral })
+        let integral = if black {
+            0.0
+        } else {
+            table.integral() * height as f64 * 4.0 * std::f64::consts::PI
+        };
+        Ok(EnvironmentMap {
+            table,
+            width,
+            height,
+            z,
+            dz,
+            integral,
+        })
     }
 
     /// Bytes held by the map (its table, [`CompactDistribution2D::bytes`], and the rows' heights).
@@ -224,14 +264,20 @@ impl EnvironmentMap {
     /// The solid angle of a pixel of row `y`: `(2π/w)(cos θ_y − cos θ_{y+1})`.
     #[must_use]
     pub fn pixel_solid_angle(&self, y: usize) -> f64 {
-        self.dz.get(y).map_or(0.0, |dz| std::f64::consts::TAU / self.width as f64 * dz)
+        self.dz
+            .get(y)
+            .map_or(0.0, |dz| std::f64::consts::TAU / self.width as f64 * dz)
     }
 
     /// The density per solid angle on pixel `(x, y)` (0 outside the map): what
     /// [`Warp::pdf`] gives every direction in it, without finding the pixel first.
     #[must_use]
     pub fn pixel_pdf(&self, x: usize, y: usize) -> f32 {
-        if x < self.width && y < self.height { self.density(x, y) as f32 } else { 0.0 }
+        if x < self.width && y < self.height {
+            self.density(x, y) as f32
+        } else {
+            0.0
+        }
     }
 
     /// The density per solid angle on pixel `(x, y)`, in f64.
@@ -250,7 +296,9 @@ impl Warp for EnvironmentMap {
     /// from one table walk.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
         let Cell { x, y, t: (t0, t1) } = self.table.walk(u);
-        let at = |t: DVec2| latlong_direction(x, (t.x, t.y), self.width, self.z[y], self.dz[y]).as_vec3();
+        let at = |t: DVec2| {
+            latlong_direction(x, (t.x, t.y), self.width, self.z[y], self.dz[y]).as_vec3()
+        };
         // Rounding the unit f64 direction to f32 moves it by at most 2⁻²⁴ (each component
         // by 2⁻²⁴ of itself), so z by as much and φ by 2⁻²⁴/sin θ. A point farther than
         // four times that from its pixel's edges stays inside: no need to look up its
@@ -261,7 +309,13 @@ impl Warp for EnvironmentMap {
         let sin = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
         let column = std::f64::consts::TAU / self.width as f64 * sin;
         let clear = t1.min(1.0 - t1) * dz > margin && t0.min(1.0 - t0) * column > margin;
-        let w = if clear { at(DVec2::new(t0, t1)) } else { pulled_into_pixel(DVec2::new(t0, t1), DVec2::splat(0.5), at, |w| self.pixel(w) == (x, y)) };
+        let w = if clear {
+            at(DVec2::new(t0, t1))
+        } else {
+            pulled_into_pixel(DVec2::new(t0, t1), DVec2::splat(0.5), at, |w| {
+                self.pixel(w) == (x, y)
+            })
+        };
         (w, self.density(x, y) as f32)
     }
     /// `L_xy / Φ` on the pixel of `w` (any non-zero length); 0 on black pixels.
@@ -281,7 +335,10 @@ impl Warp for EnvironmentMap {
         self.table.unwalk(x, y, (t0, t1))
     }
     fn domain(&self) -> Domain {
-        Domain::LatLong { width: self.width as u32, height: self.height as u32 }
+        Domain::LatLong {
+            width: self.width as u32,
+            height: self.height as u32,
+        }
     }
 }
 
@@ -291,11 +348,30 @@ mod tests {
 
     #[test]
     fn errors_and_black_maps() {
-        assert_eq!(EnvironmentMap::new(&[], 0, 0), Err(DistributionError::Empty));
-        assert_eq!(EnvironmentMap::new(&[1.0; 5], 2, 2), Err(DistributionError::Shape { len: 5, width: 2, height: 2 }));
-        assert_eq!(EnvironmentMap::new(&[1.0, -1.0], 2, 1), Err(DistributionError::InvalidWeight(1)));
-        assert_eq!(EnvironmentMap::new(&[1.0, f32::NAN], 1, 2), Err(DistributionError::InvalidWeight(1)));
-        assert_eq!(EnvironmentMap::new(&[f32::INFINITY], 1, 1), Err(DistributionError::InvalidWeight(0)));
+        assert_eq!(
+            EnvironmentMap::new(&[], 0, 0),
+            Err(DistributionError::Empty)
+        );
+        assert_eq!(
+            EnvironmentMap::new(&[1.0; 5], 2, 2),
+            Err(DistributionError::Shape {
+                len: 5,
+                width: 2,
+                height: 2
+            })
+        );
+        assert_eq!(
+            EnvironmentMap::new(&[1.0, -1.0], 2, 1),
+            Err(DistributionError::InvalidWeight(1))
+        );
+        assert_eq!(
+            EnvironmentMap::new(&[1.0, f32::NAN], 1, 2),
+            Err(DistributionError::InvalidWeight(1))
+        );
+        assert_eq!(
+            EnvironmentMap::new(&[f32::INFINITY], 1, 1),
+            Err(DistributionError::InvalidWeight(0))
+        );
         // Black: uniform on the sphere, every direction reachable.
         let black = EnvironmentMap::new(&[0.0; 12], 4, 3).unwrap();
         let uniform = 0.25 / std::f32::consts::PI;
@@ -319,12 +395,19 @@ mod tests {
             for x in 0..w {
                 let phi = std::f64::consts::TAU * (x as f64 + 0.5) / w as f64;
                 let theta = std::f64::consts::PI * (y as f64 + 0.5) / h as f64;
-                let d = DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()).as_vec3();
+                let d = DVec3::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                )
+                .as_vec3();
                 assert_eq!(latlong_pixel(d, w, h).0, x);
                 assert_eq!(latlong_pixel(d, w, h).1, y);
             }
         }
         let dz: f64 = (0..h).map(|j| latlong_dz(j, h)).sum();
-        assert!((dz - 2.0).abs() < 1e-15 && (latlong_dz(0, h) - (1.0 - latlong_z(1, h))).abs() < 1e-16);
+        assert!(
+            (dz - 2.0).abs() < 1e-15 && (latlong_dz(0, h) - (1.0 - latlong_z(1, h))).abs() < 1e-16
+        );
     }
 }

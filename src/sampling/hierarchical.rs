@@ -30,7 +30,10 @@ struct Uniform {
 
 impl Uniform {
     fn new(u: f32) -> Uniform {
-        Uniform { n: (u as f64).clamp(0.0, BELOW_ONE), d: 1.0 }
+        Uniform {
+            n: (u as f64).clamp(0.0, BELOW_ONE),
+            d: 1.0,
+        }
     }
 
     /// Chooses among up to four children of weights `w` (unused ones 0; not all 0):
@@ -191,7 +194,11 @@ impl Hierarchical2D {
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
     /// `width × height`, [`DistributionError::InvalidWeight`] (its index),
     /// [`DistributionError::TooLarge`] for a side above [`MAX_SIDE`] (that side).
-    pub fn new(f: &[f32], width: usize, height: usize) -> Result<Hierarchical2D, DistributionError> {
+    pub fn new(
+        f: &[f32],
+        width: usize,
+        height: usize,
+    ) -> Result<Hierarchical2D, DistributionError> {
         check_shape(f, width, height)?;
         Hierarchical2D::from_fn(width, height, |x, y| f[y * width + x])
     }
@@ -204,7 +211,11 @@ impl Hierarchical2D {
     ///
     /// As [`Hierarchical2D::new`]: [`DistributionError::InvalidWeight`] gives the
     /// row-major index `y · width + x` of the first weight that is negative or not finite.
-    pub fn from_fn(width: usize, height: usize, mut weight: impl FnMut(usize, usize) -> f32) -> Result<Hierarchical2D, DistributionError> {
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        mut weight: impl FnMut(usize, usize) -> f32,
+    ) -> Result<Hierarchical2D, DistributionError> {
         if width == 0 || height == 0 {
             return Err(DistributionError::Empty);
         }
@@ -212,9 +223,16 @@ impl Hierarchical2D {
             return Err(DistributionError::TooLarge(width.max(height)));
         }
         let levels_above = depth(width).max(depth(height));
-        let (gx, gy) = (group_sides(width, levels_above), group_sides(height, levels_above));
+        let (gx, gy) = (
+            group_sides(width, levels_above),
+            group_sides(height, levels_above),
+        );
         let groups: Vec<(usize, usize)> = gx.iter().copied().zip(gy.iter().copied()).collect();
-        let cells = width.next_power_of_two().checked_mul(height.next_power_of_two()).filter(|&n| n.checked_mul(8).is_some()).ok_or(DistributionError::TooLarge(width.max(height)))?;
+        let cells = width
+            .next_power_of_two()
+            .checked_mul(height.next_power_of_two())
+            .filter(|&n| n.checked_mul(8).is_some())
+            .ok_or(DistributionError::TooLarge(width.max(height)))?;
         // A cell's index is the sum over levels of its position in its group times the
         // group's size at that level (the stride): a group's children are consecutive,
         // and so is every coarser level's group. It separates into a column part and a
@@ -267,10 +285,24 @@ impl Hierarchical2D {
         let total = finest.iter().map(|&v| v as f64).sum();
         let mut levels = vec![finest];
         for &(fx, fy) in &groups {
-            let coarser = levels.last().unwrap().chunks_exact(fx * fy).map(|c| c.iter().map(|&v| v as f64).sum::<f64>() as f32).collect();
+            let coarser = levels
+                .last()
+                .unwrap()
+                .chunks_exact(fx * fy)
+                .map(|c| c.iter().map(|&v| v as f64).sum::<f64>() as f32)
+                .collect();
             levels.push(coarser);
         }
-        Ok(Hierarchical2D { width, height, levels, groups, column, row, total, integral })
+        Ok(Hierarchical2D {
+            width,
+            height,
+            levels,
+            groups,
+            column,
+            row,
+            total,
+            integral,
+        })
     }
 
     /// Bytes held, for the memory budget a renderer plans with.
@@ -285,7 +317,11 @@ impl Hierarchical2D {
 #[inline(always)]
 fn group_row(cells: &[f32], fx: usize, jy: usize) -> [f64; 4] {
     let mut r = [0.0; 4];
-    for (jx, v) in r.iter_mut().enumerate().take(fx.min(cells.len().saturating_sub(jy * fx))) {
+    for (jx, v) in r
+        .iter_mut()
+        .enumerate()
+        .take(fx.min(cells.len().saturating_sub(jy * fx)))
+    {
         *v = cells[jy * fx + jx] as f64;
     }
     r
@@ -296,7 +332,10 @@ fn group_row(cells: &[f32], fx: usize, jy: usize) -> [f64; 4] {
 fn group_rows(cells: &[f32], (fx, fy): (usize, usize)) -> [f64; 4] {
     let mut r = [0.0; 4];
     for (jy, v) in r.iter_mut().enumerate().take(fy) {
-        *v = cells[jy * fx..(jy + 1) * fx].iter().map(|&c| c as f64).sum();
+        *v = cells[jy * fx..(jy + 1) * fx]
+            .iter()
+            .map(|&c| c as f64)
+            .sum();
     }
     r
 }
@@ -311,7 +350,8 @@ impl CellTable for Hierarchical2D {
         if x >= self.width || y >= self.height {
             return 0.0;
         }
-        self.levels[0][self.column[x] + self.row[y]] as f64 / self.total * (self.width * self.height) as f64
+        self.levels[0][self.column[x] + self.row[y]] as f64 / self.total
+            * (self.width * self.height) as f64
     }
 
     /// The cell `u` falls in and its fractions there: the walk down the levels, choosing
@@ -326,17 +366,25 @@ impl CellTable for Hierarchical2D {
             let (jy, jx) = if let Ok(c) = <&[f32; 16]>::try_from(cells) {
                 // The usual group, 4 × 4: one 64-byte line, read with fixed indices.
                 // (Array literals, not `array::map`, which is not always inlined.)
-                let sum = |r: usize| c[r] as f64 + c[r + 1] as f64 + c[r + 2] as f64 + c[r + 3] as f64;
+                let sum =
+                    |r: usize| c[r] as f64 + c[r + 1] as f64 + c[r + 2] as f64 + c[r + 3] as f64;
                 let jy = u1.choose([sum(0), sum(4), sum(8), sum(12)]);
                 let row = &c[4 * jy..4 * jy + 4];
-                (jy, u0.choose([row[0] as f64, row[1] as f64, row[2] as f64, row[3] as f64]))
+                (
+                    jy,
+                    u0.choose([row[0] as f64, row[1] as f64, row[2] as f64, row[3] as f64]),
+                )
             } else {
                 let jy = u1.choose(group_rows(cells, (fx, fy)));
                 (jy, u0.choose(group_row(cells, fx, jy)))
             };
             (x, y, i) = (x * fx + jx, y * fy + jy, base + jy * fx + jx);
         }
-        Cell { x, y, t: (u0.value(), u1.value()) }
+        Cell {
+            x,
+            y,
+            t: (u0.value(), u1.value()),
+        }
     }
 
     /// The `u` that [`Hierarchical2D::walk`] maps to cell `(x, y)` at fractions `t`;
@@ -370,7 +418,16 @@ mod tests {
     /// consecutive group, and the root holds the whole sum.
     #[test]
     fn the_pyramid_indexes_every_cell_once() {
-        for (w, h) in [(8usize, 8usize), (16, 4), (4, 16), (5, 3), (1, 7), (9, 1), (32, 2), (64, 64)] {
+        for (w, h) in [
+            (8usize, 8usize),
+            (16, 4),
+            (4, 16),
+            (5, 3),
+            (1, 7),
+            (9, 1),
+            (32, 2),
+            (64, 64),
+        ] {
             let weight = |x: usize, y: usize| (1 + x + 10 * y) as f64;
             let t = Hierarchical2D::from_fn(w, h, |x, y| weight(x, y) as f32).unwrap();
             let mean = (0..w * h).map(|k| weight(k % w, k / w)).sum::<f64>() / (w * h) as f64;
@@ -378,16 +435,28 @@ mod tests {
             for y in 0..h {
                 for x in 0..w {
                     let i = t.column[x] + t.row[y];
-                    assert!(i < t.levels[0].len() && seen.insert(i), "{w}×{h}: ({x}, {y})");
+                    assert!(
+                        i < t.levels[0].len() && seen.insert(i),
+                        "{w}×{h}: ({x}, {y})"
+                    );
                     // The stored weight is this cell's, in units of the mean.
-                    assert!((t.levels[0][i] as f64 - weight(x, y) / mean).abs() < 1e-6 * weight(x, y) / mean);
+                    assert!(
+                        (t.levels[0][i] as f64 - weight(x, y) / mean).abs()
+                            < 1e-6 * weight(x, y) / mean
+                    );
                 }
             }
             for (k, &(fx, fy)) in t.groups.iter().enumerate() {
-                assert_eq!(t.levels[k].len(), t.levels[k + 1].len() * fx * fy, "{w}×{h}: level {k}");
+                assert_eq!(
+                    t.levels[k].len(),
+                    t.levels[k + 1].len() * fx * fy,
+                    "{w}×{h}: level {k}"
+                );
             }
             assert_eq!(t.levels.last().unwrap().len(), 1);
-            assert!((t.levels.last().unwrap()[0] as f64 - (w * h) as f64).abs() < 1e-5 * (w * h) as f64);
+            assert!(
+                (t.levels.last().unwrap()[0] as f64 - (w * h) as f64).abs() < 1e-5 * (w * h) as f64
+            );
         }
     }
 
@@ -395,15 +464,28 @@ mod tests {
     #[test]
     fn unwalk_inverts_walk() {
         for (w, h) in [(12usize, 5usize), (3, 17), (64, 32)] {
-            let t = Hierarchical2D::from_fn(w, h, |x, y| if (x + y) % 4 == 0 { 0.0 } else { (1 + x * y) as f32 }).unwrap();
+            let t = Hierarchical2D::from_fn(w, h, |x, y| {
+                if (x + y) % 4 == 0 {
+                    0.0
+                } else {
+                    (1 + x * y) as f32
+                }
+            })
+            .unwrap();
             for i in 0..=64 {
                 for j in 0..=64 {
                     let u = Vec2::new(i as f32 / 64.0, j as f32 / 64.0);
                     let c = t.walk(u);
-                    assert!(t.cell_density(c.x, c.y) > 0.0, "{w}×{h}: a cell of weight 0 was drawn at {u}");
+                    assert!(
+                        t.cell_density(c.x, c.y) > 0.0,
+                        "{w}×{h}: a cell of weight 0 was drawn at {u}"
+                    );
                     let back = t.unwalk(c.x, c.y, c.t).unwrap();
                     // A dozen f64 choices and their inverses, rounded to f32 at the end.
-                    assert!((back - u).abs().max_element() < 1e-6, "{w}×{h}: {u} → {back}");
+                    assert!(
+                        (back - u).abs().max_element() < 1e-6,
+                        "{w}×{h}: {u} → {back}"
+                    );
                 }
             }
         }

@@ -70,7 +70,9 @@ impl VonMisesFisher {
     /// The distribution of concentration `kappa`; `None` unless it is finite and ≥ 0.
     #[must_use]
     pub fn new(kappa: f32) -> Option<VonMisesFisher> {
-        (kappa >= 0.0 && kappa.is_finite()).then_some(VonMisesFisher { kappa: kappa as f64 })
+        (kappa >= 0.0 && kappa.is_finite()).then_some(VonMisesFisher {
+            kappa: kappa as f64,
+        })
     }
 
     /// The concentration κ.
@@ -94,12 +96,23 @@ impl Warp for VonMisesFisher {
     fn sample(&self, u: Vec2) -> Vec3 {
         // ξ below the smallest positive f32 is taken as it: the density there, ≥ κξ/(2π),
         // stays a positive f32 (at ξ = 0 a sharp lobe's back pole, e^{−2κ}, underflows).
-        let (k, xi) = (self.kappa, (u.x as f64).clamp(f32::from_bits(1) as f64, 1.0));
+        let (k, xi) = (
+            self.kappa,
+            (u.x as f64).clamp(f32::from_bits(1) as f64, 1.0),
+        );
         // ln(ξ + (1 − ξ) e^{−2κ}) = ln(1 + a): by ln_1p where 1 + a is not small, and
         // from its terms where it is (1 − ξ rounds to 1 for the smallest ξ).
         let a = (1.0 - xi) * (-2.0 * k).exp_m1();
-        let ln = if a < -0.5 { (xi + (1.0 - xi) * (-2.0 * k).exp()).ln() } else { a.ln_1p() };
-        let omc = if k < VMF_UNIFORM { 2.0 * (1.0 - xi) } else { -ln / k };
+        let ln = if a < -0.5 {
+            (xi + (1.0 - xi) * (-2.0 * k).exp()).ln()
+        } else {
+            a.ln_1p()
+        };
+        let omc = if k < VMF_UNIFORM {
+            2.0 * (1.0 - xi)
+        } else {
+            -ln / k
+        };
         polar(omc.clamp(0.0, 2.0), u.y)
     }
     fn pdf(&self, w: Vec3) -> f32 {
@@ -108,13 +121,23 @@ impl Warp for VonMisesFisher {
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         let omc = one_minus_cos(w)?;
         let k = self.kappa;
-        let xi = if k < VMF_UNIFORM { 1.0 - omc / 2.0 } else { ((-k * omc).exp_m1() - (-2.0 * k).exp_m1()) / -(-2.0 * k).exp_m1() };
-        Some(Vec2::new(xi.clamp(0.0, 1.0) as f32, azimuth_to_unit(w.y.atan2(w.x))))
+        let xi = if k < VMF_UNIFORM {
+            1.0 - omc / 2.0
+        } else {
+            ((-k * omc).exp_m1() - (-2.0 * k).exp_m1()) / -(-2.0 * k).exp_m1()
+        };
+        Some(Vec2::new(
+            xi.clamp(0.0, 1.0) as f32,
+            azimuth_to_unit(w.y.atan2(w.x)),
+        ))
     }
     fn domain(&self) -> Domain {
         // Where the mass is: beyond 1 − μ = 16/κ lies e⁻¹⁶/(1 − e^{−2κ}) of it. The
         // harness still checks the rest.
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: (16.0 / self.kappa).min(2.0) as f32 }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: (16.0 / self.kappa).min(2.0) as f32,
+        }
     }
 }
 
@@ -166,7 +189,9 @@ impl BeckmannNormals {
     /// The normals of roughness `alpha`; `None` unless it is finite and > 0.
     #[must_use]
     pub fn new(alpha: f32) -> Option<BeckmannNormals> {
-        (alpha > 0.0 && alpha.is_finite()).then_some(BeckmannNormals { alpha: alpha as f64 })
+        (alpha > 0.0 && alpha.is_finite()).then_some(BeckmannNormals {
+            alpha: alpha as f64,
+        })
     }
 
     /// The roughness α.
@@ -212,13 +237,19 @@ impl Warp for BeckmannNormals {
         }
         let tan2 = (d.x * d.x + d.y * d.y) / (d.z * d.z);
         let xi = -(-tan2 / (self.alpha * self.alpha)).exp_m1();
-        Some(Vec2::new(xi.clamp(0.0, 1.0) as f32, azimuth_to_unit(h.y.atan2(h.x))))
+        Some(Vec2::new(
+            xi.clamp(0.0, 1.0) as f32,
+            azimuth_to_unit(h.y.atan2(h.x)),
+        ))
     }
     fn domain(&self) -> Domain {
         // Where the mass is: beyond tan² θ = 16 α² lies e⁻¹⁶ of it.
         let tan2 = 16.0 * self.alpha * self.alpha;
         let sec = (1.0 + tan2).sqrt();
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: (tan2 / (sec * (1.0 + sec))).min(1.0) as f32 }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: (tan2 / (sec * (1.0 + sec))).min(1.0) as f32,
+        }
     }
 }
 
@@ -228,7 +259,11 @@ mod tests {
 
     #[test]
     fn parameters_out_of_range_are_refused() {
-        assert!(VonMisesFisher::new(-1.0).is_none() && VonMisesFisher::new(f32::NAN).is_none() && VonMisesFisher::new(f32::INFINITY).is_none());
+        assert!(
+            VonMisesFisher::new(-1.0).is_none()
+                && VonMisesFisher::new(f32::NAN).is_none()
+                && VonMisesFisher::new(f32::INFINITY).is_none()
+        );
         assert!(BeckmannNormals::new(0.0).is_none() && BeckmannNormals::new(f32::NAN).is_none());
         assert!(VonMisesFisher::new(0.0).is_some() && BeckmannNormals::new(1e-3).is_some());
     }
@@ -248,6 +283,9 @@ mod tests {
         let w = sharp.sample(Vec2::new(0.5, 0.0));
         // 1 − μ = ln 2/κ at the median: θ = √(2 ln 2/κ).
         let theta = (w.x as f64).atan2(w.z as f64);
-        assert!((theta / (2.0 * 2f64.ln() / 1e6).sqrt() - 1.0).abs() < 1e-5, "{theta}");
+        assert!(
+            (theta / (2.0 * 2f64.ln() / 1e6).sqrt() - 1.0).abs() < 1e-5,
+            "{theta}"
+        );
     }
 }

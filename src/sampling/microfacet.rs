@@ -176,18 +176,32 @@ impl TrowbridgeReitz {
             return h;
         }
         let inside = (wo + Vec3::Z).normalize().as_dvec3();
-        super::pull_inside(h.as_dvec3(), inside, |v| self.visible_normal_pdf(wo, v) > 0.0)
+        super::pull_inside(h.as_dvec3(), inside, |v| {
+            self.visible_normal_pdf(wo, v) > 0.0
+        })
     }
 
     /// The stretched view direction `ωh` and the orthonormal pair `(T1, T2)` spanning the
     /// disk perpendicular to it, `T1` horizontal.
     #[inline]
     fn visible_frame(&self, wo: Vec3) -> (Vec3, Vec3, Vec3) {
-        debug_assert!(crate::vector::is_unit(wo), "TrowbridgeReitz: wo must be unit length, |wo| = {}", wo.length());
-        debug_assert!(wo.z >= 0.0, "TrowbridgeReitz: wo must be above the macro-surface (wo.z = {} < 0)", wo.z);
+        debug_assert!(
+            crate::vector::is_unit(wo),
+            "TrowbridgeReitz: wo must be unit length, |wo| = {}",
+            wo.length()
+        );
+        debug_assert!(
+            wo.z >= 0.0,
+            "TrowbridgeReitz: wo must be above the macro-surface (wo.z = {} < 0)",
+            wo.z
+        );
         let wh = Vec3::new(self.alpha_x * wo.x, self.alpha_y * wo.y, wo.z.max(0.0)).normalize();
         let len2 = wh.x * wh.x + wh.y * wh.y;
-        let t1 = if len2 > 0.0 { Vec3::new(-wh.y, wh.x, 0.0) / len2.sqrt() } else { Vec3::X };
+        let t1 = if len2 > 0.0 {
+            Vec3::new(-wh.y, wh.x, 0.0) / len2.sqrt()
+        } else {
+            Vec3::X
+        };
         (wh, t1, wh.cross(t1))
     }
 
@@ -237,7 +251,9 @@ impl TrowbridgeReitz {
         if self.reflection_pdf(wo, wi) > 0.0 {
             return wi;
         }
-        super::pull_inside(wi.as_dvec3(), glam::DVec3::Z, |v| self.reflection_pdf(wo, v) > 0.0)
+        super::pull_inside(wi.as_dvec3(), glam::DVec3::Z, |v| {
+            self.reflection_pdf(wo, v) > 0.0
+        })
     }
 
     /// `p(ωi) = D_ωo(h) / (4 ωo·h)` with `h = (ωo + ωi)/|ωo + ωi|`.
@@ -304,7 +320,10 @@ impl Warp for VisibleNormals {
         self.distribution.invert_visible_normal(self.wo, h)
     }
     fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: self.distribution.cap(8.0, 1.0) }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: self.distribution.cap(8.0, 1.0),
+        }
     }
 }
 
@@ -332,7 +351,10 @@ impl Warp for VisibleReflection {
     fn domain(&self) -> Domain {
         // About the mirror direction; reflection doubles angles, so 4× the normals' cap.
         let mirror = Vec3::new(-self.wo.x, -self.wo.y, self.wo.z);
-        Domain::Cap { axis: mirror, one_minus_cos: self.distribution.cap(32.0, 2.0) }
+        Domain::Cap {
+            axis: mirror,
+            one_minus_cos: self.distribution.cap(32.0, 2.0),
+        }
     }
 }
 

@@ -51,24 +51,34 @@ mod triangle;
 mod windowed;
 
 // Every public item by name: a new item in a submodule is exported only when listed here.
-pub use disk::{
-    UniformDiskConcentric, UniformDiskPolar, invert_uniform_disk_concentric, invert_uniform_disk_polar,
-    uniform_disk_concentric, uniform_disk_pdf, uniform_disk_polar,
-};
-pub use distribution::{AliasTable, ContinuousSample, DiscreteSample, Distribution1D, Distribution2D, DistributionError, RemappedSample};
 pub use compact::CompactDistribution2D;
+pub use disk::{
+    UniformDiskConcentric, UniformDiskPolar, invert_uniform_disk_concentric,
+    invert_uniform_disk_polar, uniform_disk_concentric, uniform_disk_pdf, uniform_disk_polar,
+};
+pub use distribution::{
+    AliasTable, ContinuousSample, DiscreteSample, Distribution1D, Distribution2D,
+    DistributionError, RemappedSample,
+};
 pub use environment::EnvironmentMap;
 pub use hierarchical::{Hierarchical2D, MAX_SIDE};
 pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
-pub use octahedral::{EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square, equal_area_square_to_sphere};
+pub use octahedral::{
+    EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square,
+    equal_area_square_to_sphere,
+};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
-pub use shapes::{Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter, TabulatedFilter, Tent, TwoNormal, mitchell_netravali};
+pub use shapes::{
+    Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter,
+    TabulatedFilter, Tent, TwoNormal, mitchell_netravali,
+};
 pub use sphere::{
-    CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere, cosine_hemisphere, cosine_hemisphere_pdf,
-    invert_cosine_hemisphere, invert_uniform_cone, invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone,
-    uniform_cone_pdf, uniform_hemisphere, uniform_hemisphere_pdf, uniform_sphere, uniform_sphere_pdf,
+    CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere,
+    cosine_hemisphere, cosine_hemisphere_pdf, invert_cosine_hemisphere, invert_uniform_cone,
+    invert_uniform_hemisphere, invert_uniform_sphere, uniform_cone, uniform_cone_pdf,
+    uniform_hemisphere, uniform_hemisphere_pdf, uniform_sphere, uniform_sphere_pdf,
 };
 pub use spherical_rectangle::SphericalRectangle;
 pub use spherical_triangle::SphericalTriangle;
@@ -223,10 +233,19 @@ impl<W: Warp<Point = Vec3>> Oriented<W> {
     /// cannot be rotated.
     pub fn new(warp: W, axis: Vec3) -> Oriented<W> {
         assert!(
-            matches!(warp.domain(), Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. }),
+            matches!(
+                warp.domain(),
+                Domain::Sphere
+                    | Domain::Cap { .. }
+                    | Domain::LatLong { .. }
+                    | Domain::EqualAreaSquare { .. }
+            ),
             "Oriented: only direction warps can be rotated"
         );
-        Oriented { warp, frame: crate::frame::Frame::from_normal(axis) }
+        Oriented {
+            warp,
+            frame: crate::frame::Frame::from_normal(axis),
+        }
     }
 }
 
@@ -240,7 +259,9 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
         if self.pdf(w) > 0.0 || !(self.warp.pdf(local) > 0.0) {
             return w;
         }
-        pull_inside(w.as_dvec3().normalize(), self.frame.n.as_dvec3(), |v| self.pdf(v) > 0.0)
+        pull_inside(w.as_dvec3().normalize(), self.frame.n.as_dvec3(), |v| {
+            self.pdf(v) > 0.0
+        })
     }
     fn pdf(&self, w: Vec3) -> f32 {
         self.warp.pdf(self.frame.to_local(w))
@@ -250,7 +271,13 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
     }
     fn domain(&self) -> Domain {
         match self.warp.domain() {
-            Domain::Cap { axis, one_minus_cos } => Domain::Cap { axis: self.frame.to_world(axis), one_minus_cos },
+            Domain::Cap {
+                axis,
+                one_minus_cos,
+            } => Domain::Cap {
+                axis: self.frame.to_world(axis),
+                one_minus_cos,
+            },
             // A turned grid's pixel edges are no longer the chart's.
             Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => Domain::Sphere,
             other => other,
@@ -297,7 +324,11 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
         const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: t + MAGIC rounds t to an integer
         t - ((t + MAGIC) - MAGIC)
     }
-    let t = if t.abs() < 16_384.0 { t } else { whole_turns_off(t) };
+    let t = if t.abs() < 16_384.0 {
+        t
+    } else {
+        whole_turns_off(t)
+    };
     // Round t to a multiple of 1/256 by adding 1.5·2¹⁵, where the f32 spacing is 2⁻⁸
     // (`f32::round` is a library call on baseline x86-64): the sum's low 8 mantissa bits
     // are then k mod 256, and `m − M` is k/256 exactly, so `r` is exact too.
@@ -384,7 +415,11 @@ pub(crate) fn azimuth_to_unit(phi: f32) -> f32 {
 /// (at most 12 tries; the first that rounds inside is kept), so the density changes
 /// only on a band of that width along the edge, far below f32's resolution of the
 /// directions themselves.
-pub(crate) fn pull_inside(w: glam::DVec3, inside: glam::DVec3, contains: impl Fn(Vec3) -> bool) -> Vec3 {
+pub(crate) fn pull_inside(
+    w: glam::DVec3,
+    inside: glam::DVec3,
+    contains: impl Fn(Vec3) -> bool,
+) -> Vec3 {
     let mut v = w.as_vec3().normalize();
     let mut t = 1e-7;
     while !contains(v) && t < 1.0 {
@@ -415,7 +450,11 @@ mod tests {
         for (k, row) in SINCOS_TABLE.0.iter().enumerate() {
             let (s, c) = (std::f64::consts::TAU * k as f64 / 256.0).sin_cos();
             let want = [rounded(s), rounded(c), rounded(c), rounded(-s)];
-            assert_eq!(row.map(f32::to_bits), want.map(f32::to_bits), "row {k}: {row:?}, want {want:?}");
+            assert_eq!(
+                row.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "row {k}: {row:?}, want {want:?}"
+            );
         }
     }
 
@@ -427,18 +466,25 @@ mod tests {
             let t = k as f32 / (1 << 18) as f32;
             let (s, c) = sincos_turns(t);
             let x = std::f64::consts::TAU * t as f64;
-            worst = worst.max((s as f64 - x.sin()).abs()).max((c as f64 - x.cos()).abs());
+            worst = worst
+                .max((s as f64 - x.sin()).abs())
+                .max((c as f64 - x.cos()).abs());
         }
         // And over the whole documented range |t| < 2²⁰, where the f32 t keeps fewer
         // fraction bits (at 2¹⁹ only 4): 2·10⁵ values from an LCG, against f64 of the same
         // f32 t.
         let mut state = 0x2545_f491_4f6c_dd1du64;
         for _ in 0..200_000 {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            let t = ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) as f32 * ((1 << 20) as f32).next_down();
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let t = ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) as f32
+                * ((1 << 20) as f32).next_down();
             let (s, c) = sincos_turns(t);
             let x = std::f64::consts::TAU * (t as f64).rem_euclid(1.0);
-            worst = worst.max((s as f64 - x.sin()).abs()).max((c as f64 - x.cos()).abs());
+            worst = worst
+                .max((s as f64 - x.sin()).abs())
+                .max((c as f64 - x.cos()).abs());
         }
         println!("sincos_turns: max abs error {worst:e}");
         // 2⁻²³: one ulp of values near 1 (documented bound).

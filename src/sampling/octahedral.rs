@@ -4,8 +4,8 @@
 
 use glam::{DVec2, Vec2, Vec3};
 
-use super::distribution::DistributionError;
 use super::compact::CompactDistribution2D;
+use super::distribution::DistributionError;
 use super::environment::pulled_into_pixel;
 use super::{Domain, Warp, sincos_turns};
 
@@ -45,12 +45,19 @@ use super::{Domain, Warp, sincos_turns};
 /// ```
 #[must_use]
 pub fn equal_area_square_to_sphere(u: Vec2) -> Vec3 {
-    let (a, b) = (2.0 * u.x.clamp(0.0, 1.0) - 1.0, 2.0 * u.y.clamp(0.0, 1.0) - 1.0);
+    let (a, b) = (
+        2.0 * u.x.clamp(0.0, 1.0) - 1.0,
+        2.0 * u.y.clamp(0.0, 1.0) - 1.0,
+    );
     let (ap, bp) = (a.abs(), b.abs());
     let signed = 1.0 - (ap + bp);
     let r = 1.0 - signed.abs();
     // φ in turns, in [0, 1/4] within the quadrant; at r = 0 (a pole) any φ will do.
-    let turns = if r > 0.0 { 0.125 * ((bp - ap) / r + 1.0) } else { 0.0 };
+    let turns = if r > 0.0 {
+        0.125 * ((bp - ap) / r + 1.0)
+    } else {
+        0.0
+    };
     let (s, c) = sincos_turns(turns.clamp(0.0, 0.25));
     let z = (1.0 - r * r).copysign(signed);
     let sin_theta = r * (2.0 - r * r).max(0.0).sqrt();
@@ -84,7 +91,10 @@ pub fn equal_area_sphere_to_square(w: Vec3) -> Vec2 {
     }
     let a = ap.copysign(d.x);
     let b = bp.copysign(d.y);
-    Vec2::new((0.5 * (a + 1.0)).clamp(0.0, 1.0) as f32, (0.5 * (b + 1.0)).clamp(0.0, 1.0) as f32)
+    Vec2::new(
+        (0.5 * (a + 1.0)).clamp(0.0, 1.0) as f32,
+        (0.5 * (b + 1.0)).clamp(0.0, 1.0) as f32,
+    )
 }
 
 /// Uniform directions on the sphere through the equal-area octahedral map: density
@@ -100,7 +110,11 @@ impl Warp for EqualAreaSphere {
         equal_area_square_to_sphere(u)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        if w.is_finite() && w.length_squared() > 0.0 { 0.25 * std::f32::consts::FRAC_1_PI } else { 0.0 }
+        if w.is_finite() && w.length_squared() > 0.0 {
+            0.25 * std::f32::consts::FRAC_1_PI
+        } else {
+            0.0
+        }
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         Some(equal_area_sphere_to_square(w))
@@ -152,11 +166,18 @@ impl EqualAreaEnvironmentMap {
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
     /// `size²`, [`DistributionError::InvalidWeight`] for a negative, NaN or infinite
     /// value, [`DistributionError::TooLarge`] for a side above 2²³ pixels.
-    pub fn new(luminance: &[f32], size: usize) -> Result<EqualAreaEnvironmentMap, DistributionError> {
+    pub fn new(
+        luminance: &[f32],
+        size: usize,
+    ) -> Result<EqualAreaEnvironmentMap, DistributionError> {
         // A table of zeros samples its square uniformly: here, the sphere.
         let table = CompactDistribution2D::new(luminance, size, size)?;
         let integral = 4.0 * std::f64::consts::PI * table.integral();
-        Ok(EqualAreaEnvironmentMap { table, size, integral })
+        Ok(EqualAreaEnvironmentMap {
+            table,
+            size,
+            integral,
+        })
     }
 
     /// Bytes held by the map ([`CompactDistribution2D::bytes`]).
@@ -192,7 +213,10 @@ impl EqualAreaEnvironmentMap {
 
     fn pixel_of(&self, p: Vec2) -> (usize, usize) {
         let n = self.size as f32;
-        (((p.x * n) as usize).min(self.size - 1), ((p.y * n) as usize).min(self.size - 1))
+        (
+            ((p.x * n) as usize).min(self.size - 1),
+            ((p.y * n) as usize).min(self.size - 1),
+        )
     }
 }
 
@@ -219,7 +243,9 @@ impl Warp for EqualAreaEnvironmentMap {
         }
         let (x, y) = self.pixel(w);
         let n = self.size as f32;
-        self.table.pdf((Vec2::new(x as f32, y as f32) + 0.5) / n) * 0.25 * std::f32::consts::FRAC_1_PI
+        self.table.pdf((Vec2::new(x as f32, y as f32) + 0.5) / n)
+            * 0.25
+            * std::f32::consts::FRAC_1_PI
     }
     /// `None` for a direction on a black pixel (which no `u` reaches).
     fn invert(&self, w: Vec3) -> Option<Vec2> {
@@ -230,10 +256,15 @@ impl Warp for EqualAreaEnvironmentMap {
         // The table's inverse needs the point in the pixel that `pdf` sees.
         let (x, y) = self.pixel_of(p);
         let n = self.size as f32;
-        let inside = p.clamp(Vec2::new(x as f32, y as f32) / n, (Vec2::new(x as f32 + 1.0, y as f32 + 1.0) / n).map(f32::next_down));
+        let inside = p.clamp(
+            Vec2::new(x as f32, y as f32) / n,
+            (Vec2::new(x as f32 + 1.0, y as f32 + 1.0) / n).map(f32::next_down),
+        );
         self.table.invert(inside)
     }
     fn domain(&self) -> Domain {
-        Domain::EqualAreaSquare { size: self.size as u32 }
+        Domain::EqualAreaSquare {
+            size: self.size as u32,
+        }
     }
 }

@@ -70,7 +70,11 @@ pub struct AsymmetryError(pub f32);
 
 impl std::fmt::Display for AsymmetryError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "a Henyey–Greenstein asymmetry g must be finite and in (−1, 1), got {}", self.0)
+        write!(
+            f,
+            "a Henyey–Greenstein asymmetry g must be finite and in (−1, 1), got {}",
+            self.0
+        )
     }
 }
 
@@ -83,7 +87,11 @@ impl HenyeyGreenstein {
     ///
     /// [`AsymmetryError`] unless `−1 < g < 1` (at ±1 it is a delta, no density).
     pub fn new(g: f32) -> Result<HenyeyGreenstein, AsymmetryError> {
-        if g > -1.0 && g < 1.0 { Ok(HenyeyGreenstein { g: g as f64 }) } else { Err(AsymmetryError(g)) }
+        if g > -1.0 && g < 1.0 {
+            Ok(HenyeyGreenstein { g: g as f64 })
+        } else {
+            Err(AsymmetryError(g))
+        }
     }
 
     /// The asymmetry `g`, the mean cosine of the scattering angle.
@@ -123,7 +131,9 @@ impl Warp for HenyeyGreenstein {
     fn sample(&self, u: Vec2) -> Vec3 {
         let (g, xi) = (self.g, (u.x as f64).clamp(0.0, 1.0));
         let d = 1.0 - g + 2.0 * g * xi;
-        let mu = ((2.0 * xi * (1.0 + g * g) * (1.0 - g + g * xi) - (1.0 - g) * (1.0 - g)) / (d * d)).clamp(-1.0, 1.0);
+        let mu = ((2.0 * xi * (1.0 + g * g) * (1.0 - g + g * xi) - (1.0 - g) * (1.0 - g))
+            / (d * d))
+            .clamp(-1.0, 1.0);
         let sin = ((1.0 - mu) * (1.0 + mu)).max(0.0).sqrt();
         let (s, c) = sincos_turns(u.y);
         DVec3::new(sin * c as f64, sin * s as f64, mu).as_vec3()
@@ -143,7 +153,10 @@ impl Warp for HenyeyGreenstein {
         let (g, mu) = (self.g, (w.z as f64 / len).clamp(-1.0, 1.0));
         let r = (1.0 + g * g - 2.0 * g * mu).max(0.0).sqrt();
         let xi = (1.0 - g) * (1.0 + mu) / (r * (1.0 + g + r));
-        Some(Vec2::new(xi.clamp(0.0, 1.0) as f32, azimuth_to_unit(w.y.atan2(w.x))))
+        Some(Vec2::new(
+            xi.clamp(0.0, 1.0) as f32,
+            azimuth_to_unit(w.y.atan2(w.x)),
+        ))
     }
     fn domain(&self) -> Domain {
         Domain::Sphere
@@ -170,8 +183,14 @@ mod tests {
     fn the_sample_reaches_both_poles_and_is_uniform_at_g_zero() {
         for g in [-0.9, -1e-6, 0.0, 1e-6, 0.5, 0.999] {
             let hg = HenyeyGreenstein::new(g).unwrap();
-            assert!((hg.sample(Vec2::new(0.0, 0.3)).z + 1.0).abs() < 1e-6, "g = {g}");
-            assert!((hg.sample(Vec2::new(1.0, 0.3)).z - 1.0).abs() < 1e-6, "g = {g}");
+            assert!(
+                (hg.sample(Vec2::new(0.0, 0.3)).z + 1.0).abs() < 1e-6,
+                "g = {g}"
+            );
+            assert!(
+                (hg.sample(Vec2::new(1.0, 0.3)).z - 1.0).abs() < 1e-6,
+                "g = {g}"
+            );
         }
         let hg = HenyeyGreenstein::new(0.0).unwrap();
         for xi in [0.1f32, 0.25, 0.6, 0.9] {

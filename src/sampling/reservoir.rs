@@ -66,7 +66,11 @@ impl<T: Copy> Reservoir<T> {
     /// An empty reservoir.
     #[must_use]
     pub fn new() -> Reservoir<T> {
-        Reservoir { sample: None, weight_sum: 0.0, count: 0 }
+        Reservoir {
+            sample: None,
+            weight_sum: 0.0,
+            count: 0,
+        }
     }
 
     /// Offers `x` with weight `w` (≥ 0 and finite; anything else counts as 0), with
@@ -74,7 +78,11 @@ impl<T: Copy> Reservoir<T> {
     /// including `w`. Returns whether it did.
     pub fn update(&mut self, x: T, w: f32, u: f32) -> bool {
         self.count += 1;
-        let w = if w > 0.0 && w.is_finite() { w as f64 } else { return false };
+        let w = if w > 0.0 && w.is_finite() {
+            w as f64
+        } else {
+            return false;
+        };
         self.weight_sum += w;
         let keep = (u as f64) < w / self.weight_sum;
         if keep {
@@ -158,5 +166,9 @@ pub fn resample<W: Warp>(
         }
     }
     let point = r.sample()?;
-    Some(RisSample { point, target: kept_target, weight: r.contribution_weight(kept_target) })
+    Some(RisSample {
+        point,
+        target: kept_target,
+        weight: r.contribution_weight(kept_target),
+    })
 }

@@ -29,7 +29,10 @@ const U_MIN: f32 = 1.0 / 33_554_432.0; // 2⁻²⁵
 const U_MAX: f32 = 1.0 - 1.0 / 16_777_216.0; // 1 − 2⁻²⁴, the largest f32 below 1
 
 fn rectangle(lo: f32, hi: f32) -> Domain {
-    Domain::Rectangle { min: Vec2::new(lo, 0.0), max: Vec2::new(hi, 1.0) }
+    Domain::Rectangle {
+        min: Vec2::new(lo, 0.0),
+        max: Vec2::new(hi, 1.0),
+    }
 }
 
 /// The density `∝ (1 − x) a + x b` on `[0, 1]`, for `a, b ≥ 0`, `a + b > 0` (pbrt-v4's
@@ -58,13 +61,21 @@ impl Linear {
     pub fn sample_1d(&self, u: f32) -> f32 {
         let (a, b, u) = (self.a as f64, self.b as f64, u.clamp(0.0, 1.0) as f64);
         let d = a + ((1.0 - u) * a * a + u * b * b).sqrt();
-        if d == 0.0 { 0.0 } else { ((u * (a + b) / d) as f32).min(1.0) }
+        if d == 0.0 {
+            0.0
+        } else {
+            ((u * (a + b) / d) as f32).min(1.0)
+        }
     }
 
     /// The density at `x` (0 outside `[0, 1]`).
     #[must_use]
     pub fn pdf_1d(&self, x: f32) -> f32 {
-        if (0.0..=1.0).contains(&x) { 2.0 * ((1.0 - x) * self.a + x * self.b) / (self.a + self.b) } else { 0.0 }
+        if (0.0..=1.0).contains(&x) {
+            2.0 * ((1.0 - x) * self.a + x * self.b) / (self.a + self.b)
+        } else {
+            0.0
+        }
     }
 
     /// `F(x)`, the `u` that gives `x`.
@@ -99,7 +110,10 @@ impl Bilinear {
 
     /// The two linear densities: `y`'s marginal, and `x`'s given `y`.
     fn marginal(&self) -> Linear {
-        Linear { a: self.w[0] + self.w[1], b: self.w[2] + self.w[3] }
+        Linear {
+            a: self.w[0] + self.w[1],
+            b: self.w[2] + self.w[3],
+        }
     }
 
     fn conditional(&self, y: f32) -> Linear {
@@ -107,7 +121,11 @@ impl Bilinear {
         // A row of zero density (both ends 0) is never sampled; uniform there keeps the
         // map defined.
         let (a, b) = (lerp(self.w[0], self.w[2]), lerp(self.w[1], self.w[3]));
-        if a + b > 0.0 { Linear { a, b } } else { Linear { a: 1.0, b: 1.0 } }
+        if a + b > 0.0 {
+            Linear { a, b }
+        } else {
+            Linear { a: 1.0, b: 1.0 }
+        }
     }
 }
 
@@ -122,11 +140,17 @@ impl Warp for Bilinear {
             return 0.0;
         }
         let [w00, w10, w01, w11] = self.w;
-        let b = (1.0 - p.x) * (1.0 - p.y) * w00 + p.x * (1.0 - p.y) * w10 + (1.0 - p.x) * p.y * w01 + p.x * p.y * w11;
+        let b = (1.0 - p.x) * (1.0 - p.y) * w00
+            + p.x * (1.0 - p.y) * w10
+            + (1.0 - p.x) * p.y * w01
+            + p.x * p.y * w11;
         4.0 * b / (w00 + w10 + w01 + w11)
     }
     fn invert(&self, p: Vec2) -> Option<Vec2> {
-        Some(Vec2::new(self.conditional(p.y).invert_1d(p.x), self.marginal().invert_1d(p.y)))
+        Some(Vec2::new(
+            self.conditional(p.y).invert_1d(p.x),
+            self.marginal().invert_1d(p.y),
+        ))
     }
     fn domain(&self) -> Domain {
         Domain::Square
@@ -151,10 +175,19 @@ impl BilinearPatch {
     /// (1,1)); `None` if a corner's area element is 0 (a degenerate corner) or not
     /// finite.
     #[must_use]
-    pub fn new(p00: glam::DVec3, p10: glam::DVec3, p01: glam::DVec3, p11: glam::DVec3) -> Option<BilinearPatch> {
+    pub fn new(
+        p00: glam::DVec3,
+        p10: glam::DVec3,
+        p01: glam::DVec3,
+        p11: glam::DVec3,
+    ) -> Option<BilinearPatch> {
         let p = [p00, p10, p01, p11];
-        let mut patch = BilinearPatch { p, uv: Bilinear { w: [1.0; 4] } };
-        let w = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].map(|(u, v)| patch.area_element(Vec2::new(u, v)) as f32);
+        let mut patch = BilinearPatch {
+            p,
+            uv: Bilinear { w: [1.0; 4] },
+        };
+        let w = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+            .map(|(u, v)| patch.area_element(Vec2::new(u, v)) as f32);
         patch.uv = Bilinear::new(w)?;
         w.iter().all(|&x| x > 0.0).then_some(patch)
     }
@@ -212,21 +245,33 @@ impl Tent {
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
         let u = u.clamp(0.0, 1.0);
-        if u < 0.5 { -self.radius * (1.0 - (2.0 * u).sqrt()) } else { self.radius * (1.0 - (2.0 * (1.0 - u)).sqrt()) }
+        if u < 0.5 {
+            -self.radius * (1.0 - (2.0 * u).sqrt())
+        } else {
+            self.radius * (1.0 - (2.0 * (1.0 - u)).sqrt())
+        }
     }
 
     /// The density at `x` (0 outside `[−r, r]`).
     #[must_use]
     pub fn pdf_1d(&self, x: f32) -> f32 {
         let r = self.radius;
-        if x.abs() <= r { (r - x.abs()) / (r * r) } else { 0.0 }
+        if x.abs() <= r {
+            (r - x.abs()) / (r * r)
+        } else {
+            0.0
+        }
     }
 
     /// `F(x)`.
     #[must_use]
     pub fn invert_1d(&self, x: f32) -> f32 {
         let t = 1.0 - x.abs().min(self.radius) / self.radius;
-        if x <= 0.0 { 0.5 * t * t } else { 1.0 - 0.5 * t * t }
+        if x <= 0.0 {
+            0.5 * t * t
+        } else {
+            1.0 - 0.5 * t * t
+        }
     }
 }
 
@@ -247,7 +292,10 @@ impl Exponential {
     /// The density of rate `rate`; `None` unless it is positive and finite.
     #[must_use]
     pub fn new(rate: f32) -> Option<Exponential> {
-        (rate > 0.0 && rate.is_finite()).then_some(Exponential { rate, mean: 1.0 / rate })
+        (rate > 0.0 && rate.is_finite()).then_some(Exponential {
+            rate,
+            mean: 1.0 / rate,
+        })
     }
 
     /// The point for `u ∈ [0, 1]`: `x = −ln(u)/a`, the mirror image of `−ln(1 − u)/a` (the
@@ -262,7 +310,11 @@ impl Exponential {
     /// The density at `x` (0 for `x < 0`).
     #[must_use]
     pub fn pdf_1d(&self, x: f32) -> f32 {
-        if x >= 0.0 { self.rate * (-self.rate * x).exp() } else { 0.0 }
+        if x >= 0.0 {
+            self.rate * (-self.rate * x).exp()
+        } else {
+            0.0
+        }
     }
 
     /// The `u` that gives `x`: `e^{−a x}` (`1 − F(x)`, see [`Exponential::sample_1d`]).
@@ -298,13 +350,20 @@ impl Logistic {
         }
         let cdf = |x: f32| 1.0 / (1.0 + (-(x as f64) / scale as f64).exp());
         let (f_min, f_max) = (cdf(min), cdf(max));
-        (f_max > f_min).then_some(Logistic { scale, min, max, f_min, mass: f_max - f_min })
+        (f_max > f_min).then_some(Logistic {
+            scale,
+            min,
+            max,
+            f_min,
+            mass: f_max - f_min,
+        })
     }
 
     /// The point for `u ∈ [0, 1]` (the whole logistic's within `17.4 s` of 0).
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        let v = (self.f_min + u.clamp(0.0, 1.0) as f64 * self.mass).clamp(U_MIN as f64, U_MAX as f64);
+        let v =
+            (self.f_min + u.clamp(0.0, 1.0) as f64 * self.mass).clamp(U_MIN as f64, U_MAX as f64);
         ((self.scale as f64 * (v / (1.0 - v)).ln()) as f32).clamp(self.min, self.max)
     }
 
@@ -326,7 +385,10 @@ impl Logistic {
     }
 
     fn bounds(&self) -> (f32, f32) {
-        (self.min.max(-18.0 * self.scale), self.max.min(18.0 * self.scale))
+        (
+            self.min.max(-18.0 * self.scale),
+            self.max.min(18.0 * self.scale),
+        )
     }
 }
 
@@ -353,7 +415,8 @@ impl Normal {
     #[must_use]
     #[inline]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        (self.mean as f64 + self.sigma as f64 * inverse_normal_cdf(u.clamp(U_MIN, U_MAX) as f64)) as f32
+        (self.mean as f64 + self.sigma as f64 * inverse_normal_cdf(u.clamp(U_MIN, U_MAX) as f64))
+            as f32
     }
 
     /// The density at `x`.
@@ -452,7 +515,9 @@ fn erfc(x: f64) -> f64 {
             + t * (0.374_091_96
                 + t * (0.096_784_18
                     + t * (-0.186_288_06
-                        + t * (0.278_868_07 + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
     let r = t * poly.exp();
     if x >= 0.0 { r } else { 2.0 - r }
 }
@@ -460,13 +525,39 @@ fn erfc(x: f64) -> f64 {
 /// `Φ⁻¹(p)` for `p ∈ (0, 1)` (Acklam 2003: rational fits in the centre and the tails).
 #[inline]
 fn inverse_normal_cdf(p: f64) -> f64 {
-    const A: [f64; 6] = [-3.969_683_028_665_376e1, 2.209_460_984_245_205e2, -2.759_285_104_469_687e2, 1.383_577_518_672_69e2, -3.066_479_806_614_716e1, 2.506_628_277_459_239];
-    const B: [f64; 5] = [-5.447_609_879_822_406e1, 1.615_858_368_580_409e2, -1.556_989_798_598_866e2, 6.680_131_188_771_972e1, -1.328_068_155_288_572e1];
-    const C: [f64; 6] = [-7.784_894_002_430_293e-3, -3.223_964_580_411_365e-1, -2.400_758_277_161_838, -2.549_732_539_343_734, 4.374_664_141_464_968, 2.938_163_982_698_783];
-    const D: [f64; 4] = [7.784_695_709_041_462e-3, 3.224_671_290_700_398e-1, 2.445_134_137_142_996, 3.754_408_661_907_416];
+    const A: [f64; 6] = [
+        -3.969_683_028_665_376e1,
+        2.209_460_984_245_205e2,
+        -2.759_285_104_469_687e2,
+        1.383_577_518_672_69e2,
+        -3.066_479_806_614_716e1,
+        2.506_628_277_459_239,
+    ];
+    const B: [f64; 5] = [
+        -5.447_609_879_822_406e1,
+        1.615_858_368_580_409e2,
+        -1.556_989_798_598_866e2,
+        6.680_131_188_771_972e1,
+        -1.328_068_155_288_572e1,
+    ];
+    const C: [f64; 6] = [
+        -7.784_894_002_430_293e-3,
+        -3.223_964_580_411_365e-1,
+        -2.400_758_277_161_838,
+        -2.549_732_539_343_734,
+        4.374_664_141_464_968,
+        2.938_163_982_698_783,
+    ];
+    const D: [f64; 4] = [
+        7.784_695_709_041_462e-3,
+        3.224_671_290_700_398e-1,
+        2.445_134_137_142_996,
+        3.754_408_661_907_416,
+    ];
     let tail = |q: f64| {
         let q = (-2.0 * q.ln()).sqrt();
-        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
     };
     if p < 0.024_25 {
         tail(p)
@@ -475,7 +566,8 @@ fn inverse_normal_cdf(p: f64) -> f64 {
     } else {
         let q = p - 0.5;
         let r = q * q;
-        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
+            / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
     }
 }
 
@@ -492,7 +584,13 @@ impl Warp for TwoNormal {
     type Point = Vec2;
     #[inline]
     fn sample(&self, u: Vec2) -> Vec2 {
-        let r = (2.0 * Exponential { rate: 1.0, mean: 1.0 }.sample_1d(u.x)).sqrt();
+        let r = (2.0
+            * Exponential {
+                rate: 1.0,
+                mean: 1.0,
+            }
+            .sample_1d(u.x))
+        .sqrt();
         let (s, c) = super::sincos_turns(u.y.clamp(0.0, 1.0));
         Vec2::new(r * c, r * s)
     }
@@ -503,10 +601,16 @@ impl Warp for TwoNormal {
         let q = p.as_dvec2();
         let phi = q.y.atan2(q.x) / TAU;
         let u1 = if phi < 0.0 { phi + 1.0 } else { phi };
-        Some(Vec2::new((-0.5 * q.length_squared()).exp() as f32, (u1 as f32).min(1.0)))
+        Some(Vec2::new(
+            (-0.5 * q.length_squared()).exp() as f32,
+            (u1 as f32).min(1.0),
+        ))
     }
     fn domain(&self) -> Domain {
-        Domain::Rectangle { min: Vec2::splat(-6.0), max: Vec2::splat(6.0) }
+        Domain::Rectangle {
+            min: Vec2::splat(-6.0),
+            max: Vec2::splat(6.0),
+        }
     }
 }
 
@@ -519,7 +623,11 @@ macro_rules! lifted {
                 Vec2::new(self.sample_1d(u.x), u.y)
             }
             fn pdf(&self, p: Vec2) -> f32 {
-                if (0.0..=1.0).contains(&p.y) { self.pdf_1d(p.x) } else { 0.0 }
+                if (0.0..=1.0).contains(&p.y) {
+                    self.pdf_1d(p.x)
+                } else {
+                    0.0
+                }
             }
             fn invert(&self, p: Vec2) -> Option<Vec2> {
                 Some(Vec2::new(self.invert_1d(p.x), p.y))
@@ -562,7 +670,11 @@ pub struct PixelFilter {
 enum FilterKind {
     Tent,
     /// σ, and `Φ(−r/σ)`, `Φ(r/σ) − Φ(−r/σ)` per axis.
-    Gaussian { sigma: f32, lo: [f64; 2], mass: [f64; 2] },
+    Gaussian {
+        sigma: f32,
+        lo: [f64; 2],
+        mass: [f64; 2],
+    },
 }
 
 impl PixelFilter {
@@ -570,7 +682,10 @@ impl PixelFilter {
     /// positive and finite.
     #[must_use]
     pub fn tent(radius: Vec2) -> Option<PixelFilter> {
-        (radius.min_element() > 0.0 && radius.is_finite()).then_some(PixelFilter { kind: FilterKind::Tent, radius })
+        (radius.min_element() > 0.0 && radius.is_finite()).then_some(PixelFilter {
+            kind: FilterKind::Tent,
+            radius,
+        })
     }
 
     /// The Gaussian of standard deviation `sigma` truncated to `[−r, r]²`; `None` unless
@@ -585,7 +700,14 @@ impl PixelFilter {
             (lo, 1.0 - 2.0 * lo)
         };
         let (x, y) = (axis(radius.x), axis(radius.y));
-        Some(PixelFilter { kind: FilterKind::Gaussian { sigma, lo: [x.0, y.0], mass: [x.1, y.1] }, radius })
+        Some(PixelFilter {
+            kind: FilterKind::Gaussian {
+                sigma,
+                lo: [x.0, y.0],
+                mass: [x.1, y.1],
+            },
+            radius,
+        })
     }
 
     /// The filter's value at the offset `p` (1 at the centre, 0 outside its square).
@@ -595,8 +717,12 @@ impl PixelFilter {
             return 0.0;
         }
         match self.kind {
-            FilterKind::Tent => (1.0 - p.x.abs() / self.radius.x) * (1.0 - p.y.abs() / self.radius.y),
-            FilterKind::Gaussian { sigma, .. } => (-(p.length_squared() as f64) / (2.0 * sigma as f64 * sigma as f64)).exp() as f32,
+            FilterKind::Tent => {
+                (1.0 - p.x.abs() / self.radius.x) * (1.0 - p.y.abs() / self.radius.y)
+            }
+            FilterKind::Gaussian { sigma, .. } => {
+                (-(p.length_squared() as f64) / (2.0 * sigma as f64 * sigma as f64)).exp() as f32
+            }
         }
     }
 
@@ -605,7 +731,9 @@ impl PixelFilter {
     pub fn integral(&self) -> f64 {
         match self.kind {
             FilterKind::Tent => self.radius.x as f64 * self.radius.y as f64,
-            FilterKind::Gaussian { sigma, mass, .. } => TAU * (sigma as f64).powi(2) * mass[0] * mass[1],
+            FilterKind::Gaussian { sigma, mass, .. } => {
+                TAU * (sigma as f64).powi(2) * mass[0] * mass[1]
+            }
         }
     }
 
@@ -622,7 +750,8 @@ impl Warp for PixelFilter {
         let axis = |k: usize, u: f32, r: f32| match self.kind {
             FilterKind::Tent => Tent { radius: r }.sample_1d(u),
             FilterKind::Gaussian { sigma, lo, mass } => {
-                let v = (lo[k] + u.clamp(0.0, 1.0) as f64 * mass[k]).clamp(U_MIN as f64, U_MAX as f64);
+                let v =
+                    (lo[k] + u.clamp(0.0, 1.0) as f64 * mass[k]).clamp(U_MIN as f64, U_MAX as f64);
                 ((sigma as f64 * inverse_normal_cdf(v)) as f32).clamp(-r, r)
             }
         };
@@ -634,12 +763,20 @@ impl Warp for PixelFilter {
     fn invert(&self, p: Vec2) -> Option<Vec2> {
         let axis = |k: usize, x: f32, r: f32| match self.kind {
             FilterKind::Tent => Tent { radius: r }.invert_1d(x),
-            FilterKind::Gaussian { sigma, lo, mass } => (((normal_cdf(x as f64 / sigma as f64) - lo[k]) / mass[k]).clamp(0.0, 1.0)) as f32,
+            FilterKind::Gaussian { sigma, lo, mass } => {
+                (((normal_cdf(x as f64 / sigma as f64) - lo[k]) / mass[k]).clamp(0.0, 1.0)) as f32
+            }
         };
-        Some(Vec2::new(axis(0, p.x, self.radius.x), axis(1, p.y, self.radius.y)))
+        Some(Vec2::new(
+            axis(0, p.x, self.radius.x),
+            axis(1, p.y, self.radius.y),
+        ))
     }
     fn domain(&self) -> Domain {
-        Domain::Rectangle { min: -self.radius, max: self.radius }
+        Domain::Rectangle {
+            min: -self.radius,
+            max: self.radius,
+        }
     }
 }
 
@@ -651,9 +788,14 @@ impl Warp for PixelFilter {
 pub fn mitchell_netravali(x: f32, b: f32, c: f32) -> f32 {
     let x = x.abs();
     let k = if x < 1.0 {
-        (12.0 - 9.0 * b - 6.0 * c) * x * x * x + (-18.0 + 12.0 * b + 6.0 * c) * x * x + (6.0 - 2.0 * b)
+        (12.0 - 9.0 * b - 6.0 * c) * x * x * x
+            + (-18.0 + 12.0 * b + 6.0 * c) * x * x
+            + (6.0 - 2.0 * b)
     } else if x < 2.0 {
-        (-b - 6.0 * c) * x * x * x + (6.0 * b + 30.0 * c) * x * x + (-12.0 * b - 48.0 * c) * x + (8.0 * b + 24.0 * c)
+        (-b - 6.0 * c) * x * x * x
+            + (6.0 * b + 30.0 * c) * x * x
+            + (-12.0 * b - 48.0 * c) * x
+            + (8.0 * b + 24.0 * c)
     } else {
         0.0
     };
@@ -703,18 +845,37 @@ impl<F: Fn(Vec2) -> f32> TabulatedFilter<F> {
     ///
     /// [`DistributionError`](super::DistributionError) from the table: a non-finite
     /// value of `f`, a zero resolution, or `f` zero at every cell centre.
-    pub fn new(f: F, radius: Vec2, (w, h): (usize, usize)) -> Result<TabulatedFilter<F>, super::DistributionError> {
+    pub fn new(
+        f: F,
+        radius: Vec2,
+        (w, h): (usize, usize),
+    ) -> Result<TabulatedFilter<F>, super::DistributionError> {
         if !(radius.min_element() > 0.0 && radius.is_finite()) {
             return Err(super::DistributionError::Empty);
         }
         let centre = |i: usize, n: usize, r: f32| ((i as f32 + 0.5) / n as f32 * 2.0 - 1.0) * r;
-        let values: Vec<f32> = (0..w * h).map(|k| f(Vec2::new(centre(k % w, w, radius.x), centre(k / w, h, radius.y))).abs()).collect();
+        let values: Vec<f32> = (0..w * h)
+            .map(|k| {
+                f(Vec2::new(
+                    centre(k % w, w, radius.x),
+                    centre(k / w, h, radius.y),
+                ))
+                .abs()
+            })
+            .collect();
         let table = super::Distribution2D::new(&values, w, h)?;
-        let abs_integral = values.iter().map(|&v| v as f64).sum::<f64>() * 4.0 * radius.x as f64 * radius.y as f64 / (w * h) as f64;
+        let abs_integral =
+            values.iter().map(|&v| v as f64).sum::<f64>() * 4.0 * radius.x as f64 * radius.y as f64
+                / (w * h) as f64;
         if !(abs_integral > 0.0) {
             return Err(super::DistributionError::AllZero);
         }
-        Ok(TabulatedFilter { f, radius, table, abs_integral })
+        Ok(TabulatedFilter {
+            f,
+            radius,
+            table,
+            abs_integral,
+        })
     }
 
     /// An offset for `u ∈ [0, 1]²` and its weight `f/pdf`.
@@ -723,13 +884,24 @@ impl<F: Fn(Vec2) -> f32> TabulatedFilter<F> {
         let (s, pdf) = self.table.sample_with_pdf(u);
         let offset = (s * 2.0 - Vec2::ONE) * self.radius;
         let pdf = pdf / (4.0 * self.radius.x * self.radius.y);
-        FilterSample { offset, weight: if pdf > 0.0 { (self.f)(offset) / pdf } else { 0.0 } }
+        FilterSample {
+            offset,
+            weight: if pdf > 0.0 {
+                (self.f)(offset) / pdf
+            } else {
+                0.0
+            },
+        }
     }
 
     /// The filter's value at `p` (0 outside its square).
     #[must_use]
     pub fn eval(&self, p: Vec2) -> f32 {
-        if p.abs().cmple(self.radius).all() { (self.f)(p) } else { 0.0 }
+        if p.abs().cmple(self.radius).all() {
+            (self.f)(p)
+        } else {
+            0.0
+        }
     }
 
     /// `∫|f|` of the tabulated `|f|` (the midpoint rule on the table's cells).
@@ -754,7 +926,10 @@ impl<F: Fn(Vec2) -> f32> Warp for TabulatedFilter<F> {
         self.table.invert((p / self.radius + Vec2::ONE) * 0.5)
     }
     fn domain(&self) -> Domain {
-        Domain::Rectangle { min: -self.radius, max: self.radius }
+        Domain::Rectangle {
+            min: -self.radius,
+            max: self.radius,
+        }
     }
 }
 
@@ -771,9 +946,18 @@ mod tests {
         for (i, &(inv_c, ln_c)) in LN_TABLE.iter().enumerate() {
             let edge = |i: u32| f32::from_bits(LN_OFFSET + (i << 18)) as f64;
             let (lo, hi) = (edge(i as u32), edge(i as u32 + 1));
-            let c = if (lo..hi).contains(&1.0) { 1.0 } else { 0.5 * (lo + hi) };
-            let ulps = |a: f64, b: f64| (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE));
-            assert!(ulps(inv_c, 1.0 / c) <= 2.0 && (ln_c - c.ln()).abs() <= 2.0 * f64::EPSILON * c.ln().abs(), "piece {i}");
+            let c = if (lo..hi).contains(&1.0) {
+                1.0
+            } else {
+                0.5 * (lo + hi)
+            };
+            let ulps =
+                |a: f64, b: f64| (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE));
+            assert!(
+                ulps(inv_c, 1.0 / c) <= 2.0
+                    && (ln_c - c.ln()).abs() <= 2.0 * f64::EPSILON * c.ln().abs(),
+                "piece {i}"
+            );
         }
     }
 
@@ -786,8 +970,15 @@ mod tests {
     fn the_fast_logarithm_is_good_to_a_few_ulps() {
         let check = |x: f32| {
             let (got, want) = (ln(x) as f64, (x as f64).ln());
-            let err = if want == 0.0 { got.abs() } else { (got / want - 1.0).abs() };
-            assert!(err.is_finite() && err <= 1e-7, "ln({x:e}) = {got:e}, f64 gives {want:e}");
+            let err = if want == 0.0 {
+                got.abs()
+            } else {
+                (got / want - 1.0).abs()
+            };
+            assert!(
+                err.is_finite() && err <= 1e-7,
+                "ln({x:e}) = {got:e}, f64 gives {want:e}"
+            );
         };
         for k in 0..1 << 20 {
             check(2f32.powf(-26.0 + 46.0 * k as f32 / (1 << 20) as f32));
@@ -797,7 +988,6 @@ mod tests {
             check(x);
             x = f32::from_bits(x.to_bits() + 1);
         }
-
     }
 
     /// `erfc` against values of `erfc` to 10 digits (Abramowitz and Stegun, table 7.1, and
@@ -806,9 +996,19 @@ mod tests {
     /// against each other where either is wrong by more than the fit).
     #[test]
     fn the_normal_cdf_and_its_inverse_agree_with_tables_and_each_other() {
-        for (x, want) in [(0.0, 1.0), (0.5, 0.479_500_122_2), (1.0, 0.157_299_207_1), (2.0, 4.677_734_981e-3), (3.0, 2.209_049_700e-5), (-1.0, 1.842_700_792_9)] {
+        for (x, want) in [
+            (0.0, 1.0),
+            (0.5, 0.479_500_122_2),
+            (1.0, 0.157_299_207_1),
+            (2.0, 4.677_734_981e-3),
+            (3.0, 2.209_049_700e-5),
+            (-1.0, 1.842_700_792_9),
+        ] {
             let got = erfc(x);
-            assert!((got / want - 1.0).abs() <= 1.2e-7, "erfc({x}) = {got}, want {want}");
+            assert!(
+                (got / want - 1.0).abs() <= 1.2e-7,
+                "erfc({x}) = {got}, want {want}"
+            );
         }
         for k in -50..=50 {
             let z = k as f64 / 10.0;

@@ -6,7 +6,10 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
-use super::{Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns, uniform_disk_concentric};
+use super::{
+    Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns,
+    uniform_disk_concentric,
+};
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]
@@ -49,7 +52,10 @@ pub fn uniform_sphere(u: Vec2) -> Vec3 {
 #[inline]
 #[must_use]
 pub fn invert_uniform_sphere(w: Vec3) -> Vec2 {
-    Vec2::new(((1.0 - w.z) * 0.5).clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x)))
+    Vec2::new(
+        ((1.0 - w.z) * 0.5).clamp(0.0, 1.0),
+        azimuth_to_unit(w.y.atan2(w.x)),
+    )
 }
 
 /// The uniform density on the upper hemisphere, `1/(2π)` sr⁻¹ — the seed notes'
@@ -83,7 +89,11 @@ pub fn invert_uniform_hemisphere(w: Vec3) -> Vec2 {
 #[inline]
 #[must_use]
 pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
-    if cos_theta > 0.0 { cos_theta * FRAC_1_PI } else { 0.0 }
+    if cos_theta > 0.0 {
+        cos_theta * FRAC_1_PI
+    } else {
+        0.0
+    }
 }
 
 /// Cosine-weighted direction on the upper hemisphere, by Malley's method: a uniform point
@@ -113,7 +123,11 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
     let d = uniform_disk_concentric(u);
     let one_minus_r2 = (2.0 * u) * (2.0 - 2.0 * u);
-    Vec3::new(d.x, d.y, safe_sqrt(one_minus_r2.min_element()).max(f32::EPSILON / 2.0))
+    Vec3::new(
+        d.x,
+        d.y,
+        safe_sqrt(one_minus_r2.min_element()).max(f32::EPSILON / 2.0),
+    )
 }
 
 /// Inverse of [`cosine_hemisphere`]: drop z and invert the concentric map.
@@ -183,9 +197,14 @@ impl UniformCone {
     /// If `theta_max` is not in (0, π].
     #[must_use]
     pub fn from_angle(theta_max: f32) -> UniformCone {
-        assert!(theta_max > 0.0 && theta_max <= PI, "UniformCone: theta_max must be in (0, π], got {theta_max}");
+        assert!(
+            theta_max > 0.0 && theta_max <= PI,
+            "UniformCone: theta_max must be in (0, π], got {theta_max}"
+        );
         let s = (0.5 * theta_max).sin();
-        UniformCone { one_minus_cos_max: 2.0 * s * s }
+        UniformCone {
+            one_minus_cos_max: 2.0 * s * s,
+        }
     }
 
     /// The cone with `cos θmax` = `cos_theta_max` ∈ [−1, 1).
@@ -199,7 +218,9 @@ impl UniformCone {
             (-1.0..1.0).contains(&cos_theta_max),
             "UniformCone: cos_theta_max must be in [-1, 1), got {cos_theta_max}"
         );
-        UniformCone { one_minus_cos_max: 1.0 - cos_theta_max }
+        UniformCone {
+            one_minus_cos_max: 1.0 - cos_theta_max,
+        }
     }
 
     /// The cone with `1 − cos θmax = one_minus_cos` ∈ (0, 2], the form that keeps tiny
@@ -211,8 +232,13 @@ impl UniformCone {
     /// If `one_minus_cos` is not in (0, 2].
     #[must_use]
     pub fn from_one_minus_cos(one_minus_cos: f32) -> UniformCone {
-        assert!(one_minus_cos > 0.0 && one_minus_cos <= 2.0, "UniformCone: 1 - cos θmax must be in (0, 2], got {one_minus_cos}");
-        UniformCone { one_minus_cos_max: one_minus_cos }
+        assert!(
+            one_minus_cos > 0.0 && one_minus_cos <= 2.0,
+            "UniformCone: 1 - cos θmax must be in (0, 2], got {one_minus_cos}"
+        );
+        UniformCone {
+            one_minus_cos_max: one_minus_cos,
+        }
     }
 
     /// `1 − cos θmax`.
@@ -231,7 +257,11 @@ impl UniformCone {
     /// `(x² + y²) / (1 + z)` for `z > 0`.
     #[inline]
     fn one_minus_cos(w: Vec3) -> f32 {
-        if w.z > 0.0 { (w.x * w.x + w.y * w.y) / (1.0 + w.z) } else { 1.0 - w.z }
+        if w.z > 0.0 {
+            (w.x * w.x + w.y * w.y) / (1.0 + w.z)
+        } else {
+            1.0 - w.z
+        }
     }
 
     fn invert_direction(&self, w: Vec3) -> Vec2 {
@@ -254,7 +284,9 @@ impl Warp for UniformCone {
         // axes had pdf 0). The slack is a band of relative measure ≲ 10⁻⁶ / θmax.
         let omc = self.one_minus_cos_max;
         let sin = (omc * (2.0 - omc)).max(0.0).sqrt();
-        if on_sphere(w) && Self::one_minus_cos(w) <= omc * (1.0 + 8.0 * f32::EPSILON) + 4.0 * f32::EPSILON * sin {
+        if on_sphere(w)
+            && Self::one_minus_cos(w) <= omc * (1.0 + 8.0 * f32::EPSILON) + 4.0 * f32::EPSILON * sin
+        {
             1.0 / self.solid_angle()
         } else {
             0.0
@@ -264,7 +296,10 @@ impl Warp for UniformCone {
         Some(self.invert_direction(w))
     }
     fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: self.one_minus_cos_max }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: self.one_minus_cos_max,
+        }
     }
 }
 
@@ -294,7 +329,10 @@ impl PowerCosine {
     /// If `n` is negative or not finite.
     #[must_use]
     pub fn new(n: f32) -> PowerCosine {
-        assert!(n >= 0.0 && n.is_finite(), "PowerCosine: exponent must be finite and >= 0, got {n}");
+        assert!(
+            n >= 0.0 && n.is_finite(),
+            "PowerCosine: exponent must be finite and >= 0, got {n}"
+        );
         PowerCosine { exponent: n }
     }
 
@@ -336,19 +374,29 @@ impl Warp for PowerCosine {
         let len = w.length();
         let omc = ((w.x * w.x + w.y * w.y) / (len * (len + w.z))).min(1.0);
         // n = 0 is exactly uniform (and 0 · ln 0 at the rim would be NaN).
-        let cos_n = if self.exponent == 0.0 { 1.0 } else { (self.exponent * (-omc).ln_1p()).exp() };
+        let cos_n = if self.exponent == 0.0 {
+            1.0
+        } else {
+            (self.exponent * (-omc).ln_1p()).exp()
+        };
         (self.exponent + 1.0) * (0.5 * FRAC_1_PI) * cos_n
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         // u₀ = z^(n+1) = exp((n+1) ln z) with ln z = ln1p(−(1 − z)).
         let omc = UniformCone::one_minus_cos(w).min(1.0);
         let u0 = ((self.exponent + 1.0) * (-omc).ln_1p()).exp();
-        Some(Vec2::new(u0.clamp(0.0, 1.0), azimuth_to_unit(w.y.atan2(w.x))))
+        Some(Vec2::new(
+            u0.clamp(0.0, 1.0),
+            azimuth_to_unit(w.y.atan2(w.x)),
+        ))
     }
     fn domain(&self) -> Domain {
         // Where the mass is: 1 − z has mean 1/(n + 2); beyond 16/(n + 1) lies a fraction
         // (1 − 16/(n+1))^(n+1) ≤ e⁻¹⁶ of it. The harness still checks the rest.
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: (16.0 / (self.exponent + 1.0)).min(1.0) }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: (16.0 / (self.exponent + 1.0)).min(1.0),
+        }
     }
 }
 
@@ -362,7 +410,11 @@ impl Warp for UniformSphere {
         uniform_sphere(u)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        if on_sphere(w) { uniform_sphere_pdf() } else { 0.0 }
+        if on_sphere(w) {
+            uniform_sphere_pdf()
+        } else {
+            0.0
+        }
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         Some(invert_uniform_sphere(w))
@@ -382,13 +434,20 @@ impl Warp for UniformHemisphere {
         uniform_hemisphere(u)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        if on_sphere(w) && w.z >= 0.0 { uniform_hemisphere_pdf() } else { 0.0 }
+        if on_sphere(w) && w.z >= 0.0 {
+            uniform_hemisphere_pdf()
+        } else {
+            0.0
+        }
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         Some(invert_uniform_hemisphere(w))
     }
     fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: 1.0,
+        }
     }
 }
 
@@ -402,13 +461,20 @@ impl Warp for CosineHemisphere {
         cosine_hemisphere(u)
     }
     fn pdf(&self, w: Vec3) -> f32 {
-        if on_sphere(w) { cosine_hemisphere_pdf(w.z) } else { 0.0 }
+        if on_sphere(w) {
+            cosine_hemisphere_pdf(w.z)
+        } else {
+            0.0
+        }
     }
     fn invert(&self, w: Vec3) -> Option<Vec2> {
         Some(invert_cosine_hemisphere(w))
     }
     fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: 1.0,
+        }
     }
 }
 
@@ -420,7 +486,10 @@ mod tests {
     fn small_identities() {
         assert_eq!(cosine_hemisphere_pdf(-0.1), 0.0);
         assert_eq!(cosine_hemisphere_pdf(0.0), 0.0);
-        assert_eq!(PowerCosine::new(1.0).pdf_cos(0.5), cosine_hemisphere_pdf(0.5));
+        assert_eq!(
+            PowerCosine::new(1.0).pdf_cos(0.5),
+            cosine_hemisphere_pdf(0.5)
+        );
         assert_eq!(PowerCosine::new(0.0).pdf_cos(0.5), uniform_hemisphere_pdf());
         assert_eq!(uniform_sphere(Vec2::ZERO), Vec3::Z);
         assert_eq!(UniformCone::from_angle(1e-3).sample(Vec2::ZERO), Vec3::Z);
@@ -428,7 +497,10 @@ mod tests {
         let c = UniformCone::from_angle(1e-3);
         assert!((c.one_minus_cos_max() / 5e-7 - 1.0).abs() < 1e-6);
         assert_eq!(UniformHemisphere.pdf(Vec3::new(0.0, 0.6, -0.8)), 0.0);
-        assert_eq!(UniformCone::from_one_minus_cos(0.5), UniformCone::from_cos(0.5));
+        assert_eq!(
+            UniformCone::from_one_minus_cos(0.5),
+            UniformCone::from_cos(0.5)
+        );
     }
 
     /// Near the rim, z of `cosine_hemisphere` against `√(1 − r²)` in f64 from the same
@@ -462,6 +534,9 @@ mod tests {
             }
         }
         println!("cosine_hemisphere: worst relative error of z near the rim {worst:e}");
-        assert!(worst <= 2.0 * f32::EPSILON as f64, "relative error of z {worst:e}");
+        assert!(
+            worst <= 2.0 * f32::EPSILON as f64,
+            "relative error of z {worst:e}"
+        );
     }
 }

@@ -101,10 +101,17 @@ impl SphericalRectangle {
     /// solid angle is not a positive finite number (too small to represent): callers then
     /// sample it by area.
     #[must_use]
-    pub fn new(p: impl Into<DVec3>, corner: impl Into<DVec3>, e0: impl Into<DVec3>, e1: impl Into<DVec3>) -> Option<SphericalRectangle> {
+    pub fn new(
+        p: impl Into<DVec3>,
+        corner: impl Into<DVec3>,
+        e0: impl Into<DVec3>,
+        e1: impl Into<DVec3>,
+    ) -> Option<SphericalRectangle> {
         let (p, corner, e0, e1) = (p.into(), corner.into(), e0.into(), e1.into());
         let (l0, l1) = (e0.length(), e1.length());
-        if !(l0 > 0.0 && l1 > 0.0 && l0.is_finite() && l1.is_finite()) || (e0.dot(e1) / (l0 * l1)).abs() > 1e-4 {
+        if !(l0 > 0.0 && l1 > 0.0 && l0.is_finite() && l1.is_finite())
+            || (e0.dot(e1) / (l0 * l1)).abs() > 1e-4
+        {
             return None;
         }
         let (x, y) = (e0 / l0, e1 / l1);
@@ -125,13 +132,33 @@ impl SphericalRectangle {
         let n1 = plane_normal(v(x1, y0), v(x1, y1));
         let n2 = plane_normal(v(x1, y1), v(x0, y1));
         let n3 = plane_normal(v(x0, y1), v(x0, y0));
-        let (g0, g1, g2, g3) = (self::corner(n0, n1), self::corner(n1, n2), self::corner(n2, n3), self::corner(n3, n0));
+        let (g0, g1, g2, g3) = (
+            self::corner(n0, n1),
+            self::corner(n1, n2),
+            self::corner(n2, n3),
+            self::corner(n3, n0),
+        );
         let k = 2.0 * std::f64::consts::PI - g2 - g3;
         let area = g0 + g1 - k;
         if !(area > 0.0 && area.is_finite()) {
             return None;
         }
-        Some(SphericalRectangle { x, y, z, x0, x1, y0, y1, z0, b0: n0.z, b1: n2.z, n0, n2, k, area })
+        Some(SphericalRectangle {
+            x,
+            y,
+            z,
+            x0,
+            x1,
+            y0,
+            y1,
+            z0,
+            b0: n0.z,
+            b1: n2.z,
+            n0,
+            n2,
+            k,
+            area,
+        })
     }
 
     /// The solid angle Ω (sr).
@@ -155,13 +182,19 @@ impl SphericalRectangle {
     /// Whether the direction `w` (any length > 0) meets the rectangle (edges included).
     #[must_use]
     pub fn contains(&self, w: Vec3) -> bool {
-        self.on_plane(w).is_some_and(|(x, y)| (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y))
+        self.on_plane(w).is_some_and(|(x, y)| {
+            (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)
+        })
     }
 
     /// The density `1/Ω` for directions that meet the rectangle, 0 for the others.
     #[must_use]
     pub fn pdf(&self, w: Vec3) -> f32 {
-        if self.contains(w) { (1.0 / self.area) as f32 } else { 0.0 }
+        if self.contains(w) {
+            (1.0 / self.area) as f32
+        } else {
+            0.0
+        }
     }
 
     /// `h(y) = y / √(d² + y²)`, the sine of the elevation of height y at distance d.
@@ -180,16 +213,34 @@ impl SphericalRectangle {
         // sin a = 0 makes f infinite, and cᵤ → 0 (xᵤ = 0) is the limit.
         let cu = (f.signum() / (f * f + self.b0 * self.b0).sqrt()).clamp(-1.0, 1.0);
         let cu = if cu.is_nan() { 0.0 } else { cu };
-        let xu = if cu * cu < 1.0 { -cu * self.z0 / (1.0 - cu * cu).sqrt() } else if cu > 0.0 { self.x1 } else { self.x0 };
-        let xu = if xu.is_finite() { xu.clamp(self.x0, self.x1) } else { self.x0 };
+        let xu = if cu * cu < 1.0 {
+            -cu * self.z0 / (1.0 - cu * cu).sqrt()
+        } else if cu > 0.0 {
+            self.x1
+        } else {
+            self.x0
+        };
+        let xu = if xu.is_finite() {
+            xu.clamp(self.x0, self.x1)
+        } else {
+            self.x0
+        };
         // 2. y by area along the line x = xu.
         let d = (xu * xu + self.z0 * self.z0).sqrt();
         let (h0, h1) = (Self::h(self.y0, d), Self::h(self.y1, d));
         let h = h0 + u1 * (h1 - h0);
-        let yv = if h * h < 1.0 { (h * d / (1.0 - h * h).sqrt()).clamp(self.y0, self.y1) } else { self.y1 };
+        let yv = if h * h < 1.0 {
+            (h * d / (1.0 - h * h).sqrt()).clamp(self.y0, self.y1)
+        } else {
+            self.y1
+        };
         let point = |x: f64, y: f64| (self.x * x + self.y * y + self.z * self.z0).normalize();
         // A sample on an edge can round to a direction a hair outside: pull it back in.
-        super::pull_inside(point(xu, yv), point(0.5 * (self.x0 + self.x1), 0.5 * (self.y0 + self.y1)), |w| self.contains(w))
+        super::pull_inside(
+            point(xu, yv),
+            point(0.5 * (self.x0 + self.x1), 0.5 * (self.y0 + self.y1)),
+            |w| self.contains(w),
+        )
     }
 
     /// The `u` that [`SphericalRectangle::sample`] maps to `w`; `None` for directions
@@ -204,13 +255,27 @@ impl SphericalRectangle {
         if !((self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)) {
             return None;
         }
-        let n1 = plane_normal(DVec3::new(x, self.y0, self.z0), DVec3::new(x, self.y1, self.z0));
-        let sub = if n1 == DVec3::ZERO { 0.0 } else { corner(self.n0, n1) + corner(n1, self.n2) - self.k };
+        let n1 = plane_normal(
+            DVec3::new(x, self.y0, self.z0),
+            DVec3::new(x, self.y1, self.z0),
+        );
+        let sub = if n1 == DVec3::ZERO {
+            0.0
+        } else {
+            corner(self.n0, n1) + corner(n1, self.n2) - self.k
+        };
         let u0 = sub / self.area;
         let d = (x * x + self.z0 * self.z0).sqrt();
         let (h0, h1) = (Self::h(self.y0, d), Self::h(self.y1, d));
-        let u1 = if h1 > h0 { (Self::h(y, d) - h0) / (h1 - h0) } else { 0.0 };
-        Some(Vec2::new(u0.clamp(0.0, 1.0) as f32, u1.clamp(0.0, 1.0) as f32))
+        let u1 = if h1 > h0 {
+            (Self::h(y, d) - h0) / (h1 - h0)
+        } else {
+            0.0
+        };
+        Some(Vec2::new(
+            u0.clamp(0.0, 1.0) as f32,
+            u1.clamp(0.0, 1.0) as f32,
+        ))
     }
 }
 
@@ -227,13 +292,25 @@ impl Warp for SphericalRectangle {
     }
     fn domain(&self) -> Domain {
         // The cap about the direction to the rectangle's centre that reaches its corners.
-        let corners = [(self.x0, self.y0), (self.x1, self.y0), (self.x1, self.y1), (self.x0, self.y1)].map(|(a, b)| (self.x * a + self.y * b + self.z * self.z0).normalize());
+        let corners = [
+            (self.x0, self.y0),
+            (self.x1, self.y0),
+            (self.x1, self.y1),
+            (self.x0, self.y1),
+        ]
+        .map(|(a, b)| (self.x * a + self.y * b + self.z * self.z0).normalize());
         let axis = (corners[0] + corners[1] + corners[2] + corners[3]).normalize_or_zero();
         if axis == DVec3::ZERO {
             return Domain::Sphere;
         }
-        let reach = corners.iter().map(|c| 0.5 * (*c - axis).length_squared()).fold(0.0, f64::max);
-        Domain::Cap { axis: axis.as_vec3(), one_minus_cos: ((reach * 1.01 + 1e-7) as f32).min(2.0) }
+        let reach = corners
+            .iter()
+            .map(|c| 0.5 * (*c - axis).length_squared())
+            .fold(0.0, f64::max);
+        Domain::Cap {
+            axis: axis.as_vec3(),
+            one_minus_cos: ((reach * 1.01 + 1e-7) as f32).min(2.0),
+        }
     }
 }
 
@@ -244,14 +321,26 @@ mod tests {
     #[test]
     fn a_face_of_the_cube_is_a_sixth_of_the_sphere() {
         // From the centre of a cube, each face subtends 4π/6.
-        let r = SphericalRectangle::new(Vec3::ZERO, Vec3::new(-1.0, -1.0, 1.0), Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)).unwrap();
+        let r = SphericalRectangle::new(
+            Vec3::ZERO,
+            Vec3::new(-1.0, -1.0, 1.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+        )
+        .unwrap();
         assert!((r.solid_angle() as f64 - 4.0 * std::f64::consts::PI / 6.0).abs() < 1e-6);
         // The centre of the square of u is the centre of the face (up to f64 rounding).
         assert!((r.sample(Vec2::splat(0.5)) - Vec3::Z).length() < 1e-6);
         assert_eq!(r.pdf(Vec3::NEG_Z), 0.0);
         // Not a rectangle; the point in its plane; a zero edge.
-        assert!(SphericalRectangle::new(Vec3::ZERO, Vec3::Z, Vec3::X, Vec3::new(1.0, 1.0, 0.0)).is_none());
-        assert!(SphericalRectangle::new(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Vec3::X, Vec3::Y).is_none());
+        assert!(
+            SphericalRectangle::new(Vec3::ZERO, Vec3::Z, Vec3::X, Vec3::new(1.0, 1.0, 0.0))
+                .is_none()
+        );
+        assert!(
+            SphericalRectangle::new(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Vec3::X, Vec3::Y)
+                .is_none()
+        );
         assert!(SphericalRectangle::new(Vec3::ZERO, Vec3::Z, Vec3::ZERO, Vec3::Y).is_none());
     }
 }

@@ -55,7 +55,10 @@ pub struct SphericalTriangle {
 /// The solid angle of the spherical triangle with unit vertices, by Van Oosterom and
 /// Strackee's atan2 form, in f64.
 fn area(a: DVec3, b: DVec3, c: DVec3) -> f64 {
-    2.0 * a.dot(b.cross(c)).abs().atan2(1.0 + a.dot(b) + b.dot(c) + c.dot(a))
+    2.0 * a
+        .dot(b.cross(c))
+        .abs()
+        .atan2(1.0 + a.dot(b) + b.dot(c) + c.dot(a))
 }
 
 /// The unit part of `v` orthogonal to the unit `n`.
@@ -68,11 +71,23 @@ impl SphericalTriangle {
     /// `DVec3` (normalised here, in f64). `None` when the triangle is degenerate: a zero or non-finite vertex, two
     /// equal or antipodal vertices, or zero solid angle (the three on one great circle).
     #[must_use]
-    pub fn new(a: impl Into<DVec3>, b: impl Into<DVec3>, c: impl Into<DVec3>) -> Option<SphericalTriangle> {
-        let (a, b, c) = (a.into().try_normalize()?, b.into().try_normalize()?, c.into().try_normalize()?);
+    pub fn new(
+        a: impl Into<DVec3>,
+        b: impl Into<DVec3>,
+        c: impl Into<DVec3>,
+    ) -> Option<SphericalTriangle> {
+        let (a, b, c) = (
+            a.into().try_normalize()?,
+            b.into().try_normalize()?,
+            c.into().try_normalize()?,
+        );
         let det = a.dot(b.cross(c));
         let sign = if det < 0.0 { -1.0 } else { 1.0 };
-        let (n_ab, n_bc, n_ca) = ((a.cross(b) * sign).try_normalize()?, (b.cross(c) * sign).try_normalize()?, (c.cross(a) * sign).try_normalize()?);
+        let (n_ab, n_bc, n_ca) = (
+            (a.cross(b) * sign).try_normalize()?,
+            (b.cross(c) * sign).try_normalize()?,
+            (c.cross(a) * sign).try_normalize()?,
+        );
         let area = area(a, b, c);
         if !(area > 0.0 && area.is_finite()) || det == 0.0 {
             return None;
@@ -84,13 +99,29 @@ impl SphericalTriangle {
         if c_perp == DVec3::ZERO {
             return None;
         }
-        Some(SphericalTriangle { a, b, c, n_ab, n_bc, n_ca, alpha, cos_c: a.dot(b), c_perp, area })
+        Some(SphericalTriangle {
+            a,
+            b,
+            c,
+            n_ab,
+            n_bc,
+            n_ca,
+            alpha,
+            cos_c: a.dot(b),
+            c_perp,
+            area,
+        })
     }
 
     /// The triangle `v0 v1 v2` as seen from the point `p` (the directions `vᵢ − p`,
     /// formed in f64), each a `Vec3` or a `DVec3`.
     #[must_use]
-    pub fn from_point(p: impl Into<DVec3>, v0: impl Into<DVec3>, v1: impl Into<DVec3>, v2: impl Into<DVec3>) -> Option<SphericalTriangle> {
+    pub fn from_point(
+        p: impl Into<DVec3>,
+        v0: impl Into<DVec3>,
+        v1: impl Into<DVec3>,
+        v2: impl Into<DVec3>,
+    ) -> Option<SphericalTriangle> {
         let p = p.into();
         SphericalTriangle::new(v0.into() - p, v1.into() - p, v2.into() - p)
     }
@@ -111,13 +142,20 @@ impl SphericalTriangle {
     #[must_use]
     pub fn contains(&self, w: Vec3) -> bool {
         let w = w.as_dvec3();
-        w.dot(self.n_ab) >= 0.0 && w.dot(self.n_bc) >= 0.0 && w.dot(self.n_ca) >= 0.0 && w != DVec3::ZERO
+        w.dot(self.n_ab) >= 0.0
+            && w.dot(self.n_bc) >= 0.0
+            && w.dot(self.n_ca) >= 0.0
+            && w != DVec3::ZERO
     }
 
     /// The density `1/Ω` inside the triangle, 0 outside.
     #[must_use]
     pub fn pdf(&self, w: Vec3) -> f32 {
-        if self.contains(w) { (1.0 / self.area) as f32 } else { 0.0 }
+        if self.contains(w) {
+            (1.0 / self.area) as f32
+        } else {
+            0.0
+        }
     }
 
     /// A direction uniform in solid angle on the triangle (see the type's derivation).
@@ -131,8 +169,13 @@ impl SphericalTriangle {
         let cos_phi = -cos_phi;
         let k1 = cos_phi + cos_a;
         let k2 = sin_phi - sin_a * self.cos_c;
-        let cos_bp = (k2 + (k2 * cos_phi - k1 * sin_phi) * cos_a) / ((k2 * sin_phi + k1 * cos_phi) * sin_a);
-        let cos_bp = if cos_bp.is_finite() { cos_bp.clamp(-1.0, 1.0) } else { 1.0 };
+        let cos_bp =
+            (k2 + (k2 * cos_phi - k1 * sin_phi) * cos_a) / ((k2 * sin_phi + k1 * cos_phi) * sin_a);
+        let cos_bp = if cos_bp.is_finite() {
+            cos_bp.clamp(-1.0, 1.0)
+        } else {
+            1.0
+        };
         let sin_bp = (1.0 - cos_bp * cos_bp).max(0.0).sqrt();
         let cp = (cos_bp * self.a + sin_bp * self.c_perp).normalize();
         // 1 − cos θ = u₁ (1 − c'·b), with 1 − c'·b = |c' − b|²/2.
@@ -140,7 +183,9 @@ impl SphericalTriangle {
         let sin_theta = (omc * (2.0 - omc)).max(0.0).sqrt();
         let w = (1.0 - omc) * self.b + sin_theta * orthogonal_part(cp, self.b);
         // A sample on an edge can round to a direction a hair outside: pull it back in.
-        super::pull_inside(w.normalize(), (self.a + self.b + self.c).normalize(), |v| self.contains(v))
+        super::pull_inside(w.normalize(), (self.a + self.b + self.c).normalize(), |v| {
+            self.contains(v)
+        })
     }
 
     /// The `u` that [`SphericalTriangle::sample`] maps to `w`; `None` outside the
@@ -166,8 +211,15 @@ impl SphericalTriangle {
         }
         let u0 = area(self.a, self.b, cp) / self.area;
         let d2 = (cp - self.b).length_squared();
-        let u1 = if d2 > 0.0 { (w - self.b).length_squared() / d2 } else { 0.0 };
-        Some(Vec2::new(u0.clamp(0.0, 1.0) as f32, u1.clamp(0.0, 1.0) as f32))
+        let u1 = if d2 > 0.0 {
+            (w - self.b).length_squared() / d2
+        } else {
+            0.0
+        };
+        Some(Vec2::new(
+            u0.clamp(0.0, 1.0) as f32,
+            u1.clamp(0.0, 1.0) as f32,
+        ))
     }
 }
 
@@ -187,8 +239,14 @@ impl Warp for SphericalTriangle {
         let m = self.a + self.b + self.c;
         match m.try_normalize() {
             Some(m) => {
-                let reach = [self.a, self.b, self.c].iter().map(|v| 0.5 * (*v - m).length_squared()).fold(0.0, f64::max);
-                Domain::Cap { axis: m.as_vec3(), one_minus_cos: ((reach * 1.01) as f32).min(2.0) }
+                let reach = [self.a, self.b, self.c]
+                    .iter()
+                    .map(|v| 0.5 * (*v - m).length_squared())
+                    .fold(0.0, f64::max);
+                Domain::Cap {
+                    axis: m.as_vec3(),
+                    one_minus_cos: ((reach * 1.01) as f32).min(2.0),
+                }
             }
             None => Domain::Sphere,
         }

@@ -54,7 +54,11 @@ impl Warp for UniformTriangle {
     }
     fn pdf(&self, b: Vec3) -> f32 {
         // Inside: all coordinates ≥ 0 and b0 + b1 ≤ 1 (b2 is derived), a few ulps of slack.
-        if b.x >= 0.0 && b.y >= 0.0 && b.x + b.y <= 1.0 + 4.0 * f32::EPSILON { 2.0 } else { 0.0 }
+        if b.x >= 0.0 && b.y >= 0.0 && b.x + b.y <= 1.0 + 4.0 * f32::EPSILON {
+            2.0
+        } else {
+            0.0
+        }
     }
     fn invert(&self, b: Vec3) -> Option<Vec2> {
         Some(invert_uniform_triangle(b))

@@ -65,12 +65,20 @@ impl WindowedDistribution2D {
     /// [`DistributionError::Empty`] for no cells, [`DistributionError::InvalidWeight`] for a
     /// negative, NaN or infinite weight, and [`DistributionError::TooLarge`] for a side
     /// above 2²⁴ (a coordinate an f32 cannot address).
-    pub fn new(f: &[f32], width: usize, height: usize) -> Result<WindowedDistribution2D, DistributionError> {
+    pub fn new(
+        f: &[f32],
+        width: usize,
+        height: usize,
+    ) -> Result<WindowedDistribution2D, DistributionError> {
         if width == 0 || height == 0 {
             return Err(DistributionError::Empty);
         }
         if f.len() != width * height {
-            return Err(DistributionError::Shape { len: f.len(), width, height });
+            return Err(DistributionError::Shape {
+                len: f.len(),
+                width,
+                height,
+            });
         }
         if width.max(height) > 1 << 24 {
             return Err(DistributionError::TooLarge(width.max(height)));
@@ -87,7 +95,12 @@ impl WindowedDistribution2D {
                 sat[(j + 1) * w1 + i + 1] = sat[j * w1 + i + 1] + row;
             }
         }
-        Ok(WindowedDistribution2D { width, height, sat, f: f.to_vec() })
+        Ok(WindowedDistribution2D {
+            width,
+            height,
+            sat,
+            f: f.to_vec(),
+        })
     }
 
     fn s(&self, i: usize, j: usize) -> f64 {
@@ -105,13 +118,19 @@ impl WindowedDistribution2D {
     /// `width · height`), the bilinear interpolation of the table.
     fn sum_to(&self, x: f64, y: f64) -> f64 {
         let ((i, fx), (j, fy)) = (Self::split(x, self.width), Self::split(y, self.height));
-        let (s00, s10, s01, s11) = (self.s(i, j), self.s(i + 1, j), self.s(i, j + 1), self.s(i + 1, j + 1));
+        let (s00, s10, s01, s11) = (
+            self.s(i, j),
+            self.s(i + 1, j),
+            self.s(i, j + 1),
+            self.s(i + 1, j + 1),
+        );
         s00 + fx * (s10 - s00) + fy * (s01 - s00) + fx * fy * (s11 - s10 - s01 + s00)
     }
 
     /// `Σ f` over the box `[a, b]`, in cell units.
     fn box_sum(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
-        self.sum_to(b.0, b.1) - self.sum_to(a.0, b.1) - self.sum_to(b.0, a.1) + self.sum_to(a.0, a.1)
+        self.sum_to(b.0, b.1) - self.sum_to(a.0, b.1) - self.sum_to(b.0, a.1)
+            + self.sum_to(a.0, a.1)
     }
 
     /// `∫ f` over the box `[a, b]` (a table of ones has integral 1 over the square).
@@ -136,24 +155,36 @@ impl WindowedDistribution2D {
         }
         // u below 1, so that the target is below the total and falls in a piece of
         // positive slope.
-        let u = u.clamp(Vec2::ZERO, Vec2::splat(1.0 - f32::EPSILON / 2.0)).as_dvec2();
+        let u = u
+            .clamp(Vec2::ZERO, Vec2::splat(1.0 - f32::EPSILON / 2.0))
+            .as_dvec2();
         // y: the box's sum between a.y and y is piecewise linear in y.
-        let y = invert_piecewise_linear(a.1, b.1, self.height, u.y * total, &|y| self.box_sum(a, (b.0, y)));
+        let y = invert_piecewise_linear(a.1, b.1, self.height, u.y * total, &|y| {
+            self.box_sum(a, (b.0, y))
+        });
         // x: row j's sum between a.x and x, piecewise linear in x; j is the row of the
         // f32 y returned, so that the density reported is the row's sampled.
         let y = ((y as f32).clamp(a.1 as f32, b.1 as f32)) as f64;
         let j = Self::split(y, self.height).0;
         let row_to = |x: f64| {
             let (i, fx) = Self::split(x, self.width);
-            let (r0, r1) = (self.s(i, j + 1) - self.s(i, j), self.s(i + 1, j + 1) - self.s(i + 1, j));
+            let (r0, r1) = (
+                self.s(i, j + 1) - self.s(i, j),
+                self.s(i + 1, j + 1) - self.s(i + 1, j),
+            );
             r0 + fx * (r1 - r0)
         };
         let row_total = row_to(b.0) - row_to(a.0);
         if !(row_total > 0.0) {
             return None; // rounding put y on a row with nothing in the box
         }
-        let x = invert_piecewise_linear(a.0, b.0, self.width, u.x * row_total, &|x| row_to(x) - row_to(a.0));
-        let p = Vec2::new((x as f32).clamp(a.0 as f32, b.0 as f32), (y as f32).clamp(a.1 as f32, b.1 as f32));
+        let x = invert_piecewise_linear(a.0, b.0, self.width, u.x * row_total, &|x| {
+            row_to(x) - row_to(a.0)
+        });
+        let p = Vec2::new(
+            (x as f32).clamp(a.0 as f32, b.0 as f32),
+            (y as f32).clamp(a.1 as f32, b.1 as f32),
+        );
         let pdf = self.density(p, total);
         (pdf > 0.0).then_some((p, pdf))
     }
@@ -173,7 +204,10 @@ impl WindowedDistribution2D {
     }
 
     fn density(&self, p: Vec2, total: f64) -> f32 {
-        let (i, j) = (Self::split(p.x as f64, self.width).0, Self::split(p.y as f64, self.height).0);
+        let (i, j) = (
+            Self::split(p.x as f64, self.width).0,
+            Self::split(p.y as f64, self.height).0,
+        );
         (self.f[j * self.width + i] as f64 / total * (self.width * self.height) as f64) as f32
     }
 
@@ -207,11 +241,19 @@ fn invert_piecewise_linear(lo: f64, hi: f64, n: usize, target: f64, g: &dyn Fn(f
     let (mut m, mut end) = (0, lines);
     while m < end {
         let mid = (m + end) / 2;
-        if g(at(mid + 1)) > target { end = mid } else { m = mid + 1 }
+        if g(at(mid + 1)) > target {
+            end = mid
+        } else {
+            m = mid + 1
+        }
     }
     let (left, right) = (at(m), at(m + 1));
     let (g0, g1) = (g(left), g(right));
-    if g1 > g0 { (left + (target - g0) / (g1 - g0) * (right - left)).clamp(left, right) } else { left }
+    if g1 > g0 {
+        (left + (target - g0) / (g1 - g0) * (right - left)).clamp(left, right)
+    } else {
+        left
+    }
 }
 
 /// A [`WindowedDistribution2D`] restricted to a box, as a warp onto
@@ -237,6 +279,9 @@ impl Warp for Window<'_> {
         None
     }
     fn domain(&self) -> Domain {
-        Domain::Rectangle { min: self.a, max: self.b }
+        Domain::Rectangle {
+            min: self.a,
+            max: self.b,
+        }
     }
 }

@@ -35,7 +35,16 @@ impl Halton {
     /// A sampler whose randomisation is `seed`.
     #[must_use]
     pub fn new(seed: u64) -> Halton {
-        Halton { seed, stream: 0, index: 0, dimension: 0, fallback: Independent::new(seed ^ 0x4841_4c54), fallback_started: false, roots: [0; ROOTS], rooted: 0 }
+        Halton {
+            seed,
+            stream: 0,
+            index: 0,
+            dimension: 0,
+            fallback: Independent::new(seed ^ 0x4841_4c54),
+            fallback_started: false,
+            roots: [0; ROOTS],
+            rooted: 0,
+        }
     }
 
     fn dim(&mut self) -> f32 {
@@ -53,7 +62,11 @@ impl Halton {
         // (for dimension 0 hashed once more into its scramble's key).
         let root = |d: u32| {
             let root = mix64(self.seed, self.stream as u64, d as u64);
-            if d == 0 { base_2_key(root as u32) as u64 } else { root }
+            if d == 0 {
+                base_2_key(root as u32) as u64
+            } else {
+                root
+            }
         };
         let root = if (d as usize) < ROOTS {
             if self.rooted & (1 << d) == 0 {
@@ -64,7 +77,11 @@ impl Halton {
         } else {
             root(d)
         };
-        if d == 0 { owen_base_2_keyed(self.index, root as u32) } else { owen_digits(&BASES[d as usize], self.index, root) }
+        if d == 0 {
+            owen_base_2_keyed(self.index, root as u32)
+        } else {
+            owen_digits(&BASES[d as usize], self.index, root)
+        }
     }
 }
 

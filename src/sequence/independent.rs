@@ -46,7 +46,10 @@ pub struct Independent {
 /// The sequence (increment) and starting state of stream `stream` under `seed`.
 fn stream_start(seed: u64, stream: u32) -> Pcg32State {
     let key = mix64(seed, stream as u64, 0x494e_4445_5045_4e44);
-    Pcg32State { state: splitmix64(key), increment: (key << 1) | 1 }
+    Pcg32State {
+        state: splitmix64(key),
+        increment: (key << 1) | 1,
+    }
 }
 
 impl Independent {
@@ -59,7 +62,16 @@ impl Independent {
     pub fn new(seed: u64) -> Independent {
         let first = stream_start(seed, 0);
         let jump = first.jump(Self::DRAWS_PER_SAMPLE as u64);
-        let mut s = Independent { seed, stream: 0, stream_start: first.clone(), jump, index: 0, sample_start: first.state, rng: first, dimension: 0 };
+        let mut s = Independent {
+            seed,
+            stream: 0,
+            stream_start: first.clone(),
+            jump,
+            index: 0,
+            sample_start: first.state,
+            rng: first,
+            dimension: 0,
+        };
         s.start(0, 0);
         s
     }
@@ -69,7 +81,11 @@ impl Independent {
     /// The precondition: this sample has drawn no more than its window.
     #[inline]
     fn check_window(&self) {
-        debug_assert!(self.dimension <= Self::DRAWS_PER_SAMPLE, "more than {} numbers in one sample of Independent", Self::DRAWS_PER_SAMPLE);
+        debug_assert!(
+            self.dimension <= Self::DRAWS_PER_SAMPLE,
+            "more than {} numbers in one sample of Independent",
+            Self::DRAWS_PER_SAMPLE
+        );
     }
 }
 
@@ -84,14 +100,21 @@ impl Sampler for Independent {
         }
         if self.index.checked_add(1) == Some(index) {
             // The next window: one step of the jump.
-            self.sample_start = self.jump.0.wrapping_mul(self.sample_start).wrapping_add(self.jump.1);
+            self.sample_start = self
+                .jump
+                .0
+                .wrapping_mul(self.sample_start)
+                .wrapping_add(self.jump.1);
         } else if index != self.index {
             let mut at = self.stream_start.clone();
             at.advance(index as u64 * Self::DRAWS_PER_SAMPLE as u64);
             self.sample_start = at.state;
         }
         self.index = index;
-        self.rng = Pcg32State { state: self.sample_start, increment: self.stream_start.increment };
+        self.rng = Pcg32State {
+            state: self.sample_start,
+            increment: self.stream_start.increment,
+        };
         self.dimension = 0;
     }
     #[inline]
@@ -133,7 +156,9 @@ impl Pcg32State {
     #[inline]
     pub(crate) fn next_u32(&mut self) -> u32 {
         let old = self.state;
-        self.state = old.wrapping_mul(Self::MULTIPLIER).wrapping_add(self.increment);
+        self.state = old
+            .wrapping_mul(Self::MULTIPLIER)
+            .wrapping_add(self.increment);
         ((((old >> 18) ^ old) >> 27) as u32).rotate_right((old >> 59) as u32)
     }
 
@@ -186,16 +211,39 @@ mod tests {
             g.advance(index as u64 * Independent::DRAWS_PER_SAMPLE as u64);
             (0..8).map(|_| g.next_u32() >> 8).collect()
         };
-        let draws = |s: &mut Independent| -> Vec<u32> { (0..8).map(|_| (s.next_1d() * 16_777_216.0) as u32).collect() };
+        let draws = |s: &mut Independent| -> Vec<u32> {
+            (0..8)
+                .map(|_| (s.next_1d() * 16_777_216.0) as u32)
+                .collect()
+        };
         let mut sequential = Independent::new(seed);
         for index in 0..300 {
             sequential.start(7, index);
-            assert_eq!(draws(&mut sequential), window(7, index), "sample {index}, in order");
+            assert_eq!(
+                draws(&mut sequential),
+                window(7, index),
+                "sample {index}, in order"
+            );
         }
         let mut jumping = Independent::new(seed);
-        for &(stream, index) in &[(7, 299), (7, 3), (7, 4), (2, 4), (7, 5), (7, 5), (0, 0), (0, 1), (9, u32::MAX), (9, 0)] {
+        for &(stream, index) in &[
+            (7, 299),
+            (7, 3),
+            (7, 4),
+            (2, 4),
+            (7, 5),
+            (7, 5),
+            (0, 0),
+            (0, 1),
+            (9, u32::MAX),
+            (9, 0),
+        ] {
             jumping.start(stream, index);
-            assert_eq!(draws(&mut jumping), window(stream, index), "stream {stream}, sample {index}");
+            assert_eq!(
+                draws(&mut jumping),
+                window(stream, index),
+                "stream {stream}, sample {index}"
+            );
         }
         // A sample may draw its whole window (in a debug build the next number panics:
         // `a_sample_that_draws_past_its_window_is_refused`).
@@ -230,10 +278,18 @@ mod tests {
     /// formula differs at the first number.
     #[test]
     fn the_generator_is_rand_pcg_pcg32() {
-        for (s, k) in [(0u64, 0u64), (0x853c_49e6_748f_ea9b, 0xda3e_39cb_94b9_5bdb), (u64::MAX, 12_345)] {
+        for (s, k) in [
+            (0u64, 0u64),
+            (0x853c_49e6_748f_ea9b, 0xda3e_39cb_94b9_5bdb),
+            (u64::MAX, 12_345),
+        ] {
             let increment = (k << 1) | 1;
-            let state = s.wrapping_add(increment).wrapping_mul(Pcg32State::MULTIPLIER).wrapping_add(increment);
-            let (mut ours, mut theirs) = (Pcg32State { state, increment }, rand_pcg::Pcg32::new(s, k));
+            let state = s
+                .wrapping_add(increment)
+                .wrapping_mul(Pcg32State::MULTIPLIER)
+                .wrapping_add(increment);
+            let (mut ours, mut theirs) =
+                (Pcg32State { state, increment }, rand_pcg::Pcg32::new(s, k));
             for _ in 0..100 {
                 assert_eq!(ours.next_u32(), theirs.next_u32());
                 assert_eq!(ours.next_f32(), theirs.random::<f32>());

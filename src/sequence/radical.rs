@@ -4,8 +4,8 @@
 
 use glam::Vec2;
 
-use super::{ONE_MINUS_EPS, mix64, splitmix64};
 use super::stratified::permute;
+use super::{ONE_MINUS_EPS, mix64, splitmix64};
 
 /// The first 256 primes: Halton's bases, one per dimension.
 pub(super) const PRIMES: [u32; 256] = primes();
@@ -151,7 +151,8 @@ pub(super) fn base_2_key(seed: u32) -> u32 {
 /// [`owen_base_2`] with its key computed.
 #[inline]
 pub(super) fn owen_base_2_keyed(i: u32, key: u32) -> f32 {
-    (sobol_burley::parts::owen_scramble_rev(i, key).reverse_bits() >> 8) as f32 * (1.0 / 16_777_216.0)
+    (sobol_burley::parts::owen_scramble_rev(i, key).reverse_bits() >> 8) as f32
+        * (1.0 / 16_777_216.0)
 }
 
 /// The hash state of the child of the node with state `state` along `digit`. One
@@ -217,7 +218,13 @@ const fn base_constants(base: u32) -> Base {
     if base > 2 {
         powers[digits as usize] = power;
     }
-    Base { base, digits, magic: u64::MAX / base as u64 + 1, scale: 1.0 / power as f64, powers }
+    Base {
+        base,
+        digits,
+        magic: u64::MAX / base as u64 + 1,
+        scale: 1.0 / power as f64,
+        powers,
+    }
 }
 
 /// [`Base`] of each of the 256 primes.
@@ -261,7 +268,10 @@ impl Radix for Base {
     #[inline]
     fn div_rem(&self, i: u32) -> (u32, u64) {
         let full = self.magic as u128 * i as u128;
-        ((full >> 64) as u32, (((full as u64) as u128 * self.base as u128) >> 64) as u64)
+        (
+            (full >> 64) as u32,
+            (((full as u64) as u128 * self.base as u128) >> 64) as u64,
+        )
     }
     #[inline]
     fn rem(&self, x: u64) -> u64 {
@@ -333,7 +343,11 @@ impl Radix for Three {
 /// its 16 digits).
 #[inline]
 pub(super) fn owen_digits(c: &Base, i: u32, root: u64) -> f32 {
-    if c.base == 3 { digits_in(&Three, i, root) } else { digits_in(c, i, root) }
+    if c.base == 3 {
+        digits_in(&Three, i, root)
+    } else {
+        digits_in(c, i, root)
+    }
 }
 
 #[inline]
@@ -365,7 +379,11 @@ pub(super) fn owen_digits_general(base: u32, mut i: u64, root: u64) -> f32 {
     while power < 1 << 24 {
         let digit = i % b;
         let (c, below) = shift(fraction, b);
-        let permuted = if prime { (slope(state, b) * digit + c) % b } else { permute(digit as u32, base, splitmix64(state)) as u64 };
+        let permuted = if prime {
+            (slope(state, b) * digit + c) % b
+        } else {
+            permute(digit as u32, base, splitmix64(state)) as u64
+        };
         reversed = reversed * b + permuted;
         state = child(state, digit);
         fraction = if digit == 0 { below } else { run(state) };
@@ -389,12 +407,25 @@ mod tests {
         for c in &BASES[1..] {
             for root in [0u64, 1, 0xdead_beef, u64::MAX] {
                 for k in 0..4096u64 {
-                    let i = if k < 2048 { k as u32 } else { ((k * 0x9e37_79b9) as u32) | (k == 4095) as u32 * u32::MAX };
+                    let i = if k < 2048 {
+                        k as u32
+                    } else {
+                        ((k * 0x9e37_79b9) as u32) | (k == 4095) as u32 * u32::MAX
+                    };
                     let want = owen_digits_general(c.base, i as u64, root);
-                    assert_eq!(owen_digits(c, i, root), want, "base {}, index {i}, root {root}", c.base);
+                    assert_eq!(
+                        owen_digits(c, i, root),
+                        want,
+                        "base {}, index {i}, root {root}",
+                        c.base
+                    );
                     if c.base == 3 {
                         // Base 3 by the table's path too (owen_digits takes the constant's).
-                        assert_eq!(digits_in(c, i, root), want, "base 3 (table), index {i}, root {root}");
+                        assert_eq!(
+                            digits_in(c, i, root),
+                            want,
+                            "base 3 (table), index {i}, root {root}"
+                        );
                     }
                 }
             }
@@ -405,8 +436,14 @@ mod tests {
     /// slope, digit and shift.
     #[test]
     fn base_3_permutes_as_the_affine_map() {
-        for (a, d, c) in (1..3u64).flat_map(|a| (0..3u64).flat_map(move |d| (0..3u64).map(move |c| (a, d, c)))) {
-            assert_eq!(Three.permute(a, d, c), (a * d + c) % 3, "a {a}, d {d}, c {c}");
+        for (a, d, c) in
+            (1..3u64).flat_map(|a| (0..3u64).flat_map(move |d| (0..3u64).map(move |c| (a, d, c))))
+        {
+            assert_eq!(
+                Three.permute(a, d, c),
+                (a * d + c) % 3,
+                "a {a}, d {d}, c {c}"
+            );
         }
     }
 
@@ -425,7 +462,10 @@ mod tests {
                     let x = owen_radical_inverse(b, i, seed);
                     assert!(x.is_finite() && (0.0..1.0).contains(&x), "base {b}: {x}");
                     let k = (x as f64 * n as f64) as usize;
-                    assert!(!seen[k], "base {b}, seed {seed}: two of the first {n} points in interval {k}");
+                    assert!(
+                        !seen[k],
+                        "base {b}, seed {seed}: two of the first {n} points in interval {k}"
+                    );
                     seen[k] = true;
                 }
             }
@@ -454,7 +494,10 @@ mod tests {
             let p = 1.0 / cells as f64;
             let (mean, sd) = (total as f64 * p, (total as f64 * p * (1.0 - p)).sqrt());
             for (cell, &n) in counts {
-                assert!((n as f64 - mean).abs() < 5.0 * sd, "{what}: {cell:?} {n} times, {mean} expected");
+                assert!(
+                    (n as f64 - mean).abs() < 5.0 * sd,
+                    "{what}: {cell:?} {n} times, {mean} expected"
+                );
             }
         };
         for (b, runs, length) in [(3u64, 6_000u64, 16usize), (7, 50_000, 9)] {
@@ -466,8 +509,14 @@ mod tests {
                 for j in 0..length {
                     let (a, c) = (slope(state, b), shift(fraction, b).0);
                     assert!((1..b).contains(&a) && c < b);
-                    let image: Vec<u64> = if b == 3 { (0..3).map(|d| (a * d + c) % b).collect() } else { vec![c, (a + c) % b] };
-                    *images.entry([vec![j as u64], image].concat()).or_insert(0u64) += 1;
+                    let image: Vec<u64> = if b == 3 {
+                        (0..3).map(|d| (a * d + c) % b).collect()
+                    } else {
+                        vec![c, (a + c) % b]
+                    };
+                    *images
+                        .entry([vec![j as u64], image].concat())
+                        .or_insert(0u64) += 1;
                     if let Some(p) = previous {
                         *pairs.entry(vec![p, c]).or_insert(0u64) += 1;
                     }
@@ -476,8 +525,18 @@ mod tests {
                 }
             }
             let cells = if b == 3 { 6 } else { 42 };
-            within(&images, cells * length, runs * length as u64, &format!("base {b}, (position, image)"));
-            within(&pairs, (b * b) as usize, runs * (length as u64 - 1), &format!("base {b}, consecutive shifts"));
+            within(
+                &images,
+                cells * length,
+                runs * length as u64,
+                &format!("base {b}, (position, image)"),
+            );
+            within(
+                &pairs,
+                (b * b) as usize,
+                runs * (length as u64 - 1),
+                &format!("base {b}, consecutive shifts"),
+            );
         }
     }
 }

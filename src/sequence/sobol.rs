@@ -80,7 +80,10 @@ impl Sobol {
 
     /// The samples of one randomisation (the old name of [`Sobol::BLOCK`]: a stream is
     /// no longer limited to it).
-    #[deprecated(since = "0.2.0", note = "use Sobol::BLOCK: indices past it continue in independent blocks")]
+    #[deprecated(
+        since = "0.2.0",
+        note = "use Sobol::BLOCK: indices past it continue in independent blocks"
+    )]
     pub const MAX_SAMPLES: u32 = Sobol::BLOCK;
 
     /// A sampler whose randomisation is `seed` (a `u64`, like every sampler's seed; the
@@ -109,7 +112,11 @@ impl Sobol {
 
     /// The seed of 256-dimension block `block`.
     fn block_seed(&self, block: u32) -> u32 {
-        if block == 0 { self.stream_seed } else { mix32(self.stream_seed ^ mix32(block)) }
+        if block == 0 {
+            self.stream_seed
+        } else {
+            mix32(self.stream_seed ^ mix32(block))
+        }
     }
 
     /// Owen-scrambles the index's bits (reversed, so that the scramble's carries run from
@@ -149,7 +156,10 @@ impl Sobol {
             let sobol = match sobol_tables().get(set_in_block as usize) {
                 // The 16 index bits a byte at a time: two lookups instead of a loop over
                 // the set bits (the matrices are linear over GF(2) in the index).
-                Some(t) => Int4::from(t[0][(self.shuffled >> 24) as usize]) ^ Int4::from(t[1][((self.shuffled >> 16) & 0xff) as usize]),
+                Some(t) => {
+                    Int4::from(t[0][(self.shuffled >> 24) as usize])
+                        ^ Int4::from(t[1][((self.shuffled >> 16) & 0xff) as usize])
+                }
                 None => sobol_int4_rev(self.shuffled, set_in_block),
             };
             // One scramble per dimension: the seed and the dimension, hashed (block 0's
@@ -157,14 +167,17 @@ impl Sobol {
             let scramble = if block == 0 && set_in_block < SOBOL_TABLE_SETS {
                 let bit = 1 << set_in_block;
                 if self.scrambled & bit == 0 {
-                    self.scrambles[set_in_block as usize] = Sobol::scramble(seed, set_in_block).into();
+                    self.scrambles[set_in_block as usize] =
+                        Sobol::scramble(seed, set_in_block).into();
                     self.scrambled |= bit;
                 }
                 Int4::from(self.scrambles[set_in_block as usize])
             } else {
                 Sobol::scramble(seed, set_in_block)
             };
-            self.cache = owen_scramble_int4_rev(sobol, scramble).reverse_bits().to_f32_norm();
+            self.cache = owen_scramble_int4_rev(sobol, scramble)
+                .reverse_bits()
+                .to_f32_norm();
             self.cached = set + 1;
         }
         self.cache[(d % 4) as usize]
@@ -187,7 +200,9 @@ pub(super) fn sobol_tables() -> &'static [SobolTable] {
                 let mut t = [[[0u32; 4]; 256]; 2];
                 for (half, row) in t.iter_mut().enumerate() {
                     for (b, entry) in row.iter_mut().enumerate() {
-                        *entry = sobol_burley::parts::sobol_int4_rev((b as u32) << (24 - 8 * half), set).into();
+                        *entry =
+                            sobol_burley::parts::sobol_int4_rev((b as u32) << (24 - 8 * half), set)
+                                .into();
                     }
                 }
                 t
@@ -204,12 +219,17 @@ impl Sampler for Sobol {
             let first = mix32(self.seed ^ mix32(stream.wrapping_add(0x9e37_79b9)));
             // Block 0 keeps the seed it always had, so that the first 2¹⁶ samples are
             // what they were; every later block is an independent randomisation.
-            self.stream_seed = if block == 0 { first } else { mix32(first ^ mix32(block ^ 0x632b_e5ab)) };
+            self.stream_seed = if block == 0 {
+                first
+            } else {
+                mix32(first ^ mix32(block ^ 0x632b_e5ab))
+            };
             self.shuffle_key = Sobol::shuffle_key(self.stream_seed);
             self.scrambled = 0;
         }
         self.index = index % Sobol::BLOCK;
-        (self.shuffled, self.shuffled_block) = (Sobol::shuffle_with(self.index, self.shuffle_key), 0);
+        (self.shuffled, self.shuffled_block) =
+            (Sobol::shuffle_with(self.index, self.shuffle_key), 0);
         self.dimension = 0;
         self.cached = 0;
     }

@@ -34,8 +34,18 @@ impl Stratified {
     /// If `per_axis` is 0 or `per_axis²` exceeds 2³².
     #[must_use]
     pub fn new(per_axis: u32, seed: u64) -> Stratified {
-        assert!(per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64, "Stratified: per_axis must be in 1..=65535, got {per_axis}");
-        Stratified { per_axis, seed, stream: 0, index: 0, dimension: 0, rng: Pcg32::new(seed, 1) }
+        assert!(
+            per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64,
+            "Stratified: per_axis must be in 1..=65535, got {per_axis}"
+        );
+        Stratified {
+            per_axis,
+            seed,
+            stream: 0,
+            index: 0,
+            dimension: 0,
+            rng: Pcg32::new(seed, 1),
+        }
     }
 
     /// A sampler for `samples` samples per stream: `per_axis = ⌈√samples⌉`, so that every
@@ -54,7 +64,10 @@ impl Stratified {
     /// If `samples` is 0.
     #[must_use]
     pub fn for_samples(samples: u32, seed: u64) -> Stratified {
-        assert!(samples > 0, "Stratified::for_samples: needs at least one sample");
+        assert!(
+            samples > 0,
+            "Stratified::for_samples: needs at least one sample"
+        );
         let mut per_axis = (samples as f64).sqrt() as u32;
         while (per_axis as u64).pow(2) < samples as u64 {
             per_axis += 1;
@@ -74,7 +87,11 @@ impl Stratified {
     fn stratum(&self) -> u32 {
         let n = self.count();
         let block = self.index / n;
-        let key = mix64(self.seed, ((self.stream as u64) << 32) | self.dimension as u64, block as u64);
+        let key = mix64(
+            self.seed,
+            ((self.stream as u64) << 32) | self.dimension as u64,
+            block as u64,
+        );
         permute(self.index % n, n, key)
     }
 }
@@ -124,7 +141,10 @@ impl Sampler for Stratified {
         self.stream = stream;
         self.index = index;
         self.dimension = 0;
-        self.rng = Pcg32::new(mix64(self.seed ^ 0x5354_5241, stream as u64, index as u64), ((stream as u64) << 32) | index as u64);
+        self.rng = Pcg32::new(
+            mix64(self.seed ^ 0x5354_5241, stream as u64, index as u64),
+            ((stream as u64) << 32) | index as u64,
+        );
     }
     fn next_1d(&mut self) -> f32 {
         let s = self.stratum();
@@ -138,7 +158,10 @@ impl Sampler for Stratified {
         let (x, y) = (s % self.per_axis, s / self.per_axis);
         let j: Vec2 = Vec2::new(self.rng.random(), self.rng.random());
         let n = self.per_axis as f64;
-        Vec2::new((((x as f64 + j.x as f64) / n) as f32).min(ONE_MINUS_EPS), (((y as f64 + j.y as f64) / n) as f32).min(ONE_MINUS_EPS))
+        Vec2::new(
+            (((x as f64 + j.x as f64) / n) as f32).min(ONE_MINUS_EPS),
+            (((y as f64 + j.y as f64) / n) as f32).min(ONE_MINUS_EPS),
+        )
     }
     fn dimension(&self) -> Option<u32> {
         Some(self.dimension)

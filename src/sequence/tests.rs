@@ -27,15 +27,24 @@ fn every_sobol_dimension_is_stratified_in_1d() {
                 let mut seen = vec![false; n];
                 for v in &values[..n] {
                     let x = v[d];
-                    assert!(x.is_finite() && (0.0..1.0).contains(&x), "stream {stream} dimension {d}: {x}");
+                    assert!(
+                        x.is_finite() && (0.0..1.0).contains(&x),
+                        "stream {stream} dimension {d}: {x}"
+                    );
                     let k = (x as f64 * n as f64) as usize;
-                    assert!(!seen[k], "stream {stream} dimension {d}: two of the first 2^{m} samples in interval {k}");
+                    assert!(
+                        !seen[k],
+                        "stream {stream} dimension {d}: two of the first 2^{m} samples in interval {k}"
+                    );
                     seen[k] = true;
                 }
             }
         }
         // Padding: dimension 256 is dimension 0 under another seed, not a repeat.
-        assert_ne!(values[1][0], values[1][256], "stream {stream}: block 1 repeats block 0");
+        assert_ne!(
+            values[1][0], values[1][256],
+            "stream {stream}: block 1 repeats block 0"
+        );
     }
 }
 
@@ -62,7 +71,10 @@ fn sobol_dimension_pairs_are_nets() {
                     cells[(p[a] * 16.0) as usize][(p[b] * 16.0) as usize] += 1;
                 }
                 let most = cells.iter().flatten().copied().max().unwrap();
-                assert!(most <= 8, "stream {stream}, dimensions {a} and {b}: {most} of 256 points in one 16 × 16 cell");
+                assert!(
+                    most <= 8,
+                    "stream {stream}, dimensions {a} and {b}: {most} of 256 points in one 16 × 16 cell"
+                );
             }
         }
     }
@@ -77,7 +89,9 @@ fn sobol_tables_equal_the_matrices() {
     for set in 0..SOBOL_TABLE_SETS {
         for i in 0..=0xffffu32 {
             let rev = i << 16;
-            let table: [u32; 4] = (Int4::from(t[set as usize][0][(rev >> 24) as usize]) ^ Int4::from(t[set as usize][1][((rev >> 16) & 0xff) as usize])).into();
+            let table: [u32; 4] = (Int4::from(t[set as usize][0][(rev >> 24) as usize])
+                ^ Int4::from(t[set as usize][1][((rev >> 16) & 0xff) as usize]))
+            .into();
             let direct: [u32; 4] = sobol_int4_rev(rev, set).into();
             assert_eq!(table, direct, "set {set}, reversed index {rev:#x}");
         }
@@ -135,8 +149,16 @@ fn every_sampler_is_send_and_sync() {
 #[test]
 fn start_at_and_skip_agree_with_drawing() {
     let mut samplers: Vec<(&str, Box<dyn Sampler>, Box<dyn Sampler>)> = vec![
-        ("independent", Box::new(Independent::new(4)), Box::new(Independent::new(4))),
-        ("stratified", Box::new(Stratified::new(4, 4)), Box::new(Stratified::new(4, 4))),
+        (
+            "independent",
+            Box::new(Independent::new(4)),
+            Box::new(Independent::new(4)),
+        ),
+        (
+            "stratified",
+            Box::new(Stratified::new(4, 4)),
+            Box::new(Stratified::new(4, 4)),
+        ),
         ("halton", Box::new(Halton::new(4)), Box::new(Halton::new(4))),
         ("sobol", Box::new(Sobol::new(4)), Box::new(Sobol::new(4))),
     ];
@@ -150,15 +172,30 @@ fn start_at_and_skip_agree_with_drawing() {
                 }
                 jumped.start_at(stream, index, k);
                 assert_eq!(jumped.dimension(), Some(k), "{name}");
-                let (a, b) = ((drawn.next_1d(), drawn.next_2d()), (jumped.next_1d(), jumped.next_2d()));
-                assert_eq!(a, b, "{name}: stream {stream}, index {index}, dimension {k}");
-                assert_eq!((drawn.dimension(), jumped.dimension()), (Some(k + 3), Some(k + 3)), "{name}");
+                let (a, b) = (
+                    (drawn.next_1d(), drawn.next_2d()),
+                    (jumped.next_1d(), jumped.next_2d()),
+                );
+                assert_eq!(
+                    a, b,
+                    "{name}: stream {stream}, index {index}, dimension {k}"
+                );
+                assert_eq!(
+                    (drawn.dimension(), jumped.dimension()),
+                    (Some(k + 3), Some(k + 3)),
+                    "{name}"
+                );
                 // A skip in the middle of a sample, too.
                 jumped.skip(5);
                 for _ in 0..5 {
                     let _ = drawn.next_1d();
                 }
-                assert_eq!(drawn.next_1d(), jumped.next_1d(), "{name}: skip after dimension {}", k + 3);
+                assert_eq!(
+                    drawn.next_1d(),
+                    jumped.next_1d(),
+                    "{name}: skip after dimension {}",
+                    k + 3
+                );
             }
         }
     }
@@ -185,18 +222,35 @@ fn every_halton_dimension_is_stratified_and_is_the_scrambled_radical_inverse() {
             })
             .collect();
         for (d, &b) in PRIMES.iter().enumerate() {
-            let n = (1..).map(|m| b.pow(m)).take_while(|&n| n <= 4096).last().unwrap_or(b) as usize;
+            let n = (1..)
+                .map(|m| b.pow(m))
+                .take_while(|&n| n <= 4096)
+                .last()
+                .unwrap_or(b) as usize;
             let mut column: Vec<f64> = values[..n].iter().map(|v| v[d] as f64).collect();
             for (i, &x) in column.iter().enumerate() {
-                assert!(x.is_finite() && (0.0..1.0).contains(&x), "dimension {d}: {x}");
+                assert!(
+                    x.is_finite() && (0.0..1.0).contains(&x),
+                    "dimension {d}: {x}"
+                );
                 let root = mix64(11, stream as u64, d as u64);
-                let definition = if b == 2 { super::radical::owen_base_2(i as u32, root as u32) } else { super::radical::owen_digits_general(b, i as u64, root) };
+                let definition = if b == 2 {
+                    super::radical::owen_base_2(i as u32, root as u32)
+                } else {
+                    super::radical::owen_digits_general(b, i as u64, root)
+                };
                 assert_eq!(x as f32, definition, "dimension {d}, sample {i}");
             }
             column.sort_by(f64::total_cmp);
             for (k, &x) in column.iter().enumerate() {
-                let (lo, hi) = (k as f64 / n as f64 - slack, (k + 1) as f64 / n as f64 + slack);
-                assert!((lo..hi).contains(&x), "stream {stream}, dimension {d} (base {b}): the {k}-th smallest of the first {n} samples is {x}, outside interval {k}");
+                let (lo, hi) = (
+                    k as f64 / n as f64 - slack,
+                    (k + 1) as f64 / n as f64 + slack,
+                );
+                assert!(
+                    (lo..hi).contains(&x),
+                    "stream {stream}, dimension {d} (base {b}): the {k}-th smallest of the first {n} samples is {x}, outside interval {k}"
+                );
             }
         }
     }

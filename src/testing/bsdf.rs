@@ -75,7 +75,11 @@ impl Default for BsdfChecks {
         BsdfChecks {
             cos_theta_o: vec![1.0, 0.7, 0.3, 0.05, 1e-3],
             phi_o: 0.7,
-            chi_square: ChiSquareConfig { samples: 1 << 18, resolution: 32, ..ChiSquareConfig::default() },
+            chi_square: ChiSquareConfig {
+                samples: 1 << 18,
+                resolution: 32,
+                ..ChiSquareConfig::default()
+            },
             reciprocity_pairs: 256,
             delta_strata: 1 << 16,
         }
@@ -228,10 +232,16 @@ impl BsdfVerification {
         let any = |f: &dyn Fn(&DirectionReport) -> bool| d.iter().any(f);
         let mut out = Vec::new();
         let checks: [(&'static str, bool); 8] = [
-            ("χ²", any(&|r| r.chi_square.as_ref().is_some_and(|c| !c.passed()))),
+            (
+                "χ²",
+                any(&|r| r.chi_square.as_ref().is_some_and(|c| !c.passed())),
+            ),
             ("normalisation", any(&|r| !r.normalisation.passed())),
             ("albedo", any(&|r| !r.albedo.iter().all(Agreement::passed))),
-            ("energy", any(&|r| !r.energy.iter().all(|&(a, t)| a <= 1.0 + t))),
+            (
+                "energy",
+                any(&|r| !r.energy.iter().all(|&(a, t)| a <= 1.0 + t)),
+            ),
             ("weights", any(&|r| r.weight_mismatches > 0)),
             ("finiteness", any(&|r| r.invalid > 0)),
             ("reciprocity", self.reciprocity.failures > 0),
@@ -249,37 +259,103 @@ impl BsdfVerification {
 impl fmt::Display for BsdfVerification {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mark = |ok: bool| if ok { "ok  " } else { "FAIL" };
-        writeln!(f, "{}", if self.passed() { "BSDF verified" } else { "BSDF NOT verified" })?;
+        writeln!(
+            f,
+            "{}",
+            if self.passed() {
+                "BSDF verified"
+            } else {
+                "BSDF NOT verified"
+            }
+        )?;
         for d in &self.directions {
-            writeln!(f, "  {} wo = ({:.4}, {:.4}, {:.4}): refused {:.4}, delta {:.4}", mark(d.passed()), d.wo.x, d.wo.y, d.wo.z, d.refused, d.delta)?;
+            writeln!(
+                f,
+                "  {} wo = ({:.4}, {:.4}, {:.4}): refused {:.4}, delta {:.4}",
+                mark(d.passed()),
+                d.wo.x,
+                d.wo.y,
+                d.wo.z,
+                d.refused,
+                d.delta
+            )?;
             match &d.chi_square {
                 Some(c) => writeln!(f, "       {} χ²: {c}", mark(c.passed()))?,
                 None => writeln!(f, "       -    χ²: no continuous part")?,
             }
             let n = &d.normalisation;
-            writeln!(f, "       {} ∫ pdf = {:.6}, non-delta samples {:.6} (± {:.1e})", mark(n.passed()), n.quadrature, n.samples, n.tolerance)?;
+            writeln!(
+                f,
+                "       {} ∫ pdf = {:.6}, non-delta samples {:.6} (± {:.1e})",
+                mark(n.passed()),
+                n.quadrature,
+                n.samples,
+                n.tolerance
+            )?;
             let a = &d.albedo;
-            writeln!(f, "       {} ∫ f|cos| = ({:.5}, {:.5}, {:.5}), sample weights ({:.5}, {:.5}, {:.5})", mark(a.iter().all(Agreement::passed)), a[0].quadrature, a[1].quadrature, a[2].quadrature, a[0].samples, a[1].samples, a[2].samples)?;
+            writeln!(
+                f,
+                "       {} ∫ f|cos| = ({:.5}, {:.5}, {:.5}), sample weights ({:.5}, {:.5}, {:.5})",
+                mark(a.iter().all(Agreement::passed)),
+                a[0].quadrature,
+                a[1].quadrature,
+                a[2].quadrature,
+                a[0].samples,
+                a[1].samples,
+                a[2].samples
+            )?;
             let e = &d.energy;
-            writeln!(f, "       {} albedo (importance) ({:.5}, {:.5}, {:.5}) ≤ 1", mark(e.iter().all(|&(a, t)| a <= 1.0 + t)), e[0].0, e[1].0, e[2].0)?;
-            write!(f, "       {} weight = eval·|cos|/pdf: {} mismatches", mark(d.weight_mismatches == 0), d.weight_mismatches)?;
+            writeln!(
+                f,
+                "       {} albedo (importance) ({:.5}, {:.5}, {:.5}) ≤ 1",
+                mark(e.iter().all(|&(a, t)| a <= 1.0 + t)),
+                e[0].0,
+                e[1].0,
+                e[2].0
+            )?;
+            write!(
+                f,
+                "       {} weight = eval·|cos|/pdf: {} mismatches",
+                mark(d.weight_mismatches == 0),
+                d.weight_mismatches
+            )?;
             if let Some((wi, got, want)) = d.worst_weight {
                 write!(f, " (worst at wi = {wi}: {got} vs {want})")?;
             }
             writeln!(f)?;
             if d.invalid > 0 {
-                writeln!(f, "       FAIL {} invalid values; first: {}", d.invalid, d.first_invalid.as_deref().unwrap_or(""))?;
+                writeln!(
+                    f,
+                    "       FAIL {} invalid values; first: {}",
+                    d.invalid,
+                    d.first_invalid.as_deref().unwrap_or("")
+                )?;
             }
         }
         let r = &self.reciprocity;
-        write!(f, "  {} reciprocity: {} of {} pairs fail", mark(r.failures == 0), r.failures, r.pairs)?;
+        write!(
+            f,
+            "  {} reciprocity: {} of {} pairs fail",
+            mark(r.failures == 0),
+            r.failures,
+            r.pairs
+        )?;
         if let (Some((wo, wi, a, b)), true) = (r.worst, r.failures > 0) {
             write!(f, " (worst wo = {wo}, wi = {wi}: {a} vs {b})")?;
         }
         writeln!(f)?;
-        write!(f, "  {} delta lobes: {} of {} pairs fail", mark(r.delta_failures == 0), r.delta_failures, r.delta_pairs)?;
+        write!(
+            f,
+            "  {} delta lobes: {} of {} pairs fail",
+            mark(r.delta_failures == 0),
+            r.delta_failures,
+            r.delta_pairs
+        )?;
         if let (Some((wo, wi, a, b)), true) = (r.worst_delta, r.delta_failures > 0) {
-            write!(f, " (worst wo = {wo}, wi = {wi}: mass {a} forward, {b} back)")?;
+            write!(
+                f,
+                " (worst wo = {wo}, wi = {wi}: mass {a} forward, {b} back)"
+            )?;
         }
         Ok(())
     }
@@ -305,13 +381,23 @@ const CUBATURE_BUDGET: usize = 1 << 19;
 /// samples choose where the grid is fine, never a value.
 fn fitted_cap(points: &[Vec3], sign: f32) -> Domain {
     let mean: DVec3 = points.iter().map(|p| p.as_dvec3()).sum();
-    let axis = if mean.length() > 1e-3 * points.len() as f64 { mean.normalize().as_vec3() } else { Vec3::Z * sign };
+    let axis = if mean.length() > 1e-3 * points.len() as f64 {
+        mean.normalize().as_vec3()
+    } else {
+        Vec3::Z * sign
+    };
     if points.is_empty() {
-        return Domain::Cap { axis, one_minus_cos: 1.0 };
+        return Domain::Cap {
+            axis,
+            one_minus_cos: 1.0,
+        };
     }
     let mut d: Vec<f32> = points.iter().map(|p| 1.0 - p.dot(axis)).collect();
     d.sort_by(f32::total_cmp);
-    Domain::Cap { axis, one_minus_cos: d[d.len() / 2].clamp(1e-4, 2.0) }
+    Domain::Cap {
+        axis,
+        one_minus_cos: d[d.len() / 2].clamp(1e-4, 2.0),
+    }
 }
 
 fn invalid_value(what: &str, wo: Vec3, v: impl fmt::Display) -> String {
@@ -321,13 +407,20 @@ fn invalid_value(what: &str, wo: Vec3, v: impl fmt::Display) -> String {
 /// The delta lobes from `wo`: each lobe's direction and its mass per channel in
 /// importance transport (the mean, over `m` samples with `u_lobe` stratified, of the
 /// weight of the samples that took it), and the largest weight seen.
-fn delta_lobes<B: Bsdf + ?Sized>(bsdf: &B, wo: Vec3, m: usize, rng: &mut Pcg64) -> (Vec<(Vec3, DVec3)>, f64) {
+fn delta_lobes<B: Bsdf + ?Sized>(
+    bsdf: &B,
+    wo: Vec3,
+    m: usize,
+    rng: &mut Pcg64,
+) -> (Vec<(Vec3, DVec3)>, f64) {
     let mut lobes: HashMap<[i32; 3], (Vec3, DVec3)> = HashMap::new();
     let mut w_max = 0.0f64;
     for k in 0..m {
         let u = Vec2::new(open_unit(rng), open_unit(rng));
         let u_lobe = (k as f32 + open_unit(rng)) / m as f32;
-        let Some(s) = bsdf.sample_importance(wo, u, u_lobe.min(1.0 - f32::EPSILON / 2.0)) else { continue };
+        let Some(s) = bsdf.sample_importance(wo, u, u_lobe.min(1.0 - f32::EPSILON / 2.0)) else {
+            continue;
+        };
         if !s.delta || !s.wi.is_finite() || !s.weight.is_finite() {
             continue;
         }
@@ -377,7 +470,10 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
     }
     // Every statistical comparison of the run shares α: χ², normalisation, three albedos,
     // three energies per direction, and the delta pairs (at most two lobes each way).
-    let per_run = ChiSquareConfig { tests: config.tests.max(1) * wos.len() * 10, ..*config };
+    let per_run = ChiSquareConfig {
+        tests: config.tests.max(1) * wos.len() * 10,
+        ..*config
+    };
     let alpha_c = sidak(&per_run);
     let z = Normal::standard().inverse_cdf(1.0 - alpha_c / 2.0);
     let eta = bsdf.eta();
@@ -406,13 +502,32 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 pilot[(s.wi.z < 0.0) as usize].push(s.wi);
             }
         }
-        let side_charts: Vec<Vec<Chart>> = [1.0f32, -1.0].iter().enumerate().map(|(k, &sign)| charts(fitted_cap(&pilot[k], sign))).collect();
+        let side_charts: Vec<Vec<Chart>> = [1.0f32, -1.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &sign)| charts(fitted_cap(&pilot[k], sign)))
+            .collect();
         let res = config.resolution.max(2);
-        let dims = |k: usize| if k == 0 { (res, res) } else { ((res / 4).max(2), res) };
+        let dims = |k: usize| {
+            if k == 0 {
+                (res, res)
+            } else {
+                ((res / 4).max(2), res)
+            }
+        };
         // Draw: bin the continuous samples, count the refused and delta ones, and check
         // each sample's weight and pdf.
-        let mut observed: Vec<Vec<Vec<f64>>> = side_charts.iter().map(|cs| cs.iter().enumerate().map(|(k, _)| vec![0.0; dims(k).0 * dims(k).1]).collect()).collect();
-        let (mut refused, mut delta, mut continuous, mut unbinned) = (0usize, 0usize, 0usize, 0usize);
+        let mut observed: Vec<Vec<Vec<f64>>> = side_charts
+            .iter()
+            .map(|cs| {
+                cs.iter()
+                    .enumerate()
+                    .map(|(k, _)| vec![0.0; dims(k).0 * dims(k).1])
+                    .collect()
+            })
+            .collect();
+        let (mut refused, mut delta, mut continuous, mut unbinned) =
+            (0usize, 0usize, 0usize, 0usize);
         let mut sum_w = DVec3::ZERO;
         let mut sum_w2 = DVec3::ZERO;
         let mut sum_delta = DVec3::ZERO;
@@ -426,13 +541,28 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 refused += 1;
                 continue;
             };
-            if !(s.wi.is_finite() && (s.wi.length() - 1.0).abs() <= 1e-4 && s.weight.is_finite() && s.weight.min_element() >= 0.0 && s.pdf.is_finite() && s.pdf >= 0.0) {
-                note(invalid_value("sample", wo, format!("wi = {}, weight = {}, pdf = {}", s.wi, s.weight, s.pdf)), &mut invalid);
+            if !(s.wi.is_finite()
+                && (s.wi.length() - 1.0).abs() <= 1e-4
+                && s.weight.is_finite()
+                && s.weight.min_element() >= 0.0
+                && s.pdf.is_finite()
+                && s.pdf >= 0.0)
+            {
+                note(
+                    invalid_value(
+                        "sample",
+                        wo,
+                        format!("wi = {}, weight = {}, pdf = {}", s.wi, s.weight, s.pdf),
+                    ),
+                    &mut invalid,
+                );
                 continue;
             }
             if s.delta {
                 delta += 1;
-                let w = bsdf.sample_importance(wo, u, u_lobe).map_or(DVec3::ZERO, |s| s.weight.as_dvec3());
+                let w = bsdf
+                    .sample_importance(wo, u, u_lobe)
+                    .map_or(DVec3::ZERO, |s| s.weight.as_dvec3());
                 sum_delta += w;
                 sum_delta2 += w * w;
                 continue;
@@ -447,9 +577,24 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
             sum_w2 += w * w;
             let (f, p) = (bsdf.eval(wo, s.wi), bsdf.pdf(wo, s.wi));
             let want = f * s.wi.z.abs() / p;
-            let mut rel = ((want - s.weight).abs().max_element() / want.max_element().max(s.weight.max_element()).max(f32::MIN_POSITIVE)).max((p - s.pdf).abs() / p.max(s.pdf));
+            let mut rel = ((want - s.weight).abs().max_element()
+                / want
+                    .max_element()
+                    .max(s.weight.max_element())
+                    .max(f32::MIN_POSITIVE))
+            .max((p - s.pdf).abs() / p.max(s.pdf));
             if continuous % 16 == 0 {
-                rel = rel.max(bsdf.sample_importance(wo, u, u_lobe).map_or(f32::INFINITY, |t| if t.wi == s.wi { (t.weight - imp).abs().max_element() / imp.max_element().max(f32::MIN_POSITIVE) } else { f32::INFINITY }));
+                rel = rel.max(
+                    bsdf.sample_importance(wo, u, u_lobe)
+                        .map_or(f32::INFINITY, |t| {
+                            if t.wi == s.wi {
+                                (t.weight - imp).abs().max_element()
+                                    / imp.max_element().max(f32::MIN_POSITIVE)
+                            } else {
+                                f32::INFINITY
+                            }
+                        }),
+                );
             }
             if !(rel <= 1e-3) {
                 mismatches += 1;
@@ -465,7 +610,11 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
             let cell = side_charts[side].iter().enumerate().find_map(|(k, c)| {
                 let (s0, s1) = c.coords(s.wi)?;
                 let (n0, n1) = dims(k);
-                Some((k, ((s0 * n0 as f64) as usize).min(n0 - 1) * n1 + ((s1 * n1 as f64) as usize).min(n1 - 1)))
+                Some((
+                    k,
+                    ((s0 * n0 as f64) as usize).min(n0 - 1) * n1
+                        + ((s1 * n1 as f64) as usize).min(n1 - 1),
+                ))
             });
             match cell {
                 Some((k, i)) => observed[side][k][i] += 1.0,
@@ -481,59 +630,135 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                     return [0.0; 4];
                 }
                 // (The importance form is the radiance form where nothing refracts.)
-                let g = if eta == 1.0 { bsdf.eval(wo, w) } else { bsdf.eval_importance(wo, w) }.as_dvec3();
+                let g = if eta == 1.0 {
+                    bsdf.eval(wo, w)
+                } else {
+                    bsdf.eval_importance(wo, w)
+                }
+                .as_dvec3();
                 let c = f64::from(w.z.abs());
                 [f64::from(bsdf.pdf(wo, w)), g.x * c, g.y * c, g.z * c]
             }
         };
-        let side_dims: Vec<Vec<(usize, usize)>> = side_charts.iter().map(|cs| (0..cs.len()).map(dims).collect()).collect();
-        let mut cubatures: Vec<Cubature<4>> = [1.0f32, -1.0].iter().enumerate().map(|(k, &sign)| Cubature::new(&side_charts[k], &side_dims[k], &integrand(sign), CUBATURE_TARGET, CUBATURE_BUDGET)).collect();
+        let side_dims: Vec<Vec<(usize, usize)>> = side_charts
+            .iter()
+            .map(|cs| (0..cs.len()).map(dims).collect())
+            .collect();
+        let mut cubatures: Vec<Cubature<4>> = [1.0f32, -1.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &sign)| {
+                Cubature::new(
+                    &side_charts[k],
+                    &side_dims[k],
+                    &integrand(sign),
+                    CUBATURE_TARGET,
+                    CUBATURE_BUDGET,
+                )
+            })
+            .collect();
         // χ², conditional on the number of continuous samples: the expected counts are
         // the pdf's cell integrals scaled to that number (their total is the
         // normalisation check's business). Cells whose counts are more than 3σ off, or
         // that have samples but expect fewer than 5, are integrated again to a tighter
         // target: the samples choose where to look harder, never the value.
         let total = cubatures.iter().map(|c| c.total(0).0).sum::<f64>();
-        let initial: Vec<f64> = cubatures.iter().flat_map(|c| c.values.iter().map(|v| v[0])).collect();
+        let initial: Vec<f64> = cubatures
+            .iter()
+            .flat_map(|c| c.values.iter().map(|v| v[0]))
+            .collect();
         let chi_square = (continuous > 0 || total > 0.0).then(|| {
             let scale = continuous as f64 / total;
             for (side, cub) in cubatures.iter_mut().enumerate() {
                 let o: Vec<f64> = observed[side].iter().flatten().copied().collect();
-                let suspect: Vec<usize> = (0..o.len()).filter(|&i| {
-                    let e = cub.values[i][0] * scale;
-                    (o[i] - e).abs() > 3.0 * e.max(1.0).sqrt() || (o[i] > 0.0 && e < 5.0)
-                }).collect();
+                let suspect: Vec<usize> = (0..o.len())
+                    .filter(|&i| {
+                        let e = cub.values[i][0] * scale;
+                        (o[i] - e).abs() > 3.0 * e.max(1.0).sqrt() || (o[i] > 0.0 && e < 5.0)
+                    })
+                    .collect();
                 let f = integrand(if side == 0 { 1.0 } else { -1.0 });
-                cub.refine_cells(&side_charts[side], &suspect, &f, 1e-3 * CUBATURE_TARGET * suspect.len() as f64, CUBATURE_BUDGET, 3);
+                cub.refine_cells(
+                    &side_charts[side],
+                    &suspect,
+                    &f,
+                    1e-3 * CUBATURE_TARGET * suspect.len() as f64,
+                    CUBATURE_BUDGET,
+                    3,
+                );
                 // Still nothing where samples landed: a sliver of the support thinner than
                 // the 64 × 64 points per cell (a lobe at the horizon, cut by it). Once
                 // more, to 256 × 256.
-                let needles: Vec<usize> = suspect.into_iter().filter(|&i| o[i] > 0.0 && cub.values[i][0] * scale < 1e-3 * o[i]).collect();
-                cub.refine_cells(&side_charts[side], &needles, &f, 1e-3 * CUBATURE_TARGET * needles.len() as f64, CUBATURE_BUDGET, 5);
+                let needles: Vec<usize> = suspect
+                    .into_iter()
+                    .filter(|&i| o[i] > 0.0 && cub.values[i][0] * scale < 1e-3 * o[i])
+                    .collect();
+                cub.refine_cells(
+                    &side_charts[side],
+                    &needles,
+                    &f,
+                    1e-3 * CUBATURE_TARGET * needles.len() as f64,
+                    CUBATURE_BUDGET,
+                    5,
+                );
             }
-            let mut e: Vec<f64> = cubatures.iter().flat_map(|c| c.values.iter().map(|v| v[0])).collect();
+            let mut e: Vec<f64> = cubatures
+                .iter()
+                .flat_map(|c| c.values.iter().map(|v| v[0]))
+                .collect();
             let sum: f64 = e.iter().sum();
             e.iter_mut().for_each(|v| *v *= continuous as f64 / sum);
             let o: Vec<f64> = observed.iter().flatten().flatten().copied().collect();
-            let (statistic, dof, p_value) = if sum > 0.0 { pooled_statistic(&e, &o, &initial) } else { (f64::INFINITY, 1, 0.0) };
+            let (statistic, dof, p_value) = if sum > 0.0 {
+                pooled_statistic(&e, &o, &initial)
+            } else {
+                (f64::INFINITY, 1, 0.0)
+            };
             let main = res * res;
-            ChiSquareReport { statistic, dof, p_value, alpha_corrected: alpha_c, impossible: unbinned, observed: o[..main].to_vec(), expected: e[..main].to_vec(), resolution: res, samples: continuous }
+            ChiSquareReport {
+                statistic,
+                dof,
+                p_value,
+                alpha_corrected: alpha_c,
+                impossible: unbinned,
+                observed: o[..main].to_vec(),
+                expected: e[..main].to_vec(),
+                resolution: res,
+                samples: continuous,
+            }
         });
-        let total = |c: usize| cubatures.iter().map(|k| k.total(c)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let total = |c: usize| {
+            cubatures
+                .iter()
+                .map(|k| k.total(c))
+                .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+        };
         // Normalisation: ∫ pdf against the continuous fraction.
         let (int_pdf, err_pdf) = total(0);
         let frac = continuous as f64 / nf;
-        let normalisation = Agreement { quadrature: int_pdf, samples: frac, tolerance: z * (frac * (1.0 - frac) / nf).sqrt() + err_pdf + 1e-5 };
+        let normalisation = Agreement {
+            quadrature: int_pdf,
+            samples: frac,
+            tolerance: z * (frac * (1.0 - frac) / nf).sqrt() + err_pdf + 1e-5,
+        };
         // Albedo per channel in importance transport: against the weights, and ≤ 1.
         let mean = sum_w / nf;
         let var = (sum_w2 / nf - mean * mean).max(DVec3::ZERO);
         let d_mean = sum_delta / nf;
         let d_var = (sum_delta2 / nf - d_mean * d_mean).max(DVec3::ZERO);
-        let mut albedo = [Agreement { quadrature: 0.0, samples: 0.0, tolerance: 0.0 }; 3];
+        let mut albedo = [Agreement {
+            quadrature: 0.0,
+            samples: 0.0,
+            tolerance: 0.0,
+        }; 3];
         let mut energy = [(0.0, 0.0); 3];
         for c in 0..3 {
             let (q, qe) = total(1 + c);
-            albedo[c] = Agreement { quadrature: q, samples: mean[c], tolerance: z * (var[c] / nf).sqrt() + qe + 1e-5 };
+            albedo[c] = Agreement {
+                quadrature: q,
+                samples: mean[c],
+                tolerance: z * (var[c] / nf).sqrt() + qe + 1e-5,
+            };
             energy[c] = (q + d_mean[c], z * (d_var[c] / nf).sqrt() + qe + 1e-5);
         }
         // eval and pdf on a grid of directions: finite and not negative.
@@ -545,7 +770,10 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 let w = Vec3::new(r * phi.cos(), r * phi.sin(), zc);
                 let (f, p) = (bsdf.eval(wo, w), bsdf.pdf(wo, w));
                 if !(f.is_finite() && f.min_element() >= 0.0 && p.is_finite() && p >= 0.0) {
-                    note(invalid_value("eval/pdf", wo, format!("wi = {w}: f = {f}, pdf = {p}")), &mut invalid);
+                    note(
+                        invalid_value("eval/pdf", wo, format!("wi = {w}: f = {f}, pdf = {p}")),
+                        &mut invalid,
+                    );
                 }
             }
         }
@@ -555,9 +783,20 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 for &l in &[0.0f32, 0.5, 1.0 - f32::EPSILON / 2.0] {
                     for u in [Vec2::new(a, b), Vec2::new(b, a)] {
                         if let Some(s) = bsdf.sample(wo, u, l)
-                            && !(s.wi.is_finite() && s.weight.is_finite() && s.weight.min_element() >= 0.0 && s.pdf.is_finite() && s.pdf >= 0.0)
+                            && !(s.wi.is_finite()
+                                && s.weight.is_finite()
+                                && s.weight.min_element() >= 0.0
+                                && s.pdf.is_finite()
+                                && s.pdf >= 0.0)
                         {
-                            note(invalid_value("sample at the edge", wo, format!("u = {u}, u_lobe = {l}: {s:?}")), &mut invalid);
+                            note(
+                                invalid_value(
+                                    "sample at the edge",
+                                    wo,
+                                    format!("u = {u}, u_lobe = {l}: {s:?}"),
+                                ),
+                                &mut invalid,
+                            );
                         }
                     }
                 }
@@ -598,13 +837,20 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         // (Skipped where none of the samples was delta: a lobe of mass ≥ 10⁻³ would have
         // been drawn ~262 times.)
         let m = checks.delta_strata.max(1);
-        let (lobes, w_max) = if delta > 0 { delta_lobes(bsdf, wo, m, &mut rng) } else { (Vec::new(), 0.0) };
+        let (lobes, w_max) = if delta > 0 {
+            delta_lobes(bsdf, wo, m, &mut rng)
+        } else {
+            (Vec::new(), 0.0)
+        };
         for (wi, mass) in lobes {
             if mass.max_element() < 1e-3 {
                 continue;
             }
             let (back, w_back) = delta_lobes(bsdf, wi, m, &mut rng);
-            let to_wo = back.iter().find(|(d, _)| d.dot(wo) > 1.0 - 1e-6).map_or(DVec3::ZERO, |b| b.1);
+            let to_wo = back
+                .iter()
+                .find(|(d, _)| d.dot(wo) > 1.0 - 1e-6)
+                .map_or(DVec3::ZERO, |b| b.1);
             let sigma = (w_max.max(w_back) / (2.0 * (m as f64).sqrt())) * 2f64.sqrt();
             let mut bad = ((mass - to_wo).abs().max_element()) > z * sigma;
             if wo.z * wi.z < 0.0 {
@@ -635,5 +881,8 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
             first_invalid,
         });
     }
-    BsdfVerification { directions, reciprocity: rec }
+    BsdfVerification {
+        directions,
+        reciprocity: rec,
+    }
 }

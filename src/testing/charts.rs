@@ -8,8 +8,8 @@
 use glam::{DVec3, Vec3};
 
 use crate::frame::Frame;
-use crate::sampling::{Domain, equal_area_sphere_to_square, equal_area_square_to_sphere};
 use crate::sampling::environment::{latlong_direction, latlong_dz, latlong_pixel, latlong_z};
+use crate::sampling::{Domain, equal_area_sphere_to_square, equal_area_square_to_sphere};
 
 /// One chart `s ∈ [0, 1]² → domain` with its measure density `|J(s)|`.
 #[derive(Clone, Copy, Debug)]
@@ -21,20 +21,36 @@ pub(crate) enum Chart {
     Triangle,
     /// Directions with `1 − cos θ ∈ [lo, hi]` about `frame.n`, `(… , φ/2π)`; measure
     /// `2π (hi − lo)`.
-    Band { frame: Frame, lo: f64, hi: f64 },
+    Band {
+        frame: Frame,
+        lo: f64,
+        hi: f64,
+    },
     /// The same with `1 − cos θ = lo (hi/lo)^s₀` (`lo > 0`): rows spaced geometrically,
     /// fine near the cap and coarse far from it, so that a heavy tail (GGX) is resolved
     /// where it falls fast; measure `2π (1 − cos θ) ln(hi/lo)`.
-    LogBand { frame: Frame, lo: f64, hi: f64 },
+    LogBand {
+        frame: Frame,
+        lo: f64,
+        hi: f64,
+    },
     /// A lat-long pixel grid: `(φ/2π, (row + t)/h)` with `t` the fraction of the row's
     /// band in `z`, so that the measure `2π h Δz_row` is constant on each row and pixel
     /// edges are chart lines ([`Domain::LatLong`]).
-    LatLong { width: usize, height: usize },
+    LatLong {
+        width: usize,
+        height: usize,
+    },
     /// The equal-area octahedral square itself, measure 4π everywhere, pixel edges of a
     /// `size × size` image as chart lines ([`Domain::EqualAreaSquare`]).
-    EqualArea { size: usize },
+    EqualArea {
+        size: usize,
+    },
     /// A rectangle, `min + s (max − min)`; measure its area ([`Domain::Rectangle`]).
-    Rectangle { min: (f64, f64), max: (f64, f64) },
+    Rectangle {
+        min: (f64, f64),
+        max: (f64, f64),
+    },
 }
 
 /// What a chart point takes from its first coordinate alone (`s.0`): on the disk and the
@@ -72,7 +88,12 @@ impl Chart {
     /// needs `m₀` of these and `m₁` [`Chart::along1`] (the square roots, exponentials and
     /// sines and cosines) instead of `m₀ m₁` of each; [`Chart::join`] is a few products.
     pub(crate) fn along0(&self, s0: f64) -> Along0 {
-        let mut r = Along0 { s: s0, a: 0.0, sin: 0.0, jac: 1.0 };
+        let mut r = Along0 {
+            s: s0,
+            a: 0.0,
+            sin: 0.0,
+            jac: 1.0,
+        };
         match *self {
             Chart::Square | Chart::LatLong { .. } | Chart::EqualArea { .. } => {}
             Chart::Rectangle { min, max } => r.jac = (max.0 - min.0) * (max.1 - min.1),
@@ -101,7 +122,11 @@ impl Chart {
                 let (sin, cos) = (std::f64::consts::TAU * s1).sin_cos();
                 Along1 { s: s1, sin, cos }
             }
-            _ => Along1 { s: s1, sin: 0.0, cos: 0.0 },
+            _ => Along1 {
+                s: s1,
+                sin: 0.0,
+                cos: 0.0,
+            },
         }
     }
 
@@ -112,14 +137,22 @@ impl Chart {
         let s = (a0.s, a1.s);
         match *self {
             Chart::Square => (Vec3::new(s.0 as f32, s.1 as f32, 0.0), 1.0),
-            Chart::Disk => (Vec3::new((a0.a * a1.cos) as f32, (a0.a * a1.sin) as f32, 0.0), a0.jac),
+            Chart::Disk => (
+                Vec3::new((a0.a * a1.cos) as f32, (a0.a * a1.sin) as f32, 0.0),
+                a0.jac,
+            ),
             Chart::Triangle => {
                 let b1 = s.1 * (1.0 - s.0);
-                (Vec3::new(a0.a as f32, b1 as f32, (1.0 - a0.a - b1) as f32), a0.jac)
+                (
+                    Vec3::new(a0.a as f32, b1 as f32, (1.0 - a0.a - b1) as f32),
+                    a0.jac,
+                )
             }
             Chart::Band { frame, .. } | Chart::LogBand { frame, .. } => {
                 let local = DVec3::new(a0.sin * a1.cos, a0.sin * a1.sin, 1.0 - a0.a);
-                let w = frame.t.as_dvec3() * local.x + frame.b.as_dvec3() * local.y + frame.n.as_dvec3() * local.z;
+                let w = frame.t.as_dvec3() * local.x
+                    + frame.b.as_dvec3() * local.y
+                    + frame.n.as_dvec3() * local.z;
                 (w.as_vec3(), a0.jac)
             }
             Chart::LatLong { width, height } => {
@@ -130,7 +163,10 @@ impl Chart {
                 let w = latlong_direction(0, (s.0 * width as f64, t), width, z, dz);
                 (w.as_vec3(), TAU * height as f64 * dz)
             }
-            Chart::EqualArea { .. } => (equal_area_square_to_sphere(glam::Vec2::new(s.0 as f32, s.1 as f32)), 4.0 * PI),
+            Chart::EqualArea { .. } => (
+                equal_area_square_to_sphere(glam::Vec2::new(s.0 as f32, s.1 as f32)),
+                4.0 * PI,
+            ),
             Chart::Rectangle { min, max } => {
                 let (x, y) = (min.0 + s.0 * (max.0 - min.0), min.1 + s.1 * (max.1 - min.1));
                 (Vec3::new(x as f32, y as f32, 0.0), a0.jac)
@@ -150,7 +186,11 @@ impl Chart {
             }
             Chart::Triangle => {
                 let (b0, b1) = ((p.x as f64).clamp(0.0, 1.0), (p.y as f64).max(0.0));
-                let s1 = if b0 < 1.0 { (b1 / (1.0 - b0)).min(1.0) } else { 0.0 };
+                let s1 = if b0 < 1.0 {
+                    (b1 / (1.0 - b0)).min(1.0)
+                } else {
+                    0.0
+                };
                 Some((b0, s1))
             }
             Chart::Band { frame, lo, hi } => {
@@ -180,7 +220,10 @@ impl Chart {
                 // The pixel and fractions that `EnvironmentMap::pixel` gives: a sample is
                 // binned in the pixel whose density the warp reports for it.
                 let (x, y, t0, t1) = latlong_pixel(p, width, height);
-                Some(((x as f64 + t0) / width as f64, (y as f64 + t1) / height as f64))
+                Some((
+                    (x as f64 + t0) / width as f64,
+                    (y as f64 + t1) / height as f64,
+                ))
             }
             // The point `EqualAreaEnvironmentMap::pixel` looks the density up at.
             Chart::EqualArea { .. } => {
@@ -216,9 +259,17 @@ fn band_coords(frame: Frame, p: Vec3) -> Option<(f64, f64)> {
     if !(len.is_finite() && len > 0.0) {
         return None;
     }
-    let l = DVec3::new(w.dot(frame.t.as_dvec3()), w.dot(frame.b.as_dvec3()), w.dot(frame.n.as_dvec3())) / len;
+    let l = DVec3::new(
+        w.dot(frame.t.as_dvec3()),
+        w.dot(frame.b.as_dvec3()),
+        w.dot(frame.n.as_dvec3()),
+    ) / len;
     let sin2 = l.x * l.x + l.y * l.y;
-    let omc = if l.z > 0.0 { sin2 / (1.0 + l.z) } else { 1.0 - l.z };
+    let omc = if l.z > 0.0 {
+        sin2 / (1.0 + l.z)
+    } else {
+        1.0 - l.z
+    };
     Some((omc, azimuth(l.y, l.x)))
 }
 
@@ -235,21 +286,52 @@ pub(crate) fn charts(domain: Domain) -> Vec<Chart> {
         Domain::Square => vec![Chart::Square],
         Domain::Disk => vec![Chart::Disk],
         Domain::Triangle => vec![Chart::Triangle],
-        Domain::Sphere => vec![Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }],
-        Domain::LatLong { width, height } => vec![Chart::LatLong { width: width.max(1) as usize, height: height.max(1) as usize }],
-        Domain::EqualAreaSquare { size } => vec![Chart::EqualArea { size: size.max(1) as usize }],
-        Domain::Rectangle { min, max } => vec![Chart::Rectangle { min: (min.x as f64, min.y as f64), max: (max.x as f64, max.y as f64) }],
-        Domain::Cap { axis, one_minus_cos } => {
+        Domain::Sphere => vec![Chart::Band {
+            frame: Frame::from_normal(Vec3::Z),
+            lo: 0.0,
+            hi: 2.0,
+        }],
+        Domain::LatLong { width, height } => vec![Chart::LatLong {
+            width: width.max(1) as usize,
+            height: height.max(1) as usize,
+        }],
+        Domain::EqualAreaSquare { size } => vec![Chart::EqualArea {
+            size: size.max(1) as usize,
+        }],
+        Domain::Rectangle { min, max } => vec![Chart::Rectangle {
+            min: (min.x as f64, min.y as f64),
+            max: (max.x as f64, max.y as f64),
+        }],
+        Domain::Cap {
+            axis,
+            one_minus_cos,
+        } => {
             let frame = Frame::from_normal(axis);
             let c = (one_minus_cos as f64).clamp(0.0, 2.0);
-            let mut v = vec![Chart::Band { frame, lo: 0.0, hi: c }];
+            let mut v = vec![Chart::Band {
+                frame,
+                lo: 0.0,
+                hi: c,
+            }];
             // Beyond the cap, geometric rows; split at the equator (1 − cos θ = 1), where
             // every hemisphere-supported density ends, so that no cell straddles it.
             if c < 1.0 {
-                v.push(Chart::LogBand { frame, lo: c, hi: 1.0 });
-                v.push(Chart::Band { frame, lo: 1.0, hi: 2.0 });
+                v.push(Chart::LogBand {
+                    frame,
+                    lo: c,
+                    hi: 1.0,
+                });
+                v.push(Chart::Band {
+                    frame,
+                    lo: 1.0,
+                    hi: 2.0,
+                });
             } else if c < 2.0 {
-                v.push(Chart::LogBand { frame, lo: c, hi: 2.0 });
+                v.push(Chart::LogBand {
+                    frame,
+                    lo: c,
+                    hi: 2.0,
+                });
             }
             v
         }
@@ -260,7 +342,9 @@ pub(crate) fn charts(domain: Domain) -> Vec<Chart> {
 pub(crate) fn in_domain(domain: Domain, p: Vec3) -> bool {
     const SLACK: f32 = 8.0 * f32::EPSILON;
     match domain {
-        Domain::Square => (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y),
+        Domain::Square => {
+            (-SLACK..=1.0 + SLACK).contains(&p.x) && (-SLACK..=1.0 + SLACK).contains(&p.y)
+        }
         Domain::Disk => p.truncate().length_squared() <= 1.0 + SLACK,
         Domain::Rectangle { min, max } => {
             // Slack relative to the bounds' magnitude (an f32 sample near a bound of 6 is
@@ -272,7 +356,10 @@ pub(crate) fn in_domain(domain: Domain, p: Vec3) -> bool {
             inside(p.x, min.x, max.x) && inside(p.y, min.y, max.y)
         }
         Domain::Triangle => p.min_element() >= -SLACK && (p.x + p.y + p.z - 1.0).abs() <= SLACK,
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
+        Domain::Sphere
+        | Domain::Cap { .. }
+        | Domain::LatLong { .. }
+        | Domain::EqualAreaSquare { .. } => (p.length_squared() - 1.0).abs() <= SLACK,
     }
 }
 
@@ -284,7 +371,30 @@ mod tests {
     /// tested through their maps), about a tilted axis where it has one.
     fn charts_under_test() -> Vec<Chart> {
         let frame = Frame::from_normal(Vec3::new(0.3, -0.5, 0.8).normalize());
-        vec![Chart::Square, Chart::Disk, Chart::Triangle, Chart::Band { frame, lo: 0.1, hi: 0.7 }, Chart::Band { frame, lo: 1.0, hi: 2.0 }, Chart::LogBand { frame, lo: 0.01, hi: 1.0 }, Chart::Rectangle { min: (-2.0, 0.5), max: (3.0, 1.25) }]
+        vec![
+            Chart::Square,
+            Chart::Disk,
+            Chart::Triangle,
+            Chart::Band {
+                frame,
+                lo: 0.1,
+                hi: 0.7,
+            },
+            Chart::Band {
+                frame,
+                lo: 1.0,
+                hi: 2.0,
+            },
+            Chart::LogBand {
+                frame,
+                lo: 0.01,
+                hi: 1.0,
+            },
+            Chart::Rectangle {
+                min: (-2.0, 0.5),
+                max: (3.0, 1.25),
+            },
+        ]
     }
 
     /// `point` and `coords` are each other's inverse, and `point`'s measure density is
@@ -307,10 +417,20 @@ mod tests {
                 for b in 0..9 {
                     let s = (0.1 + 0.1 * a as f64, 0.1 + 0.1 * b as f64);
                     let (p, jac) = chart.point(s);
-                    assert!(p.is_finite() && jac.is_finite() && jac > 0.0, "{chart:?} at {s:?}: {p}, {jac}");
+                    assert!(
+                        p.is_finite() && jac.is_finite() && jac > 0.0,
+                        "{chart:?} at {s:?}: {p}, {jac}"
+                    );
                     let back = chart.coords(p).expect("a chart's own point is in it");
-                    assert!((back.0 - s.0).abs() < 1e-6 && (back.1 - s.1).abs() < 1e-6, "{chart:?}: {s:?} -> {p} -> {back:?}");
-                    let d = |e: (f64, f64)| (chart.point((s.0 + h * e.0, s.1 + h * e.1)).0.as_dvec3() - chart.point((s.0 - h * e.0, s.1 - h * e.1)).0.as_dvec3()) / (2.0 * h);
+                    assert!(
+                        (back.0 - s.0).abs() < 1e-6 && (back.1 - s.1).abs() < 1e-6,
+                        "{chart:?}: {s:?} -> {p} -> {back:?}"
+                    );
+                    let d = |e: (f64, f64)| {
+                        (chart.point((s.0 + h * e.0, s.1 + h * e.1)).0.as_dvec3()
+                            - chart.point((s.0 - h * e.0, s.1 - h * e.1)).0.as_dvec3())
+                            / (2.0 * h)
+                    };
                     let (d0, d1) = (d((1.0, 0.0)), d((0.0, 1.0)));
                     // Planar charts measure area in the (x, y) plane: the triangle's
                     // barycentrics (b₀, b₁, b₂) by (b₀, b₁).
@@ -318,7 +438,10 @@ mod tests {
                         Chart::Band { .. } | Chart::LogBand { .. } => d0.cross(d1).length(),
                         _ => (d0.x * d1.y - d0.y * d1.x).abs(),
                     };
-                    assert!((measure / jac - 1.0).abs() < 5e-4, "{chart:?} at {s:?}: measure {measure} against the density {jac}");
+                    assert!(
+                        (measure / jac - 1.0).abs() < 5e-4,
+                        "{chart:?} at {s:?}: measure {measure} against the density {jac}"
+                    );
                 }
             }
         }

@@ -45,7 +45,14 @@ pub struct ChiSquareConfig {
 
 impl Default for ChiSquareConfig {
     fn default() -> Self {
-        ChiSquareConfig { samples: 1_000_000, resolution: 48, sub: 6, seed: 1, alpha: 0.01, tests: 1 }
+        ChiSquareConfig {
+            samples: 1_000_000,
+            resolution: 48,
+            sub: 6,
+            seed: 1,
+            alpha: 0.01,
+            tests: 1,
+        }
     }
 }
 
@@ -102,12 +109,26 @@ where
     let domain = warp.domain();
     let charts = charts(domain);
     let res = config.resolution.max(2);
-    let dims: Vec<(usize, usize)> = charts.iter().enumerate().map(|(k, _)| if k == 0 { (res, res) } else { ((res / 4).max(2), res) }).collect();
+    let dims: Vec<(usize, usize)> = charts
+        .iter()
+        .enumerate()
+        .map(|(k, _)| {
+            if k == 0 {
+                (res, res)
+            } else {
+                ((res / 4).max(2), res)
+            }
+        })
+        .collect();
     let mut expected = Vec::new();
     let mut offsets = Vec::new();
     for (c, &d) in charts.iter().zip(&dims) {
         offsets.push(expected.len());
-        expected.extend(cell_integrals(warp, c, d, config.sub.max(1)).into_iter().map(|m| m * config.samples as f64));
+        expected.extend(
+            cell_integrals(warp, c, d, config.sub.max(1))
+                .into_iter()
+                .map(|m| m * config.samples as f64),
+        );
     }
     let mut observed = vec![0.0f64; expected.len()];
     let mut zero_density_hits = vec![0usize; expected.len()];
@@ -122,12 +143,16 @@ where
             continue;
         }
         let zero_density = warp.pdf(sample) <= 0.0;
-        let cell = charts.iter().zip(&dims).zip(&offsets).find_map(|((c, &(n0, n1)), &off)| {
-            let (s0, s1) = c.coords(p)?;
-            let i = ((s0 * n0 as f64) as usize).min(n0 - 1);
-            let j = ((s1 * n1 as f64) as usize).min(n1 - 1);
-            Some(off + i * n1 + j)
-        });
+        let cell = charts
+            .iter()
+            .zip(&dims)
+            .zip(&offsets)
+            .find_map(|((c, &(n0, n1)), &off)| {
+                let (s0, s1) = c.coords(p)?;
+                let i = ((s0 * n0 as f64) as usize).min(n0 - 1);
+                let j = ((s1 * n1 as f64) as usize).min(n1 - 1);
+                Some(off + i * n1 + j)
+            });
         match cell {
             Some(k) => {
                 observed[k] += 1.0;
@@ -150,13 +175,25 @@ where
     // hours: a correct one needs a few dozen.
     let mut budget = (REFINE_BUDGET, REFINE_BUDGET_FINE);
     for ((c, &d), &off) in charts.iter().zip(&dims).zip(&offsets) {
-        refine_cells(warp, c, d, &observed[off..], &mut expected[off..], config.samples as f64, config.sub, &mut budget);
+        refine_cells(
+            warp,
+            c,
+            d,
+            &observed[off..],
+            &mut expected[off..],
+            config.samples as f64,
+            config.sub,
+            &mut budget,
+        );
     }
     // A sample where the warp's own density is 0, in a cell where the density integrates
     // to 0, cannot come from that density. (At the boundary of the support — the rim of a
     // cosine lobe, hit when u₀ rounds to an edge — the density is 0 at the point but not
     // over its cell: that sample is legitimate.)
-    impossible += (0..expected.len()).filter(|&k| expected[k] <= 0.0).map(|k| zero_density_hits[k]).sum::<usize>();
+    impossible += (0..expected.len())
+        .filter(|&k| expected[k] <= 0.0)
+        .map(|k| zero_density_hits[k])
+        .sum::<usize>();
     let (stat, dof, p_value) = pooled_statistic(&expected, &observed, &initial);
     let alpha_corrected = sidak(config);
     let n0 = res * res;
@@ -183,8 +220,16 @@ where
 /// cannot pass by it: its deviations survive an exact integral. `budget` counts the
 /// cells that may still be refined, and refined a second time.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn refine_cells<W: Warp>(warp: &W, chart: &Chart, (n0, n1): (usize, usize), observed: &[f64], expected: &mut [f64], scale: f64, sub: usize, budget: &mut (usize, usize))
-where
+pub(crate) fn refine_cells<W: Warp>(
+    warp: &W,
+    chart: &Chart,
+    (n0, n1): (usize, usize),
+    observed: &[f64],
+    expected: &mut [f64],
+    scale: f64,
+    sub: usize,
+    budget: &mut (usize, usize),
+) where
     W::Point: DomainPoint,
 {
     for i in 0..n0 {
@@ -195,12 +240,21 @@ where
                 budget.0 -= 1;
                 let lo = (i as f64 / n0 as f64, j as f64 / n1 as f64);
                 let hi = ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64);
-                expected[k] = rect_integrals(warp, chart, lo, hi, (1, 1), sub.max(1) * REFINE_SPARSE)[0] * scale;
+                expected[k] =
+                    rect_integrals(warp, chart, lo, hi, (1, 1), sub.max(1) * REFINE_SPARSE)[0]
+                        * scale;
                 if observed[k] > 0.0 && expected[k] == 0.0 && budget.1 > 0 {
                     budget.1 -= 1;
                     // Still nothing where samples landed: a needle's tip. Once more,
                     // REFINE_SPARSE times finer again.
-                    expected[k] = rect_integrals(warp, chart, lo, hi, (1, 1), sub.max(1) * REFINE_SPARSE * REFINE_SPARSE)[0] * scale;
+                    expected[k] = rect_integrals(
+                        warp,
+                        chart,
+                        lo,
+                        hi,
+                        (1, 1),
+                        sub.max(1) * REFINE_SPARSE * REFINE_SPARSE,
+                    )[0] * scale;
                 }
             }
         }
@@ -225,7 +279,11 @@ pub(crate) fn sidak(config: &ChiSquareConfig) -> f64 {
 /// expected less than 5 together: a group expecting 0.88 that received 5 samples, a
 /// Poisson event of probability 0.2 %, added 19 to the statistic, which χ² reads as
 /// 10⁻⁵; a table with a 10⁶⁰ range failed twice in 20 seeds at α = 7.7·10⁻⁴.)
-pub(crate) fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) -> (f64, usize, f64) {
+pub(crate) fn pooled_statistic(
+    expected: &[f64],
+    observed: &[f64],
+    key: &[f64],
+) -> (f64, usize, f64) {
     let mut order: Vec<usize> = (0..expected.len()).collect();
     order.sort_by(|&a, &b| key[a].total_cmp(&key[b]));
     // Cells whose integrated expectation is 0 (or underflowed: a lobe's far tail on a
@@ -255,10 +313,20 @@ pub(crate) fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) 
     let stat = if groups.iter().any(|&(e, o)| e <= 0.0 && o > 0.0) {
         f64::INFINITY
     } else {
-        groups.iter().filter(|g| g.0 > 0.0).map(|&(e, o)| (o - e).powi(2) / e).sum()
+        groups
+            .iter()
+            .filter(|g| g.0 > 0.0)
+            .map(|&(e, o)| (o - e).powi(2) / e)
+            .sum()
     };
     let dof = groups.len().saturating_sub(1).max(1);
-    let p_value = if stat.is_finite() { ChiSquared::new(dof as f64).map(|d| d.sf(stat)).unwrap_or(0.0) } else { 0.0 };
+    let p_value = if stat.is_finite() {
+        ChiSquared::new(dof as f64)
+            .map(|d| d.sf(stat))
+            .unwrap_or(0.0)
+    } else {
+        0.0
+    };
     (stat, dof, p_value)
 }
 
@@ -266,7 +334,11 @@ pub(crate) fn pooled_statistic(expected: &[f64], observed: &[f64], key: &[f64]) 
 /// `config.samples` draws of `sample(u)` for uniform `u ∈ (0, 1)`, counted per index and
 /// compared with `pmf` by the same pooled chi-square test. An index outside `pmf`, or one
 /// whose pmf is 0, is impossible. `observed` and `expected` hold the counts per index.
-pub fn chi_square_discrete(mut sample: impl FnMut(f32) -> usize, pmf: &[f64], config: &ChiSquareConfig) -> ChiSquareReport {
+pub fn chi_square_discrete(
+    mut sample: impl FnMut(f32) -> usize,
+    pmf: &[f64],
+    config: &ChiSquareConfig,
+) -> ChiSquareReport {
     let expected: Vec<f64> = pmf.iter().map(|&p| p * config.samples as f64).collect();
     let mut observed = vec![0.0f64; pmf.len()];
     let mut impossible = 0usize;
@@ -278,7 +350,17 @@ pub fn chi_square_discrete(mut sample: impl FnMut(f32) -> usize, pmf: &[f64], co
         }
     }
     let (statistic, dof, p_value) = pooled_statistic(&expected, &observed, &expected);
-    ChiSquareReport { statistic, dof, p_value, alpha_corrected: sidak(config), impossible, observed, expected, resolution: pmf.len(), samples: config.samples }
+    ChiSquareReport {
+        statistic,
+        dof,
+        p_value,
+        alpha_corrected: sidak(config),
+        impossible,
+        observed,
+        expected,
+        resolution: pmf.len(),
+        samples: config.samples,
+    }
 }
 
 /// A uniform f32 in (0, 1). A float generator returns exactly 0 with probability 2⁻²⁴,

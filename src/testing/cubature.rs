@@ -70,7 +70,12 @@ pub(crate) struct Cubature<const K: usize> {
 ///   the midpoint rule errs by at most half of each one's share, `max |v| A / 64`.
 ///   Without it, two rules that both misplace an edge can agree by chance: a thin cone's
 ///   integral came out 1.9·10⁻⁴ high with an estimate of 10⁻⁵.
-fn estimate<const K: usize>(chart: &Chart, lo: (f64, f64), hi: (f64, f64), f: &impl Fn(Vec3) -> [f64; K]) -> ([f64; K], f64) {
+fn estimate<const K: usize>(
+    chart: &Chart,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    f: &impl Fn(Vec3) -> [f64; K],
+) -> ([f64; K], f64) {
     let mut coarse = [0.0; K];
     let mut fine = [0.0; K];
     let (mut big, mut zeros, mut area) = ([0.0f64; K], [0u32; K], 0.0);
@@ -102,7 +107,11 @@ fn estimate<const K: usize>(chart: &Chart, lo: (f64, f64), hi: (f64, f64), f: &i
     let err = (0..K)
         .map(|c| {
             let rules = (fine[c] - coarse[c]).abs();
-            let edge = if (1..64).contains(&zeros[c]) { big[c] / mean_jac * area / 8.0 } else { 0.0 };
+            let edge = if (1..64).contains(&zeros[c]) {
+                big[c] / mean_jac * area / 8.0
+            } else {
+                0.0
+            };
             rules.max(edge)
         })
         .fold(0.0, f64::max);
@@ -112,16 +121,31 @@ fn estimate<const K: usize>(chart: &Chart, lo: (f64, f64), hi: (f64, f64), f: &i
 impl<const K: usize> Cubature<K> {
     /// Integrates `f` over every cell, refining until the summed error bound is ≤ `target`
     /// or about `budget` evaluations are spent.
-    pub(crate) fn new(charts: &[Chart], dims: &[(usize, usize)], f: &impl Fn(Vec3) -> [f64; K], target: f64, budget: usize) -> Cubature<K> {
+    pub(crate) fn new(
+        charts: &[Chart],
+        dims: &[(usize, usize)],
+        f: &impl Fn(Vec3) -> [f64; K],
+        target: f64,
+        budget: usize,
+    ) -> Cubature<K> {
         let mut cells = Vec::new();
         for (k, &(n0, n1)) in dims.iter().enumerate() {
             for i in 0..n0 {
                 for j in 0..n1 {
-                    cells.push((k, (i as f64 / n0 as f64, j as f64 / n1 as f64), ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64)));
+                    cells.push((
+                        k,
+                        (i as f64 / n0 as f64, j as f64 / n1 as f64),
+                        ((i + 1) as f64 / n0 as f64, (j + 1) as f64 / n1 as f64),
+                    ));
                 }
             }
         }
-        let mut c = Cubature { values: vec![[0.0; K]; cells.len()], errors: vec![0.0; cells.len()], evaluations: 0, cells };
+        let mut c = Cubature {
+            values: vec![[0.0; K]; cells.len()],
+            errors: vec![0.0; cells.len()],
+            evaluations: 0,
+            cells,
+        };
         let roots: Vec<usize> = (0..c.cells.len()).collect();
         c.refine_cells(charts, &roots, f, target, budget, 0);
         c
@@ -132,8 +156,22 @@ impl<const K: usize> Cubature<K> {
     /// at least down to `min_depth` (each level halves a cell's sides) whatever its error
     /// estimate: a feature that both rules of a cell miss shows no error to refine by, and
     /// a cell that holds samples where it integrates to nothing is such a case.
-    pub(crate) fn refine_cells(&mut self, charts: &[Chart], cells: &[usize], f: &impl Fn(Vec3) -> [f64; K], target: f64, budget: usize, min_depth: u32) {
-        let key = |err: f64, depth: u32| if depth < min_depth { f64::INFINITY } else { err };
+    pub(crate) fn refine_cells(
+        &mut self,
+        charts: &[Chart],
+        cells: &[usize],
+        f: &impl Fn(Vec3) -> [f64; K],
+        target: f64,
+        budget: usize,
+        min_depth: u32,
+    ) {
+        let key = |err: f64, depth: u32| {
+            if depth < min_depth {
+                f64::INFINITY
+            } else {
+                err
+            }
+        };
         let mut leaves: Vec<Leaf<K>> = Vec::new();
         let mut heap = BinaryHeap::new();
         let mut total = 0.0;
@@ -144,12 +182,21 @@ impl<const K: usize> Cubature<K> {
             spent += 80;
             total += err;
             heap.push(ByError(key(err, 0), leaves.len()));
-            leaves.push(Leaf { cell, depth: 0, lo, hi, value, err });
+            leaves.push(Leaf {
+                cell,
+                depth: 0,
+                lo,
+                hi,
+                value,
+                err,
+            });
         }
         let mut dead = vec![false; leaves.len()];
         let mut forced = if min_depth > 0 { cells.len() } else { 0 };
         while (total > target || forced > 0) && spent < budget {
-            let Some(ByError(priority, i)) = heap.pop() else { break };
+            let Some(ByError(priority, i)) = heap.pop() else {
+                break;
+            };
             if !(priority > 0.0) {
                 break;
             }
@@ -162,12 +209,24 @@ impl<const K: usize> Cubature<K> {
             let (cell, lo, hi) = (leaves[i].cell, leaves[i].lo, leaves[i].hi);
             let mid = (0.5 * (lo.0 + hi.0), 0.5 * (lo.1 + hi.1));
             let k = self.cells[cell].0;
-            for (a, b) in [(lo, mid), ((mid.0, lo.1), (hi.0, mid.1)), ((lo.0, mid.1), (mid.0, hi.1)), (mid, hi)] {
+            for (a, b) in [
+                (lo, mid),
+                ((mid.0, lo.1), (hi.0, mid.1)),
+                ((lo.0, mid.1), (mid.0, hi.1)),
+                (mid, hi),
+            ] {
                 let (value, err) = estimate(&charts[k], a, b, f);
                 spent += 80;
                 total += err;
                 heap.push(ByError(key(err, depth + 1), leaves.len()));
-                leaves.push(Leaf { cell, depth: depth + 1, lo: a, hi: b, value, err });
+                leaves.push(Leaf {
+                    cell,
+                    depth: depth + 1,
+                    lo: a,
+                    hi: b,
+                    value,
+                    err,
+                });
                 dead.push(false);
                 forced += (depth + 1 < min_depth) as usize;
             }
@@ -187,7 +246,10 @@ impl<const K: usize> Cubature<K> {
 
     /// The sum over all cells of component `c`, and the summed error bound.
     pub(crate) fn total(&self, c: usize) -> (f64, f64) {
-        (self.values.iter().map(|v| v[c]).sum(), self.errors.iter().sum())
+        (
+            self.values.iter().map(|v| v[c]).sum(),
+            self.errors.iter().sum(),
+        )
     }
 }
 
@@ -207,10 +269,24 @@ mod tests {
     fn a_thin_tilted_cone_integrates_to_one_within_the_bound() {
         let axis = Vec3::new(60f32.to_radians().sin(), 0.0, 60f32.to_radians().cos());
         let cos_max = 0.05f64.cos();
-        let pdf = move |w: Vec3| [if (w.dot(axis) as f64) >= cos_max { 1.0 / (std::f64::consts::TAU * (1.0 - cos_max)) } else { 0.0 }];
-        let charts = [Chart::Band { frame: Frame::from_normal(Vec3::Z), lo: 0.0, hi: 2.0 }];
+        let pdf = move |w: Vec3| {
+            [if (w.dot(axis) as f64) >= cos_max {
+                1.0 / (std::f64::consts::TAU * (1.0 - cos_max))
+            } else {
+                0.0
+            }]
+        };
+        let charts = [Chart::Band {
+            frame: Frame::from_normal(Vec3::Z),
+            lo: 0.0,
+            hi: 2.0,
+        }];
         let c = Cubature::new(&charts, &[(16, 16)], &pdf, 1e-5, 4_000_000);
         let (v, e) = c.total(0);
-        assert!(v.is_finite() && (v - 1.0).abs() <= e && e <= 1e-3, "∫ = {v} ± {e} after {} evaluations", c.evaluations);
+        assert!(
+            v.is_finite() && (v - 1.0).abs() <= e && e <= 1e-3,
+            "∫ = {v} ± {e} after {} evaluations",
+            c.evaluations
+        );
     }
 }

@@ -20,7 +20,10 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let cross = (a[i] * b[j] - a[j] * b[i]).abs();
     match domain {
         Domain::Square | Domain::Disk | Domain::Triangle | Domain::Rectangle { .. } => cross,
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
+        Domain::Sphere
+        | Domain::Cap { .. }
+        | Domain::LatLong { .. }
+        | Domain::EqualAreaSquare { .. } => {
             let k = 3 - i - j;
             cross / (p[k].abs() / p.length())
         }
@@ -32,9 +35,18 @@ fn measure(domain: Domain, p: DVec3, a: DVec3, b: DVec3) -> f64 {
 fn projection(domain: Domain, p: DVec3) -> (usize, usize) {
     match domain {
         Domain::Square | Domain::Disk | Domain::Triangle | Domain::Rectangle { .. } => (0, 1),
-        Domain::Sphere | Domain::Cap { .. } | Domain::LatLong { .. } | Domain::EqualAreaSquare { .. } => {
+        Domain::Sphere
+        | Domain::Cap { .. }
+        | Domain::LatLong { .. }
+        | Domain::EqualAreaSquare { .. } => {
             let ap = p.abs();
-            let k = if ap.z >= ap.x && ap.z >= ap.y { 2 } else if ap.x >= ap.y { 0 } else { 1 };
+            let k = if ap.z >= ap.x && ap.z >= ap.y {
+                2
+            } else if ap.x >= ap.y {
+                0
+            } else {
+                1
+            };
             ((k + 1) % 3, (k + 2) % 3)
         }
     }
@@ -52,10 +64,22 @@ where
 {
     let domain = warp.domain();
     let at = |u: Vec2| -> DVec3 {
-        let p = warp.sample(u.clamp(Vec2::ZERO, Vec2::ONE)).to_vec3().as_dvec3();
-        if domain == Domain::Triangle { DVec3::new(p.x, p.y, 0.0) } else { p }
+        let p = warp
+            .sample(u.clamp(Vec2::ZERO, Vec2::ONE))
+            .to_vec3()
+            .as_dvec3();
+        if domain == Domain::Triangle {
+            DVec3::new(p.x, p.y, 0.0)
+        } else {
+            p
+        }
     };
-    let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
+    let mut worst = WorstCase {
+        max_error: 0.0,
+        at: Vec2::ZERO,
+        tolerance,
+        checked: 0,
+    };
     for u in grid(n) {
         let pdf = warp.pdf(warp.sample(u)) as f64;
         let p = at(u);
@@ -78,7 +102,15 @@ where
 }
 
 /// The steps of [`jacobian_adaptive`]'s ladder: 2⁻⁶ down to 2⁻¹⁸, a factor 4 apart.
-const LADDER: [f32; 7] = [1.0 / 64.0, 1.0 / 256.0, 1.0 / 1024.0, 1.0 / 4096.0, 1.0 / 16384.0, 1.0 / 65536.0, 1.0 / 262144.0];
+const LADDER: [f32; 7] = [
+    1.0 / 64.0,
+    1.0 / 256.0,
+    1.0 / 1024.0,
+    1.0 / 4096.0,
+    1.0 / 16384.0,
+    1.0 / 65536.0,
+    1.0 / 262144.0,
+];
 
 /// The determinant of `∂sample/∂u` at `u` in the domain's measure, by finite differences
 /// of step `h` with each of five stencils — central (`NaN` where `u ± h` leaves the
@@ -107,18 +139,27 @@ where
     let at = |du: Vec2| point_at(warp, u + du);
     let density = |du: Vec2| warp.pdf(warp.sample((u + du).clamp(Vec2::ZERO, Vec2::ONE))) as f64;
     let centre = density(Vec2::ZERO);
-    let jump = |ends: &[Vec2]| ends.iter().map(|&du| (density(du) / centre - 1.0).abs()).fold(0.0, f64::max);
+    let jump = |ends: &[Vec2]| {
+        ends.iter()
+            .map(|&du| (density(du) / centre - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
     let (x, y) = (Vec2::new(h, 0.0), Vec2::new(0.0, h));
     let h64 = h as f64;
     let delta = |q: DVec3| q.abs() * (4.0 * f32::EPSILON as f64);
     // (det, relative rounding bound) of the quotients a = (pa1 − pa0)/sa, b likewise.
     let estimate = |pa: (DVec3, DVec3), sa: f64, pb: (DVec3, DVec3), sb: f64| -> (f64, f64) {
         let (a, b) = ((pa.1 - pa.0) / sa, (pb.1 - pb.0) / sb);
-        let (na, nb) = ((delta(pa.0) + delta(pa.1)) / sa.abs(), (delta(pb.0) + delta(pb.1)) / sb.abs());
+        let (na, nb) = (
+            (delta(pa.0) + delta(pa.1)) / sa.abs(),
+            (delta(pb.0) + delta(pb.1)) / sb.abs(),
+        );
         let det = measure(domain, p, a, b);
         let (i, j) = projection(domain, p);
         let cross = (a[i] * b[j] - a[j] * b[i]).abs();
-        let err = (na[i] * b[j].abs() + a[i].abs() * nb[j] + na[j] * b[i].abs() + a[j].abs() * nb[i]) / cross;
+        let err =
+            (na[i] * b[j].abs() + a[i].abs() * nb[j] + na[j] * b[i].abs() + a[j].abs() * nb[i])
+                / cross;
         (det, if err.is_finite() { err } else { f64::INFINITY })
     };
     let mut out = [(f64::NAN, f64::INFINITY, f64::INFINITY); 5];
@@ -127,9 +168,17 @@ where
         out[0] = (det, err, jump(&[-x, x, -y, y]));
     }
     let inside = |v: f32| (0.0..=1.0).contains(&v);
-    for (k, (s0, s1)) in [(1.0f32, 1.0f32), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].into_iter().enumerate() {
+    for (k, (s0, s1)) in [(1.0f32, 1.0f32), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .into_iter()
+        .enumerate()
+    {
         if inside(u.x + s0 * h) && inside(u.y + s1 * h) {
-            let (det, err) = estimate((p, at(x * s0)), s0 as f64 * h64, (p, at(y * s1)), s1 as f64 * h64);
+            let (det, err) = estimate(
+                (p, at(x * s0)),
+                s0 as f64 * h64,
+                (p, at(y * s1)),
+                s1 as f64 * h64,
+            );
             out[k + 1] = (det, err, jump(&[x * s0, y * s1]));
         }
     }
@@ -204,11 +253,19 @@ pub fn jacobian_adaptive<W: Warp>(warp: &W, n: usize, tolerance: f64) -> Jacobia
 where
     W::Point: DomainPoint,
 {
-    let mut report = JacobianReport { max_error: 0.0, at: Vec2::ZERO, allowed: tolerance, noise: 0.0, tolerance, checked: 0 };
+    let mut report = JacobianReport {
+        max_error: 0.0,
+        at: Vec2::ZERO,
+        allowed: tolerance,
+        noise: 0.0,
+        tolerance,
+        checked: 0,
+    };
     let mut worst_ratio = -1.0f64;
     for u in grid(n) {
         let pdf = warp.pdf(warp.sample(u)) as f64;
-        let ladder: Vec<[(f64, f64, f64); 5]> = LADDER.iter().map(|&h| determinants(warp, u, h)).collect();
+        let ladder: Vec<[(f64, f64, f64); 5]> =
+            LADDER.iter().map(|&h| determinants(warp, u, h)).collect();
         // Each stencil and step gives an estimate and a bound on its error: its change to
         // the next finer step (its truncation error, while the finer one's is smaller)
         // plus both rounding bounds (which no coincidence can shrink). The point is judged
@@ -241,7 +298,11 @@ where
                 break;
             }
         }
-        let err = if pdf > 0.0 && det.is_finite() { (pdf * det - 1.0).abs() } else { 1.0 };
+        let err = if pdf > 0.0 && det.is_finite() {
+            (pdf * det - 1.0).abs()
+        } else {
+            1.0
+        };
         // Twice the bound: it takes the truncation error of a step from its change to the
         // next, which misses it by up to its own size where the error changes sign between
         // the two (found by the spherical-rectangle property near a corner: 4.1e-3

@@ -66,12 +66,17 @@ mod quadrature;
 mod verify;
 pub mod wrong;
 
-pub use bsdf::{Agreement, BsdfChecks, BsdfVerification, DirectionReport, ReciprocityReport, verify_bsdf};
+pub use bsdf::{
+    Agreement, BsdfChecks, BsdfVerification, DirectionReport, ReciprocityReport, verify_bsdf,
+};
 pub use chi_square::{ChiSquareConfig, ChiSquareReport, chi_square, chi_square_discrete};
 pub use jacobian::{JacobianReport, jacobian, jacobian_adaptive};
-pub use pointwise::{FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip, round_trip_derived};
-pub use verify::{Checks, Verification, verify};
+pub use pointwise::{
+    FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip,
+    round_trip_derived,
+};
 pub use quadrature::{NormalisationReport, normalisation};
+pub use verify::{Checks, Verification, verify};
 
 /// A point type a [`Warp`](crate::sampling::Warp) may produce: `Vec2` (planar domains) or `Vec3` (directions,
 /// barycentrics). The harness works on `Vec3`.

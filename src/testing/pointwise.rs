@@ -35,20 +35,31 @@ impl WorstCase {
 
 impl fmt::Display for WorstCase {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "max error {:.3e} at u = {} (tolerance {:.1e}, {} points)", self.max_error, self.at, self.tolerance, self.checked)
+        write!(
+            f,
+            "max error {:.3e} at u = {} (tolerance {:.1e}, {} points)",
+            self.max_error, self.at, self.tolerance, self.checked
+        )
     }
 }
 
 /// Cell centres of an `n × n` grid on the unit square: interior points, away from the
 /// seams where warps are not injective (`φ = 0 ≡ 2π`, the disk's centre).
 pub(crate) fn grid(n: usize) -> impl Iterator<Item = Vec2> {
-    (0..n).flat_map(move |i| (0..n).map(move |j| Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32)))
+    (0..n).flat_map(move |i| {
+        (0..n).map(move |j| Vec2::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32))
+    })
 }
 
 /// Check 3: `max |invert(sample(u)) − u|` (component-wise) over an `n × n` grid of cell
 /// centres. A warp whose `invert` returns `None` fails with an infinite error.
 pub fn round_trip<W: Warp>(warp: &W, n: usize, tolerance: f64) -> WorstCase {
-    let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
+    let mut worst = WorstCase {
+        max_error: 0.0,
+        at: Vec2::ZERO,
+        tolerance,
+        checked: 0,
+    };
     for u in grid(n) {
         let err = match warp.invert(warp.sample(u)) {
             Some(v) => (v - u).abs().max_element() as f64,
@@ -94,14 +105,26 @@ where
     W::Point: DomainPoint,
 {
     let domain = warp.domain();
-    let edges = [0.0f32, 1.0, 1.0 - f32::EPSILON / 2.0, f32::EPSILON / 2.0, 0.5];
-    let mut us: Vec<Vec2> = (0..=n).flat_map(|i| (0..=n).map(move |j| Vec2::new(i as f32 / n as f32, j as f32 / n as f32))).collect();
+    let edges = [
+        0.0f32,
+        1.0,
+        1.0 - f32::EPSILON / 2.0,
+        f32::EPSILON / 2.0,
+        0.5,
+    ];
+    let mut us: Vec<Vec2> = (0..=n)
+        .flat_map(|i| (0..=n).map(move |j| Vec2::new(i as f32 / n as f32, j as f32 / n as f32)))
+        .collect();
     for &a in &edges {
         for &b in &edges {
             us.push(Vec2::new(a, b));
         }
     }
-    let mut report = FinitenessReport { checked: 0, failures: Vec::new(), count: 0 };
+    let mut report = FinitenessReport {
+        checked: 0,
+        failures: Vec::new(),
+        count: 0,
+    };
     for u in us {
         report.checked += 1;
         let p = warp.sample(u);
@@ -117,7 +140,9 @@ where
             let (q, q_pdf) = warp.sample_with_pdf(u);
             let w = q.to_vec3();
             if w != v || !((q_pdf - pdf).abs() <= 1e-5 * pdf.max(q_pdf)) {
-                Some(format!("sample_with_pdf gives {w} with pdf {q_pdf}, sample and pdf give {v} with {pdf}"))
+                Some(format!(
+                    "sample_with_pdf gives {w} with pdf {q_pdf}, sample and pdf give {v} with {pdf}"
+                ))
             } else {
                 None
             }
@@ -138,8 +163,15 @@ pub(crate) fn point_at<W: Warp>(warp: &W, u: Vec2) -> DVec3
 where
     W::Point: DomainPoint,
 {
-    let p = warp.sample(u.clamp(Vec2::ZERO, Vec2::ONE)).to_vec3().as_dvec3();
-    if warp.domain() == Domain::Triangle { DVec3::new(p.x, p.y, 0.0) } else { p }
+    let p = warp
+        .sample(u.clamp(Vec2::ZERO, Vec2::ONE))
+        .to_vec3()
+        .as_dvec3();
+    if warp.domain() == Domain::Triangle {
+        DVec3::new(p.x, p.y, 0.0)
+    } else {
+        p
+    }
 }
 
 /// Check 3 with the tolerance derived per point from the warp's conditioning:
@@ -156,7 +188,12 @@ pub fn round_trip_derived<W: Warp>(warp: &W, n: usize, tolerance: f64) -> WorstC
 where
     W::Point: DomainPoint,
 {
-    let mut worst = WorstCase { max_error: 0.0, at: Vec2::ZERO, tolerance, checked: 0 };
+    let mut worst = WorstCase {
+        max_error: 0.0,
+        at: Vec2::ZERO,
+        tolerance,
+        checked: 0,
+    };
     let mut worst_ratio = -1.0f64;
     let h = 1.0f32 / 1024.0;
     for u in grid(n) {
@@ -166,7 +203,10 @@ where
             None => f64::INFINITY,
         };
         let du = |d: Vec2| {
-            let (a, b) = ((u + d).clamp(Vec2::ZERO, Vec2::ONE), (u - d).clamp(Vec2::ZERO, Vec2::ONE));
+            let (a, b) = (
+                (u + d).clamp(Vec2::ZERO, Vec2::ONE),
+                (u - d).clamp(Vec2::ZERO, Vec2::ONE),
+            );
             (point_at(warp, a) - point_at(warp, b)) / ((a - b).length() as f64).max(1e-30)
         };
         let (j0, j1) = (du(Vec2::new(h, 0.0)), du(Vec2::new(0.0, h)));
@@ -175,7 +215,12 @@ where
         let disc = ((a - c) * (a - c) / 4.0 + b * b).sqrt();
         let sigma_min = ((a + c) / 2.0 - disc).max(0.0).sqrt();
         let delta = 0.5 * f32::EPSILON as f64 * (p.to_vec3().length() as f64).max(1.0);
-        let allowed = tolerance + if sigma_min > 0.0 { 16.0 * delta / sigma_min } else { f64::INFINITY };
+        let allowed = tolerance
+            + if sigma_min > 0.0 {
+                16.0 * delta / sigma_min
+            } else {
+                f64::INFINITY
+            };
         worst.checked += 1;
         let ratio = err / allowed;
         if !(ratio <= worst_ratio) {
@@ -209,7 +254,11 @@ impl PositivityReport {
 
 impl fmt::Display for PositivityReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} of {} samples (the boundary of the square included) have a pdf that is 0, not finite, or not sample_with_pdf's", self.count, self.checked)?;
+        write!(
+            f,
+            "{} of {} samples (the boundary of the square included) have a pdf that is 0, not finite, or not sample_with_pdf's",
+            self.count, self.checked
+        )?;
         if let Some(u) = self.zeros.first() {
             write!(f, " (first at u = {u})")?;
         }
@@ -233,10 +282,21 @@ pub fn positivity<W: Warp>(warp: &W, n: usize) -> PositivityReport
 where
     W::Point: DomainPoint,
 {
-    let mut report = PositivityReport { checked: 0, zeros: Vec::new(), count: 0 };
+    let mut report = PositivityReport {
+        checked: 0,
+        zeros: Vec::new(),
+        count: 0,
+    };
     let edge = [0.0f32, f32::EPSILON / 2.0, 1.0 - f32::EPSILON / 2.0, 1.0];
-    let along: Vec<f32> = (0..n).map(|i| (i as f32 + 0.5) / n as f32).chain(edge).collect();
-    let boundary = edge.iter().flat_map(|&a| along.iter().flat_map(move |&b| [Vec2::new(a, b), Vec2::new(b, a)]));
+    let along: Vec<f32> = (0..n)
+        .map(|i| (i as f32 + 0.5) / n as f32)
+        .chain(edge)
+        .collect();
+    let boundary = edge.iter().flat_map(|&a| {
+        along
+            .iter()
+            .flat_map(move |&b| [Vec2::new(a, b), Vec2::new(b, a)])
+    });
     for u in grid(n).chain(boundary) {
         report.checked += 1;
         let q = warp.sample_with_pdf(u).1;

@@ -14,7 +14,6 @@ where
     warp.pdf(W::Point::from_vec3(p)) as f64
 }
 
-
 /// Sub-cells on an edge of the support are re-integrated on a grid this much finer.
 const EDGE_REFINE: usize = 16;
 /// A sub-cell is on an edge when a sub-cell within this many of its (longer) sides, in
@@ -42,7 +41,12 @@ fn reach(q: f32, m: usize) -> usize {
 /// half a sub-cell's mass per cut sub-cell. Sub-cells whose midpoint value is 0 while a
 /// nearby one's is not (or the reverse) are therefore re-integrated on an
 /// `EDGE_REFINE²` grid, which divides that error by `EDGE_REFINE`.
-pub(crate) fn cell_integrals<W: Warp>(warp: &W, chart: &Chart, n: (usize, usize), sub: usize) -> Vec<f64>
+pub(crate) fn cell_integrals<W: Warp>(
+    warp: &W,
+    chart: &Chart,
+    n: (usize, usize),
+    sub: usize,
+) -> Vec<f64>
 where
     W::Point: DomainPoint,
 {
@@ -50,21 +54,36 @@ where
 }
 
 /// [`cell_integrals`] over the chart rectangle `[lo, hi]` split into `n` cells.
-pub(crate) fn rect_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), hi: (f64, f64), n: (usize, usize), sub: usize) -> Vec<f64>
+pub(crate) fn rect_integrals<W: Warp>(
+    warp: &W,
+    chart: &Chart,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    n: (usize, usize),
+    sub: usize,
+) -> Vec<f64>
 where
     W::Point: DomainPoint,
 {
     match *chart {
-        Chart::LatLong { width, height } => return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (width, height)),
-        Chart::EqualArea { size } => return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (size, size)),
+        Chart::LatLong { width, height } => {
+            return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (width, height));
+        }
+        Chart::EqualArea { size } => {
+            return pixel_aligned_integrals(warp, chart, lo, hi, n, sub, (size, size));
+        }
         _ => {}
     }
     let (m0, m1) = (n.0 * sub, n.1 * sub);
     let (h0, h1) = ((hi.0 - lo.0) / m0 as f64, (hi.1 - lo.1) / m1 as f64);
     // The chart's rows and columns are computed once each (`Chart::along0`/`along1`: the
     // transcendental functions) and joined per point.
-    let rows: Vec<_> = (0..m0).map(|i| chart.along0(lo.0 + (i as f64 + 0.5) * h0)).collect();
-    let cols: Vec<_> = (0..m1).map(|j| chart.along1(lo.1 + (j as f64 + 0.5) * h1)).collect();
+    let rows: Vec<_> = (0..m0)
+        .map(|i| chart.along0(lo.0 + (i as f64 + 0.5) * h0))
+        .collect();
+    let cols: Vec<_> = (0..m1)
+        .map(|j| chart.along1(lo.1 + (j as f64 + 0.5) * h1))
+        .collect();
     let mut grid = vec![0.0f64; m0 * m1];
     let mut pos = vec![Vec3::ZERO; m0 * m1];
     for i in 0..m0 {
@@ -74,17 +93,25 @@ where
             pos[i * m1 + j] = p;
         }
     }
-    let (mut fine_rows, mut fine_cols) = (Vec::with_capacity(EDGE_REFINE), Vec::with_capacity(EDGE_REFINE));
+    let (mut fine_rows, mut fine_cols) = (
+        Vec::with_capacity(EDGE_REFINE),
+        Vec::with_capacity(EDGE_REFINE),
+    );
     // Summed-area table of the non-zero indicator: the number of non-zero sub-cells in
     // any window in O(1).
     let mut sat = vec![0u32; (m0 + 1) * (m1 + 1)];
     for i in 0..m0 {
         for j in 0..m1 {
-            sat[(i + 1) * (m1 + 1) + j + 1] = (grid[i * m1 + j] > 0.0) as u32 + sat[i * (m1 + 1) + j + 1] + sat[(i + 1) * (m1 + 1) + j] - sat[i * (m1 + 1) + j];
+            sat[(i + 1) * (m1 + 1) + j + 1] = (grid[i * m1 + j] > 0.0) as u32
+                + sat[i * (m1 + 1) + j + 1]
+                + sat[(i + 1) * (m1 + 1) + j]
+                - sat[i * (m1 + 1) + j];
         }
     }
     let count = |i0: usize, i1: usize, j0: usize, j1: usize| -> u32 {
-        sat[i1 * (m1 + 1) + j1] + sat[i0 * (m1 + 1) + j0] - sat[i0 * (m1 + 1) + j1] - sat[i1 * (m1 + 1) + j0]
+        sat[i1 * (m1 + 1) + j1] + sat[i0 * (m1 + 1) + j0]
+            - sat[i0 * (m1 + 1) + j1]
+            - sat[i1 * (m1 + 1) + j0]
     };
     // A grid whose sub-cells are all non-zero, or all zero, has no edge to look for.
     let mixed = (1..m0 * m1).contains(&(count(0, m0, 0, m1) as usize));
@@ -100,19 +127,46 @@ where
             // cells can be long and thin (rows of 1 − cos θ near a cap's rim), so the
             // window reaches EDGE_REACH times the longer side in both directions.
             let len = |a: usize, b: usize| -> f32 { (pos[a] - pos[b]).length().max(1e-30) };
-            let l0 = if i + 1 < m0 { len((i + 1) * m1 + j, i * m1 + j) } else if i > 0 { len(i * m1 + j, (i - 1) * m1 + j) } else { 1.0 };
-            let l1 = if j + 1 < m1 { len(i * m1 + j + 1, i * m1 + j) } else if j > 0 { len(i * m1 + j, i * m1 + j - 1) } else { 1.0 };
+            let l0 = if i + 1 < m0 {
+                len((i + 1) * m1 + j, i * m1 + j)
+            } else if i > 0 {
+                len(i * m1 + j, (i - 1) * m1 + j)
+            } else {
+                1.0
+            };
+            let l1 = if j + 1 < m1 {
+                len(i * m1 + j + 1, i * m1 + j)
+            } else if j > 0 {
+                len(i * m1 + j, i * m1 + j - 1)
+            } else {
+                1.0
+            };
             let longest = l0.max(l1);
             let (r0, r1) = (reach(longest / l0, m0), reach(longest / l1, m1));
-            let (i0, i1, j0, j1) = (i.saturating_sub(r0), (i + r0 + 1).min(m0), j.saturating_sub(r1), (j + r1 + 1).min(m1));
+            let (i0, i1, j0, j1) = (
+                i.saturating_sub(r0),
+                (i + r0 + 1).min(m0),
+                j.saturating_sub(r1),
+                (j + r1 + 1).min(m1),
+            );
             let nonzero = count(i0, i1, j0, j1);
-            let on_edge = if v > 0.0 { (nonzero as usize) < (i1 - i0) * (j1 - j0) } else { nonzero > 0 };
+            let on_edge = if v > 0.0 {
+                (nonzero as usize) < (i1 - i0) * (j1 - j0)
+            } else {
+                nonzero > 0
+            };
             let integral = if on_edge {
                 let r = EDGE_REFINE as f64;
                 fine_rows.clear();
-                fine_rows.extend((0..EDGE_REFINE).map(|a| chart.along0(lo.0 + (i as f64 + (a as f64 + 0.5) / r) * h0)));
+                fine_rows.extend(
+                    (0..EDGE_REFINE)
+                        .map(|a| chart.along0(lo.0 + (i as f64 + (a as f64 + 0.5) / r) * h0)),
+                );
                 fine_cols.clear();
-                fine_cols.extend((0..EDGE_REFINE).map(|b| chart.along1(lo.1 + (j as f64 + (b as f64 + 0.5) / r) * h1)));
+                fine_cols.extend(
+                    (0..EDGE_REFINE)
+                        .map(|b| chart.along1(lo.1 + (j as f64 + (b as f64 + 0.5) / r) * h1)),
+                );
                 let mut sum = 0.0;
                 for &row in &fine_rows {
                     for &col in &fine_cols {
@@ -136,7 +190,15 @@ where
 /// constant on the pieces, as it is on an environment map's pixels, that is exact (up to
 /// the pdf's own rounding) whatever the resolution; the cost is one evaluation per piece,
 /// about `(n₀ + grid₀)(n₁ + grid₁) sub²`.
-fn pixel_aligned_integrals<W: Warp>(warp: &W, chart: &Chart, lo: (f64, f64), hi: (f64, f64), n: (usize, usize), sub: usize, grid: (usize, usize)) -> Vec<f64>
+fn pixel_aligned_integrals<W: Warp>(
+    warp: &W,
+    chart: &Chart,
+    lo: (f64, f64),
+    hi: (f64, f64),
+    n: (usize, usize),
+    sub: usize,
+    grid: (usize, usize),
+) -> Vec<f64>
 where
     W::Point: DomainPoint,
 {
@@ -154,10 +216,16 @@ where
     let sub = sub.max(1);
     let mut out = vec![0.0; n.0 * n.1];
     for i in 0..n.0 {
-        let (a0, b0) = (lo.0 + (hi.0 - lo.0) * i as f64 / n.0 as f64, lo.0 + (hi.0 - lo.0) * (i + 1) as f64 / n.0 as f64);
+        let (a0, b0) = (
+            lo.0 + (hi.0 - lo.0) * i as f64 / n.0 as f64,
+            lo.0 + (hi.0 - lo.0) * (i + 1) as f64 / n.0 as f64,
+        );
         let c0 = cuts(a0, b0, grid.0);
         for j in 0..n.1 {
-            let (a1, b1) = (lo.1 + (hi.1 - lo.1) * j as f64 / n.1 as f64, lo.1 + (hi.1 - lo.1) * (j + 1) as f64 / n.1 as f64);
+            let (a1, b1) = (
+                lo.1 + (hi.1 - lo.1) * j as f64 / n.1 as f64,
+                lo.1 + (hi.1 - lo.1) * (j + 1) as f64 / n.1 as f64,
+            );
             let c1 = cuts(a1, b1, grid.1);
             let mut sum = 0.0;
             for x in c0.windows(2) {
@@ -222,7 +290,9 @@ impl NormalisationReport {
     /// the f32 rounding of the pdf values (≤ 10⁻⁶ relative each, accumulated in f64).
     #[must_use]
     pub fn passed(&self) -> bool {
-        let change = (self.integral - self.coarse).abs().max(0.5 * (self.coarse - self.coarser).abs());
+        let change = (self.integral - self.coarse)
+            .abs()
+            .max(0.5 * (self.coarse - self.coarser).abs());
         self.integral.is_finite() && (self.integral - 1.0).abs() <= 2.0 * change + 1e-5
     }
 }
@@ -247,15 +317,28 @@ where
     W::Point: DomainPoint,
 {
     let integrate = |m: usize| -> f64 {
-        charts(warp.domain()).iter().map(|c| cell_integrals(warp, c, (m, m), 1).iter().sum::<f64>()).sum()
+        charts(warp.domain())
+            .iter()
+            .map(|c| cell_integrals(warp, c, (m, m), 1).iter().sum::<f64>())
+            .sum()
     };
-    let mut report = NormalisationReport { integral: integrate(4 * n), coarse: integrate(2 * n), coarser: integrate(n), resolution: 4 * n };
+    let mut report = NormalisationReport {
+        integral: integrate(4 * n),
+        coarse: integrate(2 * n),
+        coarser: integrate(n),
+        resolution: 4 * n,
+    };
     for _ in 0..2 {
         if report.passed() || !report.integral.is_finite() {
             break;
         }
         let finer = 2 * report.resolution;
-        report = NormalisationReport { integral: integrate(finer), coarse: report.integral, coarser: report.coarse, resolution: finer };
+        report = NormalisationReport {
+            integral: integrate(finer),
+            coarse: report.integral,
+            coarser: report.coarse,
+            resolution: finer,
+        };
     }
     report
 }

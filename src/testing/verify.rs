@@ -5,7 +5,9 @@ use std::fmt;
 use super::DomainPoint;
 use super::chi_square::{ChiSquareConfig, ChiSquareReport, chi_square};
 use super::jacobian::{JacobianReport, jacobian_adaptive};
-use super::pointwise::{FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip_derived};
+use super::pointwise::{
+    FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip_derived,
+};
 use super::quadrature::{NormalisationReport, normalisation};
 use crate::sampling::Warp;
 
@@ -191,17 +193,42 @@ impl Verification {
             && self.round_trip.as_ref().is_none_or(WorstCase::passed)
             && self.jacobian.as_ref().is_none_or(JacobianReport::passed)
             && self.finiteness.passed()
-            && self.positivity.as_ref().is_none_or(PositivityReport::passed)
+            && self
+                .positivity
+                .as_ref()
+                .is_none_or(PositivityReport::passed)
     }
 }
 
 impl fmt::Display for Verification {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mark = |ok: bool| if ok { "ok  " } else { "FAIL" };
-        writeln!(f, "{}", if self.passed() { "verified" } else { "NOT verified" })?;
+        writeln!(
+            f,
+            "{}",
+            if self.passed() {
+                "verified"
+            } else {
+                "NOT verified"
+            }
+        )?;
         let n = &self.normalisation;
-        writeln!(f, "  {} normalisation: ∫ pdf = {:.6} on {}² cells per chart (on the coarser grids {:.6}, {:.6})", mark(n.passed()), n.integral, n.resolution, n.coarse, n.coarser)?;
-        writeln!(f, "  {} χ²: {} ({} samples)", mark(self.chi_square.passed()), self.chi_square, self.chi_square.samples)?;
+        writeln!(
+            f,
+            "  {} normalisation: ∫ pdf = {:.6} on {}² cells per chart (on the coarser grids {:.6}, {:.6})",
+            mark(n.passed()),
+            n.integral,
+            n.resolution,
+            n.coarse,
+            n.coarser
+        )?;
+        writeln!(
+            f,
+            "  {} χ²: {} ({} samples)",
+            mark(self.chi_square.passed()),
+            self.chi_square,
+            self.chi_square.samples
+        )?;
         match &self.round_trip {
             Some(r) => writeln!(f, "  {} round trip: {r}", mark(r.passed()))?,
             None => writeln!(f, "  -    round trip: not run (not invertible)")?,
@@ -211,7 +238,13 @@ impl fmt::Display for Verification {
             None => writeln!(f, "  -    Jacobian: not run (not one-to-one)")?,
         }
         let fin = &self.finiteness;
-        write!(f, "  {} finiteness: {} of {} points fail", mark(fin.passed()), fin.count, fin.checked)?;
+        write!(
+            f,
+            "  {} finiteness: {} of {} points fail",
+            mark(fin.passed()),
+            fin.count,
+            fin.checked
+        )?;
         for (u, why) in fin.failures.iter().take(4) {
             write!(f, "; u = {u}: {why}")?;
         }
@@ -251,8 +284,12 @@ where
     Verification {
         normalisation: normalisation(warp, checks.normalisation),
         chi_square: chi_square(warp, &checks.chi_square),
-        round_trip: checks.invertible.then(|| round_trip_derived(warp, checks.round_trip.0, checks.round_trip.1)),
-        jacobian: checks.injective.then(|| jacobian_adaptive(warp, checks.jacobian.0, checks.jacobian.1)),
+        round_trip: checks
+            .invertible
+            .then(|| round_trip_derived(warp, checks.round_trip.0, checks.round_trip.1)),
+        jacobian: checks
+            .injective
+            .then(|| jacobian_adaptive(warp, checks.jacobian.0, checks.jacobian.1)),
         finiteness: finiteness(warp, checks.finiteness),
         positivity: checks.positive.then(|| positivity(warp, checks.positivity)),
     }

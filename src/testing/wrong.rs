@@ -3,7 +3,9 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::sampling::{Domain, UniformHemisphere, Warp, cosine_hemisphere, invert_cosine_hemisphere};
+use crate::sampling::{
+    Domain, UniformHemisphere, Warp, cosine_hemisphere, invert_cosine_hemisphere,
+};
 
 /// Cosine-weighted samples scored with the uniform hemisphere's pdf: it still
 /// integrates to 1, so only the chi-square and Jacobian checks can see it.
@@ -22,7 +24,10 @@ impl Warp for CosineWithUniformPdf {
         Some(invert_cosine_hemisphere(w))
     }
     fn domain(&self) -> Domain {
-        Domain::Cap { axis: Vec3::Z, one_minus_cos: 1.0 }
+        Domain::Cap {
+            axis: Vec3::Z,
+            one_minus_cos: 1.0,
+        }
     }
 }
 
@@ -48,7 +53,9 @@ impl<W: Warp> Warp for Skewed<W> {
         self.warp.pdf(p)
     }
     fn invert(&self, p: W::Point) -> Option<Vec2> {
-        self.warp.invert(p).map(|u| Vec2::new(u.x.powf(1.0 / self.exponent), u.y))
+        self.warp
+            .invert(p)
+            .map(|u| Vec2::new(u.x.powf(1.0 / self.exponent), u.y))
     }
     fn domain(&self) -> Domain {
         self.warp.domain()
@@ -82,7 +89,11 @@ pub mod bsdf {
         fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let s = self.0.sample(wo, u, u_lobe)?;
             let pdf = self.pdf(wo, s.wi);
-            Some(BsdfSample { pdf, weight: self.eval(wo, s.wi) * s.wi.z.abs() / pdf, ..s })
+            Some(BsdfSample {
+                pdf,
+                weight: self.eval(wo, s.wi) * s.wi.z.abs() / pdf,
+                ..s
+            })
         }
     }
 
@@ -98,7 +109,9 @@ pub mod bsdf {
             }
             let s = wo.z.signum();
             let (wo, wi) = (wo * s, wi * s);
-            let Some(h) = (wo + wi).try_normalize() else { return Vec3::ZERO };
+            let Some(h) = (wo + wi).try_normalize() else {
+                return Vec3::ZERO;
+            };
             let d = self.0.distribution();
             self.0.fresnel(wo.dot(h)) * (d.d(h) * d.g1(wo) * d.g1(wo) / (4.0 * wo.z * wi.z))
         }
@@ -107,7 +120,10 @@ pub mod bsdf {
         }
         fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let s = self.0.sample(wo, u, u_lobe)?;
-            Some(BsdfSample { weight: self.eval(wo, s.wi) * s.wi.z.abs() / s.pdf, ..s })
+            Some(BsdfSample {
+                weight: self.eval(wo, s.wi) * s.wi.z.abs() / s.pdf,
+                ..s
+            })
         }
     }
 
@@ -132,7 +148,10 @@ pub mod bsdf {
         }
         fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let s = self.0.sample(wo, u, u_lobe)?;
-            Some(BsdfSample { weight: s.weight * (0.5 * (1.0 + wo.z.abs())), ..s })
+            Some(BsdfSample {
+                weight: s.weight * (0.5 * (1.0 + wo.z.abs())),
+                ..s
+            })
         }
     }
 
@@ -149,7 +168,10 @@ pub mod bsdf {
         }
         fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let s = self.0.sample(wo, u, u_lobe)?;
-            Some(BsdfSample { weight: self.eval(wo, s.wi) / s.pdf, ..s })
+            Some(BsdfSample {
+                weight: self.eval(wo, s.wi) / s.pdf,
+                ..s
+            })
         }
     }
 
@@ -170,7 +192,10 @@ pub mod bsdf {
         }
         fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let s = self.0.sample(wo, u, u_lobe)?;
-            Some(BsdfSample { weight: Vec3::ONE, ..s })
+            Some(BsdfSample {
+                weight: Vec3::ONE,
+                ..s
+            })
         }
         fn eta(&self) -> f32 {
             self.0.eta()
@@ -198,7 +223,11 @@ pub mod bsdf {
         }
         fn sample(&self, wo: Vec3, _u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
             let (_, t, radiance) = Dielectric::new(self.eta).reflectance(wo);
-            let r = if t.is_some() { fresnel_schlick(wo.z.abs(), fresnel_f0(self.eta)) } else { 1.0 };
+            let r = if t.is_some() {
+                fresnel_schlick(wo.z.abs(), fresnel_f0(self.eta))
+            } else {
+                1.0
+            };
             Dielectric::choose(wo, u_lobe, (r, t, radiance))
         }
         fn eta(&self) -> f32 {

@@ -15,7 +15,10 @@ use rand_pcg::Pcg64;
 /// default otherwise, so that a plain `cargo test` is deterministic.
 pub fn base_seed() -> u64 {
     match std::env::var("PATHMATH_TEST_SEED") {
-        Ok(s) => s.trim().parse().unwrap_or_else(|_| panic!("PATHMATH_TEST_SEED must be an integer, got {s:?}")),
+        Ok(s) => s
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("PATHMATH_TEST_SEED must be an integer, got {s:?}")),
         Err(_) => 0x9e37_79b9_7f4a_7c15,
     }
 }
@@ -79,7 +82,10 @@ impl SinThetaMap {
         let d = w.as_dvec3();
         let theta = (d.x * d.x + d.y * d.y).sqrt().atan2(d.z);
         let phi = d.y.atan2(d.x).rem_euclid(2.0 * PI);
-        (glam::Vec2::new((phi / (2.0 * PI)) as f32, (theta / PI) as f32), theta.sin())
+        (
+            glam::Vec2::new((phi / (2.0 * PI)) as f32, (theta / PI) as f32),
+            theta.sin(),
+        )
     }
 }
 
@@ -89,7 +95,11 @@ impl pathmath::sampling::Warp for SinThetaMap {
         use std::f64::consts::PI;
         let (uv, _) = self.table.sample_with_pdf(u);
         let (theta, phi) = (PI * uv.y as f64, 2.0 * PI * uv.x as f64);
-        Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32)
+        Vec3::new(
+            (theta.sin() * phi.cos()) as f32,
+            (theta.sin() * phi.sin()) as f32,
+            theta.cos() as f32,
+        )
     }
     fn pdf(&self, w: Vec3) -> f32 {
         let (uv, sin) = Self::uv(w);
@@ -119,6 +129,12 @@ pub fn check_moment(what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f
     }
     let mean = s / n as f64;
     let se = ((s2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
-    assert!(5.0 * se <= 0.01 * scale, "{what}: {mean} ± {se} cannot resolve 1 % of {scale}");
-    assert!(mean.is_finite() && (mean - exact).abs() <= 5.0 * se + 1e-7 * exact.abs(), "{what}: {mean} ± {se}, closed form {exact}");
+    assert!(
+        5.0 * se <= 0.01 * scale,
+        "{what}: {mean} ± {se} cannot resolve 1 % of {scale}"
+    );
+    assert!(
+        mean.is_finite() && (mean - exact).abs() <= 5.0 * se + 1e-7 * exact.abs(),
+        "{what}: {mean} ± {se}, closed form {exact}"
+    );
 }
