@@ -28,22 +28,9 @@ use glam::{Vec2, Vec3};
 
 use crate::sampling::uniform_disk_concentric;
 
-/// A ray: origin and unit direction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ray {
-    /// Where the ray starts.
-    pub origin: Vec3,
-    /// Unit direction.
-    pub direction: Vec3,
-}
-
-impl Ray {
-    /// The point at parameter `t`.
-    #[must_use]
-    pub fn at(&self, t: f32) -> Vec3 {
-        self.origin + t * self.direction
-    }
-}
+/// A ray: origin and unit direction (the type of [`crate::spawn`], where rays leaving
+/// surfaces are made).
+pub use crate::spawn::Ray;
 
 /// Why a camera cannot be built.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -94,8 +94,10 @@
 //! ```
 
 mod environment;
+mod lights;
 
 pub use environment::{EnvironmentLight, EnvironmentSample, luminance};
+pub use lights::{AreaLight, LiSample, LightChoice, Lights, bounding_sphere};
 
 use glam::{DVec3, Vec2, Vec3};
 
@@ -104,6 +106,7 @@ use crate::sampling::{
     uniform_sphere,
 };
 use crate::shape::{Quad, Shape, ShapeError, Sphere};
+use crate::solid_angle::sphere_cone_seen_from;
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
 pub const DEFENSIVE: f64 = 0.1;
@@ -121,22 +124,65 @@ pub struct LightSample {
     pub pdf: f32,
 }
 
-/// Why a light could not be built: why its shape could not be (a light is a
-/// [`crate::shape`] that emits).
-pub type LightError = ShapeError;
+/// Why a light could not be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightError {
+    /// Its shape could not be built (a light is a [`crate::shape`] that emits).
+    Shape(ShapeError),
+    /// A visible cap's axis is not a unit vector, or its `1 − cos` is not in `(0, 2]`.
+    Cap,
+    /// A radiance with a negative, NaN or infinite channel (the light's index).
+    Radiance(usize),
+    /// Two lights claim one shape of the scene (the second light's index).
+    ShapeIndex(usize),
+    /// The choice by power found no light with power, or a scene radius not finite and
+    /// > 0.
+    Power,
+}
+
+impl std::fmt::Display for LightError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LightError::Shape(e) => write!(f, "a light's shape: {e}"),
+            LightError::Cap => write!(
+                f,
+                "a visible cap needs a unit axis and a 1 − cos in (0, 2]: the cap is empty or its axis is not a direction"
+            ),
+            LightError::Radiance(k) => {
+                write!(
+                    f,
+                    "light {k}: a radiance must be finite and ≥ 0 in every channel"
+                )
+            }
+            LightError::ShapeIndex(k) => {
+                write!(f, "light {k}: its shape is already another light's")
+            }
+            LightError::Power => write!(
+                f,
+                "choosing lights by power needs a light with power and a finite scene radius > 0"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LightError {}
+
+impl From<ShapeError> for LightError {
+    fn from(e: ShapeError) -> LightError {
+        LightError::Shape(e)
+    }
+}
 
 /// A parallelogram light emitting from both faces (see the [module docs](self)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct QuadLight {
     quad: Quad,
-    area: f64,
 }
 
 /// A sphere light, optionally with the cap of it that the scene can see.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphereLight {
-    centre: DVec3,
-    radius: f64,
+    sphere: Sphere,
     /// The visible cap: outward normals within `acos(1 − one_minus_cos)` of `axis`.
     cap: Option<(DVec3, f64)>,
 }
@@ -169,21 +215,14 @@ pub enum Light {
 /// The quad as a light.
 impl From<Quad> for QuadLight {
     fn from(quad: Quad) -> QuadLight {
-        QuadLight {
-            quad,
-            area: quad.e0.cross(quad.e1).length(),
-        }
+        QuadLight { quad }
     }
 }
 
 /// The sphere as a light (no visible cap).
 impl From<Sphere> for SphereLight {
     fn from(sphere: Sphere) -> SphereLight {
-        SphereLight {
-            centre: sphere.centre(),
-            radius: sphere.radius(),
-            cap: None,
-        }
+        SphereLight { sphere, cap: None }
     }
 }
 
@@ -203,28 +242,33 @@ impl QuadLight {
     ///
     /// # Errors
     ///
-    /// [`LightError::NotFinite`] for a non-finite coordinate, [`LightError::Degenerate`]
-    /// when the edges are parallel or zero.
+    /// [`LightError::Shape`] with the reason [`Quad::new`] gives.
     pub fn new(corner: DVec3, e0: DVec3, e1: DVec3) -> Result<QuadLight, LightError> {
         Ok(Quad::new(corner, e0, e1)?.into())
+    }
+
+    /// The quad.
+    #[must_use]
+    pub fn quad(&self) -> &Quad {
+        &self.quad
     }
 
     /// The area `|e0 × e1|`.
     #[must_use]
     pub fn area(&self) -> f64 {
-        self.area
+        self.quad.area()
     }
 
     /// The unit normal `e0 × e1 / |e0 × e1|`.
     #[must_use]
     pub fn normal(&self) -> DVec3 {
-        self.quad.normal
+        self.quad.normal()
     }
 
     /// The point `corner + u.x e0 + u.y e1`: uniform by area, density `1/A`.
     #[must_use]
     pub fn point(&self, u: Vec2) -> DVec3 {
-        self.quad.corner + u.x as f64 * self.quad.e0 + u.y as f64 * self.quad.e1
+        self.quad.point(u.x as f64, u.y as f64)
     }
 
     /// The distance `t > 0` along the unit direction `d` from `o` at which the ray meets
@@ -237,31 +281,27 @@ impl QuadLight {
     /// The spherical rectangle the quad subtends from `p`, when it is sampled by solid
     /// angle there: a rectangle within one diagonal of its centre.
     fn rectangle(&self, p: Vec3) -> Option<SphericalRectangle> {
-        let to_centre = self.quad.corner + 0.5 * (self.quad.e0 + self.quad.e1) - p.as_dvec3();
-        if to_centre.length_squared()
-            > self.quad.e0.length_squared() + self.quad.e1.length_squared()
-        {
+        let (e0, e1) = self.quad.edges();
+        let to_centre = self.quad.centre() - p.as_dvec3();
+        if to_centre.length_squared() > e0.length_squared() + e1.length_squared() {
             return None;
         }
-        SphericalRectangle::new(p, self.quad.corner, self.quad.e0, self.quad.e1)
+        SphericalRectangle::new(p, self.quad.corner(), e0, e1)
     }
 
     /// The point of the quad that the direction `w` from `o` meets, kept on the quad if
     /// rounding puts it a hair outside (for a `w` known to meet it).
     fn plane_point(&self, o: DVec3, w: Vec3) -> DVec3 {
         let d = w.as_dvec3();
-        let rel = o + d * (self.quad.normal.dot(self.quad.corner - o) / self.quad.normal.dot(d))
-            - self.quad.corner;
-        let (s, v) = (
-            rel.dot(self.quad.duals.0).clamp(0.0, 1.0),
-            rel.dot(self.quad.duals.1).clamp(0.0, 1.0),
-        );
-        self.quad.corner + s * self.quad.e0 + v * self.quad.e1
+        let (s, v) = self
+            .quad
+            .coordinates(o + d * self.quad.plane_distance(o, d));
+        self.quad.point(s.clamp(0.0, 1.0), v.clamp(0.0, 1.0))
     }
 
     /// The area density at the first point `d` from `o` meets: `d² / (A |cos θl|)`.
     fn area_density(&self, t: f64, d: DVec3) -> f64 {
-        t * t / (self.area * self.quad.normal.dot(d).abs())
+        t * t / (self.quad.area() * self.quad.normal().dot(d).abs())
     }
 }
 
@@ -270,8 +310,7 @@ impl SphereLight {
     ///
     /// # Errors
     ///
-    /// [`LightError::NotFinite`] for a non-finite coordinate or radius,
-    /// [`LightError::Degenerate`] for a radius ≤ 0.
+    /// [`LightError::Shape`] with the reason [`Sphere::new`] gives.
     pub fn new(centre: DVec3, radius: f64) -> Result<SphereLight, LightError> {
         Ok(Sphere::new(centre, radius)?.into())
     }
@@ -282,7 +321,7 @@ impl SphereLight {
     ///
     /// # Errors
     ///
-    /// [`LightError::Degenerate`] unless `axis` is unit length (within 10⁻⁶) and
+    /// [`LightError::Cap`] unless `axis` is unit length (within 10⁻⁶) and
     /// `one_minus_cos ∈ (0, 2]`.
     pub fn with_visible_cap(
         self,
@@ -290,7 +329,7 @@ impl SphereLight {
         one_minus_cos: f64,
     ) -> Result<SphereLight, LightError> {
         if !((axis.length() - 1.0).abs() < 1e-6 && one_minus_cos > 0.0 && one_minus_cos <= 2.0) {
-            return Err(LightError::Degenerate);
+            return Err(LightError::Cap);
         }
         Ok(SphereLight {
             cap: Some((axis, one_minus_cos)),
@@ -298,34 +337,52 @@ impl SphereLight {
         })
     }
 
+    /// The sphere.
+    #[must_use]
+    pub fn sphere(&self) -> &Sphere {
+        &self.sphere
+    }
+
     /// The centre.
     #[must_use]
     pub fn centre(&self) -> DVec3 {
-        self.centre
+        self.sphere.centre()
     }
 
     /// The radius.
     #[must_use]
     pub fn radius(&self) -> f64 {
-        self.radius
+        self.sphere.radius()
+    }
+
+    /// The visible cap, if it has one: its unit axis and `1 − cos` of its half-angle.
+    #[must_use]
+    pub fn visible_cap(&self) -> Option<(DVec3, f64)> {
+        self.cap
+    }
+
+    /// The area lights emit from: the whole sphere's, or the visible cap's.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        let r2 = self.radius() * self.radius();
+        self.cap.map_or(2.0, |(_, omc)| omc) * std::f64::consts::TAU * r2
     }
 
     /// Whether `p` is outside the sphere (by a relative 10⁻⁶ of r²: a point on the surface
     /// counts as inside, where the cone would be a useless hemisphere).
     fn outside(&self, p: DVec3) -> bool {
-        (self.centre - p).length_squared() > self.radius * self.radius * (1.0 + 1e-6)
+        let r = self.radius();
+        (self.centre() - p).length_squared() > r * r * (1.0 + 1e-6)
     }
 
-    /// The cone subtended from `p` (outside): `1 − cos θmax` in f64, at least the smallest
-    /// normal f32, so that a sphere too far to resolve is still a cone.
+    /// The cone subtended from `p` (outside): `1 − cos θmax` in f64
+    /// ([`crate::solid_angle::sphere_cone_seen_from`]), at least the smallest normal f32,
+    /// so that a sphere too far to resolve is still a cone.
     fn cone(&self, p: DVec3) -> Oriented<UniformCone> {
-        let to = self.centre - p;
-        let s2 = (self.radius * self.radius / to.length_squared()).min(1.0);
-        let omc = (s2 / (1.0 + (1.0 - s2).sqrt())).max(f32::MIN_POSITIVE as f64);
-        Oriented::new(
-            UniformCone::from_one_minus_cos(omc as f32),
-            to.normalize().as_vec3(),
-        )
+        let omc = sphere_cone_seen_from(p, self.centre(), self.radius());
+        let omc = omc.min(1.0).max(f32::MIN_POSITIVE as f64);
+        let axis = (self.centre() - p).normalize().as_vec3();
+        Oriented::new(UniformCone::from_one_minus_cos(omc as f32), axis)
     }
 
     /// Where the unit direction `d` from `o` first meets the sphere: from outside the
@@ -333,8 +390,9 @@ impl SphereLight {
     /// for a direction in the cone that misses by rounding, the point of closest approach
     /// put on the sphere; from inside, the far root.
     fn first_point(&self, o: DVec3, d: DVec3, outside: bool) -> DVec3 {
-        let to = self.centre - o;
-        let (b, k) = (d.dot(to), to.length_squared() - self.radius * self.radius);
+        let (c, r) = (self.centre(), self.radius());
+        let to = c - o;
+        let (b, k) = (d.dot(to), to.length_squared() - r * r);
         let disc = (b * b - k).max(0.0);
         let t = if outside {
             k / (b + disc.sqrt())
@@ -342,7 +400,7 @@ impl SphereLight {
             b + disc.sqrt()
         };
         let q = o + t * d;
-        self.centre + (q - self.centre) * (self.radius / (q - self.centre).length())
+        c + (q - c) * (r / (q - c).length())
     }
 
     /// A point of the visible cap uniform by area (uniform in `1 − cos` and azimuth about
@@ -353,7 +411,7 @@ impl SphereLight {
         let (s, c) = crate::sampling::sincos_turns(u.y);
         let (t, b) = axis.any_orthonormal_pair();
         let n = (t * (sin * c as f64) + b * (sin * s as f64) + axis * (1.0 - omc)).normalize();
-        self.centre + self.radius * n
+        self.centre() + self.radius() * n
     }
 }
 
@@ -415,16 +473,13 @@ impl Light {
     #[must_use]
     pub fn solid_angle(&self, p: Vec3) -> f64 {
         match self {
-            Light::Quad(q) => crate::solid_angle::parallelogram_seen_from(
-                p.as_dvec3(),
-                q.quad.corner,
-                q.quad.e0,
-                q.quad.e1,
-            ),
+            Light::Quad(q) => {
+                let (e0, e1) = q.quad.edges();
+                crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.quad.corner(), e0, e1)
+            }
             Light::Sphere(s) if s.outside(p.as_dvec3()) => {
-                let s2 =
-                    (s.radius * s.radius / (s.centre - p.as_dvec3()).length_squared()).min(1.0);
-                std::f64::consts::TAU * s2 / (1.0 + (1.0 - s2).sqrt())
+                std::f64::consts::TAU
+                    * sphere_cone_seen_from(p.as_dvec3(), s.centre(), s.radius()).min(1.0)
             }
             Light::Sphere(_) => 4.0 * std::f64::consts::PI,
         }
@@ -498,9 +553,9 @@ impl Light {
             Light::Sphere(s) => {
                 let q = match s.cap {
                     Some(cap) => s.cap_point(cap, u),
-                    None => s.centre + s.radius * uniform_sphere(u).as_dvec3().normalize(),
+                    None => s.centre() + s.radius() * uniform_sphere(u).as_dvec3().normalize(),
                 };
-                (q, (q - s.centre) / s.radius)
+                (q, (q - s.centre()) / s.radius())
             }
         };
         let normal = normal.as_vec3().normalize();
@@ -528,20 +583,16 @@ impl Light {
     #[must_use]
     pub fn emission_pdf_area(&self, normal: Vec3) -> f32 {
         let pdf = match self {
-            Light::Quad(q) => 1.0 / q.area,
+            Light::Quad(q) => 1.0 / q.area(),
             Light::Sphere(s) => match s.cap {
-                None => 1.0 / (2.0 * std::f64::consts::TAU * s.radius * s.radius),
+                None => 1.0 / s.area(),
                 Some((axis, omc)) => {
                     // `|n − axis|²/2 = 1 − cos` of the f32 normal, which rounding moves by
                     // up to |n − axis| · √3 · 2⁻²⁴ = √(2 omc) · √3 · 2⁻²⁴: the rim gets that
                     // slack (2⁻²² √(2 omc)), so a sample on it keeps its density.
                     let on_cap = (normal.as_dvec3() - axis).length_squared() / 2.0
                         <= omc + (2.0 * omc).sqrt() * 2f64.powi(-22);
-                    if on_cap {
-                        1.0 / (s.radius * s.radius * std::f64::consts::TAU * omc)
-                    } else {
-                        0.0
-                    }
+                    if on_cap { 1.0 / s.area() } else { 0.0 }
                 }
             },
         };
@@ -609,7 +660,7 @@ impl LightFromPoint<'_> {
                 Some(cap) if u.x as f64 >= DEFENSIVE => {
                     let a = DEFENSIVE as f32;
                     let q = s.cap_point(cap, Vec2::new(((u.x - a) / (1.0 - a)).min(1.0), u.y));
-                    if (q - s.centre).dot(q - pd) >= 0.0 {
+                    if (q - s.centre()).dot(q - pd) >= 0.0 {
                         return None; // the far side: this direction meets the sphere elsewhere first
                     }
                     let wi = towards(q);
@@ -661,16 +712,11 @@ impl LightFromPoint<'_> {
                 let pdf = match s.cap {
                     None => cone_pdf,
                     Some((axis, omc)) => {
-                        let n = (q - s.centre) / s.radius;
+                        let n = (q - s.centre()) / s.radius();
                         let on_cap = (n - axis).length_squared() / 2.0 <= omc;
                         let dist2 = (q - o).length_squared();
                         let cap = if on_cap {
-                            dist2
-                                / (s.radius
-                                    * s.radius
-                                    * std::f64::consts::TAU
-                                    * omc
-                                    * n.dot(d).abs())
+                            dist2 / (s.area() * n.dot(d).abs())
                         } else {
                             0.0
                         };

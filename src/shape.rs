@@ -2,21 +2,37 @@
 //! the Cornell box and of smallpt's scene, intersected in f64, and the bound on the error
 //! of the point found, which a ray leaving it needs ([`crate::spawn`]).
 //!
-//! Rays are `o + t d` with `|d| = 1`, and a hit is the nearest `t ∈ (0, t_max)`. Nothing
-//! here offsets `t` by an epsilon: rays leave surfaces from origins pushed off them by
-//! their error bound ([`crate::spawn::offset_ray_origin`]), so `t > 0` is enough.
+//! Rays are `o + t d`, and a hit is the nearest `t ∈ (0, t_max)`. Nothing here offsets
+//! `t` by an epsilon: rays leave surfaces from origins pushed off them by their error
+//! bound ([`crate::spawn::offset_ray_origin`]), so `t > 0` is enough.
+//!
+//! # The precision rule: f32 or f64 in, directions of any length
+//!
+//! The shapes compute in f64 and take origins and directions as `impl Into<DVec3>`: the
+//! f32 `Vec3` that [`crate::camera::Camera::ray`], [`crate::spawn::spawn_ray`] and
+//! [`crate::frame::Frame::to_world`] hand out, or a caller's f64 `DVec3`. An f32 number
+//! converts to f64 exactly, so the ray intersected is the very ray the caller holds, and
+//! its direction may have any length (as pbrt-v4's): `t` is in units of `|d|`, and the
+//! quadratic keeps `a = d·d`. That matters. A direction that is unit *in f32* is off unit
+//! by up to ~10⁻⁷ in f64; an intersector that assumed `a = 1` would put the hit ~10⁻⁷ t
+//! along the ray from where it is — far outside the error bound below, so that a ray
+//! spawned from it can start inside the sphere and meet it again (a convex shape's
+//! reflected rays never should), which takes a factor of the albedo from every such path.
+//! Renormalising in f64 would fix the length but change the ray; keeping `a = d·d`
+//! fixes it for every length at the cost of one dot product.
 //!
 //! # Sphere
 //!
-//! `|o + t d − c|² = r²` is `t² − 2 b t + k = 0` with `b = d·(c − o)` and
-//! `k = |c − o|² − r²`, so `t = b ∓ √(b² − k)`: no real root if `b² < k` (the ray passes
-//! by), else the nearer root if it is in front of the origin and the farther one if not
-//! (from inside, `k < 0`, only `b + √(b² − k)` is positive). f64 keeps what a renderer
-//! needs even for smallpt's walls, spheres of radius 10⁵ seen from ~50 units inside
-//! them: `|c − o|²` and `r²` are ~10¹⁰ and differ by ~10⁷ (3 digits cancel in `k`), and
-//! the root, ~50, is the sum of two numbers of size ~10⁵ and opposite sign (3–4 more). Of
-//! f64's 16 digits that leaves about 9; of f32's 7 it would leave an error of ~10⁻² in
-//! `t` (smallpt itself intersects in double for that reason).
+//! `|o + t d − c|² = r²` is `a t² − 2 b t + k = 0` with `a = d·d`, `b = d·(c − o)` and
+//! `k = |c − o|² − r²`, so `t = (b ∓ √(b² − a k)) / a`: no real root if `b² < a k` (the
+//! ray passes by), else the nearer root if it is in front of the origin and the farther
+//! one if not (from inside, `k < 0`, only `b + √(b² − a k)` is positive). f64 keeps what a
+//! renderer needs even for smallpt's walls, spheres of radius 10⁵ seen from ~50 units
+//! inside them: `|c − o|²` and `r²` are ~10¹⁰ and differ by ~10⁷ (3 digits cancel in
+//! `k`), and the root, ~50, is the sum of two numbers of size ~10⁵ and opposite sign (3–4
+//! more). Of f64's 16 digits that leaves about 9; of f32's 7 it would leave an error of
+//! ~10⁻² in `t` (smallpt itself intersects in double for that reason). Radii and
+//! coordinates are at most [`MAX_MAGNITUDE`], so that `r²` cannot overflow.
 //!
 //! # Quad
 //!
@@ -25,7 +41,9 @@
 //! the plane, which the comparisons `0 < t < t_max` then refuse). There
 //! `q = o + t d − corner = s e₀ + v e₁`, and the dual vectors `d₀ = e₁ × n/|n|²` and
 //! `d₁ = n × e₀/|n|²` pick out the coordinates: `q·d₀ = s e₀·(e₁ × n)/|n|² = s` since
-//! `e₀·(e₁ × n) = (e₀ × e₁)·n = |n|²` and `e₁·(e₁ × n) = 0` (and so for `v`).
+//! `e₀·(e₁ × n) = (e₀ × e₁)·n = |n|²` and `e₁·(e₁ × n) = 0` (and so for `v`). The
+//! constructor computes them in units of the longer edge, so that the cross product of
+//! edges of 10⁻²⁰⁰ does not underflow to a "parallel" 0.
 //!
 //! An axis-aligned rectangle could skip the dot products (`t = (a − o_k)/d_k`, two
 //! coordinates compared). In the path tracer, whose Cornell box is all such rectangles,
@@ -71,15 +89,23 @@
 
 use glam::{DVec3, Vec3};
 
-use crate::spawn::rounding_error;
+use crate::spawn::SEGMENT_T_MAX;
+pub use crate::spawn::SurfacePoint;
+
+/// The largest magnitude of a coordinate, radius or edge a shape accepts, 10¹⁰⁰ (and the
+/// range ray origins must keep to): squares and cross products of such numbers, and of
+/// their sums, stay far inside f64's range (10³⁰⁸). Beyond it `r²` or `|e₀ × e₁|`
+/// overflows, and a sphere seen from inside would be missed.
+pub const MAX_MAGNITUDE: f64 = 1e100;
 
 /// Why a shape could not be built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShapeError {
     /// A coordinate or size is NaN or infinite.
     NotFinite,
-    /// The quad's edges are parallel or zero, the sphere's radius is not positive, or (for
-    /// a [`crate::light::SphereLight`]) its visible cap is empty or its axis not a unit vector.
+    /// A coordinate or size is beyond [`MAX_MAGNITUDE`].
+    TooLarge,
+    /// The quad's edges are parallel or one is zero, or the sphere's radius is ≤ 0.
     Degenerate,
 }
 
@@ -87,9 +113,13 @@ impl std::fmt::Display for ShapeError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ShapeError::NotFinite => write!(f, "a shape's geometry must be finite"),
+            ShapeError::TooLarge => write!(
+                f,
+                "a shape's coordinates and sizes must be at most {MAX_MAGNITUDE:e} in magnitude"
+            ),
             ShapeError::Degenerate => write!(
                 f,
-                "a degenerate shape or light: parallel or zero edges, a radius ≤ 0, or an empty visible cap"
+                "a degenerate shape: a quad's edges parallel or zero, or a sphere's radius ≤ 0"
             ),
         }
     }
@@ -97,31 +127,22 @@ impl std::fmt::Display for ShapeError {
 
 impl std::error::Error for ShapeError {}
 
-/// A hit point: rounded to f32, the bound on its error per coordinate (what
-/// [`crate::spawn::offset_ray_origin`] takes), and the shape's unit outward normal there.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfacePoint {
-    /// The point, rounded to f32.
-    pub point: Vec3,
-    /// A bound on its error in each coordinate.
-    pub error: Vec3,
-    /// The unit normal there.
-    pub normal: Vec3,
+/// Refuses what is not finite or beyond [`MAX_MAGNITUDE`].
+fn in_range(values: &[f64]) -> Result<(), ShapeError> {
+    if !values.iter().all(|v| v.is_finite()) {
+        return Err(ShapeError::NotFinite);
+    }
+    if values.iter().any(|v| v.abs() > MAX_MAGNITUDE) {
+        return Err(ShapeError::TooLarge);
+    }
+    Ok(())
 }
 
 /// The point `o + t d` of a hit, its error bound (module docs) for a shape whose
-/// coordinates are at most `size`, and the f64 unit `normal`.
+/// coordinates are at most `size`, the f64 unit `normal`, and the face met.
 fn surface_point(o: DVec3, d: DVec3, t: f64, size: f64, normal: DVec3) -> SurfacePoint {
-    let p = o + t * d;
-    let computed = ((o.abs().max_element() + t.abs() + size) * 2f64.powi(-44)) as f32;
-    let point = p.as_vec3();
-    // A unit f64 vector rounded to f32 is unit to f32's rounding, as a normalisation in
-    // f32 would leave it: there is nothing left to normalise.
-    SurfacePoint {
-        point,
-        error: rounding_error(point) + computed,
-        normal: normal.as_vec3(),
-    }
+    let magnitude = o.abs().max_element() + (t * d).abs().max_element() + size;
+    SurfacePoint::from_f64(o + t * d, magnitude, normal, d.dot(normal) < 0.0)
 }
 
 /// A sphere (module docs).
@@ -137,11 +158,10 @@ impl Sphere {
     /// # Errors
     ///
     /// [`ShapeError::NotFinite`] for a non-finite coordinate or radius,
+    /// [`ShapeError::TooLarge`] for one beyond [`MAX_MAGNITUDE`],
     /// [`ShapeError::Degenerate`] for a radius ≤ 0.
     pub fn new(centre: DVec3, radius: f64) -> Result<Sphere, ShapeError> {
-        if !(centre.is_finite() && radius.is_finite()) {
-            return Err(ShapeError::NotFinite);
-        }
+        in_range(&[centre.x, centre.y, centre.z, radius])?;
         if !(radius > 0.0) {
             return Err(ShapeError::Degenerate);
         }
@@ -160,51 +180,64 @@ impl Sphere {
         self.radius
     }
 
-    /// The nearest `t ∈ (0, t_max)` at which the ray from `origin` along the unit
-    /// `direction` meets the sphere, if any.
+    /// The nearest `t ∈ (0, t_max)` at which the ray `origin + t direction` meets the
+    /// sphere, if any: `t` in units of the direction's length, which may be any (a zero
+    /// direction meets nothing). f32 or f64 (module docs: the precision rule).
     #[inline(always)]
     #[must_use]
-    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
-        debug_assert!(
-            (direction.length_squared() - 1.0).abs() < 1e-6,
-            "the direction must be a unit vector"
-        );
+    pub fn intersect(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t_max: f64,
+    ) -> Option<f64> {
+        let (origin, d) = (origin.into(), direction.into());
         let oc = self.centre - origin;
-        let b = direction.dot(oc);
-        let disc = b * b - (oc.length_squared() - self.radius * self.radius);
-        if disc < 0.0 {
+        let (a, b) = (d.length_squared(), d.dot(oc));
+        let disc = b * b - a * (oc.length_squared() - self.radius * self.radius);
+        if !(disc >= 0.0) {
             return None;
         }
         let s = disc.sqrt();
-        let t = if b - s > 0.0 { b - s } else { b + s };
+        // Also refused: a zero direction's 0/0.
+        let t = if b - s > 0.0 {
+            (b - s) / a
+        } else {
+            (b + s) / a
+        };
         (t > 0.0 && t < t_max).then_some(t)
     }
 
-    /// The point at `t` along the ray (from [`Sphere::intersect`]), with its error bound and
-    /// the outward normal.
+    /// The point at `t` along the ray (from [`Sphere::intersect`]), with its error bound,
+    /// the outward normal and the face met.
     #[must_use]
-    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
+    pub fn surface_point(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t: f64,
+    ) -> SurfacePoint {
+        let (origin, direction) = (origin.into(), direction.into());
         let normal = (origin + t * direction - self.centre) / self.radius;
-        surface_point(
-            origin,
-            direction,
-            t,
-            self.centre.abs().max_element() + self.radius,
-            normal,
-        )
+        let size = self.centre.abs().max_element() + self.radius;
+        surface_point(origin, direction, t, size, normal)
     }
 }
 
 /// A parallelogram (module docs), one-sided in nothing: it is hit from both faces.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quad {
-    pub(crate) corner: DVec3,
-    pub(crate) e0: DVec3,
-    pub(crate) e1: DVec3,
+    corner: DVec3,
+    e0: DVec3,
+    e1: DVec3,
     /// The unit normal, along `e₀ × e₁`.
-    pub(crate) normal: DVec3,
+    normal: DVec3,
     /// `q − corner = s e₀ + v e₁` gives `s = (q − corner)·duals.0`, `v = (q − corner)·duals.1`.
-    pub(crate) duals: (DVec3, DVec3),
+    duals: (DVec3, DVec3),
+    /// `|e₀ × e₁|`.
+    area: f64,
+    /// The largest coordinate magnitude of its corner and edges (for the error bound).
+    size: f64,
 }
 
 impl Quad {
@@ -213,23 +246,34 @@ impl Quad {
     ///
     /// # Errors
     ///
-    /// [`ShapeError::NotFinite`] for a non-finite coordinate, [`ShapeError::Degenerate`]
-    /// when the edges are parallel or zero.
+    /// [`ShapeError::NotFinite`] for a non-finite coordinate, [`ShapeError::TooLarge`] for
+    /// one beyond [`MAX_MAGNITUDE`], [`ShapeError::Degenerate`] when the edges are
+    /// parallel or one is zero.
     pub fn new(corner: DVec3, e0: DVec3, e1: DVec3) -> Result<Quad, ShapeError> {
-        if !(corner.is_finite() && e0.is_finite() && e1.is_finite()) {
-            return Err(ShapeError::NotFinite);
-        }
-        let n = e0.cross(e1);
-        let nn = n.length_squared();
-        if !(nn > 0.0 && nn.is_finite()) {
+        in_range(&[corner, e0, e1].map(|v| v.to_array()).concat())?;
+        // In units of the longer edge's largest coordinate, so that edges of 10⁻²⁰⁰ (whose
+        // cross product would underflow) or 10¹⁰⁰ give the same unit normal and duals.
+        let scale = e0.abs().max_element().max(e1.abs().max_element());
+        if !(scale > 0.0) {
             return Err(ShapeError::Degenerate);
         }
+        let (a, b) = (e0 / scale, e1 / scale);
+        let n = a.cross(b);
+        let nn = n.length_squared();
+        if !(nn > 0.0) {
+            return Err(ShapeError::Degenerate);
+        }
+        // d₀ = e₁ × n / |n|² with n = e₀ × e₁ = scale² (a × b): scale³/scale⁴ = 1/scale.
+        let duals = (b.cross(n) / (nn * scale), n.cross(a) / (nn * scale));
+        let size = corner.abs().max_element() + scale;
         Ok(Quad {
             corner,
             e0,
             e1,
             normal: n / nn.sqrt(),
-            duals: (e1.cross(n) / nn, n.cross(e0) / nn),
+            duals,
+            area: nn.sqrt() * scale * scale,
+            size,
         })
     }
 
@@ -251,29 +295,71 @@ impl Quad {
         self.normal
     }
 
-    /// The nearest `t ∈ (0, t_max)` at which the ray from `origin` along the unit
-    /// `direction` meets the quad, if any (edges included).
+    /// The area `|e0 × e1|`.
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// The point `corner + s e0 + v e1`.
+    #[must_use]
+    pub fn point(&self, s: f64, v: f64) -> DVec3 {
+        self.corner + s * self.e0 + v * self.e1
+    }
+
+    /// The centre, `corner + (e0 + e1)/2`.
+    #[must_use]
+    pub fn centre(&self) -> DVec3 {
+        self.point(0.5, 0.5)
+    }
+
+    /// The coordinates `(s, v)` of the point `q` of the quad's plane: `q = corner + s e0 +
+    /// v e1` (for a point off the plane, those of its projection along the normal).
+    #[must_use]
+    pub fn coordinates(&self, q: DVec3) -> (f64, f64) {
+        let q = q - self.corner;
+        (q.dot(self.duals.0), q.dot(self.duals.1))
+    }
+
+    /// The `t` at which the line `origin + t direction` meets the quad's plane: ±∞ or NaN
+    /// for a line parallel to it or in it.
     #[inline(always)]
     #[must_use]
-    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
+    pub fn plane_distance(&self, origin: DVec3, direction: DVec3) -> f64 {
+        self.normal.dot(self.corner - origin) / self.normal.dot(direction)
+    }
+
+    /// The nearest `t ∈ (0, t_max)` at which the ray `origin + t direction` meets the quad,
+    /// if any (edges included): `t` in units of the direction's length, which may be any.
+    /// f32 or f64 (module docs: the precision rule).
+    #[inline(always)]
+    #[must_use]
+    pub fn intersect(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t_max: f64,
+    ) -> Option<f64> {
+        let (origin, direction) = (origin.into(), direction.into());
         // Also false for a ray parallel to the plane (t = ±∞ or NaN).
-        let t = self.normal.dot(self.corner - origin) / self.normal.dot(direction);
+        let t = self.plane_distance(origin, direction);
         if !(t > 0.0 && t < t_max) {
             return None;
         }
-        let q = origin + t * direction - self.corner;
-        let (s, v) = (q.dot(self.duals.0), q.dot(self.duals.1));
+        let (s, v) = self.coordinates(origin + t * direction);
         ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&v)).then_some(t)
     }
 
-    /// The point at `t` along the ray (from [`Quad::intersect`]), with its error bound and
-    /// the normal (along `e0 × e1`, whichever face the ray meets).
+    /// The point at `t` along the ray (from [`Quad::intersect`]), with its error bound,
+    /// the normal (along `e0 × e1`, whichever face the ray meets) and the face met.
     #[must_use]
-    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
-        let size = self.corner.abs().max_element()
-            + self.e0.abs().max_element()
-            + self.e1.abs().max_element();
-        surface_point(origin, direction, t, size, self.normal)
+    pub fn surface_point(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t: f64,
+    ) -> SurfacePoint {
+        surface_point(origin.into(), direction.into(), t, self.size, self.normal)
     }
 }
 
@@ -302,7 +388,12 @@ impl Shape {
     /// [`Sphere::intersect`] or [`Quad::intersect`].
     #[inline(always)]
     #[must_use]
-    pub fn intersect(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<f64> {
+    pub fn intersect(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t_max: f64,
+    ) -> Option<f64> {
         match self {
             Shape::Sphere(s) => s.intersect(origin, direction, t_max),
             Shape::Quad(q) => q.intersect(origin, direction, t_max),
@@ -311,7 +402,12 @@ impl Shape {
 
     /// [`Sphere::surface_point`] or [`Quad::surface_point`].
     #[must_use]
-    pub fn surface_point(&self, origin: DVec3, direction: DVec3, t: f64) -> SurfacePoint {
+    pub fn surface_point(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t: f64,
+    ) -> SurfacePoint {
         match self {
             Shape::Sphere(s) => s.surface_point(origin, direction, t),
             Shape::Quad(q) => q.surface_point(origin, direction, t),
@@ -319,44 +415,87 @@ impl Shape {
     }
 }
 
-/// A flat list of shapes, the acceleration structure of a scene of a few dozen (a
+/// The nearest hit of a ray in [`Shapes`]: which shape, the ray's `t`, the surface point
+/// (with its error bound, normal and face), and the shape's payload (its material, say).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit<'a, T> {
+    /// The shape's index: its place in the list [`Shapes`] was built from.
+    pub shape: usize,
+    /// The ray's parameter at the hit, in units of its direction's length.
+    pub t: f64,
+    /// The point, its error bound, the normal and the face met.
+    pub surface: SurfacePoint,
+    /// What the shape was given to carry.
+    pub payload: &'a T,
+}
+
+/// A flat list of shapes, each with a payload of the caller's (a material, an emitter:
+/// `()` for none), the acceleration structure of a scene of a few dozen (a
 /// bounding-volume hierarchy over the Cornell box's eight would test about as many boxes
 /// as this tests shapes). Shapes are known by their place in the list they were built
 /// from; inside, the spheres and the quads are kept apart, so that each kind's loop has no
 /// branch on the kind (`cargo bench --bench shape` times it beside a loop that matches).
 ///
+/// Rays are taken as the library hands them out, f32 or f64, their directions of any
+/// length (module docs: the precision rule).
+///
 /// ```
-/// use pathmath::glam::DVec3;
+/// use pathmath::glam::{DVec3, Vec3};
 /// use pathmath::shape::{Quad, Shape, Shapes, Sphere};
 ///
-/// // A floor at y = 0 and a unit ball resting on it.
+/// // A floor at y = 0 and a unit ball resting on it, each with its colour as payload.
 /// let floor = Quad::new(DVec3::new(-5.0, 0.0, -5.0), DVec3::new(10.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 10.0)).unwrap();
 /// let ball = Sphere::new(DVec3::new(0.0, 1.0, 0.0), 1.0).unwrap();
-/// let shapes = Shapes::new([Shape::from(floor), Shape::from(ball)]);
-/// // Straight down from y = 3 the ball (shape 1) comes first, at t = 1; beside it, the floor.
-/// assert_eq!(shapes.nearest(DVec3::new(0.0, 3.0, 0.0), -DVec3::Y, f64::INFINITY), Some((1, 1.0)));
+/// let shapes = Shapes::with_payloads([(Shape::from(floor), "grey"), (Shape::from(ball), "red")]);
+/// // Straight down from y = 3 the ball (shape 1) comes first, at t = 1, from outside;
+/// // beside it, the floor. An f32 ray is taken as it is.
+/// let hit = shapes.intersect(Vec3::new(0.0, 3.0, 0.0), Vec3::NEG_Y, f64::INFINITY).unwrap();
+/// assert_eq!((hit.shape, hit.t, *hit.payload, hit.surface.front), (1, 1.0, "red", true));
 /// assert_eq!(shapes.nearest(DVec3::new(3.0, 3.0, 0.0), -DVec3::Y, f64::INFINITY), Some((0, 3.0)));
+/// // A direction of any length: twice as long, half the t.
+/// assert_eq!(shapes.nearest(DVec3::new(0.0, 3.0, 0.0), -2.0 * DVec3::Y, f64::INFINITY), Some((1, 0.5)));
 /// // The ball blocks the way down to the floor below it, unless it is the shape skipped.
 /// let (o, down) = (DVec3::new(0.0, 3.0, 0.0), -DVec3::Y);
 /// assert!(shapes.any_hit(o, down, 2.9, None));
 /// assert!(!shapes.any_hit(o, down, 2.9, Some(1)));
+/// assert_eq!(shapes.get(1).map(|(_, colour)| *colour), Some("red"));
 /// ```
-#[derive(Clone, Debug, Default)]
-pub struct Shapes {
+#[derive(Clone, Debug)]
+pub struct Shapes<T = ()> {
+    list: Vec<(Shape, T)>,
     spheres: Vec<(usize, Sphere)>,
     quads: Vec<(usize, Quad)>,
 }
 
+impl<T> Default for Shapes<T> {
+    fn default() -> Shapes<T> {
+        Shapes {
+            list: Vec::new(),
+            spheres: Vec::new(),
+            quads: Vec::new(),
+        }
+    }
+}
+
 impl Shapes {
-    /// The shapes of `shapes`, numbered from 0 in their order.
+    /// The shapes of `shapes`, numbered from 0 in their order, with no payload.
     #[must_use]
     pub fn new(shapes: impl IntoIterator<Item = Shape>) -> Shapes {
+        Shapes::with_payloads(shapes.into_iter().map(|s| (s, ())))
+    }
+}
+
+impl<T> Shapes<T> {
+    /// The shapes of `shapes` with their payloads, numbered from 0 in their order.
+    #[must_use]
+    pub fn with_payloads(shapes: impl IntoIterator<Item = (Shape, T)>) -> Shapes<T> {
         let mut all = Shapes::default();
-        for (k, shape) in shapes.into_iter().enumerate() {
+        for (k, (shape, payload)) in shapes.into_iter().enumerate() {
             match shape {
                 Shape::Sphere(s) => all.spheres.push((k, s)),
                 Shape::Quad(q) => all.quads.push((k, q)),
             }
+            all.list.push((shape, payload));
         }
         all
     }
@@ -364,21 +503,38 @@ impl Shapes {
     /// How many shapes there are.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.spheres.len() + self.quads.len()
+        self.list.len()
     }
 
     /// Whether there are none.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.list.is_empty()
     }
 
-    /// The nearest hit along the ray from `origin` along the unit `direction` with
-    /// `t ∈ (0, t_max)`: which shape, and `t` (as that shape's `intersect` gives it). Of
-    /// shapes hit at the very same `t` (where two walls meet), any one.
+    /// Shape `k` and its payload.
+    #[must_use]
+    pub fn get(&self, k: usize) -> Option<(&Shape, &T)> {
+        self.list.get(k).map(|(s, p)| (s, p))
+    }
+
+    /// The shapes and their payloads, in order.
+    pub fn iter(&self) -> impl Iterator<Item = (&Shape, &T)> {
+        self.list.iter().map(|(s, p)| (s, p))
+    }
+
+    /// The nearest hit along the ray `origin + t direction` with `t ∈ (0, t_max)`: which
+    /// shape, and `t` (as that shape's `intersect` gives it). Of shapes hit at the very
+    /// same `t` (where two walls meet), any one.
     #[inline]
     #[must_use]
-    pub fn nearest(&self, origin: DVec3, direction: DVec3, t_max: f64) -> Option<(usize, f64)> {
+    pub fn nearest(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t_max: f64,
+    ) -> Option<(usize, f64)> {
+        let (origin, direction) = (origin.into(), direction.into());
         let (mut t_best, mut best) = (t_max, None);
         for &(k, ref s) in &self.spheres {
             if let Some(t) = s.intersect(origin, direction, t_best) {
@@ -393,24 +549,67 @@ impl Shapes {
         best.map(|k| (k, t_best))
     }
 
+    /// The nearest hit ([`Shapes::nearest`]) with its surface point and payload.
+    #[inline]
+    #[must_use]
+    pub fn intersect(
+        &self,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
+        t_max: f64,
+    ) -> Option<Hit<'_, T>> {
+        let (origin, direction) = (origin.into(), direction.into());
+        let (k, t) = self.nearest(origin, direction, t_max)?;
+        let (shape, payload) = &self.list[k];
+        Some(Hit {
+            shape: k,
+            t,
+            surface: shape.surface_point(origin, direction, t),
+            payload,
+        })
+    }
+
     /// Whether any shape but `skip` meets the ray at a `t ∈ (0, t_max)`: a shadow ray's
     /// test, which stops at the first hit found.
     #[inline]
     #[must_use]
     pub fn any_hit(
         &self,
-        origin: DVec3,
-        direction: DVec3,
+        origin: impl Into<DVec3>,
+        direction: impl Into<DVec3>,
         t_max: f64,
         skip: Option<usize>,
     ) -> bool {
+        let (o, d) = (origin.into(), direction.into());
         let other = |k: usize| Some(k) != skip;
         self.spheres
             .iter()
-            .any(|&(k, ref s)| other(k) && s.intersect(origin, direction, t_max).is_some())
+            .any(|&(k, ref s)| other(k) && s.intersect(o, d, t_max).is_some())
             || self
                 .quads
                 .iter()
-                .any(|&(k, ref q)| other(k) && q.intersect(origin, direction, t_max).is_some())
+                .any(|&(k, ref q)| other(k) && q.intersect(o, d, t_max).is_some())
+    }
+
+    /// Whether nothing blocks the segment between two surface points, each pushed off its
+    /// own surface towards the other ([`SurfacePoint::segment_to`]): the shadow ray of
+    /// next-event estimation or of a connection between two path vertices. `skip` is a
+    /// shape the segment may ignore (the light it ends on; with both ends pushed off,
+    /// neither end's surface is met before [`crate::spawn::SEGMENT_T_MAX`] anyway).
+    #[inline]
+    #[must_use]
+    pub fn unoccluded(&self, from: &SurfacePoint, to: &SurfacePoint, skip: Option<usize>) -> bool {
+        let (origin, d) = from.segment_to(to);
+        !self.any_hit(origin, d, SEGMENT_T_MAX, skip)
+    }
+
+    /// Whether the ray leaving `from` in the unit direction `w` (pushed off by
+    /// [`SurfacePoint::spawn_ray`]'s rule) meets no shape at all: a shadow ray towards a
+    /// light at infinity (the sky).
+    #[inline]
+    #[must_use]
+    pub fn escapes(&self, from: &SurfacePoint, w: Vec3) -> bool {
+        let ray = from.spawn_ray(w);
+        !self.any_hit(ray.origin, ray.direction, f64::INFINITY, None)
     }
 }

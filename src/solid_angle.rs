@@ -98,17 +98,28 @@ pub fn sphere_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
         radius >= 0.0 && radius.is_finite() && center.is_finite() && p.is_finite(),
         "sphere_seen_from: needs finite inputs and radius >= 0, got p {p}, center {center}, radius {radius}"
     );
+    std::f64::consts::TAU * sphere_cone_seen_from(p, center, radius)
+}
+
+/// `1 − cos θmax` of the cone of directions from `p` that meet the sphere (`center`,
+/// `radius`), in f64: outside, `sin θmax = s = r/d` and `1 − cos θmax = s² / (1 + √(1 −
+/// s²))` (multiplied out by `1 + cos θmax`, so that a distant sphere's tiny cone keeps its
+/// digits); 1 on the sphere (a hemisphere) and 2 inside (every direction). The solid
+/// angle is `2π` times it ([`sphere_seen_from`]); a sphere light's cone sampler is built
+/// from it.
+///
+/// # Preconditions
+///
+/// As [`sphere_seen_from`].
+#[must_use]
+pub fn sphere_cone_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
     let d = (p - center).length();
     if d <= radius {
-        return if d == radius {
-            2.0 * std::f64::consts::PI
-        } else {
-            4.0 * std::f64::consts::PI
-        };
+        return if d == radius { 1.0 } else { 2.0 };
     }
     // r/d first, then square: r² or d² alone could overflow or underflow.
     let s = radius / d;
-    std::f64::consts::TAU * s * s / (1.0 + (1.0 - s * s).sqrt())
+    s * s / (1.0 + (1.0 - s * s).sqrt())
 }
 
 /// Solid angle subtended at `p` by the planar triangle `v0 v1 v2`, in f64, by the general

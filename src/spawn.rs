@@ -50,9 +50,90 @@
 //! assert!(o.as_dvec3().z < 0.3);
 //! ```
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
-use crate::camera::Ray;
+/// A ray: origin and direction (unit, as every function here hands it out).
+/// [`crate::camera::Ray`] is this type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: Vec3,
+    /// Unit direction.
+    pub direction: Vec3,
+}
+
+impl Ray {
+    /// The point at parameter `t`.
+    #[must_use]
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + t * self.direction
+    }
+}
+
+/// A point of a surface as an intersector found it: rounded to f32, the bound on its
+/// error per coordinate (what [`offset_ray_origin`] takes), the surface's unit outward
+/// normal there, and which face the ray that found it met. [`crate::shape`]'s shapes
+/// return it, and so do the lights' samples ([`crate::light::LiSample`]), so that a ray or
+/// a shadow segment leaves either end by the same rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point, rounded to f32.
+    pub point: Vec3,
+    /// A bound on its error in each coordinate (finite, ≥ 0).
+    pub error: Vec3,
+    /// The unit normal there: a sphere's outward one, a quad's along `e0 × e1`.
+    pub normal: Vec3,
+    /// Whether the ray that found the point came from the side the normal points to
+    /// (`direction · normal < 0`): the outside of a sphere, the `e0 × e1` side of a quad.
+    pub front: bool,
+}
+
+impl SurfacePoint {
+    /// The point `p`, computed in f64 to within a few ulps of `magnitude` (the largest
+    /// coordinate magnitude it was computed from: the ray's origin and `t d`, the shape's
+    /// coordinates), rounded to f32: its error is [`rounding_error`] plus `2⁻⁴⁴`
+    /// (a margin of ~500 over f64's `2⁻⁵³`) of `magnitude`. `normal` is the f64 unit normal
+    /// (rounded to f32, unit to its rounding) and `front` the face met.
+    #[must_use]
+    pub fn from_f64(p: DVec3, magnitude: f64, normal: DVec3, front: bool) -> SurfacePoint {
+        let point = p.as_vec3();
+        let computed = (magnitude * 2f64.powi(-44)) as f32;
+        SurfacePoint {
+            point,
+            error: rounding_error(point) + computed,
+            normal: normal.as_vec3(),
+            front,
+        }
+    }
+
+    /// The ray leaving the point in the unit direction `w`: [`spawn_ray`].
+    #[inline]
+    #[must_use]
+    pub fn spawn_ray(&self, w: Vec3) -> Ray {
+        spawn_ray(self.point, self.error, self.normal, w)
+    }
+
+    /// The shadow segment from this point to `to`, each end pushed off its own surface
+    /// towards the other ([`offset_ray_origin`]): the origin, and the vector to the far
+    /// end in f64 (the difference of two f32 points, exact), along which an f64
+    /// intersector tests `t ∈ (0, SEGMENT_T_MAX)` ([`SEGMENT_T_MAX`]).
+    #[inline]
+    #[must_use]
+    pub fn segment_to(&self, to: &SurfacePoint) -> (Vec3, DVec3) {
+        let d = to.point - self.point;
+        let from = offset_ray_origin(self.point, self.error, self.normal, d);
+        let end = offset_ray_origin(to.point, to.error, to.normal, -d);
+        (from, end.as_dvec3() - from.as_dvec3())
+    }
+}
+
+/// How far along a shadow segment from [`SurfacePoint::segment_to`] an f64 intersector
+/// looks for occluders: `1 − 2⁻³⁰` of the vector between the two pushed-off ends. Both
+/// ends are off their surfaces, so a surface at an end is met at `t ≥ 1` in exact
+/// arithmetic; [`crate::shape`]'s f64 intersections are good to `2⁻⁴⁰` of `t` (its tests
+/// derive the bound), so `2⁻³⁰` keeps every such surface out with a margin of 1000 and
+/// misses only an occluder within a billionth of the segment's length of its end.
+pub const SEGMENT_T_MAX: f64 = 1.0 - 1.0 / (1u64 << 30) as f64;
 
 /// The largest error of a point computed exactly and rounded to f32: half an ulp of each
 /// component, `|p_i| · 2⁻²⁴` (and the smallest subnormal step near 0).
@@ -96,7 +177,8 @@ fn step_towards(q: f32, o: f32) -> f32 {
 ///
 /// # Preconditions
 ///
-/// `n` unit length (`debug_assert!`ed); `error` finite and ≥ 0.
+/// `n` unit length (`debug_assert!`ed); `error` finite (its components are taken as
+/// magnitudes: a negative bound counts as its absolute value).
 #[inline]
 #[must_use]
 pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
@@ -105,7 +187,9 @@ pub fn offset_ray_origin(p: Vec3, error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
         "offset_ray_origin: n must be unit length, |n| = {}",
         n.length()
     );
-    let d = n.abs().dot(error);
+    // |error|: a bound is a magnitude, and a negative one must not move the origin back
+    // below the surface it leaves.
+    let d = n.abs().dot(error.abs());
     let offset = if w.dot(n) < 0.0 { -d * n } else { d * n };
     let q = p + offset;
     Vec3::new(

@@ -297,23 +297,24 @@ fn a_density_without_the_light_cosine_is_caught() {
 #[test]
 fn degenerate_lights_are_refused() {
     use pathmath::light::LightError;
+    use pathmath::shape::ShapeError;
     assert_eq!(
         QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::X * 2.0),
-        Err(LightError::Degenerate)
+        Err(LightError::Shape(ShapeError::Degenerate))
     );
     assert_eq!(
         QuadLight::new(DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)),
-        Err(LightError::NotFinite)
+        Err(LightError::Shape(ShapeError::NotFinite))
     );
     assert_eq!(
         SphereLight::new(DVec3::ZERO, 0.0),
-        Err(LightError::Degenerate)
+        Err(LightError::Shape(ShapeError::Degenerate))
     );
     assert_eq!(
         SphereLight::new(DVec3::ZERO, 1.0)
             .unwrap()
             .with_visible_cap(DVec3::new(0.0, 2.0, 0.0), 0.1),
-        Err(LightError::Degenerate)
+        Err(LightError::Cap)
     );
 }
 

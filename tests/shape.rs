@@ -355,3 +355,137 @@ fn a_list_of_shapes_finds_the_nearest_hit_and_any_blocker() {
         "{hits} hits, {blocked} blocked of 80 000"
     );
 }
+
+/// Sizes at the ends of f64's range get a reason that says so, or work: a sphere of radius
+/// 10¹⁶⁰ (whose `r²` overflows, so that a ray from its centre would miss it) and a quad of
+/// 10²⁰⁰ edges are [`ShapeError::TooLarge`], not "degenerate"; a quad of 10⁻²⁰⁰ edges,
+/// whose cross product underflows, is a quad, hit at its centre with the exact `t`.
+#[test]
+fn the_ends_of_the_range_are_refused_by_name_or_work() {
+    assert_eq!(Sphere::new(DVec3::ZERO, 1e160), Err(ShapeError::TooLarge));
+    assert_eq!(
+        Sphere::new(DVec3::splat(1e101), 1.0),
+        Err(ShapeError::TooLarge)
+    );
+    assert_eq!(
+        Quad::new(DVec3::ZERO, DVec3::X * 1e200, DVec3::Y * 1e200),
+        Err(ShapeError::TooLarge)
+    );
+    // The largest allowed: a sphere of radius 10¹⁰⁰ is met from its centre at t = r.
+    let big = Sphere::new(DVec3::ZERO, 1e100).unwrap();
+    assert_eq!(
+        big.intersect(DVec3::ZERO, DVec3::Z, f64::INFINITY),
+        Some(1e100)
+    );
+    let tiny = Quad::new(DVec3::ZERO, DVec3::X * 1e-200, DVec3::Y * 1e-200).unwrap();
+    assert_eq!(tiny.normal(), DVec3::Z);
+    let o = DVec3::new(0.5e-200, 0.5e-200, 1.0);
+    assert_eq!(tiny.intersect(o, -DVec3::Z, f64::INFINITY), Some(1.0));
+    // Beside it by a tenth of its size: missed.
+    assert_eq!(
+        tiny.intersect(o + DVec3::X * 0.6e-200, -DVec3::Z, f64::INFINITY),
+        None
+    );
+}
+
+/// A direction of any length: `t` is in its units. For 10⁴ random rays at a unit sphere
+/// and at a quad, the direction rounded to f32 (unit only to f32's rounding: what the
+/// library hands out), 8 times it and 2⁻¹⁰ of it (exact scalings in f32) meet the same point, within
+/// the error bounds the hits report, and that point is on the true surface within its
+/// bound (its distance from the sphere or the plane, in f64, at most the bound's length).
+/// A quadratic that assumed `a = 1` puts the f32 direction's point ~10⁻⁷ t off the
+/// sphere (the bound is ~10⁻⁸ here) and the scaled ones at 8 and 2⁻¹⁰ times the distance.
+#[test]
+fn directions_of_any_length_meet_the_same_point() {
+    let mut rng = common::rng(702);
+    let (c, r) = (DVec3::new(0.3, -0.2, 3.0), 1.0);
+    let sphere = Sphere::new(c, r).unwrap();
+    let quad = Quad::new(DVec3::new(-1.0, -1.0, 4.0), DVec3::X * 2.0, DVec3::Y * 2.0).unwrap();
+    for shape in [Shape::from(sphere), Shape::from(quad)] {
+        let shapes = Shapes::new([shape]);
+        let off_surface = |p: DVec3| match shape {
+            Shape::Sphere(_) => ((p - c).length() - r).abs(),
+            Shape::Quad(q) => (p - q.corner()).dot(q.normal()).abs(),
+        };
+        let mut hits = 0;
+        for _ in 0..10_000 {
+            let o = unit(rng.random(), rng.random()) * 0.5;
+            let aim = c + unit(rng.random(), rng.random()) * 0.9;
+            let d = (aim - o).normalize().as_vec3();
+            let points: Vec<Option<SurfacePoint>> = [d, 8.0 * d, d / 1024.0]
+                .iter()
+                .map(|&dir| {
+                    shapes
+                        .intersect(o.as_vec3(), dir, f64::INFINITY)
+                        .map(|h| h.surface)
+                })
+                .collect();
+            let Some(first) = points[0] else {
+                assert!(points.iter().all(Option::is_none), "from {o} along {d}");
+                continue;
+            };
+            hits += 1;
+            for p in &points {
+                let p = p.expect("the same ray, only scaled");
+                let gap = (p.point - first.point).abs();
+                assert!(
+                    gap.cmple(p.error + first.error).all() && p.front == first.front,
+                    "{} vs {}: gap {gap} beyond the bounds {} + {}",
+                    p.point,
+                    first.point,
+                    p.error,
+                    first.error
+                );
+                let off = off_surface(p.point.as_dvec3());
+                assert!(
+                    off <= p.error.as_dvec3().length(),
+                    "{}: {off:e} off the surface, bound {}",
+                    p.point,
+                    p.error
+                );
+            }
+        }
+        assert!(hits > 1000, "{hits} hits");
+    }
+}
+
+/// `Shapes` keeps a payload per shape, in the order given, and the hit says which face it
+/// met: a sphere from outside and from inside, a quad from the side its normal points to
+/// and from the other.
+#[test]
+fn a_hit_carries_its_payload_and_face() {
+    let ball = Sphere::new(DVec3::new(0.0, 0.0, 3.0), 1.0).unwrap();
+    let wall = Quad::new(
+        DVec3::new(-5.0, -5.0, 10.0),
+        DVec3::X * 10.0,
+        DVec3::Y * 10.0,
+    )
+    .unwrap();
+    let shapes = Shapes::with_payloads([(Shape::from(wall), 'w'), (Shape::from(ball), 'b')]);
+    assert_eq!(shapes.len(), 2);
+    assert_eq!(
+        shapes.get(0).map(|(s, p)| (*s, *p)),
+        Some((Shape::from(wall), 'w'))
+    );
+    assert!(shapes.get(2).is_none());
+    let outside = shapes
+        .intersect(DVec3::ZERO, DVec3::Z, f64::INFINITY)
+        .unwrap();
+    assert_eq!(
+        (outside.shape, *outside.payload, outside.surface.front),
+        (1, 'b', true)
+    );
+    let inside = shapes
+        .intersect(DVec3::new(0.0, 0.0, 3.0), DVec3::Z, f64::INFINITY)
+        .unwrap();
+    assert_eq!((inside.shape, inside.surface.front), (1, false));
+    // The wall's normal is X × Y = +Z: met from z < 10 going +z, its back face.
+    let back = shapes
+        .intersect(DVec3::new(3.0, 0.0, 0.0), DVec3::Z, f64::INFINITY)
+        .unwrap();
+    assert_eq!((*back.payload, back.surface.front), ('w', false));
+    let front = shapes
+        .intersect(DVec3::new(3.0, 0.0, 20.0), -DVec3::Z, f64::INFINITY)
+        .unwrap();
+    assert_eq!((*front.payload, front.surface.front), ('w', true));
+}

@@ -146,3 +146,85 @@ fn shadow_segments_stop_short_of_both_surfaces() {
         assert!(t_max > 0.0 && f64::from(t_max) < (b - a).length());
     }
 }
+
+/// An error bound is a magnitude: a negative one (a caller's sign slip) must not move the
+/// origin back below the surface it leaves. From y = 0 upwards with the "bound" −10⁻³ in
+/// every coordinate, the origin is above the floor by at least 10⁻³ (the bound's size).
+#[test]
+fn a_negative_error_bound_still_lifts_the_origin() {
+    let up = offset_ray_origin(Vec3::ZERO, Vec3::splat(-1e-3), Vec3::Y, Vec3::Y);
+    assert!(up.is_finite() && up.y >= 1e-3, "{up}");
+    let down = offset_ray_origin(Vec3::ZERO, Vec3::splat(-1e-3), Vec3::Y, Vec3::NEG_Y);
+    assert!(down.is_finite() && down.y <= -1e-3, "{down}");
+}
+
+/// The shadow segment between two surface points as `Shapes::unoccluded` tests it: from
+/// a floor point to points of a ceiling light and of a sphere light, the light's own
+/// shape and the floor never block it (at every one of 10⁴ pairs, with the light's shape
+/// *not* skipped), and a blocker between them always does.
+#[test]
+fn shadow_segments_between_surface_points_see_only_what_is_between() {
+    use pathmath::shape::{Quad, Shape, Shapes, Sphere};
+    let floor = Quad::new(DVec3::new(-1.0, 0.0, -1.0), DVec3::Z * 2.0, DVec3::X * 2.0).unwrap();
+    let lamp = Quad::new(
+        DVec3::new(-0.25, 1.98, -0.25),
+        DVec3::X * 0.5,
+        DVec3::Z * 0.5,
+    )
+    .unwrap();
+    let bulb = Sphere::new(DVec3::new(0.7, 1.5, 0.2), 0.1).unwrap();
+    let shapes = Shapes::new([Shape::from(floor), Shape::from(lamp), Shape::from(bulb)]);
+    let blocker = Sphere::new(DVec3::new(0.0, 1.0, 0.0), 0.3).unwrap();
+    let blocked = Shapes::new([
+        Shape::from(floor),
+        Shape::from(lamp),
+        Shape::from(bulb),
+        Shape::from(blocker),
+    ]);
+    let mut rng = pathmath::sequence::Independent::new(common::stream_seed(401));
+    let (mut open, mut shut) = (0, 0);
+    for k in 0..10_000u32 {
+        rng.start(1, k);
+        let from_o = Vec3::new(rng.next_1d() * 1.6 - 0.8, 1.0, rng.next_1d() * 1.6 - 0.8);
+        let from = shapes
+            .intersect(from_o, Vec3::NEG_Y, f64::INFINITY)
+            .unwrap()
+            .surface;
+        for target in [1usize, 2] {
+            let aim = match target {
+                1 => Vec3::new(rng.next_1d() * 0.5 - 0.25, 1.98, rng.next_1d() * 0.5 - 0.25),
+                _ => {
+                    let n = Vec3::new(rng.next_1d() - 0.5, -1.0, rng.next_1d() - 0.5).normalize();
+                    Vec3::new(0.7, 1.5, 0.2) + 0.1 * n
+                }
+            };
+            let d = (aim - from.point).normalize();
+            let Some(to) = shapes.intersect(from.point + d * 1e-3, d, f64::INFINITY) else {
+                continue;
+            };
+            if to.shape != target {
+                continue;
+            }
+            assert!(
+                shapes.unoccluded(&from, &to.surface, None),
+                "from {} to {} (shape {target}) blocked",
+                from.point,
+                to.surface.point
+            );
+            open += 1;
+            // Whether the blocker is between, by a ray of its own (from 10⁻³ above the
+            // floor to 2·10⁻³ before the light: the blocker is 0.4 from both).
+            if blocked.any_hit(from.point + d * 1e-3, d, (to.t - 2e-3).max(0.0), None) {
+                assert!(
+                    !blocked.unoccluded(&from, &to.surface, None),
+                    "a blocker was missed"
+                );
+                shut += 1;
+            }
+        }
+    }
+    assert!(
+        open > 15_000 && shut > 1000,
+        "{open} segments checked, {shut} blocked"
+    );
+}
