@@ -64,7 +64,7 @@ fn sky() -> Vec<f32> {
 /// The luminance of a lat-long image file (`.hdr`, `.exr`, or anything `image` reads),
 /// `0.2126 R + 0.7152 G + 0.0722 B` per pixel (`light::luminance`), and its size.
 fn load_map(path: &std::path::Path) -> Result<(Vec<f32>, usize, usize), String> {
-    let (rgb, w, h) = common::load_sky(path)?;
+    let (rgb, w, h) = common::image_io::load_sky(path)?;
     Ok((
         rgb.into_iter().map(pathmath::light::luminance).collect(),
         w,

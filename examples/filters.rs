@@ -1,8 +1,9 @@
 //! §1.4 / §1.6 — Pixel filters on the Cornell box: the box, the tent and the truncated
 //! Gaussian sampled exactly (`sampling::PixelFilter`), and the Mitchell–Netravali filter
 //! through a table with signed weights (`sampling::TabulatedFilter`), each camera
-//! sample's film offset drawn from the filter, the radiance from the `pathtracer`
-//! example's estimator (MIS, independent samples).
+//! sample's film offset drawn from the filter, and its radiance the direct light (one
+//! light sample on the library's `Lights`) reflected by the first surface that is not a
+//! mirror or glass, with independent samples.
 //!
 //! A filter sampled exactly gives every camera sample the same weight, so a pixel is the
 //! plain mean of its samples' radiance and its variance per sample is the variance of the
@@ -16,20 +17,13 @@
 //! and writes `filters.png` (the four images, 64 samples per pixel).
 
 mod common;
-#[path = "pathtracer/integrator.rs"]
-mod integrator;
-#[path = "pathtracer/render.rs"]
-#[allow(dead_code)]
-mod render;
-#[path = "pathtracer/scene.rs"]
-mod scene;
-#[path = "pathtracer/scenes.rs"]
-#[allow(dead_code)]
+#[path = "render/scenes.rs"]
 mod scenes;
 
 use glam::{Vec2, Vec3};
-use pathmath::camera::Camera;
+use pathmath::camera::{Camera, Ray};
 use pathmath::estimate::RunningStats;
+use pathmath::frame::Frame;
 use pathmath::sampling::{PixelFilter, TabulatedFilter, Warp, mitchell_netravali};
 use pathmath::sequence::{Independent, Sampler};
 
@@ -43,13 +37,55 @@ fn mitchell(p: Vec2) -> f32 {
 /// `f/(pdf · ∫f)` for `u`: 1 for the exactly sampled filters.
 type Filter<'a> = (&'a str, Box<dyn Fn(Vec2) -> (Vec2, f32) + 'a>);
 
+/// The radiance along `ray`: the emission it meets, and the direct light reflected by
+/// the first surface that is not a delta — one light sample (`Lights::sample`) with its
+/// shadow ray — after following the mirror and glass bounces on the way (up to 8).
+fn direct<S: Sampler>(
+    scene: &scenes::Scene,
+    mut ray: Ray,
+    sampler: &mut S,
+    choices: &mut Independent,
+) -> Vec3 {
+    let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
+    for _ in 0..8 {
+        let Some(hit) = scene
+            .shapes
+            .intersect(ray.origin, ray.direction, f64::INFINITY)
+        else {
+            return l + beta * scene.lights.emitted(ray.direction, None);
+        };
+        l += beta * scene.lights.emitted(ray.direction, Some(hit.shape));
+        let (at, bsdf) = (hit.surface, &**hit.payload);
+        let frame = Frame::from_normal(at.normal);
+        let wo = frame.to_local(-ray.direction);
+        let (u, u_pick) = (sampler.next_2d(), choices.next_1d());
+        if !bsdf.is_delta() {
+            let Some(ls) = scene.lights.sample(at.point, u_pick, u) else {
+                return l;
+            };
+            let wi = frame.to_local(ls.wi);
+            let f = bsdf.eval(wo, wi) * ls.radiance * (wi.z.abs() / ls.pdf);
+            return if ls.unoccluded(&at, &scene.shapes) {
+                l + beta * f
+            } else {
+                l
+            };
+        }
+        let Some(s) = bsdf.sample(wo, u, u_pick) else {
+            return l;
+        };
+        beta *= s.weight;
+        ray = at.spawn_ray(frame.to_world(s.wi));
+    }
+    l
+}
+
 /// Renders `scene` with `filter`: the image, and per pixel the statistics of its samples'
 /// weighted radiance (the mean of the three channels).
 fn render(
-    scene: &scene::Scene,
+    scene: &scenes::Scene,
     filter: &dyn Fn(Vec2) -> (Vec2, f32),
     spp: u32,
-    settings: &render::Settings,
 ) -> (Vec<Vec3>, Vec<RunningStats>) {
     let (w, h) = (scene.width, scene.height);
     let (mut sampler, mut choices) = (Independent::new(3), Independent::new(4));
@@ -65,8 +101,7 @@ fn render(
                 let lens = sampler.next_2d();
                 let film = Camera::film((x, y), Vec2::splat(0.5) + offset, w, h);
                 let ray = scene.camera.ray(film, lens);
-                let l =
-                    integrator::radiance(scene, ray, &mut sampler, &mut choices, settings) * weight;
+                let l = direct(scene, ray, &mut sampler, &mut choices) * weight;
                 let l = if l.is_finite() { l } else { Vec3::ZERO };
                 sum += l;
                 st.push(((l.x + l.y + l.z) / 3.0) as f64);
@@ -81,15 +116,8 @@ fn render(
 fn main() -> common::Result {
     let dir = common::out_dir()?;
     let size = (128, 128);
-    let scene = scenes::build("cornell", Some(size), 0.5, None)?;
-    let settings = render::Settings {
-        spp: 64,
-        sampler: render::SamplerName::Independent,
-        strategy: integrator::Strategy::Mis,
-        seed: 0,
-        max_depth: 64,
-        roulette: true,
-    };
+    let scene = scenes::build("cornell", Some(size), None)?;
+    let spp = 64;
     let tent = PixelFilter::tent(Vec2::splat(1.0)).ok_or("tent")?;
     let gauss = PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("gaussian")?;
     let table = TabulatedFilter::new(mitchell, Vec2::splat(2.0), (64, 64))?;
@@ -112,13 +140,13 @@ fn main() -> common::Result {
         ),
     ];
     println!(
-        "Cornell box {}×{}, MIS, independent samples, {} per pixel:",
-        size.0, size.1, settings.spp
+        "Cornell box {}×{}, direct light, independent samples, {spp} per pixel:",
+        size.0, size.1
     );
     let mut images = Vec::new();
     let mut box_var = 0.0;
     for (k, (name, f)) in filters.iter().enumerate() {
-        let (image, stats) = render(&scene, f.as_ref(), settings.spp, &settings);
+        let (image, stats) = render(&scene, f.as_ref(), spp);
         let var = stats.iter().map(|s| s.variance()).sum::<f64>() / stats.len() as f64;
         let mean = image
             .iter()
@@ -144,8 +172,7 @@ fn main() -> common::Result {
         }
     }
     let out = dir.join("filters.png");
-    let bytes = common::encode_image(&out, &strip, width as u32, h as u32, common::srgb_byte)?;
-    common::write_atomic(&out, &bytes)?;
+    common::image_io::write_image(&out, &strip, width as u32, h as u32)?;
     println!(
         "wrote {} (left to right: {})",
         out.display(),

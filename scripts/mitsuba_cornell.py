@@ -1,4 +1,4 @@
-"""The path tracer's Cornell box (`--scene cornell`, examples/pathtracer/scenes.rs) in
+"""The path tracer's Cornell box (`--scene cornell`, examples/render/scenes.rs) in
 Mitsuba 3, rendered with its `path` integrator; run by scripts/mitsuba-compare.sh.
 
 Matched settings (ours → Mitsuba's):

@@ -417,7 +417,7 @@ impl Shape {
 
 /// The nearest hit of a ray in [`Shapes`]: which shape, the ray's `t`, the surface point
 /// (with its error bound, normal and face), and the shape's payload (its material, say).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Hit<'a, T> {
     /// The shape's index: its place in the list [`Shapes`] was built from.
     pub shape: usize,
@@ -428,6 +428,15 @@ pub struct Hit<'a, T> {
     /// What the shape was given to carry.
     pub payload: &'a T,
 }
+
+// By hand: a derive would ask `T: Copy`, where only the reference is copied.
+impl<T> Clone for Hit<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for Hit<'_, T> {}
 
 /// A flat list of shapes, each with a payload of the caller's (a material, an emitter:
 /// `()` for none), the acceleration structure of a scene of a few dozen (a

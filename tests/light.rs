@@ -739,3 +739,153 @@ fn emission_samples_measure_the_power_the_light_emits() {
         );
     }
 }
+
+/// Which coarse cell of the sphere of directions `w` is in: 16 bands of equal area in
+/// `w.z` by 32 in azimuth.
+fn cell(w: Vec3) -> usize {
+    let band = (((w.z + 1.0) * 8.0) as usize).min(15);
+    let phi = w.y.atan2(w.x).rem_euclid(std::f32::consts::TAU);
+    band * 32 + ((phi / std::f32::consts::TAU * 32.0) as usize).min(31)
+}
+
+/// A scene's lights together (`Lights`): quads, spheres (one behind a quad as seen from
+/// the point, one with a visible cap), a sky of uneven radiance, a floor and a dark ball
+/// that hide parts of them. From a point in the middle, the density `Lights::pdf` gives a
+/// ray for what it meets first (a light's shape, the sky, or nothing that emits) is the
+/// density with which `Lights::sample` draws that direction *and* that light — the
+/// selection included — against an estimate by counting: per cell of 16 × 32 of the
+/// sphere, the fraction of 2·10⁶ light samples that land there on the light they aimed at
+/// (met first along their direction) against the mean of `4π pdf` over 2·10⁶ uniform
+/// directions in it. Each cell is a z-test with both estimates' variances, at the
+/// family-wise α = 1 % over the 2 × 512 cells (Šidák); both choices, uniform and by power.
+/// A density that forgets the selection probability is off by the number of lights (5)
+/// or more and fails by hundreds of standard errors (checked below); the test's total
+/// resolves 1 % of the light samples' share (asserted).
+#[test]
+fn the_lights_pdf_is_the_density_of_their_samples() {
+    use pathmath::light::{AreaLight, EnvironmentLight, LightChoice, Lights};
+    use pathmath::sampling::uniform_sphere;
+    use pathmath::shape::{Quad, Shape, Shapes, Sphere};
+    use statrs::distribution::{ContinuousCDF, Normal};
+    let q = |c: [f64; 3], e0: [f64; 3], e1: [f64; 3]| {
+        Shape::from(
+            Quad::new(
+                DVec3::from_array(c),
+                DVec3::from_array(e0),
+                DVec3::from_array(e1),
+            )
+            .unwrap(),
+        )
+    };
+    let s = |c: [f64; 3], r: f64| Shape::from(Sphere::new(DVec3::from_array(c), r).unwrap());
+    let shapes = Shapes::new([
+        q([-0.5, 2.0, -0.5], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]), // 0: ceiling light
+        s([2.0, 0.5, 0.0], 0.4),                                // 1: a sphere light
+        s([0.0, 3.5, 0.2], 0.6),                                // 2: behind the ceiling light
+        s([-2.0, 0.8, 0.5], 0.5),                               // 3: with a visible cap
+        q([-3.0, 1.0, 2.0], [1.5, 0.0, 0.3], [0.0, 1.2, 0.4]),  // 4: a tilted quad light
+        q([-9.0, 0.0, -9.0], [0.0, 0.0, 18.0], [18.0, 0.0, 0.0]), // 5: the floor
+        s([0.8, 0.6, 1.5], 0.5),                                // 6: a dark ball
+    ]);
+    let light = |k: usize| Light::from(*shapes.get(k).unwrap().0);
+    let capped = match light(3) {
+        Light::Sphere(sl) => Light::Sphere(sl.with_visible_cap(DVec3::X, 0.5).unwrap()),
+        _ => unreachable!(),
+    };
+    let area = [
+        (light(0), 5.0, 0),
+        (light(1), 2.0, 1),
+        (light(2), 1.0, 2),
+        (capped, 3.0, 3),
+        (light(4), 0.5, 4),
+    ]
+    .map(|(light, l, shape)| AreaLight {
+        light,
+        radiance: Vec3::new(l, 0.5 * l, 0.2 * l),
+        shape,
+    });
+    let sky_pixels: Vec<Vec3> = (0..32)
+        .map(|k| Vec3::new(0.1 + (k % 5) as f32, 0.3, 0.1 + (k % 3) as f32 * 0.5))
+        .collect();
+    let sky = EnvironmentLight::new(
+        sky_pixels,
+        8,
+        4,
+        pathmath::frame::Frame::from_normal(Vec3::Y),
+    )
+    .unwrap();
+    let p = Vec3::new(0.1, 0.5, -0.2);
+    let first = |w: Vec3| shapes.nearest(p, w, f64::INFINITY).map(|(k, _)| k);
+    let n = 2_000_000usize;
+    let tests = 2 * 512;
+    let z_crit =
+        Normal::standard().inverse_cdf(1.0 - 0.5 * (1.0 - 0.99f64.powf(1.0 / tests as f64)));
+    for (c, choice) in [
+        LightChoice::Uniform,
+        LightChoice::Power { scene_radius: 5.0 },
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let lights = Lights::new(area, Some(sky.clone()), choice).unwrap();
+        let mut rng = Independent::new(common::stream_seed(520 + c as u64));
+        // The light samples that land on the light they aimed at, per cell.
+        let mut counted = vec![0u64; 512];
+        for i in 0..n as u32 {
+            rng.start(0, i);
+            let (u_choice, u) = (rng.next_1d(), rng.next_2d());
+            let Some(ls) = lights.sample(p, u_choice, u) else {
+                continue;
+            };
+            assert!(ls.pdf > 0.0 && ls.pdf.is_finite() && ls.wi.is_normalized());
+            if first(ls.wi) == ls.shape {
+                counted[cell(ls.wi)] += 1;
+            }
+        }
+        // 4π pdf over uniform directions, per cell: its sum and sum of squares.
+        let (mut sum, mut sum2) = (vec![0.0f64; 512], vec![0.0f64; 512]);
+        let (mut total, mut wrong_total) = (0.0f64, 0.0f64);
+        for i in 0..n as u32 {
+            rng.start(1, i);
+            let w = uniform_sphere(rng.next_2d());
+            let hit = first(w);
+            let pdf = lights.pdf(p, w, hit) as f64;
+            assert!(pdf.is_finite() && pdf >= 0.0, "{w}: {pdf}");
+            let x = 4.0 * std::f64::consts::PI * pdf;
+            sum[cell(w)] += x;
+            sum2[cell(w)] += x * x;
+            total += x;
+            // A density without the selection probability.
+            let chosen = match hit {
+                Some(k) => lights.light_of_shape(k),
+                None => Some(lights.area_lights().len()),
+            };
+            wrong_total += chosen.map_or(0.0, |k| x / lights.probability(k) as f64);
+        }
+        let share = counted.iter().sum::<u64>() as f64 / n as f64;
+        let (total, wrong_total) = (total / n as f64, wrong_total / n as f64);
+        // Both totals are means of n draws; the counted share's se is binomial.
+        let se_total = (share * (1.0 - share) / n as f64).sqrt() * 2.0;
+        assert!(
+            5.0 * se_total <= 0.01 * share,
+            "{choice:?}: cannot resolve 1 % ({se_total})"
+        );
+        assert!(
+            (wrong_total - share).abs() > 100.0 * se_total,
+            "{choice:?}: a density without the selection passes ({wrong_total} vs {share})"
+        );
+        for k in 0..512 {
+            let a = sum[k] / n as f64;
+            let var_a = (sum2[k] / n as f64 - a * a).max(0.0) / n as f64;
+            let b = counted[k] as f64 / n as f64;
+            let var_b = b * (1.0 - b) / n as f64;
+            let z = (a - b) / (var_a + var_b).sqrt().max(1e-300);
+            assert!(
+                a.is_finite() && (z.abs() <= z_crit || (a == 0.0 && b == 0.0)),
+                "{choice:?}, cell {k}: pdf's share {a:.3e} ± {:.1e}, samples' {b:.3e} ± {:.1e} (z = {z:.2}, critical {z_crit:.2}); totals {total:.5} vs {share:.5}",
+                var_a.sqrt(),
+                var_b.sqrt()
+            );
+        }
+    }
+}

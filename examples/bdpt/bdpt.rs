@@ -56,8 +56,9 @@
 //! and light tracing M with its own, so the eye's density of z₁ enters as `K_j J / pixels`
 //! in the same units: `Camera::pdf_direction` for the box filter.
 //!
-//! **The pieces.** Scenes, intersection, light sampling and the unidirectional path tracer
-//! are the `pathtracer` example's; light subpaths start at `Light::sample_emission`,
+//! **The pieces.** The scenes are the renderers' shared ones (`../render/scenes.rs`), their
+//! shapes, intersections, shadow rays and light samples the library's (`pathmath::shape`,
+//! `pathmath::light::Lights`); light subpaths start at `Light::sample_emission`,
 //! rays leave surfaces by `pathmath::spawn`, and the eye is `pathmath::camera::Camera`
 //! (`film_of`, and `pdf_direction`, its raster Jacobian over the pixel count).
 //!
@@ -66,25 +67,26 @@
 //! weights give them to `s = 0` and `s = 1`); splats from both threads are summed exactly
 //! in fixed point, 2⁻³² units in 128 bits per channel ([`Splats`]), so that the image is
 //! the same for any thread count; shadow rays whose weighted contribution c is below a
-//! threshold τ (a tenth of the image's mean, from 1024 unidirectional paths) are traced
+//! threshold τ (a tenth of the image's mean, from 1024 of its own samples) are traced
 //! with probability c/τ and count τ if unblocked ([`shadow_roulette`],
 //! [`roulette_threshold`]). A sample still costs about four times a unidirectional one
 //! (the book's appendix has the measurements).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::{DVec3, Vec2, Vec3};
-use pathmath::bsdf::importance_factor;
+use glam::{Vec2, Vec3};
+use pathmath::bsdf::{Bsdf, importance_factor};
 use pathmath::camera::{Camera, Ray};
 use pathmath::frame::Frame;
-use pathmath::light::Light;
+use pathmath::light::AreaLight;
 use pathmath::sequence::{Independent, Sampler};
-use pathmath::spawn::{offset_ray_origin, rounding_error, spawn_ray};
+use pathmath::shape::SurfacePoint;
 
-use crate::integrator::RR_DEPTH;
-use crate::render::Settings;
-use crate::scene::{Emitter, Scene};
-use pathmath::shape::Shape;
+use crate::film::Estimator;
+use crate::scenes::Scene;
+
+/// Bounces after which Russian roulette starts.
+const RR_DEPTH: u32 = 3;
 
 /// Light tracing's contributions to the image, summed exactly (fixed point, 2⁻³² units,
 /// 128 bits per channel as two atomic words) so that the sum does not depend on the order
@@ -147,30 +149,35 @@ pub struct Bidir {
     /// Shadow rays carrying less than this are traced by Russian roulette
     /// ([`shadow_roulette`]).
     pub threshold: f32,
+    /// Splats that were NaN or infinite: counted, dropped.
+    pub non_finite: AtomicU64,
 }
 
 impl Bidir {
     /// What a render of `scene` with `spp` samples per pixel shares; an error for a thin
     /// lens (light subpaths would have to be joined to points of the lens: not
     /// implemented) and for a sky (light subpaths do not start at it).
-    pub fn new(scene: &Scene, spp: u32) -> Result<Bidir, String> {
+    pub fn new(scene: &Scene, spp: u32, max_depth: u32, roulette: bool) -> Result<Bidir, String> {
         if scene.camera.aperture_radius() > 0.0 {
             return Err("bdpt needs a pinhole camera: light paths are joined to the eye at the pinhole (no --aperture)".into());
         }
-        if scene.sky.is_some() {
+        if scene.lights.sky().is_some() {
             return Err(
                 "bdpt does not render skies: its light subpaths start at the scene's lights".into(),
             );
         }
         let (width, height) = (scene.width, scene.height);
-        Ok(Bidir {
+        let mut bidir = Bidir {
             camera: scene.camera,
             width,
             height,
             splats: Splats::new((width * height) as usize),
             light_paths: width as f64 * height as f64 * spp as f64,
-            threshold: roulette_threshold(scene),
-        })
+            threshold: 0.0,
+            non_finite: AtomicU64::new(0),
+        };
+        bidir.threshold = roulette_threshold(scene, &bidir, max_depth, roulette);
+        Ok(bidir)
     }
 
     /// The eye as the first vertex of a subpath (`object` = `usize::MAX` marks it).
@@ -223,6 +230,18 @@ struct Vertex {
     /// (stored once the next vertex is sampled; recomputed at connections).
     pdf_fwd: f32,
     pdf_rev: f32,
+}
+
+impl Vertex {
+    /// The vertex as a surface point: where rays and shadow segments leave it.
+    fn surface(&self) -> SurfacePoint {
+        SurfacePoint {
+            point: self.p,
+            error: self.error,
+            normal: self.n,
+            front: true,
+        }
+    }
 }
 
 /// One vertex of a whole path for the weights: `p_E`, `p_L` and whether it is a delta.
@@ -304,9 +323,16 @@ fn pdf_dir(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3) -> f32 {
         return 0.0;
     }
     let frame = Frame::from_normal(v.n);
-    scene.objects[v.object]
-        .bsdf
-        .pdf(frame.to_local(from), frame.to_local(to))
+    material(scene, v.object).pdf(frame.to_local(from), frame.to_local(to))
+}
+
+/// The BSDF of shape `k`.
+fn material(scene: &Scene, k: usize) -> &dyn Bsdf {
+    &**scene
+        .shapes
+        .get(k)
+        .expect("a vertex's shape is the scene's")
+        .1
 }
 
 /// The BSDF at `v` between the unit directions `from` (its subpath's side) and `to`:
@@ -314,7 +340,7 @@ fn pdf_dir(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3) -> f32 {
 fn bsdf(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3, light_side: bool) -> Vec3 {
     let frame = Frame::from_normal(v.n);
     let (wo, wi) = (frame.to_local(from), frame.to_local(to));
-    let b = &scene.objects[v.object].bsdf;
+    let b = material(scene, v.object);
     if light_side {
         b.eval_importance(wo, wi)
     } else {
@@ -329,57 +355,35 @@ fn to_area(pdf: f32, from: Vec3, to: &Vertex) -> f32 {
     pdf * to.n.dot(d).abs() / (d2 * d2.sqrt())
 }
 
-/// `v` pushed off its surface by its error bound, on the side of the direction `w`.
-fn lift(v: &Vertex, w: Vec3) -> Vec3 {
-    offset_ray_origin(v.p, v.error, v.n, w)
-}
-
 /// The light-sampling density (per unit area) of light vertex `light` from vertex `v`, as
-/// next-event estimation from `v` draws it (from `v` pushed off towards the light).
+/// next-event estimation from `v` draws it (`Lights::sample` from `v`'s point).
 fn nee_density(scene: &Scene, v: &Vertex, light: &Vertex) -> f32 {
-    let from = lift(v, light.p - v.p);
-    let dist = light.p - from;
-    let pdf = scene.light_pdf(Some(light.object), from, dist.normalize());
+    let dist = light.p - v.p;
+    let pdf = scene.lights.pdf(v.p, dist.normalize(), Some(light.object));
     pdf * light.n.dot(dist).abs() / (dist.length_squared() * dist.length())
 }
 
-/// Whether nothing blocks the segment from the point `from` (already off its surface) to
-/// the vertex `to`, pushed off its surface towards `from`.
-fn visible(scene: &Scene, from: Vec3, to: &Vertex) -> bool {
-    let end = lift(to, from - to.p).as_dvec3();
-    scene.unoccluded(
-        from,
-        &Emitter {
-            wi: Vec3::ZERO,
-            pdf: 0.0,
-            radiance: Vec3::ZERO,
-            end: Some((usize::MAX, end)),
-        },
-    )
+/// Whether nothing blocks the segment between two vertices, each pushed off its surface
+/// towards the other (`Shapes::unoccluded`).
+fn visible(scene: &Scene, a: &SurfacePoint, b: &Vertex) -> bool {
+    scene.shapes.unoccluded(a, &b.surface(), None)
 }
 
-/// The light that object `k` is, if it emits.
-fn light_of(scene: &Scene, k: usize) -> Option<&Light> {
-    scene.lights.iter().find(|(j, _)| *j == k).map(|(_, l)| l)
+/// The area light that shape `k` is, if it emits, and the probability of choosing it.
+fn light_of(scene: &Scene, k: usize) -> Option<(&AreaLight, f32)> {
+    let j = scene.lights.light_of_shape(k)?;
+    Some((&scene.lights.area_lights()[j], scene.lights.probability(j)))
 }
 
-/// The area density with which a light subpath starts at the point of object `k` whose
-/// outward normal is `n` (the choice of the light, 1/n, included; 0 if `k` is no light).
+/// The area density with which a light subpath starts at the point of shape `k` whose
+/// outward normal is `n` (the choice of the light included; 0 if `k` is no light).
 fn emission_pdf_area(scene: &Scene, k: usize, n: Vec3) -> f32 {
-    light_of(scene, k).map_or(0.0, |l| l.emission_pdf_area(n) / scene.lights.len() as f32)
+    light_of(scene, k).map_or(0.0, |(a, p)| a.light.emission_pdf_area(n) * p)
 }
 
 /// The solid-angle density with which a light subpath leaves that point along `dir`.
 fn emission_pdf_dir(scene: &Scene, k: usize, n: Vec3, dir: Vec3, eye: Vec3) -> f32 {
-    light_of(scene, k).map_or(0.0, |l| l.emission_pdf_direction(eye, n, dir))
-}
-
-/// The unit outward normal of object `k` at its point `p`.
-fn normal_at(scene: &Scene, k: usize, p: DVec3) -> Vec3 {
-    match scene.objects[k].shape {
-        Shape::Sphere(s) => (p - s.centre()).normalize().as_vec3(),
-        Shape::Quad(q) => q.normal().as_vec3(),
-    }
+    light_of(scene, k).map_or(0.0, |(a, _)| a.light.emission_pdf_direction(eye, n, dir))
 }
 
 /// Extends a subpath whose last vertex is where `ray` starts: up to `max` vertices in all,
@@ -402,10 +406,13 @@ fn walk<S: Sampler + ?Sized>(
     let start = beta.max_element();
     let (mut bounces, mut eta_scale) = (0, 1.0f32);
     while path.len() < max {
-        let Some(hit) = scene.intersect(&ray) else {
+        let Some(found) = scene
+            .shapes
+            .intersect(ray.origin, ray.direction, f64::INFINITY)
+        else {
             break;
         };
-        let b = &*scene.objects[hit.object].bsdf;
+        let (b, hit) = (&**found.payload, found.surface);
         let prev = path.len() - 1;
         let d2 = (hit.point - path[prev].p).length_squared();
         let back = -ray.direction;
@@ -414,7 +421,7 @@ fn walk<S: Sampler + ?Sized>(
             p: hit.point,
             error: hit.error,
             n: hit.normal,
-            object: hit.object,
+            object: found.shape,
             beta,
             back,
             delta: b.is_delta(),
@@ -444,7 +451,7 @@ fn walk<S: Sampler + ?Sized>(
             eta_scale *= importance_factor(b.eta(), wo, s.wi);
         }
         pdf_w = if s.delta { 0.0 } else { s.pdf };
-        ray = spawn_ray(hit.point, hit.error, hit.normal, frame.to_world(s.wi));
+        ray = hit.spawn_ray(frame.to_world(s.wi));
         bounces += 1;
         if roulette && bounces >= RR_DEPTH {
             // Roulette leaves out the η² radiance carries through glass (see pathtracer).
@@ -461,26 +468,30 @@ fn walk<S: Sampler + ?Sized>(
 }
 
 /// The threshold of [`shadow_roulette`]: a tenth of the image's mean radiance (the
-/// largest channel), estimated from 32 × 32 unidirectional MIS paths through the film
-/// (the `pathtracer` example's; deterministic, about a millisecond). 0 — every shadow ray
+/// largest channel), estimated from 32 × 32 of `bidir`'s own samples through the film
+/// with every shadow ray traced (deterministic, a few milliseconds). 0 — every shadow ray
 /// traced — if the image is black. A shadow ray below it adds at most `threshold · size`
 /// to the variance of its sample, a tenth of `L · size`: small beside a path's own
 /// variance, typically ≳ L² (the book's appendix has the measurements).
-fn roulette_threshold(scene: &Scene) -> f32 {
+fn roulette_threshold(scene: &Scene, bidir: &Bidir, max_depth: u32, roulette: bool) -> f32 {
     let (mut sampler, mut choices) = (
         Independent::new(0x7468_7265_7368),
         Independent::new(0x6f6c_6473),
     );
-    let settings = Settings {
-        spp: 1,
-        sampler: crate::render::SamplerName::Independent,
-        strategy: crate::integrator::Strategy::Mis,
-        seed: 0,
-        max_depth: 64,
-        roulette: true,
+    let (n, mut scratch) = (32 * 32u32, Scratch::default());
+    // The estimate's splats go to a film of their own: `n` light subpaths, whose splats'
+    // mean over the pixels is light tracing's share of the image's mean.
+    let probe = Bidir {
+        camera: bidir.camera,
+        width: bidir.width,
+        height: bidir.height,
+        splats: Splats::new((bidir.width * bidir.height) as usize),
+        light_paths: n as f64,
+        threshold: 0.0,
+        non_finite: AtomicU64::new(0),
     };
     let mut sum = 0.0f64;
-    for i in 0..32 * 32u32 {
+    for i in 0..n {
         sampler.start(0, i);
         choices.start(1, i);
         let s = Vec2::new(
@@ -488,12 +499,25 @@ fn roulette_threshold(scene: &Scene) -> f32 {
             ((i / 32) as f32 + 0.5) / 32.0,
         );
         let ray = scene.camera.ray(s, Vec2::splat(0.5));
-        let l = crate::integrator::radiance(scene, ray, &mut sampler, &mut choices, &settings);
+        let l = radiance(
+            scene,
+            &probe,
+            ray,
+            &mut sampler,
+            &mut choices,
+            max_depth,
+            roulette,
+            &mut scratch,
+        );
         if l.is_finite() {
             sum += l.max_element() as f64;
         }
     }
-    let t = (0.1 * sum / 1024.0) as f32;
+    let pixels = (bidir.width * bidir.height) as usize;
+    let splats: f64 = (0..pixels)
+        .map(|k| probe.splats.get(k).max_element() as f64)
+        .sum();
+    let t = (0.1 * (sum / n as f64 + splats / pixels as f64)) as f32;
     if t.is_finite() { t } else { 0.0 }
 }
 
@@ -534,10 +558,41 @@ fn assemble(out: &mut Vec<Dens>, light: &[Vertex], eye: &[Vertex], s: usize, t: 
 /// lengths add up to at most D + 2: about D²/2 + 8D, 35 000 at D = 256.
 pub const MAX_DEPTH: u32 = 256;
 
+/// Bidirectional path tracing on a scene: what one camera sample is worth to the film
+/// (light tracing's part goes to `bidir`'s splats).
+pub struct Bdpt<'a> {
+    pub scene: &'a Scene,
+    pub bidir: &'a Bidir,
+    pub max_depth: u32,
+    pub roulette: bool,
+}
+
+impl Estimator for Bdpt<'_> {
+    type Scratch = Scratch;
+    fn radiance<S: Sampler>(
+        &self,
+        ray: Ray,
+        s: &mut S,
+        c: &mut Independent,
+        scratch: &mut Scratch,
+    ) -> Vec3 {
+        radiance(
+            self.scene,
+            self.bidir,
+            ray,
+            s,
+            c,
+            self.max_depth,
+            self.roulette,
+            scratch,
+        )
+    }
+}
+
 /// One pixel sample of bidirectional path tracing: the radiance of the eye subpath's
 /// strategies (`t ≥ 2`) along the camera ray `ray`; light tracing's (`t = 1`) is added
-/// to `bidir.splats`. `non_finite` counts dropped splats. Precondition: `max_depth ≤`
-/// [`MAX_DEPTH`].
+/// to `bidir.splats` (dropped splats counted in `bidir.non_finite`). Precondition:
+/// `max_depth ≤` [`MAX_DEPTH`].
 #[allow(clippy::too_many_arguments)]
 pub fn radiance<S: Sampler + ?Sized>(
     scene: &Scene,
@@ -548,7 +603,6 @@ pub fn radiance<S: Sampler + ?Sized>(
     max_depth: u32,
     roulette: bool,
     scratch: &mut Scratch,
-    non_finite: &mut u64,
 ) -> Vec3 {
     debug_assert!(
         max_depth <= MAX_DEPTH,
@@ -582,20 +636,23 @@ pub fn radiance<S: Sampler + ?Sized>(
         sampler.next_2d(),
         sampler.next_2d(),
     );
-    let n_lights = scene.lights.len();
-    if n_lights > 0 {
-        let (k, light) = &scene.lights[((pick * n_lights as f32) as usize).min(n_lights - 1)];
+    if let Some((j, probability)) = scene.lights.choose(pick) {
+        let AreaLight {
+            light,
+            radiance: le,
+            shape,
+        } = scene.lights.area_lights()[j];
         if let Some(e) = light.sample_emission(eye, u_pos, u_dir, face) {
-            let le = scene.objects[*k].emission;
-            let pdf_area = e.pdf_area / n_lights as f32;
-            let p = e.point.as_vec3();
+            let pdf_area = e.pdf_area * probability;
             // The f64 point's own error (a few ulps of its magnitude) besides its rounding.
-            let error = rounding_error(p) + (e.point.abs().max_element() * 2f64.powi(-44)) as f32;
+            let magnitude = e.point.abs().max_element();
+            let at = SurfacePoint::from_f64(e.point, magnitude, e.normal.as_dvec3(), true);
+            let (p, error) = (at.point, at.error);
             ys.push(Vertex {
                 p,
                 error,
                 n: e.normal,
-                object: *k,
+                object: shape,
                 beta: le / pdf_area,
                 back: Vec3::ZERO,
                 delta: false,
@@ -605,7 +662,7 @@ pub fn radiance<S: Sampler + ?Sized>(
             let beta = le * (e.normal.dot(e.direction).abs() / (pdf_area * e.pdf_direction));
             walk(
                 scene,
-                spawn_ray(p, error, e.normal, e.direction),
+                at.spawn_ray(e.direction),
                 beta,
                 e.pdf_direction,
                 sampler,
@@ -633,13 +690,13 @@ pub fn radiance<S: Sampler + ?Sized>(
                 continue;
             }
             if t == 1 {
-                light_tracing(scene, bidir, ys, s, light_o1, path, choices, non_finite);
+                light_tracing(scene, bidir, ys, s, light_o1, path, choices);
                 continue;
             }
             let z = &zs[t - 1];
             if s == 0 {
                 // The eye subpath found a light.
-                let le = scene.objects[z.object].emission;
+                let le = scene.lights.emitted(-z.back, Some(z.object));
                 if le.max_element() <= 0.0 {
                     continue;
                 }
@@ -663,19 +720,20 @@ pub fn radiance<S: Sampler + ?Sized>(
             if s == 1 {
                 // Next-event estimation from z.
                 let u_light = sampler.next_2d();
-                let from = lift(z, z.back);
-                let Some(e) = scene.sample_light(from, choices.next_1d(), u_light) else {
+                let Some(e) = scene.lights.sample(z.p, choices.next_1d(), u_light) else {
                     continue;
                 };
-                let Some((k, point)) = e.end else { continue };
+                let (Some(k), Some(end)) = (e.shape, e.end) else {
+                    continue;
+                };
                 let f = bsdf(scene, z, z.back, e.wi, false);
                 if f.max_element() <= 0.0 {
                     continue;
                 }
                 let light = Vertex {
-                    p: point.as_vec3(),
-                    error: Vec3::ZERO,
-                    n: normal_at(scene, k, point),
+                    p: end.point,
+                    error: end.error,
+                    n: end.normal,
                     object: k,
                     beta: Vec3::ZERO,
                     back: Vec3::ZERO,
@@ -697,7 +755,7 @@ pub fn radiance<S: Sampler + ?Sized>(
                     path[2].pl = to_area(pdf_dir(scene, z, e.wi, z.back), z.p, &zs[t - 2]);
                 }
                 let cos = light.n.dot(e.wi).abs();
-                let o1 = e.pdf * cos / (point - from.as_dvec3()).length_squared() as f32;
+                let o1 = e.pdf * cos / (end.point - z.p).length_squared();
                 let o2 = emission_pdf_area(scene, k, light.n);
                 let c = z.beta
                     * f
@@ -707,7 +765,7 @@ pub fn radiance<S: Sampler + ?Sized>(
                 let Some(keep) = shadow_roulette(c.max_element(), bidir.threshold, choices) else {
                     continue;
                 };
-                if scene.unoccluded(from, &e) {
+                if e.unoccluded(&z.surface(), &scene.shapes) {
                     l += c / keep;
                 }
                 continue;
@@ -738,7 +796,7 @@ pub fn radiance<S: Sampler + ?Sized>(
             let Some(keep) = shadow_roulette(c.max_element(), bidir.threshold, choices) else {
                 continue;
             };
-            if visible(scene, lift(y, w), z) {
+            if visible(scene, &y.surface(), z) {
                 l += c / keep;
             }
         }
@@ -757,7 +815,6 @@ fn light_tracing(
     o1: f32,
     path: &mut Vec<Dens>,
     choices: &mut Independent,
-    non_finite: &mut u64,
 ) {
     let y = &ys[s - 1];
     let eye = bidir.camera.eye();
@@ -786,15 +843,22 @@ fn light_tracing(
     let Some(keep) = shadow_roulette(size, bidir.threshold, choices) else {
         return;
     };
-    // From the start of the eye's ray to y pushed off towards the eye.
-    if !visible(scene, eye + w * near, y) {
+    // From the start of the eye's ray (a point in space: no error to push it off by) to
+    // y pushed off towards the eye.
+    let start = SurfacePoint {
+        point: eye + w * near,
+        error: Vec3::ZERO,
+        normal: w,
+        front: true,
+    };
+    if !visible(scene, &start, y) {
         return;
     }
     let splat = splat / (keep * bidir.light_paths as f32);
     if splat.is_finite() && splat.min_element() >= 0.0 && splat.max_element() < 1e18 {
         bidir.splats.add(pixel, splat);
     } else {
-        *non_finite += 1;
+        bidir.non_finite.fetch_add(1, Ordering::Relaxed);
     }
 }
 

@@ -1,42 +1,30 @@
 //! §1.5 — bidirectional path tracing (`bdpt.rs`, after Veach's thesis, chapter 10) on the
-//! `pathtracer` example's scenes: its shapes, intersection, light sampling and
-//! unidirectional estimator, the library's emission sampling (`Light::sample_emission`),
-//! ray spawning (`pathmath::spawn`) and pinhole (`Camera::film_of`,
-//! `Camera::pdf_direction`). Every scene but the sky ones (its light subpaths start at the
-//! scene's lights), through a pinhole.
+//! renderers' shared scenes (`../render/scenes.rs`) and film (`../render/film.rs`): the
+//! library's shapes and lights (`pathmath::shape`, `pathmath::light::Lights`), its
+//! emission sampling (`Light::sample_emission`), ray spawning (`pathmath::spawn`) and
+//! pinhole (`Camera::film_of`, `Camera::pdf_direction`). Every scene but the sky ones (its
+//! light subpaths start at the scene's lights), through a pinhole.
 //!
 //! `cargo run --release --example bdpt -- --help` lists the options.
 
-#[path = "../common/mod.rs"]
-#[allow(unused_macros, dead_code)]
-mod common;
-// The pathtracer's pieces: the scenes, their closed forms, and its unidirectional
-// estimator (which picks the threshold of the shadow rays' roulette).
-#[path = "../pathtracer/integrator.rs"]
-mod integrator;
-#[path = "../pathtracer/reference.rs"]
-mod reference;
-#[path = "../pathtracer/render.rs"]
-#[allow(dead_code)]
-mod render;
-#[path = "../pathtracer/scene.rs"]
-mod scene;
-#[path = "../pathtracer/scenes.rs"]
+#[path = "../render/film.rs"]
+mod film;
+#[path = "../common/image_io.rs"]
+mod image_io;
+#[path = "../render/scenes.rs"]
 mod scenes;
 
 mod bdpt;
 #[cfg(test)]
 mod tests;
-mod tiles;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 use clap::Parser;
-use glam::Vec3;
-use indicatif::{ProgressBar, ProgressStyle};
 
-use render::{SamplerName, Settings};
+use film::{Sampling, progress_bar, render};
 
 /// Bidirectional path tracing on pathmath.
 #[derive(Clone, Debug, Parser)]
@@ -46,15 +34,9 @@ struct Args {
     /// direct-sphere (the last three have closed forms).
     #[arg(long, default_value = "cornell")]
     scene: String,
-    /// Samples per pixel (eye subpaths; as many light subpaths).
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..))]
-    spp: u32,
-    /// Where the samples come from.
-    #[arg(long, value_enum, default_value_t = SamplerName::Sobol)]
-    sampler: SamplerName,
-    /// The sampler's randomisation.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
+    /// Samples per pixel (eye subpaths; as many light subpaths), the sampler and its seed.
+    #[command(flatten)]
+    sampling: Sampling,
     /// The most bounces of a path, whichever strategy made it: 0 shows only emission, 1
     /// is direct light. At most 256: the joints of two subpaths draw about D²/2 numbers
     /// from a path's own generator, which has 2¹⁶.
@@ -75,38 +57,52 @@ struct Args {
     /// Output file: .png (tonemapped sRGB), .pfm or .exr (linear). Default `<scene>.png`.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// The furnace's albedo ρ ∈ [0, 1).
-    #[arg(long, default_value_t = 0.5)]
-    albedo: f32,
 }
 
 impl Args {
-    fn settings(&self) -> Settings {
-        let strategy = integrator::Strategy::Mis; // not used: bdpt weighs every strategy
-        let (spp, sampler, seed, max_depth, roulette) = (
-            self.spp,
-            self.sampler,
-            self.seed,
-            self.max_depth,
-            self.roulette,
-        );
-        Settings {
-            spp,
-            sampler,
-            strategy,
-            seed,
-            max_depth,
-            roulette,
-        }
-    }
-
-    fn scene(&self) -> Result<scene::Scene, String> {
+    fn scene(&self) -> Result<scenes::Scene, String> {
         let size = self
             .width
             .or(self.height)
             .map(|w| (w, self.height.unwrap_or(w)));
-        scenes::build(&self.scene, size, self.albedo, None)
+        scenes::build(&self.scene, size, None)
     }
+
+    /// What a render shares: the pinhole, the splats, the shadow rays' roulette threshold.
+    fn bidir(&self, scene: &scenes::Scene) -> Result<bdpt::Bidir, String> {
+        bdpt::Bidir::new(scene, self.sampling.spp, self.max_depth, self.roulette)
+    }
+}
+
+/// Renders `scene` bidirectionally: the eye subpaths' film, with light tracing's splats
+/// added to its pixels.
+fn render_bidir(
+    scene: &scenes::Scene,
+    bidir: &bdpt::Bidir,
+    a: &Args,
+    threads: usize,
+    progress: &indicatif::ProgressBar,
+) -> film::Film {
+    let estimator = bdpt::Bdpt {
+        scene,
+        bidir,
+        max_depth: a.max_depth,
+        roulette: a.roulette,
+    };
+    let size = (scene.width, scene.height);
+    let mut film = render(
+        &scene.camera,
+        size,
+        &a.sampling,
+        &estimator,
+        threads,
+        progress,
+    );
+    for (k, c) in film.pixels.iter_mut().enumerate() {
+        *c += bidir.splats.get(k);
+    }
+    film.non_finite += bidir.non_finite.load(Ordering::Relaxed);
+    film
 }
 
 /// `println!` that does not panic when stdout is gone (`bdpt | head -1`).
@@ -119,66 +115,45 @@ macro_rules! say {
 
 fn run(a: &Args) -> Result<(), String> {
     let scene = a.scene()?;
-    let bidir = bdpt::Bidir::new(&scene, a.spp)?;
+    let bidir = a.bidir(&scene)?;
     let (w, h) = (scene.width, scene.height);
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene)));
-    // Refuse an unusable output before rendering: the extension, and a directory we can
-    // write to (probed with a temporary file, removed at once).
-    common::encode_image(&out, &[Vec3::ZERO], 1, 1, common::srgb_byte)?;
-    let dir = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let probe = dir.join(format!(".bdpt-probe-{}", std::process::id()));
-    let written = std::fs::write(&probe, b"").and_then(|()| std::fs::remove_file(&probe));
-    written.map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
-
-    let threads = match a.threads {
-        Some(t) => t as usize,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let progress = ProgressBar::new(w as u64 * h as u64 * a.spp as u64);
-    let style = "{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}";
-    progress.set_style(ProgressStyle::with_template(style).map_err(|e| e.to_string())?);
+    image_io::check_output(&out)?;
+    let cores = || std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = a.threads.map_or_else(cores, |t| t as usize);
+    let progress = progress_bar(w as u64 * h as u64 * a.sampling.spp as u64, false);
     let start = Instant::now();
-    let (image, summary) = tiles::render(&scene, &bidir, &a.settings(), threads, &progress);
+    let film = render_bidir(&scene, &bidir, a, threads, &progress);
     progress.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    let bytes = common::encode_image(&out, &image, w, h, common::srgb_byte)?;
-    common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
-    let rate = (w * h) as f64 * a.spp as f64 / secs / 1e6;
+    image_io::write_image(&out, &film.pixels, w, h)?;
+    let rate = (w * h) as f64 * a.sampling.spp as f64 / secs / 1e6;
     say!(
         "{} {w}×{h}, {} spp, {:?} sampler, {threads} threads: {secs:.2} s, {rate:.3} M samples/s",
         a.scene,
-        a.spp,
-        a.sampler
+        a.sampling.spp,
+        a.sampling.sampler
     );
-    if summary.non_finite > 0 {
+    if film.non_finite > 0 {
         say!(
             "warning: {} contributions were NaN or infinite, dropped",
-            summary.non_finite
+            film.non_finite
         );
     }
     // Light tracing's splats are in the image, not in any pixel's path statistics: no
     // standard error from them (render independent seeds and compare their means).
-    let mean = image
+    let mean = film
+        .pixels
         .iter()
         .map(|c| ((c.x + c.y + c.z) / 3.0) as f64)
         .sum::<f64>()
-        / image.len() as f64;
+        / film.pixels.len() as f64;
     say!(
         "image mean {mean:.5} (no standard error: light tracing's splats are not per-pixel paths)"
     );
-    if let Some(expected) = reference::expected(&a.scene, &scene, a.albedo as f64) {
-        let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-        say!(
-            "closed form: image mean {truth:.5}, rendered {mean:.5} ({:+.3} %)",
-            100.0 * (mean / truth - 1.0)
-        );
-    }
     say!("wrote {}", out.display());
     Ok(())
 }

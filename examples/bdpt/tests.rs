@@ -1,8 +1,8 @@
 //! The bdpt example's tests: bidirectional path tracing against closed forms (the
 //! furnace, direct light from a quad and a sphere) and against stored references by
 //! other estimators region by region (the `pathtracer` example's), and the program's
-//! plumbing. The scenes, their intersection and light sampling are the `pathtracer`
-//! example's and tested there; the emission sampling is the library's (`tests/light.rs`).
+//! plumbing. The scenes are the renderers' shared ones; their shapes, shadow rays, light
+//! samples and emission sampling are the library's (`tests/shape.rs`, `tests/light.rs`).
 
 use clap::Parser;
 use glam::Vec3;
@@ -10,13 +10,15 @@ use indicatif::ProgressBar;
 
 use crate::Args;
 use crate::bdpt::Bidir;
-use crate::render::Summary;
-use crate::scene::Scene;
-use crate::{run, scenes};
+use crate::film::Film;
+use crate::scenes::Scene;
+use crate::{render_bidir, run, scenes};
 
-#[path = "../common/agree.rs"]
+#[path = "../render/agree.rs"]
 #[allow(dead_code)] // the retry is the pathtracer's
 mod agree;
+#[path = "../render/reference.rs"]
+mod reference;
 use agree::*;
 
 /// The arguments of a render of `scene` at `w × h` with `sampler`, `extra` appended.
@@ -46,21 +48,15 @@ fn args(
     Args::parse_from(v)
 }
 
-fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
+fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Film) {
     let scene = a.scene().unwrap();
-    let bidir = Bidir::new(&scene, a.spp).unwrap();
-    let (image, summary) = crate::tiles::render(
-        &scene,
-        &bidir,
-        &a.settings(),
-        threads,
-        &ProgressBar::hidden(),
-    );
-    (scene, image, summary)
+    let bidir = a.bidir(&scene).unwrap();
+    let film = render_bidir(&scene, &bidir, a, threads, &ProgressBar::hidden());
+    (scene, film.pixels.clone(), film)
 }
 
 /// Renders `batches` independent images of `scene` by bidirectional path tracing (`extra`
-/// arguments appended) and returns each as a [`Summary`] whose pixels hold the image's
+/// arguments appended) and returns each as a [`Film`] whose statistics hold the image's
 /// values — light tracing's splats included, which the per-pixel path statistics of a
 /// bidirectional render leave out — for the batch-means comparisons.
 fn bdpt_batches(
@@ -71,7 +67,7 @@ fn bdpt_batches(
     batches: u32,
     stream: u64,
     extra: &[&str],
-) -> Vec<Summary> {
+) -> Vec<Film> {
     (0..batches)
         .map(|b| {
             let (_, image, summary) = render_quiet(
@@ -92,7 +88,7 @@ fn bdpt_batches(
                     && summary.non_finite == 0,
                 "{scene}: non-finite or negative pixels"
             );
-            let pixels = image
+            let stats = image
                 .iter()
                 .map(|c| {
                     let mut st = pathmath::estimate::RunningStats::new();
@@ -100,9 +96,9 @@ fn bdpt_batches(
                     st
                 })
                 .collect();
-            Summary {
-                pixels,
-                ..Summary::default()
+            Film {
+                stats,
+                ..Film::default()
             }
         })
         .collect()
@@ -150,8 +146,9 @@ fn bdpt_matches_the_closed_forms() {
                 10 * stream as u64 + j as u64,
                 extra,
             );
-            let scene = scenes::build(scene_name, Some((w, h)), 0.5, None).unwrap();
-            let mut expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
+            let scene = scenes::build(scene_name, Some((w, h)), None).unwrap();
+            let albedo = scenes::FURNACE_ALBEDO as f64;
+            let mut expected = reference::expected(scene_name, &scene, albedo).unwrap();
             if partial > 0.0 {
                 expected.iter_mut().for_each(|e| *e = partial);
             }
@@ -206,9 +203,7 @@ fn bdpt_matches_the_closed_forms() {
 #[test]
 fn bdpt_agrees_with_other_estimators_region_by_region() {
     let mut all = Vec::new();
-    let cornell = stored_regions(include_str!(
-        "../pathtracer/references/cornell-32x32-bsdf.txt"
-    ));
+    let cornell = stored_regions(include_str!("../render/references/cornell-32x32-bsdf.txt"));
     all.extend(compare_with_stored(
         "cornell, bdpt vs the reference",
         &bdpt_batches("cornell", "independent", (32, 32), 768, 16, 100, &[]),
@@ -217,7 +212,7 @@ fn bdpt_agrees_with_other_estimators_region_by_region() {
         0.01,
     ));
     let smallpt = stored_regions(include_str!(
-        "../pathtracer/references/smallpt-32x24-smallpt.txt"
+        "../render/references/smallpt-32x24-smallpt.txt"
     ));
     all.extend(compare_with_stored(
         "smallpt, bdpt vs the reference",
@@ -298,14 +293,18 @@ fn bad_arguments_are_refused() {
             .unwrap_err()
             .contains("unknown scene")
     );
-    assert!(run(&with(&["--scene", "furnace", "--albedo", "1.0"])).is_err());
     // Light subpaths start at the scene's lights, and join the eye at a pinhole.
     assert!(
         run(&with(&["--scene", "sky"]))
             .unwrap_err()
             .contains("skies")
     );
-    let mut scene = scenes::build("cornell", Some((4, 4)), 0.5, None).unwrap();
+    let mut scene = scenes::build("cornell", Some((4, 4)), None).unwrap();
     scene.camera = scene.camera.with_lens(0.1, 3.0).unwrap();
-    assert!(Bidir::new(&scene, 1).err().unwrap().contains("pinhole"));
+    assert!(
+        Bidir::new(&scene, 1, 64, true)
+            .err()
+            .unwrap()
+            .contains("pinhole")
+    );
 }

@@ -1,6 +1,11 @@
-//! Shared plumbing for the examples: where figures go, the bundled font, and writing a
-//! plot as PNG and SVG **completely or not at all** (temporary file, then rename).
+//! What the figure examples share: where figures go, the bundled font, plotting helpers,
+//! and writing a plot as PNG and SVG **completely or not at all** (through
+//! [`image_io::write_atomic`]). Image files themselves are [`image_io`]'s.
 #![allow(dead_code)] // each example uses a different subset
+
+pub mod image_io;
+
+pub use image_io::write_atomic;
 
 use std::error::Error;
 use std::fs;
@@ -29,18 +34,6 @@ pub fn register_font() {
         .unwrap_or_else(|_| panic!("the bundled DejaVuSans.ttf is not a valid font"));
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
-/// reader never sees a half-written file and a failure leaves no file behind.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result {
-    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
-    let written = fs::write(&tmp, bytes).and_then(|()| fs::rename(&tmp, path));
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(format!("cannot write {}: {e}", path.display()).into());
-    }
-    Ok(())
-}
-
 /// Draws a PNG of `size` with `draw` into memory, then writes it atomically.
 pub fn write_png(
     path: &Path,
@@ -61,7 +54,7 @@ pub fn write_png(
         size.1,
         image::ExtendedColorType::Rgb8,
     )?;
-    write_atomic(path, &png)
+    Ok(write_atomic(path, &png)?)
 }
 
 /// Draws an SVG of `size` with `draw` into memory, then writes it atomically.
@@ -77,7 +70,7 @@ pub fn write_svg(
         draw(root.clone())?;
         root.present()?;
     }
-    write_atomic(path, svg.as_bytes())
+    Ok(write_atomic(path, svg.as_bytes())?)
 }
 
 /// `figure!(dir, "name", (w, h), |root| { ... })` draws the same plot twice, into
@@ -219,88 +212,4 @@ where
         )
     }))?;
     Ok(())
-}
-
-/// A lat-long sky from an image file (Radiance `.hdr`, OpenEXR, or anything `image`
-/// reads), as linear RGB rows top to bottom, and its size.
-pub fn load_sky(path: &Path) -> std::result::Result<(Vec<glam::Vec3>, usize, usize), String> {
-    let img = image::open(path)
-        .map_err(|e| format!("cannot read the sky {}: {e}", path.display()))?
-        .into_rgb32f();
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    Ok((
-        img.pixels().map(|p| glam::Vec3::from_array(p.0)).collect(),
-        w,
-        h,
-    ))
-}
-
-/// Encodes a linear RGB image (rows top to bottom) for `path`'s extension: `.png` through
-/// `to_byte` (a tone map to 8 bits, [`srgb_byte`] or a renderer's own), `.pfm` and `.exr`
-/// as linear f32 radiance; an unknown extension is an error, so that a program can refuse
-/// it before it renders.
-pub fn encode_image(
-    path: &Path,
-    image: &[glam::Vec3],
-    w: u32,
-    h: u32,
-    to_byte: fn(f32) -> u8,
-) -> std::result::Result<Vec<u8>, String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let mut out = Vec::new();
-    match ext.as_deref() {
-        Some("png") => {
-            let rgb: Vec<u8> = image
-                .iter()
-                .flat_map(|c| [to_byte(c.x), to_byte(c.y), to_byte(c.z)])
-                .collect();
-            image::codecs::png::PngEncoder::new(&mut out)
-                .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
-                .map_err(|e| e.to_string())?;
-        }
-        Some("pfm") => {
-            // Portable float map: header, then little-endian f32 RGB rows, bottom row first.
-            out.extend_from_slice(format!("PF\n{w} {h}\n-1.0\n").as_bytes());
-            for y in (0..h).rev() {
-                for c in &image[(y * w) as usize..((y + 1) * w) as usize] {
-                    for v in c.to_array() {
-                        out.extend_from_slice(&v.to_le_bytes());
-                    }
-                }
-            }
-        }
-        Some("exr") => {
-            // Rgb32F data as bytes in native order, as `image` expects.
-            let data: Vec<u8> = image
-                .iter()
-                .flat_map(|c| c.to_array())
-                .flat_map(f32::to_ne_bytes)
-                .collect();
-            let mut cursor = std::io::Cursor::new(&mut out);
-            image::codecs::openexr::OpenExrEncoder::new(&mut cursor)
-                .write_image(&data, w, h, image::ExtendedColorType::Rgb32F)
-                .map_err(|e| e.to_string())?;
-        }
-        _ => {
-            return Err(format!(
-                "{}: the output must end in .png, .pfm or .exr",
-                path.display()
-            ));
-        }
-    }
-    Ok(out)
-}
-
-/// Linear radiance to an 8-bit sRGB value (the sRGB transfer curve, clamped).
-pub fn srgb_byte(x: f32) -> u8 {
-    let x = x.clamp(0.0, 1.0);
-    let v = if x <= 0.003_130_8 {
-        12.92 * x
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    };
-    (255.0 * v + 0.5) as u8
 }

@@ -3,11 +3,11 @@
 //! loop iteration (book, chapter 1.5).
 //!
 //! At every non-delta vertex the path gathers light twice: a light sample (next-event
-//! estimation) weighted by `w_light`, and, one bounce later, the emission its BSDF sample
-//! happens to hit, weighted by `w_bsdf`; the two weights sum to 1 for every direction,
-//! so the sum is unbiased (chapter 1.4). `Strategy::Bsdf` keeps only the second
-//! (`w_bsdf = 1`), `Strategy::Light` only the first, except after delta bounces and at
-//! the camera, where light sampling cannot help.
+//! estimation, [`sample_ld`]) weighted by `w_light`, and, one bounce later, the emission
+//! its BSDF sample happens to hit, weighted by `w_bsdf`; the two weights sum to 1 for
+//! every direction, so the sum is unbiased (chapter 1.4). `Strategy::Bsdf` keeps only the
+//! second (`w_bsdf = 1`), `Strategy::Light` only the first, except after delta bounces
+//! and at the camera, where light sampling cannot help.
 //!
 //! Russian roulette: after `RR_DEPTH` bounces a path survives with probability
 //! `q = min(0.95, max component of its throughput)` and is divided by q if it does:
@@ -16,20 +16,19 @@
 //! across a refraction (pbrt-v4's `etaScale`): inside glass a path carries 1/η² of what it
 //! will carry out, and roulette on that kills it too often (book, chapter 1.5).
 
-use clap::ValueEnum;
-use glam::Vec3;
-use pathmath::bsdf::importance_factor;
+use glam::{Vec2, Vec3};
+use pathmath::bsdf::{Bsdf, importance_factor};
 use pathmath::camera::Ray;
 use pathmath::frame::Frame;
 use pathmath::mis::power_heuristic;
 use pathmath::sequence::{Independent, Sampler};
-use pathmath::spawn::{offset_ray_origin, spawn_ray};
+use pathmath::shape::SurfacePoint;
 
-use crate::render::Settings;
-use crate::scene::Scene;
+use crate::film::Estimator;
+use crate::scenes::Scene;
 
 /// How a path finds light.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Strategy {
     /// BSDF sampling only: light is found where a path happens to hit it.
     Bsdf,
@@ -40,91 +39,96 @@ pub enum Strategy {
 }
 
 /// Bounces after which Russian roulette starts.
-pub const RR_DEPTH: u32 = 3;
+const RR_DEPTH: u32 = 3;
 
-/// The radiance arriving along `ray`, one path of at most `settings.max_depth` bounces
-/// (0 sees only emission, 1 is direct light, for every strategy), found by
-/// `settings.strategy`. Each bounce takes four dimensions from `sampler`, already
-/// positioned at this pixel sample after the camera's four: the light sample's and the
-/// BSDF sample's 2-D points (one `sample_4d` block of Sobol). The discrete choices —
-/// which light, which lobe, whether roulette ends the path — come from `choices`, the
-/// path's own generator; a delta vertex, which takes no light sample, chooses its lobe
-/// with its light sample's first dimension instead.
+/// The path tracer's own settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Integrator {
+    pub strategy: Strategy,
+    /// The most bounces of a path: 0 sees only emission, 1 is direct light.
+    pub max_depth: u32,
+    pub roulette: bool,
+}
+
+/// The path tracer on a scene: what one camera sample is worth to the film.
+pub struct PathTracer<'a> {
+    pub scene: &'a Scene,
+    pub integrator: Integrator,
+}
+
+impl Estimator for PathTracer<'_> {
+    type Scratch = ();
+    fn radiance<S: Sampler>(&self, ray: Ray, s: &mut S, c: &mut Independent, _: &mut ()) -> Vec3 {
+        radiance(self.scene, &self.integrator, ray, s, c)
+    }
+}
+
+/// The radiance arriving along `ray`, one path of at most `max_depth` bounces, found by
+/// `strategy`. Each bounce takes four dimensions from `sampler`, already positioned at
+/// this pixel sample after the camera's four: the light sample's and the BSDF sample's
+/// 2-D points. The discrete choices — which light, which lobe, whether roulette ends the
+/// path — come from `choices`, the path's own generator; a delta vertex, which takes no
+/// light sample, chooses its lobe with its light sample's first dimension instead.
 pub fn radiance<S: Sampler + ?Sized>(
     scene: &Scene,
+    settings: &Integrator,
     mut ray: Ray,
     sampler: &mut S,
     choices: &mut Independent,
-    settings: &Settings,
 ) -> Vec3 {
-    let (strategy, max_depth) = (settings.strategy, settings.max_depth);
+    let Integrator {
+        strategy,
+        max_depth,
+        roulette,
+    } = *settings;
     let (mut l, mut beta) = (Vec3::ZERO, Vec3::ONE);
-    // Whether the previous bounce was a delta (or the camera), and its BSDF pdf.
-    let (mut delta, mut prev_pdf) = (true, 0.0f32);
+    // Whether the previous bounce was a delta (or the camera), its BSDF pdf, and the
+    // point it was at (where its light sample was drawn from, for the MIS weight).
+    let (mut delta, mut prev_pdf, mut prev_point) = (true, 0.0f32, ray.origin);
     // The (η_i/η_o)² that refractions took out of `beta` (radiance carries it), which
     // roulette must not see: inside glass `beta` is 1/η² of what the path will carry out.
     let mut eta_scale = 1.0f32;
     for depth in 0..=max_depth {
-        let hit = scene.intersect(&ray);
-        let emitted = scene.emitted(hit.as_ref(), ray.direction);
+        let hit = scene
+            .shapes
+            .intersect(ray.origin, ray.direction, f64::INFINITY);
+        let found = hit.map(|h| h.shape);
+        let emitted = scene.lights.emitted(ray.direction, found);
         if emitted.max_element() > 0.0 {
             let w = match strategy {
                 _ if delta => 1.0,
                 Strategy::Bsdf => 1.0,
                 Strategy::Light => 0.0,
-                // The light's density from where this ray started, which is where the
-                // previous vertex drew its light sample (below).
-                Strategy::Mis => power_heuristic(
-                    1,
-                    prev_pdf,
-                    1,
-                    scene.light_pdf(hit.map(|h| h.object), ray.origin, ray.direction),
-                ),
+                Strategy::Mis => {
+                    let light_pdf = scene.lights.pdf(prev_point, ray.direction, found);
+                    power_heuristic(1, prev_pdf, 1, light_pdf)
+                }
             };
             l += beta * emitted * w;
         }
-        let Some(hit) = hit else {
-            break;
-        };
-        let obj = &scene.objects[hit.object];
         // The last vertex only adds what it emits: a path has at most `max_depth` bounces
         // whichever strategy found its light.
-        if depth == max_depth {
+        let Some(hit) = hit.filter(|_| depth < max_depth) else {
             break;
-        }
+        };
         // The shading frame: z along the outward normal (the library's BSDFs reflect on
         // either side, and its dielectrics take z outwards).
-        let frame = Frame::from_normal(hit.normal);
+        let at = hit.surface;
+        let frame = Frame::from_normal(at.normal);
         let wo = frame.to_local(-ray.direction);
-        let (bsdf, delta_bsdf) = (&*obj.bsdf, obj.bsdf.is_delta());
-        // The point pushed off the surface on `wo`'s side by its error bound: the light is
-        // sampled from where a reflected BSDF ray will start too, so both strategies
-        // integrate over the directions of the same point and their MIS weights sum to 1.
-        let error = hit.error;
-        let side = if wo.z >= 0.0 { hit.normal } else { -hit.normal };
-        let from = offset_ray_origin(hit.point, error, hit.normal, side);
+        let bsdf = &**hit.payload;
 
         // Next-event estimation.
         let u_light = sampler.next_2d();
         let u_pick = choices.next_1d();
-        if !delta_bsdf && strategy != Strategy::Bsdf {
-            if let Some(e) = scene.sample_light(from, u_pick, u_light) {
-                let wi = frame.to_local(e.wi);
-                let f = bsdf.eval(wo, wi);
-                if f.max_element() > 0.0 && scene.unoccluded(from, &e) {
-                    let w = if strategy == Strategy::Mis {
-                        power_heuristic(1, e.pdf, 1, bsdf.pdf(wo, wi))
-                    } else {
-                        1.0
-                    };
-                    l += beta * f * e.radiance * (wi.z.abs() * w / e.pdf);
-                }
-            }
+        if !bsdf.is_delta() && strategy != Strategy::Bsdf {
+            let mis = strategy == Strategy::Mis;
+            l += beta * sample_ld(scene, &at, &frame, bsdf, wo, (u_pick, u_light), mis);
         }
 
         // Continue the path by sampling the BSDF.
         let u_bsdf = sampler.next_2d();
-        let u_lobe = if delta_bsdf {
+        let u_lobe = if bsdf.is_delta() {
             u_light.x
         } else {
             choices.next_1d()
@@ -134,10 +138,10 @@ pub fn radiance<S: Sampler + ?Sized>(
         };
         beta *= s.weight;
         eta_scale *= importance_factor(bsdf.eta(), wo, s.wi);
-        (delta, prev_pdf) = (s.delta, s.pdf);
-        ray = spawn_ray(hit.point, error, hit.normal, frame.to_world(s.wi));
+        (delta, prev_pdf, prev_point) = (s.delta, s.pdf, at.point);
+        ray = at.spawn_ray(frame.to_world(s.wi));
 
-        if settings.roulette && depth + 1 >= RR_DEPTH {
+        if roulette && depth + 1 >= RR_DEPTH {
             let q = (beta * eta_scale).max_element().min(0.95);
             if !(choices.next_1d() < q) {
                 break;
@@ -149,4 +153,32 @@ pub fn radiance<S: Sampler + ?Sized>(
         }
     }
     l
+}
+
+/// Next-event estimation at the surface point `at` (pbrt-v4's `SampleLd`): a light
+/// sample, `f · L · |cos θi| / p` if nothing blocks its shadow ray, weighted by the power
+/// heuristic against the BSDF's density when `mis`. `wo` and the result are in `frame`.
+fn sample_ld(
+    scene: &Scene,
+    at: &SurfacePoint,
+    frame: &Frame,
+    bsdf: &dyn Bsdf,
+    wo: Vec3,
+    (u_pick, u): (f32, Vec2),
+    mis: bool,
+) -> Vec3 {
+    let Some(ls) = scene.lights.sample(at.point, u_pick, u) else {
+        return Vec3::ZERO;
+    };
+    let wi = frame.to_local(ls.wi);
+    let f = bsdf.eval(wo, wi);
+    if !(f.max_element() > 0.0) || !ls.unoccluded(at, &scene.shapes) {
+        return Vec3::ZERO;
+    }
+    let w = if mis {
+        power_heuristic(1, ls.pdf, 1, bsdf.pdf(wo, wi))
+    } else {
+        1.0
+    };
+    f * ls.radiance * (wi.z.abs() * w / ls.pdf)
 }

@@ -1,36 +1,43 @@
 //! §1.5 — a compact path tracer built on pathmath: a pinhole or thin-lens camera (§1.6),
 //! spheres and quads with the library's BSDFs, its quad and sphere lights sampled by
-//! solid angle and its environment light, next-event estimation with MIS (power heuristic) and Russian roulette,
-//! driven by any of the crate's samplers.
+//! solid angle and its environment light, next-event estimation with MIS (power
+//! heuristic) and Russian roulette, driven by any of the crate's samplers.
 //!
 //! `cargo run --release --example pathtracer -- --help` lists the options. The output is
 //! `<scene>.png` by default; `.png` is tonemapped sRGB, `.pfm` and `.exr` are linear
 //! radiance. The image is the same for a given seed whatever the number of threads: each
 //! pixel's samples come from its own stream of the sampler.
 //!
-//! Files, in the order a camera sample meets them: `render.rs` (tiles, the camera ray,
-//! the film), `integrator.rs` (the path), `scene.rs` (intersection, visibility, lights);
-//! the scenes are data in `scenes.rs`, and `reference.rs` holds closed forms.
+//! Files, in the order a camera sample meets them: `../render/film.rs` (tiles, the
+//! camera ray, the film: shared with the other renderers) and `integrator.rs` (the path,
+//! on the library's shapes and lights); the scenes are data in `../render/scenes.rs`.
 
-#[path = "../common/mod.rs"]
-#[allow(unused_macros)]
-mod common;
+#[path = "../render/film.rs"]
+mod film;
+#[path = "../common/image_io.rs"]
+mod image_io;
 mod integrator;
-mod reference;
-mod render;
-mod scene;
+#[path = "../render/scenes.rs"]
 mod scenes;
 #[cfg(test)]
 mod tests;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Parser;
-use glam::{Vec2, Vec3};
-use indicatif::{ProgressBar, ProgressStyle};
+use glam::Vec2;
 
-use render::{Settings, render};
+use film::{Sampling, progress_bar, render};
+
+/// `println!` that does not panic when stdout is gone (`pathtracer | head -1`).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+use integrator::{Integrator, PathTracer, Strategy};
 
 /// A compact path tracer built on pathmath.
 #[derive(Clone, Debug, Parser)]
@@ -41,7 +48,17 @@ struct Args {
     #[arg(long, default_value = "cornell")]
     scene: String,
     #[command(flatten)]
-    settings: Settings,
+    sampling: Sampling,
+    /// How light is found: BSDF sampling only, light sampling only, or both with MIS.
+    #[arg(long, value_enum, default_value_t = Strategy::Mis)]
+    strategy: Strategy,
+    /// The most bounces of a path: 0 shows only the emission camera rays see, 1 is direct
+    /// light. At most 4096: a path's own generator has 2¹⁶ numbers.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(0..=4096))]
+    max_depth: u32,
+    /// Disable Russian roulette (paths then end only at --max-depth or on a miss).
+    #[arg(long = "no-roulette", action = clap::ArgAction::SetFalse)]
+    roulette: bool,
     /// Image width (default: the scene's).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     width: Option<u32>,
@@ -58,9 +75,6 @@ struct Args {
     /// procedural sky).
     #[arg(long)]
     env: Option<PathBuf>,
-    /// The furnace's albedo ρ ∈ [0, 1).
-    #[arg(long, default_value_t = 0.5)]
-    albedo: f32,
     /// Depth of field: the radius of a thin lens (world units; the Cornell box is 2 wide).
     #[arg(long)]
     aperture: Option<f32>,
@@ -72,12 +86,13 @@ struct Args {
 
 impl Args {
     /// The scene, at the size asked for, with the lens asked for.
-    fn scene(&self) -> Result<scene::Scene, String> {
+    fn scene(&self) -> Result<scenes::Scene, String> {
         let size = self
             .width
             .or(self.height)
             .map(|w| (w, self.height.unwrap_or(w)));
-        let mut scene = scenes::build(&self.scene, size, self.albedo, self.env.as_deref())?;
+        let env = self.env.as_deref().map(image_io::load_sky).transpose()?;
+        let mut scene = scenes::build(&self.scene, size, env)?;
         if self.aperture.is_some() || self.focus_distance.is_some() {
             let focus = match self.focus_distance {
                 Some(d) => d,
@@ -92,22 +107,24 @@ impl Args {
         }
         Ok(scene)
     }
+
+    fn integrator(&self) -> Integrator {
+        Integrator {
+            strategy: self.strategy,
+            max_depth: self.max_depth,
+            roulette: self.roulette,
+        }
+    }
 }
 
 /// The distance, along the view direction, from the eye to the surface seen through the
 /// centre of the film.
-fn autofocus(scene: &scene::Scene) -> Option<f32> {
+fn autofocus(scene: &scenes::Scene) -> Option<f32> {
     let ray = scene.camera.ray(Vec2::splat(0.5), Vec2::splat(0.5));
-    let hit = scene.intersect(&ray)?;
-    Some((hit.point - scene.camera.eye()).dot(scene.camera.forward()))
-}
-
-/// `println!` that does not panic when stdout is gone (`pathtracer | head -1`).
-macro_rules! say {
-    ($($arg:tt)*) => {{
-        use std::io::Write;
-        let _ = writeln!(std::io::stdout(), $($arg)*);
-    }};
+    let hit = scene
+        .shapes
+        .intersect(ray.origin, ray.direction, f64::INFINITY)?;
+    Some((hit.surface.point - scene.camera.eye()).dot(scene.camera.forward()))
 }
 
 fn run(a: &Args) -> Result<(), String> {
@@ -117,59 +134,50 @@ fn run(a: &Args) -> Result<(), String> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.png", a.scene)));
-    // Refuse an unusable output before rendering: the extension, and a directory we can
-    // write to (probed with a temporary file, removed at once).
-    common::encode_image(&out, &[Vec3::ZERO], 1, 1, common::srgb_byte)?;
-    let dir = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let probe = dir.join(format!(".pathtracer-probe-{}", std::process::id()));
-    let written = std::fs::write(&probe, b"").and_then(|()| std::fs::remove_file(&probe));
-    written.map_err(|e| format!("cannot write to {}: {e}", dir.display()))?;
-
-    let threads = match a.threads {
-        Some(t) => t as usize,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let progress = ProgressBar::new(w as u64 * h as u64 * a.settings.spp as u64);
-    let style = "{bar:40} {percent:>3}% {human_pos}/{human_len} samples, {per_sec}, ETA {eta}";
-    progress.set_style(ProgressStyle::with_template(style).map_err(|e| e.to_string())?);
+    image_io::check_output(&out)?;
+    let cores = || std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = a.threads.map_or_else(cores, |t| t as usize);
+    let progress = progress_bar(w as u64 * h as u64 * a.sampling.spp as u64, false);
     let start = Instant::now();
-    let (image, summary) = render(&scene, &a.settings, threads, &progress);
+    let tracer = PathTracer {
+        scene: &scene,
+        integrator: a.integrator(),
+    };
+    let film = render(
+        &scene.camera,
+        (w, h),
+        &a.sampling,
+        &tracer,
+        threads,
+        &progress,
+    );
     progress.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    let bytes = common::encode_image(&out, &image, w, h, common::srgb_byte)?;
-    common::write_atomic(&out, &bytes).map_err(|e| e.to_string())?;
-    let rate = (w * h) as f64 * a.settings.spp as f64 / secs / 1e6;
+    image_io::write_image(&out, &film.pixels, w, h)?;
+    let rate = (w * h) as f64 * a.sampling.spp as f64 / secs / 1e6;
     let what = format!(
         "{:?} strategy, {:?} sampler",
-        a.settings.strategy, a.settings.sampler
+        a.strategy, a.sampling.sampler
     );
     say!(
         "{} {w}×{h}, {} spp, {what}, {threads} threads: {secs:.2} s, {rate:.3} M samples/s",
         a.scene,
-        a.settings.spp
+        a.sampling.spp
     );
-    if summary.non_finite > 0 {
+    if film.non_finite > 0 {
         say!(
             "warning: {} path contributions were NaN or infinite, dropped",
-            summary.non_finite
+            film.non_finite
         );
     }
     // The image's mean and its standard error from each pixel's paths (honest for the
     // independent sampler, an upper bound for the others): 1/(se² · CPU-seconds)
     // compares the efficiency of unbiased estimators.
-    let (mean, se) = summary.mean();
+    let (mean, se) = film.mean();
     let efficiency = 1.0 / (se * se * secs * threads as f64);
     say!(
         "image mean {mean:.5} ± {se:.1e} (paths' standard error); 1/(se² · CPU-s) = {efficiency:.4e}"
     );
-    if let Some(expected) = reference::expected(&a.scene, &scene, a.albedo as f64) {
-        let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-        let (z, percent) = ((mean - truth) / se, 100.0 * (mean / truth - 1.0));
-        say!("closed form: image mean {truth:.5}, rendered {mean:.5} ({z:+.2}σ, {percent:+.3} %)");
-    }
     say!("wrote {}", out.display());
     Ok(())
 }

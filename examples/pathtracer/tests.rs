@@ -8,13 +8,16 @@ use glam::{DVec3, Vec2, Vec3};
 use indicatif::ProgressBar;
 
 use crate::Args;
-use crate::common::{encode_image, srgb_byte};
-use crate::render::{Summary, render};
-use crate::scene::Scene;
+use crate::film::{Film, render};
+use crate::image_io::{encode_image, srgb_byte};
+use crate::integrator::PathTracer;
+use crate::scenes::Scene;
 use crate::{run, scenes};
 
-#[path = "../common/agree.rs"]
+#[path = "../render/agree.rs"]
 mod agree;
+#[path = "../render/reference.rs"]
+mod reference;
 use agree::*;
 
 /// The arguments of a `size × size` render; without roulette, paths stop at 20 bounces:
@@ -23,7 +26,7 @@ use agree::*;
 fn args(scene: &str, strategy: &str, sampler: &str, spp: u32, size: u32, roulette: bool) -> Args {
     let mut a = sized_args(scene, strategy, sampler, (size, size), spp, seed(), &[]);
     if !roulette {
-        (a.settings.roulette, a.settings.max_depth) = (false, 20);
+        (a.roulette, a.max_depth) = (false, 20);
     }
     a
 }
@@ -65,10 +68,22 @@ fn sized_args(
     Args::parse_from(v)
 }
 
-fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Summary) {
+fn render_quiet(a: &Args, threads: usize) -> (Scene, Vec<Vec3>, Film) {
     let scene = a.scene().unwrap();
-    let (image, summary) = render(&scene, &a.settings, threads, &ProgressBar::hidden());
-    (scene, image, summary)
+    let tracer = PathTracer {
+        scene: &scene,
+        integrator: a.integrator(),
+    };
+    let size = (scene.width, scene.height);
+    let film = render(
+        &scene.camera,
+        size,
+        &a.sampling,
+        &tracer,
+        threads,
+        &ProgressBar::hidden(),
+    );
+    (scene, film.pixels.clone(), film)
 }
 
 /// Renders `scene` at `w × h` with the independent sampler (whose per-pixel standard
@@ -79,7 +94,7 @@ fn independent_render(
     size: (u32, u32),
     spp: u32,
     render_seed: u64,
-) -> Summary {
+) -> Film {
     let (_, image, summary) = render_quiet(
         &sized_args(scene, strategy, "independent", size, spp, render_seed, &[]),
         2,
@@ -110,7 +125,7 @@ fn furnace_is_two_for_every_strategy_and_sampler() {
     let samplers = ["independent", "stratified", "halton", "sobol"];
     every_pixel_is(
         "furnace",
-        crate::reference::furnace(0.5),
+        reference::furnace(0.5),
         &samplers,
         20,
         (512, 1024),
@@ -153,7 +168,7 @@ fn every_pixel_is(scene: &str, truth: f64, samplers: &[&str], depth: u32, spp: (
                 let what = format!("{scene}: {strategy}, {sampler}, roulette {roulette}");
                 let mut a = args(scene, strategy, sampler, spp.0, 24, roulette);
                 if !roulette {
-                    a.settings.max_depth = depth;
+                    a.max_depth = depth;
                 }
                 let (_, image, summary) = render_quiet(&a, 2);
                 assert_eq!(summary.non_finite, 0);
@@ -167,10 +182,10 @@ fn every_pixel_is(scene: &str, truth: f64, samplers: &[&str], depth: u32, spp: (
                     mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5,
                     "{what}: mean {mean} ± {se}"
                 );
-                a.settings.spp = spp.1;
+                a.sampling.spp = spp.1;
                 (a.width, a.height) = (Some(4), Some(4));
                 let (_, image, summary) = render_quiet(&a, 2);
-                for (k, p) in summary.pixels.iter().enumerate() {
+                for (k, p) in summary.stats.iter().enumerate() {
                     let err = (p.mean() - truth).abs();
                     assert!(
                         image[k].is_finite() && err <= z_max * p.standard_error() + 1e-5,
@@ -198,7 +213,7 @@ fn max_depth_bounds_the_bounces_of_every_estimator() {
     for (depth, truth) in [(0u32, 1.0f64), (1, 1.5), (3, 1.875)] {
         for strategy in ["bsdf", "light", "mis"] {
             let mut a = args("furnace", strategy, "independent", 1024, 16, false);
-            a.settings.max_depth = depth;
+            a.max_depth = depth;
             let (_, image, summary) = render_quiet(&a, 2);
             assert!(summary.non_finite == 0 && image.iter().all(|c| c.is_finite()));
             let (mean, se) = region(&summary, 16, 0..16, 0..16);
@@ -251,7 +266,7 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
     ]);
     let (scene, image, summary) = render_quiet(&a, 2);
     assert_eq!(scene.camera.aperture_radius(), 0.3);
-    let truth = crate::reference::furnace(0.5) as f32;
+    let truth = reference::furnace(0.5) as f32;
     assert!(
         summary.non_finite == 0
             && image.iter().all(|c| c.is_finite()
@@ -316,8 +331,8 @@ fn direct_comparisons(
     seed: u64,
 ) -> Vec<(Comparison, f64)> {
     let (w, h) = (32u32, 32u32);
-    let scene = scenes::build(scene_name, Some((w, h)), 0.5, None).unwrap();
-    let expected = crate::reference::expected(scene_name, &scene, 0.5).unwrap();
+    let scene = scenes::build(scene_name, Some((w, h)), None).unwrap();
+    let expected = reference::expected(scene_name, &scene, 0.5).unwrap();
     let truth = expected.iter().sum::<f64>() / expected.len() as f64;
     assert!(
         truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0),
@@ -405,7 +420,7 @@ const BATCHES: u32 = 32;
 /// gap).
 #[test]
 fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
-    let table = stored_regions(include_str!("references/cornell-32x32-bsdf.txt"));
+    let table = stored_regions(include_str!("../render/references/cornell-32x32-bsdf.txt"));
     agree_with_stored(
         "cornell",
         (32, 32),
@@ -425,7 +440,9 @@ fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
 /// the image (74 standard errors), light sampling +27 % in the lower-left quarter.
 #[test]
 fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
-    let table = stored_regions(include_str!("references/cornell-gold-32x32-bsdf.txt"));
+    let table = stored_regions(include_str!(
+        "../render/references/cornell-gold-32x32-bsdf.txt"
+    ));
     agree_with_stored(
         "cornell-gold",
         (32, 32),
@@ -447,7 +464,7 @@ fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
 /// over the image, 860 standard errors); its density 5 % high (light sampling −3.3 %).
 #[test]
 fn a_sky_lit_scene_agrees_with_bsdf_sampling_region_by_region() {
-    let table = stored_regions(include_str!("references/sky-32x32-bsdf.txt"));
+    let table = stored_regions(include_str!("../render/references/sky-32x32-bsdf.txt"));
     agree_with_stored(
         "sky",
         (32, 32),
@@ -473,7 +490,7 @@ fn agree_with_stored(
             0,
             "{strategy}: {spp} spp do not split into {BATCHES} batches"
         );
-        let batches: Vec<Summary> = (0..BATCHES)
+        let batches: Vec<Film> = (0..BATCHES)
             .map(|b| {
                 let seed = render_seed(1000 * stream + b as u64);
                 independent_render(scene, strategy, size, spp / BATCHES, seed)
@@ -517,7 +534,9 @@ fn agree_with_stored(
 /// glass is built as smallpt's and the library verifies `Dielectric::schlick`).
 #[test]
 fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
-    let table = stored_regions(include_str!("references/smallpt-32x24-smallpt.txt"));
+    let table = stored_regions(include_str!(
+        "../render/references/smallpt-32x24-smallpt.txt"
+    ));
     agree_with_stored(
         "smallpt",
         (32, 24),
@@ -540,7 +559,7 @@ fn the_image_does_not_depend_on_the_thread_count() {
             one == three,
             "{sampler}: images differ between 1 and 3 threads"
         );
-        assert!(s1.pixels.iter().zip(&s3.pixels).all(|(a, b)| a == b));
+        assert!(s1.stats.iter().zip(&s3.stats).all(|(a, b)| a == b));
     }
 }
 
@@ -578,7 +597,7 @@ fn every_scene_renders_under_every_strategy_and_sampler_without_nan() {
 #[test]
 fn smallpts_view_is_smallpts() {
     let (w, h) = (256u32, 192u32);
-    let scene = scenes::build("smallpt", Some((w, h)), 0.5, None).unwrap();
+    let scene = scenes::build("smallpt", Some((w, h)), None).unwrap();
     let dir = DVec3::new(0.0, -0.042612, -1.0).normalize();
     let cx = DVec3::new(w as f64 * 0.5135 / h as f64, 0.0, 0.0);
     let cy = cx.cross(dir).normalize() * 0.5135;
@@ -609,11 +628,10 @@ fn veach_lights_have_equal_power() {
     let scene = scenes::veach((96, 64));
     let powers: Vec<f64> = scene
         .lights
+        .area_lights()
         .iter()
-        .map(|&(k, _)| match scene.objects[k].shape {
-            pathmath::shape::Shape::Sphere(s) => {
-                scene.objects[k].emission.x as f64 * s.radius() * s.radius()
-            }
+        .map(|a| match a.light {
+            pathmath::light::Light::Sphere(s) => a.radiance.x as f64 * s.radius() * s.radius(),
             _ => 0.0,
         })
         .collect();
@@ -654,8 +672,6 @@ fn bad_arguments_are_refused_and_outputs_encode() {
     assert!(run(&a).is_err(), "an unwritable output must be refused");
     let a = parse(&["--out", "x.tiff"]).unwrap();
     assert!(run(&a).is_err(), "an unknown extension must be refused");
-    let a = parse(&["--scene", "furnace", "--albedo", "1.0"]).unwrap();
-    assert!(run(&a).is_err());
     // PFM: header and 3 floats per pixel.
     let img = vec![Vec3::new(1.0, 2.0, 3.0); 6];
     let pfm = encode_image(std::path::Path::new("a.pfm"), &img, 3, 2, srgb_byte).unwrap();
@@ -784,12 +800,12 @@ fn write_region_reference() {
 #[ignore]
 fn pixel_z_scores_are_standard_normal() {
     let (w, h) = (32u32, 32u32);
-    let scene = scenes::build("direct-quad", Some((w, h)), 0.5, None).unwrap();
-    let expected = crate::reference::expected("direct-quad", &scene, 0.5).unwrap();
+    let scene = scenes::build("direct-quad", Some((w, h)), None).unwrap();
+    let expected = reference::expected("direct-quad", &scene, 0.5).unwrap();
     let (mut above, mut below, mut n) = (0u32, 0u32, 0u32);
     for s in 0..40 {
         let summary = independent_render("direct-quad", "light", (w, h), 2048, 777_000 + s);
-        for (p, e) in summary.pixels.iter().zip(&expected) {
+        for (p, e) in summary.stats.iter().zip(&expected) {
             let z = (p.mean() - e) / p.standard_error();
             assert!(z.is_finite(), "a pixel's z is not finite");
             above += u32::from(z > 3.0);

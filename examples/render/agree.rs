@@ -3,8 +3,9 @@
 //! errors, from per-pixel paths or from batch means; comparisons at a family-wise 1 %
 //! (Šidák) with the resolution each must have, retried on an independent render when
 //! flagged; and the stored region tables of long renders by other estimators.
+#![allow(dead_code)] // each renderer uses a different subset
 
-use crate::render::Summary;
+use crate::film::Film;
 
 /// The seed of every test render: `PATHMATH_TEST_SEED` when set, as in the crate's
 /// statistical tests, 11 otherwise.
@@ -25,7 +26,7 @@ pub fn render_seed(stream: u64) -> u64 {
 /// A region's mean over its pixels and the standard error of that mean (from each pixel's
 /// paths: the pixels are independent).
 pub fn region(
-    summary: &Summary,
+    film: &Film,
     w: u32,
     xs: std::ops::Range<u32>,
     ys: std::ops::Range<u32>,
@@ -33,7 +34,7 @@ pub fn region(
     let (mut sum, mut var, mut n) = (0.0, 0.0, 0.0);
     for y in ys {
         for x in xs.clone() {
-            let p = &summary.pixels[(y * w + x) as usize];
+            let p = &film.stats[(y * w + x) as usize];
             sum += p.mean();
             var += p.standard_error().powi(2);
             n += 1.0;
@@ -186,7 +187,7 @@ pub fn stored_regions(text: &str) -> Vec<(u32, u32, u32, f64, f64)> {
 /// A region's mean over independent `batches` and its standard error from their spread
 /// (`batches.len() − 1` degrees of freedom).
 pub fn batch_mean(
-    batches: &[Summary],
+    batches: &[Film],
     w: u32,
     xs: std::ops::Range<u32>,
     ys: std::ops::Range<u32>,
@@ -210,7 +211,7 @@ pub fn batch_mean(
 /// paths of the rest; a bias there of that size relative to the image is still caught).
 pub fn compare_with_stored(
     what: &str,
-    batches: &[Summary],
+    batches: &[Film],
     (w, h): (u32, u32),
     table: &[(u32, u32, u32, f64, f64)],
     resolution: f64,

@@ -1,22 +1,76 @@
-//! The scenes, as data: `cornell` (default), `cornell-gold`, `veach` (Veach's MIS
-//! plates, as in Nori's `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's
-//! smallpt), `sky` (three spheres on a floor under an environment map), and four whose
-//! every pixel has a closed form (`reference.rs`): `furnace` (1/(1 − ρ) everywhere),
+//! The scenes the renderers share (`pathtracer`, `bdpt`, `filters`, the tracer's bench),
+//! as data on the library's types: a scene is its shapes, each carrying its BSDF
+//! (`pathmath::shape::Shapes`), its lights (`pathmath::light::Lights`: every emitting
+//! shape, and a sky if it has one), a camera and a film size.
+//!
+//! The scenes: `cornell` (default), `cornell-gold`, `veach` (Veach's MIS plates, as in
+//! Nori's `veach_mi`), `smallpt` (the nine spheres of Kevin Beason's smallpt), `sky`
+//! (three spheres on a floor under an environment map), and four whose every pixel has a
+//! closed form (the tests' `reference.rs`): `furnace` (1/(1 − ρ) everywhere),
 //! `sky-furnace` (1 everywhere), and `direct-quad` and `direct-sphere`, a diffuse floor
 //! under one light and nothing else.
+#![allow(dead_code)] // each renderer uses a different subset
 
 use std::f32::consts::{PI, TAU};
-use std::path::Path;
 use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
 use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, Scaled};
 use pathmath::camera::Camera;
 use pathmath::frame::Frame;
-use pathmath::light::{EnvironmentLight, Light, SphereLight};
-use pathmath::shape::{Quad, Shape, Sphere};
+use pathmath::light::{AreaLight, EnvironmentLight, Light, LightChoice, Lights, SphereLight};
+use pathmath::shape::{Quad, Shape, Shapes, Sphere};
 
-use crate::scene::{Object, Scene};
+/// What a shape is made of.
+pub type Material = Arc<dyn Bsdf + Send + Sync>;
+
+/// A scene: its shapes with their materials, its lights, the camera and the film's size.
+pub struct Scene {
+    pub shapes: Shapes<Material>,
+    pub lights: Lights,
+    pub camera: Camera,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// One shape of a scene description, its material, and the light it is if it emits.
+struct Object {
+    shape: Shape,
+    bsdf: Material,
+    light: Option<(Light, Vec3)>,
+}
+
+impl Scene {
+    /// The scene of `objects` under `sky`: every object that emits is an area light, each
+    /// light chosen with probability 1/n (the sky too).
+    fn new(
+        objects: Vec<Object>,
+        sky: Option<EnvironmentLight>,
+        camera: Camera,
+        (width, height): (u32, u32),
+    ) -> Scene {
+        let area: Vec<AreaLight> = objects
+            .iter()
+            .enumerate()
+            .filter_map(|(shape, o)| {
+                o.light.map(|(light, radiance)| AreaLight {
+                    light,
+                    radiance,
+                    shape,
+                })
+            })
+            .collect();
+        let lights = Lights::new(area, sky, LightChoice::Uniform).expect("valid lights");
+        let shapes = Shapes::with_payloads(objects.into_iter().map(|o| (o.shape, o.bsdf)));
+        Scene {
+            shapes,
+            lights,
+            camera,
+            width,
+            height,
+        }
+    }
+}
 
 fn sphere(centre: [f64; 3], radius: f64) -> Shape {
     Sphere::new(DVec3::from_array(centre), radius)
@@ -31,16 +85,16 @@ fn quad(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3]) -> Shape {
         .into()
 }
 
-fn obj(shape: Shape, bsdf: impl Bsdf + Send + Sync + 'static, emission: f32) -> Object {
+fn obj(shape: Shape, bsdf: impl Bsdf + Send + Sync + 'static) -> Object {
     Object {
         shape,
         bsdf: Arc::new(bsdf),
-        emission: Vec3::splat(emission),
+        light: None,
     }
 }
 
 fn diffuse(shape: Shape, rho: [f32; 3]) -> Object {
-    obj(shape, Lambertian::new(Vec3::from_array(rho)), 0.0)
+    obj(shape, Lambertian::new(Vec3::from_array(rho)))
 }
 
 /// A diffuse parallelogram `corner + s e0 + t e1`.
@@ -48,8 +102,12 @@ fn wall(corner: [f64; 3], e0: [f64; 3], e1: [f64; 3], rho: [f32; 3]) -> Object {
     diffuse(quad(corner, e0, e1), rho)
 }
 
+/// A black shape that emits `radiance` from every point and face.
 fn light(shape: Shape, radiance: f32) -> Object {
-    obj(shape, Lambertian::new(Vec3::ZERO), radiance)
+    Object {
+        light: Some((Light::from(shape), Vec3::splat(radiance))),
+        ..obj(shape, Lambertian::new(Vec3::ZERO))
+    }
 }
 
 /// A diffuse square floor of half-width `half` at height `y`, its normal (e0 × e1) up.
@@ -64,7 +122,7 @@ fn floor(y: f64, half: f64, rho: [f32; 3]) -> Object {
 
 /// A sphere of `bsdf` that does not emit.
 fn ball(centre: [f64; 3], radius: f64, bsdf: impl Bsdf + Send + Sync + 'static) -> Object {
-    obj(sphere(centre, radius), bsdf, 0.0)
+    obj(sphere(centre, radius), bsdf)
 }
 
 /// Rough gold: GGX α = 0.2, gold's complex index at about 650, 550 and 450 nm.
@@ -76,14 +134,15 @@ fn gold() -> RoughConductor {
     )
 }
 
-/// The scene called `name` at `size` (or its default size); the `sky` scene's map is the
-/// lat-long image `env` if given.
-pub fn build(
-    name: &str,
-    size: Option<(u32, u32)>,
-    albedo: f32,
-    env: Option<&Path>,
-) -> Result<Scene, String> {
+/// A lat-long RGB map and its size (`pathmath::light::EnvironmentLight::new`'s layout).
+pub type SkyMap = (Vec<Vec3>, usize, usize);
+
+/// The furnace's albedo when it is built by name.
+pub const FURNACE_ALBEDO: f32 = 0.5;
+
+/// The scene called `name` at `size` (or its default size); the `sky` scene's map is
+/// `env` if given.
+pub fn build(name: &str, size: Option<(u32, u32)>, env: Option<SkyMap>) -> Result<Scene, String> {
     let s = |default| size.unwrap_or(default);
     match name {
         "cornell" => Ok(cornell(s((512, 512)), false)),
@@ -94,10 +153,7 @@ pub fn build(
         "sky-furnace" => Ok(sky_furnace(s((64, 64)))),
         "direct-quad" => Ok(direct(s((256, 256)), DirectLight::Quad)),
         "direct-sphere" => Ok(direct(s((256, 256)), DirectLight::Sphere)),
-        "furnace" if (0.0..1.0).contains(&albedo) => Ok(furnace(s((64, 64)), albedo)),
-        "furnace" => Err(format!(
-            "--albedo must be in [0, 1) for the furnace, got {albedo}"
-        )),
+        "furnace" => Ok(furnace(s((64, 64)), FURNACE_ALBEDO)),
         other => Err(format!(
             "unknown scene {other:?} (cornell, cornell-gold, veach, smallpt, sky, furnace, sky-furnace, direct-quad, direct-sphere)"
         )),
@@ -160,7 +216,6 @@ pub fn veach(size: (u32, u32)) -> Scene {
             obj(
                 quad([-4.0, y1, z1], [8.0, 0.0, 0.0], [0.0, y2 - y1, z2 - z1]),
                 metal(a),
-                0.0,
             )
         })
         .collect();
@@ -212,7 +267,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
                 scale: Vec3::splat(0.999),
             },
         ),
-        light(sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
+        smallpt_light(),
     ];
     let eye = Vec3::new(50.0, 52.0, 295.6);
     // The target far along the view: near the eye, f32's 3·10⁻⁵ at 295 would tilt it.
@@ -220,21 +275,33 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
     let vfov = 2.0 * (0.5f32 * 0.5135).atan().to_degrees();
     let cam = camera((eye.to_array(), target.to_array(), vfov), size);
     let cam = cam.with_near_clip(140.0).expect("a valid clip");
-    let mut scene = Scene::new(objects, None, cam, size);
-    let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0)
-        .and_then(|s| s.with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0));
-    scene.lights[0].1 = Light::Sphere(sphere.expect("a valid cap"));
-    scene
+    Scene::new(objects, None, cam, size)
+}
+
+/// smallpt's light: a sphere of radius 600 emitting 12, of which the room sees only the
+/// cap below its ceiling, sampled as that cap (`SphereLight::with_visible_cap`).
+fn smallpt_light() -> Object {
+    let shape = sphere([50.0, 681.6 - 0.27, 81.6], 600.0);
+    let Shape::Sphere(s) = shape else {
+        unreachable!("a sphere")
+    };
+    let cap = SphereLight::from(s)
+        .with_visible_cap(DVec3::NEG_Y, 0.27 / 600.0)
+        .expect("a valid cap");
+    Object {
+        light: Some((Light::Sphere(cap), Vec3::splat(12.0))),
+        ..light(shape, 12.0)
+    }
 }
 
 /// The camera inside a closed sphere whose inside is Lambertian with albedo ρ and emits
 /// radiance 1: L = 1 + ρ L, so L = 1/(1 − ρ) in every direction.
 pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
-    let objects = vec![obj(
-        sphere([0.0, 0.0, 0.0], 1.0),
-        Lambertian::new(Vec3::splat(albedo)),
-        1.0,
-    )];
+    let shape = sphere([0.0, 0.0, 0.0], 1.0);
+    let objects = vec![Object {
+        light: Some((Light::from(shape), Vec3::ONE)),
+        ..obj(shape, Lambertian::new(Vec3::splat(albedo)))
+    }];
     let view = ([0.1, 0.2, 0.05], [0.3, 0.1, -1.0], 70.0);
     Scene::new(objects, None, camera(view, size), size)
 }
@@ -242,7 +309,7 @@ pub fn furnace(size: (u32, u32), albedo: f32) -> Scene {
 /// The sky's 256 × 128 lat-long map (z up, as the library's): blue brightening towards
 /// the zenith, a brown ground, and a sun of radius 0.1 rad, 37° up, at 60× the sky's
 /// zenith: a third of the light on the floor, so that BSDF sampling alone still converges.
-fn procedural_sky() -> (Vec<Vec3>, usize, usize) {
+fn procedural_sky() -> SkyMap {
     let (w, h) = (256, 128);
     let sun = Vec3::new(0.6, 0.3, 0.5).normalize();
     let pixel = |k: usize| {
@@ -266,11 +333,8 @@ fn procedural_sky() -> (Vec<Vec3>, usize, usize) {
 
 /// Three spheres — glass, rough gold, white — on a grey floor under the procedural sky,
 /// or under the lat-long image `env`; the map's zenith is the scene's +y.
-fn sky(size: (u32, u32), env: Option<&Path>) -> Result<Scene, String> {
-    let (pixels, w, h) = match env {
-        Some(path) => crate::common::load_sky(path)?,
-        None => procedural_sky(),
-    };
+fn sky(size: (u32, u32), env: Option<SkyMap>) -> Result<Scene, String> {
+    let (pixels, w, h) = env.unwrap_or_else(procedural_sky);
     let frame = Frame::from_normal_tangent(Vec3::Y, Vec3::X);
     let sky = EnvironmentLight::new(pixels, w, h, frame).map_err(|e| format!("--env: {e}"))?;
     let objects = vec![

@@ -1,15 +1,15 @@
-//! Images known without rendering them: the closed-form expectations that the tests and
-//! the summary compare renders with. A reference must not come from the estimator under
+//! Images known without rendering them: the closed-form expectations that the renderers'
+//! tests compare renders with (included by their tests beside `scenes.rs`). A reference must not come from the estimator under
 //! test, and these come from no estimator at all: the furnace's `1/(1 − ρ)`, the white
 //! furnace's 1, and the direct scenes' `ρ E / π` with E from Lambert's polygon formula or
 //! the sphere's irradiance (`pathmath::radiometry`), averaged over each pixel by quadrature.
+#![allow(dead_code)] // each renderer uses a different subset
 
 use glam::{DVec3, Vec2, Vec3};
 use pathmath::camera::Camera;
 use pathmath::radiometry::{irradiance_polygon, irradiance_sphere};
 
-use crate::scene::Scene;
-use crate::scenes::{DIRECT_ALBEDO, DIRECT_QUAD, DIRECT_SPHERE, DirectLight};
+use crate::scenes::{DIRECT_ALBEDO, DIRECT_QUAD, DIRECT_SPHERE, DirectLight, Scene};
 
 /// The expected value of every pixel of the scene called `name` (rows top to bottom, the
 /// mean of the three channels), when it has a closed form.
