@@ -1,0 +1,74 @@
+//! The Lambertian reflector.
+
+use std::f32::consts::FRAC_1_PI;
+
+use glam::{Vec2, Vec3};
+
+use super::{Bsdf, BsdfSample, upper};
+use crate::sampling::cosine_hemisphere;
+
+/// The Lambertian (perfectly diffuse) reflector: `f = ρ/π` on `wo`'s side, sampled by
+/// the cosine-weighted hemisphere.
+///
+/// # Derivation
+///
+/// Radiance reflected equally in every direction is `L_o = f E` for irradiance
+/// `E = ∫ L_i cos θi dωi`; the albedo `∫ f cos θi dωi = f π` is the fraction of the
+/// incident power reflected, so `f = ρ/π` for a reflectance ρ ≤ 1. Cosine sampling
+/// (`pdf = cos θi/π`, [`cosine_hemisphere`]) makes the weight `f cos θi / pdf = ρ`
+/// exactly: every sample carries the same energy. Reciprocal trivially (`f` is constant).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lambertian {
+    reflectance: Vec3,
+}
+
+impl Lambertian {
+    /// A Lambertian reflector with reflectance ρ per channel.
+    ///
+    /// # Panics
+    ///
+    /// If a channel is negative or not finite. (ρ > 1 is accepted — it makes energy — and
+    /// [`testing::verify_bsdf`](crate::testing::verify_bsdf) rejects it.)
+    #[must_use]
+    pub fn new(reflectance: Vec3) -> Lambertian {
+        assert!(
+            reflectance.is_finite() && reflectance.min_element() >= 0.0,
+            "Lambertian: reflectance must be finite and >= 0, got {reflectance}"
+        );
+        Lambertian { reflectance }
+    }
+
+    /// ρ.
+    #[must_use]
+    pub fn reflectance(&self) -> Vec3 {
+        self.reflectance
+    }
+}
+
+impl Bsdf for Lambertian {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+        if wo.z * wi.z > 0.0 {
+            self.reflectance * FRAC_1_PI
+        } else {
+            Vec3::ZERO
+        }
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z * wi.z > 0.0 {
+            wi.z.abs() * FRAC_1_PI
+        } else {
+            0.0
+        }
+    }
+    fn sample(&self, wo: Vec3, u: Vec2, _u_lobe: f32) -> Option<BsdfSample> {
+        let (_, sign) = upper(wo);
+        let w = cosine_hemisphere(u);
+        // The disk's rim lifts to z = 0: a direction in the tangent plane carries nothing.
+        (wo.z != 0.0 && w.z > 0.0).then(|| BsdfSample {
+            wi: w * Vec3::new(1.0, 1.0, sign),
+            weight: self.reflectance,
+            pdf: w.z * FRAC_1_PI,
+            delta: false,
+        })
+    }
+}
