@@ -241,7 +241,8 @@ pub fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
 /// (pbrt-v4's `FrComplex`, §9.3.6), where the real-valued "a², b²" form of the textbooks
 /// divides by `cos θi` and loses digits at grazing incidence.
 ///
-/// `cos_theta_i` is clamped to `[0, 1]` (a conductor is entered from one side only).
+/// `cos_theta_i` is clamped to `[0, 1]` (a conductor is entered from one side only); the
+/// result is in [0, 1].
 ///
 /// ```
 /// use pathmath::vector::{fresnel_conductor, fresnel_dielectric};
@@ -286,7 +287,14 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: f32, k: f32) -> f32 {
         (n_ci.0 - cos_t.0, n_ci.1 - cos_t.1),
         (n_ci.0 + cos_t.0, n_ci.1 + cos_t.1),
     );
-    (0.5 * (norm2(r_s) + norm2(r_p))) as f32
+    // 0/0 only where cos θi = cos θt = 0: grazing incidence on an index-matched
+    // `eta = 1, k = 0`, mapped to the grazing limit 1 as in the real form.
+    let r = 0.5 * (norm2(r_s) + norm2(r_p));
+    if r.is_nan() {
+        1.0
+    } else {
+        r.clamp(0.0, 1.0) as f32
+    }
 }
 
 /// [`fresnel_conductor`] for three channels at once, in f32: what a renderer's
@@ -324,9 +332,10 @@ pub fn fresnel_conductor_rgb(cos_theta_i: f32, eta: Vec3, k: Vec3) -> Vec3 {
     let (t3, t4) = (c2 * ab + Vec3::splat(s2 * s2), t2 * s2);
     let rp = rs * (t3 - t4) / (t3 + t4);
     // At grazing incidence both are 1 in the limit; 0/0 where a = b = 0 is excluded by
-    // k > 0 or η ≠ sin θ (a metal), and mapped to 1 otherwise.
+    // k > 0 or η ≠ sin θ (a metal), and mapped to 1 otherwise. Where the reflectance is
+    // 0 up to rounding (η = 1, k = 0: `t1 − t2` cancels) the rounding is kept ≥ 0.
     let r = 0.5 * (rs + rp);
-    Vec3::select(r.is_nan_mask(), Vec3::ONE, r)
+    Vec3::select(r.is_nan_mask(), Vec3::ONE, r.clamp(Vec3::ZERO, Vec3::ONE))
 }
 
 /// Reflectance at normal incidence, `((n1 − n2) / (n1 + n2))² = ((eta − 1) / (eta + 1))²`,
@@ -384,6 +393,33 @@ mod tests {
             }
         }
         assert!(worst <= 1e-5, "worst difference {worst}");
+    }
+
+    /// Both conductor forms are finite and in [0, 1] for complex indices from 10⁻²⁰ to
+    /// 10²⁰ by factors of 10⁴ (`k` from 0), with the index-matched `eta = 1, k = 0`, where
+    /// the reflectance is 0 up to rounding (which must not go below 0) and grazing
+    /// incidence is 0/0 in the complex form, at 1001 cosines from 0 to 1 and three more
+    /// at the ends.
+    #[test]
+    fn fresnel_conductor_stays_in_the_unit_interval() {
+        let mut values: Vec<f32> = (-5..=5).map(|e| 10f32.powi(4 * e)).collect();
+        values.push(1.0);
+        for &eta in &values {
+            for k in std::iter::once(0.0).chain(values.iter().copied()) {
+                let grid = (0..=1000).map(|i| i as f32 / 1000.0);
+                for c in grid.chain([1e-30, 1e-7, 1.0 - 1e-7]) {
+                    let r = fresnel_conductor(c, eta, k);
+                    let rgb = fresnel_conductor_rgb(c, Vec3::splat(eta), Vec3::splat(k));
+                    assert!(
+                        (0.0..=1.0).contains(&r)
+                            && rgb.is_finite()
+                            && rgb.min_element() >= 0.0
+                            && rgb.max_element() <= 1.0,
+                        "eta = {eta}, k = {k}, cos = {c}: {r}, {rgb}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
