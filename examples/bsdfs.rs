@@ -15,7 +15,7 @@ mod common;
 use std::time::Instant;
 
 use glam::{Vec2, Vec3};
-use pathmath::bsdf::{Bsdf, Dielectric, Lambertian, RoughConductor, RoughDielectric};
+use pathmath::bsdf::{Bsdf, Conductor, Dielectric, Lambertian, RoughConductor, RoughDielectric};
 use pathmath::testing::wrong::bsdf::{
     G1TwiceAtWo, NoHalfVectorJacobian, NonReciprocal, RefractionWithoutEta2, SchlickWrongSide,
     WeightWithoutCosine, bright_lambertian,
@@ -132,6 +132,7 @@ fn main() -> common::Result {
             "frosted glass α = 0.3",
             Box::new(RoughDielectric::new(0.3, 1.5)),
         ),
+        ("gold, smooth", Box::new(Conductor::new(GOLD.0, GOLD.1))),
     ];
     let checks = BsdfChecks::default().tests(all.len());
     println!("verify_bsdf at the default checks (10 outgoing directions, 2^18 samples each):\n");

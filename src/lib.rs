@@ -62,7 +62,15 @@
 //!   | a solid angle | returned in steradians, never as a cone's cosine | `solid_angle::cap(cos)`, `Light::solid_angle(p)` |
 //!   | a density | named by its measure (area, solid angle, the square); 0 outside the support; a pdf function takes what it depends on and nothing else | `cosine_hemisphere_pdf(cos θ)`, `uniform_sphere_pdf()`, `Warp::pdf(point)` |
 //!   | precision | directions, shading points, samples, densities and colours are f32; geometry a caller holds in f64 (scene points, lights, solid angles seen from a point) is `DVec3`/f64; functions that compute in f64 inside take either (`impl Into<DVec3>`) | `QuadLight::new(corner, e0, e1)` (f64), `SphericalTriangle::from_point(p, …)` (either) |
-//!   | bad input | a constructor of what comes from data (a scene, a table) returns `Result` or `Option` and says why; one whose bad input is a programming error panics with the reason; a hot-loop function `debug_assert!`s its preconditions and documents what release builds return | `QuadLight::new` (`LightError`), `UniformCone::from_cos` (panics), `cap(cos)` |
+//!   | bad input | a constructor of what comes from data (a scene, a table) returns `Result` or `Option` and says why; one whose bad input is a programming error panics with the reason; where both forms exist the fallible one is `try_new` (`try_<name>` beside a named constructor) and the panicking one panics with the same message; a hot-loop function `debug_assert!`s its preconditions or rejects them, and documents what release builds return | `QuadLight::new` (`LightError`), `UniformCone::from_cos` (panics), `RoughConductor::try_new` (`BsdfError`) beside `RoughConductor::new` (panics), `cap(cos)`, `Bsdf::sample` (`None` for NaN) |
+//!
+//!   **Which constructor to call.** A value read from a scene file or typed by a user
+//!   goes through `try_*`: its error names the parameter and the value, for the message
+//!   the user sees, and the program decides what to do (report it, fall back to another
+//!   material). A constant written in code goes through `new` (or `<name>`): bad data
+//!   there is a bug, and the panic says which parameter. `new` is
+//!   `try_new(..).unwrap_or_else(|e| panic!("{e}"))`, so the two accept exactly the same
+//!   values; the [`bsdf`] module docs give the BSDFs' ranges.
 //!
 //!   Each warp has one free function for the hot loop (`cosine_hemisphere(u)` with
 //!   `cosine_hemisphere_pdf(cos θ)`, the names of the 0.1 contract) and a type that

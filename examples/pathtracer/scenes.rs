@@ -207,10 +207,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         ball(
             [73.0, 16.5, 78.0],
             16.5,
-            Scaled {
-                bsdf: Dielectric::schlick(1.5),
-                scale: Vec3::splat(0.999),
-            },
+            Scaled::new(Dielectric::schlick(1.5), Vec3::splat(0.999)),
         ),
         light(sphere([50.0, 681.6 - 0.27, 81.6], 600.0), 12.0),
     ];

@@ -2,7 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{Bsdf, BsdfSample};
+use super::{Bsdf, BsdfError, BsdfSample};
 
 /// A BSDF written for a **y-up** shading frame (the normal along +y, as in many
 /// real-time codebases), adapted to this crate's z-up frame, so that
@@ -83,17 +83,53 @@ impl<B: Bsdf> Bsdf for YUp<B> {
 /// ```
 /// use pathmath::bsdf::{Bsdf, Dielectric, Scaled};
 /// use pathmath::glam::{Vec2, Vec3};
-/// let glass = Scaled { bsdf: Dielectric::new(1.5), scale: Vec3::splat(0.999) };
+/// let glass = Scaled::new(Dielectric::new(1.5), Vec3::splat(0.999));
 /// let s = glass.sample(Vec3::Z, Vec2::splat(0.5), 0.01).unwrap(); // the reflection
 /// assert_eq!(s.weight, Vec3::splat(0.999));
 /// assert!(glass.is_delta());
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scaled<B> {
-    /// The BSDF.
-    pub bsdf: B,
+    bsdf: B,
+    scale: Vec3,
+}
+
+impl<B> Scaled<B> {
+    /// `bsdf` with every lobe multiplied by `scale`, for a constant in code.
+    ///
+    /// # Panics
+    ///
+    /// As [`Scaled::try_new`] refuses, with its message.
+    #[must_use]
+    pub fn new(bsdf: B, scale: Vec3) -> Scaled<B> {
+        Scaled::try_new(bsdf, scale).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// `bsdf` with every lobe multiplied by `scale`, for data (a scene file).
+    ///
+    /// # Errors
+    ///
+    /// [`BsdfError::Scale`] if a channel of `scale` is not in [0, 1] (NaN included): a
+    /// scale above 1 would make energy.
+    pub fn try_new(bsdf: B, scale: Vec3) -> Result<Scaled<B>, BsdfError> {
+        if scale.cmpge(Vec3::ZERO).all() && scale.cmple(Vec3::ONE).all() {
+            Ok(Scaled { bsdf, scale })
+        } else {
+            Err(BsdfError::Scale(scale))
+        }
+    }
+
+    /// The BSDF that is scaled.
+    #[must_use]
+    pub fn bsdf(&self) -> &B {
+        &self.bsdf
+    }
+
     /// What every lobe is multiplied by.
-    pub scale: Vec3,
+    #[must_use]
+    pub fn scale(&self) -> Vec3 {
+        self.scale
+    }
 }
 
 impl<B: Bsdf> Bsdf for Scaled<B> {

@@ -70,8 +70,38 @@
 //! }
 //! ```
 //!
+//! # Building a BSDF
+//!
+//! Every BSDF here has two constructors that check the same rule: `try_new` (and
+//! `try_<name>` beside each other named constructor: [`Dielectric::try_schlick`],
+//! [`RoughConductor::try_anisotropic`], ...) returns a [`BsdfError`] that names the
+//! parameter and its value, for what a scene file or a user supplies; `new` (and
+//! `<name>`) panics with that message, for constants written in code. `new` is
+//! `try_new(..).unwrap_or_else(|e| panic!("{e}"))`, so the two cannot disagree.
+//!
+//! The ranges, each where every value, sample and density stays finite and consistent
+//! (`tests/bsdf.rs` checks both ends): a reflectance is finite and ≥ 0 per channel (above
+//! 1 it makes energy, which is accepted and which [`testing::verify_bsdf`] rejects); a
+//! [`Scaled`] scale is in [0, 1]³; a GGX roughness is in [[`ALPHA_MIN`], [`ALPHA_MAX`]]; a
+//! dielectric's relative index is in [[`ETA_MIN`], [`ETA_MAX`]] (and ≠ 1 for
+//! [`RoughDielectric`]); a conductor's complex index has `eta > 0` and `k ≥ 0`, finite.
+//!
+//! # Arguments outside the domain
+//!
+//! The hot-loop methods never turn bad arguments into a finite-looking answer, in
+//! release builds too:
+//!
+//! * [`Bsdf::sample`] returns `None` for a `wo` that is not finite or lies in the tangent
+//!   plane (`wo.z = 0`), and for a NaN in `u` or `u_lobe`. Otherwise `u` is clamped into
+//!   [0, 1]² and `u_lobe` into [0, 1] (as [`Light::sample`] clamps its `u`): the sample is
+//!   the clamped argument's, and its `wi` is unit.
+//! * [`Bsdf::eval`] and [`Bsdf::pdf`] return 0 when `wo` or `wi` is not finite.
+//!
 //! [`Frame::to_local`]: crate::frame::Frame::to_local
 //! [`testing::verify_bsdf`]: crate::testing::verify_bsdf
+//! [`Light::sample`]: crate::light::Light::sample
+
+use std::fmt;
 
 use glam::{Vec2, Vec3};
 
@@ -116,7 +146,8 @@ pub trait Bsdf {
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32;
     /// A direction `wi` for `wo`, from two uniforms for the direction and one for the
     /// choice of lobe (radiance transport). `None` when the sample carries nothing
-    /// (a reflection that went below the surface, `wo` exactly in the tangent plane).
+    /// (a reflection that went below the surface, `wo` exactly in the tangent plane; for
+    /// the crate's BSDFs also a NaN argument: see the [module](self) docs).
     fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample>;
     /// The index of refraction below the surface (`z < 0`) over the index above it: 1
     /// for a BSDF that does not refract (the default).
@@ -163,6 +194,199 @@ fn upper(w: Vec3) -> (Vec3, f32) {
     if w.z < 0.0 { (-w, -1.0) } else { (w, 1.0) }
 }
 
+/// The arguments of [`Bsdf::sample`] as every BSDF here takes them (module docs): `None`
+/// for a `wo` that is not finite or lies in the tangent plane and for a NaN in `u` or
+/// `u_lobe`; otherwise `u` clamped into [0, 1]² and `u_lobe` into [0, 1].
+#[inline]
+fn sample_arguments(wo: Vec3, u: Vec2, u_lobe: f32) -> Option<(Vec2, f32)> {
+    if !wo.is_finite() || wo.z == 0.0 || u.is_nan() || u_lobe.is_nan() {
+        return None;
+    }
+    Some((u.clamp(Vec2::ZERO, Vec2::ONE), u_lobe.clamp(0.0, 1.0)))
+}
+
+/// Both directions finite: [`Bsdf::eval`] and [`Bsdf::pdf`] are 0 otherwise (module docs).
+#[inline]
+fn finite(wo: Vec3, wi: Vec3) -> bool {
+    wo.is_finite() && wi.is_finite()
+}
+
+/// The smallest GGX roughness α a [`RoughConductor`] or [`RoughDielectric`] accepts:
+/// 10⁻⁴. `D(h)` peaks at `1/(π αx αy)` and the BRDF adds `1/(4 cos θo cos θi)`: at
+/// α = 10⁻²⁰ the peak alone overflows f32, at 10⁻¹⁰ the BRDF does a grazing `wo`
+/// (cos θo = 10⁻²⁰), while at 10⁻⁴ the peak is 3·10⁷ and the density at most
+/// `1/(2π α³)` = 2·10¹¹. A lobe 10⁻⁴ rad wide (0.006°) is a mirror to any image: a
+/// smoother surface is a delta lobe, [`Conductor`] or [`Dielectric`] (pbrt-v4 makes the
+/// same switch at 10⁻³, for sampling's sake).
+pub const ALPHA_MIN: f32 = 1e-4;
+
+/// The largest GGX roughness α accepted: 10⁴, far rougher than any measured surface
+/// (α = 1 is already a matte one) and far from where `α²` overflows f32 in Smith's Λ
+/// (α ≈ 1.8·10¹⁹).
+pub const ALPHA_MAX: f32 = 1e4;
+
+/// The smallest relative index `eta = n_inside / n_outside` of a [`Dielectric`] or
+/// [`RoughDielectric`]: 10⁻². Real interfaces lie within [1/4, 4] (germanium in the
+/// infrared over air is about 4); outside [10⁻², 10²] only f32 suffers: at 10²⁰ the
+/// `η²` of Snell's law overflows and gives `∞ · 0` = NaN at normal incidence.
+pub const ETA_MIN: f32 = 1e-2;
+
+/// The largest relative index of a dielectric: 10² (see [`ETA_MIN`]).
+pub const ETA_MAX: f32 = 1e2;
+
+/// Why a BSDF could not be built: which parameter of which BSDF, and its value (the
+/// rules are in the [module](self) docs). Returned by every `try_*` constructor; the
+/// panicking constructors panic with its `Display`.
+///
+/// ```
+/// use pathmath::bsdf::{BsdfError, RoughConductor};
+/// use pathmath::glam::Vec3;
+/// // A roughness read from a scene file: 0 is a smooth metal, which is a delta lobe.
+/// let e = RoughConductor::try_new(0.0, Vec3::splat(0.2), Vec3::splat(3.0)).unwrap_err();
+/// assert!(matches!(e, BsdfError::Roughness { alpha_x: 0.0, .. }));
+/// assert!(e.to_string().contains("alpha = 0") && e.to_string().contains("Conductor"), "{e}");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum BsdfError {
+    /// A reflectance (a [`Lambertian`]'s or a [`Mirror`]'s) with a channel that is
+    /// negative or not finite.
+    Reflectance {
+        /// The BSDF being built.
+        bsdf: &'static str,
+        /// The reflectance given.
+        value: Vec3,
+    },
+    /// A [`Scaled`] BSDF's scale with a channel outside [0, 1] (or NaN).
+    Scale(Vec3),
+    /// A GGX roughness outside [[`ALPHA_MIN`], [`ALPHA_MAX`]] or NaN (0, a smooth
+    /// surface, among them).
+    Roughness {
+        /// The BSDF being built.
+        bsdf: &'static str,
+        /// The roughness along the frame's x.
+        alpha_x: f32,
+        /// The roughness along the frame's y.
+        alpha_y: f32,
+    },
+    /// A dielectric's `eta = n_inside / n_outside` outside [[`ETA_MIN`], [`ETA_MAX`]] or
+    /// NaN, or 1 for a [`RoughDielectric`] (an index-matched interface transmits
+    /// straight through: a delta lobe).
+    Eta {
+        /// The BSDF being built.
+        bsdf: &'static str,
+        /// The index given.
+        eta: f32,
+    },
+    /// A conductor's complex index `eta + i k` with a channel of `eta` not > 0 or of `k`
+    /// not ≥ 0, or one not finite.
+    ComplexIndex {
+        /// The BSDF being built.
+        bsdf: &'static str,
+        /// The real part given.
+        eta: Vec3,
+        /// The extinction coefficient given.
+        k: Vec3,
+    },
+}
+
+impl fmt::Display for BsdfError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            BsdfError::Reflectance { bsdf, value } => write!(
+                f,
+                "{bsdf}: the reflectance must be finite and >= 0 in every channel, got {value}"
+            ),
+            BsdfError::Scale(v) => write!(
+                f,
+                "Scaled: the scale must be in [0, 1] in every channel, got {v}"
+            ),
+            BsdfError::Roughness {
+                bsdf,
+                alpha_x,
+                alpha_y,
+            } => {
+                write!(
+                    f,
+                    "{bsdf}: the roughness must be finite and in [{ALPHA_MIN}, {ALPHA_MAX}], got "
+                )?;
+                if alpha_x == alpha_y || (alpha_x.is_nan() && alpha_y.is_nan()) {
+                    write!(f, "alpha = {alpha_x}")?;
+                } else {
+                    write!(f, "alpha_x = {alpha_x}, alpha_y = {alpha_y}")?;
+                }
+                if alpha_x.min(alpha_y) >= 0.0 && alpha_x.min(alpha_y) < ALPHA_MIN {
+                    let smooth = if bsdf == "RoughDielectric" {
+                        "bsdf::Dielectric"
+                    } else {
+                        "bsdf::Conductor"
+                    };
+                    write!(f, " (a smoother surface is a delta lobe: {smooth})")?;
+                }
+                Ok(())
+            }
+            BsdfError::Eta { bsdf, eta: 1.0 } => write!(
+                f,
+                "{bsdf}: eta = 1 is an index-matched interface, which transmits straight \
+                 through: a delta lobe, bsdf::Dielectric"
+            ),
+            BsdfError::Eta { bsdf, eta } => write!(
+                f,
+                "{bsdf}: eta (the index inside over the index outside) must be finite and in \
+                 [{ETA_MIN}, {ETA_MAX}], got {eta}"
+            ),
+            BsdfError::ComplexIndex { bsdf, eta, k } => write!(
+                f,
+                "{bsdf}: the complex index needs eta > 0 and k >= 0 in every channel, finite, \
+                 got eta = {eta}, k = {k}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for BsdfError {}
+
+/// `Ok` for a reflectance finite and ≥ 0 in every channel.
+fn check_reflectance(bsdf: &'static str, value: Vec3) -> Result<Vec3, BsdfError> {
+    if value.is_finite() && value.min_element() >= 0.0 {
+        Ok(value)
+    } else {
+        Err(BsdfError::Reflectance { bsdf, value })
+    }
+}
+
+/// `Ok` for a GGX roughness in [`ALPHA_MIN`, `ALPHA_MAX`] along both axes.
+fn check_roughness(bsdf: &'static str, alpha_x: f32, alpha_y: f32) -> Result<(), BsdfError> {
+    let ok = |a: f32| (ALPHA_MIN..=ALPHA_MAX).contains(&a);
+    if ok(alpha_x) && ok(alpha_y) {
+        Ok(())
+    } else {
+        Err(BsdfError::Roughness {
+            bsdf,
+            alpha_x,
+            alpha_y,
+        })
+    }
+}
+
+/// `Ok` for a dielectric's relative index in [`ETA_MIN`, `ETA_MAX`].
+fn check_eta(bsdf: &'static str, eta: f32) -> Result<f32, BsdfError> {
+    if (ETA_MIN..=ETA_MAX).contains(&eta) {
+        Ok(eta)
+    } else {
+        Err(BsdfError::Eta { bsdf, eta })
+    }
+}
+
+/// `Ok` for a conductor's complex index: `eta > 0` and `k ≥ 0`, finite, per channel.
+fn check_complex_index(bsdf: &'static str, eta: Vec3, k: Vec3) -> Result<(), BsdfError> {
+    if eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0 {
+        Ok(())
+    } else {
+        Err(BsdfError::ComplexIndex { bsdf, eta, k })
+    }
+}
+
 mod adapters;
 mod lambertian;
 mod rough;
@@ -171,7 +395,7 @@ mod smooth;
 pub use adapters::{Scaled, YUp};
 pub use lambertian::Lambertian;
 pub use rough::{RoughConductor, RoughDielectric};
-pub use smooth::{Dielectric, FresnelModel, Mirror};
+pub use smooth::{Conductor, Dielectric, FresnelModel, Mirror};
 
 #[cfg(test)]
 mod tests {

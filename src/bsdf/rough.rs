@@ -2,7 +2,10 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{Bsdf, BsdfSample, upper};
+use super::{
+    Bsdf, BsdfError, BsdfSample, check_complex_index, check_eta, check_roughness, finite,
+    sample_arguments, upper,
+};
 use crate::sampling::TrowbridgeReitz;
 use crate::vector::{fresnel_conductor_rgb, fresnel_dielectric, refract};
 
@@ -48,15 +51,26 @@ pub struct RoughConductor {
 
 impl RoughConductor {
     /// An isotropic rough conductor of GGX roughness `alpha` and complex index
-    /// `eta + i k` per channel (relative to the outside medium).
+    /// `eta + i k` per channel (relative to the outside medium), for constants in code.
     ///
     /// # Panics
     ///
-    /// If `alpha` is not finite and > 0 (a smooth metal is a [`Mirror`](super::Mirror) with the Fresnel
-    /// reflectance), or `eta` is not > 0 or `k` not ≥ 0 and finite.
+    /// As [`RoughConductor::try_new`] refuses, with its message.
     #[must_use]
     pub fn new(alpha: f32, eta: Vec3, k: Vec3) -> RoughConductor {
-        RoughConductor::anisotropic(alpha, alpha, eta, k)
+        RoughConductor::try_new(alpha, eta, k).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`RoughConductor::new`] for data (a scene file).
+    ///
+    /// # Errors
+    ///
+    /// [`BsdfError::Roughness`] if `alpha` is not in [[`ALPHA_MIN`](super::ALPHA_MIN),
+    /// [`ALPHA_MAX`](super::ALPHA_MAX)] (a smoother metal, `alpha = 0` among them, is
+    /// the delta lobe [`Conductor`](super::Conductor)); [`BsdfError::ComplexIndex`] unless
+    /// every channel has `eta > 0` and `k ≥ 0`, finite.
+    pub fn try_new(alpha: f32, eta: Vec3, k: Vec3) -> Result<RoughConductor, BsdfError> {
+        RoughConductor::try_anisotropic(alpha, alpha, eta, k)
     }
 
     /// The anisotropic form: roughness `alpha_x` along the shading frame's x (its
@@ -64,18 +78,30 @@ impl RoughConductor {
     ///
     /// # Panics
     ///
-    /// As [`RoughConductor::new`].
+    /// As [`RoughConductor::try_anisotropic`] refuses, with its message.
     #[must_use]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32, eta: Vec3, k: Vec3) -> RoughConductor {
-        assert!(
-            eta.is_finite() && k.is_finite() && eta.min_element() > 0.0 && k.min_element() >= 0.0,
-            "RoughConductor: needs eta > 0 and k >= 0 finite, got {eta}, {k}"
-        );
-        RoughConductor {
+        RoughConductor::try_anisotropic(alpha_x, alpha_y, eta, k).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`RoughConductor::anisotropic`] for data.
+    ///
+    /// # Errors
+    ///
+    /// As [`RoughConductor::try_new`], for either roughness.
+    pub fn try_anisotropic(
+        alpha_x: f32,
+        alpha_y: f32,
+        eta: Vec3,
+        k: Vec3,
+    ) -> Result<RoughConductor, BsdfError> {
+        check_roughness("RoughConductor", alpha_x, alpha_y)?;
+        check_complex_index("RoughConductor", eta, k)?;
+        Ok(RoughConductor {
             distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y),
             eta,
             k,
-        }
+        })
     }
 
     /// The microfacet distribution.
@@ -84,14 +110,18 @@ impl RoughConductor {
         self.distribution
     }
 
-    pub(crate) fn fresnel(&self, cos: f32) -> Vec3 {
+    /// The Fresnel reflectance per channel of a facet seen at the cosine `cos` (`wo·h`,
+    /// clamped into [0, 1]): the `F` of the BRDF, [`fresnel_conductor_rgb`] of the
+    /// complex index.
+    #[must_use]
+    pub fn fresnel(&self, cos: f32) -> Vec3 {
         fresnel_conductor_rgb(cos, self.eta, self.k)
     }
 }
 
 impl Bsdf for RoughConductor {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
-        if wo.z * wi.z <= 0.0 {
+        if !finite(wo, wi) || wo.z * wi.z <= 0.0 {
             return Vec3::ZERO;
         }
         let (wo, s) = upper(wo);
@@ -103,17 +133,15 @@ impl Bsdf for RoughConductor {
         self.fresnel(wo.dot(h)) * (d.d(h) * d.g2(wo, wi) / (4.0 * wo.z * wi.z))
     }
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z * wi.z <= 0.0 {
+        if !finite(wo, wi) || wo.z * wi.z <= 0.0 {
             return 0.0;
         }
         let s = upper(wo).1;
         self.distribution.reflection_pdf(wo * s, wi * s)
     }
-    fn sample(&self, wo: Vec3, u: Vec2, _u_lobe: f32) -> Option<BsdfSample> {
+    fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+        let (u, _) = sample_arguments(wo, u, u_lobe)?;
         let (up, s) = upper(wo);
-        if up.z == 0.0 {
-            return None;
-        }
         let d = &self.distribution;
         let h = d.sample_visible_normal(up, u);
         let wi = (2.0 * up.dot(h) * h - up).normalize();
@@ -168,39 +196,70 @@ pub struct RoughDielectric {
 }
 
 impl RoughDielectric {
-    /// An isotropic rough interface of GGX roughness `alpha` and `eta = n_inside / n_outside`.
+    /// An isotropic rough interface of GGX roughness `alpha` and `eta = n_inside /
+    /// n_outside`, for constants in code.
     ///
     /// # Panics
     ///
-    /// If `alpha` is not finite and > 0, or `eta` is not finite, > 0 and ≠ 1 (an index-
-    /// matched interface transmits straight through: a delta lobe, which is [`Dielectric`](super::Dielectric)).
+    /// As [`RoughDielectric::try_new`] refuses, with its message.
     #[must_use]
     pub fn new(alpha: f32, eta: f32) -> RoughDielectric {
-        RoughDielectric::anisotropic(alpha, alpha, eta)
+        RoughDielectric::try_new(alpha, eta).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`RoughDielectric::new`] for data (a scene file).
+    ///
+    /// # Errors
+    ///
+    /// [`BsdfError::Roughness`] if `alpha` is not in [[`ALPHA_MIN`](super::ALPHA_MIN),
+    /// [`ALPHA_MAX`](super::ALPHA_MAX)] (a smoother interface is the delta lobes of
+    /// [`Dielectric`](super::Dielectric)); [`BsdfError::Eta`] if `eta` is not in
+    /// [[`ETA_MIN`](super::ETA_MIN), [`ETA_MAX`](super::ETA_MAX)] or is 1 (an
+    /// index-matched interface transmits straight through: a delta lobe, which is
+    /// [`Dielectric`](super::Dielectric)).
+    pub fn try_new(alpha: f32, eta: f32) -> Result<RoughDielectric, BsdfError> {
+        RoughDielectric::try_anisotropic(alpha, alpha, eta)
     }
 
     /// The anisotropic form (roughness along the frame's x and y).
     ///
     /// # Panics
     ///
-    /// As [`RoughDielectric::new`].
+    /// As [`RoughDielectric::try_anisotropic`] refuses, with its message.
     #[must_use]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32, eta: f32) -> RoughDielectric {
-        assert!(
-            eta.is_finite() && eta > 0.0 && eta != 1.0,
-            "RoughDielectric: eta must be finite, > 0 and != 1 (use Dielectric for eta = 1), got {eta}"
-        );
-        RoughDielectric {
+        RoughDielectric::try_anisotropic(alpha_x, alpha_y, eta).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`RoughDielectric::anisotropic`] for data.
+    ///
+    /// # Errors
+    ///
+    /// As [`RoughDielectric::try_new`], for either roughness.
+    pub fn try_anisotropic(
+        alpha_x: f32,
+        alpha_y: f32,
+        eta: f32,
+    ) -> Result<RoughDielectric, BsdfError> {
+        check_roughness("RoughDielectric", alpha_x, alpha_y)?;
+        let eta = check_eta("RoughDielectric", eta)?;
+        if eta == 1.0 {
+            return Err(BsdfError::Eta {
+                bsdf: "RoughDielectric",
+                eta,
+            });
+        }
+        Ok(RoughDielectric {
             distribution: TrowbridgeReitz::anisotropic(alpha_x, alpha_y),
             eta,
-        }
+        })
     }
 
     /// The facet normal (turned to +z) that scatters `wo` into `wi`, `η_i/η_o`, and
     /// whether it is a reflection; `None` where no facet does (a back-facing facet, a
     /// direction in the tangent plane).
     fn facet(&self, wo: Vec3, wi: Vec3) -> Option<(Vec3, f32, bool)> {
-        if wo.z == 0.0 || wi.z == 0.0 {
+        if !finite(wo, wi) || wo.z == 0.0 || wi.z == 0.0 {
             return None;
         }
         let reflect = wo.z * wi.z > 0.0;
@@ -279,10 +338,8 @@ impl Bsdf for RoughDielectric {
         }
     }
     fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+        let (u, u_lobe) = sample_arguments(wo, u, u_lobe)?;
         let (up, s) = upper(wo);
-        if up.z == 0.0 {
-            return None;
-        }
         let d = &self.distribution;
         let h = d.sample_visible_normal(up, u);
         let f = self.fresnel(wo, h);
@@ -297,7 +354,7 @@ impl Bsdf for RoughDielectric {
         // eval and pdf give (the refused cases: below the surface, a back-facing facet).
         let pdf = self.pdf(wo, wi);
         let (_, etap, reflect) = self.facet(wo, wi)?;
-        if !(pdf > 0.0) || reflect != (u_lobe < f) {
+        if pdf.is_nan() || pdf <= 0.0 || reflect != (u_lobe < f) {
             return None;
         }
         let g = d.g2(wo, wi) / d.g1(wo);

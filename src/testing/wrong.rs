@@ -222,13 +222,31 @@ pub mod bsdf {
             0.0
         }
         fn sample(&self, wo: Vec3, _u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+            if wo.z == 0.0 || !wo.is_finite() || u_lobe.is_nan() {
+                return None;
+            }
+            // The refracted direction and its radiance weight are the exact dielectric's;
+            // only the probability of reflection is wrong inside.
             let (_, t, radiance) = Dielectric::new(self.eta).reflectance(wo);
             let r = if t.is_some() {
                 fresnel_schlick(wo.z.abs(), fresnel_f0(self.eta))
             } else {
                 1.0
             };
-            Dielectric::choose(wo, u_lobe, (r, t, radiance))
+            Some(match t {
+                Some(wt) if u_lobe >= r => BsdfSample {
+                    wi: wt,
+                    weight: Vec3::splat(radiance),
+                    pdf: 1.0 - r,
+                    delta: true,
+                },
+                _ => BsdfSample {
+                    wi: Vec3::new(-wo.x, -wo.y, wo.z),
+                    weight: Vec3::ONE,
+                    pdf: r,
+                    delta: true,
+                },
+            })
         }
         fn eta(&self) -> f32 {
             self.eta
