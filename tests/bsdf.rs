@@ -633,3 +633,56 @@ fn out_of_range_samples_are_clamped() {
     }
 }
 
+/// A verification that checks nothing fails, and says why.
+#[test]
+fn verifying_no_direction_fails() {
+    let report = verify_bsdf(
+        &Lambertian::new(Vec3::splat(0.5)),
+        &BsdfChecks::default().directions(&[]),
+    );
+    assert!(!report.passed(), "{report}");
+    assert!(
+        report.to_string().contains("no outgoing direction"),
+        "{report}"
+    );
+}
+
+/// Cosine sampling scored by a pdf that is 0 everywhere: every sample falls where the
+/// density integrates to 0. The χ² report counts each of them as impossible, and its
+/// expected counts are 0 (not NaN).
+#[test]
+fn samples_where_the_pdf_is_zero_are_impossible() {
+    struct ZeroPdf;
+    impl Bsdf for ZeroPdf {
+        fn eval(&self, wo: Vec3, wi: Vec3) -> Vec3 {
+            Lambertian::new(Vec3::ONE).eval(wo, wi)
+        }
+        fn pdf(&self, _wo: Vec3, _wi: Vec3) -> f32 {
+            0.0
+        }
+        fn sample(&self, wo: Vec3, u: Vec2, l: f32) -> Option<pathmath::bsdf::BsdfSample> {
+            Lambertian::new(Vec3::ONE).sample(wo, u, l)
+        }
+    }
+    let report = verify_bsdf(
+        &ZeroPdf,
+        &BsdfChecks::default().directions(&[0.5]).samples(1 << 12),
+    );
+    assert!(!report.passed());
+    let c = report.directions[0]
+        .chi_square
+        .as_ref()
+        .expect("continuous samples were drawn");
+    assert!(
+        c.samples == 1 << 12 && c.impossible == c.samples,
+        "{} of {} samples impossible: {c}",
+        c.impossible,
+        c.samples
+    );
+    assert!(
+        c.expected.iter().all(|e| *e == 0.0),
+        "expected counts {:?}",
+        &c.expected[..4]
+    );
+    assert!(c.to_string().contains("4096 impossible"), "{c}");
+}

@@ -217,21 +217,26 @@ pub struct BsdfVerification {
 }
 
 impl BsdfVerification {
-    /// Every check passed.
+    /// Every check passed, and at least one outgoing direction was checked (a
+    /// verification that checks nothing fails: [`BsdfChecks::directions`] was empty).
     #[must_use]
     pub fn passed(&self) -> bool {
-        self.directions.iter().all(DirectionReport::passed) && self.reciprocity.passed()
+        !self.directions.is_empty()
+            && self.directions.iter().all(DirectionReport::passed)
+            && self.reciprocity.passed()
     }
 
-    /// The names of the checks that failed, in a fixed order: `"χ²"`, `"normalisation"`,
-    /// `"albedo"` (quadrature against the weights), `"energy"`, `"weights"`,
-    /// `"finiteness"`, `"reciprocity"`, `"delta reciprocity"`. Empty when it passed.
+    /// The names of the checks that failed, in a fixed order: `"nothing checked"` (no
+    /// outgoing direction), `"χ²"`, `"normalisation"`, `"albedo"` (quadrature against the
+    /// weights), `"energy"`, `"weights"`, `"finiteness"`, `"reciprocity"`, `"delta
+    /// reciprocity"`. Empty when it passed.
     #[must_use]
     pub fn failures(&self) -> Vec<&'static str> {
         let d = &self.directions;
         let any = |f: &dyn Fn(&DirectionReport) -> bool| d.iter().any(f);
         let mut out = Vec::new();
-        let checks: [(&'static str, bool); 8] = [
+        let checks: [(&'static str, bool); 9] = [
+            ("nothing checked", d.is_empty()),
             (
                 "χ²",
                 any(&|r| r.chi_square.as_ref().is_some_and(|c| !c.passed())),
@@ -268,6 +273,13 @@ impl fmt::Display for BsdfVerification {
                 "BSDF NOT verified"
             }
         )?;
+        if self.directions.is_empty() {
+            writeln!(
+                f,
+                "  FAIL no outgoing direction was checked (BsdfChecks::directions is empty): \
+                 a verification that checks nothing verifies nothing"
+            )?;
+        }
         for d in &self.directions {
             writeln!(
                 f,
@@ -526,6 +538,9 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                     .collect()
             })
             .collect();
+        // Samples where `pdf` is 0 at the point, per cell: impossible if the cell's
+        // integral is 0 too.
+        let mut zero_density = observed.clone();
         let (mut refused, mut delta, mut continuous, mut unbinned) =
             (0usize, 0usize, 0usize, 0usize);
         let mut sum_w = DVec3::ZERO;
@@ -617,7 +632,12 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 ))
             });
             match cell {
-                Some((k, i)) => observed[side][k][i] += 1.0,
+                Some((k, i)) => {
+                    observed[side][k][i] += 1.0;
+                    if p.is_nan() || p <= 0.0 {
+                        zero_density[side][k][i] += 1.0;
+                    }
+                }
                 None => unbinned += 1,
             }
         }
@@ -668,7 +688,12 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
             .flat_map(|c| c.values.iter().map(|v| v[0]))
             .collect();
         let chi_square = (continuous > 0 || total > 0.0).then(|| {
-            let scale = continuous as f64 / total;
+            // (Nothing integrated anywhere: every cell with samples is refined, from 0.)
+            let scale = if total > 0.0 {
+                continuous as f64 / total
+            } else {
+                0.0
+            };
             for (side, cub) in cubatures.iter_mut().enumerate() {
                 let o: Vec<f64> = observed[side].iter().flatten().copied().collect();
                 let suspect: Vec<usize> = (0..o.len())
@@ -707,7 +732,17 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 .flat_map(|c| c.values.iter().map(|v| v[0]))
                 .collect();
             let sum: f64 = e.iter().sum();
-            e.iter_mut().for_each(|v| *v *= continuous as f64 / sum);
+            // A sample where the density is 0, in a cell where it integrates to 0, cannot
+            // come from that density (as in `chi_square`).
+            let zero: Vec<f64> = zero_density.iter().flatten().flatten().copied().collect();
+            let impossible = unbinned
+                + (0..e.len())
+                    .filter(|&i| e[i].is_nan() || e[i] <= 0.0)
+                    .map(|i| zero[i] as usize)
+                    .sum::<usize>();
+            if sum > 0.0 {
+                e.iter_mut().for_each(|v| *v *= continuous as f64 / sum);
+            }
             let o: Vec<f64> = observed.iter().flatten().flatten().copied().collect();
             let (statistic, dof, p_value) = if sum > 0.0 {
                 pooled_statistic(&e, &o, &initial)
@@ -720,7 +755,7 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 dof,
                 p_value,
                 alpha_corrected: alpha_c,
-                impossible: unbinned,
+                impossible,
                 observed: o[..main].to_vec(),
                 expected: e[..main].to_vec(),
                 resolution: res,
