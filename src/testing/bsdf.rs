@@ -1,6 +1,12 @@
 //! [`verify_bsdf`]: every check of a [`Bsdf`] in one call — sampling against `pdf`, the
 //! density's normalisation, the sample weights against `eval`, reciprocity, energy, and
 //! finiteness — with defaults derived in [`BsdfChecks`].
+//!
+//! Per outgoing direction (`verify_direction`) the steps are functions of their own, in
+//! the order they run: fit the grid to the lobe (`Grid::fitted`), draw and bin the
+//! samples and check each weight (`draw`, `weight_error`), integrate per cell
+//! (`integrate`), then `check_chi_square`, `check_integrals` (normalisation, albedo,
+//! energy), `check_finiteness`, `check_reciprocity` and `check_delta_lobes`.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -13,7 +19,7 @@ use statrs::distribution::{ContinuousCDF, Normal};
 use super::charts::{Chart, charts};
 use super::chi_square::{ChiSquareConfig, ChiSquareReport, open_unit, pooled_statistic, sidak};
 use super::cubature::Cubature;
-use crate::bsdf::{Bsdf, importance_factor};
+use crate::bsdf::{Bsdf, BsdfSample, importance_factor};
 use crate::sampling::Domain;
 
 /// What [`verify_bsdf`] runs, and how hard. The defaults, derived:
@@ -471,8 +477,23 @@ fn delta_lobes<B: Bsdf + ?Sized>(
 /// assert!(report.directions[0].weight_mismatches > 0, "{report}");
 /// ```
 pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerification {
-    let config = &checks.chi_square;
-    let n = config.samples.max(1);
+    let wos = outgoing_directions(checks);
+    let run = Run::new(bsdf, checks, wos.len());
+    let mut rng = Pcg64::seed_from_u64(checks.chi_square.seed);
+    let mut tally = Tally::default();
+    let directions = wos
+        .iter()
+        .map(|&wo| verify_direction(&run, wo, &mut rng, &mut tally))
+        .collect();
+    BsdfVerification {
+        directions,
+        reciprocity: tally.report,
+    }
+}
+
+/// The outgoing directions: each cosine of [`BsdfChecks::cos_theta_o`] at the azimuth
+/// `phi_o`, above the surface and mirrored below it.
+fn outgoing_directions(checks: &BsdfChecks) -> Vec<Vec3> {
     let mut wos = Vec::new();
     for &c in &checks.cos_theta_o {
         let s = (1.0 - c * c).max(0.0).sqrt();
@@ -480,45 +501,129 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
         wos.push(w);
         wos.push(w * Vec3::new(1.0, 1.0, -1.0));
     }
-    // Every statistical comparison of the run shares α: χ², normalisation, three albedos,
-    // three energies per direction, and the delta pairs (at most two lobes each way).
-    let per_run = ChiSquareConfig {
-        tests: config.tests.max(1) * wos.len() * 10,
-        ..*config
-    };
-    let alpha_c = sidak(&per_run);
-    let z = Normal::standard().inverse_cdf(1.0 - alpha_c / 2.0);
-    let eta = bsdf.eta();
-    let index = |w: Vec3| if w.z < 0.0 { eta } else { 1.0 };
-    let mut rng = Pcg64::seed_from_u64(config.seed);
-    let mut directions = Vec::new();
-    let mut rec = ReciprocityReport::default();
-    let mut rec_worst = 0.0f64;
-    let mut delta_worst = 0.0f64;
-    for &wo in &wos {
-        let mut invalid = 0usize;
-        let mut first_invalid = None;
-        let mut note = |what: String, invalid: &mut usize| {
-            *invalid += 1;
-            first_invalid.get_or_insert(what);
+    wos
+}
+
+/// What every check of one run shares.
+struct Run<'a, B: ?Sized> {
+    bsdf: &'a B,
+    checks: &'a BsdfChecks,
+    /// Samples per direction.
+    n: usize,
+    /// The Šidák-corrected level of every comparison, and its two-sided normal quantile.
+    alpha_c: f64,
+    z: f64,
+    /// [`Bsdf::eta`].
+    eta: f32,
+}
+
+impl<'a, B: Bsdf + ?Sized> Run<'a, B> {
+    fn new(bsdf: &'a B, checks: &'a BsdfChecks, directions: usize) -> Run<'a, B> {
+        let config = &checks.chi_square;
+        // Every statistical comparison of the run shares α: χ², normalisation, three
+        // albedos, three energies per direction, and the delta pairs (at most two lobes
+        // each way).
+        let per_run = ChiSquareConfig {
+            tests: config.tests.max(1) * directions * 10,
+            ..*config
         };
-        // A pilot, with its own generator, fits a cap to each side's lobe.
+        let alpha_c = sidak(&per_run);
+        Run {
+            bsdf,
+            checks,
+            n: config.samples.max(1),
+            alpha_c,
+            z: Normal::standard().inverse_cdf(1.0 - alpha_c / 2.0),
+            eta: bsdf.eta(),
+        }
+    }
+
+    /// The index of refraction on `w`'s side (1 above the surface).
+    fn index(&self, w: Vec3) -> f32 {
+        if w.z < 0.0 { self.eta } else { 1.0 }
+    }
+}
+
+/// Reciprocity over all directions: the report and the worst cases so far, relative to
+/// their tolerances.
+#[derive(Default)]
+struct Tally {
+    report: ReciprocityReport,
+    worst: f64,
+    delta_worst: f64,
+}
+
+/// Invalid values (not finite, negative, not unit) and the first one.
+#[derive(Default)]
+struct Invalid {
+    count: usize,
+    first: Option<String>,
+}
+
+impl Invalid {
+    fn note(&mut self, what: String) {
+        self.count += 1;
+        self.first.get_or_insert(what);
+    }
+}
+
+/// Every check from one outgoing direction, in order: draw the samples, integrate, χ²,
+/// normalisation and energy, finiteness, reciprocity (tallied over the run), delta lobes.
+fn verify_direction<B: Bsdf + ?Sized>(
+    run: &Run<'_, B>,
+    wo: Vec3,
+    rng: &mut Pcg64,
+    tally: &mut Tally,
+) -> DirectionReport {
+    let grid = Grid::fitted(run, wo);
+    let mut draw = draw(run, wo, &grid, rng);
+    let mut cubatures = integrate(run.bsdf, wo, &grid);
+    let chi_square = check_chi_square(run, wo, &grid, &mut cubatures, &draw);
+    let (normalisation, albedo, energy) = check_integrals(run, &cubatures, &draw);
+    check_finiteness(run, wo, &mut draw.invalid);
+    check_reciprocity(run, wo, std::mem::take(&mut draw.pair_wi), rng, tally);
+    check_delta_lobes(run, wo, draw.delta, rng, tally);
+    let nf = run.n as f64;
+    DirectionReport {
+        wo,
+        chi_square,
+        normalisation,
+        refused: draw.refused as f64 / nf,
+        delta: draw.delta as f64 / nf,
+        albedo,
+        energy,
+        weight_mismatches: draw.mismatches,
+        worst_weight: draw.worst_weight,
+        invalid: draw.invalid.count,
+        first_invalid: draw.invalid.first,
+    }
+}
+
+/// Where one direction's samples are binned and its integrals computed: per side of the
+/// surface (0 above, 1 below), the charts of a cap fitted to that side's lobe
+/// ([`fitted_cap`]) and their cells per axis (`res × res` on the cap, `res/4 × res` in the
+/// rows beyond it).
+struct Grid {
+    charts: [Vec<Chart>; 2],
+    dims: [Vec<(usize, usize)>; 2],
+    res: usize,
+}
+
+impl Grid {
+    /// A pilot of 4096 samples, with its own generator, fits a cap to each side's lobe.
+    fn fitted<B: Bsdf + ?Sized>(run: &Run<'_, B>, wo: Vec3) -> Grid {
+        let config = &run.checks.chi_square;
         let mut pilot_rng = Pcg64::seed_from_u64(config.seed ^ 0x9e37_79b9_7f4a_7c15);
         let mut pilot = [Vec::new(), Vec::new()];
         for _ in 0..4096 {
             let u = Vec2::new(open_unit(&mut pilot_rng), open_unit(&mut pilot_rng));
-            if let Some(s) = bsdf.sample(wo, u, open_unit(&mut pilot_rng))
+            if let Some(s) = run.bsdf.sample(wo, u, open_unit(&mut pilot_rng))
                 && !s.delta
                 && s.wi.is_finite()
             {
                 pilot[(s.wi.z < 0.0) as usize].push(s.wi);
             }
         }
-        let side_charts: Vec<Vec<Chart>> = [1.0f32, -1.0]
-            .iter()
-            .enumerate()
-            .map(|(k, &sign)| charts(fitted_cap(&pilot[k], sign)))
-            .collect();
         let res = config.resolution.max(2);
         let dims = |k: usize| {
             if k == 0 {
@@ -527,397 +632,495 @@ pub fn verify_bsdf<B: Bsdf + ?Sized>(bsdf: &B, checks: &BsdfChecks) -> BsdfVerif
                 ((res / 4).max(2), res)
             }
         };
-        // Draw: bin the continuous samples, count the refused and delta ones, and check
-        // each sample's weight and pdf.
-        let mut observed: Vec<Vec<Vec<f64>>> = side_charts
-            .iter()
-            .map(|cs| {
-                cs.iter()
-                    .enumerate()
-                    .map(|(k, _)| vec![0.0; dims(k).0 * dims(k).1])
-                    .collect()
-            })
-            .collect();
-        // Samples where `pdf` is 0 at the point, per cell: impossible if the cell's
-        // integral is 0 too.
-        let mut zero_density = observed.clone();
-        let (mut refused, mut delta, mut continuous, mut unbinned) =
-            (0usize, 0usize, 0usize, 0usize);
-        let mut sum_w = DVec3::ZERO;
-        let mut sum_w2 = DVec3::ZERO;
-        let mut sum_delta = DVec3::ZERO;
-        let mut sum_delta2 = DVec3::ZERO;
-        let (mut mismatches, mut worst_weight, mut worst_rel) = (0usize, None, 0.0f32);
-        let mut pair_wi = Vec::new();
-        for _ in 0..n {
-            let u = Vec2::new(open_unit(&mut rng), open_unit(&mut rng));
-            let u_lobe = open_unit(&mut rng);
-            let Some(s) = bsdf.sample(wo, u, u_lobe) else {
-                refused += 1;
-                continue;
-            };
-            if !(s.wi.is_finite()
-                && (s.wi.length() - 1.0).abs() <= 1e-4
-                && s.weight.is_finite()
-                && s.weight.min_element() >= 0.0
-                && s.pdf.is_finite()
-                && s.pdf >= 0.0)
-            {
-                note(
-                    invalid_value(
-                        "sample",
-                        wo,
-                        format!("wi = {}, weight = {}, pdf = {}", s.wi, s.weight, s.pdf),
-                    ),
-                    &mut invalid,
-                );
-                continue;
-            }
-            if s.delta {
-                delta += 1;
-                let w = bsdf
-                    .sample_importance(wo, u, u_lobe)
-                    .map_or(DVec3::ZERO, |s| s.weight.as_dvec3());
-                sum_delta += w;
-                sum_delta2 += w * w;
-                continue;
-            }
-            continuous += 1;
-            // The albedo is compared in importance transport (the form bounded by 1): the
-            // radiance weight times the crate's factor, which every 16th sample checks
-            // against the BSDF's own `sample_importance`.
-            let imp = s.weight * importance_factor(eta, wo, s.wi);
-            let w = imp.as_dvec3();
-            sum_w += w;
-            sum_w2 += w * w;
-            let (f, p) = (bsdf.eval(wo, s.wi), bsdf.pdf(wo, s.wi));
-            let want = f * s.wi.z.abs() / p;
-            let mut rel = ((want - s.weight).abs().max_element()
-                / want
-                    .max_element()
-                    .max(s.weight.max_element())
-                    .max(f32::MIN_POSITIVE))
-            .max((p - s.pdf).abs() / p.max(s.pdf));
-            if continuous % 16 == 0 {
-                rel = rel.max(
-                    bsdf.sample_importance(wo, u, u_lobe)
-                        .map_or(f32::INFINITY, |t| {
-                            if t.wi == s.wi {
-                                (t.weight - imp).abs().max_element()
-                                    / imp.max_element().max(f32::MIN_POSITIVE)
-                            } else {
-                                f32::INFINITY
-                            }
-                        }),
-                );
-            }
-            if !(rel <= 1e-3) {
-                mismatches += 1;
-                if !(rel <= worst_rel) {
-                    worst_rel = rel;
-                    worst_weight = Some((s.wi, s.weight, want));
-                }
-            }
-            if pair_wi.len() < checks.reciprocity_pairs {
-                pair_wi.push(s.wi);
-            }
-            let side = (s.wi.z < 0.0) as usize;
-            let cell = side_charts[side].iter().enumerate().find_map(|(k, c)| {
-                let (s0, s1) = c.coords(s.wi)?;
-                let (n0, n1) = dims(k);
-                Some((
-                    k,
-                    ((s0 * n0 as f64) as usize).min(n0 - 1) * n1
-                        + ((s1 * n1 as f64) as usize).min(n1 - 1),
-                ))
-            });
-            match cell {
-                Some((k, i)) => {
-                    observed[side][k][i] += 1.0;
-                    if p.is_nan() || p <= 0.0 {
-                        zero_density[side][k][i] += 1.0;
-                    }
-                }
-                None => unbinned += 1,
-            }
-        }
-        let nf = n as f64;
-        // The integrals per cell of both sides' charts: the pdf, and f |cos θi| per
-        // channel in importance transport.
-        let integrand = |sign: f32| {
-            move |w: Vec3| {
-                if !(w.z * sign > 0.0) {
-                    return [0.0; 4];
-                }
-                // (The importance form is the radiance form where nothing refracts.)
-                let g = if eta == 1.0 {
-                    bsdf.eval(wo, w)
-                } else {
-                    bsdf.eval_importance(wo, w)
-                }
-                .as_dvec3();
-                let c = f64::from(w.z.abs());
-                [f64::from(bsdf.pdf(wo, w)), g.x * c, g.y * c, g.z * c]
-            }
-        };
-        let side_dims: Vec<Vec<(usize, usize)>> = side_charts
-            .iter()
-            .map(|cs| (0..cs.len()).map(dims).collect())
-            .collect();
-        let mut cubatures: Vec<Cubature<4>> = [1.0f32, -1.0]
-            .iter()
-            .enumerate()
-            .map(|(k, &sign)| {
-                Cubature::new(
-                    &side_charts[k],
-                    &side_dims[k],
-                    &integrand(sign),
-                    CUBATURE_TARGET,
-                    CUBATURE_BUDGET,
-                )
-            })
-            .collect();
-        // χ², conditional on the number of continuous samples: the expected counts are
-        // the pdf's cell integrals scaled to that number (their total is the
-        // normalisation check's business). Cells whose counts are more than 3σ off, or
-        // that have samples but expect fewer than 5, are integrated again to a tighter
-        // target: the samples choose where to look harder, never the value.
-        let total = cubatures.iter().map(|c| c.total(0).0).sum::<f64>();
-        let initial: Vec<f64> = cubatures
-            .iter()
-            .flat_map(|c| c.values.iter().map(|v| v[0]))
-            .collect();
-        let chi_square = (continuous > 0 || total > 0.0).then(|| {
-            // (Nothing integrated anywhere: every cell with samples is refined, from 0.)
-            let scale = if total > 0.0 {
-                continuous as f64 / total
-            } else {
-                0.0
-            };
-            for (side, cub) in cubatures.iter_mut().enumerate() {
-                let o: Vec<f64> = observed[side].iter().flatten().copied().collect();
-                let suspect: Vec<usize> = (0..o.len())
-                    .filter(|&i| {
-                        let e = cub.values[i][0] * scale;
-                        (o[i] - e).abs() > 3.0 * e.max(1.0).sqrt() || (o[i] > 0.0 && e < 5.0)
-                    })
-                    .collect();
-                let f = integrand(if side == 0 { 1.0 } else { -1.0 });
-                cub.refine_cells(
-                    &side_charts[side],
-                    &suspect,
-                    &f,
-                    1e-3 * CUBATURE_TARGET * suspect.len() as f64,
-                    CUBATURE_BUDGET,
-                    3,
-                );
-                // Still nothing where samples landed: a sliver of the support thinner than
-                // the 64 × 64 points per cell (a lobe at the horizon, cut by it). Once
-                // more, to 256 × 256.
-                let needles: Vec<usize> = suspect
-                    .into_iter()
-                    .filter(|&i| o[i] > 0.0 && cub.values[i][0] * scale < 1e-3 * o[i])
-                    .collect();
-                cub.refine_cells(
-                    &side_charts[side],
-                    &needles,
-                    &f,
-                    1e-3 * CUBATURE_TARGET * needles.len() as f64,
-                    CUBATURE_BUDGET,
-                    5,
-                );
-            }
-            let mut e: Vec<f64> = cubatures
-                .iter()
-                .flat_map(|c| c.values.iter().map(|v| v[0]))
-                .collect();
-            let sum: f64 = e.iter().sum();
-            // A sample where the density is 0, in a cell where it integrates to 0, cannot
-            // come from that density (as in `chi_square`).
-            let zero: Vec<f64> = zero_density.iter().flatten().flatten().copied().collect();
-            let impossible = unbinned
-                + (0..e.len())
-                    .filter(|&i| e[i].is_nan() || e[i] <= 0.0)
-                    .map(|i| zero[i] as usize)
-                    .sum::<usize>();
-            if sum > 0.0 {
-                e.iter_mut().for_each(|v| *v *= continuous as f64 / sum);
-            }
-            let o: Vec<f64> = observed.iter().flatten().flatten().copied().collect();
-            let (statistic, dof, p_value) = if sum > 0.0 {
-                pooled_statistic(&e, &o, &initial)
-            } else {
-                (f64::INFINITY, 1, 0.0)
-            };
-            let main = res * res;
-            ChiSquareReport {
-                statistic,
-                dof,
-                p_value,
-                alpha_corrected: alpha_c,
-                impossible,
-                observed: o[..main].to_vec(),
-                expected: e[..main].to_vec(),
-                resolution: res,
-                samples: continuous,
-            }
-        });
-        let total = |c: usize| {
-            cubatures
-                .iter()
-                .map(|k| k.total(c))
-                .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
-        };
-        // Normalisation: ∫ pdf against the continuous fraction.
-        let (int_pdf, err_pdf) = total(0);
-        let frac = continuous as f64 / nf;
-        let normalisation = Agreement {
-            quadrature: int_pdf,
-            samples: frac,
-            tolerance: z * (frac * (1.0 - frac) / nf).sqrt() + err_pdf + 1e-5,
-        };
-        // Albedo per channel in importance transport: against the weights, and ≤ 1.
-        let mean = sum_w / nf;
-        let var = (sum_w2 / nf - mean * mean).max(DVec3::ZERO);
-        let d_mean = sum_delta / nf;
-        let d_var = (sum_delta2 / nf - d_mean * d_mean).max(DVec3::ZERO);
-        let mut albedo = [Agreement {
-            quadrature: 0.0,
-            samples: 0.0,
-            tolerance: 0.0,
-        }; 3];
-        let mut energy = [(0.0, 0.0); 3];
-        for c in 0..3 {
-            let (q, qe) = total(1 + c);
-            albedo[c] = Agreement {
-                quadrature: q,
-                samples: mean[c],
-                tolerance: z * (var[c] / nf).sqrt() + qe + 1e-5,
-            };
-            energy[c] = (q + d_mean[c], z * (d_var[c] / nf).sqrt() + qe + 1e-5);
-        }
-        // eval and pdf on a grid of directions: finite and not negative.
-        for i in 0..32 {
-            for j in 0..64 {
-                let zc = 1.0 - 2.0 * (i as f32 + 0.5) / 32.0;
-                let phi = std::f32::consts::TAU * (j as f32 + 0.5) / 64.0;
-                let r = (1.0 - zc * zc).max(0.0).sqrt();
-                let w = Vec3::new(r * phi.cos(), r * phi.sin(), zc);
-                let (f, p) = (bsdf.eval(wo, w), bsdf.pdf(wo, w));
-                if !(f.is_finite() && f.min_element() >= 0.0 && p.is_finite() && p >= 0.0) {
-                    note(
-                        invalid_value("eval/pdf", wo, format!("wi = {w}: f = {f}, pdf = {p}")),
-                        &mut invalid,
-                    );
-                }
-            }
-        }
-        // Samples at the square's edges and corners must be valid too.
-        for &a in &[0.0f32, 1.0 - f32::EPSILON / 2.0, 1.0] {
-            for &b in &[0.0f32, 0.5, 1.0] {
-                for &l in &[0.0f32, 0.5, 1.0 - f32::EPSILON / 2.0] {
-                    for u in [Vec2::new(a, b), Vec2::new(b, a)] {
-                        if let Some(s) = bsdf.sample(wo, u, l)
-                            && !(s.wi.is_finite()
-                                && s.weight.is_finite()
-                                && s.weight.min_element() >= 0.0
-                                && s.pdf.is_finite()
-                                && s.pdf >= 0.0)
-                        {
-                            note(
-                                invalid_value(
-                                    "sample at the edge",
-                                    wo,
-                                    format!("u = {u}, u_lobe = {l}: {s:?}"),
-                                ),
-                                &mut invalid,
-                            );
-                        }
-                    }
-                }
-            }
-        }
-        // Reciprocity, f(wo, wi)/η_o² = f(wi, wo)/η_i², at the samples' directions and at
-        // uniform ones.
-        for _ in 0..checks.reciprocity_pairs {
-            let u = Vec2::new(open_unit(&mut rng), open_unit(&mut rng));
-            pair_wi.push(crate::sampling::uniform_sphere(u));
-        }
-        for &wi in &pair_wi {
-            let side = |a: Vec3, b: Vec3| bsdf.eval(a, b).as_dvec3() / (index(a) as f64).powi(2);
-            let (x, y) = (side(wo, wi), side(wi, wo));
-            // The change under turns of wi and of wo by 3·10⁻⁷ rad, each about two axes
-            // across it: what the rounding of the two evaluation orders can move f by.
-            let mut change = DVec3::ZERO;
-            for (a, b) in [(wo, wi), (wi, wo)] {
-                let (t, u) = b.any_orthonormal_pair();
-                for d in [t, u] {
-                    let bt = (b + 3e-7 * d).normalize();
-                    change += (side(a, bt) - side(a, b)).abs() + (side(bt, a) - side(b, a)).abs();
-                }
-            }
-            let tol = 1e-4 * x.max(y) + 4.0 * change;
-            let excess = ((x - y).abs() - tol).max_element();
-            rec.pairs += 1;
-            if !(excess <= 0.0) {
-                rec.failures += 1;
-            }
-            let rel = ((x - y).abs() / tol.max(DVec3::splat(1e-300))).max_element();
-            if !(rel <= rec_worst) || rec.worst.is_none() {
-                rec_worst = rel;
-                rec.worst = Some((wo, wi, x.as_vec3(), y.as_vec3()));
-            }
-        }
-        // Delta lobes: the mass back from each lobe's direction, and Snell's law.
-        // (Skipped where none of the samples was delta: a lobe of mass ≥ 10⁻³ would have
-        // been drawn ~262 times.)
-        let m = checks.delta_strata.max(1);
-        let (lobes, w_max) = if delta > 0 {
-            delta_lobes(bsdf, wo, m, &mut rng)
-        } else {
-            (Vec::new(), 0.0)
-        };
-        for (wi, mass) in lobes {
-            if mass.max_element() < 1e-3 {
-                continue;
-            }
-            let (back, w_back) = delta_lobes(bsdf, wi, m, &mut rng);
-            let to_wo = back
-                .iter()
-                .find(|(d, _)| d.dot(wo) > 1.0 - 1e-6)
-                .map_or(DVec3::ZERO, |b| b.1);
-            let sigma = (w_max.max(w_back) / (2.0 * (m as f64).sqrt())) * 2f64.sqrt();
-            let mut bad = ((mass - to_wo).abs().max_element()) > z * sigma;
-            if wo.z * wi.z < 0.0 {
-                let sin = |w: Vec3| (w.x * w.x + w.y * w.y).sqrt() as f64;
-                bad |= (index(wo) as f64 * sin(wo) - index(wi) as f64 * sin(wi)).abs() > 1e-4;
-            }
-            rec.delta_pairs += 1;
-            let rel = (mass - to_wo).abs().max_element() / sigma;
-            if bad {
-                rec.delta_failures += 1;
-            }
-            if !(rel <= delta_worst) || rec.worst_delta.is_none() {
-                delta_worst = rel;
-                rec.worst_delta = Some((wo, wi, mass.as_vec3(), to_wo.as_vec3()));
-            }
-        }
-        directions.push(DirectionReport {
-            wo,
-            chi_square,
-            normalisation,
-            refused: refused as f64 / nf,
-            delta: delta as f64 / nf,
-            albedo,
-            energy,
-            weight_mismatches: mismatches,
-            worst_weight,
-            invalid,
-            first_invalid,
-        });
+        let charts = [0, 1].map(|side| charts(fitted_cap(&pilot[side], sign(side))));
+        let dims = charts
+            .each_ref()
+            .map(|cs| (0..cs.len()).map(dims).collect());
+        Grid { charts, dims, res }
     }
-    BsdfVerification {
-        directions,
-        reciprocity: rec,
+
+    /// Zero counts for every cell of both sides.
+    fn zeros(&self) -> [Vec<Vec<f64>>; 2] {
+        self.dims
+            .each_ref()
+            .map(|d| d.iter().map(|&(n0, n1)| vec![0.0; n0 * n1]).collect())
+    }
+
+    /// The side of `w` and its (chart, cell) on that side; no cell outside every chart.
+    fn cell(&self, w: Vec3) -> (usize, Option<(usize, usize)>) {
+        let side = (w.z < 0.0) as usize;
+        let cell = self.charts[side].iter().enumerate().find_map(|(k, c)| {
+            let (s0, s1) = c.coords(w)?;
+            let (n0, n1) = self.dims[side][k];
+            Some((
+                k,
+                ((s0 * n0 as f64) as usize).min(n0 - 1) * n1
+                    + ((s1 * n1 as f64) as usize).min(n1 - 1),
+            ))
+        });
+        (side, cell)
+    }
+}
+
+/// +1 for the side above the surface (0), −1 below (1).
+fn sign(side: usize) -> f32 {
+    if side == 0 { 1.0 } else { -1.0 }
+}
+
+/// What one direction's samples gave.
+struct Draw {
+    /// Continuous samples per side, chart and cell.
+    observed: [Vec<Vec<f64>>; 2],
+    /// Of those, the samples where `pdf` is 0 at the point.
+    zero_density: [Vec<Vec<f64>>; 2],
+    refused: usize,
+    delta: usize,
+    continuous: usize,
+    /// Continuous samples in no cell.
+    unbinned: usize,
+    /// Sums of the continuous samples' importance weights and of their squares.
+    sum_w: DVec3,
+    sum_w2: DVec3,
+    /// The same for the delta samples.
+    sum_delta: DVec3,
+    sum_delta2: DVec3,
+    /// Samples whose weight or pdf disagrees with `eval` and `pdf`, and the worst.
+    mismatches: usize,
+    worst_weight: Option<(Vec3, Vec3, Vec3)>,
+    /// The first continuous samples' directions, for reciprocity.
+    pair_wi: Vec<Vec3>,
+    invalid: Invalid,
+}
+
+/// Draws the samples: bins the continuous ones, counts the refused and delta ones, and
+/// checks each sample's weight and pdf ([`weight_error`]).
+fn draw<B: Bsdf + ?Sized>(run: &Run<'_, B>, wo: Vec3, grid: &Grid, rng: &mut Pcg64) -> Draw {
+    let bsdf = run.bsdf;
+    let mut d = Draw {
+        observed: grid.zeros(),
+        zero_density: grid.zeros(),
+        refused: 0,
+        delta: 0,
+        continuous: 0,
+        unbinned: 0,
+        sum_w: DVec3::ZERO,
+        sum_w2: DVec3::ZERO,
+        sum_delta: DVec3::ZERO,
+        sum_delta2: DVec3::ZERO,
+        mismatches: 0,
+        worst_weight: None,
+        pair_wi: Vec::new(),
+        invalid: Invalid::default(),
+    };
+    let mut worst_rel = 0.0f32;
+    for _ in 0..run.n {
+        let u = Vec2::new(open_unit(rng), open_unit(rng));
+        let u_lobe = open_unit(rng);
+        let Some(s) = bsdf.sample(wo, u, u_lobe) else {
+            d.refused += 1;
+            continue;
+        };
+        if !(s.wi.is_finite()
+            && (s.wi.length() - 1.0).abs() <= 1e-4
+            && s.weight.is_finite()
+            && s.weight.min_element() >= 0.0
+            && s.pdf.is_finite()
+            && s.pdf >= 0.0)
+        {
+            d.invalid.note(invalid_value(
+                "sample",
+                wo,
+                format!("wi = {}, weight = {}, pdf = {}", s.wi, s.weight, s.pdf),
+            ));
+            continue;
+        }
+        if s.delta {
+            d.delta += 1;
+            let w = bsdf
+                .sample_importance(wo, u, u_lobe)
+                .map_or(DVec3::ZERO, |s| s.weight.as_dvec3());
+            d.sum_delta += w;
+            d.sum_delta2 += w * w;
+            continue;
+        }
+        d.continuous += 1;
+        // The albedo is compared in importance transport (the form bounded by 1): the
+        // radiance weight times the crate's factor, which every 16th sample checks
+        // against the BSDF's own `sample_importance`.
+        let imp = s.weight * importance_factor(run.eta, wo, s.wi);
+        let w = imp.as_dvec3();
+        d.sum_w += w;
+        d.sum_w2 += w * w;
+        let p = bsdf.pdf(wo, s.wi);
+        let importance = d.continuous.is_multiple_of(16).then_some((u, u_lobe, imp));
+        let (rel, want) = weight_error(bsdf, wo, &s, p, importance);
+        if rel.is_nan() || rel > 1e-3 {
+            d.mismatches += 1;
+            if rel.is_nan() || rel > worst_rel {
+                worst_rel = rel;
+                d.worst_weight = Some((s.wi, s.weight, want));
+            }
+        }
+        if d.pair_wi.len() < run.checks.reciprocity_pairs {
+            d.pair_wi.push(s.wi);
+        }
+        match grid.cell(s.wi) {
+            (side, Some((k, i))) => {
+                d.observed[side][k][i] += 1.0;
+                if p.is_nan() || p <= 0.0 {
+                    d.zero_density[side][k][i] += 1.0;
+                }
+            }
+            (_, None) => d.unbinned += 1,
+        }
+    }
+    d
+}
+
+/// How far a continuous sample's `weight` is from `eval · |cos θi| / pdf` and its `pdf`
+/// from `pdf(wo, wi)` (`p`), relative, the larger of the two; with `importance` = `(u,
+/// u_lobe, the importance weight the crate's factor gives)`, also how far
+/// `sample_importance` is from that weight (∞ if it returns another direction or none).
+/// Returns it with `eval · |cos θi| / pdf`.
+fn weight_error<B: Bsdf + ?Sized>(
+    bsdf: &B,
+    wo: Vec3,
+    s: &BsdfSample,
+    p: f32,
+    importance: Option<(Vec2, f32, Vec3)>,
+) -> (f32, Vec3) {
+    let f = bsdf.eval(wo, s.wi);
+    let want = f * s.wi.z.abs() / p;
+    let mut rel = ((want - s.weight).abs().max_element()
+        / want
+            .max_element()
+            .max(s.weight.max_element())
+            .max(f32::MIN_POSITIVE))
+    .max((p - s.pdf).abs() / p.max(s.pdf));
+    if let Some((u, u_lobe, imp)) = importance {
+        rel = rel.max(
+            bsdf.sample_importance(wo, u, u_lobe)
+                .map_or(f32::INFINITY, |t| {
+                    if t.wi == s.wi {
+                        (t.weight - imp).abs().max_element()
+                            / imp.max_element().max(f32::MIN_POSITIVE)
+                    } else {
+                        f32::INFINITY
+                    }
+                }),
+        );
+    }
+    (rel, want)
+}
+
+/// The integrand of one side (`sign` +1 above, −1 below): the pdf, and `f |cos θi|` per
+/// channel in importance transport; 0 on the other side.
+fn integrand<B: Bsdf + ?Sized>(bsdf: &B, wo: Vec3, sign: f32) -> impl Fn(Vec3) -> [f64; 4] + '_ {
+    let eta = bsdf.eta();
+    move |w: Vec3| {
+        let c = w.z * sign;
+        if c.is_nan() || c <= 0.0 {
+            return [0.0; 4];
+        }
+        // (The importance form is the radiance form where nothing refracts.)
+        let g = if eta == 1.0 {
+            bsdf.eval(wo, w)
+        } else {
+            bsdf.eval_importance(wo, w)
+        }
+        .as_dvec3();
+        let c = f64::from(w.z.abs());
+        [f64::from(bsdf.pdf(wo, w)), g.x * c, g.y * c, g.z * c]
+    }
+}
+
+/// The integrals per cell of both sides' charts ([`integrand`]), by the global adaptive
+/// cubature to [`CUBATURE_TARGET`].
+fn integrate<B: Bsdf + ?Sized>(bsdf: &B, wo: Vec3, grid: &Grid) -> [Cubature<4>; 2] {
+    [0, 1].map(|side| {
+        Cubature::new(
+            &grid.charts[side],
+            &grid.dims[side],
+            &integrand(bsdf, wo, sign(side)),
+            CUBATURE_TARGET,
+            CUBATURE_BUDGET,
+        )
+    })
+}
+
+/// χ², conditional on the number of continuous samples: the expected counts are the
+/// pdf's cell integrals scaled to that number (their total is the normalisation check's
+/// business). Cells whose counts are more than 3σ off, or that have samples but expect
+/// fewer than 5, are integrated again to a tighter target: the samples choose where to
+/// look harder, never the value. `None` when there is nothing to test: no continuous
+/// sample and `pdf` integrates to 0.
+fn check_chi_square<B: Bsdf + ?Sized>(
+    run: &Run<'_, B>,
+    wo: Vec3,
+    grid: &Grid,
+    cubatures: &mut [Cubature<4>; 2],
+    draw: &Draw,
+) -> Option<ChiSquareReport> {
+    let continuous = draw.continuous;
+    let total = cubatures.iter().map(|c| c.total(0).0).sum::<f64>();
+    let initial: Vec<f64> = cubatures
+        .iter()
+        .flat_map(|c| c.values.iter().map(|v| v[0]))
+        .collect();
+    if continuous == 0 && (total.is_nan() || total <= 0.0) {
+        return None;
+    }
+    // (Nothing integrated anywhere: every cell with samples is refined, from 0.)
+    let scale = if total > 0.0 {
+        continuous as f64 / total
+    } else {
+        0.0
+    };
+    for (side, cub) in cubatures.iter_mut().enumerate() {
+        let o: Vec<f64> = draw.observed[side].iter().flatten().copied().collect();
+        let suspect: Vec<usize> = (0..o.len())
+            .filter(|&i| {
+                let e = cub.values[i][0] * scale;
+                (o[i] - e).abs() > 3.0 * e.max(1.0).sqrt() || (o[i] > 0.0 && e < 5.0)
+            })
+            .collect();
+        let f = integrand(run.bsdf, wo, sign(side));
+        cub.refine_cells(
+            &grid.charts[side],
+            &suspect,
+            &f,
+            1e-3 * CUBATURE_TARGET * suspect.len() as f64,
+            CUBATURE_BUDGET,
+            3,
+        );
+        // Still nothing where samples landed: a sliver of the support thinner than the
+        // 64 × 64 points per cell (a lobe at the horizon, cut by it). Once more, to
+        // 256 × 256.
+        let needles: Vec<usize> = suspect
+            .into_iter()
+            .filter(|&i| o[i] > 0.0 && cub.values[i][0] * scale < 1e-3 * o[i])
+            .collect();
+        cub.refine_cells(
+            &grid.charts[side],
+            &needles,
+            &f,
+            1e-3 * CUBATURE_TARGET * needles.len() as f64,
+            CUBATURE_BUDGET,
+            5,
+        );
+    }
+    let mut e: Vec<f64> = cubatures
+        .iter()
+        .flat_map(|c| c.values.iter().map(|v| v[0]))
+        .collect();
+    let sum: f64 = e.iter().sum();
+    // A sample where the density is 0, in a cell where it integrates to 0, cannot come
+    // from that density (as in `chi_square`).
+    let zero: Vec<f64> = draw
+        .zero_density
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .collect();
+    let impossible = draw.unbinned
+        + (0..e.len())
+            .filter(|&i| e[i].is_nan() || e[i] <= 0.0)
+            .map(|i| zero[i] as usize)
+            .sum::<usize>();
+    if sum > 0.0 {
+        e.iter_mut().for_each(|v| *v *= continuous as f64 / sum);
+    }
+    let o: Vec<f64> = draw.observed.iter().flatten().flatten().copied().collect();
+    let (statistic, dof, p_value) = if sum > 0.0 {
+        pooled_statistic(&e, &o, &initial)
+    } else {
+        (f64::INFINITY, 1, 0.0)
+    };
+    let main = grid.res * grid.res;
+    Some(ChiSquareReport {
+        statistic,
+        dof,
+        p_value,
+        alpha_corrected: run.alpha_c,
+        impossible,
+        observed: o[..main].to_vec(),
+        expected: e[..main].to_vec(),
+        resolution: grid.res,
+        samples: continuous,
+    })
+}
+
+/// Normalisation, `∫ pdf` against the continuous fraction; per channel, the importance
+/// albedo of the continuous part against the mean weight, and with the delta lobes' mean
+/// weight the energy, which must be ≤ 1 (each with its tolerance: the samples' standard
+/// error at the corrected level plus the cubature's error estimate).
+fn check_integrals<B: Bsdf + ?Sized>(
+    run: &Run<'_, B>,
+    cubatures: &[Cubature<4>; 2],
+    draw: &Draw,
+) -> (Agreement, [Agreement; 3], [(f64, f64); 3]) {
+    let (z, nf) = (run.z, run.n as f64);
+    let total = |c: usize| {
+        cubatures
+            .iter()
+            .map(|k| k.total(c))
+            .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+    };
+    let (int_pdf, err_pdf) = total(0);
+    let frac = draw.continuous as f64 / nf;
+    let normalisation = Agreement {
+        quadrature: int_pdf,
+        samples: frac,
+        tolerance: z * (frac * (1.0 - frac) / nf).sqrt() + err_pdf + 1e-5,
+    };
+    let mean = draw.sum_w / nf;
+    let var = (draw.sum_w2 / nf - mean * mean).max(DVec3::ZERO);
+    let d_mean = draw.sum_delta / nf;
+    let d_var = (draw.sum_delta2 / nf - d_mean * d_mean).max(DVec3::ZERO);
+    let mut albedo = [Agreement {
+        quadrature: 0.0,
+        samples: 0.0,
+        tolerance: 0.0,
+    }; 3];
+    let mut energy = [(0.0, 0.0); 3];
+    for c in 0..3 {
+        let (q, qe) = total(1 + c);
+        albedo[c] = Agreement {
+            quadrature: q,
+            samples: mean[c],
+            tolerance: z * (var[c] / nf).sqrt() + qe + 1e-5,
+        };
+        energy[c] = (q + d_mean[c], z * (d_var[c] / nf).sqrt() + qe + 1e-5);
+    }
+    (normalisation, albedo, energy)
+}
+
+/// `eval` and `pdf` on a 32 × 64 grid of directions: finite and not negative; and the
+/// samples at the square's edges and corners valid too.
+fn check_finiteness<B: Bsdf + ?Sized>(run: &Run<'_, B>, wo: Vec3, invalid: &mut Invalid) {
+    let bsdf = run.bsdf;
+    for i in 0..32 {
+        for j in 0..64 {
+            let zc = 1.0 - 2.0 * (i as f32 + 0.5) / 32.0;
+            let phi = std::f32::consts::TAU * (j as f32 + 0.5) / 64.0;
+            let r = (1.0 - zc * zc).max(0.0).sqrt();
+            let w = Vec3::new(r * phi.cos(), r * phi.sin(), zc);
+            let (f, p) = (bsdf.eval(wo, w), bsdf.pdf(wo, w));
+            if !(f.is_finite() && f.min_element() >= 0.0 && p.is_finite() && p >= 0.0) {
+                invalid.note(invalid_value(
+                    "eval/pdf",
+                    wo,
+                    format!("wi = {w}: f = {f}, pdf = {p}"),
+                ));
+            }
+        }
+    }
+    for &a in &[0.0f32, 1.0 - f32::EPSILON / 2.0, 1.0] {
+        for &b in &[0.0f32, 0.5, 1.0] {
+            for &l in &[0.0f32, 0.5, 1.0 - f32::EPSILON / 2.0] {
+                for u in [Vec2::new(a, b), Vec2::new(b, a)] {
+                    if let Some(s) = bsdf.sample(wo, u, l)
+                        && !(s.wi.is_finite()
+                            && s.weight.is_finite()
+                            && s.weight.min_element() >= 0.0
+                            && s.pdf.is_finite()
+                            && s.pdf >= 0.0)
+                    {
+                        invalid.note(invalid_value(
+                            "sample at the edge",
+                            wo,
+                            format!("u = {u}, u_lobe = {l}: {s:?}"),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Reciprocity, `f(wo, wi)/η_o² = f(wi, wo)/η_i²`, at the samples' directions `pairs` and
+/// at as many uniform ones.
+fn check_reciprocity<B: Bsdf + ?Sized>(
+    run: &Run<'_, B>,
+    wo: Vec3,
+    mut pairs: Vec<Vec3>,
+    rng: &mut Pcg64,
+    tally: &mut Tally,
+) {
+    for _ in 0..run.checks.reciprocity_pairs {
+        let u = Vec2::new(open_unit(rng), open_unit(rng));
+        pairs.push(crate::sampling::uniform_sphere(u));
+    }
+    let side = |a: Vec3, b: Vec3| run.bsdf.eval(a, b).as_dvec3() / (run.index(a) as f64).powi(2);
+    let rec = &mut tally.report;
+    for &wi in &pairs {
+        let (x, y) = (side(wo, wi), side(wi, wo));
+        // The change under turns of wi and of wo by 3·10⁻⁷ rad, each about two axes
+        // across it: what the rounding of the two evaluation orders can move f by.
+        let mut change = DVec3::ZERO;
+        for (a, b) in [(wo, wi), (wi, wo)] {
+            let (t, u) = b.any_orthonormal_pair();
+            for d in [t, u] {
+                let bt = (b + 3e-7 * d).normalize();
+                change += (side(a, bt) - side(a, b)).abs() + (side(bt, a) - side(b, a)).abs();
+            }
+        }
+        let tol = 1e-4 * x.max(y) + 4.0 * change;
+        let excess = ((x - y).abs() - tol).max_element();
+        rec.pairs += 1;
+        if excess.is_nan() || excess > 0.0 {
+            rec.failures += 1;
+        }
+        let rel = ((x - y).abs() / tol.max(DVec3::splat(1e-300))).max_element();
+        if rel.is_nan() || rel > tally.worst || rec.worst.is_none() {
+            tally.worst = rel;
+            rec.worst = Some((wo, wi, x.as_vec3(), y.as_vec3()));
+        }
+    }
+}
+
+/// Delta lobes: the mass back from each lobe's direction (reciprocity), and Snell's law
+/// for a refraction. Skipped where none of the `delta_samples` was delta: a lobe of mass
+/// ≥ 10⁻³ would have been drawn ~262 times.
+fn check_delta_lobes<B: Bsdf + ?Sized>(
+    run: &Run<'_, B>,
+    wo: Vec3,
+    delta_samples: usize,
+    rng: &mut Pcg64,
+    tally: &mut Tally,
+) {
+    let bsdf = run.bsdf;
+    let m = run.checks.delta_strata.max(1);
+    let (lobes, w_max) = if delta_samples > 0 {
+        delta_lobes(bsdf, wo, m, rng)
+    } else {
+        (Vec::new(), 0.0)
+    };
+    let rec = &mut tally.report;
+    for (wi, mass) in lobes {
+        if mass.max_element() < 1e-3 {
+            continue;
+        }
+        let (back, w_back) = delta_lobes(bsdf, wi, m, rng);
+        let to_wo = back
+            .iter()
+            .find(|(d, _)| d.dot(wo) > 1.0 - 1e-6)
+            .map_or(DVec3::ZERO, |b| b.1);
+        let sigma = (w_max.max(w_back) / (2.0 * (m as f64).sqrt())) * 2f64.sqrt();
+        let mut bad = ((mass - to_wo).abs().max_element()) > run.z * sigma;
+        if wo.z * wi.z < 0.0 {
+            let sin = |w: Vec3| (w.x * w.x + w.y * w.y).sqrt() as f64;
+            bad |= (run.index(wo) as f64 * sin(wo) - run.index(wi) as f64 * sin(wi)).abs() > 1e-4;
+        }
+        rec.delta_pairs += 1;
+        let rel = (mass - to_wo).abs().max_element() / sigma;
+        if bad {
+            rec.delta_failures += 1;
+        }
+        if rel.is_nan() || rel > tally.delta_worst || rec.worst_delta.is_none() {
+            tally.delta_worst = rel;
+            rec.worst_delta = Some((wo, wi, mass.as_vec3(), to_wo.as_vec3()));
+        }
     }
 }
