@@ -1,5 +1,7 @@
 //! `verify_bsdf` on every BSDF of `pathmath::bsdf`, at the default checks: sampling
-//! against pdf (χ²), normalisation, weights, reciprocity, energy, finiteness.
+//! against pdf (χ²), normalisation, weights, reciprocity, energy, finiteness; the wrong
+//! BSDFs it rejects; the constructors' ranges and errors at both ends; the rule for NaN
+//! and out-of-range arguments; and the harness's own degenerate cases.
 
 mod common;
 
