@@ -282,6 +282,11 @@ impl Dielectric {
 
     /// The reflectance for `wo` and the refracted direction (`None` under total internal
     /// reflection, where the reflectance is 1), and `(η_o/η_i)²` of that refraction.
+    ///
+    /// # Preconditions
+    ///
+    /// `wo` unit length and finite: [`Bsdf::sample`] checks that before calling it, this
+    /// helper does not (a NaN in `wo` gives NaN in what it returns).
     #[must_use]
     pub fn reflectance(&self, wo: Vec3) -> (f32, Option<Vec3>, f32) {
         let (up, sign) = upper(wo);
