@@ -262,10 +262,7 @@ pub fn smallpt(size: (u32, u32)) -> Scene {
         ball(
             [73.0, 16.5, 78.0],
             16.5,
-            Scaled {
-                bsdf: Dielectric::schlick(1.5),
-                scale: Vec3::splat(0.999),
-            },
+            Scaled::new(Dielectric::schlick(1.5), Vec3::splat(0.999)),
         ),
         smallpt_light(),
     ];
