@@ -10,7 +10,7 @@
 mod common;
 
 use pathmath::bsdf::{
-    Bsdf, Dielectric, Lambertian, Mirror, RoughConductor, RoughDielectric, Scaled,
+    Bsdf, Conductor, Dielectric, Lambertian, Mirror, RoughConductor, RoughDielectric, Scaled,
 };
 use pathmath::camera::Camera;
 use pathmath::frame::Frame;
@@ -19,7 +19,7 @@ use pathmath::light::EnvironmentLight;
 use pathmath::sampling::cosine_hemisphere;
 use pathmath::shape::{Quad, Shape, Shapes, Sphere, SurfacePoint};
 use pathmath::spawn::spawn_ray;
-use pathmath::vector::fresnel_dielectric;
+use pathmath::vector::{fresnel_conductor_rgb, fresnel_dielectric};
 use rand::RngExt;
 
 /// The nearest hit of the f32 ray `(o, d)` in `shapes` (whose shape `shape` it must be)
@@ -273,7 +273,7 @@ fn albedo(b: &RoughConductor, cos_o: f32) -> f64 {
 /// (R at the incidence θ₀; inside a sphere every chord meets the surface at the angle of
 /// refraction, where the reflectance is R again and no total internal reflection can
 /// occur: a geometric series); the rough conductor reads its albedo at θ₀ by quadrature
-/// ([`albedo`]). The sampled means use enough paths that 5 standard errors are ≤ 10⁻³:
+/// ([`albedo`]); the smooth conductor its Fresnel reflectance at θ₀ (no variance either). The sampled means use enough paths that 5 standard errors are ≤ 10⁻³:
 /// a bias of 10⁻³ fails. The code that assumed unit f64 directions read 0.375 for the
 /// Lambertian's ½: a quarter of the outward rays met the sphere again.
 ///
@@ -292,11 +292,8 @@ fn grey_furnaces_wired_naively_read_their_closed_forms() {
         (r, 1.0 - r)
     };
     let sd = s as f64;
-    let gold = RoughConductor::new(
-        0.3,
-        Vec3::new(0.166, 0.433, 1.4),
-        Vec3::new(3.15, 2.36, 1.87),
-    );
+    let (gold_eta, gold_k) = (Vec3::new(0.166, 0.433, 1.4), Vec3::new(3.15, 2.36, 1.87));
+    let gold = RoughConductor::new(0.3, gold_eta, gold_k);
     let cases: Vec<(&str, Box<dyn Bsdf>, Option<f64>, usize)> = vec![
         (
             "Lambertian ½",
@@ -312,10 +309,7 @@ fn grey_furnaces_wired_naively_read_their_closed_forms() {
         ),
         (
             "glass scaled by ½",
-            Box::new(Scaled {
-                bsdf: glass,
-                scale: Vec3::splat(s),
-            }),
+            Box::new(Scaled::new(glass, Vec3::splat(s))),
             Some(sd * r + sd * sd * t * t / (1.0 - sd * r)),
             1_000_000,
         ),
@@ -330,6 +324,12 @@ fn grey_furnaces_wired_naively_read_their_closed_forms() {
             Box::new(RoughDielectric::new(0.3, 1.5)),
             None,
             400_000,
+        ),
+        (
+            "smooth gold",
+            Box::new(Conductor::new(gold_eta, gold_k)),
+            Some(fresnel_conductor_rgb(cos0 as f32, gold_eta, gold_k).element_sum() as f64 / 3.0),
+            20_000,
         ),
     ];
     for (k, (name, bsdf, closed, paths)) in cases.into_iter().enumerate() {
