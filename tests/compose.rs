@@ -273,9 +273,10 @@ fn albedo(b: &RoughConductor, cos_o: f32) -> f64 {
 /// (R at the incidence θ₀; inside a sphere every chord meets the surface at the angle of
 /// refraction, where the reflectance is R again and no total internal reflection can
 /// occur: a geometric series); the rough conductor reads its albedo at θ₀ by quadrature
-/// ([`albedo`]); the smooth conductor its Fresnel reflectance at θ₀ (no variance either). The sampled means use enough paths that 5 standard errors are ≤ 10⁻³:
-/// a bias of 10⁻³ fails. The code that assumed unit f64 directions read 0.375 for the
-/// Lambertian's ½: a quarter of the outward rays met the sphere again.
+/// ([`albedo`]); the smooth conductor its Fresnel reflectance at θ₀ (no variance either).
+/// The sampled means use enough paths that 5 standard errors are ≤ 10⁻³: a bias of 10⁻³
+/// fails. Code that assumed unit f64 directions read 0.414 for the Lambertian's ½ here:
+/// outward rays met the sphere again.
 ///
 /// Every BSDF, the rough dielectric (no closed form) included, also agrees path by path
 /// with the same paths traced on exact geometry ([`exact_path`]): their mean difference
