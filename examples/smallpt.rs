@@ -49,6 +49,11 @@ struct Args {
     /// Output: .png or .ppm (smallpt's P3).
     #[arg(long, default_value = "smallpt.png")]
     out: PathBuf,
+    /// Instead of smallpt's image, print the region table that the path tracer's tests
+    /// compare with (`examples/render/references/smallpt-32x24-smallpt.txt`): smallpt's
+    /// estimator, unclamped, through a box filter of one pixel, `--spp` paths per pixel.
+    #[arg(long)]
+    regions: bool,
 }
 
 /// POSIX `erand48`: `X ← (0x5DEECE66D · X + 0xB) mod 2⁴⁸`, returned as `X / 2⁴⁸`.
@@ -276,6 +281,71 @@ fn row(scene: &[Sphere], y: u32, (w, h): (u32, u32), samps: u32) -> Vec<DVec3> {
         .collect()
 }
 
+/// The mean and standard error, over `spp` paths, of smallpt's estimator (no clamp) for
+/// each pixel of a `w × h` film through a box filter of one pixel (the path tracer's
+/// film: rows top to bottom, the mean of the three channels), the paths' numbers from
+/// `erand48` seeded per row as smallpt seeds it, offset by `seed`.
+fn unclamped_pixels(w: u32, h: u32, spp: u32, seed: u32) -> Vec<(f64, f64)> {
+    let scene = spheres();
+    let (eye, dir) = (
+        DVec3::new(50.0, 52.0, 295.6),
+        DVec3::new(0.0, -0.042612, -1.0).normalize(),
+    );
+    let cx = DVec3::new(w as f64 * 0.5135 / h as f64, 0.0, 0.0);
+    let cy = cx.cross(dir).normalize() * 0.5135;
+    let rows: Vec<Vec<(f64, f64)>> = (0..h)
+        .into_par_iter()
+        .map(|r| {
+            let y = h - 1 - r;
+            let mut xi = Erand48::for_row(y + seed * h);
+            (0..w)
+                .map(|x| {
+                    let (mut s, mut s2) = (0.0, 0.0);
+                    for _ in 0..spp {
+                        let (u, v) = (xi.next(), xi.next());
+                        let d = cx * ((x as f64 + u) / w as f64 - 0.5)
+                            + cy * ((y as f64 + v) / h as f64 - 0.5)
+                            + dir;
+                        let d = d.normalize();
+                        let l =
+                            radiance(&scene, eye + d * 140.0, d, 0, &mut xi).element_sum() / 3.0;
+                        (s, s2) = (s + l, s2 + l * l);
+                    }
+                    let n = spp as f64;
+                    let mean = s / n;
+                    (mean, ((s2 / n - mean * mean).max(0.0) / (n - 1.0)).sqrt())
+                })
+                .collect()
+        })
+        .collect();
+    rows.concat()
+}
+
+/// The region table of `pixels` (`k rx ry mean se` for the whole image, k = 1, and its
+/// k × k regions, k = 2, 4), as the path tracer's tests read it.
+fn region_table(pixels: &[(f64, f64)], w: u32, h: u32) -> String {
+    let mut out = String::new();
+    for k in [1u32, 2, 4] {
+        for ry in 0..k {
+            for rx in 0..k {
+                let (mut m, mut var, mut n) = (0.0, 0.0, 0.0);
+                for y in ry * h / k..(ry + 1) * h / k {
+                    for x in rx * w / k..(rx + 1) * w / k {
+                        let (pm, pse) = pixels[(y * w + x) as usize];
+                        (m, var, n) = (m + pm, var + pse * pse, n + 1.0);
+                    }
+                }
+                out.push_str(&format!(
+                    "{k} {rx} {ry} {:.9} {:.9}\n",
+                    m / n,
+                    var.sqrt() / n
+                ));
+            }
+        }
+    }
+    out
+}
+
 /// smallpt's image of `w × h` pixels at `spp` samples per pixel, as 8-bit RGB rows top to
 /// bottom (as smallpt writes them).
 fn render(w: u32, h: u32, spp: u32) -> Vec<u8> {
@@ -316,6 +386,16 @@ fn main() {
         .num_threads(threads)
         .build()
         .expect("a thread pool");
+    if a.regions {
+        let pixels = pool.install(|| unclamped_pixels(w, h, a.spp, 1));
+        print!(
+            "# smallpt's estimator, unclamped, box filter, {w}x{h}, {} spp: `cargo run --release --example smallpt -- --regions --width {w} --height {h} --spp {}`; k rx ry mean se\n{}",
+            a.spp,
+            a.spp,
+            region_table(&pixels, w, h)
+        );
+        return;
+    }
     let start = std::time::Instant::now();
     let bytes = pool.install(|| render(w, h, a.spp));
     let secs = start.elapsed().as_secs_f64();
@@ -367,5 +447,27 @@ mod tests {
             (25_667, 0x93c7_093e_8ee7_8af2),
             "not smallpt's image"
         );
+    }
+
+    /// The region table of `--regions` is what the path tracer's tests read (21 rows of
+    /// `k rx ry mean se`), its regions the means of their pixels' means: each k × k level
+    /// averages to the whole image's mean (to the 9 printed decimals, 10⁻⁸). The
+    /// estimator is smallpt's `radiance`, which the test above holds to g++'s image.
+    #[test]
+    fn the_region_table_is_the_pixels_means() {
+        let (w, h) = (16, 12);
+        let pixels = super::unclamped_pixels(w, h, 64, 1);
+        let table = super::region_table(&pixels, w, h);
+        let rows: Vec<Vec<f64>> = table
+            .lines()
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 21);
+        let whole = rows[0][3];
+        assert!(whole.is_finite() && whole > 0.0 && rows[0][4] > 0.0);
+        for (k, level) in [(2.0, &rows[1..5]), (4.0, &rows[5..21])] {
+            let mean = level.iter().map(|r| r[3]).sum::<f64>() / (k * k);
+            assert!((mean - whole).abs() < 1e-8, "level {k}: {mean} vs {whole}");
+        }
     }
 }

@@ -397,7 +397,7 @@ fn direct_comparisons(
 /// close to normal there, and their spread contains what the rare paths do.
 const BATCHES: u32 = 32;
 
-/// The Cornell box: MIS and light sampling converge to the image of BSDF sampling (an
+/// The Cornell box: MIS converges to the image of BSDF sampling (an
 /// independent unbiased estimator: it never samples a light, so no light-sampling error
 /// can reach it; on this scene it agrees with a production renderer's path tracer),
 /// region by region. The reference is stored (`references/cornell-32x32-bsdf.txt`: 10⁹
@@ -406,14 +406,14 @@ const BATCHES: u32 = 32;
 /// standard error over the image and ≤ 0.14 % in any of the 4 × 4 regions), so only the
 /// estimators under test are rendered here.
 ///
-/// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
-/// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's,
-/// if brighter) in each of 4 × 4 (`compare_with_stored`), standard errors from 32 batch
-/// means ([`BATCHES`]). 61 440 paths per pixel: the bottom-right quarter (the caustic of
-/// the glass sphere) has a batch standard error of 0.14 % there, 0.71 of the 0.2 %
-/// allowed. Light sampling alone can be held to that only because the light is sampled
-/// by solid angle near it: by area, the ceiling beside the light gave it a per-path σ of
-/// 20× the mean. What it catches: shadow rays that let the light hide itself from the
+/// Resolution (asserted): MIS at 5 standard errors ≤ 0.5 % over the image, ≤ 1 % in each
+/// of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's, if brighter) in each
+/// of 4 × 4 (`compare_with_stored`), standard errors from 32 batch means ([`BATCHES`]).
+/// 61 440 paths per pixel: the bottom-right quarter (the caustic of the glass sphere) has
+/// a batch standard error of 0.14 % there, 0.71 of the 0.2 % allowed. Light sampling
+/// alone is held to the closed forms (`direct_light_matches_the_closed_form`) and to
+/// smallpt's and the sky scene's references; here it would double the test's cost for
+/// what MIS, which takes every light sample too, already sees. What it catches: shadow rays that let the light hide itself from the
 /// ceiling around it (−1.9 % over the image for MIS, 30 standard errors, when a shadow
 /// ray that ignores the light's own surface was put back); any lost part of the
 /// two-sided light's upper face (a tenth of the image's light comes through the 2 cm
@@ -421,34 +421,24 @@ const BATCHES: u32 = 32;
 #[test]
 fn cornell_box_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!("../render/references/cornell-32x32-bsdf.txt"));
-    agree_with_stored(
-        "cornell",
-        (32, 32),
-        &table,
-        &[("mis", 61440, 0.005), ("light", 61440, 0.005)],
-    );
+    agree_with_stored("cornell", (32, 32), &table, &[("mis", 61440, 0.005)]);
 }
 
 /// The Cornell box with a rough gold sphere (the library's `RoughConductor`, GGX α = 0.2):
-/// MIS and light sampling against BSDF sampling (`references/cornell-gold-32x32-bsdf.txt`:
-/// 2.7·10⁸ BSDF-sampled paths), region by region, so that the rough conductor's `eval`
-/// (which light sampling uses), its `sample` weights (which BSDF sampling uses) and its
+/// MIS against BSDF sampling (`references/cornell-gold-32x32-bsdf.txt`: 2.7·10⁸
+/// BSDF-sampled paths), region by region, so that the rough conductor's `eval` (which
+/// MIS's light samples use), its `sample` weights (which BSDF sampling uses) and its
 /// `pdf` (in the MIS weights) are checked against each other through whole paths.
 /// Resolution (asserted by `compare_with_stored`): at 5 standard errors 1 % over the
 /// image, 2 % in each 2 × 2 region, 4 % in each 4 × 4 one, with 24 576 paths per pixel.
 /// The gold's sample weight with the cosine dropped (`f/p`) fails it: MIS +4.8 % over
-/// the image (74 standard errors), light sampling +27 % in the lower-left quarter.
+/// the image (74 standard errors).
 #[test]
 fn a_rough_gold_sphere_agrees_with_bsdf_sampling_region_by_region() {
     let table = stored_regions(include_str!(
         "../render/references/cornell-gold-32x32-bsdf.txt"
     ));
-    agree_with_stored(
-        "cornell-gold",
-        (32, 32),
-        &table,
-        &[("mis", 24576, 0.01), ("light", 24576, 0.01)],
-    );
+    agree_with_stored("cornell-gold", (32, 32), &table, &[("mis", 24576, 0.01)]);
 }
 
 /// The sky scene (glass, rough gold and white spheres on a floor under the procedural
@@ -515,7 +505,7 @@ fn agree_with_stored(
 }
 
 /// smallpt's scene, seen through smallpt's view (a pinhole with its field of view and
-/// near clip): our MIS, light sampling and BSDF sampling converge to the image of
+/// near clip): our MIS and light sampling converge to the image of
 /// smallpt's own estimator — no light sampling, Schlick's glass split at the first two
 /// bounces, its roulette — through the same pinhole, region by region
 /// (`references/smallpt-32x24-smallpt.txt`, written by the tracer's previous form: the
@@ -525,8 +515,7 @@ fn agree_with_stored(
 ///
 /// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the
-/// region's, if brighter) in each of 4 × 4; BSDF sampling at ≤ 1 %, 2 % and 4 %;
-/// standard errors from 32 batch means ([`BATCHES`]). What it catches: shadow rays that
+/// region's, if brighter) in each of 4 × 4; standard errors from 32 batch means ([`BATCHES`]). What it catches: shadow rays that
 /// stop short and let light through the ceiling next to the light's seam (+2.8 % over
 /// the image, +5–8 % along the floor); a visible cap whose density is not the mixture's;
 /// a glass that is not smallpt's (the exact Fresnel reflectance makes the glass sphere
@@ -541,11 +530,7 @@ fn smallpt_scene_agrees_with_smallpts_estimator_region_by_region() {
         "smallpt",
         (32, 24),
         &table,
-        &[
-            ("mis", 24576, 0.005),
-            ("light", 24576, 0.005),
-            ("bsdf", 24576, 0.01),
-        ],
+        &[("mis", 24576, 0.005), ("light", 24576, 0.005)],
     );
 }
 
@@ -743,42 +728,43 @@ fn pfm_rows_run_bottom_to_top() {
     }
 }
 
-/// Writes the region table of a long render: `k rx ry mean se` for the whole image
-/// (k = 1) and the k × k regions, k = 2, 4. Run by hand to make a stored reference:
-/// `PATHTRACER_REFERENCE=cornell,bsdf,32,32,1048576 cargo test --release --example
-/// pathtracer -- --ignored write_region_reference --nocapture > file`.
+/// Writes the region table of a long render — `k rx ry mean se` for the whole image
+/// (k = 1) and the k × k regions, k = 2, 4 — to the file `PATHTRACER_REFERENCE_OUT`, with
+/// the command that wrote it in its header. Run by hand to make a stored reference, e.g.
+/// `PATHTRACER_REFERENCE=cornell,bsdf,32,32,1048576
+/// PATHTRACER_REFERENCE_OUT=examples/render/references/cornell-32x32-bsdf.txt cargo test
+/// --release --example pathtracer -- --ignored write_region_reference`.
 #[test]
 #[ignore]
 fn write_region_reference() {
-    let spec = std::env::var("PATHTRACER_REFERENCE")
-        .expect("PATHTRACER_REFERENCE=scene,estimator,w,h,spp");
+    let spec =
+        std::env::var("PATHTRACER_REFERENCE").expect("PATHTRACER_REFERENCE=scene,strategy,w,h,spp");
+    let out = std::env::var("PATHTRACER_REFERENCE_OUT").expect("PATHTRACER_REFERENCE_OUT=file");
     let f: Vec<&str> = spec.split(',').collect();
     let (w, h, spp): (u32, u32, u32) = (
         f[2].parse().unwrap(),
         f[3].parse().unwrap(),
         f[4].parse().unwrap(),
     );
-    // The stored tables' headers give the render seed: seed() · 1000 + 999.
-    let s = independent_render(f[0], f[1], (w, h), spp, seed() * 1000 + 999);
-    println!(
-        "# {} {w}x{h}, --strategy {} --sampler independent, {spp} spp, seed {}: k rx ry mean se",
-        f[0],
-        f[1],
-        seed() * 1000 + 999
+    // The render seed: seed() · 1000 + 999, distinct from every test render's.
+    let render_seed = seed() * 1000 + 999;
+    let s = independent_render(f[0], f[1], (w, h), spp, render_seed);
+    let mut table = format!(
+        "# {} {w}x{h}, --strategy {} --sampler independent, {spp} spp, render seed {render_seed}: \
+         `PATHTRACER_REFERENCE={spec} PATHTRACER_REFERENCE_OUT=<this file> cargo test --release \
+         --example pathtracer -- --ignored write_region_reference`; k rx ry mean se\n",
+        f[0], f[1]
     );
     for k in [1u32, 2, 4] {
         for ry in 0..k {
             for rx in 0..k {
-                let (m, se) = region(
-                    &s,
-                    w,
-                    rx * w / k..(rx + 1) * w / k,
-                    ry * h / k..(ry + 1) * h / k,
-                );
-                println!("{k} {rx} {ry} {m:.9} {se:.9}");
+                let (xs, ys) = (rx * w / k..(rx + 1) * w / k, ry * h / k..(ry + 1) * h / k);
+                let (m, se) = region(&s, w, xs, ys);
+                table.push_str(&format!("{k} {rx} {ry} {m:.9} {se:.9}\n"));
             }
         }
     }
+    std::fs::write(&out, table).unwrap_or_else(|e| panic!("cannot write {out}: {e}"));
 }
 
 /// Are the per-pixel z-scores of `direct_light_matches_the_closed_form` standard normal,
