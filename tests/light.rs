@@ -163,8 +163,9 @@ fn each_light_is_a_warp_whose_pdf_is_its_density() {
 /// (there `verify` above carries the check; here the capped mixture's 1/pdf is not
 /// constant and the test is not circular) — to within 5 standard errors plus 2·10⁻⁴ of it
 /// (f32 directions: a direction rounds by ~6e-8, and the density's d² and cos θl inherit
-/// a few ulps each). 4·10⁶ samples make 5 standard errors ≤ 1 % of Ω at every point
-/// (asserted), so a density off by 1 % anywhere on the light is caught; a density
+/// a few ulps each). As many samples (2¹⁶ to 4·10⁶, `common::sized_mean`) as make 5
+/// standard errors ≤ 1 % of Ω at every point (asserted), so a density off by 1 % anywhere
+/// on the light is caught (a spherical rectangle's or a cone's 1/pdf is constant: 2¹⁶); a density
 /// without the cos θl of area sampling is off by far more (see the next test). Every
 /// sample's pdf is positive, finite, and `pdf` returns the same for its direction.
 #[test]
@@ -172,13 +173,14 @@ fn light_samples_measure_the_solid_angle_the_light_subtends() {
     for (what, light, p, _) in cases() {
         let seen = light.seen_from(p);
         let mut rng = Independent::new(common::stream_seed(501));
-        let n = 4_000_000u32;
-        let (mut sum, mut sum2) = (0.0f64, 0.0f64);
-        for i in 0..n {
+        let omega = light.solid_angle(p);
+        // 5 standard errors at 0.8 % of Ω: within the 1 % asserted below with room for
+        // the pilot's estimate of σ to be off by 20 %.
+        let (mean, se, _) = common::sized_mean(0.0016 * omega, 4_000_000, |i| {
             rng.start(0, i);
             let u = rng.next_2d();
             let Some(s) = seen.sample_light(u) else {
-                continue;
+                return 0.0;
             };
             assert!(
                 s.pdf.is_finite() && s.pdf > 0.0 && s.point.is_finite(),
@@ -201,12 +203,8 @@ fn light_samples_measure_the_solid_angle_the_light_subtends() {
                     "{what}: Light::pdf and LightFromPoint disagree"
                 );
             }
-            let x = 1.0 / s.pdf as f64;
-            (sum, sum2) = (sum + x, sum2 + x * x);
-        }
-        let mean = sum / n as f64;
-        let se = ((sum2 / n as f64 - mean * mean).max(0.0) / (n - 1) as f64).sqrt();
-        let omega = light.solid_angle(p);
+            1.0 / s.pdf as f64
+        });
         assert!(
             5.0 * se <= 0.01 * omega,
             "{what}: E[1/pdf] = {mean} ± {se}: too noisy to check"
@@ -321,8 +319,9 @@ fn degenerate_lights_are_refused() {
 /// The visible cap's share of the mixture: over the directions towards smallpt's cap (a
 /// cone about it that holds its whole rim, sampled uniformly), `pdf − α · pdf_cone`
 /// integrates to the cap branch's mass, `(1 − α)` times the fraction of cap samples that
-/// are not refused (the far side). Monte Carlo with 2·10⁷ directions per point; 5 standard
-/// errors are ≤ 1.5 % of the mass at every point (asserted), so a cap density off by 2 %
+/// are not refused (the far side). Monte Carlo with 4·10⁵ to 2·10⁷ directions per point
+/// (the points that see the cap edge-on need the most); 5 standard errors are ≤ 1.5 % of
+/// the mass at every point (asserted), so a cap density off by 2 %
 /// — the size that a wrong area of the cap (`r² Ω` with the wrong Ω) or a missing
 /// cos θl would far exceed — fails. From the point that sees the cap edge-on, the one
 /// `verify` cannot resolve, this is its density's check.
@@ -332,12 +331,14 @@ fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
     use pathmath::sampling::{Oriented, UniformCone};
     let sphere = SphereLight::new(DVec3::new(50.0, 681.6 - 0.27, 81.6), 600.0).unwrap();
     let (plain, capped) = (Light::Sphere(sphere), smallpt());
-    for p in [
-        Vec3::new(50.0, 1.0, 80.0),
-        Vec3::new(50.0, 75.0, 81.6),
-        Vec3::new(2.0, 40.0, 60.0),
-        Vec3::new(95.0, 78.0, 10.0),
-        Vec3::new(50.0, 81.0, 81.6),
+    // Directions per point: enough that 5 standard errors are about 1 % of the mass or
+    // less (the far points see the cap face-on and need a hundredth of the grazing ones).
+    for (p, n) in [
+        (Vec3::new(50.0, 1.0, 80.0), 400_000u32),
+        (Vec3::new(50.0, 75.0, 81.6), 1_000_000),
+        (Vec3::new(2.0, 40.0, 60.0), 1_000_000),
+        (Vec3::new(95.0, 78.0, 10.0), 15_000_000),
+        (Vec3::new(50.0, 81.0, 81.6), 20_000_000),
     ] {
         let (seen, cone) = (capped.seen_from(p), plain.seen_from(p));
         // The cap's rim: normals at 1 − cos β = 0.27/600 from −y, as points of the sphere.
@@ -361,7 +362,6 @@ fn a_visible_caps_share_of_the_mixture_is_its_branchs_mass() {
         );
         let omega = around.warp.solid_angle() as f64;
         let mut rng = Independent::new(common::stream_seed(503));
-        let n = 20_000_000u32;
         let (mut sum, mut sum2, mut refused) = (0.0f64, 0.0f64, 0u32);
         for i in 0..n {
             rng.start(0, i);

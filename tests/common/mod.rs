@@ -138,3 +138,27 @@ pub fn check_moment(what: &str, exact: f64, scale: f64, x: &mut dyn FnMut() -> f
         "{what}: {mean} ± {se}, closed form {exact}"
     );
 }
+
+/// A mean sized to a resolution (Stein's two-stage design): a pilot of `2¹⁶` draws
+/// estimates the spread σ of `x`, then `n = (σ / se)²` fresh draws — at least `2¹⁶`, at
+/// most `max` — give the mean and its standard error. The pilot's draws are not in the
+/// mean, so the number of draws, chosen from them, does not bias it, and the z-test of the
+/// mean against a closed form keeps its level. `x(i)` is draw `i` (the pilot's are
+/// `i < 2¹⁶`, the mean's from there on). Returns the mean, its standard error and `n`.
+#[allow(dead_code)] // not every test binary sizes its means
+pub fn sized_mean(se: f64, max: u32, mut x: impl FnMut(u32) -> f64) -> (f64, f64, u32) {
+    let pilot = 1u32 << 16;
+    let moments = |range: std::ops::Range<u32>, x: &mut dyn FnMut(u32) -> f64| {
+        let n = range.len() as f64;
+        let (s, s2) = range.fold((0.0, 0.0), |(s, s2), i| {
+            let v = x(i);
+            (s + v, s2 + v * v)
+        });
+        let mean = s / n;
+        (mean, (s2 / n - mean * mean).max(0.0) * n / (n - 1.0))
+    };
+    let (_, var) = moments(0..pilot, &mut x);
+    let n = ((var / (se * se)).ceil() as u32).clamp(pilot, max);
+    let (mean, var) = moments(pilot..pilot + n, &mut x);
+    (mean, (var / n as f64).sqrt(), n)
+}
