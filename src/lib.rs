@@ -28,9 +28,11 @@
 //! | 1.5 | BSDFs: Lambertian, mirror, smooth and rough dielectric, rough conductor (GGX); radiance and importance | [`bsdf`] | `bsdfs`, `pathtracer` | `tests/bsdf.rs` |
 //! | 1.5 | verifying any BSDF in one call ([`testing::verify_bsdf`]): χ², normalisation, weights, energy, reciprocity, finiteness | [`testing`] | `bsdfs` | `tests/bsdf.rs` |
 //! | 1.4, 1.5 | area lights sampled from a shading point: quads (spherical rectangle or area), spheres (cone, visible cap) | [`light`] | `pathtracer` | `tests/light.rs` |
+//! | 1.4, 1.5 | a scene's lights together: the choice of a light (uniform or by power), one sample with its radiance, density and shadow ray, the density MIS needs for a ray that found a light | [`light::Lights`] | `pathtracer`, `bdpt` | `tests/light.rs` |
 //! | 1.5 | where light subpaths start: emission sampling (a point by area, a face, a cosine direction) | [`light::Light::sample_emission`] | `bdpt` | `tests/light.rs`, the `bdpt` example's closed forms |
 //! | 1.4, 1.5 | an environment light: an RGB sky sampled by luminance, for light sampling and escaped rays | [`light::EnvironmentLight`] | `pathtracer --scene sky` | `tests/light.rs`, the `pathtracer` example's white furnace and sky tests |
-//! | 1.5 | where a ray meets a sphere or a quad, and the hit point's error bound | [`shape`] | `pathtracer` | `tests/shape.rs` |
+//! | 1.5 | where a ray meets a sphere or a quad, and the hit point's error bound; a flat list of shapes with payloads | [`shape`] | `pathtracer` | `tests/shape.rs` |
+//! | 1.2, 1.5 | pieces that compose: f32 rays into f64 shapes, spawned rays, grey furnaces of every BSDF wired as a renderer wires them | [`shape`], [`spawn`], [`bsdf`] | `pathtracer` | `tests/compose.rs` |
 //! | 1.2, 1.5 | rays leaving surfaces: origins offset by the hit point's error bound, shadow segments | [`spawn`] | `pathtracer` | `tests/spawn.rs` |
 //! | 1.6 | camera model: pinhole and thin lens | [`camera`] | `camera`, `pathtracer` | `tests/camera.rs` |
 //!
@@ -61,7 +63,7 @@
 //!   | a cone | `cos θmax`, or `1 − cos θmax` where a tiny cone needs the digits (the constructor says which) | `UniformCone::from_cos`, `UniformCone::from_one_minus_cos`, `SphereLight::with_visible_cap(axis, 1 − cos)` |
 //!   | a solid angle | returned in steradians, never as a cone's cosine | `solid_angle::cap(cos)`, `Light::solid_angle(p)` |
 //!   | a density | named by its measure (area, solid angle, the square); 0 outside the support; a pdf function takes what it depends on and nothing else | `cosine_hemisphere_pdf(cos θ)`, `uniform_sphere_pdf()`, `Warp::pdf(point)` |
-//!   | precision | directions, shading points, samples, densities and colours are f32; geometry a caller holds in f64 (scene points, lights, solid angles seen from a point) is `DVec3`/f64; functions that compute in f64 inside take either (`impl Into<DVec3>`) | `QuadLight::new(corner, e0, e1)` (f64), `SphericalTriangle::from_point(p, …)` (either) |
+//!   | precision | directions, shading points, samples, densities and colours are f32; geometry a caller holds in f64 (scene points, lights, solid angles seen from a point) is `DVec3`/f64; functions that compute in f64 inside take either (`impl Into<DVec3>`), and a direction they take may have any length — an f32 direction the library hands out goes in as it is (see below) | `QuadLight::new(corner, e0, e1)` (f64), `SphericalTriangle::from_point(p, …)`, `Shapes::intersect(origin, direction, t_max)` (either) |
 //!   | bad input | a constructor of what comes from data (a scene, a table) returns `Result` or `Option` and says why; one whose bad input is a programming error panics with the reason; where both forms exist the fallible one is `try_new` (`try_<name>` beside a named constructor) and the panicking one panics with the same message; a hot-loop function `debug_assert!`s its preconditions or rejects them, and documents what release builds return | `QuadLight::new` (`LightError`), `UniformCone::from_cos` (panics), `RoughConductor::try_new` (`BsdfError`) beside `RoughConductor::new` (panics), `cap(cos)`, `Bsdf::sample` (`None` for NaN) |
 //!
 //!   **Which constructor to call.** A value read from a scene file or typed by a user
@@ -71,6 +73,18 @@
 //!   there is a bug, and the panic says which parameter. `new` is
 //!   `try_new(..).unwrap_or_else(|e| panic!("{e}"))`, so the two accept exactly the same
 //!   values; the [`bsdf`] module docs give the BSDFs' ranges.
+//!
+//!   **What one function returns, the next accepts.** A direction the library hands out
+//!   — [`camera::Camera::ray`], [`spawn::spawn_ray`], [`frame::Frame::to_world`], a warp —
+//!   is f32 and unit only to f32's rounding, ~10⁻⁷: in f64 it is not unit. Whatever takes
+//!   it in f64 takes it as it is (`impl Into<DVec3>`: an f32 converts to f64 exactly)
+//!   and does not assume `|d| = 1`: the shapes keep `a = d·d` in their quadratic, so the
+//!   ray intersected is the caller's ray, and the hit point is inside the error bound it
+//!   reports. Renormalising in f64 would silently change the ray instead; assuming unit
+//!   length puts the point 10⁻⁷ t off the surface, where a spawned ray starts on the wrong
+//!   side (`tests/compose.rs` wires the pieces as a renderer would and checks it). Shadow
+//!   rays follow the same rule end to end: two f32 surface points, their exact f64
+//!   difference, f64 intersections up to [`spawn::SEGMENT_T_MAX`].
 //!
 //!   Each warp has one free function for the hot loop (`cosine_hemisphere(u)` with
 //!   `cosine_hemisphere_pdf(cos θ)`, the names of the 0.1 contract) and a type that
