@@ -106,7 +106,7 @@ use crate::sampling::{
     uniform_sphere,
 };
 use crate::shape::{Quad, Shape, ShapeError, Sphere};
-use crate::solid_angle::sphere_cone_seen_from;
+use crate::solid_angle::{one_minus_cos_from_sin2, sphere_cone_seen_from};
 
 /// The probability of drawing from the whole cone when a sphere light has a visible cap.
 pub const DEFENSIVE: f64 = 0.1;
@@ -379,10 +379,16 @@ impl SphereLight {
     /// ([`crate::solid_angle::sphere_cone_seen_from`]), at least the smallest normal f32,
     /// so that a sphere too far to resolve is still a cone.
     fn cone(&self, p: DVec3) -> Oriented<UniformCone> {
-        let omc = sphere_cone_seen_from(p, self.centre(), self.radius());
-        let omc = omc.min(1.0).max(f32::MIN_POSITIVE as f64);
-        let axis = (self.centre() - p).normalize().as_vec3();
-        Oriented::new(UniformCone::from_one_minus_cos(omc as f32), axis)
+        let to = self.centre() - p;
+        let d = to.length();
+        // sin θmax = r/d: the sphere's cone (`solid_angle::sphere_cone_seen_from`, with the
+        // distance it also needs for the axis).
+        let omc = one_minus_cos_from_sin2((self.radius() / d).powi(2));
+        let omc = omc.max(f32::MIN_POSITIVE as f64);
+        Oriented::new(
+            UniformCone::from_one_minus_cos(omc as f32),
+            (to / d).as_vec3(),
+        )
     }
 
     /// Where the unit direction `d` from `o` first meets the sphere: from outside the

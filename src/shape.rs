@@ -192,20 +192,25 @@ impl Sphere {
         t_max: f64,
     ) -> Option<f64> {
         let (origin, d) = (origin.into(), direction.into());
+        let a = d.length_squared();
+        self.root_times_a(origin, d, a, t_max * a).map(|ta| ta / a)
+    }
+
+    /// `a t` for the nearest root `t` of the ray's quadratic with `a t ∈ (0, ta_max)`, `a =
+    /// d·d` given: what [`Sphere::intersect`] divides by `a` — and a list of spheres, whose
+    /// rays share `a`, compares without dividing. A zero direction (`a = 0`) has the root
+    /// 0, which is refused.
+    #[inline(always)]
+    fn root_times_a(&self, origin: DVec3, d: DVec3, a: f64, ta_max: f64) -> Option<f64> {
         let oc = self.centre - origin;
-        let (a, b) = (d.length_squared(), d.dot(oc));
+        let b = d.dot(oc);
         let disc = b * b - a * (oc.length_squared() - self.radius * self.radius);
         if !(disc >= 0.0) {
             return None;
         }
         let s = disc.sqrt();
-        // Also refused: a zero direction's 0/0.
-        let t = if b - s > 0.0 {
-            (b - s) / a
-        } else {
-            (b + s) / a
-        };
-        (t > 0.0 && t < t_max).then_some(t)
+        let ta = if b - s > 0.0 { b - s } else { b + s };
+        (ta > 0.0 && ta < ta_max).then_some(ta)
     }
 
     /// The point at `t` along the ray (from [`Sphere::intersect`]), with its error bound,
@@ -544,12 +549,15 @@ impl<T> Shapes<T> {
         t_max: f64,
     ) -> Option<(usize, f64)> {
         let (origin, direction) = (origin.into(), direction.into());
-        let (mut t_best, mut best) = (t_max, None);
+        // The spheres compare their roots times a = d·d, which they share: one division.
+        let a = direction.length_squared();
+        let (mut ta_best, mut best) = (t_max * a, None);
         for &(k, ref s) in &self.spheres {
-            if let Some(t) = s.intersect(origin, direction, t_best) {
-                (t_best, best) = (t, Some(k));
+            if let Some(ta) = s.root_times_a(origin, direction, a, ta_best) {
+                (ta_best, best) = (ta, Some(k));
             }
         }
+        let mut t_best = if best.is_some() { ta_best / a } else { t_max };
         for &(k, ref q) in &self.quads {
             if let Some(t) = q.intersect(origin, direction, t_best) {
                 (t_best, best) = (t, Some(k));
@@ -591,25 +599,40 @@ impl<T> Shapes<T> {
     ) -> bool {
         let (o, d) = (origin.into(), direction.into());
         let other = |k: usize| Some(k) != skip;
+        let a = d.length_squared();
         self.spheres
             .iter()
-            .any(|&(k, ref s)| other(k) && s.intersect(o, d, t_max).is_some())
+            .any(|&(k, ref s)| other(k) && s.root_times_a(o, d, a, t_max * a).is_some())
             || self
                 .quads
                 .iter()
                 .any(|&(k, ref q)| other(k) && q.intersect(o, d, t_max).is_some())
     }
 
-    /// Whether nothing blocks the segment between two surface points, each pushed off its
-    /// own surface towards the other ([`SurfacePoint::segment_to`]): the shadow ray of
-    /// next-event estimation or of a connection between two path vertices. `skip` is a
-    /// shape the segment may ignore (the light it ends on; with both ends pushed off,
-    /// neither end's surface is met before [`crate::spawn::SEGMENT_T_MAX`] anyway).
+    /// Whether nothing blocks the segment between two surface points: the shadow ray of
+    /// next-event estimation or of a connection between two path vertices. `from` is
+    /// pushed off its surface towards `to` ([`crate::spawn::offset_ray_origin`]); `to`
+    /// lies on the shape `to_shape` if the caller knows which (a light sample's shape),
+    /// and that shape is then left out of the test — a convex shape cannot block the way
+    /// to its own first point — and `to` kept where it is; otherwise (`None`) `to` is
+    /// pushed off its own surface towards `from` too ([`SurfacePoint::segment_to`]). Either
+    /// way the segment is tested in f64 up to [`crate::spawn::SEGMENT_T_MAX`] of its length.
     #[inline]
     #[must_use]
-    pub fn unoccluded(&self, from: &SurfacePoint, to: &SurfacePoint, skip: Option<usize>) -> bool {
-        let (origin, d) = from.segment_to(to);
-        !self.any_hit(origin, d, SEGMENT_T_MAX, skip)
+    pub fn unoccluded(
+        &self,
+        from: &SurfacePoint,
+        to: &SurfacePoint,
+        to_shape: Option<usize>,
+    ) -> bool {
+        let (origin, d) = match to_shape {
+            Some(_) => {
+                let origin = from.spawn_ray(to.point - from.point).origin;
+                (origin, to.point.as_dvec3() - origin.as_dvec3())
+            }
+            None => from.segment_to(to),
+        };
+        !self.any_hit(origin, d, SEGMENT_T_MAX, to_shape)
     }
 
     /// Whether the ray leaving `from` in the unit direction `w` (pushed off by

@@ -119,7 +119,18 @@ pub fn sphere_cone_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
     }
     // r/d first, then square: r² or d² alone could overflow or underflow.
     let s = radius / d;
-    s * s / (1.0 + (1.0 - s * s).sqrt())
+    one_minus_cos_from_sin2(s * s)
+}
+
+/// `1 − cos θ` from `sin² θ` ∈ [0, 1] for θ ≤ π/2, in f64: `sin²θ / (1 + √(1 − sin²θ))`,
+/// `1 − cos θ` multiplied out by `(1 + cos θ) / (1 + cos θ)`, so that a tiny cone keeps its
+/// digits (`1 − √(1 − s²)` would cancel to 0 below s² ≈ 10⁻¹⁶). The cone of a sphere seen
+/// from outside ([`sphere_cone_seen_from`]) and [`cap_from_sin2`]'s formula.
+#[inline]
+#[must_use]
+pub fn one_minus_cos_from_sin2(sin2_theta: f64) -> f64 {
+    let s2 = sin2_theta.clamp(0.0, 1.0);
+    s2 / (1.0 + (1.0 - s2).sqrt())
 }
 
 /// Solid angle subtended at `p` by the planar triangle `v0 v1 v2`, in f64, by the general

@@ -129,6 +129,9 @@ pub struct Lights {
     by_shape: Vec<u32>,
     /// `None`: uniform choice.
     table: Option<AliasTable>,
+    /// Per area light, the largest coordinate magnitude of its geometry (for the error
+    /// bound of a sampled point).
+    sizes: Vec<f64>,
 }
 
 impl Lights {
@@ -175,11 +178,13 @@ impl Lights {
                 Some(AliasTable::new(&powers).map_err(|_| LightError::Power)?)
             }
         };
+        let sizes = area.iter().map(|a| size(&a.light)).collect();
         Ok(Lights {
             area,
             sky,
             by_shape,
             table,
+            sizes,
         })
     }
 
@@ -298,22 +303,13 @@ impl Lights {
         };
         let s = a.light.sample(p, u)?;
         let pdf = s.pdf * probability;
-        let (normal, size) = match &a.light {
-            Light::Quad(q) => {
-                let (e0, e1) = q.quad().edges();
-                let size = q.quad().corner().abs().max_element()
-                    + e0.abs().max_element()
-                    + e1.abs().max_element();
-                (q.normal(), size)
-            }
-            Light::Sphere(s_) => (
-                (s.point - s_.centre()) / s_.radius(),
-                s_.centre().abs().max_element() + s_.radius(),
-            ),
+        let normal = match &a.light {
+            Light::Quad(q) => q.normal(),
+            Light::Sphere(sphere) => (s.point - sphere.centre()) / sphere.radius(),
         };
         let front = s.wi.as_dvec3().dot(normal) < 0.0;
-        let end =
-            SurfacePoint::from_f64(s.point, s.point.abs().max_element() + size, normal, front);
+        let magnitude = s.point.abs().max_element() + self.sizes[k];
+        let end = SurfacePoint::from_f64(s.point, magnitude, normal, front);
         (pdf > 0.0 && pdf.is_finite()).then_some(LiSample {
             wi: s.wi,
             radiance: a.radiance,
@@ -353,6 +349,18 @@ impl Lights {
                 .as_ref()
                 .map_or(Vec3::ZERO, |sky| sky.radiance_and_pdf(wi).0),
         }
+    }
+}
+
+/// The largest coordinate magnitude of a light's geometry: a quad's corner and edges, a
+/// sphere's centre and radius.
+fn size(light: &Light) -> f64 {
+    match light {
+        Light::Quad(q) => {
+            let (e0, e1) = q.quad().edges();
+            q.quad().corner().abs().max_element() + e0.abs().max_element() + e1.abs().max_element()
+        }
+        Light::Sphere(s) => s.centre().abs().max_element() + s.radius(),
     }
 }
 
