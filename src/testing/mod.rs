@@ -60,6 +60,7 @@ mod bsdf;
 mod charts;
 mod chi_square;
 mod cubature;
+mod integrator;
 mod jacobian;
 mod pointwise;
 mod quadrature;
@@ -70,6 +71,10 @@ pub use bsdf::{
     Agreement, BsdfChecks, BsdfVerification, DirectionReport, ReciprocityReport, verify_bsdf,
 };
 pub use chi_square::{ChiSquareConfig, ChiSquareReport, chi_square, chi_square_discrete};
+pub use integrator::{
+    ClosedForm, IntegratorChecks, IntegratorVerification, Material, RegionReport, Scene,
+    SceneReport, analytic_scenes, reference_radiance, verify_integrator, verify_integrator_on,
+};
 pub use jacobian::{JacobianReport, jacobian, jacobian_adaptive};
 pub use pointwise::{
     FinitenessReport, PositivityReport, WorstCase, finiteness, positivity, round_trip,

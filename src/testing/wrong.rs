@@ -7,6 +7,8 @@ use crate::sampling::{
     Domain, UniformHemisphere, Warp, cosine_hemisphere, invert_cosine_hemisphere,
 };
 
+pub mod integrators;
+
 /// Cosine-weighted samples scored with the uniform hemisphere's pdf: it still
 /// integrates to 1, so only the chi-square and Jacobian checks can see it.
 #[derive(Clone, Copy, Debug, Default)]
