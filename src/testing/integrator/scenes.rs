@@ -278,10 +278,7 @@ fn furnace_sphere(
 /// camera ray's incidence.
 fn grey_glass() -> Scene {
     let s = f64::from(GREY.x);
-    let glass = Scaled {
-        bsdf: Dielectric::new(ETA as f32),
-        scale: GREY,
-    };
+    let glass = Scaled::new(Dielectric::new(ETA as f32), GREY);
     furnace_sphere("grey furnace: glass", 32, glass, move |cos| {
         let r = fresnel(cos, ETA);
         let t = 1.0 - r;
