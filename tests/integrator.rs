@@ -41,9 +41,9 @@ fn the_reference_integrator_passes() {
 }
 
 /// Every wrong integrator fails with the defaults, and fails in the scene the table
-/// names by a bias (its comparisons fail, not only its resolution). The smallest whole-image bias seen in the named scenes is 10 % (the MIS weight
-/// without the selection probability, 92 standard errors): no mistake of the table is
-/// near the edge.
+/// names by a bias (its comparisons fail, not only its resolution). The smallest
+/// whole-image bias in a named scene is 9.9 % (the MIS weight without the selection
+/// probability, 91 standard errors): no mistake of the table is near the edge.
 #[test]
 fn every_wrong_integrator_fails_where_the_table_says() {
     let checks = IntegratorChecks::default();

@@ -1,8 +1,8 @@
-//! [`verify_integrator`]: a user's integrator against scenes whose images are known in
-//! closed form, ray by ray, region by region, at a family-wise level.
-//!
-//! (The full account — the scenes, why each exposes which bug, and the detection table —
-//! is in the docs below and in the book, chapter 1.5, "Verifying an integrator".)
+//! [`verify_integrator`]: a renderer's integrator checked in one call against ten scenes
+//! whose images are known in closed form (the scenes: `integrator/scenes.rs`; the
+//! harness's own path tracer and the switches of the wrong ones: `integrator/reference.rs`).
+//! The public docs are on [`verify_integrator`]; the book's chapter 1.5, "Verifying an
+//! integrator", derives every closed form and says why each scene exposes which mistake.
 
 use std::fmt;
 
@@ -26,19 +26,23 @@ pub use scenes::{ClosedForm, Material, Scene, analytic_scenes};
 ///   (other verifications sharing the level). With the ten analytic scenes that is 170
 ///   comparisons, each at `α_c = 1 − 0.99^(1/170) = 5.9·10⁻⁵`: `|z| ≤ 4.02`.
 /// * **Standard errors** from the spread of the residuals `L − L_exact` of every path of
-///   a region (a region holds 8 × 8 pixels of 4 to 32 paths each: 256 to 2048 paths), not
-///   of a pixel's: a pixel's few paths can all take the same value (a roulette path is
-///   worth 0 or `L/q`) and understate its variance, and there the residual's variance
-///   is that of the whole region, by as many paths as the normal approximation needs.
+///   a region (8 × 8 pixels of 4 to 512 paths each: 256 to 32 768 paths), not of a
+///   pixel's: a pixel's few paths can all take the same value (a roulette path is worth
+///   0 or `L/q`) and understate its variance, and the region's residuals have the
+///   region's variance, from as many paths as the normal approximation needs.
 /// * **Resolution**: a scene whose whole-image comparison could miss a bias of
 ///   [`IntegratorChecks::resolution`] = 2 % of its mean (at 99 % power, a bias of
-///   `(z_c + 2.33)` standard errors) fails as not resolved: a verification too noisy to
-///   see that checks nothing. Raise [`IntegratorChecks::effort`] for a noisier
-///   integrator.
-/// * **Rounding**: the residual may also be off by 10⁻⁵ of the value compared, for the
-///   f32 arithmetic of a path and of the closed form's f32 parts (Lambert's formula, the
-///   sphere's irradiance: their f64 results rounded once; a path of a few dozen f32
-///   products: ~10⁻⁶). It is below every scene's resolution by a factor of ≥ 100.
+///   `(z_c + 2.33)` standard errors plus the allowance) fails as not resolved: a
+///   verification too noisy to see that checks nothing. (An estimator without light
+///   sampling is that noisy on the direct scenes; raise [`IntegratorChecks::effort`].)
+/// * **Allowance**: a comparison also allows 0.05 % of the value compared (the region's
+///   mean closed form, or the scene's if larger), a tenth of the smallest bias worth
+///   catching (0.5 % of a mean). It covers the f32 arithmetic of a path and of the
+///   closed forms' f32 parts (~10⁻⁶), and regions whose paths are nearly all exact: the
+///   sky seen from inside the glass is 2.25 along all but a few paths in 10⁴ (those that
+///   reflect inside twice and meet roulette), so the region's standard error is ~10⁻⁵ of
+///   its value and its mean, made by a handful of rare paths, is far from normal; there a
+///   deviation of 10⁻⁴ is many "standard errors" and no bias at all.
 /// * **Seeds**: [`IntegratorChecks::seed`] randomises every scene's samplers; the
 ///   default is fixed, so that a run is deterministic.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -388,18 +392,113 @@ const POWER_Z: f64 = 2.326_347_874_040_841;
 /// The allowance, as a fraction of the value compared (see [`IntegratorChecks`]).
 const ALLOWANCE: f64 = 5e-4;
 
-/// Verifies an integrator on the [`analytic_scenes`]: renders each at its size and paths
-/// per pixel (times [`IntegratorChecks::effort`]), and compares the estimate with the
-/// scene's closed form over the whole image and region by region (see
-/// [`IntegratorChecks`] for the statistics).
+/// Verifies an integrator — yours — in one call: renders the ten [`analytic_scenes`],
+/// whose images are known in closed form, with it, and compares every path with the
+/// closed form along its camera ray, over each whole image and region by region, at a
+/// family-wise level ([`IntegratorChecks`] derives the defaults).
+/// [`wrong::integrators`](crate::testing::wrong::integrators) holds deliberately wrong
+/// integrators that show what it catches; the book's chapter 1.5, "Verifying an
+/// integrator", derives every closed form and says why each scene exposes which mistake.
 ///
-/// `estimator(scene, ray, sampler, choices)` returns the radiance arriving along the
-/// camera ray `ray` of `scene`. `sampler` is positioned at the pixel's sample, past the
-/// four dimensions the camera took (film offset and lens); `choices` is positioned at
-/// the same sample, for the discrete choices of a path (which light, which lobe,
-/// roulette) if the integrator keeps them apart from the sampler's dimensions. Both are
-/// [`Independent`]s: every number is independent of every other, which the standard
-/// errors rely on.
+/// An integrator is a function of the scene, the camera ray and two samplers that
+/// returns the radiance along the ray:
+///
+/// ```no_run
+/// use pathmath::camera::Ray;
+/// use pathmath::glam::Vec3;
+/// use pathmath::sequence::{Independent, Sampler};
+/// use pathmath::testing::{IntegratorChecks, Scene, verify_integrator};
+///
+/// fn my_radiance(scene: &Scene, ray: Ray, sampler: &mut dyn Sampler, choices: &mut Independent) -> Vec3 {
+///     // scene.shapes (with each shape's BSDF), scene.lights, sampler.next_2d(), …
+/// # let _ = (scene, ray, sampler, choices); Vec3::ZERO
+/// }
+/// let report = verify_integrator(my_radiance, &IntegratorChecks::default());
+/// assert!(report.passed(), "{report}"); // names each failing scene and its bias
+/// ```
+///
+/// # The scenes
+///
+/// Built from the library's own types ([`Scene`]: [`Shapes`](crate::shape::Shapes) whose
+/// payload is the [`Material`], [`Lights`](crate::light::Lights), a pinhole
+/// [`Camera`]), each 32 × 32 pixels, with the radiance along every camera ray in closed
+/// form ([`Scene::expected`]), computed in f64 from the scene's numbers — never by the
+/// geometry code or an estimator:
+///
+/// | scene | what it is | the closed form along a camera ray |
+/// |---|---|---|
+/// | grey furnace: Lambertian | a sphere of albedo ½ under a constant sky of radiance 1 | ½ on the sphere (it is convex: every reflected ray escapes to the sky), 1 beside it |
+/// | grey furnace: mirror | the same, a mirror of reflectance ½ | ½ |
+/// | grey furnace: glass | smooth glass (η = 1.5) scaled by s = ½ | `s R + s² T² / (1 − s R)`, R the Fresnel reflectance at the ray's incidence (inside, every chord meets the surface at the angle of refraction) |
+/// | grey furnace: rough gold | GGX, α = 0.3 | the directional albedo at the incidence, by quadrature of `eval · cos` |
+/// | white furnace: glass and a mirror | a white floor, Lambertian sphere, mirror and glass under a sky of 1 | 1 (nothing absorbs) |
+/// | white furnace seen from inside glass | the eye at the centre of a glass sphere, white objects outside | η² = 2.25 (radiance over η² is what is conserved) |
+/// | closed furnace | the eye inside a sphere of albedo 0.8 that emits 1 | `1/(1 − ρ)` = 5 |
+/// | direct: a quad light behind a screen | a floor (ρ = ½) under a quad light, a black screen hiding 20–80 % of it | `ρ E/π`, E by Lambert's formula of the light less the screen's shadow |
+/// | direct: a quad light and a sphere light | a floor under both, each chosen with probability ½ | `ρ (E_quad + E_sphere)/π` |
+/// | direct: a sky with a sun | a floor under a sky of ½ with a cap of 200 (0.030 sr) | `ρ (π L_sky + π L_sun sin² θs cos θsun)/π` |
+///
+/// # What the estimator gets
+///
+/// `estimator(scene, ray, sampler, choices)`: the [`Scene`], a camera ray through the
+/// pixel (the film offset uniform in the pixel), and two [`Independent`] samplers
+/// positioned at that pixel's sample — `sampler` past the four dimensions the camera
+/// took (film offset and lens), `choices` for discrete decisions if the integrator keeps
+/// them apart. Every number is independent of every other, which the standard errors
+/// rely on. The estimator must be `Sync` (with the `parallel` feature the rows of a film
+/// run on every core; the result does not depend on the threads).
+///
+/// # How it decides
+///
+/// For every path the harness keeps the residual `L − L_exact` (the mean of the three
+/// channels) of the ray it traced — no quadrature over pixels, no reference image — and
+/// compares the mean residual with 0 over each scene's whole image and over each of its
+/// 4 × 4 regions, with standard errors from the spread of the residuals of all the paths
+/// in it: 170 comparisons, each at the Šidák-corrected level of α = 1 % for the run
+/// (`|z| ≤ 4.02`), plus an allowance of 0.05 % of the value ([`IntegratorChecks`]
+/// derives each choice). A scene also fails if any path is NaN, infinite or negative, or
+/// if its whole-image comparison could not see a bias of 2 % (at 99 % power): a
+/// verification too noisy to see anything checks nothing. With the reference
+/// integrator's variance the smallest whole-image biases the scenes detect at 99 % power
+/// are 0.5–1.0 % of their means, and 3–7 % of a region's:
+///
+/// | scene | paths | standard error | detects |
+/// |---|---|---|---|
+/// | grey furnace: Lambertian | 32 768 | 0.076 % | 0.53 % |
+/// | grey furnace: mirror | 4 096 | 0 (every path is exact) | 0.05 % |
+/// | grey furnace: glass | 32 768 | 0.090 % | 0.62 % |
+/// | grey furnace: rough gold | 98 304 | 0.087 % | 0.60 % |
+/// | white furnace: glass and a mirror | 49 152 | 0.092 % | 0.63 % |
+/// | white furnace seen from inside glass | 65 536 | 0.091 % | 0.63 % |
+/// | closed furnace | 524 288 | 0.109 % | 0.74 % |
+/// | direct: a quad light behind a screen | 524 288 | 0.156 % | 1.04 % |
+/// | direct: a quad light and a sphere light | 524 288 | 0.117 % | 0.79 % |
+/// | direct: a sky with a sun | 524 288 | 0.105 % | 0.72 % |
+///
+/// (A noisier integrator's are larger: the report prints its own.) That is 2.4 million
+/// paths, and a run takes as long as the integrator takes to trace them (plus a
+/// fraction of a second for the closed forms, and once for building the scenes): at
+/// about a microsecond per path, as the reference ([`reference_radiance`]) takes, a few
+/// seconds on one core.
+///
+/// # The detection table
+///
+/// Each of [`WrongIntegrator`](crate::testing::wrong::integrators::WrongIntegrator) is
+/// the reference with one mistake; each fails with the defaults (`tests/integrator.rs`),
+/// in the scene built to catch it:
+///
+/// | mistake | caught by | bias there (z) |
+/// |---|---|---|
+/// | the MIS weight without the light's selection probability | direct: a quad light and a sphere light | −9.9 % (−91) |
+/// | emission counted by next-event estimation and again by the BSDF-sampled hit | direct: a quad light and a sphere light (and 7 others) | +100 % (+284) |
+/// | roulette without 1/q | closed furnace (and the glass furnaces) | −42 % (−3023) |
+/// | a refraction without η² (importance weights on the eye path) | white furnace seen from inside glass | −55 % (−1365) |
+/// | a shadow ray that ignores occluders | direct: a quad light behind a screen (and the white furnaces) | +98 % (+931) |
+/// | a shadow ray blocked by the light it aims at | direct: a quad light behind a screen (and the other area lights) | −98 % (−1173) |
+/// | the cosine forgotten in next-event estimation | direct: a sky with a sun (and 7 others) | +24 % (+195) |
+/// | a path that stops at the first delta bounce | grey furnace: mirror (and the other delta scenes) | −42 % (−77; −100 % where the sphere fills a region) |
+///
+/// # A wrong integrator
 ///
 /// ```
 /// use pathmath::testing::{IntegratorChecks, verify_integrator, wrong::integrators::WrongIntegrator};

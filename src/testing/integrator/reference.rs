@@ -30,7 +30,7 @@ const MAX_DEPTH: u32 = 1000;
 /// (next-event estimation) weighted by the power heuristic, and, one bounce later, the
 /// emission its BSDF sample hits, weighted by the complementary heuristic; the two
 /// weights sum to 1 for every direction. After a delta bounce (and at the camera) only
-/// the second can see light, with weight 1. After [`RR_DEPTH`] bounces a path survives
+/// the second can see light, with weight 1. After three bounces a path survives
 /// with probability `q = min(0.95, max of its throughput)` and is divided by `q`; the
 /// throughput roulette looks at leaves out the η² that radiance gains and loses across
 /// refractions (pbrt-v4's `etaScale`).

@@ -117,8 +117,10 @@ impl Scene {
 }
 
 /// The harness's analytic scenes, built on first use (the rough conductor's albedo table
-/// is the only part that takes time, a few hundredths of a second). See the
-/// [module docs](super) for each scene's closed form and what it exposes.
+/// is the only part that takes time, a fraction of a second). See
+/// [`verify_integrator`](crate::testing::verify_integrator)'s module docs and the book's
+/// chapter 1.5, "Verifying an integrator", for each scene's closed form and what it
+/// exposes.
 #[must_use]
 pub fn analytic_scenes() -> &'static [Scene] {
     static SCENES: OnceLock<Vec<Scene>> = OnceLock::new();

@@ -4,16 +4,16 @@
 //! its defaults; the table says which scenes catch it (`tests/integrator.rs` checks
 //! that each fails, and fails there).
 //!
-//! | mistake | what it does | caught by |
-//! |---|---|---|
-//! | [`MisWithoutSelectionProbability`](WrongIntegrator::MisWithoutSelectionProbability) | a BSDF-sampled hit's MIS weight uses the light's own density, without the probability of choosing the light | the quad and sphere lights (each chosen with probability ½) |
-//! | [`EmissionCountedTwice`](WrongIntegrator::EmissionCountedTwice) | next-event estimation and BSDF-sampled hits both count the light, neither weighted | every scene with a light a surface can sample |
-//! | [`RouletteWithoutOneOverQ`](WrongIntegrator::RouletteWithoutOneOverQ) | a path that survives roulette is not divided by its probability of surviving | the closed furnace, the white furnaces |
-//! | [`RefractionWithoutEta2`](WrongIntegrator::RefractionWithoutEta2) | the eye path takes the importance weights of a refraction (no η²) | the furnace seen from inside glass |
-//! | [`ShadowRayIgnoresOccluders`](WrongIntegrator::ShadowRayIgnoresOccluders) | every light sample counts as visible | the quad light behind a screen |
-//! | [`ShadowRayBlockedByItsLight`](WrongIntegrator::ShadowRayBlockedByItsLight) | the shadow ray runs past the light's point and meets the light | every scene with an area light |
-//! | [`NeeWithoutCosine`](WrongIntegrator::NeeWithoutCosine) | the light sample's `|cos θi|` is left out | every scene with light sampling |
-//! | [`StopsAtFirstDelta`](WrongIntegrator::StopsAtFirstDelta) | a path ends at a mirror or glass (no light sample can be taken there) | the grey mirror and glass furnaces, the white furnaces |
+//! | mistake | what it does | caught by (named by [`caught_by`](WrongIntegrator::caught_by)) | and by |
+//! |---|---|---|---|
+//! | [`MisWithoutSelectionProbability`](WrongIntegrator::MisWithoutSelectionProbability) | a BSDF-sampled hit's MIS weight uses the light's own density, without the probability of choosing the light | direct: a quad light and a sphere light (the only scene of two lights) | — |
+//! | [`EmissionCountedTwice`](WrongIntegrator::EmissionCountedTwice) | next-event estimation and BSDF-sampled hits both count the light, neither weighted | direct: a quad light and a sphere light | every scene where a surface samples a light |
+//! | [`RouletteWithoutOneOverQ`](WrongIntegrator::RouletteWithoutOneOverQ) | a path that survives roulette is not divided by its probability of surviving | closed furnace | the scenes with glass |
+//! | [`RefractionWithoutEta2`](WrongIntegrator::RefractionWithoutEta2) | the eye path takes the importance weights of a refraction (no η²) | white furnace seen from inside glass | — (entering and leaving glass, the factors cancel) |
+//! | [`ShadowRayIgnoresOccluders`](WrongIntegrator::ShadowRayIgnoresOccluders) | every light sample counts as visible | direct: a quad light behind a screen | the white furnaces |
+//! | [`ShadowRayBlockedByItsLight`](WrongIntegrator::ShadowRayBlockedByItsLight) | the shadow ray runs past the light's point and meets the light | direct: a quad light behind a screen | the other scenes of area lights |
+//! | [`NeeWithoutCosine`](WrongIntegrator::NeeWithoutCosine) | the light sample's cosine is left out | direct: a sky with a sun | every scene where a surface samples a light |
+//! | [`StopsAtFirstDelta`](WrongIntegrator::StopsAtFirstDelta) | a path ends at a mirror or glass (no light sample can be taken there) | grey furnace: mirror | the scenes with glass |
 //!
 //! [`verify_integrator`]: crate::testing::verify_integrator
 
