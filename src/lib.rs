@@ -148,6 +148,8 @@ pub mod book {
     pub struct Ch1_4QmcMis;
     #[doc = include_str!("../docs/src/ch1-5-rendering-equation.md")]
     pub struct Ch1_5RenderingEquation;
+    #[doc = include_str!("../docs/src/ch1-5-verifying-an-integrator.md")]
+    pub struct Ch1_5VerifyingAnIntegrator;
     #[doc = include_str!("../docs/src/ch1-5-bsdfs.md")]
     pub struct Ch1_5Bsdfs;
     #[doc = include_str!("../docs/src/ch1-5-bdpt.md")]
