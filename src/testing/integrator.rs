@@ -155,10 +155,11 @@ impl RegionReport {
         }
     }
 
-    /// Paths were compared, every number is finite, and `|bias| ≤ tolerance`.
+    /// At least two paths were compared (one has no spread), every number is finite, and
+    /// `|bias| ≤ tolerance`.
     #[must_use]
     pub fn passed(&self) -> bool {
-        self.samples > 0
+        self.samples > 1
             && self.mean.is_finite()
             && self.expected.is_finite()
             && self.se.is_finite()
@@ -202,7 +203,7 @@ impl SceneReport {
     /// The whole-image comparison can see a bias of [`SceneReport::resolution`].
     #[must_use]
     pub fn resolved(&self) -> bool {
-        self.image.samples > 0 && self.detectable <= self.resolution
+        self.image.samples > 1 && self.detectable <= self.resolution
     }
 
     /// A comparison failed: the estimate is off its closed form (over the whole image or
@@ -434,7 +435,7 @@ const ALLOWANCE: f64 = 5e-4;
 /// | white furnace: glass and a mirror | a white floor, Lambertian sphere, mirror and glass under a sky of 1 | 1 (nothing absorbs) |
 /// | white furnace seen from inside glass | the eye at the centre of a glass sphere, white objects outside | η² = 2.25 (radiance over η² is what is conserved) |
 /// | closed furnace | the eye inside a sphere of albedo 0.8 that emits 1 | `1/(1 − ρ)` = 5 |
-/// | direct: a quad light behind a screen | a floor (ρ = ½) under a quad light, a black screen hiding 20–80 % of it | `ρ E/π`, E by Lambert's formula of the light less the screen's shadow |
+/// | direct: a quad light behind a screen | a floor (ρ = ½) under a quad light, a black screen hiding 18–82 % of its area from the floor the camera sees | `ρ E/π`, E by Lambert's formula of the light less the screen's shadow |
 /// | direct: a quad light and a sphere light | a floor under both, each chosen with probability ½ | `ρ (E_quad + E_sphere)/π` |
 /// | direct: a sky with a sun | a floor under a sky of ½ with a cap of 200 (0.030 sr) | `ρ (π L_sky + π L_sun sin² θs cos θsun)/π` |
 ///

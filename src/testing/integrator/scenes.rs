@@ -487,9 +487,9 @@ const SCREENED_LIGHT: (f64, [f64; 2], [f64; 2], f32) = (1.2, [-0.5, 0.5], [-0.4,
 /// The black screen between it and the floor, at height 1.
 const SCREEN: (f64, [f64; 2], [f64; 2]) = (1.0, [0.0, 2.0], [-2.0, 2.0]);
 
-/// A Lambertian floor (ρ = ½) under a quad light, half of which a black screen hides
-/// from every point of the floor the camera sees (from 20 % to 80 % of it, across the
-/// image): the visible part of the light is the light less the screen's shadow on the
+/// A Lambertian floor (ρ = ½) under a quad light, part of which a black screen hides
+/// from every point of the floor the camera sees (from 18 % to 82 % of its area, across
+/// the image): the visible part of the light is the light less the screen's shadow on the
 /// light's plane seen from the floor point — both rectangles, so Lambert's formula
 /// gives `E = E(light) − E(light ∩ shadow)`.
 fn quad_behind_screen() -> Scene {
