@@ -20,12 +20,13 @@ use glam::{Vec2, Vec3};
 use pathmath::bsdf::{Bsdf, importance_factor};
 use pathmath::camera::Ray;
 use pathmath::frame::Frame;
+use pathmath::light::Lights;
 use pathmath::mis::power_heuristic;
 use pathmath::sequence::{Independent, Sampler};
-use pathmath::shape::SurfacePoint;
+use pathmath::shape::{Shapes, SurfacePoint};
 
 use crate::film::Estimator;
-use crate::scenes::Scene;
+use crate::scenes::{Material, Scene};
 
 /// How a path finds light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -59,18 +60,19 @@ pub struct PathTracer<'a> {
 impl Estimator for PathTracer<'_> {
     type Scratch = ();
     fn radiance<S: Sampler>(&self, ray: Ray, s: &mut S, c: &mut Independent, _: &mut ()) -> Vec3 {
-        radiance(self.scene, &self.integrator, ray, s, c)
+        let scene = (&self.scene.shapes, &self.scene.lights);
+        radiance(scene, &self.integrator, ray, s, c)
     }
 }
 
-/// The radiance arriving along `ray`, one path of at most `max_depth` bounces, found by
-/// `strategy`. Each bounce takes four dimensions from `sampler`, already positioned at
+/// The radiance arriving along `ray` in the scene of `shapes` (each carrying its BSDF) and
+/// `lights`, one path of at most `max_depth` bounces, found by `strategy`. Each bounce takes four dimensions from `sampler`, already positioned at
 /// this pixel sample after the camera's four: the light sample's and the BSDF sample's
 /// 2-D points. The discrete choices — which light, which lobe, whether roulette ends the
 /// path — come from `choices`, the path's own generator; a delta vertex, which takes no
 /// light sample, chooses its lobe with its light sample's first dimension instead.
 pub fn radiance<S: Sampler + ?Sized>(
-    scene: &Scene,
+    (shapes, lights): (&Shapes<Material>, &Lights),
     settings: &Integrator,
     mut ray: Ray,
     sampler: &mut S,
@@ -89,18 +91,16 @@ pub fn radiance<S: Sampler + ?Sized>(
     // roulette must not see: inside glass `beta` is 1/η² of what the path will carry out.
     let mut eta_scale = 1.0f32;
     for depth in 0..=max_depth {
-        let hit = scene
-            .shapes
-            .intersect(ray.origin, ray.direction, f64::INFINITY);
+        let hit = shapes.intersect(ray.origin, ray.direction, f64::INFINITY);
         let found = hit.map(|h| h.shape);
-        let emitted = scene.lights.emitted(ray.direction, found);
+        let emitted = lights.emitted(ray.direction, found);
         if emitted.max_element() > 0.0 {
             let w = match strategy {
                 _ if delta => 1.0,
                 Strategy::Bsdf => 1.0,
                 Strategy::Light => 0.0,
                 Strategy::Mis => {
-                    let light_pdf = scene.lights.pdf(prev_point, ray.direction, found);
+                    let light_pdf = lights.pdf(prev_point, ray.direction, found);
                     power_heuristic(1, prev_pdf, 1, light_pdf)
                 }
             };
@@ -123,7 +123,16 @@ pub fn radiance<S: Sampler + ?Sized>(
         let u_pick = choices.next_1d();
         if !bsdf.is_delta() && strategy != Strategy::Bsdf {
             let mis = strategy == Strategy::Mis;
-            l += beta * sample_ld(scene, &at, &frame, bsdf, wo, (u_pick, u_light), mis);
+            l += beta
+                * sample_ld(
+                    (shapes, lights),
+                    &at,
+                    &frame,
+                    bsdf,
+                    wo,
+                    (u_pick, u_light),
+                    mis,
+                );
         }
 
         // Continue the path by sampling the BSDF.
@@ -159,7 +168,7 @@ pub fn radiance<S: Sampler + ?Sized>(
 /// sample, `f · L · |cos θi| / p` if nothing blocks its shadow ray, weighted by the power
 /// heuristic against the BSDF's density when `mis`. `wo` and the result are in `frame`.
 fn sample_ld(
-    scene: &Scene,
+    (shapes, lights): (&Shapes<Material>, &Lights),
     at: &SurfacePoint,
     frame: &Frame,
     bsdf: &dyn Bsdf,
@@ -167,12 +176,12 @@ fn sample_ld(
     (u_pick, u): (f32, Vec2),
     mis: bool,
 ) -> Vec3 {
-    let Some(ls) = scene.lights.sample(at.point, u_pick, u) else {
+    let Some(ls) = lights.sample(at.point, u_pick, u) else {
         return Vec3::ZERO;
     };
     let wi = frame.to_local(ls.wi);
     let f = bsdf.eval(wo, wi);
-    if !(f.max_element() > 0.0) || !ls.unoccluded(at, &scene.shapes) {
+    if !(f.max_element() > 0.0) || !ls.unoccluded(at, shapes) {
         return Vec3::ZERO;
     }
     let w = if mis {

@@ -10,9 +10,10 @@ use indicatif::ProgressBar;
 use crate::Args;
 use crate::film::{Film, render};
 use crate::image_io::{encode_image, srgb_byte};
-use crate::integrator::PathTracer;
+use crate::integrator::{Integrator, PathTracer, Strategy, radiance};
 use crate::scenes::Scene;
 use crate::{run, scenes};
+use pathmath::testing::{IntegratorChecks, analytic_scenes, verify_integrator_on};
 
 #[path = "../render/agree.rs"]
 mod agree;
@@ -106,96 +107,80 @@ fn independent_render(
     summary
 }
 
-/// The furnace: every pixel's expectation is 1/(1 − ρ) = 2, for every strategy and
-/// sampler, with and without roulette.
-///
-/// The whole image's mean (24² pixels × 512 paths) is compared at 5 standard errors
-/// ≤ 0.5 % (asserted; the per-path standard errors overstate the QMC samplers' error, so
-/// for them the check is conservative). Each pixel of a 4 × 4 render at 1024 spp is
-/// compared with its own standard error. All 24 + 384 comparisons at a family-wise 1 %
-/// (Šidák, |z| ≤ 4.22), plus the f32 rounding that zero-variance estimators show (BSDF
-/// sampling without roulette returns 2 up to a few ulps of each of ~20 terms: ≲ 1e-5 of
-/// 2; `args` says why it stops at 20). Why 1024 per pixel: with roulette a path's value
-/// is nearly two-valued (it survives with q ≈ 1/8 or not), and at 64 samples a pixel
-/// with one or no survivor has a small mean *and* a small sample variance — a 0.2 %
-/// event per pixel that no z-test survives; at 1024 the survivor count is ~128 ± 11 and
-/// the mean is close to normal.
+/// The path tracer through the library's check of an integrator
+/// (`testing::verify_integrator`): ten analytic scenes with closed forms — grey furnaces
+/// of the library's BSDFs, white furnaces with glass and a mirror (one seen from inside the
+/// glass, where a refraction without η² shows), a closed furnace (every bounce depth and
+/// roulette), direct light from a quad behind a screen, from a quad and a sphere light, and
+/// from a sky with a sun — every region of every scene against its closed form, all at a
+/// family-wise 1 % (Šidák, over the four estimators here too). MIS with roulette (the
+/// default) and without; light sampling with 4 times the paths (the furnaces' sky is all
+/// around, and half its samples fall behind the surface: at the defaults it resolves
+/// 2.5–3.4 % where the harness asks 2 %) and BSDF sampling with 8 times, but for the sun (it
+/// finds a small light only by chance: at the defaults it cannot resolve the direct
+/// scenes; at 8 times the quad behind the screen resolves 1.6 %). What each scene catches, and the smallest bias it
+/// detects, are the harness's (`pathmath::testing`'s detection table: the MIS weight
+/// without the light's selection probability, emission counted twice, roulette without
+/// 1/q, a refraction without η², shadow rays that ignore occluders or are blocked by
+/// their light, a forgotten cosine, a path that stops at a delta bounce).
 #[test]
-fn furnace_is_two_for_every_strategy_and_sampler() {
-    let samplers = ["independent", "stratified", "halton", "sobol"];
-    every_pixel_is(
-        "furnace",
-        reference::furnace(0.5),
-        &samplers,
-        20,
-        (512, 1024),
-    );
+fn the_tracer_passes_the_librarys_integrator_check() {
+    // BSDF sampling leaves out the last scene, the sun: it finds a light of 10⁻³ sr only by
+    // chance, and would need 20 times the paths there.
+    let all = analytic_scenes();
+    let (without_sun, sun) = all.split_at(all.len() - 1);
+    assert_eq!(sun[0].name, "direct: a sky with a sun");
+    let configs = [
+        (Strategy::Mis, true, 1, all),
+        (Strategy::Mis, false, 1, all),
+        (Strategy::Light, true, 4, all),
+        (Strategy::Bsdf, true, 8, without_sun),
+    ];
+    for (strategy, roulette, effort, scenes) in configs {
+        let integrator = Integrator {
+            strategy,
+            max_depth: 64,
+            roulette,
+        };
+        let checks = IntegratorChecks::default()
+            .seed(render_seed(40 + strategy as u64 * 2 + roulette as u64))
+            .tests(configs.len())
+            .effort(effort);
+        let report = verify_integrator_on(
+            |s, ray, sampler, choices| {
+                radiance((&s.shapes, &s.lights), &integrator, ray, sampler, choices)
+            },
+            scenes,
+            &checks,
+        );
+        assert!(
+            report.passed(),
+            "{strategy:?}, roulette {roulette}:\n{report}"
+        );
+    }
 }
 
-/// The white furnace (`sky-furnace`): a constant sky of radiance 1 over a white diffuse
-/// sphere and floor, a perfect mirror and a glass sphere, which absorb nothing, so every
-/// pixel's expectation is 1 — through the library's environment light, sampled and hit
-/// (its MIS weights must sum to 1 at every vertex), its shadow rays to infinity, and
-/// paths through the glass, whose η² in and out must cancel. The same comparisons as
-/// the furnace's above. Without roulette BSDF sampling returns exactly 1 unless a path
-/// is still among the objects when it is cut: at 20 bounces that lost 1·10⁻⁵ of the
-/// image (measured with 24² × 4096 paths), at the 64 used here it loses < 10⁻⁹. The
-/// 4 × 4 pixels get 16 384 paths: with roulette a path is 1, 0 or 1/0.95ᵏ, and at 1024
-/// a pixel's rare zeros left its sample variance too small to trust. What it catches
-/// (put back by hand): an escaped ray's MIS weight without the sky's density (1 on top of
-/// light sampling's: MIS +7.5 % over the image, 470 standard errors); shadow rays towards
-/// the sky that nothing blocks (light sampling +14 %, 147 standard errors).
+/// The QMC samplers feed the same estimator: in the furnace, 1/(1 − ρ) = 2 in every pixel
+/// with stratified, Halton and Sobol points (MIS, roulette), the image's mean (24² pixels
+/// × 512 paths) within a family-wise 1 % (Šidák over the three; the per-path standard
+/// errors overstate QMC's error, so the check is conservative) of 2, at 5 standard errors
+/// ≤ 0.5 % (asserted). A sampler that repeated or correlated a path's dimensions with the
+/// camera's (a wrong dimension count) biases it.
 #[test]
-fn the_white_furnace_is_one_for_every_strategy() {
-    every_pixel_is(
-        "sky-furnace",
-        1.0,
-        &["independent", "sobol"],
-        64,
-        (2048, 16384),
-    );
-}
-
-/// Every pixel of `scene` has the expectation `truth`, for every strategy and each of
-/// `samplers`, with roulette and without (then with at most `depth` bounces), with
-/// `spp.0` paths per pixel over the 24 × 24 image and `spp.1` in the 4 × 4 one.
-fn every_pixel_is(scene: &str, truth: f64, samplers: &[&str], depth: u32, spp: (u32, u32)) {
-    // Each configuration compares the image and 16 pixels.
-    let z_max = z_critical(3 * samplers.len() * 2 * (1 + 16));
-    for strategy in ["bsdf", "light", "mis"] {
-        for &sampler in samplers {
-            for roulette in [true, false] {
-                let what = format!("{scene}: {strategy}, {sampler}, roulette {roulette}");
-                let mut a = args(scene, strategy, sampler, spp.0, 24, roulette);
-                if !roulette {
-                    a.max_depth = depth;
-                }
-                let (_, image, summary) = render_quiet(&a, 2);
-                assert_eq!(summary.non_finite, 0);
-                assert!(image.iter().all(|c| c.is_finite()));
-                let (mean, se) = region(&summary, 24, 0..24, 0..24);
-                assert!(
-                    5.0 * se <= 0.005 * truth,
-                    "{what}: standard error {se} is too large to see a 0.5 % bias"
-                );
-                assert!(
-                    mean.is_finite() && (mean - truth).abs() <= z_max * se + 1e-5,
-                    "{what}: mean {mean} ± {se}"
-                );
-                a.sampling.spp = spp.1;
-                (a.width, a.height) = (Some(4), Some(4));
-                let (_, image, summary) = render_quiet(&a, 2);
-                for (k, p) in summary.stats.iter().enumerate() {
-                    let err = (p.mean() - truth).abs();
-                    assert!(
-                        image[k].is_finite() && err <= z_max * p.standard_error() + 1e-5,
-                        "{what}, pixel {k}: {} ± {}",
-                        p.mean(),
-                        p.standard_error()
-                    );
-                }
-            }
-        }
+fn the_furnace_is_two_with_every_sampler() {
+    let z_max = z_critical(3);
+    for sampler in ["stratified", "halton", "sobol"] {
+        let (_, image, film) = render_quiet(&args("furnace", "mis", sampler, 512, 24, true), 2);
+        assert!(film.non_finite == 0 && image.iter().all(|c| c.is_finite()));
+        let (mean, se) = region(&film, 24, 0..24, 0..24);
+        assert!(
+            5.0 * se <= 0.005 * 2.0,
+            "{sampler}: standard error {se} cannot see 0.5 %"
+        );
+        assert!(
+            mean.is_finite() && (mean - 2.0).abs() <= z_max * se,
+            "{sampler}: mean {mean} ± {se}"
+        );
     }
 }
 
@@ -273,118 +258,6 @@ fn a_thin_lens_autofocuses_and_sees_the_furnace() {
                 && (c.max_element() - truth).abs() <= 1e-5
                 && (c.min_element() - truth).abs() <= 1e-5)
     );
-}
-
-/// Direct light on a diffuse floor from a two-sided quad light and from a sphere light,
-/// every pixel against the closed form (`reference::direct`: Lambert's polygon formula and
-/// the sphere's irradiance, averaged over the pixel by quadrature), for BSDF sampling,
-/// light sampling and MIS with the independent sampler, and MIS with Owen-scrambled
-/// Sobol (the default; its per-path standard errors overstate its error, so that check
-/// is conservative).
-///
-/// Resolution (asserted; in units of the image's mean radiance, as the floor far from the
-/// light is ten times darker than under it): 5 standard errors are ≤ 0.5 % for the image
-/// mean, ≤ 1 % for each of 4 × 4 regions (light, MIS; their per-path σ is 0.07–0.4 of the
-/// mean) or ≤ 3 % (BSDF sampling, whose σ is 3–5× the mean: it finds a small light only
-/// by chance), and, for light sampling and MIS, ≤ 8 % for each of the 1024 pixels (a
-/// local error — a light's edge, a visibility seam — that the means would dilute).
-/// All comparisons together at a family-wise 1 % (Šidák; |z| ≤ 4.80), each one beyond it
-/// tried again on an independent render with 4× the paths (`retry_flagged`).
-///
-/// What it catches: a one-sided quad light (its lit face points away from the floor:
-/// every pixel 100 % dark), a pdf off by a constant, a cone or cap density that is not
-/// the sampler's, MIS weights that do not sum to 1 (the spawn-offset sliver at a light's
-/// rim was 0.024 % — below this test; `offset`'s doc says how it was found).
-#[test]
-fn direct_light_matches_the_closed_form() {
-    let configs = [
-        ("bsdf", "independent", 40960u32),
-        ("light", "independent", 2048),
-        ("mis", "independent", 2048),
-        ("mis", "sobol", 2048),
-    ];
-    let mut all = Vec::new();
-    let mut runs: Vec<(_, Box<dyn Fn() -> _>)> = Vec::new();
-    for scene_name in ["direct-quad", "direct-sphere"] {
-        for (stream, &config) in configs.iter().enumerate() {
-            let seed = seed() * 1000 + stream as u64;
-            let comparisons = direct_comparisons(scene_name, config, seed);
-            let (estimator, sampler, spp) = config;
-            // The retry: 4× the paths (a bias at the resolution is then 10 standard errors).
-            let retry =
-                move || direct_comparisons(scene_name, (estimator, sampler, 4 * spp), seed + 500);
-            runs.push((all.len()..all.len() + comparisons.len(), Box::new(retry)));
-            all.extend(comparisons);
-        }
-    }
-    let family = all.len();
-    retry_flagged(&mut all, family, runs);
-    assert_agree(&all, family);
-}
-
-/// The comparisons of one render of a direct scene with `(estimator, sampler, spp)` and
-/// render seed `seed` against its closed form: the image, its 4 × 4 regions and, but for
-/// BSDF sampling, its pixels (see `direct_light_matches_the_closed_form`).
-fn direct_comparisons(
-    scene_name: &str,
-    (estimator, sampler, spp): (&str, &str, u32),
-    seed: u64,
-) -> Vec<(Comparison, f64)> {
-    let (w, h) = (32u32, 32u32);
-    let scene = scenes::build(scene_name, Some((w, h)), None).unwrap();
-    let expected = reference::expected(scene_name, &scene, 0.5).unwrap();
-    let truth = expected.iter().sum::<f64>() / expected.len() as f64;
-    assert!(
-        truth > 0.1 && expected.iter().all(|e| e.is_finite() && *e > 0.0),
-        "every pixel sees the lit floor"
-    );
-    let a = sized_args(scene_name, estimator, sampler, (w, h), spp, seed, &[]);
-    let (_, image, summary) = render_quiet(&a, 2);
-    assert!(image.iter().all(|c| c.is_finite()) && summary.non_finite == 0);
-    let what = format!("{scene_name}, {estimator}, {sampler}");
-    // The closed form as a "render" with no noise.
-    let exact = |xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
-        let (mut sum, mut n) = (0.0, 0.0);
-        for y in ys {
-            for x in xs.clone() {
-                sum += expected[(y * w + x) as usize];
-                n += 1.0;
-            }
-        }
-        (sum / n, 0.0)
-    };
-    // Resolutions relative to the image's mean radiance: the floor far from the light is
-    // ten times darker than under it, and a relative 1 % there would cost BSDF sampling a
-    // hundred times the paths.
-    let cmp = |label: String, xs: std::ops::Range<u32>, ys: std::ops::Range<u32>| {
-        let (got, want) = (region(&summary, w, xs.clone(), ys.clone()), exact(xs, ys));
-        Comparison {
-            what: format!(
-                "{what}, {label}: {:.5} ± {:.5} vs closed form {:.5}",
-                got.0, got.1, want.0
-            ),
-            z: (got.0 - want.0) / got.1,
-            relative_se: got.1 / truth,
-            difference: (got.0 - want.0) / truth,
-            dof: None,
-        }
-    };
-    let mut all = vec![(cmp("whole image".into(), 0..w, 0..h), 0.005)];
-    let regional = if estimator == "bsdf" { 0.03 } else { 0.01 };
-    for ry in 0..4 {
-        for rx in 0..4 {
-            let (xs, ys) = (rx * w / 4..(rx + 1) * w / 4, ry * h / 4..(ry + 1) * h / 4);
-            all.push((cmp(format!("region ({rx}, {ry})"), xs, ys), regional));
-        }
-    }
-    if estimator != "bsdf" {
-        for y in 0..h {
-            for x in 0..w {
-                all.push((cmp(format!("pixel ({x}, {y})"), x..x + 1, y..y + 1), 0.08));
-            }
-        }
-    }
-    all
 }
 
 /// Independent batches of each region test's render: a region's standard error comes
