@@ -284,7 +284,7 @@ const BATCHES: u32 = 32;
 /// of 4 × 4 (`compare_with_stored`), standard errors from 32 batch means ([`BATCHES`]).
 /// 61 440 paths per pixel: the bottom-right quarter (the caustic of the glass sphere) has
 /// a batch standard error of 0.14 % there, 0.71 of the 0.2 % allowed. Light sampling
-/// alone is held to the closed forms (`direct_light_matches_the_closed_form`) and to
+/// alone is held to the closed forms (`the_tracer_passes_the_librarys_integrator_check`) and to
 /// smallpt's and the sky scene's references; here it would double the test's cost for
 /// what MIS, which takes every light sample too, already sees. What it catches: shadow rays that let the light hide itself from the
 /// ceiling around it (−1.9 % over the image for MIS, 30 standard errors, when a shadow
@@ -640,9 +640,9 @@ fn write_region_reference() {
     std::fs::write(&out, table).unwrap_or_else(|e| panic!("cannot write {out}: {e}"));
 }
 
-/// Are the per-pixel z-scores of `direct_light_matches_the_closed_form` standard normal,
-/// so that its critical value (|z| ≤ 4.80 over 6280 comparisons) means the level it
-/// claims? Light sampling's paths are bounded but not normal, and a pixel's z divides by
+/// Are the per-pixel z-scores of the direct scenes standard normal, so that a per-pixel
+/// critical value (|z| ≤ 4.80 over 6280 comparisons, as a closed-form test of pixels
+/// would use) means the level it claims? Light sampling's paths are bounded but not normal, and a pixel's z divides by
 /// an estimated standard error, so this is a question to measure, not to assume.
 ///
 /// 40 renders of `direct-quad` (32² pixels × 2048 light-sampled paths, render seeds
