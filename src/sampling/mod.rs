@@ -41,9 +41,9 @@ mod hierarchical;
 mod lobes;
 mod microfacet;
 mod octahedral;
+mod one_dimensional;
 mod phase;
 mod reservoir;
-mod shapes;
 mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
@@ -70,7 +70,7 @@ pub use octahedral::{
 };
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
-pub use shapes::{
+pub use one_dimensional::{
     Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter,
     TabulatedFilter, Tent, TwoNormal, mitchell_netravali,
 };
