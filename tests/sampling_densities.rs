@@ -1,5 +1,6 @@
-//! §1.4 — the 1-D shapes and pixel filters (`pathmath::sampling`'s `Linear`, `Tent`,
-//! `Exponential`, `Logistic`, `Normal`, `TwoNormal`, `PixelFilter`): each through
+//! §1.4 — the 1-D densities, the bilinear densities and the pixel filters
+//! (`pathmath::sampling`'s `Linear`, `Tent`, `Exponential`, `Logistic`, `Normal`,
+//! `TwoNormal`, `Bilinear`, `BilinearPatch`, `PixelFilter`, `TabulatedFilter`): each through
 //! `testing::verify` over its parameter range, the filters' densities against the
 //! filters, and moments against closed forms.
 

@@ -32,11 +32,13 @@
 //! lengths for the others) and moves a set of `u` of measure 2⁻²⁴ at most.
 //!
 
+mod bilinear;
 mod cells;
 mod compact;
 mod disk;
 mod distribution;
 pub(crate) mod environment;
+mod filter;
 mod hierarchical;
 mod lobes;
 mod microfacet;
@@ -44,6 +46,7 @@ mod octahedral;
 mod one_dimensional;
 mod phase;
 mod reservoir;
+mod special;
 mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
@@ -51,6 +54,7 @@ mod triangle;
 mod windowed;
 
 // Every public item by name: a new item in a submodule is exported only when listed here.
+pub use bilinear::{Bilinear, BilinearPatch};
 pub use compact::CompactDistribution2D;
 pub use disk::{
     UniformDiskConcentric, UniformDiskPolar, invert_uniform_disk_concentric,
@@ -61,6 +65,7 @@ pub use distribution::{
     DistributionError, RemappedSample,
 };
 pub use environment::EnvironmentMap;
+pub use filter::{FilterSample, PixelFilter, TabulatedFilter, mitchell_netravali};
 pub use hierarchical::{Hierarchical2D, MAX_SIDE};
 pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
@@ -68,12 +73,9 @@ pub use octahedral::{
     EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square,
     equal_area_square_to_sphere,
 };
+pub use one_dimensional::{Exponential, Linear, Logistic, Normal, Tent, TwoNormal};
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
-pub use one_dimensional::{
-    Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter,
-    TabulatedFilter, Tent, TwoNormal, mitchell_netravali,
-};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere,
     cosine_hemisphere, cosine_hemisphere_pdf, invert_cosine_hemisphere, invert_uniform_cone,
