@@ -5,7 +5,7 @@
 use glam::Vec2;
 
 use super::one_dimensional::Linear;
-use super::{Domain, Warp};
+use super::{Domain, Warp, unit_square};
 
 /// The bilinear density on the unit square with corner values `w = [w₀₀, w₁₀, w₀₁, w₁₁]`
 /// (at `(0,0)`, `(1,0)`, `(0,1)`, `(1,1)`), `p(x, y) = 4 b(x, y) / Σw` with `b` the
@@ -53,6 +53,7 @@ impl Bilinear {
 impl Warp for Bilinear {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
+        let u = unit_square(u);
         let y = self.marginal().sample_1d(u.y);
         Vec2::new(self.conditional(y).sample_1d(u.x), y)
     }

@@ -62,7 +62,7 @@ fn inside_cell(i: usize, t: f64, n: usize) -> f32 {
 
 /// The point that `u` walks to and the density of its cell.
 pub(crate) fn sample(table: &impl CellTable, u: Vec2) -> (Vec2, f32) {
-    let Cell { x, y, t } = table.walk(u);
+    let Cell { x, y, t } = table.walk(super::unit_square(u));
     let (w, h) = table.cells();
     (
         Vec2::new(inside_cell(x, t.0, w), inside_cell(y, t.1, h)),

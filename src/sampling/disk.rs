@@ -4,7 +4,7 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::{Vec2, Vec4, Vec4Swizzles};
 
-use super::{Domain, SIN_COEFFS, Warp, azimuth_to_unit, sincos_turns};
+use super::{Domain, SIN_COEFFS, Warp, azimuth_to_unit, sincos_turns, unit_square};
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).
@@ -43,7 +43,8 @@ fn disk_pdf_at(p: Vec2) -> f32 {
 #[inline]
 #[must_use]
 pub fn uniform_disk_polar(u: Vec2) -> Vec2 {
-    let r = u.x.max(0.0).sqrt();
+    let u = unit_square(u);
+    let r = u.x.sqrt();
     let (s, c) = sincos_turns(u.y);
     Vec2::new(r * c, r * s)
 }
@@ -87,6 +88,13 @@ pub fn invert_uniform_disk_polar(p: Vec2) -> Vec2 {
 #[inline]
 #[must_use]
 pub fn uniform_disk_concentric(u: Vec2) -> Vec2 {
+    concentric(unit_square(u))
+}
+
+/// [`uniform_disk_concentric`] of a `u` already in the square (the cosine-weighted
+/// hemisphere clamps its `u` once for both of its uses).
+#[inline(always)]
+pub(super) fn concentric(u: Vec2) -> Vec2 {
     let a = 2.0 * u.x - 1.0;
     let b = 2.0 * u.y - 1.0;
     // The wedge and t² = (small/big)² from the squares: one division, and no signs to

@@ -290,7 +290,7 @@ impl Distribution1D {
     /// A bin chosen with probability [`Distribution1D::pmf`], and that probability.
     #[must_use]
     pub fn sample_discrete(&self, u: f32) -> DiscreteSample {
-        let i = self.find(u.clamp(0.0, 1.0) as f64);
+        let i = self.find(super::unit_interval(u) as f64);
         DiscreteSample {
             index: i,
             pmf: self.pmf(i),
@@ -301,7 +301,7 @@ impl Distribution1D {
     /// within the chosen bin, so that one random number can drive a second choice.
     #[must_use]
     pub fn sample_discrete_remapped(&self, u: f32) -> RemappedSample {
-        let u = u.clamp(0.0, 1.0) as f64;
+        let u = super::unit_interval(u) as f64;
         let i = self.find(u);
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
         let r = (((u - lo) / (hi - lo)) as f32).clamp(0.0, 1.0f32.next_down());
@@ -317,7 +317,7 @@ impl Distribution1D {
     /// `pdf(x)` is the returned density.
     #[must_use]
     pub fn sample_continuous(&self, u: f32) -> ContinuousSample {
-        let u = u.clamp(0.0, 1.0) as f64;
+        let u = super::unit_interval(u) as f64;
         let i = self.find(u);
         let n = self.len();
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
@@ -588,7 +588,7 @@ impl AliasTable {
     #[must_use]
     pub fn sample(&self, u: f32) -> DiscreteSample {
         let n = self.len();
-        let x = u.clamp(0.0, 1.0) as f64 * n as f64;
+        let x = super::unit_interval(u) as f64 * n as f64;
         let bucket = (x as usize).min(n - 1);
         // u comes on a lattice (2⁻²⁴ for a uniform f32), so the fraction does too, with
         // step n·2⁻²⁴ — and lands exactly on 0 with that probability, where `frac < prob`

@@ -295,7 +295,7 @@ impl Warp for EnvironmentMap {
     /// A direction and its density per solid angle (the value [`Warp::pdf`] gives it),
     /// from one table walk.
     fn sample_with_pdf(&self, u: Vec2) -> (Vec3, f32) {
-        let Cell { x, y, t: (t0, t1) } = self.table.walk(u);
+        let Cell { x, y, t: (t0, t1) } = self.table.walk(super::unit_square(u));
         let at = |t: DVec2| {
             latlong_direction(x, (t.x, t.y), self.width, self.z[y], self.dz[y]).as_vec3()
         };

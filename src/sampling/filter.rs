@@ -9,7 +9,7 @@ use glam::Vec2;
 
 use super::one_dimensional::{Tent, U_MAX, U_MIN};
 use super::special::{inverse_normal_cdf, normal_cdf};
-use super::{Domain, Warp};
+use super::{Domain, Warp, unit_square};
 
 /// A pixel filter that is sampled exactly: `sample` gives an offset from the pixel's
 /// centre with density `pdf = f / ∫f`, so a camera sample's filter weight `f/pdf` is the
@@ -111,11 +111,11 @@ impl PixelFilter {
 impl Warp for PixelFilter {
     type Point = Vec2;
     fn sample(&self, u: Vec2) -> Vec2 {
+        let u = unit_square(u);
         let axis = |k: usize, u: f32, r: f32| match self.kind {
             FilterKind::Tent => Tent { radius: r }.sample_1d(u),
             FilterKind::Gaussian { sigma, lo, mass } => {
-                let v =
-                    (lo[k] + u.clamp(0.0, 1.0) as f64 * mass[k]).clamp(U_MIN as f64, U_MAX as f64);
+                let v = (lo[k] + u as f64 * mass[k]).clamp(U_MIN as f64, U_MAX as f64);
                 ((sigma as f64 * inverse_normal_cdf(v)) as f32).clamp(-r, r)
             }
         };

@@ -96,6 +96,7 @@ impl Warp for VonMisesFisher {
     fn sample(&self, u: Vec2) -> Vec3 {
         // ξ below the smallest positive f32 is taken as it: the density there, ≥ κξ/(2π),
         // stays a positive f32 (at ξ = 0 a sharp lobe's back pole, e^{−2κ}, underflows).
+        let u = super::unit_square(u);
         let (k, xi) = (
             self.kappa,
             (u.x as f64).clamp(f32::from_bits(1) as f64, 1.0),
@@ -216,7 +217,8 @@ impl BeckmannNormals {
 impl Warp for BeckmannNormals {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        let xi = (u.x as f64).clamp(0.0, 1.0 - f64::EPSILON / 2.0);
+        let u = super::unit_square(u);
+        let xi = (u.x as f64).min(1.0 - f64::EPSILON / 2.0);
         let tan2 = -self.alpha * self.alpha * (-xi).ln_1p();
         // 1 − cos θ = 1 − 1/√(1 + t²) = t² / (√(1 + t²)(1 + √(1 + t²))).
         let sec = (1.0 + tan2).sqrt();

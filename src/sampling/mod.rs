@@ -13,6 +13,13 @@
 //! Conventions:
 //! * `u` has components in the **closed** unit square: `u = 1.0` is legal and gives a
 //!   valid point. No warp returns NaN or a point outside its domain.
+//! * A `u` outside `[0, 1]²` is a caller's bug (a jitter added past 1, a NaN from a
+//!   division). Debug builds stop at a `debug_assert!`; release builds take the nearest
+//!   point of the square — each coordinate clamped into `[0, 1]`, a NaN taken as 0 — so
+//!   that the point is still in the domain, with a finite density: every warp, free
+//!   function and method here that takes a `u` (or a 1-D `u`) returns exactly what it
+//!   returns for the clamped `u` (`tests/sampling_out_of_range.rs`). The clamp is two
+//!   comparisons per coordinate, in the same function as the warp.
 //! * A pdf returns 0 outside its support. Directions are in the local z-up frame
 //!   ([`crate::frame::Frame`] turns them into world directions).
 //! * `invert_*` maps a point of the domain back to the `u` that produces it.
@@ -429,6 +436,37 @@ pub(crate) fn pull_inside(
         t *= 4.0;
     }
     v
+}
+
+/// `u` clamped into the closed unit square, each coordinate by [`unit_interval`]: what
+/// every warp does first with its `u` (see the module docs). Debug builds assert that `u`
+/// was in the square.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn unit_square(u: Vec2) -> Vec2 {
+    debug_assert!(
+        (0.0..=1.0).contains(&u.x) && (0.0..=1.0).contains(&u.y),
+        "u must be in [0, 1]², got {u}"
+    );
+    Vec2::new(clamp_unit(u.x), clamp_unit(u.y))
+}
+
+/// A 1-D `u` clamped into `[0, 1]`, NaN to 0 (and −0 to +0); debug builds assert that
+/// it was in `[0, 1]`.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn unit_interval(u: f32) -> f32 {
+    debug_assert!((0.0..=1.0).contains(&u), "u must be in [0, 1], got {u}");
+    clamp_unit(u)
+}
+
+/// `x` clamped into `[0, 1]` with a NaN taken as 0, written as two comparisons that
+/// compile to one `maxss` and one `minss` (`f32::clamp` passes a NaN through, and
+/// `f32::max` adds a test for it).
+#[inline(always)]
+fn clamp_unit(x: f32) -> f32 {
+    let x = if x > 0.0 { x } else { 0.0 };
+    if x < 1.0 { x } else { 1.0 }
 }
 
 /// `√max(0, x)`: the square root of a quantity that is ≥ 0 in exact arithmetic but may

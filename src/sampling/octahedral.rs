@@ -7,7 +7,7 @@ use glam::{DVec2, Vec2, Vec3};
 use super::compact::CompactDistribution2D;
 use super::distribution::DistributionError;
 use super::environment::pulled_into_pixel;
-use super::{Domain, Warp, sincos_turns};
+use super::{Domain, Warp, sincos_turns, unit_square};
 
 /// The point of the sphere that the equal-area octahedral map sends `u ∈ [0, 1]²` to.
 ///
@@ -45,10 +45,8 @@ use super::{Domain, Warp, sincos_turns};
 /// ```
 #[must_use]
 pub fn equal_area_square_to_sphere(u: Vec2) -> Vec3 {
-    let (a, b) = (
-        2.0 * u.x.clamp(0.0, 1.0) - 1.0,
-        2.0 * u.y.clamp(0.0, 1.0) - 1.0,
-    );
+    let u = unit_square(u);
+    let (a, b) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
     let (ap, bp) = (a.abs(), b.abs());
     let signed = 1.0 - (ap + bp);
     let r = 1.0 - signed.abs();

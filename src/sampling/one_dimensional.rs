@@ -24,7 +24,7 @@ use std::f64::consts::TAU;
 use glam::Vec2;
 
 use super::special::{inverse_normal_cdf, ln, normal_cdf};
-use super::{Domain, Warp};
+use super::{Domain, Warp, unit_interval, unit_square};
 
 /// The smallest and largest `u` the unbounded samplers use (see the module docs).
 pub(super) const U_MIN: f32 = 1.0 / 33_554_432.0; // 2⁻²⁵
@@ -61,7 +61,7 @@ impl Linear {
     /// The point for `u ∈ [0, 1]`.
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        let (a, b, u) = (self.a as f64, self.b as f64, u.clamp(0.0, 1.0) as f64);
+        let (a, b, u) = (self.a as f64, self.b as f64, unit_interval(u) as f64);
         let d = a + ((1.0 - u) * a * a + u * b * b).sqrt();
         if d == 0.0 {
             0.0
@@ -108,7 +108,7 @@ impl Tent {
     /// The point for `u ∈ [0, 1]`.
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        let u = u.clamp(0.0, 1.0);
+        let u = unit_interval(u);
         if u < 0.5 {
             -self.radius * (1.0 - (2.0 * u).sqrt())
         } else {
@@ -168,7 +168,7 @@ impl Exponential {
     #[must_use]
     #[inline]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        -ln(u.clamp(U_MIN, 1.0)) * self.mean
+        -ln(unit_interval(u).max(U_MIN)) * self.mean
     }
 
     /// The density at `x` (0 for `x < 0`).
@@ -227,7 +227,7 @@ impl Logistic {
     #[must_use]
     pub fn sample_1d(&self, u: f32) -> f32 {
         let v =
-            (self.f_min + u.clamp(0.0, 1.0) as f64 * self.mass).clamp(U_MIN as f64, U_MAX as f64);
+            (self.f_min + unit_interval(u) as f64 * self.mass).clamp(U_MIN as f64, U_MAX as f64);
         ((self.scale as f64 * (v / (1.0 - v)).ln()) as f32).clamp(self.min, self.max)
     }
 
@@ -279,7 +279,8 @@ impl Normal {
     #[must_use]
     #[inline]
     pub fn sample_1d(&self, u: f32) -> f32 {
-        (self.mean as f64 + self.sigma as f64 * inverse_normal_cdf(u.clamp(U_MIN, U_MAX) as f64))
+        (self.mean as f64
+            + self.sigma as f64 * inverse_normal_cdf(unit_interval(u).clamp(U_MIN, U_MAX) as f64))
             as f32
     }
 
@@ -310,6 +311,7 @@ impl Warp for TwoNormal {
     type Point = Vec2;
     #[inline]
     fn sample(&self, u: Vec2) -> Vec2 {
+        let u = unit_square(u);
         let r = (2.0
             * Exponential {
                 rate: 1.0,
@@ -317,7 +319,7 @@ impl Warp for TwoNormal {
             }
             .sample_1d(u.x))
         .sqrt();
-        let (s, c) = super::sincos_turns(u.y.clamp(0.0, 1.0));
+        let (s, c) = super::sincos_turns(u.y);
         Vec2::new(r * c, r * s)
     }
     fn pdf(&self, p: Vec2) -> f32 {
@@ -346,6 +348,7 @@ macro_rules! lifted {
         impl Warp for $t {
             type Point = Vec2;
             fn sample(&self, u: Vec2) -> Vec2 {
+                let u = unit_square(u);
                 Vec2::new(self.sample_1d(u.x), u.y)
             }
             fn pdf(&self, p: Vec2) -> f32 {

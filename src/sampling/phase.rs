@@ -129,7 +129,8 @@ impl HenyeyGreenstein {
 impl Warp for HenyeyGreenstein {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
-        let (g, xi) = (self.g, (u.x as f64).clamp(0.0, 1.0));
+        let u = super::unit_square(u);
+        let (g, xi) = (self.g, u.x as f64);
         let d = 1.0 - g + 2.0 * g * xi;
         let mu = ((2.0 * xi * (1.0 + g * g) * (1.0 - g + g * xi) - (1.0 - g) * (1.0 - g))
             / (d * d))

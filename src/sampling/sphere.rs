@@ -6,9 +6,10 @@ use std::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
+use super::disk::concentric;
 use super::{
     Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns,
-    uniform_disk_concentric,
+    unit_square,
 };
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
@@ -44,6 +45,7 @@ pub fn uniform_sphere_pdf() -> f32 {
 #[inline]
 #[must_use]
 pub fn uniform_sphere(u: Vec2) -> Vec3 {
+    let u = unit_square(u);
     let z = 1.0 - 2.0 * u.x;
     spherical(z, 1.0 - z * z, u.y)
 }
@@ -73,6 +75,7 @@ pub fn uniform_hemisphere_pdf() -> f32 {
 #[inline]
 #[must_use]
 pub fn uniform_hemisphere(u: Vec2) -> Vec3 {
+    let u = unit_square(u);
     let z = u.x;
     spherical(z, 1.0 - z * z, u.y)
 }
@@ -121,7 +124,8 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn cosine_hemisphere(u: Vec2) -> Vec3 {
-    let d = uniform_disk_concentric(u);
+    let u = unit_square(u);
+    let d = concentric(u);
     let one_minus_r2 = (2.0 * u) * (2.0 - 2.0 * u);
     Vec3::new(
         d.x,
@@ -273,6 +277,7 @@ impl UniformCone {
 impl Warp for UniformCone {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
+        let u = unit_square(u);
         let omc = u.x * self.one_minus_cos_max;
         spherical(1.0 - omc, omc * (2.0 - omc), u.y)
     }
@@ -358,6 +363,7 @@ impl Warp for PowerCosine {
     type Point = Vec3;
     fn sample(&self, u: Vec2) -> Vec3 {
         // u₀ = 0 would be z = 0 (ln 0 = −∞, expm1 → −1): the rim, legal.
+        let u = unit_square(u);
         let omc = -((u.x.ln() / (self.exponent + 1.0)).exp_m1());
         spherical(1.0 - omc, omc * (2.0 - omc), u.y)
     }

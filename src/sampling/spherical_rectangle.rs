@@ -205,7 +205,8 @@ impl SphericalRectangle {
     /// A direction uniform in solid angle on the rectangle (see the type's derivation).
     #[must_use]
     pub fn sample(&self, u: Vec2) -> Vec3 {
-        let (u0, u1) = (u.x.clamp(0.0, 1.0) as f64, u.y.clamp(0.0, 1.0) as f64);
+        let u = super::unit_square(u);
+        let (u0, u1) = (u.x as f64, u.y as f64);
         // 1. x by area.
         let a = u0 * self.area + self.k;
         let (sin_a, cos_a) = a.sin_cos();

@@ -2,7 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{Domain, Warp};
+use super::{Domain, Warp, unit_square};
 
 /// Uniform barycentrics `(b0, b1, b2)` on a triangle, by the area-preserving map of
 /// pbrt-v4 (Heitz 2019, "A Low-Distortion Map Between Triangle and Square"): a point
@@ -19,6 +19,7 @@ use super::{Domain, Warp};
 #[inline]
 #[must_use]
 pub fn uniform_triangle(u: Vec2) -> Vec3 {
+    let u = unit_square(u);
     let (b0, b1) = if u.x < u.y {
         let b0 = 0.5 * u.x;
         (b0, u.y - b0)

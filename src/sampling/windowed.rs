@@ -145,6 +145,7 @@ impl WindowedDistribution2D {
     /// inside the square).
     #[must_use]
     pub fn sample(&self, u: Vec2, a: Vec2, b: Vec2) -> Option<(Vec2, f32)> {
+        let u = super::unit_square(u);
         let (a, b) = ((a.x as f64, a.y as f64), (b.x as f64, b.y as f64));
         if !(0.0 <= a.0 && a.0 < b.0 && b.0 <= 1.0 && 0.0 <= a.1 && a.1 < b.1 && b.1 <= 1.0) {
             return None;
@@ -155,9 +156,7 @@ impl WindowedDistribution2D {
         }
         // u below 1, so that the target is below the total and falls in a piece of
         // positive slope.
-        let u = u
-            .clamp(Vec2::ZERO, Vec2::splat(1.0 - f32::EPSILON / 2.0))
-            .as_dvec2();
+        let u = u.min(Vec2::splat(1.0 - f32::EPSILON / 2.0)).as_dvec2();
         // y: the box's sum between a.y and y is piecewise linear in y.
         let y = invert_piecewise_linear(a.1, b.1, self.height, u.y * total, &|y| {
             self.box_sum(a, (b.0, y))
