@@ -32,8 +32,14 @@
 //! in f32, where `q²` under- or overflows). Every heuristic here works with ratios
 //! `qⱼ/qᵢ` in f64, so it never forms `0/0` or `∞/∞`: it returns a weight in `[0, 1]`,
 //! never NaN. (pbrt-v4's `PowerHeuristic` returns 1 when `f²` overflows, even if `g` is
-//! as large; here both get ½ when they are equal.) Negative or NaN pdfs are a caller's
-//! bug: `debug_assert!`ed.
+//! as large; here both get ½ when they are equal.)
+//!
+//! A pdf that is not a number ≥ 0 — NaN, negative, −∞ — is a caller's bug: debug builds
+//! stop at a `debug_assert!`; release builds count it as a density of 0, as if that
+//! strategy could not produce the point, so it gets the weight 0 and the valid strategies
+//! share 1 among themselves (`tests/mis.rs` checks every heuristic in release). The
+//! estimate is then that of the valid strategies alone: no NaN reaches the image, and no
+//! weight outside [0, 1].
 
 use glam::Vec2;
 
@@ -66,17 +72,23 @@ pub enum Heuristic {
     Cutoff(f64),
 }
 
-/// Strategy `i`'s sample density `n p` as an f64, checked.
+/// Strategy `i`'s sample density `n p` as an f64, checked: a NaN or negative pdf is
+/// asserted in debug builds and counts as 0 in release builds (see the module docs).
 #[inline]
 fn density(n: u32, pdf: f64) -> f64 {
     debug_assert!(pdf >= 0.0, "MIS: a pdf must be >= 0 (got {pdf})");
-    if n == 0 { 0.0 } else { n as f64 * pdf }
+    if n == 0 || !(pdf >= 0.0) {
+        0.0
+    } else {
+        n as f64 * pdf
+    }
 }
 
 impl Heuristic {
     /// The weight of strategy `i` among `strategies = [(nⱼ, pⱼ)]`, in f64: in `[0, 1]`,
     /// 0 where `pᵢ = 0`, and summing to 1 over `i` wherever some `qⱼ > 0` (to rounding).
-    /// All `qⱼ = 0`: every weight is 0 (no strategy can produce the point).
+    /// All `qⱼ = 0`: every weight is 0 (no strategy can produce the point). A NaN or
+    /// negative `pⱼ` counts as 0 in release builds (module docs).
     pub fn weight64(&self, i: usize, strategies: &[(u32, f64)]) -> f64 {
         let qi = density(strategies[i].0, strategies[i].1);
         if qi == 0.0 {
@@ -156,7 +168,8 @@ impl Heuristic {
 }
 
 /// Balance heuristic for two strategies: `nf·f / (nf·f + ng·g)`, robust at 0, ∞ and
-/// extreme magnitudes (see the module docs).
+/// extreme magnitudes; a NaN or negative pdf is asserted in debug builds and counts as 0
+/// in release builds (see the module docs).
 #[inline]
 #[must_use]
 pub fn balance_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
@@ -168,8 +181,9 @@ pub fn balance_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {
 /// The path tracer's hot path (every light sample and every BSDF hit on a light): written
 /// out for two strategies as `1 / (1 + r²)` with `r = ng g / (nf f)`, in f64, with the
 /// general form's cases — 0 where `f` is 0, an infinite density (a delta) taking
-/// everything or sharing a tie — so that it equals `Heuristic::Power(2.0).weight2`
-/// (`tests/mis.rs` checks it), at a tenth of its instructions.
+/// everything or sharing a tie, a NaN or negative pdf counting as 0 in release builds —
+/// so that it equals `Heuristic::Power(2.0).weight2` (`tests/mis.rs` checks it), at a
+/// tenth of its instructions.
 #[inline]
 #[must_use]
 pub fn power_heuristic(nf: u32, f_pdf: f32, ng: u32, g_pdf: f32) -> f32 {

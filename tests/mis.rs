@@ -66,6 +66,80 @@ proptest! {
     }
 }
 
+/// A pdf that is not a number ≥ 0 (NaN, negative, −∞) is a caller's bug; release builds
+/// give that strategy the weight 0 — as for a pdf of 0, the strategy "cannot produce the
+/// point" — and the valid strategies share 1 among themselves, so that no NaN and no
+/// weight outside [0, 1] reaches the estimator. Before, `power_heuristic(1, NaN, 1, 1)`
+/// was NaN and `power_heuristic(1, −1, 1, 1)` was ½ (the square hid the sign).
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "debug builds stop at the debug_assert! on the pdf"
+)]
+fn an_invalid_pdf_gets_no_weight_in_release_builds() {
+    for bad in [f32::NAN, -1.0, -1e-30, f32::NEG_INFINITY] {
+        let two = [
+            (
+                "balance_heuristic",
+                balance_heuristic(1, bad, 1, 1.0),
+                balance_heuristic(1, 1.0, 1, bad),
+            ),
+            (
+                "power_heuristic",
+                power_heuristic(1, bad, 1, 1.0),
+                power_heuristic(1, 1.0, 1, bad),
+            ),
+        ];
+        for (name, invalid, valid) in two {
+            assert_eq!((invalid, valid), (0.0, 1.0), "{name} with a pdf of {bad}");
+        }
+        for h in HEURISTICS {
+            // The invalid strategy among valid ones, in every position, and alone.
+            for s in [
+                vec![(1, bad), (1, 1.0), (2, 3.0)],
+                vec![(1, 1.0), (3, bad), (2, 3.0)],
+                vec![(1, 1.0), (2, 3.0), (1, bad)],
+                vec![(2, f32::INFINITY), (1, bad)],
+            ] {
+                let w: Vec<f32> = (0..s.len()).map(|i| h.weight(i, &s)).collect();
+                let sum: f32 = w.iter().sum();
+                let k = s
+                    .iter()
+                    .position(|&(_, p)| p.to_bits() == bad.to_bits())
+                    .unwrap();
+                // Three f64 weights each rounded once to f32: |Σ − 1| ≤ 3 · 2⁻²⁴.
+                assert!(
+                    w[k] == 0.0
+                        && w.iter().all(|&x| x.is_finite() && (0.0..=1.0).contains(&x))
+                        && (sum - 1.0).abs() <= 3.0 * f32::EPSILON,
+                    "{h:?} with {s:?}: weights {w:?}"
+                );
+                assert_eq!(
+                    h.weight64(
+                        k,
+                        &s.iter().map(|&(n, p)| (n, p as f64)).collect::<Vec<_>>()
+                    ),
+                    0.0
+                );
+            }
+            assert_eq!(
+                h.weight(0, &[(1, bad)]),
+                0.0,
+                "{h:?}: only an invalid strategy"
+            );
+            assert_eq!(h.weight2(1, bad, 1, 0.0), 0.0, "{h:?}: an invalid and a 0");
+        }
+    }
+}
+
+/// Debug builds stop at the caller's bug instead.
+#[test]
+#[cfg(debug_assertions)]
+#[should_panic(expected = "a pdf must be >= 0")]
+fn debug_builds_assert_that_a_pdf_is_a_number_at_least_0() {
+    let _ = power_heuristic(1, f32::NAN, 1, 1.0);
+}
+
 // ---- exact quadrature on [0, 1] ---------------------------------------------------
 
 /// Midpoints of a uniform grid on [0, 1]: the quadrature every identity below uses.
