@@ -167,6 +167,79 @@ fn samplers_are_reproducible_and_in_range() {
     }
 }
 
+/// The message of the panic `f` raises, if it does.
+fn panic_message(f: impl FnOnce()) -> Option<String> {
+    let payload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).err()?;
+    Some(
+        payload
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default(),
+    )
+}
+
+/// A sample's dimensions are counted in a u32: Sobol's and Halton's are `0 ..= 2³² − 2`,
+/// and the counter stops at `u32::MAX`, one past the last. Drawing there panics with
+/// the reason, in release builds too, however the sampler got there (`start_at`, `skip`,
+/// draws). Before, `Sobol::start_at(0, 5, u32::MAX)` and a draw returned dimension
+/// `u32::MAX` and wrapped the counter to 0 in release, so that the next draws repeated
+/// the sample's first dimensions; debug builds overflowed.
+#[test]
+fn sobol_and_halton_refuse_to_draw_past_their_last_dimension() {
+    let samplers: [(&str, fn() -> Box<dyn Sampler>); 2] = [
+        ("sobol", || Box::new(Sobol::new(5))),
+        ("halton", || Box::new(Halton::new(5))),
+    ];
+    for (name, make) in samplers {
+        let past: [(&str, fn(&mut dyn Sampler)); 4] = [
+            ("start_at(0, 5, u32::MAX), next_1d", |s| {
+                s.start_at(0, 5, u32::MAX);
+                let _ = s.next_1d();
+            }),
+            ("start_at(0, 5, u32::MAX - 1), next_2d", |s| {
+                s.start_at(0, 5, u32::MAX - 1);
+                let _ = s.next_2d();
+            }),
+            ("start_at(0, 5, 10), skip(u32::MAX), next_1d", |s| {
+                s.start_at(0, 5, 10);
+                s.skip(u32::MAX);
+                let _ = s.next_1d();
+            }),
+            ("start_at(0, 5, u32::MAX - 2), next_1d × 3", |s| {
+                s.start_at(0, 5, u32::MAX - 2);
+                for _ in 0..3 {
+                    let _ = s.next_1d();
+                }
+            }),
+        ];
+        for (k, (what, f)) in past.into_iter().enumerate() {
+            // Halton's dimensions past 256 come from an `Independent` sampler, whose window
+            // of 2¹⁶ numbers per sample debug builds assert before a far dimension is
+            // drawn: for Halton, only the cases that draw nothing before the end.
+            if name == "halton" && cfg!(debug_assertions) && (k == 1 || k == 3) {
+                continue;
+            }
+            let mut s = make();
+            let message = panic_message(|| f(&mut *s));
+            assert!(
+                message
+                    .as_deref()
+                    .is_some_and(|m| m.contains("past the last dimension")),
+                "{name}: {what} gave {message:?}"
+            );
+        }
+    }
+    // Sobol's last dimension itself is a number in [0, 1), and the counter stops at the end.
+    let mut s = Sobol::new(5);
+    s.start_at(0, 5, u32::MAX - 1);
+    let x = s.next_1d();
+    assert!(
+        (0.0..1.0).contains(&x) && s.dimension() == Some(u32::MAX),
+        "{x}"
+    );
+}
+
 /// The first numbers of neighbouring samples, and of neighbouring streams, are
 /// independent: χ² of the pairs (first number of sample i, of sample i + 1) in one stream,
 /// (stream s, stream s + 1) at one index, and (x, y) of one 2-D draw, on a 32 × 32 grid

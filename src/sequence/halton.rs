@@ -4,13 +4,14 @@
 use glam::Vec2;
 
 use super::radical::{BASES, PRIMES, base_2_key, owen_base_2_keyed, owen_digits};
-use super::{Independent, Sampler, mix64};
+use super::{Independent, Sampler, mix64, next_dimension};
 
 /// The Halton sequence, Owen-scrambled per stream: dimension `d` is the radical inverse
 /// in the `d`-th prime. Its first `2^a 3^b` points put exactly as many points in every
 /// box `[i/2^a, (i+1)/2^a) × [j/3^b, (j+1)/3^b)` (checked in the tests). Dimensions past
 /// the 256th fall back to independent numbers (high primes are poorly distributed for
-/// small N anyway).
+/// small N anyway); the count of dimensions stops at `u32::MAX` (see
+/// [`Sampler::dimension`]).
 #[derive(Clone, Debug)]
 pub struct Halton {
     seed: u64,
@@ -49,7 +50,7 @@ impl Halton {
 
     fn dim(&mut self) -> f32 {
         let d = self.dimension;
-        self.dimension += 1;
+        self.dimension = next_dimension(d, "Halton");
         let primes = PRIMES.len() as u32;
         if d >= primes {
             if !self.fallback_started {

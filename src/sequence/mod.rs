@@ -80,6 +80,11 @@ pub trait Sampler {
     /// The dimension the next number comes from, counted from the last `start`; `None`
     /// for a sampler that does not count (the default; [`RngSampler`], whose `start` does
     /// nothing). Every other sampler of the crate counts.
+    ///
+    /// The count is a `u32`: [`Sobol`] and [`Halton`] give a sample the dimensions
+    /// `0 ..= 2³² − 2` and stop the count at `u32::MAX`, one past the last (a `skip` past
+    /// it stops there too); a draw there panics with the reason, in release builds too,
+    /// rather than wrap around to dimension 0 and repeat the sample's first numbers.
     fn dimension(&self) -> Option<u32> {
         None
     }
@@ -111,6 +116,26 @@ pub(crate) fn splitmix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     z ^ (z >> 31)
+}
+
+/// The dimension after `d`, for the samplers whose count of dimensions stops at
+/// `u32::MAX` (see [`Sampler::dimension`]): panics when `d` is that end. One predicted
+/// comparison per draw.
+#[inline(always)]
+pub(crate) fn next_dimension(d: u32, sampler: &'static str) -> u32 {
+    if d == u32::MAX {
+        past_the_last_dimension(sampler);
+    }
+    d + 1
+}
+
+#[cold]
+#[inline(never)]
+fn past_the_last_dimension(sampler: &'static str) -> ! {
+    panic!(
+        "{sampler}: a draw past the last dimension of a sample: dimensions are counted in a \
+         u32, 0 ..= 2^32 - 2, and the count stops at u32::MAX (start_at or skip went there)"
+    )
 }
 
 /// The largest f32 below 1.

@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use super::{Sampler, mix32};
+use super::{Sampler, mix32, next_dimension};
 
 /// The Sobol sequence with Burley's (2020) hash-based Owen scrambling and shuffling, built
 /// from `sobol_burley`'s parts (its direction numbers, its Laine–Karras-style scramble and
@@ -23,7 +23,9 @@ use super::{Sampler, mix32};
 ///   (`tests/sequence.rs` measures the −½ slope from 2¹⁶ to 2¹⁸);
 /// * past 256 dimensions they are **padded** by changing the seed: dimension `d` is
 ///   dimension `d mod 256` under a seed derived from `d / 256`, so each block of 256
-///   dimensions is stratified within itself and randomly decorrelated from the others.
+///   dimensions is stratified within itself and randomly decorrelated from the others,
+///   up to the last dimension the `u32` count holds, `2³² − 2`: a draw past it panics
+///   with the reason (see [`Sampler::dimension`]).
 ///
 /// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
 /// every dimension of a block) is computed once per `start`, not once per dimension; the
@@ -144,7 +146,7 @@ impl Sobol {
     fn dim(&mut self) -> f32 {
         use sobol_burley::parts::{Int4, owen_scramble_int4_rev, sobol_int4_rev};
         let d = self.dimension;
-        self.dimension += 1;
+        self.dimension = next_dimension(d, "Sobol");
         let set = d / 4;
         if self.cached != set + 1 {
             let block = d / sobol_burley::NUM_DIMENSIONS;
@@ -240,9 +242,10 @@ impl Sampler for Sobol {
         let x = self.dim();
         Vec2::new(x, self.dim())
     }
-    /// A jump: each dimension is computed from the index and its own number alone.
+    /// A jump: each dimension is computed from the index and its own number alone. The
+    /// count stops at `u32::MAX` (see [`Sampler::dimension`]).
     fn skip(&mut self, dimensions: u32) {
-        self.dimension += dimensions;
+        self.dimension = self.dimension.saturating_add(dimensions);
     }
     fn dimension(&self) -> Option<u32> {
         Some(self.dimension)
