@@ -32,9 +32,19 @@ use crate::sampling::uniform_disk_concentric;
 /// surfaces are made).
 pub use crate::spawn::Ray;
 
-/// Why a camera cannot be built.
+/// Why a camera cannot be built. Non-exhaustive: a `match` outside the crate needs a
+/// `_` arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum CameraError {
+    /// A position or direction (`"eye"`, `"target"`, `"up"`, or `"target − eye"` when the
+    /// difference of two finite points overflows) has a NaN or infinite coordinate.
+    NotFinite {
+        /// Which argument.
+        argument: &'static str,
+        /// Its value.
+        value: Vec3,
+    },
     /// The eye and the target coincide: no view direction.
     NoViewDirection,
     /// The up vector is zero or parallel to the view direction.
@@ -54,6 +64,9 @@ pub enum CameraError {
 impl fmt::Display for CameraError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            CameraError::NotFinite { argument, value } => {
+                write!(f, "the {argument} must be finite, got {value}")
+            }
             CameraError::NoViewDirection => write!(f, "the eye and the target are the same point"),
             CameraError::UpParallelToView => {
                 write!(f, "the up vector is zero or parallel to the view direction")
@@ -111,6 +124,13 @@ impl Camera {
     /// A pinhole camera at `eye` looking at `target`, with `up` (any vector not parallel
     /// to the view) giving the image's vertical, a vertical field of view in degrees and
     /// an aspect ratio width/height.
+    ///
+    /// # Errors
+    ///
+    /// The first of: [`CameraError::NotFinite`] for a NaN or infinite eye, target or up
+    /// vector (naming it), [`CameraError::NoViewDirection`],
+    /// [`CameraError::UpParallelToView`], [`CameraError::FieldOfView`],
+    /// [`CameraError::Aspect`].
     pub fn pinhole(
         eye: Vec3,
         target: Vec3,
@@ -123,6 +143,11 @@ impl Camera {
 
     /// A thin-lens camera: as [`Camera::pinhole`], with a lens of `aperture_radius` (world
     /// units; 0 is a pinhole) focused at `focus_distance` along the view direction.
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Camera::pinhole`], then [`CameraError::Aperture`] and
+    /// [`CameraError::FocusDistance`].
     pub fn thin_lens(
         eye: Vec3,
         target: Vec3,
@@ -132,6 +157,16 @@ impl Camera {
         aperture_radius: f32,
         focus_distance: f32,
     ) -> Result<Camera, CameraError> {
+        for (argument, value) in [
+            ("eye", eye),
+            ("target", target),
+            ("up", up),
+            ("target − eye", target - eye),
+        ] {
+            if !value.is_finite() {
+                return Err(CameraError::NotFinite { argument, value });
+            }
+        }
         let forward = (target - eye)
             .try_normalize()
             .ok_or(CameraError::NoViewDirection)?;

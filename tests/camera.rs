@@ -191,6 +191,34 @@ fn bad_cameras_are_refused_clearly() {
     assert!(Camera::pinhole(Vec3::ZERO, Vec3::Z, Vec3::Y, f32::NAN, 1.0).is_err());
 }
 
+/// A NaN or infinite eye, target or up vector has its own reason, naming the argument.
+/// Before, a NaN eye was "the eye and the target are the same point" (the NaN view
+/// vector has no direction) and a NaN up vector "parallel to the view direction".
+#[test]
+fn non_finite_positions_and_directions_are_named() {
+    let inf = f32::INFINITY;
+    for (eye, target, up, argument) in [
+        (Vec3::NAN, Vec3::Z, Vec3::Y, "eye"),
+        (Vec3::new(inf, 0.0, 0.0), Vec3::Z, Vec3::Y, "eye"),
+        (Vec3::ZERO, Vec3::new(0.0, f32::NAN, 1.0), Vec3::Y, "target"),
+        (Vec3::ZERO, Vec3::new(0.0, 0.0, -inf), Vec3::Y, "target"),
+        (Vec3::ZERO, Vec3::Z, Vec3::new(f32::NAN, 1.0, 0.0), "up"),
+    ] {
+        for e in [
+            Camera::pinhole(eye, target, up, 45.0, 1.0).unwrap_err(),
+            Camera::thin_lens(eye, target, up, 45.0, 1.0, 0.1, 2.0).unwrap_err(),
+        ] {
+            let message = e.to_string();
+            assert!(
+                matches!(e, CameraError::NotFinite { argument: a, .. } if a == argument)
+                    && message.contains(argument)
+                    && message.contains("finite"),
+                "eye {eye}, target {target}, up {up}: {e:?}, \"{message}\""
+            );
+        }
+    }
+}
+
 #[test]
 fn with_lens_keeps_the_view_and_changes_only_the_lens() {
     // The camera rebuilt with another lens is, bit for bit, the camera built with that
