@@ -9,7 +9,9 @@ use std::f64::consts::PI;
 
 use common::verify::{checks, verify};
 use glam::{Vec2, Vec3};
-use pathmath::sampling::{Domain, EnvironmentMap, Warp};
+use pathmath::frame::Frame;
+use pathmath::light::EnvironmentLight;
+use pathmath::sampling::{Distribution2D, DistributionError, Domain, EnvironmentMap, Warp};
 use pathmath::testing;
 
 /// A sky of `w × h`: a gradient from the horizon up, a dark ground, and a sun of radius
@@ -260,4 +262,40 @@ fn the_harness_rejects_wrong_environment_maps() {
     let v = testing::verify(&sin_theta_map(&l, w, h), &c);
     println!("pbrt-v3: {v}");
     assert!(v.passed(), "pbrt-v3's form is correct:\n{v}");
+}
+
+/// A bad sky pixel is named by its column and row `(x, y)`, as an image editor shows it,
+/// not by its index in the table; the tables themselves (`Distribution2D`, …) keep the
+/// index of the weight. Before, every one of these was `InvalidWeight(y · width + x)`.
+#[test]
+fn a_bad_sky_pixel_is_named_by_its_column_and_row() {
+    // 3 × 2 maps with one bad value at (x, y) = (1, 1), index 4.
+    for bad in [f32::NAN, -1.0, f32::INFINITY] {
+        let mut l = vec![1.0f32; 6];
+        l[4] = bad;
+        let from_fn =
+            EnvironmentMap::from_fn(3, 2, |x, y| if (x, y) == (1, 1) { bad } else { 1.0 });
+        let mut rgb = vec![Vec3::ONE; 6];
+        rgb[4] = Vec3::new(1.0, bad, 1.0);
+        let light = EnvironmentLight::new(rgb, 3, 2, Frame::from_normal(Vec3::Z));
+        for (name, e) in [
+            (
+                "EnvironmentMap::new",
+                EnvironmentMap::new(&l, 3, 2).unwrap_err(),
+            ),
+            ("EnvironmentMap::from_fn", from_fn.unwrap_err()),
+            ("EnvironmentLight::new", light.unwrap_err()),
+        ] {
+            let message = e.to_string();
+            assert!(
+                e == DistributionError::InvalidPixel { x: 1, y: 1 }
+                    && message.contains("x = 1, y = 1"),
+                "{name} with {bad}: {e:?}, \"{message}\""
+            );
+        }
+        assert_eq!(
+            Distribution2D::new(&l, 3, 2).unwrap_err(),
+            DistributionError::InvalidWeight(4)
+        );
+    }
 }

@@ -208,11 +208,15 @@ fn bad_maps_are_refused() {
     );
     assert_eq!(
         EqualAreaEnvironmentMap::new(&[1.0, -1.0, 1.0, 1.0], 2),
-        Err(DistributionError::InvalidWeight(1))
+        Err(DistributionError::InvalidPixel { x: 1, y: 0 })
+    );
+    assert_eq!(
+        EqualAreaEnvironmentMap::new(&[1.0, 1.0, f32::INFINITY, 1.0], 2),
+        Err(DistributionError::InvalidPixel { x: 0, y: 1 })
     );
     assert_eq!(
         EqualAreaEnvironmentMap::new(&[f32::NAN], 1),
-        Err(DistributionError::InvalidWeight(0))
+        Err(DistributionError::InvalidPixel { x: 0, y: 0 })
     );
     let black = EqualAreaEnvironmentMap::new(&[0.0; 4], 2).unwrap();
     assert_eq!(black.integral(), 0.0);

@@ -75,8 +75,9 @@ impl EnvironmentLight {
     /// # Errors
     ///
     /// Those of [`EnvironmentMap::new`]: [`DistributionError::Empty`],
-    /// [`DistributionError::Shape`], [`DistributionError::InvalidWeight`] for a pixel
-    /// with a negative, NaN or infinite channel (its index), [`DistributionError::TooLarge`].
+    /// [`DistributionError::Shape`], [`DistributionError::InvalidPixel`] for a pixel
+    /// with a negative, NaN or infinite channel (its column and row),
+    /// [`DistributionError::TooLarge`].
     pub fn new(
         radiance: Vec<Vec3>,
         width: usize,
@@ -97,7 +98,10 @@ impl EnvironmentLight {
             .iter()
             .position(|c| !(c.is_finite() && c.min_element() >= 0.0))
         {
-            return Err(DistributionError::InvalidWeight(k));
+            return Err(DistributionError::InvalidPixel {
+                x: k % width,
+                y: k / width,
+            });
         }
         let map =
             EnvironmentMap::from_fn(width, height, |x, y| luminance(radiance[y * width + x]))?;
@@ -112,7 +116,8 @@ impl EnvironmentLight {
     ///
     /// # Errors
     ///
-    /// [`DistributionError::InvalidWeight`] for a negative, NaN or infinite channel.
+    /// [`DistributionError::InvalidPixel`] `{ x: 0, y: 0 }` for a negative, NaN or
+    /// infinite channel (the constant sky is a map of one pixel).
     pub fn constant(radiance: Vec3) -> Result<EnvironmentLight, DistributionError> {
         EnvironmentLight::new(vec![radiance], 1, 1, Frame::from_normal(Vec3::Z))
     }
@@ -202,11 +207,11 @@ mod tests {
         let bad = vec![Vec3::ONE, Vec3::new(-0.1, 1.0, 1.0)];
         assert_eq!(
             EnvironmentLight::new(bad, 2, 1, f),
-            Err(DistributionError::InvalidWeight(1))
+            Err(DistributionError::InvalidPixel { x: 1, y: 0 })
         );
         assert_eq!(
             EnvironmentLight::constant(Vec3::new(0.0, f32::NAN, 0.0)),
-            Err(DistributionError::InvalidWeight(0))
+            Err(DistributionError::InvalidPixel { x: 0, y: 0 })
         );
         let c = EnvironmentLight::constant(Vec3::splat(2.0)).unwrap();
         assert_eq!(c.radiance_and_pdf(Vec3::ZERO), (Vec3::ZERO, 0.0));

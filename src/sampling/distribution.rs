@@ -14,8 +14,17 @@ use super::{Domain, Warp};
 pub enum DistributionError {
     /// No weights at all.
     Empty,
-    /// The weight at this index is negative, NaN or infinite.
+    /// The weight at this index is negative, NaN or infinite (a 1-D or 2-D table, whose
+    /// 2-D index is row-major, `y · width + x`).
     InvalidWeight(usize),
+    /// The pixel in column `x` and row `y` of an image (an environment map's sky) is
+    /// negative, NaN or infinite (in any channel, for a colour image).
+    InvalidPixel {
+        /// The column.
+        x: usize,
+        /// The row (row 0 at the top, the +z pole of a lat-long map).
+        y: usize,
+    },
     /// A 2-D table whose length is not `width × height`.
     Shape {
         /// The table's length.
@@ -41,6 +50,9 @@ impl fmt::Display for DistributionError {
             DistributionError::Empty => write!(f, "a distribution needs at least one weight"),
             DistributionError::InvalidWeight(i) => {
                 write!(f, "weight {i} is negative or not finite")
+            }
+            DistributionError::InvalidPixel { x, y } => {
+                write!(f, "the pixel at x = {x}, y = {y} is negative or not finite")
             }
             DistributionError::Shape { len, width, height } => {
                 write!(

@@ -158,6 +158,18 @@ pub(crate) fn pulled_into_pixel(
     if inside(w) { w } else { at(centre) }
 }
 
+/// A table's error for an image of `width` columns: the index of an invalid weight
+/// becomes the pixel's column and row.
+pub(crate) fn pixel_error(e: DistributionError, width: usize) -> DistributionError {
+    match e {
+        DistributionError::InvalidWeight(k) => DistributionError::InvalidPixel {
+            x: k % width,
+            y: k / width,
+        },
+        e => e,
+    }
+}
+
 impl EnvironmentMap {
     /// The map of the `width × height` table of luminance values `luminance` (row-major,
     /// `luminance[y * width + x]`, each finite and ≥ 0). A map of zeros samples the
@@ -166,9 +178,10 @@ impl EnvironmentMap {
     /// # Errors
     ///
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
-    /// `width × height`, [`DistributionError::InvalidWeight`] for a negative, NaN or
-    /// infinite value (its index), [`DistributionError::TooLarge`] for a side above
-    /// 2²³ pixels ([`MAX_SIDE`](super::MAX_SIDE)).
+    /// `width × height`, [`DistributionError::InvalidPixel`] for a negative, NaN or
+    /// infinite value (its column and row; the first in row-major order),
+    /// [`DistributionError::TooLarge`] for a side above 2²³ pixels
+    /// ([`MAX_SIDE`](super::MAX_SIDE)).
     pub fn new(
         luminance: &[f32],
         width: usize,
@@ -189,7 +202,7 @@ impl EnvironmentMap {
 
     /// The map of the `width × height` luminance values `luminance(x, y)`, computed where
     /// they are needed (a renderer's RGB sky needs no luminance copy); the errors of
-    /// [`EnvironmentMap::new`], the index of an invalid value being `y * width + x`.
+    /// [`EnvironmentMap::new`].
     /// `luminance` is called twice per pixel, from several threads with the `parallel`
     /// feature.
     pub fn from_fn(
@@ -216,7 +229,8 @@ impl EnvironmentMap {
             } else {
                 f32::NAN
             }
-        })?;
+        })
+        .map_err(|e| pixel_error(e, width))?;
         // Φ = Σ L Δz 2π/w = (mean weight) · w h · 2 · 2π/w.
         let integral = if black {
             0.0
@@ -362,15 +376,15 @@ mod tests {
         );
         assert_eq!(
             EnvironmentMap::new(&[1.0, -1.0], 2, 1),
-            Err(DistributionError::InvalidWeight(1))
+            Err(DistributionError::InvalidPixel { x: 1, y: 0 })
         );
         assert_eq!(
             EnvironmentMap::new(&[1.0, f32::NAN], 1, 2),
-            Err(DistributionError::InvalidWeight(1))
+            Err(DistributionError::InvalidPixel { x: 0, y: 1 })
         );
         assert_eq!(
             EnvironmentMap::new(&[f32::INFINITY], 1, 1),
-            Err(DistributionError::InvalidWeight(0))
+            Err(DistributionError::InvalidPixel { x: 0, y: 0 })
         );
         // Black: uniform on the sphere, every direction reachable.
         let black = EnvironmentMap::new(&[0.0; 12], 4, 3).unwrap();

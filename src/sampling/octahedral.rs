@@ -162,14 +162,16 @@ impl EqualAreaEnvironmentMap {
     /// # Errors
     ///
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
-    /// `size²`, [`DistributionError::InvalidWeight`] for a negative, NaN or infinite
-    /// value, [`DistributionError::TooLarge`] for a side above 2²³ pixels.
+    /// `size²`, [`DistributionError::InvalidPixel`] for a negative, NaN or infinite
+    /// value (its column and row), [`DistributionError::TooLarge`] for a side above 2²³
+    /// pixels.
     pub fn new(
         luminance: &[f32],
         size: usize,
     ) -> Result<EqualAreaEnvironmentMap, DistributionError> {
         // A table of zeros samples its square uniformly: here, the sphere.
-        let table = CompactDistribution2D::new(luminance, size, size)?;
+        let table = CompactDistribution2D::new(luminance, size, size)
+            .map_err(|e| super::environment::pixel_error(e, size))?;
         let integral = 4.0 * std::f64::consts::PI * table.integral();
         Ok(EqualAreaEnvironmentMap {
             table,
