@@ -219,3 +219,41 @@ fn ris_approaches_the_target_at_the_derived_rate() {
     println!("M = {m_pass}: {large}");
     assert!(large.passed(), "M = {m_pass}: {large}");
 }
+
+/// The message of the panic `f` raises, if it does.
+fn panic_message(f: impl FnOnce()) -> Option<String> {
+    let payload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).err()?;
+    Some(
+        payload
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default(),
+    )
+}
+
+/// One decision per candidate, or M is not what the caller thinks: `resample` with
+/// fewer choices than candidates (or more) panics with the reason, in release builds
+/// too. Before, the zip stopped at the shorter and M silently shrank.
+#[test]
+fn resample_refuses_candidates_and_choices_of_different_lengths() {
+    for (m, k) in [(4usize, 3usize), (3, 4), (0, 1), (1, 0)] {
+        let message = panic_message(|| {
+            let _ = resample(
+                &Uniform,
+                target,
+                (0..m).map(|i| Vec2::splat((i as f32 + 0.5) / 4.0)),
+                (0..k).map(|_| 0.5),
+            );
+        });
+        assert!(
+            message
+                .as_deref()
+                .is_some_and(|s| s.contains("one choice per candidate")),
+            "{m} candidates, {k} choices: {message:?}"
+        );
+    }
+    // Equal lengths are fine, 0 of each too (nothing to keep).
+    assert!(resample(&Uniform, target, [Vec2::splat(0.5)], [0.5]).is_some());
+    assert!(resample(&Uniform, target, [], []).is_none());
+}

@@ -137,6 +137,11 @@ pub struct RisSample<P> {
 /// decisions come from `choices` (one per candidate). `None` when every candidate has
 /// target 0.
 ///
+/// # Panics
+///
+/// If `choices` runs out before `candidates` or goes on after it: M is the number of
+/// candidates, and a missing decision would silently make it smaller.
+///
 /// ```
 /// use pathmath::glam::Vec2;
 /// use pathmath::sampling::{UniformDiskConcentric, resample};
@@ -157,7 +162,17 @@ pub fn resample<W: Warp>(
 ) -> Option<RisSample<W::Point>> {
     let mut r = Reservoir::new();
     let mut kept_target = 0.0;
-    for (u, c) in candidates.into_iter().zip(choices) {
+    let (mut candidates, mut choices) = (candidates.into_iter(), choices.into_iter());
+    loop {
+        let (u, c) = match (candidates.next(), choices.next()) {
+            (Some(u), Some(c)) => (u, c),
+            (None, None) => break,
+            (u, _) => panic!(
+                "resample: one choice per candidate, but the {} ran out after {} of them",
+                if u.is_none() { "candidates" } else { "choices" },
+                r.count()
+            ),
+        };
         let x = source.sample(u);
         let (t, p) = (target(x), source.pdf(x));
         let w = if p > 0.0 { t / p } else { 0.0 };
