@@ -257,3 +257,196 @@ fn resample_refuses_candidates_and_choices_of_different_lengths() {
     assert!(resample(&Uniform, target, [Vec2::splat(0.5)], [0.5]).is_some());
     assert!(resample(&Uniform, target, [], []).is_none());
 }
+
+/// Candidates `0..9` and their weights, split into three streams of different mean
+/// weight (so that a merge that weights by counts is visibly wrong): A = {0, 1, 2}
+/// (Σw = 3.5, M = 3), B = {3, 4, 5, 6} (Σw = 10.001, M = 4), C = {7, 8} (Σw = 4.25, M = 2).
+const MERGE_WEIGHTS: [f32; 9] = [0.5, 0.0, 3.0, 1.0, 1e-3, 2.0, 7.0, 0.25, 4.0];
+const STREAMS: [std::ops::Range<usize>; 3] = [0..3, 3..7, 7..9];
+
+/// The three streams' reservoirs, each from its own decisions.
+fn stream_reservoirs(rng: &mut Pcg32) -> [Reservoir<usize>; 3] {
+    STREAMS.map(|s| {
+        let mut r = Reservoir::new();
+        for k in s {
+            r.update(k, MERGE_WEIGHTS[k], rng.random());
+        }
+        r
+    })
+}
+
+/// What a merge keeps, for the wrong merges built from the reservoirs' public state.
+#[derive(Clone, Copy)]
+struct Held {
+    sample: Option<usize>,
+    weight: f64,
+    count: u32,
+}
+
+fn held(r: &Reservoir<usize>) -> Held {
+    Held {
+        sample: r.sample(),
+        weight: r.weight_sum(),
+        count: r.count(),
+    }
+}
+
+/// Two wrong merges: `other`'s sample kept with probability `M'/(M + M')` (counts added,
+/// weights ignored in the choice), and kept half the time.
+fn merge_by_counts(a: Held, b: Held, u: f32) -> Held {
+    let take = (u as f64) < b.count as f64 / (a.count + b.count) as f64;
+    Held {
+        sample: if take { b.sample } else { a.sample },
+        weight: a.weight + b.weight,
+        count: a.count + b.count,
+    }
+}
+
+fn merge_half(a: Held, b: Held, u: f32) -> Held {
+    Held {
+        sample: if u < 0.5 { b.sample } else { a.sample },
+        weight: a.weight + b.weight,
+        count: a.count + b.count,
+    }
+}
+
+/// Merged reservoirs keep each candidate of the union in proportion to its weight (the
+/// derivation on `Reservoir::merge`): a discrete χ² of 10⁶ merges against
+/// `w_k / Σw` over all nine candidates (one of weight 0, which must never be kept),
+/// grouped `(A ⊕ B) ⊕ C` and `A ⊕ (B ⊕ C)` — two tests at α = 1 % with a Šidák
+/// correction between them (0.5 % each). Each trial's generator is seeded by the
+/// harness's uniform and the trial's index, as in the reservoir's own test above.
+///
+/// The wrong merges must fail at the same level. Only the streams' totals matter to
+/// them (within a stream every merge keeps the proportions): the right probabilities of
+/// A, B, C are (0.197, 0.563, 0.239); by counts `(A ⊕ B) ⊕ C` gives (0.333, 0.444,
+/// 0.222), a noncentrality `λ = N Σ (q − p)²/p = 0.120 N = 1.2·10⁵` against a critical
+/// value near 20 for 7 degrees of freedom; half-and-half gives (0.25, 0.25, 0.5),
+/// `λ = 0.47 N`. Neither can pass by chance.
+#[test]
+fn merged_reservoirs_keep_each_candidate_in_proportion_to_its_weight() {
+    let total: f64 = MERGE_WEIGHTS.iter().map(|&w| w as f64).sum();
+    let pmf: Vec<f64> = MERGE_WEIGHTS.iter().map(|&w| w as f64 / total).collect();
+    let config = |stream: u64| ChiSquareConfig {
+        seed: common::stream_seed(stream),
+        tests: 2,
+        ..ChiSquareConfig::default()
+    };
+    let mut trial = 0u64;
+    let mut rng_of = |u: f32| {
+        trial += 1;
+        Pcg32::seed_from_u64((trial << 32) | u.to_bits() as u64)
+    };
+    let mut right = |left_first: bool, stream: u64| {
+        chi_square_discrete(
+            |u| {
+                let mut rng = rng_of(u);
+                let [mut a, mut b, c] = stream_reservoirs(&mut rng);
+                let merged = if left_first {
+                    a.merge(&b, rng.random());
+                    a.merge(&c, rng.random());
+                    a
+                } else {
+                    b.merge(&c, rng.random());
+                    a.merge(&b, rng.random());
+                    a
+                };
+                assert!(merged.count() == 9 && (merged.weight_sum() - total).abs() < 1e-12);
+                merged.sample().expect("a positive weight was offered")
+            },
+            &pmf,
+            &config(stream),
+        )
+    };
+    for (left_first, stream) in [(true, 830), (false, 831)] {
+        let report = right(left_first, stream);
+        println!("merge, (A ⊕ B) ⊕ C first: {left_first}: {report}");
+        assert!(report.passed(), "left first: {left_first}: {report}");
+    }
+    let wrong = |merge: fn(Held, Held, f32) -> Held, name: &str, stream: u64| {
+        let mut trial = 0u64;
+        let report = chi_square_discrete(
+            |u| {
+                trial += 1;
+                let mut rng = Pcg32::seed_from_u64((trial << 32) | u.to_bits() as u64);
+                let [a, b, c] = stream_reservoirs(&mut rng);
+                let ab = merge(held(&a), held(&b), rng.random());
+                merge(ab, held(&c), rng.random()).sample.unwrap()
+            },
+            &pmf,
+            &config(stream),
+        );
+        println!("{name}: {report}");
+        assert!(!report.passed(), "the wrong merge {name} passed: {report}");
+    };
+    wrong(merge_by_counts, "by counts", 832);
+    wrong(merge_half, "half and half", 833);
+}
+
+/// The merge's edge cases and its retargeted form, decision by decision.
+#[test]
+fn merging_empty_reservoirs_and_other_targets() {
+    let mut a = Reservoir::new();
+    a.update(1u32, 3.5, 0.0);
+    let mut b = Reservoir::new();
+    b.update(2u32, 10.0, 0.0);
+    b.update(3u32, 0.0, 0.0);
+    // An empty reservoir takes the other's sample whatever u is (u < w/w = 1).
+    let mut empty = Reservoir::new();
+    assert!(empty.merge(&b, 0.999_999));
+    assert_eq!(
+        (empty.sample(), empty.weight_sum(), empty.count()),
+        (Some(2), 10.0, 2)
+    );
+    // Merging an empty one (or one of zero weights) keeps the sample and adds M.
+    let mut zeros = Reservoir::new();
+    zeros.update(9u32, 0.0, 0.0);
+    let mut a2 = a;
+    assert!(!a2.merge(&Reservoir::new(), 0.0) && !a2.merge(&zeros, 0.0));
+    assert_eq!(
+        (a2.sample(), a2.weight_sum(), a2.count()),
+        (Some(1), 3.5, 2)
+    );
+    // The threshold: b kept when u < 10 / 13.5.
+    let threshold = (10.0f64 / 13.5) as f32;
+    let (mut below, mut above) = (a, a);
+    assert!(below.merge(&b, threshold.next_down()) && below.sample() == Some(2));
+    assert!(!above.merge(&b, threshold.next_up()) && above.sample() == Some(1));
+    assert_eq!((below.weight_sum(), below.count()), (13.5, 3));
+    // Retargeted: equal targets are the plain merge; p̂ = ½ p̂' halves b's weight (kept
+    // when u < 5 / 8.5); a target of 0 there gives b no weight but counts its M.
+    for u in [0.1f32, 0.6, 0.75] {
+        let (mut m, mut r) = (a, a);
+        assert_eq!(m.merge(&b, u), r.merge_retargeted(&b, 0.7, 0.7, u));
+        assert_eq!(m, r);
+    }
+    let half = (5.0f64 / 8.5) as f32;
+    let (mut below, mut above) = (a, a);
+    assert!(below.merge_retargeted(&b, 0.5, 1.0, half.next_down()));
+    assert!(!above.merge_retargeted(&b, 0.5, 1.0, half.next_up()));
+    assert_eq!((below.weight_sum(), below.count()), (8.5, 3));
+    let mut none = a;
+    assert!(!none.merge_retargeted(&b, 1.0, 0.0, 0.0));
+    assert_eq!(
+        (none.sample(), none.weight_sum(), none.count()),
+        (Some(1), 3.5, 3)
+    );
+    // M + M' past u32::MAX is refused with the reason.
+    let mut big = Reservoir::new();
+    for _ in 0..2 {
+        big.update(0u32, 1.0, 0.5);
+    }
+    let mut full = big;
+    let message = panic_message(|| {
+        for _ in 0..40 {
+            let copy = full;
+            full.merge(&copy, 0.5);
+        }
+    });
+    assert!(
+        message
+            .as_deref()
+            .is_some_and(|m| m.contains("overflows a u32")),
+        "{message:?}"
+    );
+}

@@ -109,6 +109,95 @@ impl<T: Copy> Reservoir<T> {
         self.count
     }
 
+    /// Merges `other` into this reservoir, with `u ∈ [0, 1)` deciding: afterwards it holds
+    /// one candidate of the union of both streams, each with probability
+    /// `w_k / (Σw + Σw')`, and `Σw + Σw'` and `M + M'` — as if every candidate of
+    /// `other` had been offered here. Both reservoirs must weight their candidates for the
+    /// same target `p̂` (temporal reuse at one pixel, streams split across threads);
+    /// [`Reservoir::merge_retargeted`] takes a reservoir built for another target (a
+    /// neighbouring pixel's). Returns whether `other`'s candidate was kept.
+    ///
+    /// # Derivation
+    ///
+    /// `other` enters as **one candidate**, its kept `y'`, with the weight `Σw'` of its
+    /// whole stream: kept if `u < Σw' / (Σw + Σw')`. A candidate `x_k` of this stream was
+    /// held with probability `w_k/Σw` and survives with `1 − Σw'/(Σw + Σw') =
+    /// Σw/(Σw + Σw')`, so it ends up kept with probability `w_k/(Σw + Σw')`; a candidate
+    /// `x'_j` of `other` was held there with probability `w'_j/Σw'` and is taken with
+    /// `Σw'/(Σw + Σw')`: `w'_j/(Σw + Σw')`. Every candidate of the union is kept in
+    /// proportion to its weight, exactly as by one reservoir over both streams — so
+    /// merges compose in any order and grouping, and the contribution weight
+    /// `W = (Σw + Σw')/((M + M') p̂(y))` is RIS's over all `M + M'` candidates (Bitterli
+    /// et al. 2020, Algorithm 4, where each reservoir's weight is `p̂(y') W' M'`, which is
+    /// `Σw'` when the targets agree; Wyman et al. 2023, *A Gentle Introduction to
+    /// ReSTIR*, §3). Weighting `other` by its count `M'` instead, or keeping its sample
+    /// half the time, breaks the proportion unless the streams' mean weights happen to be
+    /// equal (`tests/reservoir.rs` shows both fail).
+    ///
+    /// # Panics
+    ///
+    /// If `M + M'` overflows a `u32`. Temporal reuse that merges each frame's reservoir
+    /// into the last one's doubles M every frame; ReSTIR caps the history (M ≤ 20 times a
+    /// frame's candidates, scaling `Σw` by the same factor) long before that.
+    pub fn merge(&mut self, other: &Reservoir<T>, u: f32) -> bool {
+        self.merge_weighted(other, other.weight_sum, u)
+    }
+
+    /// [`Reservoir::merge`] for a reservoir `other` whose weights were computed for
+    /// another target `p̂'` (a neighbour's in ReSTIR's spatial reuse): its candidate `y'`
+    /// enters with the weight `p̂(y') W' M' = Σw' · p̂(y')/p̂'(y')`, where `target_here` is
+    /// `p̂(y')`, this reservoir's target at `other`'s sample, and `target_there` is
+    /// `p̂'(y')`, the one `other`'s weights used (Bitterli et al. 2020, Algorithm 4). With
+    /// equal targets it is [`Reservoir::merge`]. A `target_there` that is not > 0 (or a
+    /// ratio that is not finite) counts `other`'s candidates but gives them no weight.
+    ///
+    /// Reusing a neighbour's sample this way is unbiased only where `p̂' > 0` wherever
+    /// `p̂ > 0` (the neighbour could have produced every sample this pixel can use);
+    /// otherwise the merged `W` is biased low, and ReSTIR's MIS or pairwise weights are
+    /// needed (Wyman et al. 2023, §5). Returns whether `other`'s candidate was kept.
+    ///
+    /// # Panics
+    ///
+    /// As [`Reservoir::merge`].
+    pub fn merge_retargeted(
+        &mut self,
+        other: &Reservoir<T>,
+        target_here: f32,
+        target_there: f32,
+        u: f32,
+    ) -> bool {
+        let ratio = target_here as f64 / target_there as f64;
+        let w = if target_there > 0.0 && ratio >= 0.0 && ratio.is_finite() {
+            other.weight_sum * ratio
+        } else {
+            0.0
+        };
+        self.merge_weighted(other, w, u)
+    }
+
+    /// `other`'s candidate offered with weight `w` (its stream's weight, reweighted) and
+    /// its count added.
+    fn merge_weighted(&mut self, other: &Reservoir<T>, w: f64, u: f32) -> bool {
+        self.count = self.count.checked_add(other.count).unwrap_or_else(|| {
+            panic!(
+                "Reservoir::merge: M = {} + {} overflows a u32; cap the history (see merge)",
+                self.count, other.count
+            )
+        });
+        let Some(y) = other.sample else {
+            return false;
+        };
+        if !(w > 0.0 && w.is_finite()) {
+            return false;
+        }
+        self.weight_sum += w;
+        let keep = (u as f64) < w / self.weight_sum;
+        if keep {
+            self.sample = Some(y);
+        }
+        keep
+    }
+
     /// RIS's unbiased contribution weight for a kept sample whose target value is
     /// `target` (`p̂(y)`): `W = Σw / (M p̂(y))`; 0 when nothing is kept.
     #[must_use]
