@@ -118,8 +118,8 @@ fn main() -> common::Result {
     let size = (128, 128);
     let scene = scenes::build("cornell", Some(size), None)?;
     let spp = 64;
-    let tent = PixelFilter::tent(Vec2::splat(1.0)).ok_or("tent")?;
-    let gauss = PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("gaussian")?;
+    let tent = PixelFilter::tent(Vec2::splat(1.0))?;
+    let gauss = PixelFilter::gaussian(0.5, Vec2::splat(1.5))?;
     let table = TabulatedFilter::new(mitchell, Vec2::splat(2.0), (64, 64))?;
     let filters: Vec<Filter> = vec![
         (

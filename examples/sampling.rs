@@ -320,21 +320,21 @@ fn main() -> common::Result {
     );
     all &= check(
         "von Mises–Fisher κ = 20",
-        &VonMisesFisher::new(20.0).ok_or("κ")?,
+        &VonMisesFisher::new(20.0)?,
         16,
         t,
     );
     all &= check(
         "Beckmann normals α = 0.3",
-        &BeckmannNormals::new(0.3).ok_or("α")?,
+        &BeckmannNormals::new(0.3)?,
         17,
         t,
     );
     let (tent, gauss) = (
-        PixelFilter::tent(Vec2::splat(1.5)).ok_or("r")?,
-        PixelFilter::gaussian(0.5, Vec2::splat(1.5)).ok_or("σ")?,
+        PixelFilter::tent(Vec2::splat(1.5))?,
+        PixelFilter::gaussian(0.5, Vec2::splat(1.5))?,
     );
-    let linear = Linear::new(0.2, 5.0).ok_or("a, b")?;
+    let linear = Linear::new(0.2, 5.0)?;
     all &= check("Box–Muller pair", &TwoNormal, 18, t);
     // The tent is truly 0 at its edges, where the square's edge goes: no positivity check.
     all &= check_with(
@@ -344,12 +344,9 @@ fn main() -> common::Result {
     );
     all &= check("Gaussian filter σ = 0.5, r = 1.5", &gauss, 20, t);
     all &= check("linear a = 0.2, b = 5", &linear, 21, t);
-    let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0]).ok_or("w")?;
-    let (exponential, normal) = (
-        Exponential::new(0.5).ok_or("rate")?,
-        Normal::new(0.0, 1.0).ok_or("σ")?,
-    );
-    let logistic = Logistic::new(0.3, -std::f32::consts::PI, std::f32::consts::PI).ok_or("s")?;
+    let bilinear = Bilinear::new([0.0, 1.0, 2.0, 4.0])?;
+    let (exponential, normal) = (Exponential::new(0.5)?, Normal::new(0.0, 1.0)?);
+    let logistic = Logistic::new(0.3, -std::f32::consts::PI, std::f32::consts::PI)?;
     // The bilinear density is truly 0 at its zero corner's edges: no positivity check.
     all &= check_with(
         "bilinear (0, 1, 2, 4)",
@@ -442,13 +439,13 @@ fn main() -> common::Result {
         ),
         panel(
             "von Mises–Fisher κ = 20",
-            &VonMisesFisher::new(20.0).ok_or("κ")?,
+            &VonMisesFisher::new(20.0)?,
             false,
             &mut rng,
         ),
         panel(
             "Beckmann normals α = 0.3",
-            &BeckmannNormals::new(0.3).ok_or("α")?,
+            &BeckmannNormals::new(0.3)?,
             false,
             &mut rng,
         ),

@@ -8,7 +8,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use glam::Vec2;
+use glam::{DVec3, Vec2};
 use pathmath::sampling::*;
 use pathmath::testing::Checks;
 
@@ -352,7 +352,6 @@ fn the_mitchell_netravali_kernel_integrates_to_one() {
 /// the area element (the bilinear `p_uv` alone) is off by the patch's mean area element.
 #[test]
 fn a_bilinear_patch_is_sampled_by_area() {
-    use glam::DVec3;
     let twisted = BilinearPatch::new(
         DVec3::ZERO,
         DVec3::new(2.0, 0.0, 0.3),
@@ -398,41 +397,178 @@ fn a_bilinear_patch_is_sampled_by_area() {
             1.0 / pdf as f64
         });
     }
-    assert!(BilinearPatch::new(DVec3::ZERO, DVec3::ZERO, DVec3::Y, DVec3::ONE).is_none());
 }
 
-/// Parameters with no density are refused.
+/// Parameters with no density are refused, each with the parameter that is wrong and
+/// what it must be (`ParameterError`: the constructor, the parameter, its value).
 #[test]
-fn bad_parameters_are_refused() {
+fn bad_parameters_are_refused_with_the_reason() {
+    let nan = f32::NAN;
+    let cases: Vec<(Result<(), ParameterError>, &str, &str)> = vec![
+        (Linear::new(-1.0, 1.0).map(drop), "Linear::new", "a"),
+        (Linear::new(0.0, 0.0).map(drop), "Linear::new", "a + b"),
+        (Linear::new(1.0, nan).map(drop), "Linear::new", "b"),
+        (
+            Linear::new(f32::INFINITY, 1.0).map(drop),
+            "Linear::new",
+            "a",
+        ),
+        (
+            Linear::new(f32::MAX, f32::MAX).map(drop),
+            "Linear::new",
+            "a + b",
+        ),
+        (Tent::new(0.0).map(drop), "Tent::new", "radius"),
+        (Tent::new(nan).map(drop), "Tent::new", "radius"),
+        (Exponential::new(0.0).map(drop), "Exponential::new", "rate"),
+        (Exponential::new(-1.0).map(drop), "Exponential::new", "rate"),
+        (
+            Exponential::new(f32::INFINITY).map(drop),
+            "Exponential::new",
+            "rate",
+        ),
+        (
+            Logistic::new(0.0, -1.0, 1.0).map(drop),
+            "Logistic::new",
+            "scale",
+        ),
+        (
+            Logistic::new(1.0, 1.0, 1.0).map(drop),
+            "Logistic::new",
+            "max",
+        ),
+        (
+            Logistic::new(1.0, 2.0, 1.0).map(drop),
+            "Logistic::new",
+            "max",
+        ),
+        (
+            Logistic::new(1.0, nan, 1.0).map(drop),
+            "Logistic::new",
+            "min",
+        ),
+        (
+            Logistic::new(1.0, -1.0, nan).map(drop),
+            "Logistic::new",
+            "max",
+        ),
+        // Trimmed to where F(max) − F(min) rounds to 0 in f64: no density left.
+        (
+            Logistic::new(0.001, 50.0, 60.0).map(drop),
+            "Logistic::new",
+            "max",
+        ),
+        (Normal::new(0.0, 0.0).map(drop), "Normal::new", "sigma"),
+        (Normal::new(nan, 1.0).map(drop), "Normal::new", "mean"),
+        (
+            Bilinear::new([0.0; 4]).map(drop),
+            "Bilinear::new",
+            "the sum of the corners",
+        ),
+        (
+            Bilinear::new([1.0, -0.1, 1.0, 1.0]).map(drop),
+            "Bilinear::new",
+            "w[1]",
+        ),
+        (
+            Bilinear::new([1.0, 1.0, 1.0, f32::INFINITY]).map(drop),
+            "Bilinear::new",
+            "w[3]",
+        ),
+        (
+            BilinearPatch::new(DVec3::ZERO, DVec3::ZERO, DVec3::Y, DVec3::ONE).map(drop),
+            "BilinearPatch::new",
+            "p00",
+        ),
+        (
+            BilinearPatch::new(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::NAN).map(drop),
+            "BilinearPatch::new",
+            "p11",
+        ),
+        (
+            PixelFilter::tent(Vec2::new(1.0, 0.0)).map(drop),
+            "PixelFilter::tent",
+            "radius.y",
+        ),
+        (
+            PixelFilter::gaussian(0.0, Vec2::ONE).map(drop),
+            "PixelFilter::gaussian",
+            "sigma",
+        ),
+        (
+            PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).map(drop),
+            "PixelFilter::gaussian",
+            "radius.x",
+        ),
+        (
+            VonMisesFisher::new(-1.0).map(drop),
+            "VonMisesFisher::new",
+            "kappa",
+        ),
+        (
+            BeckmannNormals::new(0.0).map(drop),
+            "BeckmannNormals::new",
+            "alpha",
+        ),
+        (
+            UniformCone::try_from_angle(4.0).map(drop),
+            "UniformCone::from_angle",
+            "theta_max",
+        ),
+        (
+            UniformCone::try_from_cos(1.0).map(drop),
+            "UniformCone::from_cos",
+            "cos_theta_max",
+        ),
+        (
+            UniformCone::try_from_one_minus_cos(0.0).map(drop),
+            "UniformCone::from_one_minus_cos",
+            "1 - cos θmax",
+        ),
+        (
+            PowerCosine::try_new(nan).map(drop),
+            "PowerCosine::new",
+            "exponent",
+        ),
+        (
+            TrowbridgeReitz::try_new(0.0).map(drop),
+            "TrowbridgeReitz::new",
+            "roughness",
+        ),
+        (
+            TrowbridgeReitz::try_anisotropic(0.1, -1.0).map(drop),
+            "TrowbridgeReitz::anisotropic",
+            "roughness alpha_y",
+        ),
+    ];
+    for (k, (result, constructor, parameter)) in cases.into_iter().enumerate() {
+        let e = result.expect_err(&format!(
+            "case {k} ({constructor}, {parameter}) was accepted"
+        ));
+        let message = e.to_string();
+        assert!(
+            (e.constructor, e.parameter) == (constructor, parameter)
+                && message.starts_with(&format!("{constructor}: {parameter} must be ")),
+            "case {k}: {e:?}, \"{message}\""
+        );
+    }
+    // The value is reported as given.
+    assert_eq!(Exponential::new(-2.5).unwrap_err().value, -2.5);
+    // A tabulated filter's radius is the table's `Parameter` error, not an empty table.
+    let e = TabulatedFilter::new(|_: Vec2| 1.0, Vec2::new(1.0, -1.0), (4, 4))
+        .err()
+        .expect("a negative radius");
     assert!(
-        Linear::new(-1.0, 1.0).is_none()
-            && Linear::new(0.0, 0.0).is_none()
-            && Linear::new(f32::NAN, 1.0).is_none()
-            && Linear::new(f32::INFINITY, 1.0).is_none()
+        matches!(e, DistributionError::Parameter(p) if p.parameter == "radius.y"),
+        "{e:?}"
     );
-    assert!(Tent::new(0.0).is_none() && Tent::new(f32::NAN).is_none());
-    assert!(
-        Exponential::new(0.0).is_none()
-            && Exponential::new(-1.0).is_none()
-            && Exponential::new(f32::INFINITY).is_none()
+    // The panicking constructors panic with the same reason.
+    let panics = std::panic::catch_unwind(|| TrowbridgeReitz::new(0.0)).unwrap_err();
+    assert_eq!(
+        panics.downcast_ref::<String>().map(String::as_str),
+        Some("TrowbridgeReitz::new: roughness must be finite and > 0, got 0")
     );
-    assert!(
-        Logistic::new(0.0, -1.0, 1.0).is_none()
-            && Logistic::new(1.0, 1.0, 1.0).is_none()
-            && Logistic::new(1.0, 2.0, 1.0).is_none()
-            && Logistic::new(1.0, f32::NAN, 1.0).is_none()
-    );
-    // Trimmed to where F(max) − F(min) rounds to 0 in f64: no density left.
-    assert!(Logistic::new(0.001, 50.0, 60.0).is_none());
-    assert!(Normal::new(0.0, 0.0).is_none() && Normal::new(f32::NAN, 1.0).is_none());
-    assert!(
-        Bilinear::new([0.0; 4]).is_none()
-            && Bilinear::new([1.0, -0.1, 1.0, 1.0]).is_none()
-            && Bilinear::new([1.0, f32::INFINITY, 1.0, 1.0]).is_none()
-    );
-    assert!(
-        PixelFilter::tent(Vec2::new(1.0, 0.0)).is_none()
-            && PixelFilter::gaussian(0.0, Vec2::ONE).is_none()
-            && PixelFilter::gaussian(1.0, Vec2::new(f32::INFINITY, 1.0)).is_none()
-    );
+    // Good values are accepted.
+    assert!(Linear::new(0.0, 1.0).is_ok() && Logistic::new(1.0, f32::NEG_INFINITY, 0.0).is_ok());
+    assert!(UniformCone::try_from_angle(std::f32::consts::PI).is_ok());
 }

@@ -240,6 +240,41 @@ fn sobol_and_halton_refuse_to_draw_past_their_last_dimension() {
     );
 }
 
+/// A sample count from a settings file goes through `Stratified::try_new` /
+/// `try_for_samples`, which say why they refuse; `new` and `for_samples` panic with the
+/// same reason.
+#[test]
+fn stratified_sample_counts_are_checked_with_the_reason() {
+    assert_eq!(
+        Stratified::try_new(0, 1).err(),
+        Some(StratifiedError::PerAxis(0))
+    );
+    assert_eq!(
+        Stratified::try_new(65_536, 1).err(),
+        Some(StratifiedError::PerAxis(65_536))
+    );
+    assert_eq!(
+        Stratified::try_new(65_535, 1).unwrap().count(),
+        65_535 * 65_535
+    );
+    assert_eq!(
+        Stratified::try_for_samples(0, 1).err(),
+        Some(StratifiedError::NoSamples)
+    );
+    assert_eq!(
+        Stratified::try_for_samples(u32::MAX, 1).err(),
+        Some(StratifiedError::TooManySamples(u32::MAX))
+    );
+    assert_eq!(Stratified::try_for_samples(65, 1).unwrap().count(), 81);
+    let message = panic_message(|| {
+        let _ = Stratified::new(0, 1);
+    });
+    assert_eq!(
+        message.as_deref(),
+        Some("Stratified: per_axis must be in 1..=65535, got 0")
+    );
+}
+
 /// The first numbers of neighbouring samples, and of neighbouring streams, are
 /// independent: χ² of the pairs (first number of sample i, of sample i + 1) in one stream,
 /// (stream s, stream s + 1) at one index, and (x, y) of one 2-D draw, on a 32 × 32 grid

@@ -5,6 +5,7 @@
 use glam::Vec2;
 
 use super::one_dimensional::Linear;
+use super::parameter::{Check, ParameterError};
 use super::{Domain, Warp, unit_square};
 
 /// The bilinear density on the unit square with corner values `w = [w₀₀, w₁₀, w₀₁, w₁₁]`
@@ -22,11 +23,34 @@ pub struct Bilinear {
 }
 
 impl Bilinear {
-    /// The density with corner values `w`; `None` unless all are finite, ≥ 0, and not all 0.
-    #[must_use]
-    pub fn new(w: [f32; 4]) -> Option<Bilinear> {
+    /// The density with corner values `w`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless every `w[k]` is finite and ≥ 0 and their sum finite and
+    /// > 0.
+    pub fn new(w: [f32; 4]) -> Result<Bilinear, ParameterError> {
+        Bilinear::checked(w, "Bilinear::new", ["w[0]", "w[1]", "w[2]", "w[3]"])
+    }
+
+    /// [`Bilinear::new`], its errors naming the corners `names` for `constructor`.
+    fn checked(
+        w: [f32; 4],
+        constructor: &'static str,
+        names: [&'static str; 4],
+    ) -> Result<Bilinear, ParameterError> {
+        let check = Check { constructor };
+        for (&v, name) in w.iter().zip(names) {
+            check.non_negative(name, v)?;
+        }
         let sum: f32 = w.iter().sum();
-        (w.iter().all(|&v| v >= 0.0) && sum > 0.0 && sum.is_finite()).then_some(Bilinear { w })
+        check.that(
+            sum > 0.0 && sum.is_finite(),
+            "the sum of the corners",
+            sum,
+            "finite and > 0 (not every corner 0)",
+        )?;
+        Ok(Bilinear { w })
     }
 
     /// The two linear densities: `y`'s marginal, and `x`'s given `y`.
@@ -94,24 +118,46 @@ pub struct BilinearPatch {
 
 impl BilinearPatch {
     /// The patch with corners `p₀₀, p₁₀, p₀₁, p₁₁` (at `(u, v)` = (0,0), (1,0), (0,1),
-    /// (1,1)); `None` if a corner's area element is 0 (a degenerate corner) or not
-    /// finite.
-    #[must_use]
+    /// (1,1)).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] naming the corner (`"p00"`, …) that is not finite (the value is
+    /// its first coordinate that is not), or whose area element `|∂p/∂u × ∂p/∂v|` is
+    /// not finite and > 0 (its two edges of zero length or parallel: a degenerate corner;
+    /// the value is that area element).
     pub fn new(
         p00: glam::DVec3,
         p10: glam::DVec3,
         p01: glam::DVec3,
         p11: glam::DVec3,
-    ) -> Option<BilinearPatch> {
+    ) -> Result<BilinearPatch, ParameterError> {
         let p = [p00, p10, p01, p11];
+        let corners = ["p00", "p10", "p01", "p11"];
+        let check = Check {
+            constructor: "BilinearPatch::new",
+        };
+        for (c, name) in p.iter().zip(corners) {
+            let bad = c.to_array().into_iter().find(|v| !v.is_finite());
+            check.that(bad.is_none(), name, bad.unwrap_or(0.0) as f32, "finite")?;
+        }
         let mut patch = BilinearPatch {
             p,
             uv: Bilinear { w: [1.0; 4] },
         };
         let w = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
             .map(|(u, v)| patch.area_element(Vec2::new(u, v)) as f32);
-        patch.uv = Bilinear::new(w)?;
-        w.iter().all(|&x| x > 0.0).then_some(patch)
+        for (&a, name) in w.iter().zip(corners) {
+            check.that(
+                a > 0.0 && a.is_finite(),
+                name,
+                a,
+                "of finite, non-zero area element (its edges neither of length 0 nor \
+                 parallel)",
+            )?;
+        }
+        patch.uv = Bilinear::checked(w, "BilinearPatch::new", corners)?;
+        Ok(patch)
     }
 
     /// The point at `(u, v)`.

@@ -37,6 +37,8 @@ pub enum DistributionError {
     /// Every weight is 0, where the table has no uniform fallback (an [`AliasTable`]
     /// chooses lights by power: with none, there is nothing to choose).
     AllZero,
+    /// A parameter of the table's owner (a filter's radius) that is out of its range.
+    Parameter(super::ParameterError),
     /// More entries along one dimension than one f32 sample can address: 2²⁴ (the
     /// values a uniform f32 takes in [½, 1)), since every bin or bucket must be
     /// reachable. A 1-D table or alias table has one dimension; a 2-D table has two, each
@@ -64,6 +66,7 @@ impl fmt::Display for DistributionError {
             DistributionError::AllZero => {
                 write!(f, "every weight is 0: there is nothing to choose")
             }
+            DistributionError::Parameter(e) => write!(f, "{e}"),
             DistributionError::TooLarge(n) => write!(
                 f,
                 "{n} entries along one dimension are too many (at most 2^24)"
@@ -73,6 +76,12 @@ impl fmt::Display for DistributionError {
 }
 
 impl std::error::Error for DistributionError {}
+
+impl From<super::ParameterError> for DistributionError {
+    fn from(e: super::ParameterError) -> DistributionError {
+        DistributionError::Parameter(e)
+    }
+}
 
 /// The entries one f32 coordinate can address along a dimension (see
 /// [`DistributionError::TooLarge`]).

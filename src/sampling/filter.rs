@@ -8,6 +8,7 @@ use std::f64::consts::TAU;
 use glam::Vec2;
 
 use super::one_dimensional::{Tent, U_MAX, U_MIN};
+use super::parameter::{Check, ParameterError};
 use super::special::{inverse_normal_cdf, normal_cdf};
 use super::{Domain, Warp, unit_square};
 
@@ -42,29 +43,36 @@ enum FilterKind {
 }
 
 impl PixelFilter {
-    /// The separable tent of half-widths `radius` (pixels); `None` unless both are
-    /// positive and finite.
-    #[must_use]
-    pub fn tent(radius: Vec2) -> Option<PixelFilter> {
-        (radius.min_element() > 0.0 && radius.is_finite()).then_some(PixelFilter {
+    /// The separable tent of half-widths `radius` (pixels).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless both half-widths are finite and > 0.
+    pub fn tent(radius: Vec2) -> Result<PixelFilter, ParameterError> {
+        check_radius("PixelFilter::tent", radius)?;
+        Ok(PixelFilter {
             kind: FilterKind::Tent,
             radius,
         })
     }
 
-    /// The Gaussian of standard deviation `sigma` truncated to `[−r, r]²`; `None` unless
-    /// both are positive and finite.
-    #[must_use]
-    pub fn gaussian(sigma: f32, radius: Vec2) -> Option<PixelFilter> {
-        if !(sigma > 0.0 && sigma.is_finite() && radius.min_element() > 0.0 && radius.is_finite()) {
-            return None;
+    /// The Gaussian of standard deviation `sigma` truncated to `[−r, r]²`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless `sigma` and both half-widths are finite and > 0.
+    pub fn gaussian(sigma: f32, radius: Vec2) -> Result<PixelFilter, ParameterError> {
+        Check {
+            constructor: "PixelFilter::gaussian",
         }
+        .positive("sigma", sigma)?;
+        check_radius("PixelFilter::gaussian", radius)?;
         let axis = |r: f32| {
             let lo = normal_cdf(-(r as f64) / sigma as f64);
             (lo, 1.0 - 2.0 * lo)
         };
         let (x, y) = (axis(radius.x), axis(radius.y));
-        Some(PixelFilter {
+        Ok(PixelFilter {
             kind: FilterKind::Gaussian {
                 sigma,
                 lo: [x.0, y.0],
@@ -106,6 +114,14 @@ impl PixelFilter {
     pub fn radius(&self) -> Vec2 {
         self.radius
     }
+}
+
+/// Both half-widths of a filter finite and > 0.
+fn check_radius(constructor: &'static str, radius: Vec2) -> Result<(), ParameterError> {
+    let check = Check { constructor };
+    check.positive("radius.x", radius.x)?;
+    check.positive("radius.y", radius.y)?;
+    Ok(())
 }
 
 impl Warp for PixelFilter {
@@ -207,16 +223,16 @@ impl<F: Fn(Vec2) -> f32> TabulatedFilter<F> {
     ///
     /// # Errors
     ///
-    /// [`DistributionError`](super::DistributionError) from the table: a non-finite
-    /// value of `f`, a zero resolution, or `f` zero at every cell centre.
+    /// [`DistributionError::Parameter`](super::DistributionError::Parameter) for a
+    /// half-width that is not finite and > 0; the table's
+    /// [`DistributionError`](super::DistributionError) for a non-finite value of `f`, a
+    /// zero resolution, or `f` zero at every cell centre.
     pub fn new(
         f: F,
         radius: Vec2,
         (w, h): (usize, usize),
     ) -> Result<TabulatedFilter<F>, super::DistributionError> {
-        if !(radius.min_element() > 0.0 && radius.is_finite()) {
-            return Err(super::DistributionError::Empty);
-        }
+        check_radius("TabulatedFilter::new", radius)?;
         let centre = |i: usize, n: usize, r: f32| ((i as f32 + 0.5) / n as f32 * 2.0 - 1.0) * r;
         let values: Vec<f32> = (0..w * h)
             .map(|k| {

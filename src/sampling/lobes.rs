@@ -67,10 +67,17 @@ pub struct VonMisesFisher {
 }
 
 impl VonMisesFisher {
-    /// The distribution of concentration `kappa`; `None` unless it is finite and ≥ 0.
-    #[must_use]
-    pub fn new(kappa: f32) -> Option<VonMisesFisher> {
-        (kappa >= 0.0 && kappa.is_finite()).then_some(VonMisesFisher {
+    /// The distribution of concentration `kappa`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `kappa` is finite and ≥ 0.
+    pub fn new(kappa: f32) -> Result<VonMisesFisher, super::ParameterError> {
+        let kappa = super::parameter::Check {
+            constructor: "VonMisesFisher::new",
+        }
+        .non_negative("kappa", kappa)?;
+        Ok(VonMisesFisher {
             kappa: kappa as f64,
         })
     }
@@ -187,10 +194,17 @@ pub struct BeckmannNormals {
 }
 
 impl BeckmannNormals {
-    /// The normals of roughness `alpha`; `None` unless it is finite and > 0.
-    #[must_use]
-    pub fn new(alpha: f32) -> Option<BeckmannNormals> {
-        (alpha > 0.0 && alpha.is_finite()).then_some(BeckmannNormals {
+    /// The normals of roughness `alpha`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `alpha` is finite and > 0.
+    pub fn new(alpha: f32) -> Result<BeckmannNormals, super::ParameterError> {
+        let alpha = super::parameter::Check {
+            constructor: "BeckmannNormals::new",
+        }
+        .positive("alpha", alpha)?;
+        Ok(BeckmannNormals {
             alpha: alpha as f64,
         })
     }
@@ -262,12 +276,16 @@ mod tests {
     #[test]
     fn parameters_out_of_range_are_refused() {
         assert!(
-            VonMisesFisher::new(-1.0).is_none()
-                && VonMisesFisher::new(f32::NAN).is_none()
-                && VonMisesFisher::new(f32::INFINITY).is_none()
+            VonMisesFisher::new(-1.0).is_err()
+                && VonMisesFisher::new(f32::NAN).is_err()
+                && VonMisesFisher::new(f32::INFINITY).is_err()
         );
-        assert!(BeckmannNormals::new(0.0).is_none() && BeckmannNormals::new(f32::NAN).is_none());
-        assert!(VonMisesFisher::new(0.0).is_some() && BeckmannNormals::new(1e-3).is_some());
+        assert!(BeckmannNormals::new(0.0).is_err() && BeckmannNormals::new(f32::NAN).is_err());
+        assert!(VonMisesFisher::new(0.0).is_ok() && BeckmannNormals::new(1e-3).is_ok());
+        assert_eq!(
+            VonMisesFisher::new(-1.0).unwrap_err().to_string(),
+            "VonMisesFisher::new: kappa must be finite and >= 0, got -1"
+        );
     }
 
     /// κ = 0 is the uniform sphere exactly; the density is continuous in κ there (the

@@ -50,24 +50,58 @@ impl TrowbridgeReitz {
     /// # Panics
     ///
     /// If `α` is not finite or not > 0 (a perfectly smooth surface is a mirror: a delta
-    /// distribution, not a density).
+    /// distribution, not a density); [`TrowbridgeReitz::try_new`] returns the reason
+    /// instead.
     #[must_use]
+    #[track_caller]
     pub fn new(alpha: f32) -> TrowbridgeReitz {
-        TrowbridgeReitz::anisotropic(alpha, alpha)
+        TrowbridgeReitz::try_new(alpha).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`TrowbridgeReitz::new`] for a roughness that comes from data (a scene file's).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `alpha` is finite and > 0.
+    pub fn try_new(alpha: f32) -> Result<TrowbridgeReitz, super::ParameterError> {
+        let alpha = super::parameter::Check {
+            constructor: "TrowbridgeReitz::new",
+        }
+        .positive("roughness", alpha)?;
+        Ok(TrowbridgeReitz {
+            alpha_x: alpha,
+            alpha_y: alpha,
+        })
     }
 
     /// The anisotropic distribution with roughness `αx`, `αy`.
     ///
     /// # Panics
     ///
-    /// If either is not finite or not > 0.
+    /// If either is not finite or not > 0 ([`TrowbridgeReitz::try_anisotropic`] returns
+    /// the reason instead).
     #[must_use]
+    #[track_caller]
     pub fn anisotropic(alpha_x: f32, alpha_y: f32) -> TrowbridgeReitz {
-        assert!(
-            alpha_x.is_finite() && alpha_y.is_finite() && alpha_x > 0.0 && alpha_y > 0.0,
-            "TrowbridgeReitz: roughness must be finite and > 0, got ({alpha_x}, {alpha_y})"
-        );
-        TrowbridgeReitz { alpha_x, alpha_y }
+        TrowbridgeReitz::try_anisotropic(alpha_x, alpha_y).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`TrowbridgeReitz::anisotropic`] for roughnesses that come from data.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) naming `alpha_x` or `alpha_y` unless both
+    /// are finite and > 0.
+    pub fn try_anisotropic(
+        alpha_x: f32,
+        alpha_y: f32,
+    ) -> Result<TrowbridgeReitz, super::ParameterError> {
+        let check = super::parameter::Check {
+            constructor: "TrowbridgeReitz::anisotropic",
+        };
+        check.positive("roughness alpha_x", alpha_x)?;
+        check.positive("roughness alpha_y", alpha_y)?;
+        Ok(TrowbridgeReitz { alpha_x, alpha_y })
     }
 
     /// `(αx, αy)`.

@@ -51,6 +51,7 @@ mod lobes;
 mod microfacet;
 mod octahedral;
 mod one_dimensional;
+mod parameter;
 mod phase;
 mod reservoir;
 mod special;
@@ -81,6 +82,7 @@ pub use octahedral::{
     equal_area_square_to_sphere,
 };
 pub use one_dimensional::{Exponential, Linear, Logistic, Normal, Tent, TwoNormal};
+pub use parameter::ParameterError;
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
 pub use sphere::{

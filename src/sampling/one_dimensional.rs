@@ -23,6 +23,7 @@ use std::f64::consts::TAU;
 
 use glam::Vec2;
 
+use super::parameter::{Check, ParameterError};
 use super::special::{inverse_normal_cdf, ln, normal_cdf};
 use super::{Domain, Warp, unit_interval, unit_square};
 
@@ -51,11 +52,24 @@ pub struct Linear {
 }
 
 impl Linear {
-    /// The density with values proportional to `a` at 0 and `b` at 1; `None` unless both
-    /// are finite, ≥ 0 and not both 0.
-    #[must_use]
-    pub fn new(a: f32, b: f32) -> Option<Linear> {
-        (a >= 0.0 && b >= 0.0 && a + b > 0.0 && (a + b).is_finite()).then_some(Linear { a, b })
+    /// The density with values proportional to `a` at 0 and `b` at 1.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless both are finite and ≥ 0, and their sum finite and > 0.
+    pub fn new(a: f32, b: f32) -> Result<Linear, ParameterError> {
+        let check = Check {
+            constructor: "Linear::new",
+        };
+        check.non_negative("a", a)?;
+        check.non_negative("b", b)?;
+        check.that(
+            a + b > 0.0 && (a + b).is_finite(),
+            "a + b",
+            a + b,
+            "finite and > 0 (a and b not both 0)",
+        )?;
+        Ok(Linear { a, b })
     }
 
     /// The point for `u ∈ [0, 1]`.
@@ -99,10 +113,17 @@ pub struct Tent {
 }
 
 impl Tent {
-    /// The tent of half-width `radius`; `None` unless it is positive and finite.
-    #[must_use]
-    pub fn new(radius: f32) -> Option<Tent> {
-        (radius > 0.0 && radius.is_finite()).then_some(Tent { radius })
+    /// The tent of half-width `radius`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless `radius` is finite and > 0.
+    pub fn new(radius: f32) -> Result<Tent, ParameterError> {
+        let radius = Check {
+            constructor: "Tent::new",
+        }
+        .positive("radius", radius)?;
+        Ok(Tent { radius })
     }
 
     /// The point for `u ∈ [0, 1]`.
@@ -153,10 +174,17 @@ pub struct Exponential {
 }
 
 impl Exponential {
-    /// The density of rate `rate`; `None` unless it is positive and finite.
-    #[must_use]
-    pub fn new(rate: f32) -> Option<Exponential> {
-        (rate > 0.0 && rate.is_finite()).then_some(Exponential {
+    /// The density of rate `rate`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless `rate` is finite and > 0.
+    pub fn new(rate: f32) -> Result<Exponential, ParameterError> {
+        let rate = Check {
+            constructor: "Exponential::new",
+        }
+        .positive("rate", rate)?;
+        Ok(Exponential {
             rate,
             mean: 1.0 / rate,
         })
@@ -205,16 +233,31 @@ pub struct Logistic {
 
 impl Logistic {
     /// The logistic of scale `scale` on `[min, max]` (`f32::NEG_INFINITY` and
-    /// `f32::INFINITY` for the whole line); `None` unless the scale is positive and
-    /// finite and `min < max`.
-    #[must_use]
-    pub fn new(scale: f32, min: f32, max: f32) -> Option<Logistic> {
-        if !(scale > 0.0 && scale.is_finite() && min < max) {
-            return None;
-        }
+    /// `f32::INFINITY` for the whole line).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless the scale is finite and > 0, neither end is NaN,
+    /// `min < max`, and the interval holds a probability that f64 can tell from 0
+    /// (`F(max) > F(min)`: not an interval far out in one tail).
+    pub fn new(scale: f32, min: f32, max: f32) -> Result<Logistic, ParameterError> {
+        let check = Check {
+            constructor: "Logistic::new",
+        };
+        check.positive("scale", scale)?;
+        check.that(!min.is_nan(), "min", min, "a number (±∞ for no bound)")?;
+        check.that(!max.is_nan(), "max", max, "a number (±∞ for no bound)")?;
+        check.that(min < max, "max", max, "greater than min")?;
         let cdf = |x: f32| 1.0 / (1.0 + (-(x as f64) / scale as f64).exp());
         let (f_min, f_max) = (cdf(min), cdf(max));
-        (f_max > f_min).then_some(Logistic {
+        check.that(
+            f_max > f_min,
+            "max",
+            max,
+            "far enough from min that F(max) − F(min) > 0 in f64 (the interval is too far \
+             in a tail for its scale)",
+        )?;
+        Ok(Logistic {
             scale,
             min,
             max,
@@ -268,11 +311,18 @@ pub struct Normal {
 }
 
 impl Normal {
-    /// The normal of mean `mean` and standard deviation `sigma`; `None` unless `sigma` is
-    /// positive and both are finite.
-    #[must_use]
-    pub fn new(mean: f32, sigma: f32) -> Option<Normal> {
-        (sigma > 0.0 && sigma.is_finite() && mean.is_finite()).then_some(Normal { mean, sigma })
+    /// The normal of mean `mean` and standard deviation `sigma`.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`] unless `mean` is finite and `sigma` finite and > 0.
+    pub fn new(mean: f32, sigma: f32) -> Result<Normal, ParameterError> {
+        let check = Check {
+            constructor: "Normal::new",
+        };
+        check.finite("mean", mean)?;
+        check.positive("sigma", sigma)?;
+        Ok(Normal { mean, sigma })
     }
 
     /// The point for `u ∈ [0, 1]` (within 5.5σ of the mean: `u ∈ [2⁻²⁵, 1 − 2⁻²⁴]`).

@@ -198,33 +198,65 @@ impl UniformCone {
     ///
     /// # Panics
     ///
-    /// If `theta_max` is not in (0, π].
+    /// If `theta_max` is not in (0, π] ([`UniformCone::try_from_angle`] returns the
+    /// reason instead).
     #[must_use]
+    #[track_caller]
     pub fn from_angle(theta_max: f32) -> UniformCone {
-        assert!(
-            theta_max > 0.0 && theta_max <= PI,
-            "UniformCone: theta_max must be in (0, π], got {theta_max}"
-        );
-        let s = (0.5 * theta_max).sin();
-        UniformCone {
-            one_minus_cos_max: 2.0 * s * s,
+        UniformCone::try_from_angle(theta_max).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`UniformCone::from_angle`] for an angle that comes from data.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `theta_max` is in (0, π].
+    pub fn try_from_angle(theta_max: f32) -> Result<UniformCone, super::ParameterError> {
+        super::parameter::Check {
+            constructor: "UniformCone::from_angle",
         }
+        .that(
+            theta_max > 0.0 && theta_max <= PI,
+            "theta_max",
+            theta_max,
+            "in (0, π]",
+        )?;
+        let s = (0.5 * theta_max).sin();
+        Ok(UniformCone {
+            one_minus_cos_max: 2.0 * s * s,
+        })
     }
 
     /// The cone with `cos θmax` = `cos_theta_max` ∈ [−1, 1).
     ///
     /// # Panics
     ///
-    /// If `cos_theta_max` is not in [−1, 1) (a cone of zero solid angle has no density).
+    /// If `cos_theta_max` is not in [−1, 1) (a cone of zero solid angle has no density;
+    /// [`UniformCone::try_from_cos`] returns the reason instead).
     #[must_use]
+    #[track_caller]
     pub fn from_cos(cos_theta_max: f32) -> UniformCone {
-        assert!(
-            (-1.0..1.0).contains(&cos_theta_max),
-            "UniformCone: cos_theta_max must be in [-1, 1), got {cos_theta_max}"
-        );
-        UniformCone {
-            one_minus_cos_max: 1.0 - cos_theta_max,
+        UniformCone::try_from_cos(cos_theta_max).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`UniformCone::from_cos`] for a cosine that comes from data.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `cos_theta_max` is in [−1, 1).
+    pub fn try_from_cos(cos_theta_max: f32) -> Result<UniformCone, super::ParameterError> {
+        super::parameter::Check {
+            constructor: "UniformCone::from_cos",
         }
+        .that(
+            (-1.0..1.0).contains(&cos_theta_max),
+            "cos_theta_max",
+            cos_theta_max,
+            "in [-1, 1)",
+        )?;
+        Ok(UniformCone {
+            one_minus_cos_max: 1.0 - cos_theta_max,
+        })
     }
 
     /// The cone with `1 − cos θmax = one_minus_cos` ∈ (0, 2], the form that keeps tiny
@@ -233,16 +265,34 @@ impl UniformCone {
     ///
     /// # Panics
     ///
-    /// If `one_minus_cos` is not in (0, 2].
+    /// If `one_minus_cos` is not in (0, 2] ([`UniformCone::try_from_one_minus_cos`]
+    /// returns the reason instead).
     #[must_use]
+    #[track_caller]
     pub fn from_one_minus_cos(one_minus_cos: f32) -> UniformCone {
-        assert!(
-            one_minus_cos > 0.0 && one_minus_cos <= 2.0,
-            "UniformCone: 1 - cos θmax must be in (0, 2], got {one_minus_cos}"
-        );
-        UniformCone {
-            one_minus_cos_max: one_minus_cos,
+        UniformCone::try_from_one_minus_cos(one_minus_cos).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`UniformCone::from_one_minus_cos`] for a value that comes from data.
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `one_minus_cos` is in (0, 2].
+    pub fn try_from_one_minus_cos(
+        one_minus_cos: f32,
+    ) -> Result<UniformCone, super::ParameterError> {
+        super::parameter::Check {
+            constructor: "UniformCone::from_one_minus_cos",
         }
+        .that(
+            one_minus_cos > 0.0 && one_minus_cos <= 2.0,
+            "1 - cos θmax",
+            one_minus_cos,
+            "in (0, 2]",
+        )?;
+        Ok(UniformCone {
+            one_minus_cos_max: one_minus_cos,
+        })
     }
 
     /// `1 − cos θmax`.
@@ -331,14 +381,25 @@ impl PowerCosine {
     ///
     /// # Panics
     ///
-    /// If `n` is negative or not finite.
+    /// If `n` is negative or not finite ([`PowerCosine::try_new`] returns the reason
+    /// instead).
     #[must_use]
+    #[track_caller]
     pub fn new(n: f32) -> PowerCosine {
-        assert!(
-            n >= 0.0 && n.is_finite(),
-            "PowerCosine: exponent must be finite and >= 0, got {n}"
-        );
-        PowerCosine { exponent: n }
+        PowerCosine::try_new(n).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`PowerCosine::new`] for an exponent that comes from data (a Phong material's).
+    ///
+    /// # Errors
+    ///
+    /// [`ParameterError`](super::ParameterError) unless `n` is finite and ≥ 0.
+    pub fn try_new(n: f32) -> Result<PowerCosine, super::ParameterError> {
+        let n = super::parameter::Check {
+            constructor: "PowerCosine::new",
+        }
+        .non_negative("exponent", n)?;
+        Ok(PowerCosine { exponent: n })
     }
 
     /// The exponent n.

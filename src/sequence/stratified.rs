@@ -26,26 +26,69 @@ pub struct Stratified {
     rng: Pcg32,
 }
 
+/// Why a [`Stratified`] sampler cannot be built (a sample count from a settings file).
+/// Non-exhaustive: a `match` outside the crate needs a `_` arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StratifiedError {
+    /// `per_axis` is 0, or `per_axis²` strata do not fit the u32 that counts them
+    /// (`per_axis` ≤ 65535).
+    PerAxis(u32),
+    /// No samples asked for.
+    NoSamples,
+    /// More samples than the largest grid holds, 65535² (the count asked for).
+    TooManySamples(u32),
+}
+
+impl std::fmt::Display for StratifiedError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            StratifiedError::PerAxis(n) => {
+                write!(f, "Stratified: per_axis must be in 1..=65535, got {n}")
+            }
+            StratifiedError::NoSamples => {
+                write!(f, "Stratified::for_samples: needs at least one sample")
+            }
+            StratifiedError::TooManySamples(n) => write!(
+                f,
+                "Stratified::for_samples: at most 65535² = 4294836225 samples, got {n}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for StratifiedError {}
+
 impl Stratified {
     /// `per_axis²` strata per pair of dimensions.
     ///
     /// # Panics
     ///
-    /// If `per_axis` is 0 or `per_axis²` exceeds 2³².
+    /// If `per_axis` is 0 or `per_axis²` exceeds 2³² − 1 ([`Stratified::try_new`]
+    /// returns the reason instead).
     #[must_use]
+    #[track_caller]
     pub fn new(per_axis: u32, seed: u64) -> Stratified {
-        assert!(
-            per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64,
-            "Stratified: per_axis must be in 1..=65535, got {per_axis}"
-        );
-        Stratified {
+        Stratified::try_new(per_axis, seed).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Stratified::new`] for a count that comes from data (a renderer's settings).
+    ///
+    /// # Errors
+    ///
+    /// [`StratifiedError::PerAxis`] unless `per_axis` is in `1..=65535`.
+    pub fn try_new(per_axis: u32, seed: u64) -> Result<Stratified, StratifiedError> {
+        if !(per_axis > 0 && (per_axis as u64).pow(2) <= u32::MAX as u64) {
+            return Err(StratifiedError::PerAxis(per_axis));
+        }
+        Ok(Stratified {
             per_axis,
             seed,
             stream: 0,
             index: 0,
             dimension: 0,
             rng: Pcg32::new(seed, 1),
-        }
+        })
     }
 
     /// A sampler for `samples` samples per stream: `per_axis = ⌈√samples⌉`, so that every
@@ -61,18 +104,29 @@ impl Stratified {
     ///
     /// # Panics
     ///
-    /// If `samples` is 0.
+    /// If `samples` is 0 or above 65535² ([`Stratified::try_for_samples`] returns the
+    /// reason instead).
     #[must_use]
+    #[track_caller]
     pub fn for_samples(samples: u32, seed: u64) -> Stratified {
-        assert!(
-            samples > 0,
-            "Stratified::for_samples: needs at least one sample"
-        );
+        Stratified::try_for_samples(samples, seed).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Stratified::for_samples`] for a count that comes from data.
+    ///
+    /// # Errors
+    ///
+    /// [`StratifiedError::NoSamples`] for 0, [`StratifiedError::TooManySamples`] above
+    /// 65535².
+    pub fn try_for_samples(samples: u32, seed: u64) -> Result<Stratified, StratifiedError> {
+        if samples == 0 {
+            return Err(StratifiedError::NoSamples);
+        }
         let mut per_axis = (samples as f64).sqrt() as u32;
         while (per_axis as u64).pow(2) < samples as u64 {
             per_axis += 1;
         }
-        Stratified::new(per_axis, seed)
+        Stratified::try_new(per_axis, seed).map_err(|_| StratifiedError::TooManySamples(samples))
     }
 
     /// The number of strata, `per_axis²`.
