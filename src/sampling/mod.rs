@@ -462,9 +462,10 @@ pub(crate) fn unit_interval(u: f32) -> f32 {
     clamp_unit(u)
 }
 
-/// `x` clamped into `[0, 1]` with a NaN taken as 0, written as two comparisons that
-/// compile to one `maxss` and one `minss` (`f32::clamp` passes a NaN through, and
-/// `f32::max` adds a test for it).
+/// `x` clamped into `[0, 1]` with a NaN taken as 0, written as two comparisons (a NaN
+/// fails the first) that x86-64 does in one `maxss`/`maxps` and one `minss`/`minps`:
+/// `f32::clamp` passes a NaN through, and `f32::max(0.0)`, vectorised over the two
+/// coordinates, takes its operands in the order that needs a NaN fix-up after it.
 #[inline(always)]
 fn clamp_unit(x: f32) -> f32 {
     let x = if x > 0.0 { x } else { 0.0 };
