@@ -27,6 +27,16 @@
 //! Every warp also exists as a small value implementing [`Warp`], so generic code (the
 //! verification harness, a user's own tests) can loop over all of them.
 //!
+//! **Constructors** of what a scene file supplies (a roughness, a rate, a filter's
+//! radius, a sky) return a `Result` whose error says why: [`ParameterError`] (the
+//! constructor, the parameter, its value and its range), [`DistributionError`] for
+//! tables and images, [`AsymmetryError`]. The few that panic, because their bad input
+//! is usually a constant in code ([`TrowbridgeReitz::new`], [`UniformCone::from_angle`],
+//! [`PowerCosine::new`]), have a `try_` sibling that returns the same reason. Geometry
+//! seen from a point ([`SphericalRectangle::new`], [`SphericalTriangle::new`]) returns
+//! `None` when there is nothing to sample from there, an everyday outcome rather than
+//! bad data.
+//!
 //! **One-dimensional shapes** ([`Linear`], [`Tent`], [`Exponential`], [`Logistic`],
 //! [`Normal`]) and the pixel filters built from them ([`PixelFilter`]): each is the
 //! inverse CDF of its density, `F(x) = u` solved; the derivations are on each type. As
