@@ -77,7 +77,7 @@ pub enum Heuristic {
 #[inline]
 fn density(n: u32, pdf: f64) -> f64 {
     debug_assert!(pdf >= 0.0, "MIS: a pdf must be >= 0 (got {pdf})");
-    if n == 0 || !(pdf >= 0.0) {
+    if n == 0 || pdf.is_nan() || pdf < 0.0 {
         0.0
     } else {
         n as f64 * pdf

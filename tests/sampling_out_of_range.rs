@@ -136,6 +136,9 @@ fn check_1d(
 
 type Check = Box<dyn Fn(Vec2) -> Result<(), String>>;
 
+/// A named 1-D sampler and its support.
+type OneD = (&'static str, Box<dyn Fn(f32) -> f32>, (f32, f32));
+
 /// Every warp type of `sampling`, a few parameters each, and the free functions and
 /// methods that take a `u`.
 fn checks() -> Vec<Check> {
@@ -302,7 +305,7 @@ fn checks() -> Vec<Check> {
     let logistic = Logistic::new(0.3, -1.0, 2.0).unwrap();
     let normal = Normal::new(3.0, 0.5).unwrap();
     // Supports: the exponential's samples are below 17.4/3, the normal's within 5.5σ.
-    let ones: Vec<(&str, Box<dyn Fn(f32) -> f32>, (f32, f32))> = vec![
+    let ones: Vec<OneD> = vec![
         (
             "Linear::sample_1d",
             Box::new(move |x| linear.sample_1d(x)),
@@ -354,8 +357,8 @@ fn checks() -> Vec<Check> {
     ];
     for (name, f, support) in ones {
         c.push(Box::new(move |u| {
-            check_1d(&name, &f, support, u.x)?;
-            check_1d(&name, &f, support, u.y)
+            check_1d(name, &f, support, u.x)?;
+            check_1d(name, &f, support, u.y)
         }));
     }
     c

@@ -187,12 +187,14 @@ fn panic_message(f: impl FnOnce()) -> Option<String> {
 /// the sample's first dimensions; debug builds overflowed.
 #[test]
 fn sobol_and_halton_refuse_to_draw_past_their_last_dimension() {
-    let samplers: [(&str, fn() -> Box<dyn Sampler>); 2] = [
+    type Make = fn() -> Box<dyn Sampler>;
+    type Walk = fn(&mut dyn Sampler);
+    let samplers: [(&str, Make); 2] = [
         ("sobol", || Box::new(Sobol::new(5))),
         ("halton", || Box::new(Halton::new(5))),
     ];
     for (name, make) in samplers {
-        let past: [(&str, fn(&mut dyn Sampler)); 4] = [
+        let past: [(&str, Walk); 4] = [
             ("start_at(0, 5, u32::MAX), next_1d", |s| {
                 s.start_at(0, 5, u32::MAX);
                 let _ = s.next_1d();
