@@ -14,8 +14,17 @@ use super::{Domain, Warp};
 pub enum DistributionError {
     /// No weights at all.
     Empty,
-    /// The weight at this index is negative, NaN or infinite.
+    /// The weight at this index is negative, NaN or infinite (a 1-D or 2-D table, whose
+    /// 2-D index is row-major, `y · width + x`).
     InvalidWeight(usize),
+    /// The pixel in column `x` and row `y` of an image (an environment map's sky) is
+    /// negative, NaN or infinite (in any channel, for a colour image).
+    InvalidPixel {
+        /// The column.
+        x: usize,
+        /// The row (row 0 at the top, the +z pole of a lat-long map).
+        y: usize,
+    },
     /// A 2-D table whose length is not `width × height`.
     Shape {
         /// The table's length.
@@ -28,6 +37,8 @@ pub enum DistributionError {
     /// Every weight is 0, where the table has no uniform fallback (an [`AliasTable`]
     /// chooses lights by power: with none, there is nothing to choose).
     AllZero,
+    /// A parameter of the table's owner (a filter's radius) that is out of its range.
+    Parameter(super::ParameterError),
     /// More entries along one dimension than one f32 sample can address: 2²⁴ (the
     /// values a uniform f32 takes in [½, 1)), since every bin or bucket must be
     /// reachable. A 1-D table or alias table has one dimension; a 2-D table has two, each
@@ -42,6 +53,9 @@ impl fmt::Display for DistributionError {
             DistributionError::InvalidWeight(i) => {
                 write!(f, "weight {i} is negative or not finite")
             }
+            DistributionError::InvalidPixel { x, y } => {
+                write!(f, "the pixel at x = {x}, y = {y} is negative or not finite")
+            }
             DistributionError::Shape { len, width, height } => {
                 write!(
                     f,
@@ -52,6 +66,7 @@ impl fmt::Display for DistributionError {
             DistributionError::AllZero => {
                 write!(f, "every weight is 0: there is nothing to choose")
             }
+            DistributionError::Parameter(e) => write!(f, "{e}"),
             DistributionError::TooLarge(n) => write!(
                 f,
                 "{n} entries along one dimension are too many (at most 2^24)"
@@ -61,6 +76,12 @@ impl fmt::Display for DistributionError {
 }
 
 impl std::error::Error for DistributionError {}
+
+impl From<super::ParameterError> for DistributionError {
+    fn from(e: super::ParameterError) -> DistributionError {
+        DistributionError::Parameter(e)
+    }
+}
 
 /// The entries one f32 coordinate can address along a dimension (see
 /// [`DistributionError::TooLarge`]).
@@ -290,7 +311,7 @@ impl Distribution1D {
     /// A bin chosen with probability [`Distribution1D::pmf`], and that probability.
     #[must_use]
     pub fn sample_discrete(&self, u: f32) -> DiscreteSample {
-        let i = self.find(u.clamp(0.0, 1.0) as f64);
+        let i = self.find(super::unit_interval(u) as f64);
         DiscreteSample {
             index: i,
             pmf: self.pmf(i),
@@ -301,7 +322,7 @@ impl Distribution1D {
     /// within the chosen bin, so that one random number can drive a second choice.
     #[must_use]
     pub fn sample_discrete_remapped(&self, u: f32) -> RemappedSample {
-        let u = u.clamp(0.0, 1.0) as f64;
+        let u = super::unit_interval(u) as f64;
         let i = self.find(u);
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
         let r = (((u - lo) / (hi - lo)) as f32).clamp(0.0, 1.0f32.next_down());
@@ -317,7 +338,7 @@ impl Distribution1D {
     /// `pdf(x)` is the returned density.
     #[must_use]
     pub fn sample_continuous(&self, u: f32) -> ContinuousSample {
-        let u = u.clamp(0.0, 1.0) as f64;
+        let u = super::unit_interval(u) as f64;
         let i = self.find(u);
         let n = self.len();
         let (lo, hi) = (self.cdf[i], self.cdf[i + 1]);
@@ -588,7 +609,7 @@ impl AliasTable {
     #[must_use]
     pub fn sample(&self, u: f32) -> DiscreteSample {
         let n = self.len();
-        let x = u.clamp(0.0, 1.0) as f64 * n as f64;
+        let x = super::unit_interval(u) as f64 * n as f64;
         let bucket = (x as usize).min(n - 1);
         // u comes on a lattice (2⁻²⁴ for a uniform f32), so the fraction does too, with
         // step n·2⁻²⁴ — and lands exactly on 0 with that probability, where `frac < prob`

@@ -13,12 +13,29 @@
 //! Conventions:
 //! * `u` has components in the **closed** unit square: `u = 1.0` is legal and gives a
 //!   valid point. No warp returns NaN or a point outside its domain.
+//! * A `u` outside `[0, 1]²` is a caller's bug (a jitter added past 1, a NaN from a
+//!   division). Debug builds stop at a `debug_assert!`; release builds take the nearest
+//!   point of the square — each coordinate clamped into `[0, 1]`, a NaN taken as 0 — so
+//!   that the point is still in the domain, with a finite density: every warp, free
+//!   function and method here that takes a `u` (or a 1-D `u`) returns exactly what it
+//!   returns for the clamped `u` (`tests/sampling_out_of_range.rs`). The clamp is two
+//!   comparisons per coordinate, in the same function as the warp.
 //! * A pdf returns 0 outside its support. Directions are in the local z-up frame
 //!   ([`crate::frame::Frame`] turns them into world directions).
 //! * `invert_*` maps a point of the domain back to the `u` that produces it.
 //!
 //! Every warp also exists as a small value implementing [`Warp`], so generic code (the
 //! verification harness, a user's own tests) can loop over all of them.
+//!
+//! **Constructors** of what a scene file supplies (a roughness, a rate, a filter's
+//! radius, a sky) return a `Result` whose error says why: [`ParameterError`] (the
+//! constructor, the parameter, its value and its range), [`DistributionError`] for
+//! tables and images, [`AsymmetryError`]. The few that panic, because their bad input
+//! is usually a constant in code ([`TrowbridgeReitz::new`], [`UniformCone::from_angle`],
+//! [`PowerCosine::new`]), have a `try_` sibling that returns the same reason. Geometry
+//! seen from a point ([`SphericalRectangle::new`], [`SphericalTriangle::new`]) returns
+//! `None` when there is nothing to sample from there, an everyday outcome rather than
+//! bad data.
 //!
 //! **One-dimensional shapes** ([`Linear`], [`Tent`], [`Exponential`], [`Logistic`],
 //! [`Normal`]) and the pixel filters built from them ([`PixelFilter`]): each is the
@@ -32,18 +49,22 @@
 //! lengths for the others) and moves a set of `u` of measure 2⁻²⁴ at most.
 //!
 
+mod bilinear;
 mod cells;
 mod compact;
 mod disk;
 mod distribution;
 pub(crate) mod environment;
+mod filter;
 mod hierarchical;
 mod lobes;
 mod microfacet;
 mod octahedral;
+mod one_dimensional;
+mod parameter;
 mod phase;
 mod reservoir;
-mod shapes;
+mod special;
 mod sphere;
 mod spherical_rectangle;
 mod spherical_triangle;
@@ -51,6 +72,7 @@ mod triangle;
 mod windowed;
 
 // Every public item by name: a new item in a submodule is exported only when listed here.
+pub use bilinear::{Bilinear, BilinearPatch};
 pub use compact::CompactDistribution2D;
 pub use disk::{
     UniformDiskConcentric, UniformDiskPolar, invert_uniform_disk_concentric,
@@ -61,6 +83,7 @@ pub use distribution::{
     DistributionError, RemappedSample,
 };
 pub use environment::EnvironmentMap;
+pub use filter::{FilterSample, PixelFilter, TabulatedFilter, mitchell_netravali};
 pub use hierarchical::{Hierarchical2D, MAX_SIDE};
 pub use lobes::{BeckmannNormals, VonMisesFisher};
 pub use microfacet::{TrowbridgeReitz, VisibleNormals, VisibleReflection};
@@ -68,12 +91,10 @@ pub use octahedral::{
     EqualAreaEnvironmentMap, EqualAreaSphere, equal_area_sphere_to_square,
     equal_area_square_to_sphere,
 };
+pub use one_dimensional::{Exponential, Linear, Logistic, Normal, Tent, TwoNormal};
+pub use parameter::ParameterError;
 pub use phase::{AsymmetryError, HenyeyGreenstein};
 pub use reservoir::{Reservoir, RisSample, resample};
-pub use shapes::{
-    Bilinear, BilinearPatch, Exponential, FilterSample, Linear, Logistic, Normal, PixelFilter,
-    TabulatedFilter, Tent, TwoNormal, mitchell_netravali,
-};
 pub use sphere::{
     CosineHemisphere, PowerCosine, UniformCone, UniformHemisphere, UniformSphere,
     cosine_hemisphere, cosine_hemisphere_pdf, invert_cosine_hemisphere, invert_uniform_cone,
@@ -427,6 +448,38 @@ pub(crate) fn pull_inside(
         t *= 4.0;
     }
     v
+}
+
+/// `u` clamped into the closed unit square, each coordinate by [`unit_interval`]: what
+/// every warp does first with its `u` (see the module docs). Debug builds assert that `u`
+/// was in the square.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn unit_square(u: Vec2) -> Vec2 {
+    debug_assert!(
+        (0.0..=1.0).contains(&u.x) && (0.0..=1.0).contains(&u.y),
+        "u must be in [0, 1]², got {u}"
+    );
+    Vec2::new(clamp_unit(u.x), clamp_unit(u.y))
+}
+
+/// A 1-D `u` clamped into `[0, 1]`, NaN to 0 (and −0 to +0); debug builds assert that
+/// it was in `[0, 1]`.
+#[inline(always)]
+#[track_caller]
+pub(crate) fn unit_interval(u: f32) -> f32 {
+    debug_assert!((0.0..=1.0).contains(&u), "u must be in [0, 1], got {u}");
+    clamp_unit(u)
+}
+
+/// `x` clamped into `[0, 1]` with a NaN taken as 0, written as two comparisons (a NaN
+/// fails the first) that x86-64 does in one `maxss`/`maxps` and one `minss`/`minps`:
+/// `f32::clamp` passes a NaN through, and `f32::max(0.0)`, vectorised over the two
+/// coordinates, takes its operands in the order that needs a NaN fix-up after it.
+#[inline(always)]
+fn clamp_unit(x: f32) -> f32 {
+    let x = if x > 0.0 { x } else { 0.0 };
+    if x < 1.0 { x } else { 1.0 }
 }
 
 /// `√max(0, x)`: the square root of a quantity that is ≥ 0 in exact arithmetic but may

@@ -7,7 +7,7 @@ use glam::{DVec2, Vec2, Vec3};
 use super::compact::CompactDistribution2D;
 use super::distribution::DistributionError;
 use super::environment::pulled_into_pixel;
-use super::{Domain, Warp, sincos_turns};
+use super::{Domain, Warp, sincos_turns, unit_square};
 
 /// The point of the sphere that the equal-area octahedral map sends `u ∈ [0, 1]²` to.
 ///
@@ -45,10 +45,8 @@ use super::{Domain, Warp, sincos_turns};
 /// ```
 #[must_use]
 pub fn equal_area_square_to_sphere(u: Vec2) -> Vec3 {
-    let (a, b) = (
-        2.0 * u.x.clamp(0.0, 1.0) - 1.0,
-        2.0 * u.y.clamp(0.0, 1.0) - 1.0,
-    );
+    let u = unit_square(u);
+    let (a, b) = (2.0 * u.x - 1.0, 2.0 * u.y - 1.0);
     let (ap, bp) = (a.abs(), b.abs());
     let signed = 1.0 - (ap + bp);
     let r = 1.0 - signed.abs();
@@ -164,14 +162,16 @@ impl EqualAreaEnvironmentMap {
     /// # Errors
     ///
     /// [`DistributionError::Empty`], [`DistributionError::Shape`] when the length is not
-    /// `size²`, [`DistributionError::InvalidWeight`] for a negative, NaN or infinite
-    /// value, [`DistributionError::TooLarge`] for a side above 2²³ pixels.
+    /// `size²`, [`DistributionError::InvalidPixel`] for a negative, NaN or infinite
+    /// value (its column and row), [`DistributionError::TooLarge`] for a side above 2²³
+    /// pixels.
     pub fn new(
         luminance: &[f32],
         size: usize,
     ) -> Result<EqualAreaEnvironmentMap, DistributionError> {
         // A table of zeros samples its square uniformly: here, the sphere.
-        let table = CompactDistribution2D::new(luminance, size, size)?;
+        let table = CompactDistribution2D::new(luminance, size, size)
+            .map_err(|e| super::environment::pixel_error(e, size))?;
         let integral = 4.0 * std::f64::consts::PI * table.integral();
         Ok(EqualAreaEnvironmentMap {
             table,
