@@ -164,7 +164,7 @@ impl Alias {
     /// The pixel, the fractions inside it, and the density on [0, 1]².
     fn sample(&self, w: usize, bits: u64, t: Vec2) -> (usize, usize, Vec2, f32) {
         let n = self.prob.len() as u64;
-        let bucket = ((bits >> 32) * n >> 32) as usize;
+        let bucket = (((bits >> 32) * n) >> 32) as usize;
         let coin = (bits & 0xffff_ffff) as f32 / 4_294_967_296.0;
         let k = if coin < self.prob[bucket] {
             bucket

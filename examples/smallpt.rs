@@ -29,7 +29,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 #[path = "common/mod.rs"]
-#[allow(unused_macros, dead_code)]
+#[allow(unused_macros)]
 mod common;
 
 /// smallpt, ported.
@@ -184,7 +184,7 @@ fn radiance(scene: &[Sphere], o: DVec3, d: DVec3, depth: u32, xi: &mut Erand48) 
     }
     if depth > 5 {
         if xi.next() < p {
-            f = f * (1.0 / p);
+            f *= 1.0 / p;
         } else {
             return obj.e;
         }

@@ -44,8 +44,16 @@ fn duff_on_the_axes_and_signed_zeros() {
 #[test]
 fn duff_near_minus_z() {
     // Duff et al.'s two "bad vectors" for Frisvad's method (as in pbrt-v4's tests).
-    check(Vec3::new(0.00038527316, 0.00038460016, -0.99999988079));
-    check(Vec3::new(-0.00019813581, -0.00008946839, -0.99999988079));
+    check(Vec3::new(
+        0.000_385_273_16,
+        0.000_384_600_16,
+        -(1.0 - f32::EPSILON),
+    ));
+    check(Vec3::new(
+        -0.000_198_135_81,
+        -0.000_089_468_39,
+        -(1.0 - f32::EPSILON),
+    ));
     // Normals within 1e-7 of −z, in every direction of approach.
     for i in 0..1000 {
         let phi = (i as f32 / 1000.0) * std::f32::consts::TAU;
@@ -75,8 +83,8 @@ fn frisvad_degrades_near_minus_z() {
     // The same metric shows what Duff et al. fixed: on the two bad vectors Frisvad's
     // basis is far outside the threshold that Duff's meets everywhere.
     for n in [
-        Vec3::new(0.00038527316, 0.00038460016, -0.99999988079),
-        Vec3::new(-0.00019813581, -0.00008946839, -0.99999988079),
+        Vec3::new(0.000_385_273_16, 0.000_384_600_16, -(1.0 - f32::EPSILON)),
+        Vec3::new(-0.000_198_135_81, -0.000_089_468_39, -(1.0 - f32::EPSILON)),
     ] {
         let (t, b) = onb_frisvad(n);
         let e = basis_error(t, b, n);

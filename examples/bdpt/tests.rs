@@ -15,7 +15,6 @@ use crate::scenes::Scene;
 use crate::{render_bidir, run, scenes};
 
 #[path = "../render/agree.rs"]
-#[allow(dead_code)] // the retry is the pathtracer's
 mod agree;
 #[path = "../render/reference.rs"]
 mod reference;

@@ -113,6 +113,7 @@ impl Checks {
     /// The χ² test's sub-grid per cell axis for integrating expected counts (raise it for
     /// densities with features thinner than a cell: see [`ChiSquareConfig::sub`]).
     #[must_use]
+    #[allow(clippy::should_implement_trait)] // a builder's name for the config's `sub`
     pub fn sub(mut self, sub: usize) -> Checks {
         self.chi_square.sub = sub;
         self
