@@ -510,7 +510,8 @@ fn main() -> common::Result {
     // The notes' lesson: E = ∫ L cos θ dω with L = 1 (E = π), and with a sky L(ω) = 1 + 2 z²
     // (E = π + 2·2π∫z³dz = π + π = 2π).
     let n = 100_000;
-    let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [
+    type Light = (&'static str, fn(Vec3) -> f64, f64);
+    let lights: [Light; 2] = [
         ("L = 1", |_| 1.0, PI),
         (
             "L = 1 + 2cos²θ",

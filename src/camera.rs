@@ -265,7 +265,7 @@ impl Camera {
     #[must_use]
     pub fn pdf_direction(&self, direction: Vec3) -> f32 {
         let cos = direction.dot(self.forward) / direction.length();
-        if !(cos > 0.0) {
+        if cos.is_nan() || cos <= 0.0 {
             return 0.0;
         }
         // The film position, with 2⁻²⁰ of slack: the direction of a ray through the film's
@@ -378,7 +378,7 @@ impl Camera {
     #[must_use]
     pub fn film_of(&self, direction: Vec3) -> Option<Vec2> {
         let z = direction.dot(self.forward);
-        if !(z > 0.0) {
+        if z.is_nan() || z <= 0.0 {
             return None;
         }
         let x = direction.dot(self.right) / (z * self.half_width);

@@ -197,18 +197,17 @@ fn discrete_sampling_matches_the_weights() {
         let pmf: Vec<f64> = f.iter().map(|&x| x as f64 / total).collect();
         let d = Distribution1D::new(&f).unwrap();
         let alias = AliasTable::new(&f).unwrap();
-        for i in 0..f.len() {
+        for (i, &p) in pmf.iter().enumerate() {
             // pmf = weight / sum in f64, rounded once to f32 (relative 6e-8; 1e-6 leaves
             // room). Entries whose probability is below f32's smallest value (1.4e-45)
             // are dropped by design, hence the absolute 3e-45.
             assert!(
-                ((d.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45,
-                "{name} bin {i}: {} vs {}",
+                ((d.pmf(i) as f64) - p).abs() <= 1e-6 * p + 3e-45,
+                "{name} bin {i}: {} vs {p}",
                 d.pmf(i),
-                pmf[i]
             );
             assert!(
-                ((alias.pmf(i) as f64) - pmf[i]).abs() <= 1e-6 * pmf[i] + 3e-45,
+                ((alias.pmf(i) as f64) - p).abs() <= 1e-6 * p + 3e-45,
                 "{name} alias {i}"
             );
         }

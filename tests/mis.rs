@@ -171,8 +171,11 @@ fn left_half(x: f64) -> f64 {
     if x < 0.5 { 2.0 } else { 0.0 }
 }
 
+/// An integrand on [0, 1] and its name.
+type Integrand = (&'static str, fn(f64) -> f64);
+
 /// Integrands with their names.
-fn integrands() -> Vec<(&'static str, fn(f64) -> f64)> {
+fn integrands() -> Vec<Integrand> {
     vec![
         ("1 + x²", |x| 1.0 + x * x),
         ("bump·(1 + x) + 0.05", |x| bump(x) * (1.0 + x) + 0.05),

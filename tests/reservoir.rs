@@ -179,6 +179,7 @@ fn ris_with_its_contribution_weight_is_unbiased_and_the_target_pdf_is_not() {
 ///   within a factor 1.5 of the λ derived (so the rate is checked, not just its sign);
 /// - at `M_pass = ⌈√(N K)⌉`, where `λ ≤ 1`, the samples are as good as exact for this
 ///   test, and it must pass at α = 1 %.
+///
 /// M = 1 (the source itself) fails far more.
 #[test]
 fn ris_approaches_the_target_at_the_derived_rate() {

@@ -134,7 +134,8 @@ fn stratified_puts_one_point_per_stratum() {
 
 #[test]
 fn samplers_are_reproducible_and_in_range() {
-    let samplers: Vec<(&str, fn() -> Box<dyn Sampler>)> = vec![
+    type Make = fn() -> Box<dyn Sampler>;
+    let samplers: Vec<(&str, Make)> = vec![
         ("independent", || Box::new(Independent::new(5))),
         ("stratified", || Box::new(Stratified::new(8, 5))),
         ("halton", || Box::new(Halton::new(5))),
@@ -478,8 +479,12 @@ fn the_intervals_t_quantile_is_students() {
 
 // ---- rates ----------------------------------------------------------------------------
 
+/// A 2-D test integrand: its name, the function, its integral, and whether it has an
+/// edge.
+type Integrand = (&'static str, fn(Vec2) -> f64, f64, bool);
+
 /// The five standard 2-D test integrands and their integrals.
-fn integrands() -> Vec<(&'static str, fn(Vec2) -> f64, f64, bool)> {
+fn integrands() -> Vec<Integrand> {
     use std::f64::consts::PI;
     let erf1 = 0.842_700_792_949_714_9_f64; // erf(1)
     vec![

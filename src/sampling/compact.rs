@@ -403,7 +403,7 @@ mod tests {
         for i in 0..w.len() {
             let width = upper(&c, i) - c[i] as f64;
             if w[i] > 0.0 {
-                assert!(width >= MIN_UNITS as f64, "bin {i}: {width} units");
+                assert!(width >= MIN_UNITS, "bin {i}: {width} units");
             } else {
                 assert_eq!(width, 0.0, "bin {i}");
             }

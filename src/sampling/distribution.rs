@@ -423,7 +423,7 @@ impl Distribution2D {
         let (f, _) = drawable(f);
         let rows: Vec<Distribution1D> = f
             .chunks_exact(width)
-            .map(|r| Distribution1D::new(r))
+            .map(Distribution1D::new)
             .collect::<Result<_, _>>()?;
         let marginal =
             Distribution1D::new(&rows.iter().map(|r| r.integral() as f32).collect::<Vec<_>>())?;

@@ -247,7 +247,7 @@ impl<F: Fn(Vec2) -> f32> TabulatedFilter<F> {
         let abs_integral =
             values.iter().map(|&v| v as f64).sum::<f64>() * 4.0 * radius.x as f64 * radius.y as f64
                 / (w * h) as f64;
-        if !(abs_integral > 0.0) {
+        if abs_integral.is_nan() || abs_integral <= 0.0 {
             return Err(super::DistributionError::AllZero);
         }
         Ok(TabulatedFilter {

@@ -219,7 +219,7 @@ impl BeckmannNormals {
     #[must_use]
     pub fn d(&self, h: Vec3) -> f32 {
         let z = h.z as f64;
-        if !(z > 0.0) {
+        if z.is_nan() || z <= 0.0 {
             return 0.0;
         }
         let (a2, c2) = (self.alpha * self.alpha, z * z);

@@ -277,7 +277,10 @@ impl<W: Warp<Point = Vec3>> Warp for Oriented<W> {
         let w = self.frame.to_world(local);
         // The turn rounds: a sample on the support's rim can land a hair outside, where
         // its own pdf is 0. Pull it back towards the axis (only such samples move).
-        if self.pdf(w) > 0.0 || !(self.warp.pdf(local) > 0.0) {
+        if self.pdf(w) > 0.0 || {
+            let own = self.warp.pdf(local);
+            own.is_nan() || own <= 0.0
+        } {
             return w;
         }
         pull_inside(w.as_dvec3().normalize(), self.frame.n.as_dvec3(), |v| {

@@ -202,7 +202,7 @@ impl<T: Copy> Reservoir<T> {
     /// `target` (`p̂(y)`): `W = Σw / (M p̂(y))`; 0 when nothing is kept.
     #[must_use]
     pub fn contribution_weight(&self, target: f32) -> f32 {
-        if self.sample.is_none() || !(target > 0.0) {
+        if self.sample.is_none() || target.is_nan() || target <= 0.0 {
             return 0.0;
         }
         (self.weight_sum / (self.count as f64 * target as f64)) as f32

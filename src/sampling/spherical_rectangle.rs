@@ -122,7 +122,7 @@ impl SphericalRectangle {
             z = -z;
             z0 = -z0;
         }
-        if !(z0 < 0.0) {
+        if z0.is_nan() || z0 >= 0.0 {
             return None;
         }
         let (x0, y0) = (d.dot(x), d.dot(y));
@@ -172,7 +172,7 @@ impl SphericalRectangle {
     fn on_plane(&self, w: Vec3) -> Option<(f64, f64)> {
         let w = w.as_dvec3();
         let wz = w.dot(self.z);
-        if !(wz < 0.0) {
+        if wz.is_nan() || wz >= 0.0 {
             return None;
         }
         let t = self.z0 / wz;

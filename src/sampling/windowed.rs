@@ -151,7 +151,7 @@ impl WindowedDistribution2D {
             return None;
         }
         let total = self.box_sum(a, b);
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return None;
         }
         // u below 1, so that the target is below the total and falls in a piece of
@@ -174,7 +174,7 @@ impl WindowedDistribution2D {
             r0 + fx * (r1 - r0)
         };
         let row_total = row_to(b.0) - row_to(a.0);
-        if !(row_total > 0.0) {
+        if row_total.is_nan() || row_total <= 0.0 {
             return None; // rounding put y on a row with nothing in the box
         }
         let x = invert_piecewise_linear(a.0, b.0, self.width, u.x * row_total, &|x| {
@@ -196,7 +196,7 @@ impl WindowedDistribution2D {
             return 0.0;
         }
         let total = self.box_sum((a.x as f64, a.y as f64), (b.x as f64, b.y as f64));
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return 0.0;
         }
         self.density(p, total)

@@ -374,7 +374,9 @@ fn digits_in<R: Radix>(radix: &R, mut i: u32, root: u64) -> f32 {
 /// definition [`owen_digits`] is checked against.
 pub(super) fn owen_digits_general(base: u32, mut i: u64, root: u64) -> f32 {
     let b = base as u64;
-    let prime = (2..).take_while(|d| d * d <= b).all(|d| b % d != 0);
+    let prime = (2..)
+        .take_while(|d| d * d <= b)
+        .all(|d| !b.is_multiple_of(d));
     let (mut state, mut fraction, mut reversed, mut power) = (root, run(root), 0u64, 1u64);
     while power < 1 << 24 {
         let digit = i % b;
@@ -410,7 +412,7 @@ mod tests {
                     let i = if k < 2048 {
                         k as u32
                     } else {
-                        ((k * 0x9e37_79b9) as u32) | (k == 4095) as u32 * u32::MAX
+                        ((k * 0x9e37_79b9) as u32) | ((k == 4095) as u32 * u32::MAX)
                     };
                     let want = owen_digits_general(c.base, i as u64, root);
                     assert_eq!(

@@ -148,7 +148,8 @@ fn every_sampler_is_send_and_sync() {
 /// come from a generator in order — and `dimension` counts what was consumed.
 #[test]
 fn start_at_and_skip_agree_with_drawing() {
-    let mut samplers: Vec<(&str, Box<dyn Sampler>, Box<dyn Sampler>)> = vec![
+    type Two = (&'static str, Box<dyn Sampler>, Box<dyn Sampler>);
+    let mut samplers: Vec<Two> = vec![
         (
             "independent",
             Box::new(Independent::new(4)),
