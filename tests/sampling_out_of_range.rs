@@ -440,9 +440,8 @@ fn no_warp_leaves_its_domain_at_special_values_of_u() {
     );
 }
 
-/// The same for the GGX warps, whose method is not clamped yet (see [`ggx_checks`]).
+/// The same for the GGX warps (see [`ggx_checks`]).
 #[test]
-#[ignore = "TrowbridgeReitz::sample_visible_normal (microfacet.rs) has no clamp of u yet"]
 fn no_ggx_warp_leaves_its_domain_at_special_values_of_u() {
     let checks = ggx_checks();
     let failures: Vec<String> = special_pairs()

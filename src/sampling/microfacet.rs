@@ -189,9 +189,11 @@ impl TrowbridgeReitz {
     /// # Preconditions
     ///
     /// `wo` unit length with `wo.z ≥ 0` (flip the frame for directions below the
-    /// macro-surface); `debug_assert!`ed. Grazing `wo.z = 0` is legal.
+    /// macro-surface); `debug_assert!`ed. Grazing `wo.z = 0` is legal. A `u` outside
+    /// `[0, 1]²` is clamped into it (NaN to 0), as every warp's.
     #[must_use]
     pub fn sample_visible_normal(&self, wo: Vec3, u: Vec2) -> Vec3 {
+        let u = super::unit_square(u);
         let (wh, t1v, t2v) = self.visible_frame(wo);
         // The disk's rim (u₀ = 1) lifts to the silhouette, where wo·h = 0 and the density
         // is 0: r < 1 keeps the sample off it (only u₀ within 2⁻²⁴ of 1 moves).
