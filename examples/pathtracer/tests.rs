@@ -273,11 +273,10 @@ const BATCHES: u32 = 32;
 /// The Cornell box: MIS converges to the image of BSDF sampling (an
 /// independent unbiased estimator: it never samples a light, so no light-sampling error
 /// can reach it; on this scene it agrees with a production renderer's path tracer),
-/// region by region. The reference is stored (`references/cornell-32x32-bsdf.txt`: 10⁹
-/// BSDF-sampled paths of the tracer's previous form (the `bdpt` example at commit
-/// 580c7e1), 0.015 %
-/// standard error over the image and ≤ 0.14 % in any of the 4 × 4 regions), so only the
-/// estimators under test are rendered here.
+/// region by region. The reference is stored (`../render/references/cornell-32x32-bsdf.txt`:
+/// 10⁹ paths of this tracer's BSDF sampling, written by `write_region_reference` as its
+/// header says; 0.015 % standard error over the image and ≤ 0.14 % in any of the 4 × 4
+/// regions), so only the estimator under test is rendered here.
 ///
 /// Resolution (asserted): MIS at 5 standard errors ≤ 0.5 % over the image, ≤ 1 % in each
 /// of 2 × 2 regions and ≤ 2 % of the image's mean (or the region's, if brighter) in each
@@ -381,10 +380,10 @@ fn agree_with_stored(
 /// near clip): our MIS and light sampling converge to the image of
 /// smallpt's own estimator — no light sampling, Schlick's glass split at the first two
 /// bounces, its roulette — through the same pinhole, region by region
-/// (`references/smallpt-32x24-smallpt.txt`, written by the tracer's previous form: the
-/// `bdpt` example's `--strategy smallpt` at commit 580c7e1, `git show
-/// 580c7e1:examples/bdpt/integrator.rs`). This is what makes
-/// "renders smallpt's scene" a test rather than a claim.
+/// (`../render/references/smallpt-32x24-smallpt.txt`: 6·10⁸ paths of the `smallpt`
+/// example's port of smallpt's `radiance`, through a box filter and unclamped, written by
+/// `smallpt --regions` as its header says). This is what makes "renders smallpt's scene"
+/// a test rather than a claim.
 ///
 /// Resolution (asserted): MIS and light sampling at 5 standard errors ≤ 0.5 % over the
 /// image, ≤ 1 % in each of 2 × 2 regions and ≤ 2 % of the image's mean (or the
