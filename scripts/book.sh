@@ -9,6 +9,13 @@
 #     are $ and $$, which mdbook-katex reads before Markdown can eat a backslash);
 #   - a KaTeX error or a stray $ in the built pages (math that did not render);
 #   - any link to a CDN or to MathJax in the built HTML (the book must read offline);
+#   - any external URL that a built page would load: a script, stylesheet, font, image or
+#     frame on another host, a url() or @import in the book's CSS, a request in its
+#     JavaScript, or a code block that would ask the Rust playground (play.rust-lang.org)
+#     for its crate list (book.js does, on every page with a `.playground` block);
+#   - a link between pages to a page or an anchor that does not exist;
+#   - a sidebar entry whose text is not its page's title (mdBook's automatic labels are
+#     off, book.toml: the titles carry the numbers, 1.4 and 1.4.1, and must agree);
 #   - a picture that a chapter shows and docs/src/figures does not have.
 #
 # The tools are installed once, at pinned versions, into $BOOK_TOOLS (default
@@ -81,6 +88,82 @@ for p in "${pages[@]}"; do
     grep -q 'class="katex"' "$p" || complain "no rendered math in $p"
 done
 
+# Nothing a page loads comes from another host, links between pages land, and the
+# sidebar says what each page's title says.
+python3 - docs/book <<'PY' || complain "the built book loads from the network, links nowhere, or has a sidebar entry that is not its page's title (above)"
+import html, pathlib, re, sys
+
+book = pathlib.Path(sys.argv[1])
+bad = []
+external = re.compile(r"^\s*(https?:)?//", re.I)
+pages = sorted(book.glob("*.html"))
+ids = {p.name: set(re.findall(r'\bid="([^"]+)"', p.read_text())) for p in pages}
+
+def text(fragment):
+    return " ".join(html.unescape(re.sub(r"<[^>]+>", "", fragment)).split())
+
+for page in pages:
+    src = page.read_text()
+    # What a page loads: scripts, stylesheets, fonts (preloads), images, frames, media.
+    for tag, attrs in re.findall(
+            r"<(script|link|img|iframe|source|video|audio|embed|object|track|input)\b([^>]*)>", src, re.I):
+        if tag.lower() == "link" and re.search(r"\brel\s*=\s*[\"']?(canonical|alternate|author|license)\b", attrs, re.I):
+            continue  # names a page, loads nothing
+        for attr, url in re.findall(r"\b(src|href|data|srcset|poster)\s*=\s*[\"']([^\"']*)[\"']", attrs, re.I):
+            if any(external.match(u) for u in url.split(",")):
+                bad.append(f"{page.name}: <{tag} {attr}={url}> loads from another host")
+    for url in re.findall(r"url\(\s*[\"']?([^\"')]+)", src):
+        if external.match(url):
+            bad.append(f"{page.name}: url({url}) in a style loads from another host")
+    if re.search(r'class="[^"]*\bplayground\b', src):
+        bad.append(f"{page.name}: a .playground code block (book.js would ask play.rust-lang.org for its crates)")
+    if "play.rust-lang.org" in src:
+        bad.append(f"{page.name}: names the Rust playground's host")
+    # Links between pages: the page exists, and so does the anchor.
+    for target in re.findall(r'<a\b[^>]*\bhref="([^"]+)"', src):
+        if re.match(r"^[a-z]+:|^//|^#$", target, re.I):
+            continue
+        name, _, anchor = target.partition("#")
+        name = name or page.name
+        if not name.endswith(".html"):
+            continue  # a figure or another file: the figures check covers pictures
+        if name not in ids:
+            bad.append(f"{page.name}: link to {target}: no page {name}")
+        elif anchor and html.unescape(anchor) not in ids[name]:
+            bad.append(f"{page.name}: link to {target}: {name} has no anchor #{anchor}")
+
+for css in book.rglob("*.css"):
+    for url in re.findall(r"(?:url\(\s*[\"']?|@import\s+[\"'])([^\"')]+)", css.read_text()):
+        if external.match(url):
+            bad.append(f"{css.relative_to(book)}: {url} loads from another host")
+# JavaScript: a string that is an external URL is a request waiting to happen. book.js
+# holds the playground's two, which it uses only on a page with a .playground block
+# (checked above).
+playground = {"https://play.rust-lang.org/meta/crates", "https://play.rust-lang.org/evaluate.json"}
+for js in book.rglob("*.js"):
+    for url in re.findall(r"[\"'`]((?:https?:)?//[A-Za-z0-9][^\"'`\s]*)[\"'`]", js.read_text()):
+        if url not in playground and not url.startswith("http://www.w3.org/"):
+            bad.append(f"{js.relative_to(book)}: the script holds the URL {url}")
+
+# The sidebar (mdBook writes it into toc-*.js): every entry's text, with its label if
+# it has one, is the title of the page it links to.
+toc = next(book.glob("toc-*.js"), None) or book / "toc.js"
+entries = re.findall(r'<a href="([^"#]+\.html)"[^>]*>(.*?)</a>', toc.read_text())
+if not entries:
+    bad.append(f"{toc.name}: no sidebar entries found")
+for href, label in entries:
+    page = book / href
+    main = page.read_text().partition("<main")[2] if page.exists() else ""
+    h1 = re.search(r"<h1\b[^>]*>(.*?)</h1>", main, re.S)
+    title = text(h1.group(1)) if h1 else "(no title)"
+    if text(label) != title:
+        bad.append(f"sidebar: '{text(label)}' links to {href}, whose title is '{title}'")
+
+for b in bad:
+    print("book:", b)
+sys.exit(1 if bad else 0)
+PY
+
 # Each chapter's main line (before its "Going deeper") within what a learner reads in a
 # sitting: ~8 screens of 1000 px at 1200 px wide (refused past 9, so that a font's
 # rendering on another machine cannot fail a chapter at 8.6), measured in headless
@@ -88,4 +171,4 @@ done
 python3 scripts/book_screens.py 9.0 || complain "a chapter's main line is over its screen budget (above)"
 
 [ "$fail" = 0 ] || exit 1
-echo "book: built docs/book/ ($(ls docs/book/*.html | wc -l) pages), math rendered, no CDN"
+echo "book: built docs/book/ ($(ls docs/book/*.html | wc -l) pages), math rendered, nothing loaded from another host, links and sidebar checked"

@@ -3,7 +3,8 @@ screens of 1000 px at a 1200 px wide window: what a learner reads before the cha
 optional part. `python3 scripts/book_screens.py BUDGET` prints one line per chapter and
 exits 1 if one is over BUDGET screens.
 
-With `chromium-headless-shell` and Pillow installed it builds a copy of the book whose
+With Chromium (`chromium-headless-shell`, or `chromium` run headless) and Pillow
+installed it builds a copy of the book whose
 chapters stop at their "Going deeper", screenshots each page in a 30 000 px tall window
 and takes the last row of the content column that is not background. Without them it
 counts words instead, at 400 words per screen (the rendered pages of this book run
@@ -29,7 +30,8 @@ chapters = sorted(src.glob("ch1-*.md"))
 screens = {}
 try:
     from PIL import Image  # noqa: F401
-    have_chromium = shutil.which("chromium-headless-shell") is not None and shutil.which("mdbook") is not None
+    browser = shutil.which("chromium-headless-shell") or shutil.which("chromium")
+    have_chromium = browser is not None and shutil.which("mdbook") is not None
 except ImportError:
     have_chromium = False
 
@@ -45,9 +47,11 @@ if have_chromium:
         for ch in chapters:
             page = book / "book" / ch.with_suffix(".html").name
             shot = pathlib.Path(tmp) / (ch.stem + ".png")
-            subprocess.run(["chromium-headless-shell", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+            subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                            "--disable-background-networking", "--disable-component-update",
+                            "--disable-sync", "--no-first-run", f"--user-data-dir={tmp}/profile",
                             "--window-size=1200,30000", f"--screenshot={shot}", page.as_uri()],
-                           check=True, capture_output=True, timeout=120)
+                           check=True, capture_output=True, timeout=180)
             im = Image.open(shot).convert("L")
             w, h = im.size
             px = im.load()
@@ -58,7 +62,7 @@ if have_chromium:
 else:
     for ch in chapters:
         screens[ch.name] = len(main_line(ch.read_text()).split()) / WORDS_PER_SCREEN
-    how = f"word count at {WORDS_PER_SCREEN} words per screen (no chromium-headless-shell or Pillow)"
+    how = f"word count at {WORDS_PER_SCREEN} words per screen (no Chromium or Pillow)"
 
 print(f"book: main lines, by {how}; budget {budget} screens")
 over = False
