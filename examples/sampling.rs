@@ -388,6 +388,7 @@ fn main() -> common::Result {
         !wrong
     );
 
+    // The first gallery: the warps of the chapter's table, in its order.
     let panels = vec![
         panel("disk, polar", &UniformDiskPolar, true, &mut rng),
         panel("disk, concentric", &UniformDiskConcentric, true, &mut rng),
@@ -408,8 +409,20 @@ fn main() -> common::Result {
             false,
             &mut rng,
         ),
+        panel("spherical triangle", &tri, false, &mut rng),
+    ];
+    figure!(dir, "sampling_gallery", (1200, 960), |root| {
+        gallery(
+            &root,
+            "1024 points of each warp (directions: equal-area projection about +z)",
+            (3, 4),
+            &panels,
+        )
+    });
+    // The second: the warps of the chapter's "Going deeper", in the caption's order.
+    let more = vec![
         panel(
-            "GGX normals α=0.3, θo=1.2",
+            "GGX normals α = 0.3",
             &VisibleNormals {
                 distribution: ggx,
                 wo,
@@ -418,7 +431,7 @@ fn main() -> common::Result {
             &mut rng,
         ),
         panel(
-            "GGX reflection α=0.3",
+            "GGX reflection α = 0.3",
             &VisibleReflection {
                 distribution: ggx,
                 wo,
@@ -426,62 +439,55 @@ fn main() -> common::Result {
             false,
             &mut rng,
         ),
-        panel("spherical triangle", &tri, false, &mut rng),
-        // The last row: phase functions and more lobes.
         panel(
-            "Henyey–Greenstein g = 0.6",
-            &HenyeyGreenstein::new(0.6)?,
+            "Beckmann α = 0.3",
+            &BeckmannNormals::new(0.3).ok_or("α")?,
             false,
             &mut rng,
         ),
         panel(
-            "Henyey–Greenstein g = −0.3",
-            &HenyeyGreenstein::new(-0.3)?,
-            false,
-            &mut rng,
-        ),
-        panel(
-            "von Mises–Fisher κ = 20",
+            "vMF κ = 20",
             &VonMisesFisher::new(20.0).ok_or("κ")?,
             false,
             &mut rng,
         ),
         panel(
-            "Beckmann normals α = 0.3",
-            &BeckmannNormals::new(0.3).ok_or("α")?,
+            "HG g = 0.6",
+            &HenyeyGreenstein::new(0.6)?,
+            false,
+            &mut rng,
+        ),
+        panel(
+            "HG g = −0.3",
+            &HenyeyGreenstein::new(-0.3)?,
             false,
             &mut rng,
         ),
         panel("Box–Muller pair", &TwoNormal, true, &mut rng),
-        panel("tent filter r = 1.5", &tent, true, &mut rng),
-        panel("Gaussian filter σ = 0.5, r = 1.5", &gauss, true, &mut rng),
-        panel("linear a = 0.2, b = 5: (x, u₁)", &linear, true, &mut rng),
-        panel("bilinear, corners (0, 1, 2, 4)", &bilinear, true, &mut rng),
+        panel("tent r = 1.5", &tent, true, &mut rng),
+        panel("Gaussian σ = 0.5", &gauss, true, &mut rng),
+        panel("Mitchell (table)", &mitchell, true, &mut rng),
+        panel("bilinear", &bilinear, true, &mut rng),
+        panel("linear (x, u₁)", &linear, true, &mut rng),
         panel(
-            "exponential a = 0.5: (x, u₁)",
+            "exponential (x, u₁)",
             &Squeezed(exponential),
             true,
             &mut rng,
         ),
-        panel(
-            "logistic on [−π, π]: (x, u₁)",
-            &Squeezed(logistic),
-            true,
-            &mut rng,
-        ),
-        panel("normal: (x, u₁)", &Squeezed(normal), true, &mut rng),
-        panel("RIS towards 0.05 + x², M = 1", &Ris(1), true, &mut rng),
-        panel("RIS towards 0.05 + x², M = 32", &Ris(32), true, &mut rng),
-        panel(
-            "sky table in a window",
-            &windowed.window(wa, wb),
-            true,
-            &mut rng,
-        ),
-        panel("Mitchell filter (tabulated)", &mitchell, true, &mut rng),
+        panel("logistic (x, u₁)", &Squeezed(logistic), true, &mut rng),
+        panel("normal (x, u₁)", &Squeezed(normal), true, &mut rng),
+        panel("sky in a window", &windowed.window(wa, wb), true, &mut rng),
+        panel("RIS, M = 1", &Ris(1), true, &mut rng),
+        panel("RIS, M = 32", &Ris(32), true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 2100), |root| {
-        gallery(&root, &panels)
+    figure!(dir, "sampling_gallery_more", (1200, 1560), |root| {
+        gallery(
+            &root,
+            "1024 points of each warp of \"Going deeper\"",
+            (5, 4),
+            &more,
+        )
     });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
@@ -563,17 +569,21 @@ fn main() -> common::Result {
     Ok(())
 }
 
-fn gallery<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> common::Result
+/// Panels on a grid of `(rows, columns)`; a 1200-px-wide figure shown at the book's
+/// 750 px needs fonts of ≥ 18 px for 11 px on the page.
+fn gallery<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    grid: (usize, usize),
+    panels: &[Panel],
+) -> common::Result
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled(
-        "1024 points of each warp (directions: equal-area projection about +z)",
-        common::caption_font(),
-    )?;
-    for (area, p) in root.split_evenly((7, 4)).iter().zip(panels) {
+    let root = root.titled(title, ("sans-serif", 26))?;
+    for (area, p) in root.split_evenly(grid).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
-            .caption(&p.name, ("sans-serif", 19))
+            .caption(&p.name, ("sans-serif", 22))
             .margin(6)
             .build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
