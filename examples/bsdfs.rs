@@ -62,12 +62,14 @@ where
             common::caption_font(),
         )
         .margin(10)
-        .x_label_area_size(45)
+        .x_label_area_size(56)
         .y_label_area_size(60)
         .build_cartesian_2d(-180f32..180f32, 0f32..top)?;
     c.configure_mesh()
         .x_desc("θi (degrees; 0 = normal, ±180 = through the surface)")
         .y_desc("f |cos θi|")
+        .x_labels(5)
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .label_style(common::label_font())
         .axis_desc_style(common::label_font())
         .draw()?;
@@ -86,11 +88,12 @@ where
             common::caption_font(),
         )
         .margin(10)
-        .x_label_area_size(45)
+        .x_label_area_size(56)
         .y_label_area_size(60)
         .build_cartesian_2d(0f32..1f32, 0f32..1.05f32)?;
     c.configure_mesh()
         .x_desc("cos θo")
+        .x_labels(6)
         .y_desc("∫ f |cos θi| dωi")
         .label_style(common::label_font())
         .axis_desc_style(common::label_font())

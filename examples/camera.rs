@@ -115,13 +115,13 @@ fn main() -> common::Result {
         );
     }
 
-    figure!(dir, "camera_model", (1200, 600), |root| {
+    figure!(dir, "camera_model", (1200, 640), |root| {
         let root = root.titled(
-            "The camera model: raster → NDC → camera → world, and the thin lens from the side",
-            common::caption_font(),
+            "raster → NDC → camera → world, and the thin lens",
+            ("sans-serif", common::min_font(1200) + 4),
         )?;
-        let (left, rest) = root.split_horizontally(360);
-        let (middle, right_area) = rest.split_horizontally(400);
+        let (left, rest) = root.split_horizontally(450);
+        let (middle, right_area) = rest.split_horizontally(350);
         raster_panel(&left)?;
         pinhole_panel(&middle, half_h)?;
         lens_panel(&right_area)?;
@@ -138,7 +138,10 @@ where
     DB::ErrorType: 'static,
 {
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("1. film: {W}×{H} pixels, NDC"), ("sans-serif", 21))
+        .caption(
+            format!("1. film, {W}×{H} pixels"),
+            ("sans-serif", common::min_font(1200) + 2),
+        )
         .margin(14)
         .x_label_area_size(56)
         .y_label_area_size(64)
@@ -148,8 +151,8 @@ where
         .disable_mesh()
         .x_desc("i (columns)")
         .y_desc("j (rows, down)")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", common::min_font(1200)))
+        .axis_desc_style(("sans-serif", common::min_font(1200)))
         .x_labels(6)
         .draw()?;
     for i in 0..=W {
@@ -176,8 +179,8 @@ where
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "pixel (4, 1) + ξ",
-        (3.55, 0.7),
-        ("sans-serif", 19),
+        (3.2, 0.62),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     // NDC axes through the centre, y up.
     let (cx, cy) = (W as f32 / 2.0, H as f32 / 2.0);
@@ -186,18 +189,22 @@ where
     chart.draw_series(LineSeries::new([(cx, H as f32), (cx, 0.0)], axis))?;
     chart.draw_series(std::iter::once(Text::new(
         "x_ndc = 2s₀ − 1",
-        (W as f32 - 2.9, cy + 0.35),
-        ("sans-serif", 19).into_font().color(&common::palette(2)),
+        (cx + 0.15, cy + 0.3),
+        ("sans-serif", common::min_font(1200))
+            .into_font()
+            .color(&common::palette(2)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "y_ndc = 1 − 2s₁",
-        (cx + 0.1, 0.25),
-        ("sans-serif", 19).into_font().color(&common::palette(2)),
+        (cx + 0.15, 0.12),
+        ("sans-serif", common::min_font(1200))
+            .into_font()
+            .color(&common::palette(2)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "(0, 0)",
         (0.05, 0.3),
-        ("sans-serif", 18),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     Ok(())
 }
@@ -213,8 +220,8 @@ where
 {
     let mut chart = ChartBuilder::on(area)
         .caption(
-            "2. camera space, image plane at depth 1",
-            ("sans-serif", 21),
+            "2. camera space",
+            ("sans-serif", common::min_font(1200) + 2),
         )
         .margin(14)
         .x_label_area_size(56)
@@ -225,8 +232,8 @@ where
         .disable_mesh()
         .x_desc("forward")
         .y_desc("up")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", common::min_font(1200)))
+        .axis_desc_style(("sans-serif", common::min_font(1200)))
         .x_labels(6)
         .draw()?;
     chart.draw_series(LineSeries::new(
@@ -244,22 +251,22 @@ where
     chart.draw_series(std::iter::once(Text::new(
         "eye e",
         (0.02, -0.12),
-        ("sans-serif", 19),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         format!("tan(θv/2) = {half_h:.3}"),
-        (1.04, half_h + 0.05),
-        ("sans-serif", 19),
+        (0.05, 0.86),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         format!("θv = {VFOV}°"),
-        (0.25, 0.05),
-        ("sans-serif", 19),
+        (0.08, 0.13),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
-        "world: d = x r + y u′ + z f",
-        (0.35, -0.75),
-        ("sans-serif", 19),
+        "d = x r + y u′ + z f",
+        (-0.15, -0.76),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     Ok(())
 }
@@ -272,8 +279,8 @@ where
 {
     let mut chart = ChartBuilder::on(area)
         .caption(
-            format!("3. thin lens (side): R = {RADIUS}, focus d = {FOCUS}"),
-            ("sans-serif", 21),
+            format!("3. thin lens, R = {RADIUS}, d = {FOCUS}"),
+            ("sans-serif", common::min_font(1200) + 2),
         )
         .margin(14)
         .x_label_area_size(56)
@@ -284,8 +291,8 @@ where
         .disable_mesh()
         .x_desc("depth along forward")
         .y_desc("up")
-        .label_style(("sans-serif", 18))
-        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", common::min_font(1200)))
+        .axis_desc_style(("sans-serif", common::min_font(1200)))
         .x_labels(6)
         .draw()?;
     // The pinhole direction of one film point, slope 0.05 in the side view.
@@ -314,18 +321,20 @@ where
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "plane of focus",
-        (FOCUS + 0.05, -0.38),
-        ("sans-serif", 19).into_font().color(&common::palette(2)),
+        (FOCUS - 2.75, -0.36),
+        ("sans-serif", common::min_font(1200))
+            .into_font()
+            .color(&common::palette(2)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "P = e + d v",
-        (FOCUS - 0.9, p.1 + 0.06),
-        ("sans-serif", 19),
+        (1.2, 0.33),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     chart.draw_series(std::iter::once(Text::new(
         "lens, radius R",
-        (0.05, RADIUS + 0.05),
-        ("sans-serif", 19),
+        (0.05, -RADIUS - 0.04),
+        ("sans-serif", common::min_font(1200)),
     )))?;
     // The blur at depth 4.9 (the back wall): the disk the rays fill there.
     let z = 4.9f32;
@@ -337,8 +346,10 @@ where
     ))?;
     chart.draw_series(std::iter::once(Text::new(
         "2R|z − d|/d",
-        (z - 1.3, cy + half + 0.06),
-        ("sans-serif", 19).into_font().color(&common::palette(1)),
+        (3.1, 0.44),
+        ("sans-serif", common::min_font(1200))
+            .into_font()
+            .color(&common::palette(1)),
     )))?;
     Ok(())
 }

@@ -161,7 +161,7 @@ where
 {
     let root = root.titled(
         "RMSE against N (log–log), 64 randomisations",
-        common::caption_font(),
+        ("sans-serif", common::min_font(1200) + 3),
     )?;
     let areas = root.split_evenly((2, 3));
     // The sixth cell says how to read the other five (the page shows this figure 750 px wide:
@@ -179,7 +179,7 @@ where
         areas[5].draw(&Text::new(
             *line,
             (20, 60 + 34 * k as i32),
-            ("sans-serif", 22).into_font(),
+            ("sans-serif", 26).into_font(),
         ))?;
     }
     for (area, ((name, _, _), row)) in areas.iter().zip(integrands().iter().zip(results)) {
@@ -188,10 +188,10 @@ where
             .flat_map(|r| r.0.iter().map(|p| p.1))
             .fold((f64::INFINITY, 0.0f64), |(a, b), e| (a.min(e), b.max(e)));
         let mut chart = ChartBuilder::on(area)
-            .caption(*name, ("sans-serif", 22))
+            .caption(*name, ("sans-serif", 25))
             .margin(8)
-            .x_label_area_size(44)
-            .y_label_area_size(70)
+            .x_label_area_size(56)
+            .y_label_area_size(84)
             .build_cartesian_2d(
                 (10f64..1e5f64).log_scale(),
                 ((lo * 0.5).max(1e-12)..hi * 2.0).log_scale(),
@@ -201,8 +201,8 @@ where
             .x_desc("N")
             .y_desc("RMSE")
             .light_line_style(WHITE)
-            .label_style(("sans-serif", 18))
-            .axis_desc_style(("sans-serif", 18))
+            .label_style(("sans-serif", common::min_font(1200)))
+            .axis_desc_style(("sans-serif", common::min_font(1200)))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .x_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
@@ -241,10 +241,16 @@ where
             chart.draw_series(std::iter::once(Text::new(
                 label,
                 (x, e0 * (x / n0).powf(slope)),
-                ("sans-serif", 18).into_font().color(&BLACK.mix(0.8)),
+                ("sans-serif", common::min_font(1200))
+                    .into_font()
+                    .color(&BLACK.mix(0.8)),
             )))?;
         }
-        common::legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
+        common::legend_sized(
+            &mut chart,
+            SeriesLabelPosition::LowerLeft,
+            common::min_font(1200),
+        )?;
     }
     Ok(())
 }
@@ -253,7 +259,10 @@ fn plot_points<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>) -> common::Res
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled("256 points of each sampler", common::caption_font())?;
+    let root = root.titled(
+        "256 points of each sampler",
+        ("sans-serif", common::min_font(1200) + 3),
+    )?;
     let mut samplers: Vec<Box<dyn Sampler>> = vec![
         Box::new(Independent::new(1)),
         Box::new(Stratified::new(16, 1)),
@@ -267,7 +276,7 @@ where
         .enumerate()
     {
         let mut chart = ChartBuilder::on(area)
-            .caption(SAMPLERS[k], ("sans-serif", 20))
+            .caption(SAMPLERS[k], ("sans-serif", common::min_font(1200)))
             .margin(8)
             .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
         chart.draw_series(LineSeries::new(

@@ -371,17 +371,18 @@ where
             .map(|k| values[k])
             .fold(0.0, f64::max)
             .max(1e-30);
-        // The page shows this figure 750 px wide: text ≥ 15 px here is ≥ 11 px there.
+        // The page shows this figure 750 px wide: every text 11.5 px or more there.
+        let font = common::min_font(1000);
         let (w, _) = panel.dim_in_pixel();
-        let (panel, bar) = panel.split_horizontally(w as i32 - 90);
+        let (panel, bar) = panel.split_horizontally(w as i32 - 4 * font as i32);
         if p != 1 {
-            common::colour_bar(&bar, 0.0, cap, &|t| common::sequential(t))?;
+            common::colour_bar(&bar, 0.0, cap, &|t| common::sequential(t), font)?;
         }
         let mut chart = ChartBuilder::on(&panel)
-            .caption(&titles[p], ("sans-serif", 17))
+            .caption(&titles[p], ("sans-serif", font))
             .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(56)
+            .x_label_area_size(2 * font + 14)
+            .y_label_area_size(3 * font)
             .build_cartesian_2d(0.0..360.0, -90.0..90.0)?;
         chart
             .configure_mesh()
@@ -390,8 +391,8 @@ where
             .y_desc("elevation (°)")
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| format!("{v:.0}"))
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 16))
+            .label_style(("sans-serif", font))
+            .axis_desc_style(("sans-serif", font))
             .draw()?;
         chart.draw_series((0..vw * vh).map(|k| {
             let (x, y) = (k % vw, k / vw);

@@ -14,7 +14,9 @@
 //!
 //! `cargo run --release --example filters [OUT_DIR]` prints, per filter, the mean over
 //! pixels of the variance per sample of the pixel's estimate and its ratio to the box's,
-//! and writes `filters.png` (the four images, 64 samples per pixel).
+//! and writes `filters.png`: per filter, a crop of the image magnified (the mirror sphere's
+//! edge against the red wall and the floor: how sharp each filter keeps it) and the map of
+//! each pixel's variance per sample on one logarithmic scale (what the sharpness costs).
 
 mod common;
 #[path = "render/scenes.rs"]
@@ -26,6 +28,7 @@ use pathmath::estimate::RunningStats;
 use pathmath::frame::Frame;
 use pathmath::sampling::{PixelFilter, TabulatedFilter, Warp, mitchell_netravali};
 use pathmath::sequence::{Independent, Sampler};
+use plotters::prelude::*;
 
 /// The separable Mitchell–Netravali filter (B = C = 1/3) on [−2, 2]² (integral 1).
 fn mitchell(p: Vec2) -> f32 {
@@ -144,7 +147,9 @@ fn main() -> common::Result {
         size.0, size.1
     );
     let mut images = Vec::new();
+    let mut variances = Vec::new();
     let mut box_var = 0.0;
+    let mut ratios = Vec::new();
     for (k, (name, f)) in filters.iter().enumerate() {
         let (image, stats) = render(&scene, f.as_ref(), spp);
         let var = stats.iter().map(|s| s.variance()).sum::<f64>() / stats.len() as f64;
@@ -160,23 +165,102 @@ fn main() -> common::Result {
             "  {name:<30} image mean {mean:.4}; variance per sample of a pixel {var:.4e} ({:.2}× the box's)",
             var / box_var
         );
+        ratios.push(var / box_var);
         images.push(image);
+        variances.push(stats.iter().map(|s| s.variance()).collect::<Vec<f64>>());
     }
-    // The four images side by side, 4 pixels of black between them.
-    let (w, h, gap) = (size.0 as usize, size.1 as usize, 4usize);
-    let width = 4 * w + 3 * gap;
-    let mut strip = vec![Vec3::ZERO; width * h];
-    for (k, image) in images.iter().enumerate() {
-        for y in 0..h {
-            strip[y * width + k * (w + gap)..][..w].copy_from_slice(&image[y * w..][..w]);
-        }
-    }
+    common::register_font();
     let out = dir.join("filters.png");
-    common::image_io::write_image(&out, &strip, width as u32, h as u32)?;
+    common::write_png(&out, (1000, 620), |root| {
+        filter_figure(&root, size, &filters, &images, &variances, &ratios)
+    })?;
     println!(
         "wrote {} (left to right: {})",
         out.display(),
         filters.iter().map(|f| f.0).collect::<Vec<_>>().join("; ")
     );
+    Ok(())
+}
+
+/// The figure: per filter (a column), the crop `CROP` of its image magnified, and its
+/// per-pixel variance per sample on one logarithmic colour scale, with a colour bar.
+fn filter_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    size: (u32, u32),
+    filters: &[Filter],
+    images: &[Vec<Vec3>],
+    variances: &[Vec<f64>],
+    ratios: &[f64],
+) -> common::Result
+where
+    DB::ErrorType: 'static,
+{
+    // The mirror sphere's left edge against the red wall and the floor, 28 × 28 pixels.
+    const CROP: (u32, u32, u32) = (22, 74, 28);
+    let font = common::min_font(1000);
+    let w = size.0 as usize;
+    // One colour scale for all four maps: log₁₀ of the variance, from the 1st to the 99th
+    // percentile over all pixels of all filters.
+    let mut logs: Vec<f64> = variances
+        .iter()
+        .flatten()
+        .filter(|v| **v > 0.0)
+        .map(|v| v.log10())
+        .collect();
+    logs.sort_by(f64::total_cmp);
+    let (lo, hi) = (logs[logs.len() / 100], logs[logs.len() * 99 / 100]);
+    let root = root.titled(
+        "Top: a crop, magnified. Bottom: log₁₀ of each pixel's variance per sample",
+        ("sans-serif", font + 2),
+    )?;
+    let (grid, bar) = root.split_horizontally(1000 - 5 * font as i32);
+    common::colour_bar(
+        &bar.margin(font, 0, 0, 0),
+        lo,
+        hi,
+        &|t| common::sequential(t),
+        font,
+    )?;
+    let columns = grid.split_evenly((1, filters.len()));
+    let short = [
+        "box",
+        "tent, r = 1",
+        "Gaussian, σ = 0.5",
+        "Mitchell (signed)",
+    ];
+    for (k, column) in columns.iter().enumerate() {
+        let column = column.titled(short[k.min(3)], ("sans-serif", font))?;
+        let (top, bottom) = column.split_vertically(column.dim_in_pixel().1 / 2);
+        // The crop, a rectangle per pixel, y down.
+        let (x0, y0, n) = CROP;
+        let mut c = ChartBuilder::on(&top.margin(4, 4, 4, 4))
+            .build_cartesian_2d(0f32..n as f32, n as f32..0f32)?;
+        c.draw_series((0..n * n).map(|i| {
+            let (x, y) = (i % n, i / n);
+            let p = images[k][(y0 + y) as usize * w + (x0 + x) as usize];
+            let b = common::image_io::srgb_byte;
+            Rectangle::new(
+                [(x as f32, y as f32), (x as f32 + 1.0, y as f32 + 1.0)],
+                RGBColor(b(p.x), b(p.y), b(p.z)).filled(),
+            )
+        }))?;
+        // The variance map, the whole image.
+        let mut c = ChartBuilder::on(&bottom.margin(4, font, 4, 4))
+            .caption(format!("{:.2}× the box's", ratios[k]), ("sans-serif", font))
+            .build_cartesian_2d(0f32..size.0 as f32, size.1 as f32..0f32)?;
+        c.draw_series((0..size.0 * size.1).map(|i| {
+            let (x, y) = (i % size.0, i / size.0);
+            let v = variances[k][i as usize];
+            let t = if v > 0.0 {
+                (v.log10() - lo) / (hi - lo)
+            } else {
+                0.0
+            };
+            Rectangle::new(
+                [(x as f32, y as f32), (x as f32 + 1.0, y as f32 + 1.0)],
+                common::sequential(t).filled(),
+            )
+        }))?;
+    }
     Ok(())
 }

@@ -268,7 +268,10 @@ where
             .filter(|v| *v > 0.0)
             .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("lobe n = {}", chunk[0].0), ("sans-serif", 20))
+            .caption(
+                format!("lobe n = {}", chunk[0].0),
+                ("sans-serif", common::min_font(1000) + 2),
+            )
             .margin(10)
             .x_label_area_size(48)
             .y_label_area_size(84)
@@ -284,8 +287,8 @@ where
             .x_label_formatter(&|v| format!("{v:.2}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .light_line_style(WHITE)
-            .label_style(("sans-serif", 17))
-            .axis_desc_style(("sans-serif", 17))
+            .label_style(("sans-serif", common::min_font(1000)))
+            .axis_desc_style(("sans-serif", common::min_font(1000)))
             .draw()?;
         for (k, (name, _, _)) in STRATEGIES.iter().enumerate() {
             let pts: Vec<(f64, f64)> = chunk

@@ -62,7 +62,11 @@ where
         .margin(20)
         .build_cartesian_2d(-5.0f64..5.0, -1.0f64..4.6)?;
     let text = |s: &str, at: (f64, f64), c: RGBColor| {
-        Text::new(s.to_string(), at, ("sans-serif", 17).into_font().color(&c))
+        Text::new(
+            s.to_string(),
+            at,
+            ("sans-serif", common::min_font(1000)).into_font().color(&c),
+        )
     };
     let (black, blue, red, green, purple) = (
         RGBColor(0, 0, 0),

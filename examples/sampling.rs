@@ -451,12 +451,7 @@ fn main() -> common::Result {
             false,
             &mut rng,
         ),
-        panel(
-            "HG g = 0.6",
-            &HenyeyGreenstein::new(0.6)?,
-            false,
-            &mut rng,
-        ),
+        panel("HG g = 0.6", &HenyeyGreenstein::new(0.6)?, false, &mut rng),
         panel(
             "HG g = −0.3",
             &HenyeyGreenstein::new(-0.3)?,
@@ -580,10 +575,10 @@ fn gallery<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled(title, ("sans-serif", 26))?;
+    let root = root.titled(title, ("sans-serif", common::min_font(1200) + 4))?;
     for (area, p) in root.split_evenly(grid).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
-            .caption(&p.name, ("sans-serif", 22))
+            .caption(&p.name, ("sans-serif", common::min_font(1200) + 1))
             .margin(6)
             .build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
@@ -616,14 +611,15 @@ fn heatmaps<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    // Shown 750 px wide in the book: every text is at least 18 px here, 11 px there.
+    // Shown 750 px wide in the book: every text 11.5 px or more there.
+    let font = common::min_font(1200);
     let root = root.titled(
-        "χ² cells: samples per cell, observed and expected, and (obs − exp)/√exp",
-        common::caption_font(),
+        "χ² cells: observed and expected samples per cell, and (obs − exp)/√exp",
+        ("sans-serif", font + 4),
     )?;
     let bands = root.split_evenly((reports.len(), 1));
     for (r, (name, rep)) in reports.iter().enumerate() {
-        let band = bands[r].titled(name, ("sans-serif", 22))?;
+        let band = bands[r].titled(name, ("sans-serif", font + 4))?;
         let cells = band.split_evenly((1, 3));
         let n = rep.resolution;
         let max = rep
@@ -645,25 +641,25 @@ where
             // The panel, and at its right a colour bar: counts per cell, or the residual
             // in standard deviations (±5 saturates).
             let (w, _) = cells[c].dim_in_pixel();
-            let (panel, bar) = cells[c].split_horizontally(w as i32 - 96);
+            let (panel, bar) = cells[c].split_horizontally(w as i32 - 4 * font as i32);
             if c < 2 {
-                common::colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
+                common::colour_bar(&bar, 0.0, max, &|t| common::sequential(t), font)?;
             } else {
-                common::colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
+                common::colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0), font)?;
             }
             let mut chart = ChartBuilder::on(&panel)
-                .caption(title, ("sans-serif", 20))
+                .caption(title, ("sans-serif", font + 2))
                 .margin(8)
-                .x_label_area_size(44)
-                .y_label_area_size(52)
+                .x_label_area_size(2 * font + 14)
+                .y_label_area_size(3 * font)
                 .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
             chart
                 .configure_mesh()
                 .disable_mesh()
                 .x_desc("φ / 2π")
                 .y_desc("1 − cos θ")
-                .label_style(("sans-serif", 18))
-                .axis_desc_style(("sans-serif", 18))
+                .label_style(("sans-serif", font))
+                .axis_desc_style(("sans-serif", font))
                 .x_labels(3)
                 .y_labels(3)
                 .draw()?;
@@ -701,8 +697,8 @@ where
     let top = bars.iter().map(|b| b.1).fold(0.0, f64::max) * 1.15;
     let mut chart = ChartBuilder::on(root)
         .caption(
-            "Variance per sample of f/p for E = ∫ L cos θ dω (blue: uniform, green: cosine)",
-            ("sans-serif", 20),
+            "Variance per sample of f/p, E = ∫ L cos θ dω (blue: uniform, green: cosine)",
+            ("sans-serif", common::min_font(900) + 2),
         )
         .margin(12)
         .x_label_area_size(40)
@@ -717,7 +713,7 @@ where
             _ => String::new(),
         })
         .y_desc("variance")
-        .label_style(("sans-serif", 14))
+        .label_style(("sans-serif", common::min_font(900)))
         .draw()?;
     for cosine in [false, true] {
         let style = common::palette(if cosine { 2 } else { 0 }).filled();
@@ -737,7 +733,7 @@ where
         Text::new(
             format!("{:.3}", b.1),
             (SegmentValue::CenterOf(i), b.1 + top * 0.04),
-            ("sans-serif", 16),
+            ("sans-serif", common::min_font(900)),
         )
     }))?;
     Ok(())

@@ -75,7 +75,7 @@ fn main() -> common::Result {
         "Schlick with cos θt, glass→air: max error {e:.4} (the same as from air: R is reciprocal)"
     );
 
-    figure!(dir, "fresnel", (1200, 500), |root| {
+    figure!(dir, "fresnel", (1000, 460), |root| {
         let panels = root.split_evenly((1, 2));
         for (panel, (eta, title)) in panels.iter().zip([
             (1.0 / GLASS, "air → glass (η = 1/1.5)"),
@@ -84,13 +84,16 @@ fn main() -> common::Result {
             let mut chart = ChartBuilder::on(panel)
                 .caption(title, common::caption_font())
                 .margin(12)
-                .x_label_area_size(40)
-                .y_label_area_size(50)
+                .margin_right(24)
+                .x_label_area_size(50)
+                .y_label_area_size(60)
                 .build_cartesian_2d(0f32..90f32, 0f32..1.02f32)?;
             chart
                 .configure_mesh()
                 .x_desc("angle of incidence θi (degrees)")
                 .y_desc("reflectance")
+                .x_labels(7)
+                .x_label_formatter(&|v| format!("{v:.0}"))
                 .label_style(common::label_font())
                 .draw()?;
             common::line(
@@ -143,8 +146,8 @@ fn main() -> common::Result {
                 common::caption_font(),
             )
             .margin(12)
-            .x_label_area_size(30)
-            .y_label_area_size(40)
+            .x_label_area_size(36)
+            .y_label_area_size(50)
             .build_cartesian_2d(-4.0f32..4.0f32, -2.0f32..2.0f32)?;
         chart
             .configure_mesh()
@@ -203,10 +206,16 @@ fn main() -> common::Result {
             (-3.8, -1.7),
             common::label_font(),
         )))?;
+        // The key, on the left, where no ray goes (they all leave to the right).
         chart.draw_series(std::iter::once(Text::new(
-            "blue: refracted (opacity 1 − R), red: reflected (opacity R)",
-            (-3.8, 1.4),
-            common::label_font(),
+            "blue: refracted (opacity 1 − R)",
+            (-3.8, 1.3),
+            common::label_font().color(&common::palette(0)),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            "red: reflected (opacity R)",
+            (-3.8, 0.9),
+            common::label_font().color(&common::palette(1)),
         )))?;
         Ok(())
     });

@@ -86,14 +86,21 @@ macro_rules! figure {
     }};
 }
 
-/// Axis label font.
-pub fn label_font() -> TextStyle<'static> {
-    ("sans-serif", 18).into_font().into()
+/// The smallest font size (plotters' size, whose em is size / 1.24) that is still 11.5 px
+/// tall on the book's page, which shows a figure at most 750 px wide: a figure `width`
+/// pixels wide is scaled by 750 / width.
+pub fn min_font(width: u32) -> u32 {
+    (11.5 * 1.242 * width.max(750) as f64 / 750.0).ceil() as u32
 }
 
-/// Caption font.
+/// Axis label font: 11.5 px on the page for a figure up to 1000 px wide ([`min_font`]).
+pub fn label_font() -> TextStyle<'static> {
+    ("sans-serif", min_font(1000)).into_font().into()
+}
+
+/// Caption font, a little larger than the labels.
 pub fn caption_font() -> TextStyle<'static> {
-    ("sans-serif", 22).into_font().into()
+    ("sans-serif", min_font(1000) + 4).into_font().into()
 }
 
 /// A dark-blue → yellow colour ramp for t in [0, 1] (viridis' end points, linear).
@@ -151,7 +158,7 @@ where
     Ok(())
 }
 
-/// The legend box in the given corner.
+/// The legend box in the given corner, in [`label_font`].
 pub fn legend<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     pos: SeriesLabelPosition,
@@ -162,10 +169,26 @@ where
     X: Ranged,
     Y: Ranged,
 {
+    legend_sized(chart, pos, min_font(1000))
+}
+
+/// The legend box in the given corner, with labels of `font` (a figure wider than 1000 px
+/// needs [`min_font`] of its width).
+pub fn legend_sized<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    pos: SeriesLabelPosition,
+    font: u32,
+) -> Result
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged,
+    Y: Ranged,
+{
     chart
         .configure_series_labels()
         .position(pos)
-        .label_font(label_font())
+        .label_font(("sans-serif", font))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.4))
         .draw()?;
@@ -179,6 +202,7 @@ pub fn colour_bar<DB: DrawingBackend>(
     lo: f64,
     hi: f64,
     colour: &dyn Fn(f64) -> RGBColor,
+    font: u32,
 ) -> Result
 where
     DB::ErrorType: 'static,
@@ -187,7 +211,7 @@ where
         .margin_top(34)
         .margin_bottom(52)
         .margin_left(6)
-        .right_y_label_area_size(62)
+        .right_y_label_area_size(3 * font as i32)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
     chart
         .configure_mesh()
@@ -201,7 +225,7 @@ where
                 (2.0 - (hi - lo).log10().floor()).clamp(0.0, 6.0) as usize
             )
         })
-        .label_style(("sans-serif", 18))
+        .label_style(("sans-serif", font))
         .draw()?;
     let steps = 64;
     chart.draw_series((0..steps).map(|k| {
