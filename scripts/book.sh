@@ -27,7 +27,7 @@ cd "$(dirname "$0")/.."
 
 tools=${BOOK_TOOLS:-$PWD/target/book-tools}
 # Unoptimised builds (`--debug`, without debug info): CI installs the tools on every run,
-# and the book builds in seconds either way. On a 2-core 2.0 GHz Xeon: 253 s to install
+# and the book builds in seconds either way. On two cores: 253 s to install
 # them and 5.8 s to build the book, against 353 s for this whole script with optimised
 # builds (mdbook-katex's release profile asks for LTO) and 1.7 s for the book.
 install() { # name version [cargo install options]
