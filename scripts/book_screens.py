@@ -8,9 +8,11 @@ installed it builds a copy of the book whose
 chapters stop at their "Going deeper", screenshots each page in a 30 000 px tall window
 and takes the last row of the content column that is not background. Without them it
 counts words instead, at 400 words per screen (the rendered pages of this book run
-340–420 words per screen, fewer where a chapter has figures), and says so.
+340–420 words per screen, fewer where a chapter has figures), leaving out the answers
+folded under `<details>`, which the page shows as one line, and says so.
 """
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -61,7 +63,9 @@ if have_chromium:
     how = "rendered height in headless Chromium"
 else:
     for ch in chapters:
-        screens[ch.name] = len(main_line(ch.read_text()).split()) / WORDS_PER_SCREEN
+        # Answers folded under <details> take one line on the page until opened.
+        text = re.sub(r"<details>.*?</details>", "Answers", main_line(ch.read_text()), flags=re.S)
+        screens[ch.name] = len(text.split()) / WORDS_PER_SCREEN
     how = f"word count at {WORDS_PER_SCREEN} words per screen (no Chromium or Pillow)"
 
 print(f"book: main lines, by {how}; budget {budget} screens")
