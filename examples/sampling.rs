@@ -385,6 +385,7 @@ fn main() -> common::Result {
         !wrong
     );
 
+    // The first gallery: the warps of the chapter's table, in its order.
     let panels = vec![
         panel("disk, polar", &UniformDiskPolar, true, &mut rng),
         panel("disk, concentric", &UniformDiskConcentric, true, &mut rng),
@@ -405,8 +406,20 @@ fn main() -> common::Result {
             false,
             &mut rng,
         ),
+        panel("spherical triangle", &tri, false, &mut rng),
+    ];
+    figure!(dir, "sampling_gallery", (1200, 960), |root| {
+        gallery(
+            &root,
+            "1024 points of each warp (directions: equal-area projection about +z)",
+            (3, 4),
+            &panels,
+        )
+    });
+    // The second: the warps of the chapter's "Going deeper", in the caption's order.
+    let more = vec![
         panel(
-            "GGX normals α=0.3, θo=1.2",
+            "GGX normals α = 0.3",
             &VisibleNormals {
                 distribution: ggx,
                 wo,
@@ -415,7 +428,7 @@ fn main() -> common::Result {
             &mut rng,
         ),
         panel(
-            "GGX reflection α=0.3",
+            "GGX reflection α = 0.3",
             &VisibleReflection {
                 distribution: ggx,
                 wo,
@@ -423,62 +436,45 @@ fn main() -> common::Result {
             false,
             &mut rng,
         ),
-        panel("spherical triangle", &tri, false, &mut rng),
-        // The last row: phase functions and more lobes.
         panel(
-            "Henyey–Greenstein g = 0.6",
-            &HenyeyGreenstein::new(0.6)?,
-            false,
-            &mut rng,
-        ),
-        panel(
-            "Henyey–Greenstein g = −0.3",
-            &HenyeyGreenstein::new(-0.3)?,
-            false,
-            &mut rng,
-        ),
-        panel(
-            "von Mises–Fisher κ = 20",
-            &VonMisesFisher::new(20.0)?,
-            false,
-            &mut rng,
-        ),
-        panel(
-            "Beckmann normals α = 0.3",
+            "Beckmann α = 0.3",
             &BeckmannNormals::new(0.3)?,
             false,
             &mut rng,
         ),
-        panel("Box–Muller pair", &TwoNormal, true, &mut rng),
-        panel("tent filter r = 1.5", &tent, true, &mut rng),
-        panel("Gaussian filter σ = 0.5, r = 1.5", &gauss, true, &mut rng),
-        panel("linear a = 0.2, b = 5: (x, u₁)", &linear, true, &mut rng),
-        panel("bilinear, corners (0, 1, 2, 4)", &bilinear, true, &mut rng),
+        panel("vMF κ = 20", &VonMisesFisher::new(20.0)?, false, &mut rng),
+        panel("HG g = 0.6", &HenyeyGreenstein::new(0.6)?, false, &mut rng),
         panel(
-            "exponential a = 0.5: (x, u₁)",
+            "HG g = −0.3",
+            &HenyeyGreenstein::new(-0.3)?,
+            false,
+            &mut rng,
+        ),
+        panel("Box–Muller pair", &TwoNormal, true, &mut rng),
+        panel("tent r = 1.5", &tent, true, &mut rng),
+        panel("Gaussian σ = 0.5", &gauss, true, &mut rng),
+        panel("Mitchell (table)", &mitchell, true, &mut rng),
+        panel("bilinear", &bilinear, true, &mut rng),
+        panel("linear (x, u₁)", &linear, true, &mut rng),
+        panel(
+            "exponential (x, u₁)",
             &Squeezed(exponential),
             true,
             &mut rng,
         ),
-        panel(
-            "logistic on [−π, π]: (x, u₁)",
-            &Squeezed(logistic),
-            true,
-            &mut rng,
-        ),
-        panel("normal: (x, u₁)", &Squeezed(normal), true, &mut rng),
-        panel("RIS towards 0.05 + x², M = 1", &Ris(1), true, &mut rng),
-        panel("RIS towards 0.05 + x², M = 32", &Ris(32), true, &mut rng),
-        panel(
-            "sky table in a window",
-            &windowed.window(wa, wb),
-            true,
-            &mut rng,
-        ),
-        panel("Mitchell filter (tabulated)", &mitchell, true, &mut rng),
+        panel("logistic (x, u₁)", &Squeezed(logistic), true, &mut rng),
+        panel("normal (x, u₁)", &Squeezed(normal), true, &mut rng),
+        panel("sky in a window", &windowed.window(wa, wb), true, &mut rng),
+        panel("RIS, M = 1", &Ris(1), true, &mut rng),
+        panel("RIS, M = 32", &Ris(32), true, &mut rng),
     ];
-    figure!(dir, "sampling_gallery", (1200, 2100), |root| {
-        gallery(&root, &panels)
+    figure!(dir, "sampling_gallery_more", (1200, 1560), |root| {
+        gallery(
+            &root,
+            "1024 points of each warp of \"Going deeper\"",
+            (5, 4),
+            &more,
+        )
     });
 
     // Heatmaps: observed vs expected counts in the harness's own cells.
@@ -510,8 +506,7 @@ fn main() -> common::Result {
     // The notes' lesson: E = ∫ L cos θ dω with L = 1 (E = π), and with a sky L(ω) = 1 + 2 z²
     // (E = π + 2·2π∫z³dz = π + π = 2π).
     let n = 100_000;
-    type Light = (&'static str, fn(Vec3) -> f64, f64);
-    let lights: [Light; 2] = [
+    let lights: [(&str, fn(Vec3) -> f64, f64); 2] = [
         ("L = 1", |_| 1.0, PI),
         (
             "L = 1 + 2cos²θ",
@@ -561,17 +556,21 @@ fn main() -> common::Result {
     Ok(())
 }
 
-fn gallery<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> common::Result
+/// Panels on a grid of `(rows, columns)`; a 1200-px-wide figure shown at the book's
+/// 750 px needs fonts of ≥ 18 px for 11 px on the page.
+fn gallery<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    grid: (usize, usize),
+    panels: &[Panel],
+) -> common::Result
 where
     DB::ErrorType: 'static,
 {
-    let root = root.titled(
-        "1024 points of each warp (directions: equal-area projection about +z)",
-        common::caption_font(),
-    )?;
-    for (area, p) in root.split_evenly((7, 4)).iter().zip(panels) {
+    let root = root.titled(title, ("sans-serif", common::min_font(1200) + 4))?;
+    for (area, p) in root.split_evenly(grid).iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
-            .caption(&p.name, ("sans-serif", 19))
+            .caption(&p.name, ("sans-serif", common::min_font(1200) + 1))
             .margin(6)
             .build_cartesian_2d(p.range.0..p.range.1, p.range.0..p.range.1)?;
         for o in &p.outline {
@@ -604,14 +603,15 @@ fn heatmaps<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    // Shown 750 px wide in the book: every text is at least 18 px here, 11 px there.
+    // Shown 750 px wide in the book: every text 11.5 px or more there.
+    let font = common::min_font(1200);
     let root = root.titled(
-        "χ² cells: samples per cell, observed and expected, and (obs − exp)/√exp",
-        common::caption_font(),
+        "χ² cells: observed and expected samples per cell, and (obs − exp)/√exp",
+        ("sans-serif", font + 4),
     )?;
     let bands = root.split_evenly((reports.len(), 1));
     for (r, (name, rep)) in reports.iter().enumerate() {
-        let band = bands[r].titled(name, ("sans-serif", 22))?;
+        let band = bands[r].titled(name, ("sans-serif", font + 4))?;
         let cells = band.split_evenly((1, 3));
         let n = rep.resolution;
         let max = rep
@@ -633,25 +633,25 @@ where
             // The panel, and at its right a colour bar: counts per cell, or the residual
             // in standard deviations (±5 saturates).
             let (w, _) = cells[c].dim_in_pixel();
-            let (panel, bar) = cells[c].split_horizontally(w as i32 - 96);
+            let (panel, bar) = cells[c].split_horizontally(w as i32 - 4 * font as i32);
             if c < 2 {
-                common::colour_bar(&bar, 0.0, max, &|t| common::sequential(t))?;
+                common::colour_bar(&bar, 0.0, max, &|t| common::sequential(t), font)?;
             } else {
-                common::colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0))?;
+                common::colour_bar(&bar, -5.0, 5.0, &|t| diverging(2.0 * t - 1.0), font)?;
             }
             let mut chart = ChartBuilder::on(&panel)
-                .caption(title, ("sans-serif", 20))
+                .caption(title, ("sans-serif", font + 2))
                 .margin(8)
-                .x_label_area_size(44)
-                .y_label_area_size(52)
+                .x_label_area_size(2 * font + 14)
+                .y_label_area_size(3 * font)
                 .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
             chart
                 .configure_mesh()
                 .disable_mesh()
                 .x_desc("φ / 2π")
                 .y_desc("1 − cos θ")
-                .label_style(("sans-serif", 18))
-                .axis_desc_style(("sans-serif", 18))
+                .label_style(("sans-serif", font))
+                .axis_desc_style(("sans-serif", font))
                 .x_labels(3)
                 .y_labels(3)
                 .draw()?;
@@ -689,8 +689,8 @@ where
     let top = bars.iter().map(|b| b.1).fold(0.0, f64::max) * 1.15;
     let mut chart = ChartBuilder::on(root)
         .caption(
-            "Variance per sample of f/p for E = ∫ L cos θ dω (blue: uniform, green: cosine)",
-            ("sans-serif", 20),
+            "Variance per sample of f/p, E = ∫ L cos θ dω (blue: uniform, green: cosine)",
+            ("sans-serif", common::min_font(900) + 2),
         )
         .margin(12)
         .x_label_area_size(40)
@@ -705,7 +705,7 @@ where
             _ => String::new(),
         })
         .y_desc("variance")
-        .label_style(("sans-serif", 14))
+        .label_style(("sans-serif", common::min_font(900)))
         .draw()?;
     for cosine in [false, true] {
         let style = common::palette(if cosine { 2 } else { 0 }).filled();
@@ -725,7 +725,7 @@ where
         Text::new(
             format!("{:.3}", b.1),
             (SegmentValue::CenterOf(i), b.1 + top * 0.04),
-            ("sans-serif", 16),
+            ("sans-serif", common::min_font(900)),
         )
     }))?;
     Ok(())
