@@ -20,7 +20,7 @@ fn gold() -> (Vec3, Vec3) {
 }
 
 /// The BSDFs verified, with names; the Šidák correction spans all of them.
-fn cases() -> Vec<(&'static str, Box<dyn Bsdf>)> {
+fn cases() -> Vec<(&'static str, Box<dyn Bsdf + Send + Sync>)> {
     let (eta, k) = gold();
     vec![
         (
@@ -82,32 +82,35 @@ fn cases() -> Vec<(&'static str, Box<dyn Bsdf>)> {
 
 #[test]
 fn every_bsdf_of_the_crate_is_verified() {
+    use rayon::prelude::*;
     let all = cases();
     let checks = BsdfChecks::default()
         .tests(all.len())
         .seed(common::stream_seed(280));
-    let mut failed = Vec::new();
-    for (name, b) in &all {
-        let start = Instant::now();
-        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here mixes them).
-        for k in 0..64 {
-            let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
-            if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
-                assert_eq!(
-                    s.delta,
-                    b.is_delta(),
-                    "{name}: is_delta() is {} but a sample's delta is {}",
-                    b.is_delta(),
-                    s.delta
-                );
+    // The BSDFs are verified side by side (each with the same checks and seed as alone).
+    let failed: Vec<&str> = all
+        .par_iter()
+        .filter_map(|(name, b)| {
+            let start = Instant::now();
+            // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF
+            // here mixes them).
+            for k in 0..64 {
+                let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
+                if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
+                    assert_eq!(
+                        s.delta,
+                        b.is_delta(),
+                        "{name}: is_delta() is {} but a sample's delta is {}",
+                        b.is_delta(),
+                        s.delta
+                    );
+                }
             }
-        }
-        let report = verify_bsdf(b.as_ref(), &checks);
-        println!("{name}: {:.2} s\n{report}\n", start.elapsed().as_secs_f64());
-        if !report.passed() {
-            failed.push(*name);
-        }
-    }
+            let report = verify_bsdf(b.as_ref(), &checks);
+            println!("{name}: {:.2} s\n{report}\n", start.elapsed().as_secs_f64());
+            (!report.passed()).then_some(*name)
+        })
+        .collect();
     assert!(failed.is_empty(), "not verified: {failed:?}");
 }
 
@@ -119,7 +122,7 @@ fn each_wrong_bsdf_fails_for_its_reason() {
     use pathmath::testing::wrong::bsdf::*;
     let (eta, k) = gold();
     let gold = RoughConductor::new(0.3, eta, k);
-    let cases: Vec<(&str, Box<dyn Bsdf>, &str)> = vec![
+    let cases: Vec<(&str, Box<dyn Bsdf + Send + Sync>, &str)> = vec![
         (
             "half-vector Jacobian 1/(4|wo·h|) missing",
             Box::new(NoHalfVectorJacobian(gold)),
@@ -159,8 +162,11 @@ fn each_wrong_bsdf_fails_for_its_reason() {
     let checks = BsdfChecks::default()
         .tests(cases.len())
         .seed(common::stream_seed(281));
-    for (name, b, reason) in &cases {
-        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here mixes them).
+    // Side by side, each with the same checks and seed as alone.
+    use rayon::prelude::*;
+    cases.par_iter().for_each(|(name, b, reason)| {
+        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here
+        // mixes them).
         for k in 0..64 {
             let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
             if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
@@ -180,7 +186,7 @@ fn each_wrong_bsdf_fails_for_its_reason() {
             failed.contains(reason),
             "{name}: expected {reason} to fail, failed: {failed:?}\n{report}"
         );
-    }
+    });
 }
 
 /// Outgoing directions for the pointwise checks: the harness's cosines and two more

@@ -40,32 +40,39 @@ fn the_reference_integrator_passes() {
     println!("{report}\n({secs:.2} s on this run's threads)");
 }
 
-/// Every wrong integrator fails with the defaults, and fails in the scene the table
-/// names by a bias (its comparisons fail, not only its resolution). The smallest
-/// whole-image bias in a named scene is 9.9 % (the MIS weight without the selection
-/// probability, 91 standard errors): no mistake of the table is near the edge.
+/// Every wrong integrator fails, with the defaults, in the scene the table names, by a
+/// bias (its comparisons fail, not only its resolution). Each is run on that scene alone:
+/// a tenth of the work, and the scene's comparisons are held to a level shared by fewer
+/// of them, so a bias that fails the whole table fails here. The smallest whole-image
+/// bias in a named scene is 9.9 % (the MIS weight without the selection probability, 91
+/// standard errors): no mistake of the table is near the edge.
 #[test]
 fn every_wrong_integrator_fails_where_the_table_says() {
     let checks = IntegratorChecks::default();
+    let all = analytic_scenes();
     for wrong in WrongIntegrator::ALL {
-        let report = verify_integrator(|s, r, x, c| wrong.radiance(s, r, x, c), &checks);
-        assert!(!report.passed(), "{wrong:?} passes:\n{report}");
         let named = wrong.caught_by();
-        let scene = report
-            .scene(named)
+        let k = all
+            .iter()
+            .position(|s| s.name == named)
             .unwrap_or_else(|| panic!("{wrong:?}: no scene {named:?}"));
+        let report = verify_integrator_on(
+            |s, r, x, c| wrong.radiance(s, r, x, c),
+            &all[k..=k],
+            &checks,
+        );
+        let scene = report.scene(named).expect("the scene it ran on");
         assert!(
-            report.failures().contains(&named) && scene.biased(),
+            !report.passed() && report.failures().contains(&named) && scene.biased(),
             "{wrong:?} is not caught by a bias in {named:?}:\n{report}"
         );
         let worst = scene.worst_region().expect("regions");
         println!(
-            "{wrong:?}: {named}: bias {:+.2} % (z = {:+.0}), worst region {:+.2} % (z = {:+.0}); fails {:?}",
+            "{wrong:?}: {named}: bias {:+.2} % (z = {:+.0}), worst region {:+.2} % (z = {:+.0})",
             100.0 * scene.image.relative_bias(),
             scene.image.z(),
             100.0 * worst.relative_bias(),
             worst.z(),
-            report.failures()
         );
     }
 }
