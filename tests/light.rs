@@ -140,10 +140,10 @@ fn cases() -> Vec<(&'static str, Light, Vec3, bool)> {
 /// less than 1 and only the next test applies.
 #[test]
 fn each_light_is_a_warp_whose_pdf_is_its_density() {
-    let all = cases();
-    let tests = all.iter().filter(|c| c.3).count();
-    for (what, light, p, whole) in all.into_iter().filter(|c| c.3) {
-        let _ = whole;
+    use rayon::prelude::*;
+    let whole: Vec<_> = cases().into_iter().filter(|c| c.3).collect();
+    // Side by side, each with the same checks and seed as alone.
+    whole.par_iter().for_each(|&(what, light, p, _)| {
         let seen = light.seen_from(p);
         let mixture = matches!(light, Light::Sphere(_)) && what.starts_with("smallpt");
         let checks = if mixture {
@@ -151,9 +151,12 @@ fn each_light_is_a_warp_whose_pdf_is_its_density() {
         } else {
             Checks::default().not_invertible()
         };
-        let v = verify(&seen, &checks.tests(tests).seed(common::stream_seed(500)));
+        let v = verify(
+            &seen,
+            &checks.tests(whole.len()).seed(common::stream_seed(500)),
+        );
         assert!(v.passed(), "{what}: {v}");
-    }
+    });
 }
 
 /// E[1/pdf] over light samples is the solid angle on which the pdf is positive, which

@@ -12,6 +12,7 @@ use glam::{Vec2, Vec3};
 use pathmath::sampling::*;
 use pathmath::testing::{self, Checks};
 use rand::RngExt;
+use rayon::prelude::*;
 
 /// Chi-square tests in this file (Šidák): 16 + 1 visible-normal, 9 reflection,
 /// 1 + 8 + 1 + 2 triangles, 1 wrong warp, 2 oriented lobes, 4 rectangles.
@@ -35,20 +36,29 @@ fn incident(theta: f32) -> Vec3 {
 
 #[test]
 fn ggx_visible_normals() {
-    for (i, &alpha) in ALPHAS.iter().enumerate() {
-        for (j, theta) in [0.0, 0.8, 1.4, FRAC_PI_2].into_iter().enumerate() {
-            let warp = VisibleNormals {
-                distribution: TrowbridgeReitz::new(alpha),
-                wo: incident(theta),
-            };
-            verify(
-                &format!("GGX visible normals α = {alpha}, θo = {theta}"),
-                &warp,
-                100 + (4 * i + j) as u64,
-                &checks(),
-            );
-        }
-    }
+    // Side by side on rayon, each with its own stream, as one by one.
+    let cases: Vec<(f32, f32, u64)> = ALPHAS
+        .iter()
+        .enumerate()
+        .flat_map(|(i, &alpha)| {
+            [0.0, 0.8, 1.4, FRAC_PI_2]
+                .into_iter()
+                .enumerate()
+                .map(move |(j, theta)| (alpha, theta, 100 + (4 * i + j) as u64))
+        })
+        .collect();
+    cases.par_iter().for_each(|&(alpha, theta, stream)| {
+        let warp = VisibleNormals {
+            distribution: TrowbridgeReitz::new(alpha),
+            wo: incident(theta),
+        };
+        verify(
+            &format!("GGX visible normals α = {alpha}, θo = {theta}"),
+            &warp,
+            stream,
+            &checks(),
+        );
+    });
     let warp = VisibleNormals {
         distribution: TrowbridgeReitz::anisotropic(0.05, 0.4),
         wo: incident(1.0),
@@ -88,20 +98,29 @@ fn reflection_checks(warp: &VisibleReflection) -> Checks {
 
 #[test]
 fn ggx_reflected_directions() {
-    for (i, alpha) in [0.01f32, 0.3, 1.0].into_iter().enumerate() {
-        for (j, theta) in [0.0, 1.2, FRAC_PI_2].into_iter().enumerate() {
-            let warp = VisibleReflection {
-                distribution: TrowbridgeReitz::new(alpha),
-                wo: incident(theta),
-            };
-            verify(
-                &format!("GGX reflection α = {alpha}, θo = {theta}"),
-                &warp,
-                130 + (3 * i + j) as u64,
-                &reflection_checks(&warp),
-            );
-        }
-    }
+    // Side by side on rayon, each with its own stream, as one by one.
+    let cases: Vec<(f32, f32, u64)> = [0.01f32, 0.3, 1.0]
+        .into_iter()
+        .enumerate()
+        .flat_map(|(i, alpha)| {
+            [0.0, 1.2, FRAC_PI_2]
+                .into_iter()
+                .enumerate()
+                .map(move |(j, theta)| (alpha, theta, 130 + (3 * i + j) as u64))
+        })
+        .collect();
+    cases.par_iter().for_each(|&(alpha, theta, stream)| {
+        let warp = VisibleReflection {
+            distribution: TrowbridgeReitz::new(alpha),
+            wo: incident(theta),
+        };
+        verify(
+            &format!("GGX reflection α = {alpha}, θo = {theta}"),
+            &warp,
+            stream,
+            &reflection_checks(&warp),
+        );
+    });
 }
 
 #[test]
@@ -197,8 +216,10 @@ fn triangle_checks(t: &SphericalTriangle) -> Checks {
 
 #[test]
 fn spherical_triangles() {
+    // Every triangle, its name and stream; then verified side by side on rayon.
+    let mut cases: Vec<(String, SphericalTriangle, u64)> = Vec::new();
     let octant = SphericalTriangle::new(Vec3::X, Vec3::Y, Vec3::Z).unwrap();
-    verify("octant", &octant, 200, &triangle_checks(&octant));
+    cases.push(("octant".into(), octant, 200));
     let mut rng = common::rng(201);
     let mut k = 0;
     while k < 8 {
@@ -212,12 +233,11 @@ fn spherical_triangles() {
         if min_altitude(&t) < 0.05 {
             continue;
         }
-        verify(
-            &format!("random triangle {k}: Ω = {}", t.solid_angle()),
-            &t,
+        cases.push((
+            format!("random triangle {k}: Ω = {}", t.solid_angle()),
+            t,
             210 + k,
-            &triangle_checks(&t),
-        );
+        ));
         k += 1;
     }
     // A small triangle, 0.01 rad across, seen from a point (a distant triangle light).
@@ -228,12 +248,11 @@ fn spherical_triangles() {
         Vec3::new(100.0, 0.5, 1.1),
     )
     .unwrap();
-    verify(
-        &format!("small triangle: Ω = {:.3e}", small.solid_angle()),
-        &small,
+    cases.push((
+        format!("small triangle: Ω = {:.3e}", small.solid_angle()),
+        small,
         220,
-        &triangle_checks(&small),
-    );
+    ));
     // Slivers: aspect ratio 30, in both orientations of the vertex order.
     let (a, b, c) = (
         Vec3::new(1.0, -0.5, 0.0),
@@ -248,17 +267,16 @@ fn spherical_triangles() {
     .enumerate()
     {
         let t = t.unwrap();
-        verify(
-            &format!(
-                "sliver {k}: Ω = {:.3e}, h_min = {:.3}",
-                t.solid_angle(),
-                min_altitude(&t)
-            ),
-            &t,
-            230 + k as u64,
-            &triangle_checks(&t),
+        let name = format!(
+            "sliver {k}: Ω = {:.3e}, h_min = {:.3}",
+            t.solid_angle(),
+            min_altitude(&t)
         );
+        cases.push((name, t, 230 + k as u64));
     }
+    cases
+        .par_iter()
+        .for_each(|(name, t, stream)| verify(name, t, *stream, &triangle_checks(t)));
 }
 
 #[test]
