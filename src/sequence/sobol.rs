@@ -30,7 +30,7 @@ use super::{Sampler, mix32, next_dimension};
 /// Cost: the index shuffle (a nested uniform scramble of the sample index, the same for
 /// every dimension of a block) is computed once per `start`, not once per dimension; the
 /// Sobol matrices of the first 64 dimensions are tabulated a byte of the index at a time
-/// (128 KiB, built on first use); dimensions are computed four at a time (SIMD on
+/// (128 KiB, computed at compile time); dimensions are computed four at a time (SIMD on
 /// x86-64) and handed out from a small cache; what depends on the stream alone (its
 /// seed, the shuffle's key, the scramble seeds of those 64 dimensions) is kept while the
 /// stream stays the same, as when a renderer draws a pixel's samples in turn (−23 % for a
@@ -155,7 +155,7 @@ impl Sobol {
                 (self.shuffled, self.shuffled_block) = (Sobol::shuffle(self.index, seed), block);
             }
             let set_in_block = set % sobol_burley::NUM_DIMENSION_SETS_4D;
-            let sobol = match sobol_tables().get(set_in_block as usize) {
+            let sobol = match SOBOL_TABLES.get(set_in_block as usize) {
                 // The 16 index bits a byte at a time: two lookups instead of a loop over
                 // the set bits (the matrices are linear over GF(2) in the index).
                 Some(t) => {
@@ -194,24 +194,10 @@ pub(super) const SOBOL_TABLE_SETS: u32 = 16;
 
 pub(super) type SobolTable = [[[u32; 4]; 256]; 2];
 
-pub(super) fn sobol_tables() -> &'static [SobolTable] {
-    static TABLES: std::sync::OnceLock<Vec<SobolTable>> = std::sync::OnceLock::new();
-    TABLES.get_or_init(|| {
-        (0..SOBOL_TABLE_SETS)
-            .map(|set| {
-                let mut t = [[[0u32; 4]; 256]; 2];
-                for (half, row) in t.iter_mut().enumerate() {
-                    for (b, entry) in row.iter_mut().enumerate() {
-                        *entry =
-                            sobol_burley::parts::sobol_int4_rev((b as u32) << (24 - 8 * half), set)
-                                .into();
-                    }
-                }
-                t
-            })
-            .collect()
-    })
-}
+/// The tables, computed at compile time by the build script (`build.rs`, from
+/// `sobol_burley::parts::sobol_int4_rev`): a `static` of 128 KiB in the binary.
+pub(super) static SOBOL_TABLES: [SobolTable; SOBOL_TABLE_SETS as usize] =
+    include!(concat!(env!("OUT_DIR"), "/sobol_tables.rs"));
 
 impl Sampler for Sobol {
     fn start(&mut self, stream: u32, index: u32) {

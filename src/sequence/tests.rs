@@ -1,7 +1,7 @@
 //! Unit tests of the samplers' internals (the statistical tests are in `tests/sequence.rs`).
 
 use super::radical::PRIMES;
-use super::sobol::sobol_tables;
+use super::sobol::SOBOL_TABLES;
 use super::*;
 
 #[test]
@@ -84,8 +84,7 @@ fn sobol_tables_equal_the_matrices() {
     // Every 16-bit reversed index, for each tabulated set and one past them: the two
     // lookups give what `sobol_int4_rev` gives.
     use sobol_burley::parts::{Int4, sobol_int4_rev};
-    let t = sobol_tables();
-    assert_eq!(t.len() as u32, SOBOL_TABLE_SETS);
+    let t = &SOBOL_TABLES;
     for set in 0..SOBOL_TABLE_SETS {
         for i in 0..=0xffffu32 {
             let rev = i << 16;
