@@ -22,7 +22,7 @@
 //! [`crate::sampling::uniform_disk_concentric`], and heads for `P`. Points off the focus
 //! plane blur into a circle of confusion of diameter `2r |z − d| / z` at depth z.
 
-use std::fmt;
+use core::fmt;
 
 use glam::{Vec2, Vec3};
 
@@ -89,7 +89,7 @@ impl fmt::Display for CameraError {
     }
 }
 
-impl std::error::Error for CameraError {}
+impl core::error::Error for CameraError {}
 
 /// A pinhole or thin-lens camera (a pinhole is a thin lens of radius 0).
 ///

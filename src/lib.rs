@@ -110,6 +110,8 @@
 
 #![warn(missing_docs)]
 
+extern crate alloc;
+
 /// The exact `glam` the API is written in: `use pathmath::glam::Vec3;` gives the `Vec3`
 /// that every function here takes (another glam version's `Vec3` is another type).
 pub use glam;

@@ -140,8 +140,8 @@ pub enum LightError {
     Power,
 }
 
-impl std::fmt::Display for LightError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for LightError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             LightError::Shape(e) => write!(f, "a light's shape: {e}"),
             LightError::Cap => write!(
@@ -165,7 +165,7 @@ impl std::fmt::Display for LightError {
     }
 }
 
-impl std::error::Error for LightError {}
+impl core::error::Error for LightError {}
 
 impl From<ShapeError> for LightError {
     fn from(e: ShapeError) -> LightError {
@@ -365,7 +365,7 @@ impl SphereLight {
     #[must_use]
     pub fn area(&self) -> f64 {
         let r2 = self.radius() * self.radius();
-        self.cap.map_or(2.0, |(_, omc)| omc) * std::f64::consts::TAU * r2
+        self.cap.map_or(2.0, |(_, omc)| omc) * core::f64::consts::TAU * r2
     }
 
     /// Whether `p` is outside the sphere (by a relative 10⁻⁶ of r²: a point on the surface
@@ -484,10 +484,10 @@ impl Light {
                 crate::solid_angle::parallelogram_seen_from(p.as_dvec3(), q.quad.corner(), e0, e1)
             }
             Light::Sphere(s) if s.outside(p.as_dvec3()) => {
-                std::f64::consts::TAU
+                core::f64::consts::TAU
                     * sphere_cone_seen_from(p.as_dvec3(), s.centre(), s.radius()).min(1.0)
             }
-            Light::Sphere(_) => 4.0 * std::f64::consts::PI,
+            Light::Sphere(_) => 4.0 * core::f64::consts::PI,
         }
     }
 }
@@ -610,7 +610,7 @@ impl Light {
     #[must_use]
     pub fn emission_pdf_direction(&self, eye: Vec3, normal: Vec3, direction: Vec3) -> f32 {
         let cos = normal.dot(direction);
-        self.face_probability(eye, cos > 0.0) * cos.abs() * std::f32::consts::FRAC_1_PI
+        self.face_probability(eye, cos > 0.0) * cos.abs() * core::f32::consts::FRAC_1_PI
     }
 
     /// The probability that an emission sample leaves by the outer face (`outward`) or
@@ -707,7 +707,7 @@ impl LightFromPoint<'_> {
             }
             (Light::Sphere(s), View::Inside) => (
                 s.first_point(o, d, false),
-                1.0 / (4.0 * std::f64::consts::PI),
+                1.0 / (4.0 * core::f64::consts::PI),
             ),
             (Light::Sphere(s), View::Cone(cone)) => {
                 let cone_pdf = cone.pdf(wi) as f64;

@@ -41,6 +41,8 @@
 //! estimate is then that of the valid strategies alone: no NaN reaches the image, and no
 //! weight outside [0, 1].
 
+use alloc::{vec, vec::Vec};
+
 use glam::Vec2;
 
 use crate::estimate::{Estimate, RunningStats};

@@ -33,7 +33,7 @@
 //! assert!(((e - e_point) / e_point).abs() < 1e-5);
 //! ```
 
-use std::f32::consts::PI;
+use core::f32::consts::PI;
 
 /// Irradiance (W/m²) on a surface under uniform radiance `radiance` from the whole
 /// hemisphere: `E = ∫ L cos θ dω = π L`.
@@ -132,12 +132,12 @@ pub fn irradiance_sphere(radiance: f32, radius: f32, distance: f32, cos_theta: f
     let l = radiance as f64;
     let cos_t = (cos_theta as f64).clamp(-1.0, 1.0);
     if distance <= radius {
-        return (std::f64::consts::PI * l * (1.0 + cos_t) / 2.0) as f32;
+        return (core::f64::consts::PI * l * (1.0 + cos_t) / 2.0) as f32;
     }
     let s = radius as f64 / distance as f64;
     let sin2_a = s * s;
     if cos_t * cos_t >= sin2_a {
-        return (std::f64::consts::PI * l * sin2_a * cos_t.max(0.0)) as f32;
+        return (core::f64::consts::PI * l * sin2_a * cos_t.max(0.0)) as f32;
     }
     let sin_t = (1.0 - cos_t * cos_t).sqrt(); // > 0: cos² θ < sin² α ≤ 1
     let x = (1.0 / sin2_a - 1.0).sqrt();

@@ -87,6 +87,8 @@
 //! assert_eq!(hit.normal.y.abs(), 1.0);
 //! ```
 
+use alloc::vec::Vec;
+
 use glam::{DVec3, Vec3};
 
 use crate::spawn::SEGMENT_T_MAX;
@@ -109,8 +111,8 @@ pub enum ShapeError {
     Degenerate,
 }
 
-impl std::fmt::Display for ShapeError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for ShapeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             ShapeError::NotFinite => write!(f, "a shape's geometry must be finite"),
             ShapeError::TooLarge => write!(
@@ -125,7 +127,7 @@ impl std::fmt::Display for ShapeError {
     }
 }
 
-impl std::error::Error for ShapeError {}
+impl core::error::Error for ShapeError {}
 
 /// Refuses what is not finite or beyond [`MAX_MAGNITUDE`].
 fn in_range(values: &[f64]) -> Result<(), ShapeError> {

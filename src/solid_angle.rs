@@ -25,7 +25,7 @@
 //! assert!((octant - PI / 2.0).abs() < 1e-6);
 //! ```
 
-use std::f32::consts::PI;
+use core::f32::consts::PI;
 
 use glam::{DVec3, Vec3};
 
@@ -98,7 +98,7 @@ pub fn sphere_seen_from(p: DVec3, center: DVec3, radius: f64) -> f64 {
         radius >= 0.0 && radius.is_finite() && center.is_finite() && p.is_finite(),
         "sphere_seen_from: needs finite inputs and radius >= 0, got p {p}, center {center}, radius {radius}"
     );
-    std::f64::consts::TAU * sphere_cone_seen_from(p, center, radius)
+    core::f64::consts::TAU * sphere_cone_seen_from(p, center, radius)
 }
 
 /// `1 − cos θmax` of the cone of directions from `p` that meet the sphere (`center`,
@@ -298,7 +298,7 @@ mod tests {
 
     #[test]
     fn sphere_inside_and_on_surface() {
-        let tau = std::f64::consts::TAU;
+        let tau = core::f64::consts::TAU;
         assert_eq!(sphere_seen_from(DVec3::ZERO, DVec3::ZERO, 1.0), 2.0 * tau);
         assert_eq!(
             sphere_seen_from(DVec3::new(0.0, 2.0, 0.0), DVec3::ZERO, 2.0),

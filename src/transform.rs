@@ -26,8 +26,8 @@
 //! assert!(n_bad.dot(t).abs() > 0.4);                    // a normal moved like a vector is not
 //! ```
 
-use std::fmt;
-use std::ops::Mul;
+use core::fmt;
+use core::ops::Mul;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
@@ -69,7 +69,7 @@ impl fmt::Display for SingularMatrix {
     }
 }
 
-impl std::error::Error for SingularMatrix {}
+impl core::error::Error for SingularMatrix {}
 
 impl Default for Transform {
     fn default() -> Self {

@@ -365,6 +365,8 @@ pub fn brewster_angle(eta: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
+    use alloc::vec::Vec;
+
     use super::*;
 
     /// The f32 real form against the f64 complex form over 1001 angles (grazing and
@@ -405,7 +407,7 @@ mod tests {
         let mut values: Vec<f32> = (-5..=5).map(|e| 10f32.powi(4 * e)).collect();
         values.push(1.0);
         for &eta in &values {
-            for k in std::iter::once(0.0).chain(values.iter().copied()) {
+            for k in core::iter::once(0.0).chain(values.iter().copied()) {
                 let grid = (0..=1000).map(|i| i as f32 / 1000.0);
                 for c in grid.chain([1e-30, 1e-7, 1.0 - 1e-7]) {
                     let r = fresnel_conductor(c, eta, k);
@@ -455,7 +457,7 @@ mod tests {
             let sin_t = eta * theta_b.sin();
             let theta_t = sin_t.asin();
             // f32 atan/asin/sin each within a few ulps of angles ≤ π/2: 1e-6 rad.
-            assert!((theta_b + theta_t - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
+            assert!((theta_b + theta_t - core::f32::consts::FRAC_PI_2).abs() < 1e-6);
         }
     }
 

@@ -1,6 +1,6 @@
 //! The Lambertian reflector.
 
-use std::f32::consts::FRAC_1_PI;
+use core::f32::consts::FRAC_1_PI;
 
 use glam::{Vec2, Vec3};
 

@@ -101,7 +101,7 @@
 //! [`testing::verify_bsdf`]: crate::testing::verify_bsdf
 //! [`Light::sample`]: crate::light::Light::sample
 
-use std::fmt;
+use core::fmt;
 
 use glam::{Vec2, Vec3};
 
@@ -344,7 +344,7 @@ impl fmt::Display for BsdfError {
     }
 }
 
-impl std::error::Error for BsdfError {}
+impl core::error::Error for BsdfError {}
 
 /// `Ok` for a reflectance finite and ≥ 0 in every channel.
 fn check_reflectance(bsdf: &'static str, value: Vec3) -> Result<Vec3, BsdfError> {

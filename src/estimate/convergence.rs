@@ -1,5 +1,7 @@
 //! Estimators over a [`Sampler`] and convergence studies: how fast the error falls.
 
+use alloc::{boxed::Box, vec, vec::Vec};
+
 use glam::Vec2;
 
 use super::{Estimate, RunningStats};

@@ -10,7 +10,7 @@ mod student_t;
 
 pub use convergence::*;
 
-use std::fmt;
+use core::fmt;
 
 /// Welford's online mean and variance, in f64, mergeable (Chan et al.'s parallel update),
 /// so that per-thread or per-tile statistics combine exactly as if accumulated in one

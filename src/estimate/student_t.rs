@@ -21,7 +21,7 @@
 //! forms at `ν = 1` (Cauchy: `tan(π(p − ½))`) and `ν = 2` (`(2p − 1)/√(2p(1 − p))`),
 //! and against statrs elsewhere.
 
-use std::f64::consts::PI;
+use core::f64::consts::PI;
 
 /// `ln Γ(x)` for `x > 0` (Lanczos, g = 7).
 fn ln_gamma(x: f64) -> f64 {

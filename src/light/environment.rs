@@ -1,5 +1,7 @@
 //! The environment: light from infinitely far away, an RGB lat-long image.
 
+use alloc::{vec, vec::Vec};
+
 use glam::{Vec2, Vec3};
 
 use crate::frame::Frame;
@@ -137,7 +139,7 @@ impl EnvironmentLight {
     /// Bytes held: the RGB image and the map's table.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.radiance.capacity() * std::mem::size_of::<Vec3>() + self.map.bytes()
+        self.radiance.capacity() * core::mem::size_of::<Vec3>() + self.map.bytes()
     }
 
     /// A direction for `u ∈ [0, 1]²`, its radiance and its density; `None` only if its
@@ -219,7 +221,7 @@ mod tests {
         // A constant sky is sampled uniformly: 1/(4π) to the table's fixed point (10⁻⁶).
         let (l, pdf) = c.radiance_and_pdf(Vec3::new(0.3, -2.0, 0.1));
         assert!(
-            l == Vec3::splat(2.0) && (pdf * 4.0 * std::f32::consts::PI - 1.0).abs() < 1e-6,
+            l == Vec3::splat(2.0) && (pdf * 4.0 * core::f32::consts::PI - 1.0).abs() < 1e-6,
             "{pdf}"
         );
     }

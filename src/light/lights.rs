@@ -1,6 +1,8 @@
 //! A scene's lights together: area lights on the scene's shapes and an environment, the
 //! choice of one, and the sample a renderer's next-event estimation needs in one value.
 
+use alloc::vec::Vec;
+
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{EnvironmentLight, Light, LightError, luminance};
@@ -168,7 +170,7 @@ impl Lights {
                 if !(scene_radius.is_finite() && scene_radius > 0.0) {
                     return Err(LightError::Power);
                 }
-                let disk = std::f64::consts::PI * scene_radius * scene_radius;
+                let disk = core::f64::consts::PI * scene_radius * scene_radius;
                 let sky_power = sky.as_ref().map(|s| disk * s.map().integral());
                 let powers: Vec<f32> = area
                     .iter()
@@ -371,7 +373,7 @@ fn power(a: &AreaLight) -> f64 {
         Light::Quad(q) => (q.area(), 2.0),
         Light::Sphere(s) => (s.area(), 1.0),
     };
-    std::f64::consts::PI * area * faces * luminance(a.radiance) as f64
+    core::f64::consts::PI * area * faces * luminance(a.radiance) as f64
 }
 
 /// The centre and radius of a sphere that holds every shape: the bounding box's centre

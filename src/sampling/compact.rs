@@ -1,6 +1,8 @@
 //! A piecewise-constant density on the unit square in 4.27 bytes per cell: row CDFs in
 //! 32-bit fixed point, for tables of the size renderers load (16384 × 8192 skies).
 
+use alloc::{vec, vec::Vec};
+
 use glam::Vec2;
 
 use super::cells::{self, Cell, CellTable, check_shape};
@@ -329,7 +331,7 @@ impl CompactDistribution2D {
             + self.coarser.capacity()
             + self.marginal.capacity())
             * 4
-            + std::mem::size_of::<Self>()
+            + core::mem::size_of::<Self>()
     }
 
     fn row(&self, y: usize) -> &[u32] {

@@ -1,6 +1,6 @@
 //! Uniform sampling of the unit disk: polar and concentric (Shirley–Chiu) maps.
 
-use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use glam::{Vec2, Vec4, Vec4Swizzles};
 
@@ -131,7 +131,7 @@ static WEDGE_CUBICS: WedgeCubics = {
         let mut q = 1.0f64;
         let mut i = 0;
         while i < k {
-            q *= std::f64::consts::FRAC_PI_4;
+            q *= core::f64::consts::FRAC_PI_4;
             i += 1;
         }
         (c as f64 * q) as f32
@@ -252,7 +252,7 @@ mod tests {
                 let y = k as f64 / 100_000.0;
                 let c = DISK_COS.map(f64::from);
                 let poly = 1.0 + y * (c[0] + y * (c[1] + y * c[2]));
-                (poly - (std::f64::consts::FRAC_PI_4 * y.sqrt()).cos()).abs()
+                (poly - (core::f64::consts::FRAC_PI_4 * y.sqrt()).cos()).abs()
             })
             .fold(0.0f64, f64::max);
         assert!(worst.is_finite() && worst <= 4.8e-8, "max error {worst:e}");
@@ -272,11 +272,11 @@ mod tests {
                 let (r, phi) = if a == 0.0 && b == 0.0 {
                     (0.0, 0.0)
                 } else if a.abs() > b.abs() {
-                    (a, std::f64::consts::FRAC_PI_4 * (b / a))
+                    (a, core::f64::consts::FRAC_PI_4 * (b / a))
                 } else {
                     (
                         b,
-                        std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (a / b),
+                        core::f64::consts::FRAC_PI_2 - core::f64::consts::FRAC_PI_4 * (a / b),
                     )
                 };
                 let p = uniform_disk_concentric(u);

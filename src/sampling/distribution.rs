@@ -1,7 +1,8 @@
 //! Tabulated distributions: piecewise-constant densities in 1-D and 2-D (environment
 //! maps, light selection by power) and Walker–Vose alias tables.
 
-use std::fmt;
+use alloc::{vec, vec::Vec};
+use core::fmt;
 
 use glam::Vec2;
 
@@ -75,7 +76,7 @@ impl fmt::Display for DistributionError {
     }
 }
 
-impl std::error::Error for DistributionError {}
+impl core::error::Error for DistributionError {}
 
 impl From<super::ParameterError> for DistributionError {
     fn from(e: super::ParameterError) -> DistributionError {
@@ -645,6 +646,8 @@ impl AliasTable {
 
 #[cfg(test)]
 mod tests {
+    use alloc::string::ToString;
+
     use super::*;
 
     #[test]

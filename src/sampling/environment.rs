@@ -1,5 +1,7 @@
 //! Environment maps: directions drawn in proportion to a lat-long image's luminance.
 
+use alloc::vec::Vec;
+
 use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use super::cells::{Cell, CellTable};
@@ -87,14 +89,14 @@ pub(crate) fn latlong_z(j: usize, h: usize) -> f64 {
     } else if j == h {
         -1.0
     } else {
-        (std::f64::consts::PI * j as f64 / h as f64).cos()
+        (core::f64::consts::PI * j as f64 / h as f64).cos()
     }
 }
 
 /// `cos θ_j − cos θ_{j+1} = 2 sin((θ_j + θ_{j+1})/2) sin((θ_{j+1} − θ_j)/2)`: no
 /// cancellation in the polar rows, where both cosines are ≈ 1.
 pub(crate) fn latlong_dz(j: usize, h: usize) -> f64 {
-    let step = std::f64::consts::PI / h as f64;
+    let step = core::f64::consts::PI / h as f64;
     2.0 * ((j as f64 + 0.5) * step).sin() * (0.5 * step).sin()
 }
 
@@ -107,12 +109,12 @@ pub(crate) fn latlong_pixel(w: Vec3, width: usize, height: usize) -> (usize, usi
     let d = w.as_dvec3();
     let rho = (d.x * d.x + d.y * d.y).sqrt();
     let theta = rho.atan2(d.z);
-    let ty = theta / std::f64::consts::PI * height as f64;
+    let ty = theta / core::f64::consts::PI * height as f64;
     let row = (ty.max(0.0) as usize).min(height - 1);
     let len = d.length();
     let z = if len > 0.0 { d.z / len } else { 1.0 };
     let t1 = ((latlong_z(row, height) - z) / latlong_dz(row, height)).clamp(0.0, BELOW_ONE);
-    let mut phi = d.y.atan2(d.x) / std::f64::consts::TAU;
+    let mut phi = d.y.atan2(d.x) / core::f64::consts::TAU;
     if phi < 0.0 {
         phi += 1.0;
     }
@@ -131,7 +133,7 @@ pub(crate) fn latlong_direction(
     z_top: f64,
     dz: f64,
 ) -> DVec3 {
-    let phi = std::f64::consts::TAU * (column as f64 + t.0) / width as f64;
+    let phi = core::f64::consts::TAU * (column as f64 + t.0) / width as f64;
     let z = (z_top - t.1 * dz).clamp(-1.0, 1.0);
     let sin = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
     DVec3::new(sin * phi.cos(), sin * phi.sin(), z)
@@ -235,7 +237,7 @@ impl EnvironmentMap {
         let integral = if black {
             0.0
         } else {
-            table.integral() * height as f64 * 4.0 * std::f64::consts::PI
+            table.integral() * height as f64 * 4.0 * core::f64::consts::PI
         };
         Ok(EnvironmentMap {
             table,
@@ -280,7 +282,7 @@ impl EnvironmentMap {
     pub fn pixel_solid_angle(&self, y: usize) -> f64 {
         self.dz
             .get(y)
-            .map_or(0.0, |dz| std::f64::consts::TAU / self.width as f64 * dz)
+            .map_or(0.0, |dz| core::f64::consts::TAU / self.width as f64 * dz)
     }
 
     /// The density per solid angle on pixel `(x, y)` (0 outside the map): what
@@ -297,7 +299,7 @@ impl EnvironmentMap {
     /// The density per solid angle on pixel `(x, y)`, in f64.
     fn density(&self, x: usize, y: usize) -> f64 {
         // The table's density on [0, 1]² over the chart's measure 2π h Δz_y.
-        self.table.cell_density(x, y) / (std::f64::consts::TAU * self.height as f64 * self.dz[y])
+        self.table.cell_density(x, y) / (core::f64::consts::TAU * self.height as f64 * self.dz[y])
     }
 }
 
@@ -321,7 +323,7 @@ impl Warp for EnvironmentMap {
         let dz = self.dz[y];
         let z = self.z[y] - t1 * dz;
         let sin = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
-        let column = std::f64::consts::TAU / self.width as f64 * sin;
+        let column = core::f64::consts::TAU / self.width as f64 * sin;
         let clear = t1.min(1.0 - t1) * dz > margin && t0.min(1.0 - t0) * column > margin;
         let w = if clear {
             at(DVec2::new(t0, t1))
@@ -388,7 +390,7 @@ mod tests {
         );
         // Black: uniform on the sphere, every direction reachable.
         let black = EnvironmentMap::new(&[0.0; 12], 4, 3).unwrap();
-        let uniform = 0.25 / std::f32::consts::PI;
+        let uniform = 0.25 / core::f32::consts::PI;
         for u in [Vec2::ZERO, Vec2::ONE, Vec2::new(0.3, 0.9)] {
             let (w, pdf) = black.sample_with_pdf(u);
             assert!((pdf - uniform).abs() < 1e-6 * uniform, "{pdf}");
@@ -407,8 +409,8 @@ mod tests {
         let (w, h) = (7usize, 5usize);
         for y in 0..h {
             for x in 0..w {
-                let phi = std::f64::consts::TAU * (x as f64 + 0.5) / w as f64;
-                let theta = std::f64::consts::PI * (y as f64 + 0.5) / h as f64;
+                let phi = core::f64::consts::TAU * (x as f64 + 0.5) / w as f64;
+                let theta = core::f64::consts::PI * (y as f64 + 0.5) / h as f64;
                 let d = DVec3::new(
                     theta.sin() * phi.cos(),
                     theta.sin() * phi.sin(),

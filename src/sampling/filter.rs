@@ -3,7 +3,8 @@
 //! filter, negative lobes included, sampled through a table with signed weights
 //! ([`TabulatedFilter`], pbrt-v4's `FilterSampler`).
 
-use std::f64::consts::TAU;
+use alloc::vec::Vec;
+use core::f64::consts::TAU;
 
 use glam::Vec2;
 

@@ -2,6 +2,8 @@
 //! (hierarchical sample warping): continuous in both coordinates of `u`, for the skies
 //! renderers load (16384 × 8192 and beyond).
 
+use alloc::{vec, vec::Vec};
+
 use glam::Vec2;
 
 use super::cells::{self, Cell, CellTable, check_shape};
@@ -309,7 +311,7 @@ impl Hierarchical2D {
     #[must_use]
     pub fn bytes(&self) -> usize {
         let levels: usize = self.levels.iter().map(|l| l.capacity() * 4).sum();
-        levels + (self.column.capacity() + self.row.capacity()) * 8 + std::mem::size_of::<Self>()
+        levels + (self.column.capacity() + self.row.capacity()) * 8 + core::mem::size_of::<Self>()
     }
 }
 

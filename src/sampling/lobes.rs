@@ -92,9 +92,9 @@ impl VonMisesFisher {
     fn density(&self, omc: f64) -> f64 {
         let k = self.kappa;
         if k < VMF_UNIFORM {
-            return 0.25 / std::f64::consts::PI;
+            return 0.25 / core::f64::consts::PI;
         }
-        k * (-k * omc).exp() / (std::f64::consts::TAU * -(-2.0 * k).exp_m1())
+        k * (-k * omc).exp() / (core::f64::consts::TAU * -(-2.0 * k).exp_m1())
     }
 }
 
@@ -224,7 +224,7 @@ impl BeckmannNormals {
         }
         let (a2, c2) = (self.alpha * self.alpha, z * z);
         let tan2 = (1.0 - c2).max(0.0) / c2;
-        ((-tan2 / a2).exp() / (std::f64::consts::PI * a2 * c2 * c2)) as f32
+        ((-tan2 / a2).exp() / (core::f64::consts::PI * a2 * c2 * c2)) as f32
     }
 }
 
@@ -271,6 +271,8 @@ impl Warp for BeckmannNormals {
 
 #[cfg(test)]
 mod tests {
+    use alloc::string::ToString;
+
     use super::*;
 
     #[test]
@@ -298,7 +300,7 @@ mod tests {
             assert!((uniform.sample(Vec2::new(xi, 0.2)).z - (2.0 * xi - 1.0)).abs() < 1e-6);
         }
         let tiny = VonMisesFisher { kappa: 2e-12 };
-        assert!((tiny.density(1.0) * 4.0 * std::f64::consts::PI - 1.0).abs() < 1e-11);
+        assert!((tiny.density(1.0) * 4.0 * core::f64::consts::PI - 1.0).abs() < 1e-11);
         let sharp = VonMisesFisher::new(1e6).unwrap();
         let w = sharp.sample(Vec2::new(0.5, 0.0));
         // 1 − μ = ln 2/κ at the median: θ = √(2 ln 2/κ).

@@ -1,7 +1,7 @@
 //! The Trowbridge–Reitz (GGX) microfacet distribution and its visible-normal sampling
 //! (Heitz 2018), in the local z-up frame; densities per unit **solid angle**.
 
-use std::f32::consts::FRAC_1_PI;
+use core::f32::consts::FRAC_1_PI;
 
 use glam::{Vec2, Vec3};
 
@@ -395,7 +395,7 @@ impl Warp for VisibleReflection {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f32::consts::PI;
+    use core::f32::consts::PI;
 
     #[test]
     fn small_identities() {

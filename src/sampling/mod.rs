@@ -357,7 +357,7 @@ pub fn sincos_turns(t: f32) -> (f32, f32) {
     let m = t + M;
     let r = t - (m - M);
     let row = Vec4::from_array(SINCOS_TABLE.0[(m.to_bits() & 255) as usize]);
-    let b = r * std::f32::consts::TAU;
+    let b = r * core::f32::consts::TAU;
     let b2 = b * b;
     let one_minus_cos = 0.5 * b2;
     let sin = b - b * b2 * (1.0 / 6.0);
@@ -387,7 +387,7 @@ impl SincosTable {
             }
             sum
         }
-        let step = std::f64::consts::TAU / 256.0;
+        let step = core::f64::consts::TAU / 256.0;
         let mut rows = [[0.0f32; 4]; 256];
         let mut k = 0;
         while k < 256 {
@@ -421,7 +421,7 @@ pub(crate) const SIN_COEFFS: [f32; 3] = [-1.666_665_5e-1, 8.332_161e-3, -1.951_5
 /// Maps an angle from `atan2` (in `[−π, π]`) to `[0, 1)`, the `u` of a uniform azimuth.
 #[inline]
 pub(crate) fn azimuth_to_unit(phi: f32) -> f32 {
-    let t = phi * (0.5 * std::f32::consts::FRAC_1_PI);
+    let t = phi * (0.5 * core::f32::consts::FRAC_1_PI);
     let t = if t < 0.0 { t + 1.0 } else { t };
     // t + 1 can round to 1.0 for tiny negative t: keep the result in [0, 1).
     if t >= 1.0 { 0.0 } else { t }
@@ -501,7 +501,7 @@ mod tests {
         // value is 0 (quarter turns), f64 gives ~6·10⁻¹⁷ and the table must hold +0.
         let rounded = |x: f64| if x.abs() < 1e-15 { 0.0 } else { x as f32 };
         for (k, row) in SINCOS_TABLE.0.iter().enumerate() {
-            let (s, c) = (std::f64::consts::TAU * k as f64 / 256.0).sin_cos();
+            let (s, c) = (core::f64::consts::TAU * k as f64 / 256.0).sin_cos();
             let want = [rounded(s), rounded(c), rounded(c), rounded(-s)];
             assert_eq!(
                 row.map(f32::to_bits),
@@ -518,7 +518,7 @@ mod tests {
         for k in -(1i32 << 19)..=(1 << 19) {
             let t = k as f32 / (1 << 18) as f32;
             let (s, c) = sincos_turns(t);
-            let x = std::f64::consts::TAU * t as f64;
+            let x = core::f64::consts::TAU * t as f64;
             worst = worst
                 .max((s as f64 - x.sin()).abs())
                 .max((c as f64 - x.cos()).abs());
@@ -534,7 +534,7 @@ mod tests {
             let t = ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) as f32
                 * ((1 << 20) as f32).next_down();
             let (s, c) = sincos_turns(t);
-            let x = std::f64::consts::TAU * (t as f64).rem_euclid(1.0);
+            let x = core::f64::consts::TAU * (t as f64).rem_euclid(1.0);
             worst = worst
                 .max((s as f64 - x.sin()).abs())
                 .max((c as f64 - x.cos()).abs());

@@ -80,7 +80,7 @@ pub fn equal_area_sphere_to_square(w: Vec3) -> Vec2 {
     let d = w.as_dvec3() / len as f64;
     let (x, y, z) = (d.x.abs(), d.y.abs(), d.z.abs());
     let r = ((x * x + y * y).sqrt() / (1.0 + z).sqrt()).min(1.0);
-    let phi = y.atan2(x) / std::f64::consts::FRAC_PI_2; // ∈ [0, 1]
+    let phi = y.atan2(x) / core::f64::consts::FRAC_PI_2; // ∈ [0, 1]
     let bp = phi * r;
     let mut ap = r - bp;
     let mut bp = bp;
@@ -109,7 +109,7 @@ impl Warp for EqualAreaSphere {
     }
     fn pdf(&self, w: Vec3) -> f32 {
         if w.is_finite() && w.length_squared() > 0.0 {
-            0.25 * std::f32::consts::FRAC_1_PI
+            0.25 * core::f32::consts::FRAC_1_PI
         } else {
             0.0
         }
@@ -172,7 +172,7 @@ impl EqualAreaEnvironmentMap {
         // A table of zeros samples its square uniformly: here, the sphere.
         let table = CompactDistribution2D::new(luminance, size, size)
             .map_err(|e| super::environment::pixel_error(e, size))?;
-        let integral = 4.0 * std::f64::consts::PI * table.integral();
+        let integral = 4.0 * core::f64::consts::PI * table.integral();
         Ok(EqualAreaEnvironmentMap {
             table,
             size,
@@ -201,7 +201,7 @@ impl EqualAreaEnvironmentMap {
     /// The solid angle of every pixel, `4π/n²`.
     #[must_use]
     pub fn pixel_solid_angle(&self) -> f64 {
-        4.0 * std::f64::consts::PI / (self.size * self.size) as f64
+        4.0 * core::f64::consts::PI / (self.size * self.size) as f64
     }
 
     /// The pixel `(x, y)` that the direction `w` (any non-zero length) falls in: the one
@@ -234,7 +234,7 @@ impl Warp for EqualAreaEnvironmentMap {
         let centre = (DVec2::new(pixel.0 as f64, pixel.1 as f64) + 0.5) / self.size as f64;
         let at = |q: DVec2| equal_area_square_to_sphere(q.as_vec2());
         let w = pulled_into_pixel(p.as_dvec2(), centre, at, |w| self.pixel(w) == pixel);
-        (w, pdf * 0.25 * std::f32::consts::FRAC_1_PI)
+        (w, pdf * 0.25 * core::f32::consts::FRAC_1_PI)
     }
     /// `L_xy / Φ` on the pixel of `w`; 0 on black pixels and for a zero or NaN `w`.
     fn pdf(&self, w: Vec3) -> f32 {
@@ -245,7 +245,7 @@ impl Warp for EqualAreaEnvironmentMap {
         let n = self.size as f32;
         self.table.pdf((Vec2::new(x as f32, y as f32) + 0.5) / n)
             * 0.25
-            * std::f32::consts::FRAC_1_PI
+            * core::f32::consts::FRAC_1_PI
     }
     /// `None` for a direction on a black pixel (which no `u` reaches).
     fn invert(&self, w: Vec3) -> Option<Vec2> {

@@ -19,7 +19,7 @@
 //! assert!((e.invert(p).unwrap() - Vec2::new(0.5, 0.3)).length() < 1e-6);
 //! ```
 
-use std::f64::consts::TAU;
+use core::f64::consts::TAU;
 
 use glam::Vec2;
 

@@ -1,7 +1,7 @@
 //! Why a sampler refuses a parameter: the error of the constructors whose input is data
 //! (a roughness, a rate, a filter radius from a scene file).
 
-use std::fmt;
+use core::fmt;
 
 /// A parameter a sampler's constructor refused, with the reason: which constructor,
 /// which parameter, the value it was given and what it must be. Returned by the
@@ -56,7 +56,7 @@ impl fmt::Display for ParameterError {
     }
 }
 
-impl std::error::Error for ParameterError {}
+impl core::error::Error for ParameterError {}
 
 /// Checks of one parameter, for the constructors: `Ok(value)` or the error naming it.
 pub(crate) struct Check {

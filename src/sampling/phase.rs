@@ -68,8 +68,8 @@ pub struct HenyeyGreenstein {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AsymmetryError(pub f32);
 
-impl std::fmt::Display for AsymmetryError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for AsymmetryError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
             "a Henyey–Greenstein asymmetry g must be finite and in (−1, 1), got {}",
@@ -78,7 +78,7 @@ impl std::fmt::Display for AsymmetryError {
     }
 }
 
-impl std::error::Error for AsymmetryError {}
+impl core::error::Error for AsymmetryError {}
 
 impl HenyeyGreenstein {
     /// The phase function of asymmetry `g`.
@@ -104,7 +104,7 @@ impl HenyeyGreenstein {
     fn density(&self, mu: f64) -> f64 {
         let g = self.g;
         let s = (1.0 + g * g - 2.0 * g * mu).max(0.0);
-        (1.0 - g * g) / (4.0 * std::f64::consts::PI * s * s.sqrt())
+        (1.0 - g * g) / (4.0 * core::f64::consts::PI * s * s.sqrt())
     }
 
     /// The phase function for light arriving from `wi` and leaving towards `wo` (unit

@@ -26,11 +26,11 @@ pub(super) fn ln(x: f32) -> f32 {
     let r = f32::from_bits((bits - (k << 23)) as u32) as f64 * inv_c - 1.0;
     let r2 = r * r;
     let series = r + r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * -0.25);
-    (series + ln_c + k as f64 * std::f64::consts::LN_2) as f32
+    (series + ln_c + k as f64 * core::f64::consts::LN_2) as f32
 }
 
 /// The bits of `√½`, where `z`'s range starts.
-const LN_OFFSET: u32 = std::f32::consts::FRAC_1_SQRT_2.to_bits();
+const LN_OFFSET: u32 = core::f32::consts::FRAC_1_SQRT_2.to_bits();
 
 /// `(1/c_i, ln c_i)` for the 32 pieces of [`ln`]: `c_i` the middle of piece `i` (`1` for
 /// the piece that holds 1). Written out (a static computed on first use costs an atomic
@@ -73,7 +73,7 @@ const LN_TABLE: [(f64, f64); 32] = [
 
 /// `Φ(z) = erfc(−z/√2)/2`.
 pub(super) fn normal_cdf(z: f64) -> f64 {
-    0.5 * erfc(-z / std::f64::consts::SQRT_2)
+    0.5 * erfc(-z / core::f64::consts::SQRT_2)
 }
 
 /// `erfc(x)` with relative error below 1.2·10⁻⁷ everywhere (Numerical Recipes, `erfcc`).

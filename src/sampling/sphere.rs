@@ -2,7 +2,7 @@
 //! and the power-cosine (Phong) lobe. All in the local z-up frame; densities are per
 //! unit **solid angle**.
 
-use std::f32::consts::{FRAC_1_PI, PI};
+use core::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 

@@ -138,7 +138,7 @@ impl SphericalRectangle {
             self::corner(n2, n3),
             self::corner(n3, n0),
         );
-        let k = 2.0 * std::f64::consts::PI - g2 - g3;
+        let k = 2.0 * core::f64::consts::PI - g2 - g3;
         let area = g0 + g1 - k;
         if !(area > 0.0 && area.is_finite()) {
             return None;
@@ -329,7 +329,7 @@ mod tests {
             Vec3::new(0.0, 2.0, 0.0),
         )
         .unwrap();
-        assert!((r.solid_angle() as f64 - 4.0 * std::f64::consts::PI / 6.0).abs() < 1e-6);
+        assert!((r.solid_angle() as f64 - 4.0 * core::f64::consts::PI / 6.0).abs() < 1e-6);
         // The centre of the square of u is the centre of the face (up to f64 rounding).
         assert!((r.sample(Vec2::splat(0.5)) - Vec3::Z).length() < 1e-6);
         assert_eq!(r.pdf(Vec3::NEG_Z), 0.0);

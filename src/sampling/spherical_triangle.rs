@@ -262,8 +262,8 @@ mod tests {
     fn octant_and_degenerate_triangles() {
         let t = SphericalTriangle::new(Vec3::X, Vec3::Y, Vec3::Z).unwrap();
         // The octant: Ω = 4π/8, α = π/2.
-        assert!((t.solid_angle() - std::f32::consts::FRAC_PI_2).abs() < 1e-6);
-        assert!((t.alpha - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!((t.solid_angle() - core::f32::consts::FRAC_PI_2).abs() < 1e-6);
+        assert!((t.alpha - core::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert_eq!(t.sample(Vec2::new(0.3, 0.0)), Vec3::Y);
         assert_eq!(t.pdf(Vec3::new(-0.6, 0.8, 0.0)), 0.0);
         assert!(SphericalTriangle::new(Vec3::X, Vec3::X, Vec3::Z).is_none());

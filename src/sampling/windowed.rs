@@ -1,6 +1,8 @@
 //! §1.4 — A piecewise-constant 2-D density restricted to any axis-aligned window, by a
 //! summed-area table (pbrt-v4's `WindowedPiecewiseConstant2D`).
 
+use alloc::{vec, vec::Vec};
+
 use glam::Vec2;
 
 use super::{DistributionError, Domain, Warp};

@@ -194,6 +194,8 @@ impl Pcg32State {
 
 #[cfg(test)]
 mod tests {
+    use alloc::vec::Vec;
+
     use super::{Independent, Pcg32State, stream_start};
     use crate::sequence::Sampler;
     use rand::{Rng, RngExt};

@@ -397,6 +397,8 @@ pub(super) fn owen_digits_general(base: u32, mut i: u64, root: u64) -> f32 {
 
 #[cfg(test)]
 mod tests {
+    use alloc::vec::Vec;
+
     use super::*;
 
     /// The fast paths are the definition: every prime base of the table (by Lemire's

@@ -40,8 +40,8 @@ pub enum StratifiedError {
     TooManySamples(u32),
 }
 
-impl std::fmt::Display for StratifiedError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for StratifiedError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match *self {
             StratifiedError::PerAxis(n) => {
                 write!(f, "Stratified: per_axis must be in 1..=65535, got {n}")
@@ -57,7 +57,7 @@ impl std::fmt::Display for StratifiedError {
     }
 }
 
-impl std::error::Error for StratifiedError {}
+impl core::error::Error for StratifiedError {}
 
 impl Stratified {
     /// `per_axis²` strata per pair of dimensions.

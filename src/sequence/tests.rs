@@ -1,5 +1,7 @@
 //! Unit tests of the samplers' internals (the statistical tests are in `tests/sequence.rs`).
 
+use alloc::{boxed::Box, vec::Vec};
+
 use super::radical::PRIMES;
 use super::sobol::SOBOL_TABLES;
 use super::*;
