@@ -28,6 +28,9 @@ use glam::{Vec2, Vec3};
 
 use crate::sampling::uniform_disk_concentric;
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 /// A ray: origin and unit direction (the type of [`crate::spawn`], where rays leaving
 /// surfaces are made).
 pub use crate::spawn::Ray;

@@ -108,9 +108,16 @@
 //! `docs/book/index.html` (the script installs mdBook and mdbook-katex at pinned
 //! versions; the math is rendered at build time, with no JavaScript or CDN).
 
+#![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
 extern crate alloc;
+// The unit tests of the `no_std` build (`cargo test --lib --no-default-features`) use
+// std's test harness, `println!` and collections (std linked, its float methods are the
+// ones they call: see `math`).
+#[cfg(all(test, not(feature = "std")))]
+#[macro_use]
+extern crate std;
 
 /// The exact `glam` the API is written in: `use pathmath::glam::Vec3;` gives the `Vec3`
 /// that every function here takes (another glam version's `Vec3` is another type).
@@ -121,6 +128,9 @@ pub mod camera;
 pub mod estimate;
 pub mod frame;
 pub mod light;
+// Unused wherever std is linked (std's inherent float methods win): see its docs.
+#[allow(dead_code)]
+mod math;
 pub mod mis;
 pub mod radiometry;
 pub mod sampling;

@@ -101,6 +101,9 @@ pub use lights::{AreaLight, LiSample, LightChoice, Lights, bounding_sphere};
 
 use glam::{DVec3, Vec2, Vec3};
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::sampling::{
     Domain, Oriented, SphericalRectangle, UniformCone, Warp, cosine_hemisphere, pull_inside,
     uniform_sphere,

@@ -46,6 +46,9 @@ use alloc::{vec, vec::Vec};
 use glam::Vec2;
 
 use crate::estimate::{Estimate, RunningStats};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::sampling::Warp;
 
 /// A weighting rule for MIS (Veach 1997, §9.2).

@@ -33,6 +33,9 @@
 //! assert!(((e - e_point) / e_point).abs() < 1e-5);
 //! ```
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use core::f32::consts::PI;
 
 /// Irradiance (W/m²) on a surface under uniform radiance `radiance` from the whole

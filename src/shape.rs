@@ -91,6 +91,9 @@ use alloc::vec::Vec;
 
 use glam::{DVec3, Vec3};
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::spawn::SEGMENT_T_MAX;
 pub use crate::spawn::SurfacePoint;
 

@@ -29,6 +29,9 @@ use core::f32::consts::PI;
 
 use glam::{DVec3, Vec3};
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::vector::is_unit;
 
 /// Solid angle of a spherical cap of half-angle θmax, given `cos θmax`:

@@ -50,6 +50,9 @@
 //! assert!(o.as_dvec3().z < 0.3);
 //! ```
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use glam::{DVec3, Vec3};
 
 /// A ray: origin and direction (unit, as every function here hands it out).

@@ -29,6 +29,9 @@
 use core::fmt;
 use core::ops::Mul;
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 /// An invertible affine or projective transform: the matrix `M` and its inverse.

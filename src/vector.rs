@@ -31,6 +31,9 @@
 //! assert_eq!(fresnel_dielectric(v.dot(-n), 1.5), 1.0);
 //! ```
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use glam::Vec3;
 
 /// Tolerance for the unit-length preconditions of this module's `debug_assert!`s.

@@ -6,6 +6,9 @@ use super::{
     Bsdf, BsdfError, BsdfSample, check_complex_index, check_eta, check_roughness, finite,
     sample_arguments, upper,
 };
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::sampling::TrowbridgeReitz;
 use crate::vector::{fresnel_conductor_rgb, fresnel_dielectric, refract};
 

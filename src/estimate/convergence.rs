@@ -5,6 +5,9 @@ use alloc::{boxed::Box, vec, vec::Vec};
 use glam::Vec2;
 
 use super::{Estimate, RunningStats};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::sampling::Warp;
 use crate::sequence::Sampler;
 

@@ -10,6 +10,9 @@ mod student_t;
 
 pub use convergence::*;
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use core::fmt;
 
 /// Welford's online mean and variance, in f64, mergeable (Chan et al.'s parallel update),

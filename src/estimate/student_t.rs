@@ -21,6 +21,9 @@
 //! forms at `ν = 1` (Cauchy: `tan(π(p − ½))`) and `ν = 2` (`(2p − 1)/√(2p(1 − p))`),
 //! and against statrs elsewhere.
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use core::f64::consts::PI;
 
 /// `ln Γ(x)` for `x > 0` (Lanczos, g = 7).

@@ -5,6 +5,9 @@ use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use glam::{Vec2, Vec4, Vec4Swizzles};
 
 use super::{Domain, SIN_COEFFS, Warp, azimuth_to_unit, sincos_turns, unit_square};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Slack of the disk's support test: a point of radius 1 computed as `(cos φ, sin φ)`
 /// has `|p|²` within a few ulps of 1 (each of cos, sin within 1 ulp, squared and summed).

@@ -7,6 +7,9 @@ use core::fmt;
 use glam::Vec2;
 
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Why a table of weights cannot be a distribution. Non-exhaustive: a `match` outside
 /// the crate needs a `_` arm.

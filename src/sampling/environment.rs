@@ -8,6 +8,9 @@ use super::cells::{Cell, CellTable};
 use super::compact::CompactDistribution2D;
 use super::distribution::DistributionError;
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// An equirectangular (lat-long) environment map as a warp: directions drawn with a
 /// density per solid angle **proportional to the pixel's value** and constant over each

@@ -12,6 +12,9 @@ use super::one_dimensional::{Tent, U_MAX, U_MIN};
 use super::parameter::{Check, ParameterError};
 use super::special::{inverse_normal_cdf, normal_cdf};
 use super::{Domain, Warp, unit_square};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// A pixel filter that is sampled exactly: `sample` gives an offset from the pixel's
 /// centre with density `pdf = f / ∫f`, so a camera sample's filter weight `f/pdf` is the

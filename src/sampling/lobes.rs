@@ -4,6 +4,9 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Domain, Warp, azimuth_to_unit, sincos_turns};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Below this κ the von Mises–Fisher density is the uniform sphere's to 10⁻¹² relative.
 const VMF_UNIFORM: f64 = 1e-12;

@@ -6,6 +6,9 @@ use core::f32::consts::FRAC_1_PI;
 use glam::{Vec2, Vec3};
 
 use super::{Domain, Warp, azimuth_to_unit, safe_sqrt, sincos_turns};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::vector::reflect;
 
 /// The anisotropic Trowbridge–Reitz (GGX) distribution of microfacet normals, with

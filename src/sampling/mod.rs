@@ -106,6 +106,9 @@ pub use spherical_triangle::SphericalTriangle;
 pub use triangle::{UniformTriangle, invert_uniform_triangle, uniform_triangle};
 pub use windowed::{Window, WindowedDistribution2D};
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use glam::{Vec2, Vec3, Vec4};
 
 /// Which set and which measure a warp's points and pdf live in, with a chart

@@ -8,6 +8,9 @@ use super::compact::CompactDistribution2D;
 use super::distribution::DistributionError;
 use super::environment::pulled_into_pixel;
 use super::{Domain, Warp, sincos_turns, unit_square};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The point of the sphere that the equal-area octahedral map sends `u ∈ [0, 1]²` to.
 ///

@@ -26,6 +26,9 @@ use glam::Vec2;
 use super::parameter::{Check, ParameterError};
 use super::special::{inverse_normal_cdf, ln, normal_cdf};
 use super::{Domain, Warp, unit_interval, unit_square};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The smallest and largest `u` the unbounded samplers use (see the module docs).
 pub(super) const U_MIN: f32 = 1.0 / 33_554_432.0; // 2⁻²⁵

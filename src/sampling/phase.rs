@@ -4,6 +4,9 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Domain, Warp, azimuth_to_unit, sincos_turns};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The Henyey–Greenstein phase function with asymmetry `g ∈ (−1, 1)`, as a warp about
 /// +z, the direction in which the light travels before it scatters:

@@ -3,6 +3,10 @@
 //! and the truncated Gaussian filter). Private to `sampling`; each is tested against
 //! f64 or tables below.
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
+
 /// `ln x` for a positive normal f32, by a table and a short series (the shape of the
 /// logarithms in libm's newer `logf`, derived here on its own): write `x = z 2^k` with
 /// `z ∈ [√½, √2)`, split that range into 32 pieces by the top five bits of `z`'s mantissa

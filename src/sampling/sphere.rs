@@ -11,6 +11,9 @@ use super::{
     Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns,
     unit_square,
 };
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]

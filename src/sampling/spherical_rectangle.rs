@@ -4,6 +4,9 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The rectangle `corner + s e0 + t e1` (`s, t ∈ [0, 1]`, `e0 ⟂ e1`) as seen from a point
 /// `p`, sampled uniformly by solid angle: density `1/Ω` sr⁻¹ for the directions from `p`

@@ -3,6 +3,9 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// A spherical triangle with unit vertices `a`, `b`, `c`, sampled uniformly by solid
 /// angle: density `1/Ω` sr⁻¹ inside, 0 outside. Seen from a shading point, this samples a

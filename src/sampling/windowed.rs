@@ -6,6 +6,9 @@ use alloc::{vec, vec::Vec};
 use glam::Vec2;
 
 use super::{DistributionError, Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// A piecewise-constant density on `[0, 1]²` (a `width × height` table, rows along y)
 /// that can be sampled restricted to any box `[a, b] ⊂ [0, 1]²`, cells cut by the box

@@ -6,6 +6,9 @@ use rand::RngExt;
 use rand_pcg::Pcg32;
 
 use super::{ONE_MINUS_EPS, Sampler, mix64};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Jittered sampling: `per_axis²` samples per stream; sample `index` of each 2-D pair of
 /// dimensions falls uniformly in its own cell of a `per_axis × per_axis` grid (and in its
