@@ -98,6 +98,44 @@
 //!   documents its preconditions and what it returns for input outside them. No legal
 //!   input produces NaN.
 //!
+//! ## Features and `no_std`
+//!
+//! | feature | default | what it adds |
+//! |---|---|---|
+//! | `std` | on | the standard library: std's float functions (`f32::sqrt`, `sin`, `exp`, …) |
+//! | `testing` | on, needs `std` | [`testing`]: verify a warp, a BSDF or an integrator in one call |
+//! | `parallel` | on, needs `std` | large tables (`CompactDistribution2D`, the skies) build their rows on every core (rayon) |
+//!
+//! With `default-features = false` the crate is `#![no_std]`: it needs `core`, `alloc`
+//! (tables, environment maps and a scene's lights allocate once, when built) and `libm`,
+//! as glam, rand_core, rand_pcg and sobol_burley do, so that the same warps, frames,
+//! BSDFs, MIS weights, samplers, lights and shapes run where std does not — a GPU kernel
+//! (rust-gpu, Rust CUDA), a WebAssembly module without std, an embedded target:
+//!
+//! ```toml
+//! pathmath = { version = "0.2", default-features = false }
+//! ```
+//!
+//! - Every module but [`testing`] is there, with the same API. `.ci/no_std_check` in the
+//!   repository is such a crate: a `#![no_std]` library that builds with nothing in its
+//!   dependency graph on std.
+//! - The float functions core lacks (`sqrt`, `sin`, `atan2`, `ln`, `exp`, `powf`, …) are
+//!   libm's, in glam and here: results may differ from the std build's in the last bits
+//!   (libm's against the platform's, within 2 ulps: the tests compare every function),
+//!   so a picture may differ by rounding, not more. The std build calls std's, as before.
+//! - The error types implement `core::error::Error`, which std re-exports as
+//!   `std::error::Error`: the same trait, so `?` into a `Box<dyn std::error::Error>` works
+//!   as before.
+//! - [`sampling::AsDistribution`] and [`sequence::RngSampler`] take any `rand::Rng`
+//!   (rand without its std feature; a seeded `rand_pcg::Pcg32` works anywhere).
+//! - The tables of Sobol's first 64 dimensions are a `static` computed when the crate is
+//!   built (`build.rs`): outside `testing` the crate has no global state to initialise
+//!   or lock.
+//! - Not available: `testing`, whose statistics come from statrs (std only) and which keeps
+//!   hash maps of lobes and its analytic scenes built once (a `std::sync::OnceLock`);
+//!   `parallel`, which needs threads. Without it the large tables build on one thread,
+//!   to the same table.
+//!
 //! ## Math in these docs
 //!
 //! Formulas are written in plain Unicode so that they read the same in the source and
