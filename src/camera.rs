@@ -22,12 +22,15 @@
 //! [`crate::sampling::uniform_disk_concentric`], and heads for `P`. Points off the focus
 //! plane blur into a circle of confusion of diameter `2r |z − d| / z` at depth z.
 
-use std::fmt;
+use core::fmt;
 
 use glam::{Vec2, Vec3};
 
 use crate::sampling::uniform_disk_concentric;
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 /// A ray: origin and unit direction (the type of [`crate::spawn`], where rays leaving
 /// surfaces are made).
 pub use crate::spawn::Ray;
@@ -89,7 +92,7 @@ impl fmt::Display for CameraError {
     }
 }
 
-impl std::error::Error for CameraError {}
+impl core::error::Error for CameraError {}
 
 /// A pinhole or thin-lens camera (a pinhole is a thin lens of radius 0).
 ///

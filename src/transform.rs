@@ -26,9 +26,12 @@
 //! assert!(n_bad.dot(t).abs() > 0.4);                    // a normal moved like a vector is not
 //! ```
 
-use std::fmt;
-use std::ops::Mul;
+use core::fmt;
+use core::ops::Mul;
 
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 /// An invertible affine or projective transform: the matrix `M` and its inverse.
@@ -69,7 +72,7 @@ impl fmt::Display for SingularMatrix {
     }
 }
 
-impl std::error::Error for SingularMatrix {}
+impl core::error::Error for SingularMatrix {}
 
 impl Default for Transform {
     fn default() -> Self {

@@ -1,11 +1,15 @@
 //! Tabulated distributions: piecewise-constant densities in 1-D and 2-D (environment
 //! maps, light selection by power) and Walker–Vose alias tables.
 
-use std::fmt;
+use alloc::{vec, vec::Vec};
+use core::fmt;
 
 use glam::Vec2;
 
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Why a table of weights cannot be a distribution. Non-exhaustive: a `match` outside
 /// the crate needs a `_` arm.
@@ -75,7 +79,7 @@ impl fmt::Display for DistributionError {
     }
 }
 
-impl std::error::Error for DistributionError {}
+impl core::error::Error for DistributionError {}
 
 impl From<super::ParameterError> for DistributionError {
     fn from(e: super::ParameterError) -> DistributionError {
@@ -645,6 +649,8 @@ impl AliasTable {
 
 #[cfg(test)]
 mod tests {
+    use alloc::string::ToString;
+
     use super::*;
 
     #[test]

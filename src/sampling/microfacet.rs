@@ -1,11 +1,14 @@
 //! The Trowbridge–Reitz (GGX) microfacet distribution and its visible-normal sampling
 //! (Heitz 2018), in the local z-up frame; densities per unit **solid angle**.
 
-use std::f32::consts::FRAC_1_PI;
+use core::f32::consts::FRAC_1_PI;
 
 use glam::{Vec2, Vec3};
 
 use super::{Domain, Warp, azimuth_to_unit, safe_sqrt, sincos_turns};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 use crate::vector::reflect;
 
 /// The anisotropic Trowbridge–Reitz (GGX) distribution of microfacet normals, with
@@ -397,7 +400,7 @@ impl Warp for VisibleReflection {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f32::consts::PI;
+    use core::f32::consts::PI;
 
     #[test]
     fn small_identities() {

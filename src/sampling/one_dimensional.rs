@@ -19,13 +19,16 @@
 //! assert!((e.invert(p).unwrap() - Vec2::new(0.5, 0.3)).length() < 1e-6);
 //! ```
 
-use std::f64::consts::TAU;
+use core::f64::consts::TAU;
 
 use glam::Vec2;
 
 use super::parameter::{Check, ParameterError};
 use super::special::{inverse_normal_cdf, ln, normal_cdf};
 use super::{Domain, Warp, unit_interval, unit_square};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The smallest and largest `u` the unbounded samplers use (see the module docs).
 pub(super) const U_MIN: f32 = 1.0 / 33_554_432.0; // 2⁻²⁵

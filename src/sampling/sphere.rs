@@ -2,7 +2,7 @@
 //! and the power-cosine (Phong) lobe. All in the local z-up frame; densities are per
 //! unit **solid angle**.
 
-use std::f32::consts::{FRAC_1_PI, PI};
+use core::f32::consts::{FRAC_1_PI, PI};
 
 use glam::{Vec2, Vec3};
 
@@ -11,6 +11,9 @@ use super::{
     Domain, Warp, azimuth_to_unit, invert_uniform_disk_concentric, safe_sqrt, sincos_turns,
     unit_square,
 };
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The direction with `cos θ = z`, `sin² θ = sin2`, azimuth `2π u`.
 #[inline]

@@ -4,6 +4,9 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use super::{Domain, Warp};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// The rectangle `corner + s e0 + t e1` (`s, t ∈ [0, 1]`, `e0 ⟂ e1`) as seen from a point
 /// `p`, sampled uniformly by solid angle: density `1/Ω` sr⁻¹ for the directions from `p`
@@ -138,7 +141,7 @@ impl SphericalRectangle {
             self::corner(n2, n3),
             self::corner(n3, n0),
         );
-        let k = 2.0 * std::f64::consts::PI - g2 - g3;
+        let k = 2.0 * core::f64::consts::PI - g2 - g3;
         let area = g0 + g1 - k;
         if !(area > 0.0 && area.is_finite()) {
             return None;
@@ -329,7 +332,7 @@ mod tests {
             Vec3::new(0.0, 2.0, 0.0),
         )
         .unwrap();
-        assert!((r.solid_angle() as f64 - 4.0 * std::f64::consts::PI / 6.0).abs() < 1e-6);
+        assert!((r.solid_angle() as f64 - 4.0 * core::f64::consts::PI / 6.0).abs() < 1e-6);
         // The centre of the square of u is the centre of the face (up to f64 rounding).
         assert!((r.sample(Vec2::splat(0.5)) - Vec3::Z).length() < 1e-6);
         assert_eq!(r.pdf(Vec3::NEG_Z), 0.0);

@@ -6,6 +6,9 @@ use rand::RngExt;
 use rand_pcg::Pcg32;
 
 use super::{ONE_MINUS_EPS, Sampler, mix64};
+#[cfg(not(feature = "std"))]
+#[allow(unused_imports)] // std's own methods win where std is linked anyway: see `math`
+use crate::math::Float;
 
 /// Jittered sampling: `per_axis²` samples per stream; sample `index` of each 2-D pair of
 /// dimensions falls uniformly in its own cell of a `per_axis × per_axis` grid (and in its
@@ -40,8 +43,8 @@ pub enum StratifiedError {
     TooManySamples(u32),
 }
 
-impl std::fmt::Display for StratifiedError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for StratifiedError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match *self {
             StratifiedError::PerAxis(n) => {
                 write!(f, "Stratified: per_axis must be in 1..=65535, got {n}")
@@ -57,7 +60,7 @@ impl std::fmt::Display for StratifiedError {
     }
 }
 
-impl std::error::Error for StratifiedError {}
+impl core::error::Error for StratifiedError {}
 
 impl Stratified {
     /// `per_axis²` strata per pair of dimensions.
