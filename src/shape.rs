@@ -145,6 +145,7 @@ fn in_range(values: &[f64]) -> Result<(), ShapeError> {
 
 /// The point `o + t d` of a hit, its error bound (module docs) for a shape whose
 /// coordinates are at most `size`, the f64 unit `normal`, and the face met.
+#[inline]
 fn surface_point(o: DVec3, d: DVec3, t: f64, size: f64, normal: DVec3) -> SurfacePoint {
     let magnitude = o.abs().max_element() + (t * d).abs().max_element() + size;
     SurfacePoint::from_f64(o + t * d, magnitude, normal, d.dot(normal) < 0.0)
@@ -221,6 +222,7 @@ impl Sphere {
     /// The point at `t` along the ray (from [`Sphere::intersect`]), with its error bound,
     /// the outward normal and the face met.
     #[must_use]
+    #[inline]
     pub fn surface_point(
         &self,
         origin: impl Into<DVec3>,
@@ -363,6 +365,7 @@ impl Quad {
     /// The point at `t` along the ray (from [`Quad::intersect`]), with its error bound,
     /// the normal (along `e0 × e1`, whichever face the ray meets) and the face met.
     #[must_use]
+    #[inline]
     pub fn surface_point(
         &self,
         origin: impl Into<DVec3>,
@@ -412,6 +415,7 @@ impl Shape {
 
     /// [`Sphere::surface_point`] or [`Quad::surface_point`].
     #[must_use]
+    #[inline]
     pub fn surface_point(
         &self,
         origin: impl Into<DVec3>,

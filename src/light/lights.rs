@@ -244,6 +244,7 @@ impl Lights {
 
     /// The index of the light that is shape `shape`, if it emits.
     #[must_use]
+    #[inline]
     pub fn light_of_shape(&self, shape: usize) -> Option<usize> {
         self.by_shape
             .get(shape)
@@ -253,6 +254,7 @@ impl Lights {
 
     /// The probability of choosing light `k` (0 out of range).
     #[must_use]
+    #[inline]
     pub fn probability(&self, k: usize) -> f32 {
         if k >= self.len() {
             return 0.0;
@@ -266,6 +268,7 @@ impl Lights {
     /// A light chosen with `u ∈ [0, 1)` and the probability of that choice; `None` with no
     /// lights.
     #[must_use]
+    #[inline]
     pub fn choose(&self, u: f32) -> Option<(usize, f32)> {
         let n = self.len();
         if n == 0 {
@@ -289,6 +292,7 @@ impl Lights {
     /// the chosen light has no direction to give (a quad seen edge-on, a visible cap's far
     /// side: such a sample contributes 0, and the densities account for it).
     #[must_use]
+    #[inline]
     pub fn sample(&self, p: Vec3, u_choice: f32, u: Vec2) -> Option<LiSample> {
         let (k, probability) = self.choose(u_choice)?;
         let Some(a) = self.area.get(k) else {
@@ -341,6 +345,7 @@ impl Lights {
     /// The radiance a ray sees emitted along `wi` where it found `hit` (as for
     /// [`Lights::pdf`]): the area light's of the shape, the sky's, or 0.
     #[must_use]
+    #[inline]
     pub fn emitted(&self, wi: Vec3, hit: Option<usize>) -> Vec3 {
         match hit {
             Some(shape) => self
