@@ -283,43 +283,47 @@ fn the_pinhole_is_a_warp_whose_density_is_its_raster_jacobian() {
         16.0 / 9.0,
     )
     .unwrap();
-    for (what, cam) in [("square", square), ("wide", wide)] {
-        let v = verify(
-            &Film(cam, false),
-            &Checks::default().tests(2).seed(common::stream_seed(600)),
-        );
-        assert!(v.passed(), "{what}: {v}");
-        let wrong = verify(
-            &Film(cam, true),
-            &Checks::default().seed(common::stream_seed(601)),
-        );
-        assert!(
-            !wrong.passed(),
-            "{what}: a density with a cosine too few passed"
-        );
-        // ∫ W cos θ dω over the frustum, with dω = cos³θ dA on the image plane at depth 1
-        // written out here (not the camera's pdf): the midpoint rule on 256² cells of that
-        // plane, (x, y) ∈ [−a tan, a tan] × [−tan, tan], cos θ = 1/√(1 + x² + y²). The
-        // integrand W cos⁴θ is 1/A if W is right, so the rule is exact but for f32 rounding
-        // (1e-4 leaves a factor of 100 over ~10⁻⁶ per term); a W with cos³θ instead of cos⁴θ
-        // (the pdf itself) gives 0.909 on the square camera (tried).
-        let (right, up, forward) = cam.frame();
-        let half = cam.half_extent();
-        let n = 256;
-        let cell = (2.0 * half.x as f64 / n as f64) * (2.0 * half.y as f64 / n as f64);
-        let mut sum = 0.0f64;
-        for i in 0..n * n {
-            let x = (((i % n) as f64 + 0.5) / n as f64 * 2.0 - 1.0) * half.x as f64;
-            let y = (((i / n) as f64 + 0.5) / n as f64 * 2.0 - 1.0) * half.y as f64;
-            let cos = 1.0 / (1.0 + x * x + y * y).sqrt();
-            let w = (x as f32 * right + y as f32 * up + forward).normalize();
-            sum += cam.importance(w) as f64 * cos * cos.powi(3) * cell;
-        }
-        assert!(
-            sum.is_finite() && (sum - 1.0).abs() < 1e-4,
-            "{what}: ∫ W cos θ dω = {sum}"
-        );
-    }
+    // Side by side on rayon, each with its own seeds, as one by one.
+    use rayon::prelude::*;
+    [("square", square), ("wide", wide)]
+        .into_par_iter()
+        .for_each(|(what, cam)| {
+            let v = verify(
+                &Film(cam, false),
+                &Checks::default().tests(2).seed(common::stream_seed(600)),
+            );
+            assert!(v.passed(), "{what}: {v}");
+            let wrong = verify(
+                &Film(cam, true),
+                &Checks::default().seed(common::stream_seed(601)),
+            );
+            assert!(
+                !wrong.passed(),
+                "{what}: a density with a cosine too few passed"
+            );
+            // ∫ W cos θ dω over the frustum, with dω = cos³θ dA on the image plane at depth 1
+            // written out here (not the camera's pdf): the midpoint rule on 256² cells of that
+            // plane, (x, y) ∈ [−a tan, a tan] × [−tan, tan], cos θ = 1/√(1 + x² + y²). The
+            // integrand W cos⁴θ is 1/A if W is right, so the rule is exact but for f32 rounding
+            // (1e-4 leaves a factor of 100 over ~10⁻⁶ per term); a W with cos³θ instead of cos⁴θ
+            // (the pdf itself) gives 0.909 on the square camera (tried).
+            let (right, up, forward) = cam.frame();
+            let half = cam.half_extent();
+            let n = 256;
+            let cell = (2.0 * half.x as f64 / n as f64) * (2.0 * half.y as f64 / n as f64);
+            let mut sum = 0.0f64;
+            for i in 0..n * n {
+                let x = (((i % n) as f64 + 0.5) / n as f64 * 2.0 - 1.0) * half.x as f64;
+                let y = (((i / n) as f64 + 0.5) / n as f64 * 2.0 - 1.0) * half.y as f64;
+                let cos = 1.0 / (1.0 + x * x + y * y).sqrt();
+                let w = (x as f32 * right + y as f32 * up + forward).normalize();
+                sum += cam.importance(w) as f64 * cos * cos.powi(3) * cell;
+            }
+            assert!(
+                sum.is_finite() && (sum - 1.0).abs() < 1e-4,
+                "{what}: ∫ W cos θ dω = {sum}"
+            );
+        });
 }
 
 /// A near clip starts each ray that far along its own direction from where it would

@@ -125,9 +125,11 @@ fn equal_area_environment_maps_pass_every_check() {
         ),
     ];
     let c = checks(CHI2_TESTS);
-    for (k, (name, map)) in maps.iter().enumerate() {
-        verify(name, map, 1 + k as u64, &c);
-    }
+    // Side by side on rayon, each with its own seed, as one by one.
+    use rayon::prelude::*;
+    maps.par_iter()
+        .enumerate()
+        .for_each(|(k, (name, map))| verify(name, map, 1 + k as u64, &c));
 }
 
 /// The density is L/Φ with Φ = 4π · mean(L), on the pixel of the direction; every pixel

@@ -203,12 +203,20 @@ fn ris_approaches_the_target_at_the_derived_rate() {
         tests: 1,
         ..ChiSquareConfig::default()
     };
-    let source = chi_square(&Ris(1), &config(820));
+    // The three tests side by side on rayon, each with its own stream, as one by one.
+    let (source, (small, large)) = rayon::join(
+        || chi_square(&Ris(1), &config(820)),
+        || {
+            rayon::join(
+                || chi_square(&Ris(m_fail), &config(821)),
+                || chi_square(&Ris(m_pass), &config(822)),
+            )
+        },
+    );
     assert!(
         !source.passed(),
         "M = 1 is the source, not the target: {source}"
     );
-    let small = chi_square(&Ris(m_fail), &config(821));
     let excess = small.statistic - small.dof as f64;
     let lambda = n as f64 * k / (m_fail * m_fail) as f64;
     println!("M = {m_fail}: {small}; excess over the dof {excess:.0}, λ derived {lambda:.0}");
@@ -216,7 +224,6 @@ fn ris_approaches_the_target_at_the_derived_rate() {
         !small.passed() && excess > lambda / 1.5 && excess < lambda * 1.5,
         "M = {m_fail}: {small}; excess {excess:.0} against the derived λ = {lambda:.0}"
     );
-    let large = chi_square(&Ris(m_pass), &config(822));
     println!("M = {m_pass}: {large}");
     assert!(large.passed(), "M = {m_pass}: {large}");
 }

@@ -126,20 +126,30 @@ fn henyey_greenstein_phase_functions() {
 /// and Beckmann's normals from a near-mirror (α = 0.05) to α = 1, through every check.
 #[test]
 fn von_mises_fisher_and_beckmann_lobes() {
-    for (k, kappa) in [0.0f32, 0.5, 5.0, 50.0, 1000.0].into_iter().enumerate() {
-        verify(
-            &format!("von Mises–Fisher κ = {kappa}"),
-            &VonMisesFisher::new(kappa).unwrap(),
-            50 + k as u64,
-        );
-    }
-    for (k, alpha) in [0.05f32, 0.2, 0.5, 1.0].into_iter().enumerate() {
-        verify(
-            &format!("Beckmann normals α = {alpha}"),
-            &BeckmannNormals::new(alpha).unwrap(),
-            60 + k as u64,
-        );
-    }
+    // Side by side on rayon, each with its own seed, as one by one.
+    use rayon::prelude::*;
+    let kappas = [0.0f32, 0.5, 5.0, 50.0, 1000.0];
+    let alphas = [0.05f32, 0.2, 0.5, 1.0];
+    rayon::join(
+        || {
+            kappas.into_par_iter().enumerate().for_each(|(k, kappa)| {
+                verify(
+                    &format!("von Mises–Fisher κ = {kappa}"),
+                    &VonMisesFisher::new(kappa).unwrap(),
+                    50 + k as u64,
+                )
+            })
+        },
+        || {
+            alphas.into_par_iter().enumerate().for_each(|(k, alpha)| {
+                verify(
+                    &format!("Beckmann normals α = {alpha}"),
+                    &BeckmannNormals::new(alpha).unwrap(),
+                    60 + k as u64,
+                )
+            })
+        },
+    );
 }
 
 /// Moments with closed forms, which a density that is normalised and sampled

@@ -74,13 +74,18 @@ fn every_window_is_a_verified_warp() {
         ),
         ("half in the zero band", zero.0, zero.1),
     ];
-    for (k, (name, a, b)) in windows.into_iter().enumerate() {
-        let checks = Checks::default()
-            .not_invertible()
-            .zero_density_allowed()
-            .tests(4);
-        common::verify::verify(name, &t.window(a, b), 910 + k as u64, &checks);
-    }
+    // Side by side on rayon, each with its own seed, as one by one.
+    use rayon::prelude::*;
+    windows
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(k, (name, a, b))| {
+            let checks = Checks::default()
+                .not_invertible()
+                .zero_density_allowed()
+                .tests(4);
+            common::verify::verify(name, &t.window(a, b), 910 + k as u64, &checks);
+        });
 }
 
 /// `integral(a, b)` against the sum over cells of weight × overlap area, computed
