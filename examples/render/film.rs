@@ -1,5 +1,5 @@
 //! The film the renderers share (`pathtracer`, `bdpt`, `filters`, the tracer's bench):
-//! pixels in 16 × 16 tiles on a thread pool, each pixel's samples from its own stream of
+//! pixels in 8 × 8 tiles on a thread pool, each pixel's samples from its own stream of
 //! the sampler — so the image does not depend on the thread count — a box filter over
 //! each pixel, and per pixel the statistics of its samples (the mean of the three
 //! channels), from which a render reports its standard error.
@@ -81,7 +81,7 @@ impl Film {
 /// The paths' own generators are seeded by the render's seed XOR this ("choices!").
 const CHOICES_SEED: u64 = 0x6368_6f69_6365_7321;
 
-const TILE: u32 = 16;
+const TILE: u32 = 8;
 
 /// A progress bar for `samples` camera samples (hidden when `quiet`).
 pub fn progress_bar(samples: u64, quiet: bool) -> ProgressBar {
