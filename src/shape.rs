@@ -398,6 +398,37 @@ impl From<Quad> for Shape {
 }
 
 impl Shape {
+    /// Whether this shape hides its own point `to` from `from` because `from` lies on the
+    /// shape too (within `from`'s error bound and the f64 margin of
+    /// [`SurfacePoint::from_f64`]): a plane sees nothing of itself, and a sphere nothing of
+    /// itself but along a chord through its inside. A chord counts only where it dips
+    /// below the tangent plane at `from` by more than 16 times the two points' error
+    /// bounds, `δ` (its depth `−(to − from)·(from − centre)/r`, `|to − from|²/2r` for
+    /// points on the sphere): nearer the tangent plane its direction is rounding, and the
+    /// light along such chords is a fraction `δ/2r` (~10⁻⁶) of what the inside sees.
+    /// The f32 point a hit rounds to lies up to its error bound off the surface, and from
+    /// there a quad fills a hemisphere and a sphere's near side surrounds it: without this
+    /// test a lamp that also reflects lit itself.
+    #[inline]
+    fn hides_itself(&self, from: &SurfacePoint, to: &SurfacePoint) -> bool {
+        let (p, error) = (from.point.as_dvec3(), from.error.as_dvec3());
+        let margin = |size: f64| (p.abs().max_element() + size) * 2f64.powi(-44);
+        match self {
+            Shape::Quad(q) => {
+                q.normal.dot(p - q.corner).abs() <= q.normal.abs().dot(error) + margin(q.size)
+            }
+            Shape::Sphere(s) => {
+                // Bounds by the 1-norm of the error (≥ its length), without square roots:
+                // `||oc| − r| ≤ e` is `||oc|² − r²| ≤ e (2r + e)`.
+                let (oc, r) = (p - s.centre, s.radius);
+                let e = error.element_sum() + margin(s.centre.abs().max_element() + r);
+                let on = (oc.length_squared() - r * r).abs() <= e * (2.0 * r + e);
+                let resolved = 16.0 * (e + to.error.as_dvec3().element_sum());
+                on && !(-oc.dot(to.point.as_dvec3() - p) > r * resolved)
+            }
+        }
+    }
+
     /// [`Sphere::intersect`] or [`Quad::intersect`].
     #[inline(always)]
     #[must_use]
@@ -626,6 +657,9 @@ impl<T> Shapes<T> {
     /// to its own first point — and `to` kept where it is; otherwise (`None`) `to` is
     /// pushed off its own surface towards `from` too ([`SurfacePoint::segment_to`]). Either
     /// way the segment is tested in f64 up to [`crate::spawn::SEGMENT_T_MAX`] of its length.
+    /// A `from` on `to_shape` itself (a lamp that also reflects, sampling its own light)
+    /// sees none of a quad and nothing of a sphere outwards: `false` then, whatever the
+    /// rounding of `from` (a point a hair off a quad's plane would see it fill a hemisphere).
     #[inline]
     #[must_use]
     pub fn unoccluded(
@@ -635,6 +669,14 @@ impl<T> Shapes<T> {
         to_shape: Option<usize>,
     ) -> bool {
         let (origin, d) = match to_shape {
+            Some(k)
+                if self
+                    .list
+                    .get(k)
+                    .is_some_and(|(s, _)| s.hides_itself(from, to)) =>
+            {
+                return false;
+            }
             Some(_) => {
                 let origin = from.spawn_ray(to.point - from.point).origin;
                 (origin, to.point.as_dvec3() - origin.as_dvec3())

@@ -15,7 +15,7 @@ use pathmath::bsdf::{
 use pathmath::camera::Camera;
 use pathmath::frame::Frame;
 use pathmath::glam::{DVec3, Vec2, Vec3};
-use pathmath::light::EnvironmentLight;
+use pathmath::light::{EnvironmentLight, LightChoice, Lights};
 use pathmath::sampling::cosine_hemisphere;
 use pathmath::shape::{Quad, Shape, Shapes, Sphere, SurfacePoint};
 use pathmath::spawn::spawn_ray;
@@ -358,4 +358,109 @@ fn grey_furnaces_wired_naively_read_their_closed_forms() {
             );
         }
     }
+}
+
+/// Next-event estimation at `at` (the point where the ray along `d` met a Lambertian of
+/// reflectance ρ) by `samples` light samples from `lights`: each sample's
+/// `f · L · |cos θi| / p` if its shadow ray is unoccluded, else 0.
+fn nee(
+    (shapes, lights): (&Shapes, &Lights),
+    at: &SurfacePoint,
+    d: Vec3,
+    rho: f32,
+    mut u: impl FnMut() -> Vec2,
+    samples: usize,
+) -> Vec<f64> {
+    let bsdf = Lambertian::new(Vec3::splat(rho));
+    let frame = Frame::from_normal(at.normal);
+    let wo = frame.to_local(-d);
+    (0..samples)
+        .map(|_| {
+            let Some(ls) = lights.sample(at.point, u().x, u()) else {
+                return 0.0;
+            };
+            let wi = frame.to_local(ls.wi);
+            let f = bsdf.eval(wo, wi);
+            if !ls.unoccluded(at, shapes) {
+                return 0.0;
+            }
+            (f * ls.radiance * (wi.z.abs() / ls.pdf)).x as f64
+        })
+        .collect()
+}
+
+/// A lamp that also reflects (an emitting Lambertian quad or sphere) does not light itself
+/// through next-event estimation: where a camera ray meets it, a light sample of that same
+/// lamp contributes exactly 0 — a plane sees nothing of itself, a sphere nothing of itself
+/// outwards — however the hit point rounds to f32. The rounded point lies up to its error
+/// bound off the surface, and from there the quad fills a hemisphere and the sphere
+/// surrounds it: with a shadow ray that leaves the lamp's own shape out, a new user's
+/// tracer on the library read +20 % on a quad lamp at y = 1.6 (its hits all round to one
+/// side of the plane) and +9 % on a sphere lamp seen from outside.
+/// Exact: one non-zero contribution fails it (the quads at four heights, whose planes
+/// round differently, and a sphere; 2·10⁴ hits × 4 samples each). From inside an emitting
+/// sphere the rest of it is seen, and there the light samples must find ρ · Lₑ (Lambert:
+/// the whole hemisphere emits Lₑ). From inside, the light's directions are uniform over
+/// the sphere: a sample is `4ρ cos θ` along the half that points inwards, 0 along the
+/// other, of variance `(8/3 − 1) ρ²`; 10⁶ samples put 5 standard errors at 0.65 % of ρ
+/// (asserted ≤ 1 %), compared within |z| ≤ 4 — hiding the lamp from its inside too
+/// would read 0, hiding the chords within the `δ` of `Shapes::unoccluded` ~10⁻⁶ less.
+#[test]
+fn a_lamp_that_reflects_does_not_light_itself() {
+    let mut rng = common::rng(1140);
+    let mut u2 = || Vec2::new(rng.random(), rng.random());
+    let rho = 0.5;
+    let lamps: Vec<(&str, Shape)> = [1.6, 1.98, 0.3, 1.0]
+        .map(|y| {
+            let q = Quad::new(DVec3::new(-0.5, y, -0.5), DVec3::X, DVec3::Z).unwrap();
+            ("a quad lamp", Shape::from(q))
+        })
+        .into_iter()
+        .chain([(
+            "a sphere lamp",
+            Shape::from(Sphere::new(DVec3::new(0.1, 2.0, -0.2), 0.5).unwrap()),
+        )])
+        .collect();
+    let mut lit = 0;
+    for (what, lamp) in lamps {
+        let shapes = Shapes::new([lamp]);
+        let lights =
+            Lights::from_shapes(&shapes, |_| Vec3::ONE, None, LightChoice::Uniform).unwrap();
+        for _ in 0..20_000 {
+            let (a, b) = (u2(), u2());
+            let o = Vec3::new(a.x - 0.5, -1.0, a.y - 0.5);
+            let target = Vec3::new(0.8 * b.x - 0.4, 2.0, 0.8 * b.y - 0.4);
+            let d = (target - o).normalize();
+            let Some(hit) = shapes.intersect(o, d, f64::INFINITY) else {
+                continue;
+            };
+            lit += 1;
+            let c = nee((&shapes, &lights), &hit.surface, d, rho, &mut u2, 4);
+            assert!(
+                c.iter().all(|&c| c == 0.0),
+                "{what}: light from itself at {:?}: {c:?}",
+                hit.surface
+            );
+        }
+    }
+    assert!(lit > 50_000, "only {lit} camera rays met a lamp");
+
+    // Inside an emitting sphere (the closed furnace's view): rays from near the centre.
+    let shapes = Shapes::new([Shape::from(Sphere::new(DVec3::ZERO, 1.0).unwrap())]);
+    let lights = Lights::from_shapes(&shapes, |_| Vec3::ONE, None, LightChoice::Uniform).unwrap();
+    let mut all = Vec::new();
+    for _ in 0..125_000 {
+        let o = (u2().extend(0.5) - 0.5) * 0.2;
+        let d = pathmath::sampling::uniform_sphere(u2());
+        let hit = shapes
+            .intersect(o, d, f64::INFINITY)
+            .expect("inside the sphere");
+        all.extend(nee((&shapes, &lights), &hit.surface, d, rho, &mut u2, 8));
+    }
+    let (mean, se) = mean_se(all.iter().copied());
+    assert!(5.0 * se <= 0.01 * rho as f64, "standard error {se}");
+    assert!(
+        mean.is_finite() && (mean - rho as f64).abs() <= 4.0 * se,
+        "inside the lamp: NEE {mean} ± {se} against ρ Lₑ = {rho}"
+    );
 }
