@@ -329,7 +329,10 @@ impl Lights {
     /// The density per solid angle with which [`Lights::sample`] from `p` returns the
     /// direction `wi`, given what a ray from `p` along `wi` found first: `Some(shape)` for
     /// the scene's shape it hit, `None` if it escaped to the sky. 0 if that is no light.
-    /// This is what a BSDF-sampled ray's MIS weight needs (see the type's docs).
+    /// This is what a BSDF-sampled ray's MIS weight needs (see the type's docs). `p` is
+    /// the point a light sample would have been drawn from: the previous vertex's
+    /// [`SurfacePoint::point`], as passed to [`Lights::sample`] there (not the offset
+    /// origin of the ray spawned from it).
     #[must_use]
     pub fn pdf(&self, p: Vec3, wi: Vec3, hit: Option<usize>) -> f32 {
         match hit {

@@ -339,11 +339,11 @@ impl fmt::Display for IntegratorVerification {
             return write!(f, "NOT verified: no scene was checked");
         }
         if failed == 0 {
-            write!(f, "verified: {} analytic scenes", self.scenes.len())?;
+            write!(f, "verified: {} scenes", self.scenes.len())?;
         } else {
             write!(
                 f,
-                "NOT verified: {failed} of {} analytic scenes fail",
+                "NOT verified: {failed} of {} scenes fail",
                 self.scenes.len()
             )?;
         }
@@ -480,7 +480,9 @@ const ALLOWANCE: f64 = 5e-4;
 /// paths, and a run takes as long as the integrator takes to trace them (plus a
 /// fraction of a second for the closed forms, and once for building the scenes): at
 /// about a microsecond per path, as the reference ([`reference_radiance`]) takes, a few
-/// seconds on one core.
+/// seconds on one core. With the `parallel` feature the rows of each scene are traced
+/// on rayon's global pool (all cores; `RAYON_NUM_THREADS=1` for one), each pixel from
+/// its own sampler stream, so the report does not depend on the thread count.
 ///
 /// # The detection table
 ///
