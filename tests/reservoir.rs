@@ -228,25 +228,13 @@ fn ris_approaches_the_target_at_the_derived_rate() {
     assert!(large.passed(), "M = {m_pass}: {large}");
 }
 
-/// The message of the panic `f` raises, if it does.
-fn panic_message(f: impl FnOnce()) -> Option<String> {
-    let payload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).err()?;
-    Some(
-        payload
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default(),
-    )
-}
-
 /// One decision per candidate, or M is not what the caller thinks: `resample` with
 /// fewer choices than candidates (or more) panics with the reason, in release builds
 /// too. Before, the zip stopped at the shorter and M silently shrank.
 #[test]
 fn resample_refuses_candidates_and_choices_of_different_lengths() {
     for (m, k) in [(4usize, 3usize), (3, 4), (0, 1), (1, 0)] {
-        let message = panic_message(|| {
+        let message = common::panic_message(|| {
             let _ = resample(
                 &Uniform,
                 target,
@@ -445,7 +433,7 @@ fn merging_empty_reservoirs_and_other_targets() {
         big.update(0u32, 1.0, 0.5);
     }
     let mut full = big;
-    let message = panic_message(|| {
+    let message = common::panic_message(|| {
         for _ in 0..40 {
             let copy = full;
             full.merge(&copy, 0.5);

@@ -168,18 +168,6 @@ fn samplers_are_reproducible_and_in_range() {
     }
 }
 
-/// The message of the panic `f` raises, if it does.
-fn panic_message(f: impl FnOnce()) -> Option<String> {
-    let payload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).err()?;
-    Some(
-        payload
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default(),
-    )
-}
-
 /// A sample's dimensions are counted in a u32: Sobol's and Halton's are `0 ..= 2³² − 2`,
 /// and the counter stops at `u32::MAX`, one past the last. Drawing there panics with
 /// the reason, in release builds too, however the sampler got there (`start_at`, `skip`,
@@ -224,7 +212,7 @@ fn sobol_and_halton_refuse_to_draw_past_their_last_dimension() {
                 continue;
             }
             let mut s = make();
-            let message = panic_message(|| f(&mut *s));
+            let message = common::panic_message(|| f(&mut *s));
             assert!(
                 message
                     .as_deref()
@@ -269,7 +257,7 @@ fn stratified_sample_counts_are_checked_with_the_reason() {
         Some(StratifiedError::TooManySamples(u32::MAX))
     );
     assert_eq!(Stratified::try_for_samples(65, 1).unwrap().count(), 81);
-    let message = panic_message(|| {
+    let message = common::panic_message(|| {
         let _ = Stratified::new(0, 1);
     });
     assert_eq!(

@@ -162,3 +162,15 @@ pub fn sized_mean(se: f64, max: u32, mut x: impl FnMut(u32) -> f64) -> (f64, f64
     let (mean, var) = moments(pilot..pilot + n, &mut x);
     (mean, (var / n as f64).sqrt(), n)
 }
+
+/// The message of the panic `f` raises, if it does.
+pub fn panic_message(f: impl FnOnce()) -> Option<String> {
+    let payload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).err()?;
+    Some(
+        payload
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default(),
+    )
+}
