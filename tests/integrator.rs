@@ -35,7 +35,7 @@ fn the_reference_integrator_passes() {
     let report = verify_integrator(reference_radiance, &checks);
     let secs = start.elapsed().as_secs_f64();
     assert!(report.passed(), "{report}");
-    assert_eq!(report.scenes.len(), 10);
+    assert_eq!(report.scenes.len(), 12);
     assert!(report.failures().is_empty());
     println!("{report}\n({secs:.2} s on this run's threads)");
 }

@@ -108,11 +108,11 @@ fn independent_render(
 }
 
 /// The path tracer through the library's check of an integrator
-/// (`testing::verify_integrator`): ten analytic scenes with closed forms — grey furnaces
+/// (`testing::verify_integrator`): twelve analytic scenes with closed forms — grey furnaces
 /// of the library's BSDFs, white furnaces with glass and a mirror (one seen from inside the
 /// glass, where a refraction without η² shows), a closed furnace (every bounce depth and
 /// roulette), direct light from a quad behind a screen, from a quad and a sphere light, and
-/// from a sky with a sun — every region of every scene against its closed form, all at a
+/// from a sky with a sun, lamps that reflect — every region of every scene against its closed form, all at a
 /// family-wise 1 % (Šidák, over the four estimators here too). MIS with roulette (the
 /// default) and without; light sampling with 4 times the paths (the furnaces' sky is all
 /// around, and half its samples fall behind the surface: at the defaults it resolves
@@ -121,8 +121,9 @@ fn independent_render(
 /// scenes; at 8 times the quad behind the screen resolves 1.6 %). What each scene catches, and the smallest bias it
 /// detects, are the harness's (`pathmath::testing`'s detection table: the MIS weight
 /// without the light's selection probability, emission counted twice, roulette without
-/// 1/q, a refraction without η², shadow rays that ignore occluders or are blocked by
-/// their light, a forgotten cosine, a path that stops at a delta bounce).
+/// 1/q, a refraction without η², shadow rays that ignore occluders, are blocked by their
+/// light or let a lamp light itself, a forgotten cosine, a path that stops at a delta
+/// bounce).
 #[test]
 fn the_tracer_passes_the_librarys_integrator_check() {
     // BSDF sampling leaves out the last scene, the sun: it finds a light of 10⁻³ sr only by

@@ -1,4 +1,4 @@
-//! [`verify_integrator`]: a renderer's integrator checked in one call against ten scenes
+//! [`verify_integrator`]: a renderer's integrator checked in one call against twelve scenes
 //! whose images are known in closed form (the scenes: `integrator/scenes.rs`; the
 //! harness's own path tracer and the switches of the wrong ones: `integrator/reference.rs`).
 //! The public docs are on [`verify_integrator`]; the book's chapter 1.5, "Verifying an
@@ -23,8 +23,8 @@ pub use scenes::{ClosedForm, Material, Scene, analytic_scenes};
 ///
 /// * **α = 1 %** for the whole run, Šidák-corrected over every comparison: each scene's
 ///   whole image and its `regions × regions` regions (4 × 4), times [`IntegratorChecks::tests`]
-///   (other verifications sharing the level). With the ten analytic scenes that is 170
-///   comparisons, each at `α_c = 1 − 0.99^(1/170) = 5.9·10⁻⁵`: `|z| ≤ 4.02`.
+///   (other verifications sharing the level). With the twelve analytic scenes that is 204
+///   comparisons, each at `α_c = 1 − 0.99^(1/204) = 4.9·10⁻⁵`: `|z| ≤ 4.06`.
 /// * **Standard errors** from the spread of the residuals `L − L_exact` of every path of
 ///   a region (8 × 8 pixels of 4 to 512 paths each: 256 to 32 768 paths), not of a
 ///   pixel's: a pixel's few paths can all take the same value (a roulette path is worth
@@ -455,25 +455,28 @@ const ALLOWANCE: f64 = 5e-4;
 /// channels) of the ray it traced — no quadrature over pixels, no reference image — and
 /// compares the mean residual with 0 over each scene's whole image and over each of its
 /// 4 × 4 regions, with standard errors from the spread of the residuals of all the paths
-/// in it: 170 comparisons, each at the Šidák-corrected level of α = 1 % for the run
-/// (`|z| ≤ 4.02`), plus an allowance of 0.05 % of the value ([`IntegratorChecks`]
+/// in it: 204 comparisons, each at the Šidák-corrected level of α = 1 % for the run
+/// (`|z| ≤ 4.06`), plus an allowance of 0.05 % of the value ([`IntegratorChecks`]
 /// derives each choice). A scene also fails if any path is NaN, infinite or negative, or
 /// if its whole-image comparison could not see a bias of 2 % (at 99 % power): a
 /// verification too noisy to see anything checks nothing. With the reference
 /// integrator's variance the smallest whole-image biases the scenes detect at 99 % power
-/// are 0.5–1.0 % of their means, and 3–7 % of a region's:
+/// are 0.5–1.0 % of their means (0.05 %, the allowance, where every path is exact), and
+/// 3–7 % of a region's:
 ///
 /// | scene | paths | standard error | detects |
 /// |---|---|---|---|
 /// | grey furnace: Lambertian | 32 768 | 0.076 % | 0.53 % |
 /// | grey furnace: mirror | 4 096 | 0 (every path is exact) | 0.05 % |
 /// | grey furnace: glass | 32 768 | 0.090 % | 0.62 % |
-/// | grey furnace: rough gold | 98 304 | 0.087 % | 0.60 % |
-/// | white furnace: glass and a mirror | 49 152 | 0.092 % | 0.63 % |
+/// | grey furnace: rough gold | 98 304 | 0.087 % | 0.61 % |
+/// | white furnace: glass and a mirror | 49 152 | 0.092 % | 0.64 % |
 /// | white furnace seen from inside glass | 65 536 | 0.091 % | 0.63 % |
-/// | closed furnace | 524 288 | 0.109 % | 0.74 % |
+/// | closed furnace | 524 288 | 0.109 % | 0.75 % |
 /// | direct: a quad light behind a screen | 524 288 | 0.156 % | 1.04 % |
-/// | direct: a quad light and a sphere light | 524 288 | 0.117 % | 0.79 % |
+/// | direct: a quad light and a sphere light | 524 288 | 0.117 % | 0.80 % |
+/// | lamp that reflects: a quad | 16 384 | 0 (every path is exact) | 0.05 % |
+/// | lamp that reflects: a sphere | 16 384 | 0 (every path is exact) | 0.05 % |
 /// | direct: a sky with a sun | 524 288 | 0.105 % | 0.72 % |
 ///
 /// (A noisier integrator's are larger: the report prints its own.) That is 2.4 million
@@ -496,8 +499,9 @@ const ALLOWANCE: f64 = 5e-4;
 /// | emission counted by next-event estimation and again by the BSDF-sampled hit | direct: a quad light and a sphere light (and 7 others) | +100 % (+284) |
 /// | roulette without 1/q | closed furnace (and the glass furnaces) | −42 % (−3023) |
 /// | a refraction without η² (importance weights on the eye path) | white furnace seen from inside glass | −55 % (−1365) |
-/// | a shadow ray that ignores occluders | direct: a quad light behind a screen (and the white furnaces) | +98 % (+931) |
+/// | a shadow ray that ignores occluders | direct: a quad light behind a screen (and the white furnaces, the lamps that reflect) | +98 % (+931) |
 /// | a shadow ray blocked by the light it aims at | direct: a quad light behind a screen (and the other area lights) | −98 % (−1173) |
+/// | a shadow ray that leaves the light out though the shading point is on it | lamp that reflects: a quad (and the sphere) | +20 % (+134) |
 /// | the cosine forgotten in next-event estimation | direct: a sky with a sun (and 7 others) | +24 % (+195) |
 /// | a path that stops at the first delta bounce | grey furnace: mirror (and the other delta scenes) | −42 % (−77; −100 % where the sphere fills a region) |
 ///

@@ -12,6 +12,7 @@ use crate::frame::Frame;
 use crate::mis::power_heuristic;
 use crate::sequence::{Independent, Sampler};
 use crate::shape::SurfacePoint;
+use crate::spawn::SEGMENT_T_MAX;
 use crate::testing::wrong::integrators::WrongIntegrator;
 
 /// Bounces after which Russian roulette starts.
@@ -176,6 +177,11 @@ fn sample_ld(
         !scene
             .shapes
             .any_hit(r.origin, r.direction, f64::INFINITY, None)
+    } else if let (true, Some(end)) = (is(W::LampLightsItself), &ls.end) {
+        // The light's shape left out, whatever the shading point lies on.
+        let origin = at.spawn_ray(end.point - at.point).origin;
+        let d = end.point.as_dvec3() - origin.as_dvec3();
+        !scene.shapes.any_hit(origin, d, SEGMENT_T_MAX, ls.shape)
     } else {
         ls.unoccluded(at, &scene.shapes)
     };

@@ -142,6 +142,14 @@ pub fn analytic_scenes() -> &'static [Scene] {
             closed_furnace(),
             quad_behind_screen(),
             quad_and_sphere(),
+            reflecting_lamp(
+                "lamp that reflects: a quad",
+                rect_y(LAMP_HEIGHT, LAMP, LAMP),
+            ),
+            reflecting_lamp(
+                "lamp that reflects: a sphere",
+                sphere(DVec3::new(0.0, LAMP_HEIGHT, 0.0), LAMP[1]),
+            ),
             sky_with_sun(),
         ]
     })
@@ -604,6 +612,33 @@ fn quad_and_sphere() -> Scene {
             DVec3::splat(l)
         },
     )
+}
+
+/// The height of the reflecting lamps (their f32 hit points round to one side of the
+/// quad's plane there, which a light sample from the lamp itself sees as a hemisphere)
+/// and their extent, `x, z ∈ [−½, ½]` (the sphere's radius is ½).
+const LAMP_HEIGHT: f64 = 1.6;
+const LAMP: [f64; 2] = [-0.5, 0.5];
+
+/// A Lambertian lamp (ρ = ½, radiance 1) alone in the dark, seen from below: nothing
+/// lights it but itself, and a plane sees nothing of itself, a sphere nothing of itself
+/// from outside, so every camera ray that meets it sees exactly its radiance, 1, and
+/// every other ray 0 — along every path (zero variance). A next-event estimation that
+/// lets the lamp light the point it stands on reads more (+20 % on the quad, +9 % on the
+/// sphere, measured with a tracer on the library before `Shapes::unoccluded` knew it).
+fn reflecting_lamp(name: &str, lamp: Shape) -> Scene {
+    let shapes = Shapes::with_payloads([(lamp, material(Lambertian::new(GREY)))]);
+    let lights = lights(&shapes, &[(0, 1.0)], None);
+    let eye = Vec3::new(0.1, 0.0, 0.05);
+    let camera = Camera::pinhole(eye, eye + Vec3::Y, Vec3::Z, 45.0, 1.0).expect("a valid camera");
+    Scene::new(name, shapes, lights, camera, FILM, 16, move |ray| {
+        let (o, d) = ray64(ray);
+        let hit = match lamp {
+            Shape::Quad(_) => hit_rect_y(o, d, LAMP_HEIGHT, LAMP, LAMP),
+            Shape::Sphere(_) => hit_sphere(o, d, DVec3::new(0.0, LAMP_HEIGHT, 0.0), LAMP[1]),
+        };
+        DVec3::splat(if hit.is_some() { 1.0 } else { 0.0 })
+    })
 }
 
 /// The sky of [`sky_with_sun`]: its radiance, the sun's radiance above it, the rows of

@@ -10,8 +10,9 @@
 //! | [`EmissionCountedTwice`](WrongIntegrator::EmissionCountedTwice) | next-event estimation and BSDF-sampled hits both count the light, neither weighted | direct: a quad light and a sphere light | every scene where a surface samples a light |
 //! | [`RouletteWithoutOneOverQ`](WrongIntegrator::RouletteWithoutOneOverQ) | a path that survives roulette is not divided by its probability of surviving | closed furnace | the scenes with glass |
 //! | [`RefractionWithoutEta2`](WrongIntegrator::RefractionWithoutEta2) | the eye path takes the importance weights of a refraction (no η²) | white furnace seen from inside glass | — (entering and leaving glass, the factors cancel) |
-//! | [`ShadowRayIgnoresOccluders`](WrongIntegrator::ShadowRayIgnoresOccluders) | every light sample counts as visible | direct: a quad light behind a screen | the white furnaces |
+//! | [`ShadowRayIgnoresOccluders`](WrongIntegrator::ShadowRayIgnoresOccluders) | every light sample counts as visible | direct: a quad light behind a screen | the white furnaces, the lamps that reflect |
 //! | [`ShadowRayBlockedByItsLight`](WrongIntegrator::ShadowRayBlockedByItsLight) | the shadow ray runs past the light's point and meets the light | direct: a quad light behind a screen | the other scenes of area lights |
+//! | [`LampLightsItself`](WrongIntegrator::LampLightsItself) | the shadow ray leaves the light's shape out without asking whether the shading point lies on it | lamp that reflects: a quad | lamp that reflects: a sphere |
 //! | [`NeeWithoutCosine`](WrongIntegrator::NeeWithoutCosine) | the light sample's cosine is left out | direct: a sky with a sun | every scene where a surface samples a light |
 //! | [`StopsAtFirstDelta`](WrongIntegrator::StopsAtFirstDelta) | a path ends at a mirror or glass (no light sample can be taken there) | grey furnace: mirror | the scenes with glass |
 //!
@@ -52,6 +53,13 @@ pub enum WrongIntegrator {
     /// infinity (`any_hit` with no `t_max`), so it meets the light it aims at: an area
     /// light's samples are always blocked.
     ShadowRayBlockedByItsLight,
+    /// The shadow ray of a light sample leaves the light's own shape out of the test
+    /// (`Shapes::any_hit` with the light skipped: a convex light cannot block the way to
+    /// its own first point) without asking whether the shading point lies on that shape.
+    /// On a lamp that also reflects, the f32 hit point lies a hair off the surface, from
+    /// where a quad fills a hemisphere and a sphere's near side surrounds it: the lamp
+    /// lights itself. (`Shapes::unoccluded` did this before it knew.)
+    LampLightsItself,
     /// The light sample's contribution `f L / p` without the `|cos θi|` of the rendering
     /// equation.
     NeeWithoutCosine,
@@ -62,13 +70,14 @@ pub enum WrongIntegrator {
 
 impl WrongIntegrator {
     /// Every mistake, in the order of the table.
-    pub const ALL: [WrongIntegrator; 8] = [
+    pub const ALL: [WrongIntegrator; 9] = [
         WrongIntegrator::MisWithoutSelectionProbability,
         WrongIntegrator::EmissionCountedTwice,
         WrongIntegrator::RouletteWithoutOneOverQ,
         WrongIntegrator::RefractionWithoutEta2,
         WrongIntegrator::ShadowRayIgnoresOccluders,
         WrongIntegrator::ShadowRayBlockedByItsLight,
+        WrongIntegrator::LampLightsItself,
         WrongIntegrator::NeeWithoutCosine,
         WrongIntegrator::StopsAtFirstDelta,
     ];
@@ -100,6 +109,7 @@ impl WrongIntegrator {
             WrongIntegrator::RefractionWithoutEta2 => "white furnace seen from inside glass",
             WrongIntegrator::ShadowRayIgnoresOccluders => "direct: a quad light behind a screen",
             WrongIntegrator::ShadowRayBlockedByItsLight => "direct: a quad light behind a screen",
+            WrongIntegrator::LampLightsItself => "lamp that reflects: a quad",
             WrongIntegrator::NeeWithoutCosine => "direct: a sky with a sun",
             WrongIntegrator::StopsAtFirstDelta => "grey furnace: mirror",
         }
