@@ -92,20 +92,7 @@ fn every_bsdf_of_the_crate_is_verified() {
         .par_iter()
         .filter_map(|(name, b)| {
             let start = Instant::now();
-            // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF
-            // here mixes them).
-            for k in 0..64 {
-                let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
-                if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
-                    assert_eq!(
-                        s.delta,
-                        b.is_delta(),
-                        "{name}: is_delta() is {} but a sample's delta is {}",
-                        b.is_delta(),
-                        s.delta
-                    );
-                }
-            }
+            assert_is_delta_says_what_samples_say(name, b.as_ref());
             let report = verify_bsdf(b.as_ref(), &checks);
             println!("{name}: {:.2} s\n{report}\n", start.elapsed().as_secs_f64());
             (!report.passed()).then_some(*name)
@@ -165,20 +152,7 @@ fn each_wrong_bsdf_fails_for_its_reason() {
     // Side by side, each with the same checks and seed as alone.
     use rayon::prelude::*;
     cases.par_iter().for_each(|(name, b, reason)| {
-        // `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here
-        // mixes them).
-        for k in 0..64 {
-            let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
-            if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
-                assert_eq!(
-                    s.delta,
-                    b.is_delta(),
-                    "{name}: is_delta() is {} but a sample's delta is {}",
-                    b.is_delta(),
-                    s.delta
-                );
-            }
-        }
+        assert_is_delta_says_what_samples_say(name, b.as_ref());
         let report = verify_bsdf(b.as_ref(), &checks);
         let failed = report.failures();
         println!("| {name} | {} |", failed.join(", "));
@@ -187,6 +161,23 @@ fn each_wrong_bsdf_fails_for_its_reason() {
             "{name}: expected {reason} to fail, failed: {failed:?}\n{report}"
         );
     });
+}
+
+/// `is_delta` says what the samples say: every lobe a delta, or none (no BSDF here mixes
+/// them), over 8 × 8 points `u` from one outgoing direction.
+fn assert_is_delta_says_what_samples_say(name: &str, b: &dyn Bsdf) {
+    for k in 0..64 {
+        let u = Vec2::new((k % 8) as f32 + 0.5, (k / 8) as f32 + 0.5) / 8.0;
+        if let Some(s) = b.sample(Vec3::new(0.3, 0.1, 0.9).normalize(), u, u.x) {
+            assert_eq!(
+                s.delta,
+                b.is_delta(),
+                "{name}: is_delta() is {} but a sample's delta is {}",
+                b.is_delta(),
+                s.delta
+            );
+        }
+    }
 }
 
 /// Outgoing directions for the pointwise checks: the harness's cosines and two more

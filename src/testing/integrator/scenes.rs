@@ -477,6 +477,15 @@ const FLOOR: f64 = 0.5;
 const FLOOR_X: [f64; 2] = [-8.0, 8.0];
 const FLOOR_Z: [f64; 2] = [-8.0, 8.0];
 
+/// The floor of the screen and two-light scenes: Lambertian of albedo [`FLOOR`], past all
+/// the camera sees.
+fn floor() -> (Shape, Material) {
+    (
+        rect_y(0.0, FLOOR_X, FLOOR_Z),
+        material(Lambertian::new(Vec3::splat(FLOOR as f32))),
+    )
+}
+
 /// The radiance a Lambertian floor of albedo [`FLOOR`] reflects under irradiance `e`.
 fn floor_radiance(e: f64) -> f64 {
     FLOOR * e / PI
@@ -505,10 +514,7 @@ fn quad_behind_screen() -> Scene {
     let (hs, sx, sz) = SCREEN;
     let black = || material(Lambertian::new(Vec3::ZERO));
     let shapes = Shapes::with_payloads([
-        (
-            rect_y(0.0, FLOOR_X, FLOOR_Z),
-            material(Lambertian::new(Vec3::splat(FLOOR as f32))),
-        ),
+        floor(),
         (rect_y(hl, lx, lz), black()),
         (rect_y(hs, sx, sz), black()),
     ]);
@@ -571,10 +577,7 @@ fn quad_and_sphere() -> Scene {
     let (c, r, ls) = SPHERE_LIGHT;
     let black = || material(Lambertian::new(Vec3::ZERO));
     let shapes = Shapes::with_payloads([
-        (
-            rect_y(0.0, FLOOR_X, FLOOR_Z),
-            material(Lambertian::new(Vec3::splat(FLOOR as f32))),
-        ),
+        floor(),
         (rect_y(hq, qx, qz), black()),
         (sphere(c, r), black()),
     ]);
