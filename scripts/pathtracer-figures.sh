@@ -23,7 +23,7 @@ render() {
     # "<scene> W×H, N spp, <Strategy> strategy, <Sampler> sampler, T threads: S s, …"
     local spp strategy sampler
     spp=$(grep -oE "[0-9]+ spp" <<<"$line")
-    strategy=$(grep -oE "[A-Za-z]+ strategy" <<<"$line" | cut -d' ' -f1)
+    strategy=$(grep -oE "[A-Za-z]+ strategy" <<<"$line" | cut -d' ' -f1 || true)
     sampler=$(grep -oE "[A-Za-z]+ sampler" <<<"$line" | cut -d' ' -f1)
     case $strategy in
         Bsdf) strategy="BSDF sampling" ;;
@@ -44,6 +44,15 @@ render smallpt-mis --scene smallpt --width 400 --height 300 --spp 64 --strategy 
 # view of smallpt's scene) against MIS at about equal time (a BDPT sample costs about
 # four times as much).
 pt=target/release/examples/bdpt render smallpt-bdpt --scene smallpt --width 400 --height 300 --spp 16
+# Bidirectional path tracing's four families of strategies on the Cornell box, each alone
+# (`--only`): the weighted shares that add up to its picture.
+for f in emission nee connection light-tracing; do
+    pt=target/release/examples/bdpt render "cornell-$f" --scene cornell --width 256 --height 256 --spp 64 --only "$f"
+done
+echo "s = 0: the eye meets the light" > "$tmp/cornell-emission.label"
+echo "s = 1: next-event estimation" > "$tmp/cornell-nee.label"
+echo "s, t >= 2: connections" > "$tmp/cornell-connection.label"
+echo "t = 1: light tracing" > "$tmp/cornell-light-tracing.label"
 # Chapter 1.6's depth of field: the pinhole and a thin lens focused just in front of the
 # glass sphere, same samples per pixel.
 render cornell-pinhole --scene cornell --width 256 --height 256 --spp 256
@@ -71,4 +80,5 @@ m "$out/pathtracer_smallpt.png" smallpt-smallpt smallpt-mis
 m "$out/pathtracer_dof.png" cornell-pinhole cornell-lens
 m "$out/pathtracer_bdpt.png" smallpt-mis smallpt-bdpt
 m "$out/pathtracer_sky.png" sky-bsdf sky-mis
-echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png, pathtracer_sky.png"
+m "$out/bdpt_strategies.png" cornell-emission cornell-nee cornell-connection cornell-light-tracing
+echo "wrote $out/pathtracer_cornell.png, pathtracer_veach.png, pathtracer_smallpt.png, pathtracer_dof.png, pathtracer_bdpt.png, pathtracer_sky.png, bdpt_strategies.png"

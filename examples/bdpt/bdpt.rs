@@ -151,6 +151,32 @@ pub struct Bidir {
     pub threshold: f32,
     /// Splats that were NaN or infinite: counted, dropped.
     pub non_finite: AtomicU64,
+    /// Render only this family's weighted share (`--only`; `None`: all of them).
+    pub only: Option<Family>,
+}
+
+/// The four families of strategies (module docs), by what makes a path's last joint. The
+/// weights are a partition of unity over all of them, so the images of the four, each
+/// rendered alone with the same seed, add up to the whole render (its random numbers are
+/// drawn whichever family is kept): a picture of which strategy carries which light
+/// (pbrt-v4's `visualizestrategies`, by family).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Family {
+    /// `s = 0`: the eye subpath meets a light (BSDF sampling).
+    Emission,
+    /// `s = 1`: a light sample from an eye vertex (next-event estimation).
+    Nee,
+    /// `s ≥ 2, t ≥ 2`: a shadow ray between the two subpaths.
+    Connection,
+    /// `t = 1`: a light subpath's vertex seen by the eye, splatted.
+    LightTracing,
+}
+
+impl Bidir {
+    /// Whether the render adds `family`'s contributions.
+    fn adds(&self, family: Family) -> bool {
+        self.only.is_none_or(|f| f == family)
+    }
 }
 
 impl Bidir {
@@ -175,6 +201,7 @@ impl Bidir {
             light_paths: width as f64 * height as f64 * spp as f64,
             threshold: 0.0,
             non_finite: AtomicU64::new(0),
+            only: None,
         };
         bidir.threshold = roulette_threshold(scene, &bidir, max_depth, roulette);
         Ok(bidir)
@@ -489,6 +516,7 @@ fn roulette_threshold(scene: &Scene, bidir: &Bidir, max_depth: u32, roulette: bo
         light_paths: n as f64,
         threshold: 0.0,
         non_finite: AtomicU64::new(0),
+        only: None,
     };
     let mut sum = 0.0f64;
     for i in 0..n {
@@ -711,7 +739,9 @@ pub fn radiance<S: Sampler + ?Sized>(
                         o1 = nee_density(scene, zp, z);
                     }
                 }
-                l += z.beta * le * weight(path, 0, o1, o2);
+                if bidir.adds(Family::Emission) {
+                    l += z.beta * le * weight(path, 0, o1, o2);
+                }
                 continue;
             }
             if z.delta {
@@ -765,7 +795,7 @@ pub fn radiance<S: Sampler + ?Sized>(
                 let Some(keep) = shadow_roulette(c.max_element(), bidir.threshold, choices) else {
                     continue;
                 };
-                if e.unoccluded(&z.surface(), &scene.shapes) {
+                if e.unoccluded(&z.surface(), &scene.shapes) && bidir.adds(Family::Nee) {
                     l += c / keep;
                 }
                 continue;
@@ -796,7 +826,7 @@ pub fn radiance<S: Sampler + ?Sized>(
             let Some(keep) = shadow_roulette(c.max_element(), bidir.threshold, choices) else {
                 continue;
             };
-            if visible(scene, &y.surface(), z) {
+            if visible(scene, &y.surface(), z) && bidir.adds(Family::Connection) {
                 l += c / keep;
             }
         }
@@ -855,6 +885,9 @@ fn light_tracing(
         return;
     }
     let splat = splat / (keep * bidir.light_paths as f32);
+    if !bidir.adds(Family::LightTracing) {
+        return;
+    }
     if splat.is_finite() && splat.min_element() >= 0.0 && splat.max_element() < 1e18 {
         bidir.splats.add(pixel, splat);
     } else {

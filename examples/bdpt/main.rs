@@ -57,6 +57,10 @@ struct Args {
     /// Output file: .png (tonemapped sRGB), .pfm or .exr (linear). Default `<scene>.png`.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Render one family of strategies alone, its weighted share of the image: the four
+    /// images of a seed add up to its whole render.
+    #[arg(long, value_enum)]
+    only: Option<bdpt::Family>,
 }
 
 impl Args {
@@ -70,7 +74,11 @@ impl Args {
 
     /// What a render shares: the pinhole, the splats, the shadow rays' roulette threshold.
     fn bidir(&self, scene: &scenes::Scene) -> Result<bdpt::Bidir, String> {
-        bdpt::Bidir::new(scene, self.sampling.spp, self.max_depth, self.roulette)
+        let bidir = bdpt::Bidir::new(scene, self.sampling.spp, self.max_depth, self.roulette)?;
+        Ok(bdpt::Bidir {
+            only: self.only,
+            ..bidir
+        })
     }
 }
 

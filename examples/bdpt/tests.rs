@@ -239,6 +239,45 @@ fn the_image_does_not_depend_on_the_thread_count() {
     }
 }
 
+/// `--only` renders one family of strategies' weighted share: the four images of a seed
+/// add up to its whole render. Each pixel of the whole is the mean of its samples' sums
+/// over ≲ 10³ strategies, the four images the same terms grouped otherwise, all
+/// non-negative; the splats are exact fixed-point sums rounded once to f32 in each image:
+/// the two sides differ by reassociation alone, ≲ 10³ f32 roundings (~6·10⁻⁵ relative),
+/// so 10⁻⁴ relative (plus 10⁻⁶ for black pixels). A family left out or added twice moves
+/// a pixel by its whole share — ≥ 5 % of the image's mean in each family on these
+/// scenes, checked too, so that no family is empty and the sum tests each.
+#[test]
+fn the_four_families_of_strategies_add_up_to_the_image() {
+    for scene in ["cornell", "smallpt"] {
+        let render =
+            |extra: &[&str]| render_quiet(&args(scene, "sobol", (24, 24), 8, 5, extra), 2).1;
+        let whole = render(&[]);
+        let families =
+            ["emission", "nee", "connection", "light-tracing"].map(|f| render(&["--only", f]));
+        let mean =
+            |im: &[Vec3]| im.iter().map(|c| c.element_sum() as f64).sum::<f64>() / im.len() as f64;
+        for (k, want) in whole.iter().enumerate() {
+            let sum: Vec3 = families.iter().map(|im| im[k]).sum();
+            assert!(
+                want.is_finite()
+                    && (sum - *want).abs().max_element() <= 1e-4 * want.max_element() + 1e-6,
+                "{scene}, pixel {k}: the families add up to {sum}, the whole render is {want}"
+            );
+        }
+        for (f, im) in ["emission", "nee", "connection", "light-tracing"]
+            .iter()
+            .zip(&families)
+        {
+            let share = mean(im) / mean(&whole);
+            assert!(
+                share.is_finite() && share > 0.05,
+                "{scene}: {f} carries {share} of the image"
+            );
+        }
+    }
+}
+
 #[test]
 fn every_scene_renders_under_every_sampler_without_nan() {
     for scene in [
