@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The path tracer against Mitsuba 3 on the same Cornell box (scripts/mitsuba_cornell.py
-# documents the matched settings): throughput, and efficiency 1/(MSE · seconds) against
-# long references of both programs. Not run by .ci/run (it installs Mitsuba from PyPI and
+# The path tracer (and bidirectional path tracing) against Mitsuba 3 on the same Cornell
+# box (scripts/mitsuba_cornell.py documents the matched settings): throughput, and
+# efficiency 1/(MSE · seconds) against long references of both programs, for each of
+# Mitsuba's samplers (independent, stratified, multijitter, ldsampler), so that ours is
+# compared with Mitsuba at its best on the scene. Not run by .ci/run (it installs Mitsuba from PyPI and
 # takes about 20 minutes); the measurement behind issue 15's comparison.
 #
 #   scripts/mitsuba-compare.sh [DIR]    (default target/mitsuba-compare)
@@ -34,8 +36,10 @@ fi
 py="$dir/venv/bin/python"
 mts=(scripts/mitsuba_cornell.py)
 
-cargo build --release --example pathtracer
-cp target/release/examples/pathtracer "$dir/pathtracer" # a rebuild cannot change what is measured
+cargo build --release --example pathtracer --example bdpt
+# Copies: a rebuild cannot change what is measured.
+cp target/release/examples/pathtracer "$dir/pathtracer"
+cp target/release/examples/bdpt "$dir/bdpt"
 pt="$dir/pathtracer"
 
 now() { date +%s.%N; }
@@ -72,17 +76,34 @@ between=$(mse "$dir/ref-ours.pfm" "$dir/ref-mitsuba.pfm")
 echo "MSE between the two references: $between (each one's own noise, plus any difference of the scenes squared)"
 
 echo "== efficiency: 64² × 1024 spp, $seeds seeds, MSE against both references"
-for config in "ours independent" "ours sobol" "mitsuba independent" "mitsuba multijitter"; do
+rm -f "$dir/efficiency.txt"
+for config in "ours independent" "ours sobol" "bdpt sobol" "mitsuba independent" "mitsuba stratified" "mitsuba multijitter" "mitsuba ldsampler"; do
     set -- $config
     for seed in $(seq 1 "$seeds"); do
         out="$dir/eff-$1-$2-$seed.pfm"
         if [ "$1" = ours ]; then
             w=$(timed "$pt" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
+        elif [ "$1" = bdpt ]; then
+            w=$(timed "$dir/bdpt" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
         else
             w=$(timed "$py" "${mts[@]}" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
         fi
         r=$(grep -oE '[0-9.]+ s, [0-9.]+ M samples/s' "$dir/last.txt" | grep -oE '^[0-9.]+')
         a=$(mse "$out" "$dir/ref-ours.pfm"); b=$(mse "$out" "$dir/ref-mitsuba.pfm")
-        python3 -c "print(f'$1 ($2) seed $seed: render {$r:.2f} s, process {$w:.2f} s; MSE vs ours {$a:.3e}, vs Mitsuba {$b:.3e}; efficiency 1/(MSE_Mitsuba-ref · render s) {1 / ($b * $r):.4g}, · process s {1 / ($b * $w):.4g}')"
+        python3 -c "print(f'$1 ($2) seed $seed: render {$r:.2f} s, process {$w:.2f} s; MSE vs ours {$a:.3e}, vs Mitsuba {$b:.3e}; efficiency 1/(MSE_Mitsuba-ref · render s) {1 / ($b * $r):.4g}, · process s {1 / ($b * $w):.4g}')" | tee -a "$dir/efficiency.txt"
     done
 done
+
+echo "== medians over the seeds (efficiency by render calls, by whole processes)"
+python3 - "$dir/efficiency.txt" <<'PY'
+import re, statistics, sys
+rows = {}
+for line in open(sys.argv[1]):
+    m = re.match(r"(\S+ \(\S+\)) seed \d+: .*vs Mitsuba ([0-9.e+-]+); .*render s\) ([0-9.e+-]+), · process s ([0-9.e+-]+)", line)
+    if m:
+        rows.setdefault(m.group(1), []).append(tuple(float(x) for x in m.group(2, 3, 4)))
+best = max((statistics.median(r[1] for r in v), k) for k, v in rows.items() if k.startswith("mitsuba"))
+for k, v in rows.items():
+    mse, eff, proc = (statistics.median(r[i] for r in v) for i in range(3))
+    print(f"{k:24} MSE {mse:.3e}  efficiency {eff:7.1f} (render), {proc:7.1f} (process); {eff / best[0]:.2f}x {best[1]}'s (render)")
+PY

@@ -10,9 +10,11 @@
 #
 # A reference's own error adds to every MSE measured against it (independent errors
 # add). Two bidirectional references with different seeds differ by twice that error: it
-# is printed and subtracted from the MSEs measured against the first. Against the BSDF
-# reference nothing is subtracted: at 64× the samples of the longest measured render
-# its own MSE is ≲ 1/64 of what it is compared with.
+# is printed and subtracted from the MSEs measured against the first. The BSDF
+# reference's own MSE is BSDF sampling's at 256 spp (less the bidirectional reference's)
+# times 256 / REF_SPP — an unbiased estimator's MSE falls as 1/N — and is subtracted
+# from bidirectional path tracing's: BSDF sampling's variance per sample is ~10× BDPT's,
+# so at REF_SPP = 32 × 256 it is as large as what it is compared with.
 #
 # Usage: scripts/smallpt-efficiency.sh [DIR]   (default target/smallpt-efficiency;
 # REF_SPP=… sets the references' samples per pixel, 16384 by default; SIZE=WxH the image
@@ -44,7 +46,7 @@ for config in "bsdf independent" "mis independent" "light sobol" "mis sobol" "bd
     ref="$dir/ref-bdpt-a.pfm"
     sub=$ref_mse
     prog=("$pt" --scene smallpt --strategy "$1")
-    if [ "$1" = bdpt ]; then ref="$dir/ref-bsdf.pfm"; sub=0; prog=("$dir/bdpt" --scene smallpt); fi
+    if [ "$1" = bdpt ]; then ref="$dir/ref-bsdf.pfm"; sub=$bsdf_ref_mse; prog=("$dir/bdpt" --scene smallpt); fi
     for spp in 16 64 256; do
         out=$("${prog[@]}" "${size[@]}" --sampler "$2" --spp "$spp" --seed 7 --threads 1 \
             --out "$dir/$1-$2-$spp.pfm")
@@ -55,5 +57,9 @@ for config in "bsdf independent" "mis independent" "light sobol" "mis sobol" "bd
         python3 -c "
 m, r, c = $mse, $sub, $cpu
 print(f'$1 ($2) {$spp:>3} spp: $rate, MSE {m:.4e}, less the reference\'s {m - r:.4e}, {c:.2f} CPU-s: efficiency {1 / ((m - r) * c):.4g}')"
+        if [ "$1 $spp" = "bsdf 256" ]; then
+            bsdf_ref_mse=$(python3 -c "print(($mse - $ref_mse) * 256 / $ref_spp)")
+            echo "== the BSDF reference's own MSE: $bsdf_ref_mse (BSDF sampling's at 256 spp × 256 / $ref_spp); subtracted from BDPT's"
+        fi
     done
 done

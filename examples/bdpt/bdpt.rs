@@ -36,6 +36,23 @@
 //! applied only to deltas: a density that is 0 because a sampler cannot make the vertex
 //! stays 0, so that strategy's weight is 0 and the others sum to 1 without it).
 //!
+//! **Specular chains.** A run of delta vertices `x_a … x_b` between the non-delta
+//! `x_{a−1}` and `x_{b+1}` is made whole by every strategy that can make the path: from
+//! the light's side, by the direction sampled at `x_{a−1}`, or from the eye's, by the one
+//! at `x_{b+1}`. Through the chain, a direction's density `p_ω` at `x_{a−1}` becomes a
+//! density per unit area at `x_{b+1}` of `p_ω G_c / |cos θ_{a−1}|`, and the eye's at
+//! `x_{b+1}` one at `x_{a−1}` of `p_ω' G_c / |cos θ_{b+1}|`, where `G_c` is the chain's
+//! generalized geometry term, the same both ways (reciprocity; with both ends in one
+//! medium — across a change of medium the two differ by η², and the weights, still a
+//! partition of unity, are a little off their best). So the two compare as
+//! their densities per projected solid angle, `p_ω / |cos θ_{a−1}|` against
+//! `p_ω' / |cos θ_{b+1}|`, and `G_c` cancels: [`density`] stores the chain's two ends so
+//! (as Mitsuba 0.6's `Path::miWeight` converts them). Per unit area at `x_a` and `x_b`
+//! instead — pbrt's choice — the ratio picks up `(d(x_b, x_{b+1}) / d(x_{a−1}, x_a))²`
+//! (times cosines): for the caustic under a glass ball resting on the floor, a short hop
+//! below the ball against a long one to the light, which handed the caustic to BSDF
+//! sampling and its rare, bright samples.
+//!
 //! Every strategy's estimate, `f(path) / p_s`, is divided by the density with which the
 //! path was actually made — Russian roulette's survival probabilities included — while the
 //! weights leave roulette out: the weights are any partition of unity over the strategies,
@@ -375,11 +392,20 @@ fn bsdf(scene: &Scene, v: &Vertex, from: Vec3, to: Vec3, light_side: bool) -> Ve
     }
 }
 
-/// A solid-angle density at `from` converted to area at the vertex `to`.
-fn to_area(pdf: f32, from: Vec3, to: &Vertex) -> f32 {
-    let d = to.p - from;
+/// The density with which a subpath at `from` makes `to` by sampling the direction to it
+/// with solid-angle density `pdf`, in the measure the weights compare it in: per unit area
+/// at `to` (`pdf · |cos θ_to| / d²`), but per unit projected solid angle at `from`
+/// (`pdf / |cos θ_from|`) where `to` is a delta vertex and `from` is not — an end of a
+/// specular chain (module docs: specular chains).
+fn density(pdf: f32, from: &Vertex, to: &Vertex) -> f32 {
+    let d = to.p - from.p;
     let d2 = d.length_squared();
-    pdf * to.n.dot(d).abs() / (d2 * d2.sqrt())
+    let w = d / d2.sqrt();
+    if to.delta && !from.delta {
+        pdf / from.n.dot(w).abs()
+    } else {
+        pdf * to.n.dot(w).abs() / d2
+    }
 }
 
 /// The light-sampling density (per unit area) of light vertex `light` from vertex `v`, as
@@ -441,10 +467,8 @@ fn walk<S: Sampler + ?Sized>(
         };
         let (b, hit) = (&**found.payload, found.surface);
         let prev = path.len() - 1;
-        let d2 = (hit.point - path[prev].p).length_squared();
         let back = -ray.direction;
-        let pdf_fwd = pdf_w * hit.normal.dot(back).abs() / d2;
-        path.push(Vertex {
+        let mut v = Vertex {
             p: hit.point,
             error: hit.error,
             n: hit.normal,
@@ -452,9 +476,11 @@ fn walk<S: Sampler + ?Sized>(
             beta,
             back,
             delta: b.is_delta(),
-            pdf_fwd,
+            pdf_fwd: 0.0,
             pdf_rev: 0.0,
-        });
+        };
+        v.pdf_fwd = density(pdf_w, &path[prev], &v);
+        path.push(v);
         if path.len() >= max {
             break;
         }
@@ -471,7 +497,7 @@ fn walk<S: Sampler + ?Sized>(
         // The density of the previous vertex seen from here, arriving along the sample.
         let rev = if s.delta { 0.0 } else { b.pdf(s.wi, wo) };
         if path[prev].object != usize::MAX {
-            path[prev].pdf_rev = rev * path[prev].n.dot(back).abs() / d2;
+            path[prev].pdf_rev = density(rev, &path[prev + 1], &path[prev]);
         }
         beta *= s.weight;
         if !importance {
@@ -734,7 +760,7 @@ pub fn radiance<S: Sampler + ?Sized>(
                 if t >= 3 {
                     let zp = &zs[t - 2];
                     path[1].pl =
-                        to_area(emission_pdf_dir(scene, z.object, z.n, z.back, eye), z.p, zp);
+                        density(emission_pdf_dir(scene, z.object, z.n, z.back, eye), z, zp);
                     if !zp.delta {
                         o1 = nee_density(scene, zp, z);
                     }
@@ -775,14 +801,14 @@ pub fn radiance<S: Sampler + ?Sized>(
                 path.insert(
                     0,
                     Dens {
-                        pe: to_area(pdf_dir(scene, z, z.back, e.wi), z.p, &light),
+                        pe: density(pdf_dir(scene, z, z.back, e.wi), z, &light),
                         pl: 0.0,
                         delta: false,
                     },
                 );
-                path[1].pl = to_area(emission_pdf_dir(scene, k, light.n, -e.wi, eye), light.p, z);
+                path[1].pl = density(emission_pdf_dir(scene, k, light.n, -e.wi, eye), &light, z);
                 if t >= 3 {
-                    path[2].pl = to_area(pdf_dir(scene, z, e.wi, z.back), z.p, &zs[t - 2]);
+                    path[2].pl = density(pdf_dir(scene, z, e.wi, z.back), z, &zs[t - 2]);
                 }
                 let cos = light.n.dot(e.wi).abs();
                 let o1 = e.pdf * cos / (end.point - z.p).length_squared();
@@ -816,11 +842,11 @@ pub fn radiance<S: Sampler + ?Sized>(
                 continue;
             }
             assemble(path, ys, zs, s, t);
-            path[s - 1].pe = to_area(pdf_dir(scene, z, z.back, -w), z.p, y);
-            path[s - 2].pe = to_area(pdf_dir(scene, y, w, y.back), y.p, &ys[s - 2]);
-            path[s].pl = to_area(pdf_dir(scene, y, y.back, w), y.p, z);
+            path[s - 1].pe = density(pdf_dir(scene, z, z.back, -w), z, y);
+            path[s - 2].pe = density(pdf_dir(scene, y, w, y.back), y, &ys[s - 2]);
+            path[s].pl = density(pdf_dir(scene, y, y.back, w), y, z);
             if t >= 3 {
-                path[s + 1].pl = to_area(pdf_dir(scene, z, -w, z.back), z.p, &zs[t - 2]);
+                path[s + 1].pl = density(pdf_dir(scene, z, -w, z.back), z, &zs[t - 2]);
             }
             let c = c * weight(path, s, light_o1, ys[0].pdf_fwd);
             let Some(keep) = shadow_roulette(c.max_element(), bidir.threshold, choices) else {
@@ -864,7 +890,7 @@ fn light_tracing(
     }
     assemble(path, ys, &[bidir.eye()], s, 1);
     let n = path.len();
-    path[n - 3].pe = to_area(pdf_dir(scene, y, -w, y.back), y.p, &ys[s - 2]);
+    path[n - 3].pe = density(pdf_dir(scene, y, -w, y.back), y, &ys[s - 2]);
     path[n - 2].pe = bidir.camera.pdf_direction(w) * cos / (dist * dist);
     let splat = c * weight(path, s, o1, ys[0].pdf_fwd);
     // The splat as one eye sample would carry it: a splat of c reaches its pixel as c / M,
@@ -913,11 +939,12 @@ fn shadow_roulette(size: f32, threshold: f32, choices: &mut Independent) -> Opti
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f32::consts::PI;
 
     /// The density of strategy k written out as the module docs define it, a product over
     /// all n vertices with deltas kept as a symbol: `(value, number of deltas)`. Only
     /// ratios of equal delta counts are numbers.
-    fn density(x: &[Dens], k: usize, o1: f64, o2: f64) -> (f64, i32) {
+    fn strategy_density(x: &[Dens], k: usize, o1: f64, o2: f64) -> (f64, i32) {
         let n = x.len();
         let (mut p, mut deltas) = (1.0, 0);
         let mut factor = |v: f64, delta: bool| {
@@ -942,7 +969,7 @@ mod tests {
     }
 
     /// `weight` against the power heuristic computed from the strategies' densities written
-    /// out in full (`density`), on 20 000 random paths of 2–9 vertices with random delta
+    /// out in full (`strategy_density`), on 20 000 random paths of 2–9 vertices with random delta
     /// vertices and densities (some exactly 0: a sampler that cannot make a vertex), for
     /// every strategy that can make each path: the weights agree to 1e-4 relative and
     /// sum to 1 within 1e-4 (f32 weights of products of up to 9 factors spanning 10¹²:
@@ -987,7 +1014,7 @@ mod tests {
             let ks: Vec<usize> = (0..n).filter(|&k| valid(k)).collect();
             let ps: Vec<(f64, i32)> = ks
                 .iter()
-                .map(|&k| density(&x, k, o1 as f64, o2 as f64))
+                .map(|&k| strategy_density(&x, k, o1 as f64, o2 as f64))
                 .collect();
             if ps.iter().any(|p| p.1 != ps[0].1) {
                 panic!("path {i}: admissible strategies differ in their number of deltas: {ps:?}");
@@ -1013,6 +1040,79 @@ mod tests {
             }
         }
         assert!(checked > 30_000, "{checked}");
+    }
+
+    /// A caustic, eye → floor → glass → glass → light, its chain at normal incidence along
+    /// one vertical line (the light at height 2 facing down, the floor at 0 facing up, the
+    /// two delta vertices between): its weights must depend on the densities at the
+    /// chain's ends alone, not on where the chain's vertices lie (module docs: the
+    /// chain's generalized geometry term is common to every strategy that can make the
+    /// path). The strategies are s = 0 and light tracing, whose density over BSDF
+    /// sampling's is r = o₂ (π/π) / p_E(floor) for a cosine emitter of area density o₂ and a
+    /// Lambertian floor (projected-solid-angle densities 1/π each): w₀ = 1/(1 + r²) to
+    /// f32's precision, checked to 10⁻⁵ relative. Densities per unit area at the delta
+    /// vertices (a remap to 1 alone, as pbrt's) would multiply r by
+    /// `(d(floor, glass) / d(light, glass))²`, which these heights move from 1/49 to 169:
+    /// w₀ from ≈ 1 to ≈ 0.
+    #[test]
+    fn weights_through_a_specular_chain_depend_on_its_ends_alone() {
+        let vertex = |y: f32, up: bool, delta: bool| Vertex {
+            p: Vec3::new(0.0, y, 0.0),
+            error: Vec3::ZERO,
+            n: if up { Vec3::Y } else { Vec3::NEG_Y },
+            object: 0,
+            beta: Vec3::ONE,
+            back: Vec3::ZERO,
+            delta,
+            pdf_fwd: 0.0,
+            pdf_rev: 0.0,
+        };
+        let (o2, floor_pe) = (4.0f32, 0.03f32);
+        let cosine =
+            |from: &Vertex, to: &Vertex| from.n.dot((to.p - from.p).normalize()).abs() / PI;
+        for (low, high) in [(0.1, 1.3), (0.4, 1.2), (1.0, 1.5), (1.3, 1.9)] {
+            let (light, top, bottom, floor) = (
+                vertex(2.0, false, false),
+                vertex(high, true, true),
+                vertex(low, false, true),
+                vertex(0.0, true, false),
+            );
+            let path = [
+                Dens {
+                    pe: 0.0,
+                    pl: 0.0,
+                    delta: false,
+                },
+                // The emitter's direction to the chain, and the floor's: projected at their
+                // ends; inside the chain, densities through a delta (remapped to 1).
+                Dens {
+                    pe: 0.0,
+                    pl: density(cosine(&light, &top), &light, &top),
+                    delta: true,
+                },
+                Dens {
+                    pe: density(cosine(&floor, &bottom), &floor, &bottom),
+                    pl: 0.0,
+                    delta: true,
+                },
+                Dens {
+                    pe: floor_pe,
+                    pl: 0.0,
+                    delta: false,
+                },
+                Dens {
+                    pe: 1.0,
+                    pl: 0.0,
+                    delta: false,
+                },
+            ];
+            let r = o2 / floor_pe;
+            let (w, want) = (weight(&path, 0, 0.0, o2), 1.0 / (1.0 + r * r));
+            assert!(
+                w.is_finite() && (w / want - 1.0).abs() < 1e-5,
+                "chain at heights {low}..{high}: w₀ = {w}, its ends say {want}"
+            );
+        }
     }
 
     /// Fixed-point splats are exact: the same numbers added in two orders give the same
