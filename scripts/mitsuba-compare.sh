@@ -3,8 +3,8 @@
 # box (scripts/mitsuba_cornell.py documents the matched settings): throughput, and
 # efficiency 1/(MSE · seconds) against long references of both programs, for each of
 # Mitsuba's samplers (independent, stratified, multijitter, ldsampler), so that ours is
-# compared with Mitsuba at its best on the scene. Not run by .ci/run (it installs Mitsuba from PyPI and
-# takes about 20 minutes); the measurement behind issue 15's comparison.
+# compared with Mitsuba at its best on the scene. Not run by .ci/run (it installs Mitsuba
+# from PyPI and takes about 15 minutes at SEEDS=3); the book's appendix has its last run.
 #
 #   scripts/mitsuba-compare.sh [DIR]    (default target/mitsuba-compare)
 #
