@@ -4,7 +4,9 @@
 # each program's 8-bit image (smallpt's tone map: clamp to [0, 1], gamma 2.2, +0.5 and
 # truncate) against a long render by *another* estimator, tone-mapped the same way but
 # not rounded. g++'s smallpt is scored against BSDF sampling's reference, ours (MIS,
-# Sobol) against bidirectional path tracing's; efficiency is 1/(MSE · seconds).
+# Sobol) against bidirectional path tracing's, and bidirectional path tracing (Sobol,
+# 64 spp too, timed in the same alternation) against BSDF sampling's; efficiency is
+# 1/(MSE · seconds).
 #
 # Usage: scripts/smallpt-vs-gpp.sh SMALLPT [DIR] [RUNS]
 #   SMALLPT  a smallpt binary built with g++ -O3 from smallpt's published source (it is
@@ -35,6 +37,7 @@ ref_ours=${REF_OURS:-$dir/ref-bdpt-a.pfm}
 now() { date +%s.%N; }
 gpp=()
 ours=()
+bdpt=()
 for run in $(seq "$runs"); do
     t0=$(now)
     (cd "$dir" && "$smallpt" 64 256 192 >/dev/null 2>&1)
@@ -42,12 +45,15 @@ for run in $(seq "$runs"); do
     gpp+=("$(python3 -c "print($t1 - $t0)")")
     out=$("$dir/pathtracer" --scene smallpt "${size[@]}" --spp 64 --threads 1 --seed "$run" --out "$dir/ours-64.pfm")
     ours+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$out" | grep -oE '[0-9.]+')")
+    out=$("$dir/bdpt" --scene smallpt "${size[@]}" --spp 64 --threads 1 --seed "$run" --out "$dir/bdpt-64.pfm")
+    bdpt+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$out" | grep -oE '[0-9.]+')")
 done
 
-python3 - "$dir" "${gpp[*]}" "${ours[*]}" "$ref_ours" <<'PY'
+python3 - "$dir" "${gpp[*]}" "${ours[*]}" "$ref_ours" "${bdpt[*]}" <<'PY'
 import statistics, struct, sys
 
 d, gpp_t, ours_t = sys.argv[1], list(map(float, sys.argv[2].split())), list(map(float, sys.argv[3].split()))
+bdpt_t = list(map(float, sys.argv[5].split()))
 
 def pfm(path):
     """Rows top to bottom, as a list of (r, g, b) per pixel (PFM stores them bottom up)."""
@@ -80,4 +86,7 @@ print(f"g++ smallpt, 64 spp: {tg:.2f} s (median of {gpp_t}), 8-bit RMSE {m_gpp *
 print(f"ours, MIS + Sobol, 64 spp: {to:.2f} s (median of {ours_t}), 8-bit RMSE {m_ours ** 0.5:.3f} against {sys.argv[4]}: efficiency {1 / (m_ours * to):.4g}")
 print(f"the two references differ by an 8-bit RMSE of {mse(ref_s, ref_b) ** 0.5:.3f} (their noise and any difference of the scenes)")
 print(f"ours / g++ smallpt: {(1 / (m_ours * to)) / (1 / (m_gpp * tg)):.2f}x the efficiency")
+_, bd = pfm(f'{d}/bdpt-64.pfm')
+m_bd, tb = mse([tuple(int(c) for c in p) for p in tm(bd)], ref_b), statistics.median(bdpt_t)
+print(f"ours, BDPT + Sobol, 64 spp: {tb:.2f} s (median of {bdpt_t}), 8-bit RMSE {m_bd ** 0.5:.3f} against BSDF sampling's reference: efficiency {1 / (m_bd * tb):.4g}, {(1 / (m_bd * tb)) / (1 / (m_gpp * tg)):.2f}x g++ smallpt's")
 PY
