@@ -1053,13 +1053,17 @@ mod tests {
     /// f32's precision, checked to 10⁻⁵ relative. Densities per unit area at the delta
     /// vertices (a remap to 1 alone, as pbrt's) would multiply r by
     /// `(d(floor, glass) / d(light, glass))²`, which these heights move from 1/49 to 169:
-    /// w₀ from ≈ 1 to ≈ 0.
+    /// w₀ from ≈ 1 to ≈ 0. The normal at the chain's top is tilted too (0° to 60°, the
+    /// bottom's not): it must not matter either, which a conversion by the cosine at the
+    /// delta vertex instead of the one at the chain's end would miss by `1/cos` in r, up
+    /// to 2 (w₀ by up to 4).
     #[test]
     fn weights_through_a_specular_chain_depend_on_its_ends_alone() {
-        let vertex = |y: f32, up: bool, delta: bool| Vertex {
+        let tilt = |deg: f32| Vec3::new(deg.to_radians().sin(), deg.to_radians().cos(), 0.0);
+        let vertex = |y: f32, n: Vec3, delta: bool| Vertex {
             p: Vec3::new(0.0, y, 0.0),
             error: Vec3::ZERO,
-            n: if up { Vec3::Y } else { Vec3::NEG_Y },
+            n,
             object: 0,
             beta: Vec3::ONE,
             back: Vec3::ZERO,
@@ -1070,12 +1074,15 @@ mod tests {
         let (o2, floor_pe) = (4.0f32, 0.03f32);
         let cosine =
             |from: &Vertex, to: &Vertex| from.n.dot((to.p - from.p).normalize()).abs() / PI;
-        for (low, high) in [(0.1, 1.3), (0.4, 1.2), (1.0, 1.5), (1.3, 1.9)] {
+        for ((low, high), deg) in [(0.1, 1.3), (0.4, 1.2), (1.0, 1.5), (1.3, 1.9)]
+            .into_iter()
+            .zip([0.0, 20.0, 45.0, 60.0])
+        {
             let (light, top, bottom, floor) = (
-                vertex(2.0, false, false),
-                vertex(high, true, true),
-                vertex(low, false, true),
-                vertex(0.0, true, false),
+                vertex(2.0, Vec3::NEG_Y, false),
+                vertex(high, tilt(deg), true),
+                vertex(low, Vec3::NEG_Y, true),
+                vertex(0.0, Vec3::Y, false),
             );
             let path = [
                 Dens {
@@ -1110,7 +1117,7 @@ mod tests {
             let (w, want) = (weight(&path, 0, 0.0, o2), 1.0 / (1.0 + r * r));
             assert!(
                 w.is_finite() && (w / want - 1.0).abs() < 1e-5,
-                "chain at heights {low}..{high}: w₀ = {w}, its ends say {want}"
+                "chain at heights {low}..{high}, tilted {deg}°: w₀ = {w}, its ends say {want}"
             );
         }
     }

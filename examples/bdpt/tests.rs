@@ -245,8 +245,10 @@ fn the_image_does_not_depend_on_the_thread_count() {
 /// non-negative; the splats are exact fixed-point sums rounded once to f32 in each image:
 /// the two sides differ by reassociation alone, ≲ 10³ f32 roundings (~6·10⁻⁵ relative),
 /// so 10⁻⁴ relative (plus 10⁻⁶ for black pixels). A family left out or added twice moves
-/// a pixel by its whole share — ≥ 5 % of the image's mean in each family on these
-/// scenes, checked too, so that no family is empty and the sum tests each.
+/// the pixels it lights by its whole share there; for the sum to test each family, each
+/// must carry far more than that tolerance of the image: at least 1 %, checked too (the
+/// shares at this size: Cornell 50 / 26 / 5.4 / 19 %, smallpt's scene 38 / 24 / 14 / 24 %
+/// for emission / NEE / connections / light tracing).
 #[test]
 fn the_four_families_of_strategies_add_up_to_the_image() {
     for scene in ["cornell", "smallpt"] {
@@ -271,7 +273,7 @@ fn the_four_families_of_strategies_add_up_to_the_image() {
         {
             let share = mean(im) / mean(&whole);
             assert!(
-                share.is_finite() && share > 0.05,
+                share.is_finite() && share > 0.01,
                 "{scene}: {f} carries {share} of the image"
             );
         }
