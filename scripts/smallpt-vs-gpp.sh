@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
-# The path tracer's efficiency against g++'s smallpt itself, both run side by side on one
-# thread at 256 × 192 and 64 samples per pixel, scored as a reader sees them: the RMSE of
-# each program's 8-bit image (smallpt's tone map: clamp to [0, 1], gamma 2.2, +0.5 and
-# truncate) against a long render by *another* estimator, tone-mapped the same way but
-# not rounded. g++'s smallpt is scored against BSDF sampling's reference, ours (MIS,
-# Sobol) against bidirectional path tracing's, and bidirectional path tracing (Sobol,
-# 64 spp too, timed in the same alternation) against BSDF sampling's; efficiency is
-# 1/(MSE · seconds).
+# The path tracer's efficiency against g++'s smallpt itself, both run side by side on
+# THREADS threads (default 1) at 256 × 192 and 64 samples per pixel, scored as a reader
+# sees them: the RMSE of each program's 8-bit image (smallpt's tone map: clamp to
+# [0, 1], gamma 2.2, +0.5 and truncate) against a long render by *another* estimator,
+# tone-mapped the same way but not rounded. g++'s smallpt is scored against BSDF
+# sampling's reference, ours (MIS, Sobol) against bidirectional path tracing's, and
+# bidirectional path tracing (Sobol, 64 spp too, timed in the same alternation) against
+# BSDF sampling's; efficiency is 1/(MSE · seconds).
 #
 # Usage: scripts/smallpt-vs-gpp.sh SMALLPT [DIR] [RUNS]
-#   SMALLPT  a smallpt binary built with g++ -O3 from smallpt's published source (it is
-#            not in this repository), taking `spp width height` as its arguments
+#   SMALLPT  a smallpt binary built with g++ -O3 -fopenmp (its own make line; add
+#            -march=native to build it for the machine, as this repository's builds
+#            are: .cargo/config.toml) from smallpt's published source (it is not in this
+#            repository), taking `spp width height` as its arguments;
+#            OMP_NUM_THREADS=THREADS sets its threads
 #   DIR      where the references are (scripts/smallpt-efficiency.sh makes them;
 #            default target/smallpt-efficiency); rendered here if missing (~20 minutes)
 #   RUNS     alternating timed runs of each program (default 5; medians)
 #   REF_SPP  (environment) the references' samples per pixel (default 16384; their noise
 #            adds the same to both programs' MSE, so a smaller one understates the ratio)
+#   THREADS  (environment) threads of each program (default 1: smallpt's loop is OpenMP's
+#            and ours rayon's, so at 2 both use the 2 cores)
 #   REF_OURS (environment) the reference ours is scored against, if not DIR/ref-bdpt-a.pfm
 #            (any long render of the scene by an estimator other than MIS: smallpt's
 #            estimator's, say, from an earlier sitting)
@@ -25,6 +30,7 @@ smallpt=$(realpath "$1")
 dir=${2:-target/smallpt-efficiency}
 runs=${3:-5}
 ref_spp=${REF_SPP:-16384}
+threads=${THREADS:-1}
 mkdir -p "$dir"
 cargo build --release --example pathtracer --example bdpt
 cp target/release/examples/pathtracer "$dir/pathtracer"
@@ -40,12 +46,12 @@ ours=()
 bdpt=()
 for run in $(seq "$runs"); do
     t0=$(now)
-    (cd "$dir" && "$smallpt" 64 256 192 >/dev/null 2>&1)
+    (cd "$dir" && OMP_NUM_THREADS=$threads "$smallpt" 64 256 192 >/dev/null 2>&1)
     t1=$(now)
     gpp+=("$(python3 -c "print($t1 - $t0)")")
-    out=$("$dir/pathtracer" --scene smallpt "${size[@]}" --spp 64 --threads 1 --seed "$run" --out "$dir/ours-64.pfm")
+    out=$("$dir/pathtracer" --scene smallpt "${size[@]}" --spp 64 --threads "$threads" --seed "$run" --out "$dir/ours-64.pfm")
     ours+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$out" | grep -oE '[0-9.]+')")
-    out=$("$dir/bdpt" --scene smallpt "${size[@]}" --spp 64 --threads 1 --seed "$run" --out "$dir/bdpt-64.pfm")
+    out=$("$dir/bdpt" --scene smallpt "${size[@]}" --spp 64 --threads "$threads" --seed "$run" --out "$dir/bdpt-64.pfm")
     bdpt+=("$(grep -oE 'threads: [0-9.]+ s' <<<"$out" | grep -oE '[0-9.]+')")
 done
 
