@@ -224,20 +224,9 @@ impl Bidir {
         Ok(bidir)
     }
 
-    /// The eye as the first vertex of a subpath (`object` = `usize::MAX` marks it).
+    /// The eye as the first vertex of a subpath.
     fn eye(&self) -> Vertex {
-        let (p, n) = (self.camera.eye(), self.camera.forward());
-        Vertex {
-            p,
-            error: Vec3::ZERO,
-            n,
-            object: usize::MAX,
-            beta: Vec3::ONE,
-            back: Vec3::ZERO,
-            delta: false,
-            pdf_fwd: 1.0,
-            pdf_rev: 0.0,
-        }
+        Vertex::eye(&self.camera)
     }
 
     /// `|dp/dω|` at the unit direction `w` from the eye: raster area per solid angle (0
@@ -277,6 +266,22 @@ struct Vertex {
 }
 
 impl Vertex {
+    /// The pinhole `camera`'s eye as the first vertex of a subpath (`object` =
+    /// `usize::MAX` marks it).
+    fn eye(camera: &Camera) -> Vertex {
+        Vertex {
+            p: camera.eye(),
+            error: Vec3::ZERO,
+            n: camera.forward(),
+            object: usize::MAX,
+            beta: Vec3::ONE,
+            back: Vec3::ZERO,
+            delta: false,
+            pdf_fwd: 1.0,
+            pdf_rev: 0.0,
+        }
+    }
+
     /// The vertex as a surface point: where rays and shadow segments leave it.
     fn surface(&self) -> SurfacePoint {
         SurfacePoint {
@@ -1120,6 +1125,90 @@ mod tests {
                 "chain at heights {low}..{high}, tilted {deg}°: w₀ = {w}, its ends say {want}"
             );
         }
+    }
+
+    /// What `walk` stores for the weights, on smallpt's scene (a mirror ball and a glass
+    /// ball behind diffuse walls: chains of delta vertices between diffuse ones), written
+    /// out here from the BSDFs' solid-angle densities: a vertex's density from each
+    /// neighbour is per unit area at it, but per unit projected solid angle at the
+    /// neighbour where the vertex is a delta and the neighbour is not (a chain's end:
+    /// module docs, specular chains). The weights test and the specular-chain test check
+    /// `density` and `weight` on vertices built by hand; this one checks that the walk
+    /// applies the rule at every vertex it stores, forward and reverse, in both forms of
+    /// the walk (radiance and importance), over 4000 camera paths of up to 12 vertices.
+    /// Tolerance 10⁻³ relative: the test's directions come from the stored f32 points,
+    /// the walk's from its samples, which differ by the points' rounding (~10⁻⁵ absolute:
+    /// f32's ulps at coordinates up to ~170), over segments of ≥ 1 kept here: ≤ 10⁻⁵ rad,
+    /// and a cosine's relative error is that times tan θ ≤ 20 (pairs more grazing than
+    /// |cos θ| = 0.05 are left out): ≤ 2·10⁻⁴. A walk that stored a chain end per unit
+    /// area instead would be off by `cos θ_a cos θ_b / d²` — orders of magnitude over
+    /// smallpt's distances of 10–100 — and fails at the first one (a walk mutated so, at
+    /// its forward and at its reverse densities in turn, failed it). At least 500 chain
+    /// ends must be checked; seeds 11 and 901–905 gave 3952–4131 of ~46 500 densities,
+    /// the worst within 1.8·10⁻⁴ of the rule.
+    #[test]
+    fn walks_store_chain_ends_per_projected_solid_angle() {
+        let scene = crate::scenes::smallpt((64, 48));
+        // The test seed (`PATHMATH_TEST_SEED`, as the renders' tests take it; 11 if unset).
+        let seed =
+            std::env::var("PATHMATH_TEST_SEED").map_or(11, |s| s.trim().parse().unwrap_or(11));
+        let (mut sampler, mut choices) = (Independent::new(seed), Independent::new(!seed));
+        let eye = Vertex::eye(&scene.camera);
+        let (mut ends, mut checked, mut path) = (0, 0, Vec::new());
+        let mut check = |got: f32, want: f32, what: &str, end: bool| {
+            assert!(
+                got.is_finite() && (got - want).abs() <= 1e-3 * want.abs(),
+                "{what}: stored {got}, the rule says {want}"
+            );
+            checked += 1;
+            ends += end as u32;
+        };
+        for i in 0..4000u32 {
+            sampler.start(0, i);
+            choices.start(1, i);
+            let ray = scene.camera.ray(sampler.next_2d(), sampler.next_2d());
+            path.clear();
+            path.push(eye);
+            let pdf = scene.camera.pdf_direction(ray.direction);
+            let (s, c) = (&mut sampler, &mut choices);
+            walk(
+                &scene,
+                ray,
+                Vec3::ONE,
+                pdf,
+                s,
+                c,
+                12,
+                false,
+                i % 2 == 1,
+                &mut path,
+            );
+            for j in 2..path.len() {
+                let (a, b) = (&path[j - 1], &path[j]);
+                let d = b.p - a.p;
+                let (d2, w) = (d.length_squared(), d.normalize());
+                let (ca, cb) = (a.n.dot(w).abs(), b.n.dot(w).abs());
+                if d2 < 1.0 || ca < 0.05 || cb < 0.05 {
+                    continue;
+                }
+                // b's density from a (0 after a delta a: nothing to compare).
+                let fwd = pdf_dir(&scene, a, a.back, w);
+                let (chain_end, what) = (b.delta && !a.delta, format!("path {i}, vertex {j}"));
+                let want = if chain_end { fwd / ca } else { fwd * cb / d2 };
+                check(b.pdf_fwd, want, &format!("{what}, forward"), chain_end);
+                // a's density from b, arriving from b's next vertex (stored once b sampled).
+                if let Some(next) = path.get(j + 1) {
+                    let rev = pdf_dir(&scene, b, -next.back, b.back);
+                    let chain_end = a.delta && !b.delta;
+                    let want = if chain_end { rev / cb } else { rev * ca / d2 };
+                    check(a.pdf_rev, want, &format!("{what}, reverse"), chain_end);
+                }
+            }
+        }
+        assert!(
+            ends >= 500 && checked > 5 * ends,
+            "{ends} chain ends of {checked} densities"
+        );
     }
 
     /// Fixed-point splats are exact: the same numbers added in two orders give the same
