@@ -12,7 +12,9 @@
 # Debian's libllvm19 for Mitsuba's LLVM backend (installed with apt-get when missing
 # and run as root; LLVM 15, the system's, fails to compile its kernels: "Cannot select
 # fminimum"). REF_SPP (default 65536) sets the references' samples per pixel, SEEDS
-# (default 4) the number of measured renders per configuration.
+# (default 4) the number of measured renders per configuration, BASELINE=1 adds ours
+# built for the x86-64 baseline beside ours built for this machine (the repository's
+# builds are, as Mitsuba's kernels are: .cargo/config.toml).
 #
 # What is timed: each renderer's whole process (`date` around it: start-up, Mitsuba's
 # scene load and JIT compilation included), and each one's own report of its render
@@ -40,6 +42,15 @@ cargo build --release --example pathtracer --example bdpt
 # Copies: a rebuild cannot change what is measured.
 cp target/release/examples/pathtracer "$dir/pathtracer"
 cp target/release/examples/bdpt "$dir/bdpt"
+# BASELINE=1 also measures ours built for the x86-64 baseline instead of this machine
+# (RUSTFLAGS="" replaces .cargo/config.toml's target-cpu=native), in the same run.
+configs=("ours independent" "ours sobol" "bdpt sobol")
+if [ "${BASELINE:-0}" = 1 ]; then
+    RUSTFLAGS="" cargo build --release --target-dir target/baseline --example pathtracer --example bdpt
+    cp target/baseline/release/examples/pathtracer "$dir/pathtracer-baseline"
+    cp target/baseline/release/examples/bdpt "$dir/bdpt-baseline"
+    configs+=("ours-baseline sobol" "bdpt-baseline sobol")
+fi
 pt="$dir/pathtracer"
 
 now() { date +%s.%N; }
@@ -77,12 +88,16 @@ echo "MSE between the two references: $between (each one's own noise, plus any d
 
 echo "== efficiency: 64² × 1024 spp, $seeds seeds, MSE against both references"
 rm -f "$dir/efficiency.txt"
-for config in "ours independent" "ours sobol" "bdpt sobol" "mitsuba independent" "mitsuba stratified" "mitsuba multijitter" "mitsuba ldsampler"; do
+for config in "${configs[@]}" "mitsuba independent" "mitsuba stratified" "mitsuba multijitter" "mitsuba ldsampler"; do
     set -- $config
     for seed in $(seq 1 "$seeds"); do
         out="$dir/eff-$1-$2-$seed.pfm"
         if [ "$1" = ours ]; then
             w=$(timed "$pt" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
+        elif [ "$1" = ours-baseline ]; then
+            w=$(timed "$dir/pathtracer-baseline" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
+        elif [ "$1" = bdpt-baseline ]; then
+            w=$(timed "$dir/bdpt-baseline" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
         elif [ "$1" = bdpt ]; then
             w=$(timed "$dir/bdpt" --width 64 --height 64 --spp 1024 --sampler "$2" --seed "$seed" --out "$out")
         else
