@@ -4,7 +4,8 @@
 //! ±30 % between runs (a neighbour's load lands on one bench and not the next); the
 //! minimum over thousands of interleaved batches is what the code costs when nothing
 //! interferes, and repeats to a few per cent. Criterion's figures (`--bench sampling`,
-//! `--bench sequence`) measure the same closures.
+//! `--bench sequence`) measure the same closures. Three warps are timed on stored points
+//! too: the warp alone, apart from the generator that feeds it in the other batches.
 //!
 //! `cargo bench --bench ratios` (a few seconds): three repeats of 3000 rounds, each
 //! printing every ratio against its goal.
@@ -52,8 +53,16 @@ fn fresh_generators() -> Vec2 {
     }))
 }
 
+/// 1024 samples of `f` on stored points: the warp alone, without the generator that
+/// feeds the batches above (whose code the compiler can interleave with the warp's).
+#[inline(never)]
+fn stored<T: std::ops::Add<Output = T> + Default>(us: &[Vec2], f: impl Fn(Vec2) -> T) -> T {
+    black_box(us.iter().fold(T::default(), |s, &u| s + f(u)))
+}
+
 fn main() {
     let mut rng = Pcg32::seed_from_u64(3);
+    let us: Vec<Vec2> = (0..N).map(|_| u2(&mut rng)).collect();
     let (mut sobol, mut halton, mut independent) =
         (Sobol::new(3), Halton::new(3), Independent::new(3));
     let lifted = |r: &mut Pcg32| {
@@ -72,6 +81,9 @@ fn main() {
         "Pcg32::new + two draws",
         "Halton (generic)",
         "Sobol (generic)",
+        "polar, stored points",
+        "concentric, stored points",
+        "cosine, stored points",
     ];
     // (numerator, denominator, goal): the table of issue 15.
     let ratios = [
@@ -83,7 +95,7 @@ fn main() {
         (9, 10, 2.0),
     ];
     for repeat in 1..=3 {
-        let mut best = [f64::INFINITY; 11];
+        let mut best = [f64::INFINITY; 14];
         for _round in 0..3000 {
             for (k, b) in best.iter_mut().enumerate() {
                 let t = Instant::now();
@@ -98,7 +110,10 @@ fn main() {
                     7 => drop(draws(&mut independent)),
                     8 => drop(fresh_generators()),
                     9 => drop(draws(&mut halton)),
-                    _ => drop(draws(&mut sobol)),
+                    10 => drop(draws(&mut sobol)),
+                    11 => drop(stored(&us, uniform_disk_polar)),
+                    12 => drop(stored(&us, uniform_disk_concentric)),
+                    _ => drop(stored(&us, cosine_hemisphere)),
                 }
                 *b = b.min(t.elapsed().as_secs_f64() * 1e6);
             }
