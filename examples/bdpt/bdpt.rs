@@ -1132,8 +1132,9 @@ mod tests {
     /// out here from the BSDFs' solid-angle densities: a vertex's density from each
     /// neighbour is per unit area at it, but per unit projected solid angle at the
     /// neighbour where the vertex is a delta and the neighbour is not (a chain's end:
-    /// module docs, specular chains). The weights test and the specular-chain test check
-    /// `density` and `weight` on vertices built by hand; this one checks that the walk
+    /// module docs, specular chains). The weights test checks `weight` on random
+    /// densities, the specular-chain test `density` and `weight` on vertices built by
+    /// hand; this one checks that the walk
     /// applies the rule at every vertex it stores, forward and reverse, in both forms of
     /// the walk (radiance and importance), over 4000 camera paths of up to 12 vertices.
     /// Tolerance 10⁻³ relative: the test's directions come from the stored f32 points,
@@ -1155,10 +1156,10 @@ mod tests {
         let (mut sampler, mut choices) = (Independent::new(seed), Independent::new(!seed));
         let eye = Vertex::eye(&scene.camera);
         let (mut ends, mut checked, mut path) = (0, 0, Vec::new());
-        let mut check = |got: f32, want: f32, what: &str, end: bool| {
+        let mut check = |got: f32, want: f32, (i, j, side): (u32, usize, &str), end: bool| {
             assert!(
                 got.is_finite() && (got - want).abs() <= 1e-3 * want.abs(),
-                "{what}: stored {got}, the rule says {want}"
+                "path {i}, vertex {j}, {side}: stored {got}, the rule says {want}"
             );
             checked += 1;
             ends += end as u32;
@@ -1193,15 +1194,15 @@ mod tests {
                 }
                 // b's density from a (0 after a delta a: nothing to compare).
                 let fwd = pdf_dir(&scene, a, a.back, w);
-                let (chain_end, what) = (b.delta && !a.delta, format!("path {i}, vertex {j}"));
+                let chain_end = b.delta && !a.delta;
                 let want = if chain_end { fwd / ca } else { fwd * cb / d2 };
-                check(b.pdf_fwd, want, &format!("{what}, forward"), chain_end);
+                check(b.pdf_fwd, want, (i, j, "forward"), chain_end);
                 // a's density from b, arriving from b's next vertex (stored once b sampled).
                 if let Some(next) = path.get(j + 1) {
                     let rev = pdf_dir(&scene, b, -next.back, b.back);
                     let chain_end = a.delta && !b.delta;
                     let want = if chain_end { rev / cb } else { rev * ca / d2 };
-                    check(a.pdf_rev, want, &format!("{what}, reverse"), chain_end);
+                    check(a.pdf_rev, want, (i, j, "reverse"), chain_end);
                 }
             }
         }
